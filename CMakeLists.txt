@@ -1,0 +1,114 @@
+cmake_minimum_required(VERSION 3.22)
+project(mocca VERSION 0.1.0 LANGUAGES CXX)
+
+# mocca: momentum-centred planning and control for torque-controlled humanoids.
+# Every dependency is a Debian package found by CMake (see DESIGN.md and scripts/setup.sh).
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(MOCCA_BUILD_TESTS "Build the test suite" ON)
+option(MOCCA_BUILD_BENCH "Build the benchmarks" ON)
+option(MOCCA_WERROR "Treat warnings as errors" OFF)
+
+add_compile_options(-Wall -Wextra)
+if(MOCCA_WERROR)
+  add_compile_options(-Werror)
+endif()
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(mujoco 2.2 REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
+pkg_check_modules(EGL REQUIRED IMPORTED_TARGET egl)
+
+# The source tree's absolute path, so that tests and the CLI find shipped files from any directory.
+set(MOCCA_SOURCE_DIR "${CMAKE_CURRENT_SOURCE_DIR}")
+set(MOCCA_SHARED_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared")
+
+# mocca_module(NAME DEPS ...): a static library built from src/NAME/*.cpp, headers in
+# include/mocca/NAME. The dependency lists below encode DESIGN.md's one-direction data flow.
+function(mocca_module name)
+  cmake_parse_arguments(M "" "" "DEPS" ${ARGN})
+  file(GLOB srcs CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/src/${name}/*.cpp")
+  if(NOT srcs)
+    # A module that is headers only (or not written yet).
+    add_library(mocca_${name} INTERFACE)
+    target_include_directories(mocca_${name} INTERFACE "${CMAKE_CURRENT_SOURCE_DIR}/include")
+    target_link_libraries(mocca_${name} INTERFACE ${M_DEPS})
+    return()
+  endif()
+  add_library(mocca_${name} STATIC ${srcs})
+  target_include_directories(mocca_${name} PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/include")
+  target_link_libraries(mocca_${name} PUBLIC ${M_DEPS})
+  target_compile_definitions(mocca_${name} PRIVATE MOCCA_SOURCE_DIR="${MOCCA_SOURCE_DIR}")
+endfunction()
+
+mocca_module(common DEPS Eigen3::Eigen)
+mocca_module(qp DEPS Eigen3::Eigen)
+mocca_module(robot DEPS mocca_common mujoco::mujoco yaml-cpp)
+mocca_module(contact DEPS mocca_common yaml-cpp)
+mocca_module(centroidal DEPS mocca_contact PkgConfig::IPOPT)
+mocca_module(io DEPS mocca_common mocca_qp nlohmann_json::nlohmann_json mujoco::mujoco PkgConfig::EGL)
+mocca_module(sim DEPS mocca_robot mocca_io)
+mocca_module(scenario DEPS mocca_robot mocca_sim mocca_io)
+
+file(GLOB app_srcs CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/apps/mocca/*.cpp")
+add_executable(mocca ${app_srcs})
+target_link_libraries(mocca PRIVATE mocca_centroidal mocca_contact mocca_scenario mocca_sim mocca_io mocca_robot mocca_qp mocca_common CLI11::CLI11)
+target_compile_definitions(mocca PRIVATE MOCCA_SOURCE_DIR="${MOCCA_SOURCE_DIR}" MOCCA_VERSION="${PROJECT_VERSION}")
+
+if(MOCCA_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+  # One test executable per module: tests/NAME/*_test.cpp.
+  function(mocca_tests name)
+    cmake_parse_arguments(T "" "" "DEPS" ${ARGN})
+    file(GLOB srcs CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/tests/${name}/*.cpp")
+    if(NOT srcs)
+      return()
+    endif()
+    add_executable(test_${name} ${srcs})
+    target_link_libraries(test_${name} PRIVATE ${T_DEPS} GTest::gtest GTest::gtest_main)
+    target_include_directories(test_${name} PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/tests")
+    target_compile_definitions(test_${name} PRIVATE MOCCA_SOURCE_DIR="${MOCCA_SOURCE_DIR}"
+                               MOCCA_BINARY_DIR="${CMAKE_BINARY_DIR}")
+    gtest_discover_tests(test_${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  endfunction()
+  mocca_tests(common DEPS mocca_common)
+  mocca_tests(qp DEPS mocca_qp mocca_io PkgConfig::IPOPT)
+  mocca_tests(robot DEPS mocca_robot mocca_sim)
+  mocca_tests(contact DEPS mocca_contact)
+  mocca_tests(centroidal DEPS mocca_centroidal mocca_contact PkgConfig::IPOPT)
+  mocca_tests(io DEPS mocca_io)
+  mocca_tests(sim DEPS mocca_sim mocca_robot)
+  mocca_tests(scenario DEPS mocca_scenario)
+  # The command-line tool, end to end (exit codes, outputs).
+  file(GLOB cli_tests CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/tests/cli/*.sh")
+  foreach(t ${cli_tests})
+    get_filename_component(tname ${t} NAME_WE)
+    add_test(NAME cli.${tname} COMMAND bash ${t} $<TARGET_FILE:mocca> ${MOCCA_SOURCE_DIR})
+  endforeach()
+endif()
+
+if(MOCCA_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  # One benchmark executable per bench/NAME_bench.cpp.
+  file(GLOB bench_srcs CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/bench/*_bench.cpp")
+  foreach(b ${bench_srcs})
+    get_filename_component(bname ${b} NAME_WE)
+    add_executable(${bname} ${b})
+    target_link_libraries(${bname} PRIVATE mocca_centroidal mocca_contact mocca_scenario mocca_sim mocca_io mocca_robot mocca_qp
+                          benchmark::benchmark)
+    target_compile_definitions(${bname} PRIVATE MOCCA_SOURCE_DIR="${MOCCA_SOURCE_DIR}")
+  endforeach()
+endif()

@@ -1,0 +1,21 @@
+#pragma once
+// Subcommand registration for the mocca CLI. Each register function adds its subcommands to the
+// given parent and, through a parse callback, stores the action to run in `selected`. Actions
+// return the process exit code; they throw mocca::InputError for bad user input (exit code 2).
+
+#include <CLI/CLI.hpp>
+#include <functional>
+
+namespace mocca::cli {
+
+using Action = std::function<int()>;
+
+void registerModel(CLI::App& app, Action& selected);     // mocca model info ROBOT.yaml
+void registerSim(CLI::App& app, Action& selected);       // mocca sim SCENARIO.yaml --out DIR
+void registerQp(CLI::App& app, Action& selected);        // mocca qp solve FILE
+void registerPlan(CLI::App& app, Action& selected);       // mocca plan PLAN.yaml --out DIR
+void registerBenchPlan(CLI::App& bench, Action& selected);   // mocca bench plan
+void registerBenchHqp(CLI::App& bench, Action& selected);    // mocca bench hqp
+void registerBenchModel(CLI::App& bench, Action& selected);  // mocca bench model
+
+}  // namespace mocca::cli

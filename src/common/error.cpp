@@ -1,0 +1,19 @@
+#include "mocca/common/error.hpp"
+
+namespace mocca {
+
+namespace {
+std::string compose(const std::string& file, const std::string& field, const std::string& message) {
+  std::string out;
+  if (!file.empty()) out += file + ": ";
+  if (!field.empty()) out += field + ": ";
+  return out + message;
+}
+}  // namespace
+
+InputError::InputError(std::string file, std::string field, const std::string& message)
+    : std::runtime_error(compose(file, field, message)),
+      file_(std::move(file)),
+      field_(std::move(field)) {}
+
+}  // namespace mocca
