@@ -52,7 +52,7 @@ function(mocca_module name)
   target_compile_definitions(mocca_${name} PRIVATE MOCCA_SOURCE_DIR="${MOCCA_SOURCE_DIR}")
 endfunction()
 
-mocca_module(common DEPS Eigen3::Eigen)
+mocca_module(common DEPS Eigen3::Eigen yaml-cpp)
 mocca_module(qp DEPS Eigen3::Eigen)
 mocca_module(robot DEPS mocca_common mujoco::mujoco yaml-cpp)
 mocca_module(contact DEPS mocca_common yaml-cpp)

@@ -1,7 +1,8 @@
 #pragma once
 // The robot description: a YAML file that names a robot's model file (MJCF or URDF), its base,
 // its feet (a frame and a sole rectangle), optional point contacts (hands), its nominal posture and
-// optional limit overrides. Schema: docs/robot-description.md. No robot-specific code anywhere else.
+// optional limit overrides. Schema: docs/robot-description.md. No robot-specific code anywhere
+// else.
 
 #include <Eigen/Core>
 #include <filesystem>
@@ -22,11 +23,12 @@ struct FrameRef {
 /// A foot with a flat rectangular sole. The sole frame is at the centre of the sole's bottom face,
 /// z along the outward normal of the supporting surface (into the robot), x forward.
 struct FootDescription {
-  std::string name;                  ///< e.g. "left_foot"
-  FrameRef frame;                    ///< the model frame the sole frame is attached to
+  std::string name;  ///< e.g. "left_foot"
+  FrameRef frame;    ///< the model frame the sole frame is attached to
   Eigen::Vector3d offset = Eigen::Vector3d::Zero();  ///< sole-frame origin in that frame [m]
-  Eigen::Vector2d half_extents = Eigen::Vector2d::Zero();  ///< sole half-length (x), half-width (y) [m]
-  double friction = 0.8;             ///< Coulomb friction coefficient used by controllers [-]
+  Eigen::Vector2d half_extents =
+      Eigen::Vector2d::Zero();  ///< sole half-length (x), half-width (y) [m]
+  double friction = 0.8;        ///< Coulomb friction coefficient used by controllers [-]
 };
 
 /// A point contact (a hand, a knee): a frame that can push with a force but no torque.
@@ -41,7 +43,10 @@ struct RobotDescription {
   std::string name;
   std::filesystem::path file;        ///< the YAML file this was read from (absolute)
   std::filesystem::path model_file;  ///< the MJCF/URDF file (absolute)
-  std::string base_body;             ///< the floating base body
+  /// The file the simulated world includes (absolute); defaults to model_file. Differs when the
+  /// model file is a scene with its own floor and lights (TALOS's scene_*.xml).
+  std::filesystem::path simulation_model_file;
+  std::string base_body;  ///< the floating base body
   std::vector<FootDescription> feet;
   std::vector<PointContactDescription> point_contacts;
   /// Nominal posture: a keyframe of the model (may be empty), then per-joint overrides [rad or m].
