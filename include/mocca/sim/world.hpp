@@ -1,0 +1,164 @@
+#pragma once
+// The simulated world: a MuJoCo model generated from the robot plus terrain (flat ground,
+// stepping stones), an optional moving platform (rolling: a board on a driven slide joint;
+// tilting: a board on a driven hinge), and external force pulses. It steps at a fixed control
+// rate with a physics step of that or finer, and senses ground truth: q, v and each foot's contact
+// wrench in its sole frame, for the current state. The controller keeps its own robot model.
+
+#include <mujoco/mujoco.h>
+
+#include <Eigen/Core>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "mocca/robot/robot_model.hpp"
+
+namespace mocca::sim {
+
+/// A box with its top face centred at `top_center` (world) before rotation about that point by
+/// The total wrench the environment (world body 0 and bodies ≥ robot_nbody) applies to `body`
+/// through MuJoCo's current contacts, at p_WS in the frame R_WS ([f; τ]), whichever geom MuJoCo
+/// lists first. Returns the number of contacts.
+int contactWrench(const mjModel* m, const mjData* d, int body, int robot_nbody,
+                  const Eigen::Vector3d& p_WS, const Eigen::Matrix3d& R_WS,
+                  Eigen::Matrix<double, 6, 1>* wrench);
+
+/// R = Rz(yaw)·Ry(pitch)·Rx(roll).
+struct StoneSpec {
+  Eigen::Vector3d top_center = Eigen::Vector3d::Zero();  ///< [m]
+  Eigen::Vector3d half_extents{0.2, 0.2, 0.1};           ///< [m]
+  Eigen::Vector3d rpy = Eigen::Vector3d::Zero();         ///< roll, pitch, yaw [rad]
+};
+
+/// A smooth periodic motion: x(t) = amplitude · s(t) · sin(2π f (t − start)), s ramping from 0 to
+/// 1 over `ramp_s` (a C¹ smoothstep) so that velocity does not jump at the start.
+struct MotionProfile {
+  double amplitude = 0.0;     ///< [m] (rolling) or [rad] (tilting)
+  double frequency_hz = 0.5;  ///< [Hz]
+  double start_s = 0.0;       ///< [s]
+  double ramp_s = 1.0;        ///< [s]
+  /// Position, velocity and acceleration at time t [m or rad, /s, /s²].
+  Eigen::Vector3d evaluate(double t) const;
+};
+
+struct PlatformSpec {
+  enum class Kind { kRolling, kTilting };
+  Kind kind = Kind::kRolling;
+  Eigen::Vector3d top_center = Eigen::Vector3d::Zero();  ///< top face centre at rest [m]
+  Eigen::Vector3d half_extents{0.6, 0.5, 0.03};          ///< [m]
+  Eigen::Vector3d axis{1.0, 0.0, 0.0};  ///< slide direction or hinge axis (world, unit)
+  double mass = 60.0;                   ///< [kg]
+  MotionProfile profile;
+};
+
+/// A force pulse on a robot body, at a point given in that body's frame, along a world direction.
+struct PushSpec {
+  enum class Shape { kRectangular, kHalfSine };
+  std::string body;
+  Eigen::Vector3d point_B = Eigen::Vector3d::Zero();  ///< application point in the body frame [m]
+  Eigen::Vector3d direction{1.0, 0.0, 0.0};           ///< world direction (normalised on use)
+  Shape shape = Shape::kRectangular;
+  double peak_n = 0.0;      ///< [N]
+  double start_s = 1.0;     ///< [s]
+  double duration_s = 0.1;  ///< [s]
+  /// Force magnitude at time t [N].
+  double magnitude(double t) const;
+  /// ∫F dt of the continuous pulse [N·s].
+  double impulse() const;
+};
+
+struct WorldSpec {
+  bool ground = true;
+  double ground_height = 0.0;  ///< [m]
+  double friction = 1.0;       ///< terrain friction coefficient [-]
+  std::vector<StoneSpec> stones;
+  std::optional<PlatformSpec> platform;
+  std::vector<PushSpec> pushes;
+  double physics_dt = 0.001;  ///< [s], ≤ control_dt and dividing it
+  double control_dt = 0.001;  ///< [s]
+};
+
+/// One foot's sensed contact: the total wrench the environment applies to the foot, at the sole
+/// frame's origin, in the sole frame ([f; τ], [N, N·m]), and the number of MuJoCo contacts.
+struct FootContact {
+  Eigen::Matrix<double, 6, 1> wrench = Eigen::Matrix<double, 6, 1>::Zero();
+  int contacts = 0;
+  Eigen::Vector3d p_WS = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d R_WS = Eigen::Matrix3d::Identity();
+  /// Centre of pressure in the sole frame (x, y) [m]; NaN if f_z ≤ 0.
+  Eigen::Vector2d cop() const;
+};
+
+class World {
+ public:
+  /// Generates the world MJCF (in a fresh temporary folder that mirrors the robot's model folder,
+  /// see DESIGN.md's include pitfall), loads it, and puts the robot in its nominal posture.
+  /// @throws InputError for bad specs (unknown push body, non-positive sizes or steps).
+  World(const robot::RobotModel& robot, const WorldSpec& spec);
+  ~World();
+  World(const World&) = delete;
+  World& operator=(const World&) = delete;
+
+  /// Sets the robot's state (and the platform to its profile at t = 0) and time 0.
+  void reset(const Eigen::VectorXd& q, const Eigen::VectorXd& v);
+
+  /// Applies joint torques τ (na, actuator order; clamped by MuJoCo to the motor ranges) for one
+  /// control period, with pushes and platform motion, then senses the new state.
+  void step(const Eigen::VectorXd& tau);
+
+  double time() const { return data_->time; }
+  /// Ground-truth robot configuration (nq) and velocity (nv) in the robot model's layout.
+  const Eigen::VectorXd& q() const { return q_; }
+  const Eigen::VectorXd& v() const { return v_; }
+  /// Sensed contact of foot i (the robot model's feet() order), for the current state.
+  const FootContact& foot(int i) const { return feet_[i]; }
+  /// Contacts between the robot's non-foot bodies and anything (a fall or a stumble).
+  int otherContacts() const { return other_contacts_; }
+  /// The external force applied this control period [N] (world) and the impulse so far [N·s].
+  const Eigen::Vector3d& pushForce() const { return push_force_; }
+  double appliedImpulse() const { return applied_impulse_; }
+  /// Platform joint position [m or rad] (0 without a platform).
+  double platformPosition() const;
+
+  const mjModel* mj() const { return model_.get(); }
+  const mjData* mjData_() const { return data_.get(); }
+  const std::filesystem::path& worldFile() const { return world_file_; }
+  const robot::RobotModel& robot() const { return *robot_; }
+
+ private:
+  void applyPushes(double t);
+  void drivePlatform(double t);
+  void sense();
+
+  const robot::RobotModel* robot_;
+  WorldSpec spec_;
+  std::filesystem::path dir_, world_file_;
+  std::shared_ptr<mjModel> model_;
+  std::unique_ptr<mjData, void (*)(mjData*)> data_;
+  int robot_nbody_ = 0;  ///< robot bodies are world bodies 1..robot_nbody_-1
+  std::vector<int> push_bodies_;
+  int platform_joint_ = -1, platform_actuator_ = -1;
+  double platform_kp_ = 0.0, platform_kv_ = 0.0;
+  Eigen::VectorXd q_, v_;
+  std::vector<FootContact> feet_;
+  std::vector<int> foot_of_body_;  ///< world body id → foot index or -1
+  int other_contacts_ = 0;
+  Eigen::Vector3d push_force_ = Eigen::Vector3d::Zero();
+  double applied_impulse_ = 0.0;
+  int substeps_ = 1;
+};
+
+/// The total wrench the environment (world body 0 and bodies ≥ robot_nbody) applies to `body`
+/// through MuJoCo's current contacts, at p_WS in the frame R_WS ([f; τ]), whichever geom MuJoCo
+/// lists first. Returns the number of contacts.
+int contactWrench(const mjModel* m, const mjData* d, int body, int robot_nbody,
+                  const Eigen::Vector3d& p_WS, const Eigen::Matrix3d& R_WS,
+                  Eigen::Matrix<double, 6, 1>* wrench);
+
+/// R = Rz(yaw)·Ry(pitch)·Rx(roll).
+Eigen::Matrix3d rotationFromRpy(const Eigen::Vector3d& rpy);
+
+}  // namespace mocca::sim

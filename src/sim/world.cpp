@@ -1,0 +1,378 @@
+#include "mocca/sim/world.hpp"
+
+#include <unistd.h>
+
+#include <cmath>
+#include <fstream>
+#include <regex>
+#include <sstream>
+
+#include "mocca/common/error.hpp"
+
+namespace mocca::sim {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+std::string vec(const Eigen::Vector3d& v) {
+  std::ostringstream s;
+  s.precision(12);
+  s << v.x() << " " << v.y() << " " << v.z();
+  return s.str();
+}
+
+std::string quat(const Eigen::Matrix3d& R) {
+  const Eigen::Quaterniond q(R);
+  std::ostringstream s;
+  s.precision(12);
+  s << q.w() << " " << q.x() << " " << q.y() << " " << q.z();
+  return s.str();
+}
+
+std::string readFile(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// Mirrors the robot's model folder into `dir`: XML files are copied without their <keyframe>
+// blocks (a keyframe sized for the robot alone is invalid once the world adds joints), every other
+// entry is a symbolic link. MuJoCo 2.2.2 resolves nested includes and meshdir from the main file's
+// folder, so the world file placed in `dir` sees the robot's files where they expect to be.
+void mirrorModelFolder(const fs::path& src, const fs::path& dir) {
+  static const std::regex keyframes(R"(<keyframe\b[\s\S]*?</keyframe>|<keyframe\s*/>)");
+  for (const auto& entry : fs::directory_iterator(src)) {
+    const fs::path target = dir / entry.path().filename();
+    if (entry.is_regular_file() && entry.path().extension() == ".xml") {
+      std::ofstream(target) << std::regex_replace(readFile(entry.path()), keyframes, "");
+    } else {
+      fs::create_symlink(fs::absolute(entry.path()), target);
+    }
+  }
+}
+
+double smoothstep(double x) {
+  if (x <= 0.0) return 0.0;
+  if (x >= 1.0) return 1.0;
+  return x * x * (3.0 - 2.0 * x);
+}
+
+}  // namespace
+
+Eigen::Matrix3d rotationFromRpy(const Eigen::Vector3d& rpy) {
+  return (Eigen::AngleAxisd(rpy.z(), Eigen::Vector3d::UnitZ()) *
+          Eigen::AngleAxisd(rpy.y(), Eigen::Vector3d::UnitY()) *
+          Eigen::AngleAxisd(rpy.x(), Eigen::Vector3d::UnitX()))
+      .toRotationMatrix();
+}
+
+Eigen::Vector3d MotionProfile::evaluate(double t) const {
+  const double tau = t - start_s;
+  if (tau <= 0.0 || amplitude == 0.0) return Eigen::Vector3d::Zero();
+  const double w = 2.0 * kPi * frequency_hz;
+  // s(τ) = smoothstep(τ / ramp); derivatives by the chain rule.
+  double s = 1.0, ds = 0.0, dds = 0.0;
+  if (ramp_s > 0.0 && tau < ramp_s) {
+    const double x = tau / ramp_s;
+    s = smoothstep(x);
+    ds = 6.0 * x * (1.0 - x) / ramp_s;
+    dds = (6.0 - 12.0 * x) / (ramp_s * ramp_s);
+  }
+  const double sn = std::sin(w * tau), cs = std::cos(w * tau);
+  return amplitude * Eigen::Vector3d(s * sn, ds * sn + s * w * cs,
+                                     dds * sn + 2.0 * ds * w * cs - s * w * w * sn);
+}
+
+double PushSpec::magnitude(double t) const {
+  const double tau = t - start_s;
+  if (tau < 0.0 || tau >= duration_s) return 0.0;
+  if (shape == Shape::kRectangular) return peak_n;
+  return peak_n * std::sin(kPi * tau / duration_s);
+}
+
+double PushSpec::impulse() const {
+  return shape == Shape::kRectangular ? peak_n * duration_s : peak_n * duration_s * 2.0 / kPi;
+}
+
+Eigen::Vector2d FootContact::cop() const {
+  const double fz = wrench[2];
+  if (!(fz > 0.0)) return Eigen::Vector2d::Constant(std::nan(""));
+  return Eigen::Vector2d(-wrench[4] / fz, wrench[3] / fz);
+}
+
+World::World(const robot::RobotModel& robot, const WorldSpec& spec)
+    : robot_(&robot), spec_(spec), data_(nullptr, mj_deleteData) {
+  if (!(spec.control_dt > 0.0) || !(spec.physics_dt > 0.0) || spec.physics_dt > spec.control_dt) {
+    throw InputError("", "world.physics_dt",
+                     "needs 0 < physics_dt <= control_dt, got " + std::to_string(spec.physics_dt) +
+                         " and " + std::to_string(spec.control_dt));
+  }
+  substeps_ = static_cast<int>(std::lround(spec.control_dt / spec.physics_dt));
+  if (std::abs(substeps_ * spec.physics_dt - spec.control_dt) > 1e-12) {
+    throw InputError("", "world.physics_dt", "must divide control_dt");
+  }
+  for (std::size_t i = 0; i < spec.stones.size(); ++i) {
+    if (!(spec.stones[i].half_extents.minCoeff() > 0.0)) {
+      throw InputError("", "world.stones[" + std::to_string(i) + "].half_extents",
+                       "must be positive");
+    }
+  }
+
+  // The world file, in a private folder mirroring the robot's.
+  char tmpl[] = "/tmp/mocca-world-XXXXXX";
+  if (mkdtemp(tmpl) == nullptr) throw std::runtime_error("cannot create a temporary folder");
+  dir_ = tmpl;
+  const fs::path robot_file = robot.description().simulation_model_file;
+  mirrorModelFolder(robot_file.parent_path(), dir_);
+  world_file_ = dir_ / "mocca_world.xml";
+
+  std::ostringstream x;
+  x.precision(12);
+  x << "<mujoco model=\"mocca_world\">\n"
+    << "  <include file=\"" << robot_file.filename().string() << "\"/>\n"
+    << "  <option timestep=\"" << spec.physics_dt << "\"/>\n"
+    << "  <visual>\n    <global offwidth=\"1280\" offheight=\"720\"/>\n"
+    << "    <headlight ambient=\"0.4 0.4 0.4\" diffuse=\"0.6 0.6 0.6\"/>\n  </visual>\n"
+    << "  <asset>\n"
+    << "    <texture name=\"mocca_grid\" type=\"2d\" builtin=\"checker\" rgb1=\"0.25 0.3 0.35\" "
+       "rgb2=\"0.15 0.2 0.25\" width=\"512\" height=\"512\" mark=\"edge\" markrgb=\"0.6 0.6 "
+       "0.6\"/>\n"
+    << "    <material name=\"mocca_ground\" texture=\"mocca_grid\" texrepeat=\"8 8\" "
+       "texuniform=\"true\"/>\n"
+    << "  </asset>\n  <worldbody>\n"
+    << "    <light name=\"mocca_sun\" directional=\"true\" pos=\"0 0 6\" dir=\"0.2 0.3 -1\" "
+       "castshadow=\"false\"/>\n";
+  const std::string contact = "contype=\"1\" conaffinity=\"255\" condim=\"3\" friction=\"" +
+                              std::to_string(spec.friction) + " 0.005 0.0001\"";
+  if (spec.ground) {
+    x << "    <geom name=\"mocca_ground\" type=\"plane\" size=\"0 0 0.1\" pos=\"0 0 "
+      << spec.ground_height << "\" material=\"mocca_ground\" " << contact << "/>\n";
+  }
+  for (std::size_t i = 0; i < spec.stones.size(); ++i) {
+    const auto& s = spec.stones[i];
+    const Eigen::Matrix3d R = rotationFromRpy(s.rpy);
+    const Eigen::Vector3d centre = s.top_center - R * Eigen::Vector3d(0, 0, s.half_extents.z());
+    x << "    <geom name=\"mocca_stone_" << i << "\" type=\"box\" size=\"" << vec(s.half_extents)
+      << "\" pos=\"" << vec(centre) << "\" quat=\"" << quat(R) << "\" rgba=\"0.55 0.5 0.45 1\" "
+      << contact << "/>\n";
+  }
+  if (spec.platform) {
+    const auto& p = *spec.platform;
+    const Eigen::Vector3d axis = p.axis.normalized();
+    const Eigen::Vector3d centre = p.top_center - Eigen::Vector3d(0, 0, p.half_extents.z());
+    const bool rolling = p.kind == PlatformSpec::Kind::kRolling;
+    x << "    <body name=\"mocca_platform\" pos=\"" << vec(centre) << "\">\n"
+      << "      <joint name=\"mocca_platform_joint\" type=\"" << (rolling ? "slide" : "hinge")
+      << "\" axis=\"" << vec(axis) << "\" pos=\"0 0 " << p.half_extents.z()
+      << "\" damping=\"0\"/>\n"
+      << "      <geom name=\"mocca_platform_board\" type=\"box\" size=\"" << vec(p.half_extents)
+      << "\" mass=\"" << p.mass << "\" rgba=\"0.7 0.55 0.3 1\" " << contact << "/>\n"
+      << "    </body>\n";
+    // A stiff PD drive (natural frequency 40 Hz for the board plus the robot's mass or inertia),
+    // with the reference velocity fed forward: F = kp (x_ref − x) + kv (ẋ_ref − ẋ).
+    const double wn = 2.0 * kPi * 40.0;
+    const double load =
+        rolling ? p.mass + robot.totalMass()
+                : robot.totalMass() * 1.0 + p.mass * (p.half_extents.squaredNorm()) / 3.0;
+    platform_kp_ = wn * wn * load;
+    platform_kv_ = 2.0 * wn * load;
+    x << "  </worldbody>\n  <actuator>\n"
+      << "    <general name=\"mocca_platform_drive\" joint=\"mocca_platform_joint\" "
+         "gaintype=\"fixed\" biastype=\"affine\" gainprm=\""
+      << platform_kp_ << "\" biasprm=\"0 " << -platform_kp_ << " " << -platform_kv_ << "\"/>\n"
+      << "  </actuator>\n";
+  } else {
+    x << "  </worldbody>\n";
+  }
+  x << "</mujoco>\n";
+  std::ofstream(world_file_) << x.str();
+
+  try {
+    model_ = robot::loadMjModel(world_file_);
+  } catch (const InputError& e) {
+    throw std::runtime_error(std::string("the generated world does not load: ") + e.what());
+  }
+  data_.reset(mj_makeData(model_.get()));
+  const mjModel* m = model_.get();
+  const mjModel* r = robot.mj();
+  // The include comes first: robot bodies, joints and actuators keep their ids. Check it.
+  robot_nbody_ = r->nbody;
+  for (int b = 1; b < r->nbody; ++b) {
+    const char* a = mj_id2name(m, mjOBJ_BODY, b);
+    const char* c = mj_id2name(r, mjOBJ_BODY, b);
+    if ((a == nullptr) != (c == nullptr) || (a != nullptr && std::string(a) != c)) {
+      throw std::runtime_error("world body order differs from the robot's (body " +
+                               std::to_string(b) + ")");
+    }
+  }
+  if (m->nq < r->nq || m->nv < r->nv || m->nu < r->nu) {
+    throw std::runtime_error("the world model lost robot joints or actuators");
+  }
+  for (std::size_t i = 0; i < spec.pushes.size(); ++i) {
+    const int b = mj_name2id(m, mjOBJ_BODY, spec.pushes[i].body.c_str());
+    if (b <= 0 || b >= robot_nbody_) {
+      std::string names;
+      for (const auto& n : robot.bodyNames()) names += (names.empty() ? "" : ", ") + n;
+      throw InputError(
+          "", "world.pushes[" + std::to_string(i) + "].body",
+          "'" + spec.pushes[i].body + "' is not a robot body (they are: " + names + ")");
+    }
+    push_bodies_.push_back(b);
+  }
+  if (spec.platform) {
+    platform_joint_ = mj_name2id(m, mjOBJ_JOINT, "mocca_platform_joint");
+    platform_actuator_ = mj_name2id(m, mjOBJ_ACTUATOR, "mocca_platform_drive");
+  }
+  feet_.resize(robot.feet().size());
+  foot_of_body_.assign(m->nbody, -1);
+  for (std::size_t i = 0; i < robot.feet().size(); ++i) {
+    foot_of_body_[robot.frames()[robot.feet()[i]].body] = static_cast<int>(i);
+  }
+  q_.resize(r->nq);
+  v_.resize(r->nv);
+  reset(robot.nominalConfiguration(), Eigen::VectorXd::Zero(r->nv));
+}
+
+World::~World() {
+  std::error_code ec;
+  if (!dir_.empty()) fs::remove_all(dir_, ec);
+}
+
+void World::reset(const Eigen::VectorXd& q, const Eigen::VectorXd& v) {
+  const mjModel* m = model_.get();
+  mjData* d = data_.get();
+  mj_resetData(m, d);
+  mju_copy(d->qpos, q.data(), robot_->nq());
+  mju_copy(d->qvel, v.data(), robot_->nv());
+  if (platform_joint_ >= 0) {
+    const Eigen::Vector3d x = spec_.platform->profile.evaluate(0.0);
+    d->qpos[m->jnt_qposadr[platform_joint_]] = x[0];
+    d->qvel[m->jnt_dofadr[platform_joint_]] = x[1];
+  }
+  applied_impulse_ = 0.0;
+  push_force_.setZero();
+  drivePlatform(0.0);
+  mj_forward(m, d);
+  sense();
+}
+
+void World::applyPushes(double t) {
+  mjData* d = data_.get();
+  mju_zero(d->xfrc_applied, 6 * model_->nbody);
+  if (spec_.pushes.empty()) return;
+  // The lever arm must be that of the state about to be simulated: refresh the kinematics.
+  mj_kinematics(model_.get(), d);
+  push_force_.setZero();
+  for (std::size_t i = 0; i < spec_.pushes.size(); ++i) {
+    const auto& p = spec_.pushes[i];
+    const double mag = p.magnitude(t);
+    if (mag == 0.0) continue;
+    const int b = push_bodies_[i];
+    const Eigen::Vector3d F = mag * p.direction.normalized();
+    // xfrc_applied acts at the body's CoM: a force at another point adds (p − xipos) × F.
+    const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> R(d->xmat + 9 * b);
+    const Eigen::Vector3d p_W = Eigen::Map<const Eigen::Vector3d>(d->xpos + 3 * b) + R * p.point_B;
+    const Eigen::Vector3d c = Eigen::Map<const Eigen::Vector3d>(d->xipos + 3 * b);
+    Eigen::Map<Eigen::Vector3d>(d->xfrc_applied + 6 * b) += F;
+    Eigen::Map<Eigen::Vector3d>(d->xfrc_applied + 6 * b + 3) += (p_W - c).cross(F);
+    push_force_ += F;
+  }
+}
+
+void World::drivePlatform(double t) {
+  if (platform_actuator_ < 0) return;
+  const Eigen::Vector3d x = spec_.platform->profile.evaluate(t);
+  data_->ctrl[platform_actuator_] = x[0] + platform_kv_ / platform_kp_ * x[1];
+}
+
+void World::step(const Eigen::VectorXd& tau) {
+  const mjModel* m = model_.get();
+  mjData* d = data_.get();
+  const auto& ids = robot_->actuatorIds();
+  const auto& gears = robot_->actuatorGears();
+  for (int i = 0; i < robot_->na(); ++i) d->ctrl[ids[i]] = tau[i] / gears[i];
+  for (int k = 0; k < substeps_; ++k) {
+    applyPushes(d->time);
+    drivePlatform(d->time + m->opt.timestep);
+    applied_impulse_ += push_force_.norm() * m->opt.timestep;
+    mj_step(m, d);
+  }
+  // mj_step leaves forces of the state before integration: recompute them for the new state,
+  // with the same controls and pushes, so sensing is of the current state.
+  applyPushes(d->time);
+  mj_forward(m, d);
+  sense();
+}
+
+double World::platformPosition() const {
+  if (platform_joint_ < 0) return 0.0;
+  return data_->qpos[model_->jnt_qposadr[platform_joint_]];
+}
+
+void World::sense() {
+  const mjModel* m = model_.get();
+  const mjData* d = data_.get();
+  q_ = Eigen::Map<const Eigen::VectorXd>(d->qpos, robot_->nq());
+  v_ = Eigen::Map<const Eigen::VectorXd>(d->qvel, robot_->nv());
+  for (std::size_t i = 0; i < feet_.size(); ++i) {
+    const auto& def = robot_->frames()[robot_->feet()[i]];
+    const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> R_WB(d->xmat +
+                                                                              9 * def.body);
+    feet_[i].p_WS = Eigen::Map<const Eigen::Vector3d>(d->xpos + 3 * def.body) + R_WB * def.p_BF;
+    feet_[i].R_WS = R_WB * def.R_BF;
+    feet_[i].wrench.setZero();
+    feet_[i].contacts = 0;
+  }
+  other_contacts_ = 0;
+  for (int c = 0; c < d->ncon; ++c) {
+    const mjContact& con = d->contact[c];
+    const int b1 = m->geom_bodyid[con.geom1], b2 = m->geom_bodyid[con.geom2];
+    const bool robot1 = b1 > 0 && b1<robot_nbody_, robot2 = b2> 0 && b2 < robot_nbody_;
+    if (!robot1 && !robot2) continue;
+    const bool foot = (robot1 && !robot2 && foot_of_body_[b1] >= 0) ||
+                      (robot2 && !robot1 && foot_of_body_[b2] >= 0);
+    if (!foot && !(robot1 && robot2)) ++other_contacts_;
+  }
+  for (std::size_t i = 0; i < feet_.size(); ++i) {
+    const int body = robot_->frames()[robot_->feet()[i]].body;
+    feet_[i].contacts =
+        contactWrench(m, d, body, robot_nbody_, feet_[i].p_WS, feet_[i].R_WS, &feet_[i].wrench);
+  }
+}
+
+int contactWrench(const mjModel* m, const mjData* d, int body, int robot_nbody,
+                  const Eigen::Vector3d& p_WS, const Eigen::Matrix3d& R_WS,
+                  Eigen::Matrix<double, 6, 1>* wrench) {
+  wrench->setZero();
+  int count = 0;
+  for (int c = 0; c < d->ncon; ++c) {
+    const mjContact& con = d->contact[c];
+    const int b1 = m->geom_bodyid[con.geom1], b2 = m->geom_bodyid[con.geom2];
+    const bool env1 = b1 == 0 || b1 >= robot_nbody, env2 = b2 == 0 || b2 >= robot_nbody;
+    double sign = 0.0;
+    if (b1 == body && env2) {
+      sign = -1.0;  // the contact force acts on geom2: the foot (geom1) feels its opposite
+    } else if (b2 == body && env1) {
+      sign = 1.0;
+    } else {
+      continue;
+    }
+    mjtNum f_C[6];
+    mj_contactForce(m, d, c, f_C);
+    // Contact frame: the rows of con.frame are the normal (from geom1 to geom2), two tangents.
+    const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> R_CW(con.frame);
+    const Eigen::Vector3d f = sign * R_CW.transpose() * Eigen::Map<const Eigen::Vector3d>(f_C);
+    const Eigen::Vector3d t = sign * R_CW.transpose() * Eigen::Map<const Eigen::Vector3d>(f_C + 3);
+    const Eigen::Vector3d p = Eigen::Map<const Eigen::Vector3d>(con.pos);
+    wrench->head<3>() += R_WS.transpose() * f;
+    wrench->tail<3>() += R_WS.transpose() * (t + (p - p_WS).cross(f));
+    ++count;
+  }
+  return count;
+}
+
+}  // namespace mocca::sim

@@ -1,0 +1,289 @@
+// The simulated world: contact sensing (sign, frame, current state), the Newton–Euler identity of
+// the robot's centroidal dynamics from sensed wrenches, pushes (impulse and point correction),
+// moving platforms following their profiles, stepping-stone placement and determinism.
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "mocca/common/error.hpp"
+#include "mocca/robot/robot_data.hpp"
+#include "mocca/sim/world.hpp"
+#include "support/robots.hpp"
+
+namespace {
+
+using mocca::robot::RobotData;
+using mocca::robot::RobotModel;
+using mocca::sim::World;
+using mocca::sim::WorldSpec;
+
+// A stiff joint PD about the nominal posture plus the constant torques that hold the nominal
+// posture with the weight spread evenly over the feet: enough to stand still for these tests.
+class StandController {
+ public:
+  explicit StandController(const RobotModel& model) : model_(model), data_(model) {
+    const Eigen::VectorXd q0 = model.nominalConfiguration();
+    data_.update(q0, Eigen::VectorXd::Zero(model.nv()));
+    Eigen::VectorXd g = data_.nonlinearEffects();
+    const double fz = model.totalMass() * -model.gravity().z() / model.feet().size();
+    for (int f : model.feet()) {
+      Eigen::Matrix<double, 6, 1> w = Eigen::Matrix<double, 6, 1>::Zero();
+      w.head<3>() = data_.rotation(f) * Eigen::Vector3d(0, 0, fz);
+      g -= data_.jacobian(f).transpose() * w;
+    }
+    tau0_ = model.selection() * g;
+    q_ref_.resize(model.na());
+    for (int i = 0; i < model.na(); ++i) q_ref_[i] = q0[model.actuatedQposIndices()[i]];
+  }
+  Eigen::VectorXd operator()(const Eigen::VectorXd& q, const Eigen::VectorXd& v) const {
+    Eigen::VectorXd tau(model_.na());
+    for (int i = 0; i < model_.na(); ++i) {
+      const double kp = model_.torqueLimits()[i] >= 100 ? 1500.0 : 100.0;
+      const double kd = model_.torqueLimits()[i] >= 100 ? 60.0 : 4.0;
+      tau[i] = tau0_[i] + kp * (q_ref_[i] - q[model_.actuatedQposIndices()[i]]) -
+               kd * v[model_.actuatedDofs()[i]];
+      tau[i] = std::clamp(tau[i], -model_.torqueLimits()[i], model_.torqueLimits()[i]);
+    }
+    return tau;
+  }
+
+ private:
+  const RobotModel& model_;
+  RobotData data_;
+  Eigen::VectorXd tau0_, q_ref_;
+};
+
+const RobotModel& humanoid() {
+  static const RobotModel model = RobotModel::fromYaml(mocca::test::robotYaml("humanoid"));
+  return model;
+}
+
+TEST(World, StandingRobotFeelsItsWeightUnderTheSoles) {
+  const auto& model = humanoid();
+  World world(model, WorldSpec{});
+  StandController ctrl(model);
+  for (int k = 0; k < 1000; ++k) world.step(ctrl(world.q(), world.v()));
+  // After 1 s of standing still the soles carry the weight: Σ f_z = m g within 1 % (residual
+  // sway), each sole pushed up (+z in its frame), CoP inside the sole, no other contact.
+  double fz = 0.0;
+  for (int i = 0; i < 2; ++i) {
+    const auto& foot = world.foot(i);
+    EXPECT_GE(foot.contacts, 3);
+    EXPECT_GT(foot.wrench[2], 0.2 * model.totalMass() * 9.81);
+    const Eigen::Vector2d cop = foot.cop();
+    EXPECT_LT(std::abs(cop.x()), 0.11);
+    EXPECT_LT(std::abs(cop.y()), 0.06);
+    fz += (foot.R_WS * foot.wrench.head<3>()).z();
+  }
+  EXPECT_NEAR(fz, model.totalMass() * 9.81, 0.01 * model.totalMass() * 9.81);
+  EXPECT_EQ(world.otherContacts(), 0);
+}
+
+TEST(World, NewtonEulerHoldsForSensedWrenchesAndPushes) {
+  // ḣ_G = A_G v̇ + Ȧ_G v must equal [m g + Σ f + F; Σ (p − r) × f + τ + (p_F − r) × F] at every
+  // sensed state: the world's sensing (sign, sole frame, current state), the push's point
+  // correction and the model's centroidal quantities all enter. MuJoCo's constraint forces and
+  // qacc come from one solve, so the identity is exact up to round-off: 1e-6 of m g.
+  const auto& model = humanoid();
+  WorldSpec spec;
+  mocca::sim::PushSpec push;
+  push.body = "torso";
+  push.point_B = Eigen::Vector3d(0.05, 0.1, 0.2);  // away from the torso's CoM
+  push.direction = Eigen::Vector3d(1, 1, 0);
+  push.peak_n = 150;
+  push.start_s = 0.2;
+  push.duration_s = 0.1;
+  spec.pushes.push_back(push);
+  World world(model, spec);
+  StandController ctrl(model);
+  RobotData data(model);
+  const double mg = model.totalMass() * 9.81;
+  double max_err = 0.0;
+  int pushed = 0;
+  for (int k = 0; k < 500; ++k) {
+    world.step(ctrl(world.q(), world.v()));
+    data.update(world.q(), world.v());
+    const Eigen::VectorXd vdot =
+        Eigen::Map<const Eigen::VectorXd>(world.mjData_()->qacc, model.nv());
+    const Eigen::Matrix<double, 6, 1> hdot =
+        data.centroidalMomentumMatrix() * vdot + data.centroidalDrift();
+    Eigen::Matrix<double, 6, 1> ext = Eigen::Matrix<double, 6, 1>::Zero();
+    ext.head<3>() = model.totalMass() * model.gravity();
+    for (int i = 0; i < 2; ++i) {
+      const auto& foot = world.foot(i);
+      const Eigen::Vector3d f = foot.R_WS * foot.wrench.head<3>();
+      const Eigen::Vector3d t = foot.R_WS * foot.wrench.tail<3>();
+      ext.head<3>() += f;
+      ext.tail<3>() += (foot.p_WS - data.com()).cross(f) + t;
+    }
+    if (world.pushForce().norm() > 0) {
+      ++pushed;
+      const int b = mj_name2id(world.mj(), mjOBJ_BODY, "torso");
+      const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> R(world.mjData_()->xmat +
+                                                                             9 * b);
+      const Eigen::Vector3d p =
+          Eigen::Map<const Eigen::Vector3d>(world.mjData_()->xpos + 3 * b) + R * push.point_B;
+      ext.head<3>() += world.pushForce();
+      ext.tail<3>() += (p - data.com()).cross(world.pushForce());
+    }
+    max_err = std::max(max_err, (hdot - ext).cwiseAbs().maxCoeff());
+  }
+  EXPECT_EQ(pushed, 100);
+  EXPECT_LT(max_err, 1e-6 * mg);
+  EXPECT_NEAR(world.appliedImpulse(), 15.0, 1e-9);
+}
+
+TEST(World, ContactWrenchSignDoesNotDependOnGeomOrder) {
+  // A 10 kg box resting on a ground box, once with the ground declared first (geom1 = ground)
+  // and once after (geom1 = the box): the sensed wrench on the box is +m g along z both times.
+  for (const bool plane_first : {true, false}) {
+    // World geoms are numbered before all others, so the ground sits in a static body: declared
+    // after the box it gets the larger geom id and MuJoCo lists the box first.
+    const std::string ground = "<geom type='box' size='1 1 0.1' pos='0 0 -0.1'/>";
+    const std::string plane = plane_first ? ground : "<body name='ground'>" + ground + "</body>";
+    const std::string box =
+        "<body name='box' pos='0 0 0.1'><freejoint/><geom type='box' size='0.1 0.1 0.1' "
+        "mass='10'/></body>";
+    const std::string xml =
+        "<mujoco><worldbody>" + (plane_first ? plane + box : box + plane) + "</worldbody></mujoco>";
+    const auto path = std::filesystem::temp_directory_path() / "mocca_sign_test.xml";
+    std::ofstream(path) << xml;
+    auto m = mocca::robot::loadMjModel(path);
+    mjData* d = mj_makeData(m.get());
+    for (int k = 0; k < 500; ++k) mj_step(m.get(), d);
+    mj_forward(m.get(), d);
+    const int body = mj_name2id(m.get(), mjOBJ_BODY, "box");
+    ASSERT_GT(d->ncon, 0);
+    ASSERT_EQ(m->geom_bodyid[d->contact[0].geom1] == body, !plane_first)
+        << "geom1 body " << m->geom_bodyid[d->contact[0].geom1] << " geom2 body "
+        << m->geom_bodyid[d->contact[0].geom2];
+    Eigen::Matrix<double, 6, 1> w;
+    const Eigen::Vector3d p(0, 0, 0);
+    const int robot_nbody = 2;  // body 1 (the box) is the "robot"; bodies 0 and 2 the environment
+    const int n = mocca::sim::contactWrench(m.get(), d, body, robot_nbody, p,
+                                            Eigen::Matrix3d::Identity(), &w);
+    EXPECT_EQ(n, 4);
+    EXPECT_NEAR(w[2], 10 * 9.81, 1e-3) << "plane first: " << plane_first;
+    EXPECT_NEAR(w.head<2>().norm(), 0.0, 1e-3);
+    EXPECT_NEAR(w.tail<3>().norm(), 0.0, 1e-3);  // centred on the box's footprint
+    mj_deleteData(d);
+  }
+}
+
+TEST(World, PushImpulses) {
+  mocca::sim::PushSpec p;
+  p.peak_n = 200;
+  p.duration_s = 0.1;
+  EXPECT_DOUBLE_EQ(p.impulse(), 20.0);
+  p.shape = mocca::sim::PushSpec::Shape::kHalfSine;
+  EXPECT_NEAR(p.impulse(), 200 * 0.1 * 2 / M_PI, 1e-12);
+  // The applied half-sine, sampled at 1 ms, integrates to the closed form within O(dt²).
+  double sum = 0.0;
+  for (int k = 0; k < 2000; ++k) sum += p.magnitude(k * 1e-3 + 0.5e-3) * 1e-3;
+  EXPECT_NEAR(sum, p.impulse(), 1e-3);
+}
+
+TEST(World, PlatformsFollowTheirProfiles) {
+  const auto& model = humanoid();
+  for (const auto kind :
+       {mocca::sim::PlatformSpec::Kind::kRolling, mocca::sim::PlatformSpec::Kind::kTilting}) {
+    WorldSpec spec;
+    spec.ground_height = -0.3;
+    mocca::sim::PlatformSpec platform;
+    platform.kind = kind;
+    const bool rolling = kind == mocca::sim::PlatformSpec::Kind::kRolling;
+    platform.axis = rolling ? Eigen::Vector3d(1, 0, 0) : Eigen::Vector3d(0, 1, 0);
+    platform.profile.amplitude = rolling ? 0.1 : 5.0 * M_PI / 180.0;
+    platform.profile.frequency_hz = 0.5;
+    platform.profile.ramp_s = 0.5;
+    spec.platform = platform;
+    World world(model, spec);
+    StandController ctrl(model);
+    double max_err = 0.0;
+    for (int k = 0; k < 2000; ++k) {
+      world.step(ctrl(world.q(), world.v()));
+      max_err = std::max(
+          max_err, std::abs(world.platformPosition() - platform.profile.evaluate(world.time())[0]));
+    }
+    // The drive's stiffness (40 Hz with the robot's load) keeps tracking errors below 2 % of
+    // the amplitude (1 mm for 0.1 m).
+    EXPECT_LT(max_err, 0.02 * platform.profile.amplitude) << (rolling ? "rolling" : "tilting");
+  }
+}
+
+TEST(World, MotionProfileDerivativesMatchFiniteDifferences) {
+  mocca::sim::MotionProfile p{0.1, 0.5, 0.2, 1.0};
+  for (double t : {0.3, 0.7, 1.1, 2.5}) {
+    const double h = 1e-5;
+    const auto x = p.evaluate(t), xp = p.evaluate(t + h), xm = p.evaluate(t - h);
+    EXPECT_NEAR(x[1], (xp[0] - xm[0]) / (2 * h), 1e-7);
+    EXPECT_NEAR(x[2], (xp[1] - xm[1]) / (2 * h), 1e-6);
+  }
+}
+
+TEST(World, SteppingStonesArePlacedByTheirTopFace) {
+  const auto& model = humanoid();
+  WorldSpec spec;
+  mocca::sim::StoneSpec stone;
+  stone.top_center = Eigen::Vector3d(1.0, 0.5, 0.15);
+  stone.half_extents = Eigen::Vector3d(0.2, 0.15, 0.1);
+  stone.rpy = Eigen::Vector3d(0.1, -0.2, 0.3);
+  spec.stones.push_back(stone);
+  World world(model, spec);
+  const int g = mj_name2id(world.mj(), mjOBJ_GEOM, "mocca_stone_0");
+  ASSERT_GE(g, 0);
+  const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> R(
+      world.mjData_()->geom_xmat + 9 * g);
+  const Eigen::Vector3d c = Eigen::Map<const Eigen::Vector3d>(world.mjData_()->geom_xpos + 3 * g);
+  EXPECT_LT((c + R.col(2) * 0.1 - stone.top_center).norm(), 1e-9);
+  EXPECT_LT((R - mocca::sim::rotationFromRpy(stone.rpy)).norm(), 1e-9);
+  // R = Rz·Ry·Rx: the roll-only rotation turns y towards z.
+  EXPECT_NEAR(mocca::sim::rotationFromRpy(Eigen::Vector3d(0.5, 0, 0))(2, 1), std::sin(0.5), 1e-15);
+}
+
+TEST(World, RunsAreDeterministic) {
+  const auto& model = humanoid();
+  WorldSpec spec;
+  mocca::sim::PushSpec push;
+  push.body = "pelvis";
+  push.peak_n = 80;
+  push.start_s = 0.1;
+  spec.pushes.push_back(push);
+  Eigen::VectorXd q[2];
+  for (int run = 0; run < 2; ++run) {
+    World world(model, spec);
+    StandController ctrl(model);
+    for (int k = 0; k < 300; ++k) world.step(ctrl(world.q(), world.v()));
+    q[run] = world.q();
+  }
+  EXPECT_EQ(q[0], q[1]);
+}
+
+TEST(World, TalosStandsInItsWorld) {
+  if (!mocca::sharedDir()) GTEST_SKIP() << "../shared (TALOS) is absent";
+  const auto model = RobotModel::fromYaml(mocca::test::robotYaml("talos"));
+  World world(model, WorldSpec{});
+  StandController ctrl(model);
+  for (int k = 0; k < 500; ++k) world.step(ctrl(world.q(), world.v()));
+  double fz = 0.0;
+  for (int i = 0; i < 2; ++i) fz += (world.foot(i).R_WS * world.foot(i).wrench.head<3>()).z();
+  EXPECT_NEAR(fz, model.totalMass() * 9.81, 0.03 * model.totalMass() * 9.81);
+  EXPECT_EQ(world.otherContacts(), 0);
+}
+
+TEST(World, UnknownPushBodyIsAnInputError) {
+  WorldSpec spec;
+  mocca::sim::PushSpec push;
+  push.body = "tail";
+  spec.pushes.push_back(push);
+  try {
+    World world(humanoid(), spec);
+    FAIL();
+  } catch (const mocca::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("tail"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("pelvis"), std::string::npos);
+  }
+}
+
+}  // namespace
