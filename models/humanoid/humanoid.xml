@@ -26,8 +26,15 @@
   Collisions: every geom contype="1" conaffinity="0" (no self-collision; collides with world geoms that
     have contype="0" conaffinity="1"). Soles: condim 3, friction 1. This file has NO floor and no light:
     the world that includes it adds terrain and lights. Foot geoms are in group 0, the rest in group 1.
-  Keyframes: "stand" (bent knees, soles flat on z = 0, CoM over the feet; knee 0.70 rad) and "zero" (all joints 0).
-  Integrator: implicit, dt = 1 ms (joint damping and armature treated implicitly; stable with stiff PD).
+  Joint limits: every joint limited="true" (autolimits is off in 2.2.2); knee 0..2.4 (no hyperextension).
+  Torque limits (N*m): hip yaw 150, hip roll 200, hip pitch 200, knee 300, ankle pitch 200, ankle roll 150,
+    torso 200, shoulders 80, elbows 60, neck 20. Joint damping 0.5 (legs, torso), 0.3 (arms), 0.2 (neck),
+    armature 0.05 (legs), 0.04 (torso), 0.02 (arms), 0.01 (neck); no frictionloss.
+  Keyframes: "stand" (first): knees 0.70 rad, hip pitch and ankle pitch chosen so that the torso is upright,
+    the soles are flat with their bottom faces on z = 0 and the CoM is over the feet midpoint (x = y = 0);
+    feet 0.20 m apart, arms slightly abducted and bent; CoM height 0.925 m. "zero": all joints 0, soles on z = 0.
+  Integrator: implicit, dt = 1 ms (joint damping integrated implicitly; Euler works as well).
+  See README.md next to this file for the tables and how the model was verified.
 -->
 <mujoco model="mocca_humanoid">
   <compiler angle="radian" autolimits="false"/>
