@@ -32,7 +32,7 @@ RobotData::RobotData(const RobotModel& model)
   sub_mass_.setZero(m->nbody);
   sub_first_.setZero(3, m->nbody);
   sub_inertia_.assign(m->nbody, Eigen::Matrix3d::Zero());
-  M_rowmajor_buffer_.setZero(nv, nv);
+  cacc_.setZero(6, m->nbody);
   update(q_, v_);
 }
 
@@ -50,13 +50,27 @@ void RobotData::update(const Eigen::VectorXd& q, const Eigen::VectorXd& v) {
   // robot alone, and M comes from the composite-rigid-body algorithm.
   mj_kinematics(m, d);
   mj_comPos(m, d);
-  mj_tendon(m, d);
-  mj_transmission(m, d);
   mj_crb(m, d);
-  // Velocity stage: cvel, cdof_dot, qfrc_passive and qfrc_bias = C(q, v) v + g(q).
-  mj_fwdVelocity(m, d);
-  // Body accelerations with qacc = 0 (the drift); cacc carries MuJoCo's gravity offset.
-  mj_rnePostConstraint(m, d);
+  // Velocity stage: cvel and cdof_dot, qfrc_passive, qfrc_bias = C(q, v) v + g(q). Tendon
+  // velocities feed tendon damping; actuator transmission is not needed here.
+  if (m->ntendon > 0) {
+    mj_tendon(m, d);
+    mj_transmission(m, d);
+    mj_fwdVelocity(m, d);
+  } else {
+    mj_comVel(m, d);
+    mj_passive(m, d);
+    mj_rne(m, d, 0, d->qfrc_bias);
+  }
+  // Body spatial accelerations at qacc = 0 (the drift), com-based like cvel: each body adds
+  // cdof_dot · v of its own DoF to its parent's.
+  for (int b = 1; b < m->nbody; ++b) {
+    auto acc = cacc_.col(b);
+    acc = cacc_.col(m->body_parentid[b]);
+    for (int j = m->body_dofadr[b]; j < m->body_dofadr[b] + m->body_dofnum[b]; ++j) {
+      acc += Eigen::Map<const Eigen::Matrix<double, 6, 1>>(d->cdof_dot + 6 * j) * d->qvel[j];
+    }
+  }
 
   // M is symmetric: the row-major dense copy MuJoCo writes is also its column-major self.
   mj_fullM(m, M_.data(), d->qM);
@@ -70,8 +84,6 @@ void RobotData::update(const Eigen::VectorXd& q, const Eigen::VectorXd& v) {
 void RobotData::computeFrames() {
   const mjModel* m = model_->mj();
   const mjData* d = data_.get();
-  const bool gravity_on = (m->opt.disableflags & mjDSBL_GRAVITY) == 0;
-  const Eigen::Vector3d g = gravity_on ? model_->gravity() : Eigen::Vector3d::Zero();
   const auto& defs = model_->frames();
   for (std::size_t i = 0; i < defs.size(); ++i) {
     const Frame& def = defs[i];
@@ -88,11 +100,11 @@ void RobotData::computeFrames() {
     // Spatial velocity and (qacc = 0) acceleration of body b at the tree's com-based origin O.
     const Eigen::Vector3d O = Vec3Map(d->subtree_com + 3 * m->body_rootid[b]);
     const Vec3Map w(d->cvel + 6 * b), v_O(d->cvel + 6 * b + 3);
-    const Vec3Map alpha(d->cacc + 6 * b), a_O(d->cacc + 6 * b + 3);
+    const Vec3Map alpha(cacc_.col(b).data()), a_O(cacc_.col(b).data() + 3);
     const Eigen::Vector3d r = f.p_WF - O;
     const Eigen::Vector3d v_F = v_O + w.cross(r);
-    // Classical acceleration = spatial acceleration at the point + ω × v; remove the offset −g.
-    f.drift.head<3>() = a_O + alpha.cross(r) + w.cross(v_F) + g;
+    // Classical acceleration = spatial acceleration at the point + ω × v.
+    f.drift.head<3>() = a_O + alpha.cross(r) + w.cross(v_F);
     f.drift.tail<3>() = alpha;
   }
 }
@@ -100,8 +112,6 @@ void RobotData::computeFrames() {
 void RobotData::computeCentroidal() {
   const mjModel* m = model_->mj();
   const mjData* d = data_.get();
-  const bool gravity_on = (m->opt.disableflags & mjDSBL_GRAVITY) == 0;
-  const Eigen::Vector3d g = gravity_on ? model_->gravity() : Eigen::Vector3d::Zero();
   const double mass = model_->totalMass();
   com_ = Vec3Map(d->subtree_com);
 
@@ -123,10 +133,10 @@ void RobotData::computeCentroidal() {
     // Rate of centroidal momentum at qacc = 0: Σ m a_c and Σ I α + ω × I ω + m d × a_c.
     const Eigen::Vector3d O = Vec3Map(d->subtree_com + 3 * m->body_rootid[b]);
     const Vec3Map w(d->cvel + 6 * b), v_O(d->cvel + 6 * b + 3);
-    const Vec3Map alpha(d->cacc + 6 * b), a_O(d->cacc + 6 * b + 3);
+    const Vec3Map alpha(cacc_.col(b).data()), a_O(cacc_.col(b).data() + 3);
     const Eigen::Vector3d r = c_b - O;
     const Eigen::Vector3d v_c = v_O + w.cross(r);
-    const Eigen::Vector3d a_c = a_O + alpha.cross(r) + w.cross(v_c) + g;
+    const Eigen::Vector3d a_c = a_O + alpha.cross(r) + w.cross(v_c);
     A_G_dot_v_.head<3>() += m_b * a_c;
     A_G_dot_v_.tail<3>() += I_b * alpha + w.cross(I_b * w) + m_b * d_b.cross(a_c);
   }

@@ -172,7 +172,15 @@ nlohmann::json runScenario(const ScenarioSpec& spec, const RunOptions& options) 
   const auto wall_start = std::chrono::steady_clock::now();
   const robot::RobotModel model = robot::RobotModel::fromYaml(spec.robot_file);
   JointPdController controller(model, spec.controller, spec.file.string());
-  sim::World world(model, spec.world);
+  // The world checks names against the model; its errors belong to this scenario file.
+  std::unique_ptr<sim::World> world_ptr;
+  try {
+    world_ptr = std::make_unique<sim::World>(model, spec.world);
+  } catch (const InputError& e) {
+    if (!e.file().empty()) throw;
+    throw InputError(spec.file.string(), e.field(), e.message());
+  }
+  sim::World& world = *world_ptr;
   robot::RobotData data(model);
 
   fs::create_directories(options.out_dir);

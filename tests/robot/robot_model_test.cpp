@@ -93,25 +93,38 @@ TEST_P(RobotModelTest, FrameDriftMatchesFiniteDifferenceOfJv) {
 }
 
 TEST_P(RobotModelTest, DriftAgreesWithMujocoObjectAccelerationAtSites) {
-  // mj_objectAcceleration (qacc = 0, gravity offset removed) is an independent evaluation for
-  // frames that are MuJoCo sites.
+  // An independent evaluation for frames that are MuJoCo sites: MuJoCo's own body accelerations
+  // (mj_rnePostConstraint with qacc = 0, which carry a −g offset) through mj_objectAcceleration.
   RobotData data(*model_);
   std::mt19937 rng(3);
-  Eigen::VectorXd q, v;
-  mocca::test::randomState(*model_, rng, &q, &v);
-  data.update(q, v);
   const mjModel* m = model_->mj();
-  for (std::size_t i = 0; i < model_->description().feet.size(); ++i) {
-    const auto& foot = model_->description().feet[i];
-    if (foot.frame.kind != mocca::robot::FrameRef::Kind::kSite || !foot.offset.isZero()) continue;
-    const int site = mj_name2id(m, mjOBJ_SITE, foot.frame.name.c_str());
-    mjtNum acc[6];
-    mj_objectAcceleration(m, data.mj(), mjOBJ_SITE, site, acc, 0);
-    Eigen::Matrix<double, 6, 1> expected;
-    expected << Eigen::Map<Eigen::Vector3d>(acc + 3) + model_->gravity(),
-        Eigen::Map<Eigen::Vector3d>(acc);
-    EXPECT_LT(relErr(data.drift(model_->feet()[i]), expected), 1e-9) << foot.name;
+  mjData* d = mj_makeData(m);
+  int checked = 0;
+  for (int s = 0; s < kStates; ++s) {
+    Eigen::VectorXd q, v;
+    mocca::test::randomState(*model_, rng, &q, &v);
+    data.update(q, v);
+    mju_copy(d->qpos, q.data(), m->nq);
+    mju_copy(d->qvel, v.data(), m->nv);
+    mj_fwdPosition(m, d);
+    mj_fwdVelocity(m, d);
+    mju_zero(d->qacc, m->nv);
+    mj_rnePostConstraint(m, d);
+    for (std::size_t i = 0; i < model_->description().feet.size(); ++i) {
+      const auto& foot = model_->description().feet[i];
+      if (foot.frame.kind != mocca::robot::FrameRef::Kind::kSite || !foot.offset.isZero()) continue;
+      const int site = mj_name2id(m, mjOBJ_SITE, foot.frame.name.c_str());
+      mjtNum acc[6];
+      mj_objectAcceleration(m, d, mjOBJ_SITE, site, acc, 0);
+      Eigen::Matrix<double, 6, 1> expected;
+      expected << Eigen::Map<Eigen::Vector3d>(acc + 3) + model_->gravity(),
+          Eigen::Map<Eigen::Vector3d>(acc);
+      EXPECT_LT(relErr(data.drift(model_->feet()[i]), expected), 1e-9) << foot.name;
+      ++checked;
+    }
   }
+  mj_deleteData(d);
+  if (checked == 0) GTEST_SKIP() << "no foot of " << GetParam() << " is a plain site";
 }
 
 TEST_P(RobotModelTest, CentroidalMomentumMatchesMujocoSubtreeMomentum) {

@@ -1,0 +1,56 @@
+#!/usr/bin/env bash
+# mocca plan end to end: outputs of a solved plan, exit codes of a bad and an infeasible plan.
+# Usage: plan.sh MOCCA_BINARY SOURCE_DIR
+set -euo pipefail
+mocca="$1"
+src="$2"
+out="$(mktemp -d)"
+trap 'rm -rf "$out"' EXIT
+fail() { echo "FAIL: $*" >&2; exit 1; }
+
+"$mocca" plan "$src/plans/jump.yaml" --out "$out/jump" || fail "jump did not solve"
+for f in metrics.json trajectory.csv com.png momentum.png forces.png cops.png; do
+  [[ -s "$out/jump/$f" ]] || fail "missing $f"
+done
+grep -q '"success": true' "$out/jump/metrics.json" || fail "success not true"
+grep -q '"status": "solved"' "$out/jump/metrics.json" || fail "status not solved"
+head -1 "$out/jump/trajectory.csv" | grep -q '^t_s,com_x_m,' || fail "bad CSV header"
+rows=$(($(wc -l < "$out/jump/trajectory.csv") - 1))
+[[ "$rows" -eq 4001 ]] || fail "expected 4001 rows at 1 kHz over 4 s, got $rows"
+
+# Bad input: exit code 2 and a message naming the field.
+cat > "$out/bad.yaml" <<'YAML'
+mass_kg: 70
+duration_s: 1.0
+effectors:
+  - name: left_foot
+    half_extents_m: [0.1, 0.05]
+    contacts: [{start_s: 0, end_s: 2, position_m: [0, 0, 0]}]
+YAML
+set +e
+msg=$("$mocca" plan "$out/bad.yaml" --out "$out/bad" 2>&1)
+code=$?
+set -e
+[[ "$code" -eq 2 ]] || fail "bad plan: exit code $code, expected 2"
+echo "$msg" | grep -q 'effectors\[0\] (left_foot).contacts\[0\].end_s' || fail "bad plan message: $msg"
+
+# Infeasible: exit code 1, success false, worst constraints named, no trajectory.
+cat > "$out/infeasible.yaml" <<'YAML'
+mass_kg: 70
+duration_s: 2.0
+effectors:
+  - name: left_foot
+    half_extents_m: [0.11, 0.06]
+    friction: 0.3
+    contacts: [{start_s: 0, end_s: 2, position_m: [0, 0, 0], rpy_rad: [0, 0.8727, 0]}]
+YAML
+set +e
+"$mocca" plan "$out/infeasible.yaml" --out "$out/inf" 2> /dev/null
+code=$?
+set -e
+[[ "$code" -eq 1 ]] || fail "infeasible plan: exit code $code, expected 1"
+grep -q '"success": false' "$out/inf/metrics.json" || fail "infeasible: success not false"
+grep -q '"status": "infeasible"' "$out/inf/metrics.json" || fail "infeasible: wrong status"
+grep -q '"constraint":' "$out/inf/metrics.json" || fail "infeasible: no constraint named"
+[[ ! -e "$out/inf/trajectory.csv" ]] || fail "infeasible: a trajectory was written"
+echo "plan.sh: ok"

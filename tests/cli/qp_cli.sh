@@ -1,0 +1,48 @@
+#!/usr/bin/env bash
+# End-to-end test of `mocca qp solve` and `mocca bench hqp`: exit codes and outputs.
+# Usage: bash qp_cli.sh <path-to-mocca> <source-dir>
+set -u
+MOCCA="$1"
+SRC="$2"
+TMP="$(mktemp -d)"
+trap 'rm -rf "$TMP"' EXIT
+fail() { echo "FAIL: $*" >&2; exit 1; }
+
+out="$("$MOCCA" qp solve "$SRC/examples/hqp/two_tasks.json")" || fail "solve of the example exited $?"
+grep -q '^status: optimal' <<<"$out" || fail "no 'status: optimal' in: $out"
+grep -q '^x: 1 -9 ' <<<"$out" || fail "unexpected solution in: $out"
+[ "$(grep -c '^[123] ' <<<"$out")" = 3 ] || fail "expected 3 level rows in: $out"
+
+json="$("$MOCCA" qp solve --json --reference "$SRC/examples/hqp/two_tasks.json")" || fail "--json exited $?"
+python3 - "$json" <<'PY' || fail "bad --json output"
+import json, sys
+j = json.loads(sys.argv[1])
+assert j["status"] == "optimal" and j["success"] is True
+assert len(j["levels"]) == 3 and len(j["x"]) == 3
+assert j["lexicographic_error"] < 1e-9
+PY
+
+# A bad file: exit code 2 and a message naming the field.
+printf '{"format": "mocca-hqp", "version": 1, "n": 2, "levels": [{"equalities": {"A": [[1, 2, 3]], "b": [1]}}]}' >"$TMP/bad.json"
+"$MOCCA" qp solve "$TMP/bad.json" 2>"$TMP/err" && fail "bad file accepted"
+"$MOCCA" qp solve "$TMP/bad.json" 2>/dev/null; [ $? -eq 2 ] || fail "bad file: exit code not 2"
+grep -q 'levels\[0\].equalities.A\[0\]' "$TMP/err" || fail "message does not name the field: $(cat "$TMP/err")"
+# NaN in the matrix: loads, rejected by the solver with exit code 2.
+printf '{"format": "mocca-hqp", "version": 1, "n": 2, "levels": [{"equalities": {"A": [[1, "nan"]], "b": [1]}}]}' >"$TMP/nan.json"
+"$MOCCA" qp solve "$TMP/nan.json" 2>"$TMP/err2"; [ $? -eq 2 ] || fail "NaN file: exit code not 2"
+grep -q 'bad_input' "$TMP/err2" || fail "NaN file: no bad_input in $(cat "$TMP/err2")"
+"$MOCCA" qp solve "$TMP/missing.json" 2>/dev/null; [ $? -eq 2 ] || fail "missing file: exit code not 2"
+
+# The benchmark prints the pinned JSON (a short run).
+bench="$("$MOCCA" bench hqp --cold 5 --ticks 20 --oracle-every 5)" || fail "bench exited $?"
+python3 - "$bench" <<'PY' || fail "bad bench JSON: $bench"
+import json, sys
+j = json.loads(sys.argv[1])
+assert j["benchmark"] == "hqp"
+for case, n in (("cold", 5), ("warm", 20)):
+    c = j["cases"][case]
+    assert set(c) == {"median_us", "p99_us", "max_us", "n", "mean_iterations"}, c
+    assert c["n"] == n and 0 < c["median_us"] <= c["p99_us"] <= c["max_us"]
+assert 0 <= j["max_lexicographic_error"] < 1e-8
+PY
+echo "qp_cli: ok"
