@@ -1,7 +1,184 @@
-// Placeholder until the qp module lands: `mocca qp solve` and `mocca bench hqp`.
+// `mocca qp solve FILE`: solve a saved hierarchy and print the solution, status and per-level
+// report. `mocca bench hqp`: cold and warm solve times on the TALOS-sized hierarchy (bench JSON).
+#include <algorithm>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
 #include "commands.hpp"
+#include "mocca/common/error.hpp"
+#include "mocca/io/hqp_file.hpp"
+#include "mocca/io/json.hpp"
+#include "mocca/qp/hqp_solver.hpp"
+#include "mocca/qp/random_problems.hpp"
+#include "mocca/qp/reference_cascade.hpp"
 
 namespace mocca::cli {
-void registerQp(CLI::App&, Action&) {}
-void registerBenchHqp(CLI::App&, Action&) {}
+
+namespace {
+
+struct SolveArgs {
+  std::string file;
+  bool json = false;
+  bool reference = false;
+};
+
+int runSolve(const SolveArgs& a) {
+  const qp::HqpProblem p = io::readHqpFile(a.file);
+  int mE = 0, mI = 0;
+  for (const qp::HqpLevel& L : p.levels) {
+    mE += static_cast<int>(L.A.rows());
+    mI += static_cast<int>(L.C.rows());
+  }
+  qp::HqpSolver solver(p.n, std::max<int>(1, static_cast<int>(p.levels.size())), mE, mI);
+  const qp::HqpResult& r = solver.solve(p);
+  if (r.status == qp::SolveStatus::kBadInput) {
+    const std::string where = r.input.level >= 0
+                                  ? "levels[" + std::to_string(r.input.level) + "]." + r.input.field
+                                  : std::string(r.input.field);
+    throw InputError(a.file,
+                     where + (r.input.row >= 0 ? "[" + std::to_string(r.input.row) + "]" : ""),
+                     std::string("bad_input: ") + r.input.what);
+  }
+  double lexError = -1.0;
+  if (a.reference) {
+    const qp::ReferenceCascade ref = qp::solveReferenceCascade(p);
+    lexError = qp::lexicographicError(p, r.x, ref.objectives);
+  }
+  if (a.json) {
+    nlohmann::json j;
+    j["status"] = qp::toString(r.status);
+    j["success"] = r.status == qp::SolveStatus::kOptimal;
+    j["iterations"] = r.iterations;
+    j["time_us"] = r.timeUs;
+    j["x"] = io::toJson(r.x);
+    nlohmann::json levels = nlohmann::json::array();
+    for (int k = 0; k < r.numLevels; ++k) {
+      const qp::LevelReport& L = r.levels[k];
+      levels.push_back({{"name", p.levels[k].name},
+                        {"freedom", L.freedom},
+                        {"rank", L.rank},
+                        {"residual_norm", io::toJson(L.residualNorm)},
+                        {"slack_norm", io::toJson(L.slackNorm)},
+                        {"iterations", L.iterations},
+                        {"active_constraints", L.activeConstraints},
+                        {"skipped", L.skipped},
+                        {"time_us", L.timeUs}});
+    }
+    j["levels"] = levels;
+    if (lexError >= 0.0) j["lexicographic_error"] = lexError;
+    std::printf("%s\n", io::encodeNonFinite(j).dump(2).c_str());
+  } else {
+    std::printf("status: %s\niterations: %d\ntime_us: %.1f\n", qp::toString(r.status), r.iterations,
+                r.timeUs);
+    std::printf("%-5s %-20s %7s %5s %13s %13s %5s %6s %8s\n", "level", "name", "freedom", "rank",
+                "residual", "slack", "iter", "active", "time_us");
+    for (int k = 0; k < r.numLevels; ++k) {
+      const qp::LevelReport& L = r.levels[k];
+      std::printf("%-5d %-20s %7d %5d %13.6e %13.6e %5d %6d %8.1f%s\n", k + 1,
+                  p.levels[k].name.c_str(), L.freedom, L.rank, L.residualNorm, L.slackNorm,
+                  L.iterations, L.activeConstraints, L.timeUs, L.skipped ? "  (skipped)" : "");
+    }
+    if (lexError >= 0.0) std::printf("lexicographic_error: %.3e\n", lexError);
+    std::printf("x:");
+    for (Eigen::Index i = 0; i < r.x.size(); ++i) std::printf(" %.17g", r.x[i]);
+    std::printf("\n");
+  }
+  return r.status == qp::SolveStatus::kOptimal ? 0 : 1;
+}
+
+struct BenchArgs {
+  unsigned long seed = 1;
+  int cold = 200;
+  int ticks = 1000;
+  int oracleEvery = 10;
+};
+
+nlohmann::json stats(std::vector<double> t, double iterations) {
+  std::sort(t.begin(), t.end());
+  const size_t n = t.size();
+  auto at = [&](double q) { return t[std::min(n - 1, static_cast<size_t>(q * (n - 1) + 0.5))]; };
+  return {{"median_us", at(0.5)},
+          {"p99_us", at(0.99)},
+          {"max_us", t.back()},
+          {"n", n},
+          {"mean_iterations", iterations / static_cast<double>(n)}};
+}
+
+int runBench(const BenchArgs& a) {
+  if (a.cold < 1 || a.ticks < 1 || a.oracleEvery < 1)
+    throw InputError("", "--cold/--ticks/--oracle-every", "must be ≥ 1");
+  int levels, eqRows, ineqRows;
+  qp::TalosLikeGenerator::shape(levels, eqRows, ineqRows);
+  qp::HqpSolver solver(qp::TalosLikeGenerator::kN, levels, eqRows, ineqRows);
+  qp::TalosLikeGenerator gen(a.seed);
+  qp::HqpProblem p;
+  double lexError = 0.0;
+  bool allOptimal = true;
+  auto check = [&](const qp::HqpResult& r) {
+    const qp::ReferenceCascade ref = qp::solveReferenceCascade(p);
+    lexError = std::max(lexError, qp::lexicographicError(p, r.x, ref.objectives));
+  };
+  std::vector<double> coldT, warmT;
+  double coldIt = 0, warmIt = 0;
+  for (int i = 0; i < a.cold; ++i) {
+    gen.sample(p);
+    solver.resetWarmStart();
+    const qp::HqpResult& r = solver.solve(p);
+    coldT.push_back(r.timeUs);
+    coldIt += r.iterations;
+    allOptimal = allOptimal && r.status == qp::SolveStatus::kOptimal;
+    if (i % a.oracleEvery == 0) check(r);
+  }
+  gen.sample(p);
+  solver.resetWarmStart();
+  solver.solve(p);
+  for (int t = 0; t < a.ticks; ++t) {
+    gen.drift(p);
+    const qp::HqpResult& r = solver.solve(p);
+    warmT.push_back(r.timeUs);
+    warmIt += r.iterations;
+    allOptimal = allOptimal && r.status == qp::SolveStatus::kOptimal;
+    if (t % (a.oracleEvery * 5) == 0) check(r);
+  }
+  nlohmann::json j;
+  j["benchmark"] = "hqp";
+  j["cases"]["cold"] = stats(coldT, coldIt);
+  j["cases"]["warm"] = stats(warmT, warmIt);
+  j["max_lexicographic_error"] = lexError;
+  std::printf("%s\n", io::encodeNonFinite(j).dump(2).c_str());
+  return allOptimal ? 0 : 1;
+}
+
+}  // namespace
+
+void registerQp(CLI::App& app, Action& selected) {
+  CLI::App* qpCmd = app.add_subcommand("qp", "Quadratic programs and hierarchies");
+  qpCmd->require_subcommand(1);
+  auto args = std::make_shared<SolveArgs>();
+  CLI::App* solve = qpCmd->add_subcommand(
+      "solve",
+      "Solve a hierarchy file (docs/hqp-problem-file.md); prints x, status, per-level report");
+  solve->add_option("FILE", args->file, "HQP problem file (JSON)")->required();
+  solve->add_flag("--json", args->json, "print the result as JSON");
+  solve->add_flag("--reference", args->reference,
+                  "also solve the slow reference cascade and print the lexicographic error");
+  solve->callback([&selected, args] { selected = [args] { return runSolve(*args); }; });
+}
+
+void registerBenchHqp(CLI::App& bench, Action& selected) {
+  auto args = std::make_shared<BenchArgs>();
+  CLI::App* cmd = bench.add_subcommand(
+      "hqp", "Hierarchical QP on a TALOS-sized inverse-dynamics hierarchy: cold and warm solves");
+  cmd->add_option("--seed", args->seed, "random seed of the problems")->capture_default_str();
+  cmd->add_option("--cold", args->cold, "number of cold solves")->capture_default_str();
+  cmd->add_option("--ticks", args->ticks, "length of the warm sequence")->capture_default_str();
+  cmd->add_option("--oracle-every", args->oracleEvery,
+                  "check every k-th cold solve (5k-th warm) against the reference cascade")
+      ->capture_default_str();
+  cmd->callback([&selected, args] { selected = [args] { return runBench(*args); }; });
+}
+
 }  // namespace mocca::cli

@@ -1,0 +1,97 @@
+#pragma once
+// Strict-priority hierarchical least-squares solver (see docs/qp.md).
+//
+// Levels are solved in order. Level k is a convex QP over x = x* + Z z, where Z is an orthonormal
+// basis of the directions that keep every higher level's equality-task values A_j x fixed, and
+// every higher-level inequality row is a hard constraint relaxed by its optimal slack. Each level
+// is solved by a primal active-set method with rank-revealing Householder factorisations; its
+// equality tasks then shrink Z. The active sets of each level are kept for the next call (warm
+// start). All buffers are sized at construction: solve() does not allocate.
+
+#include <Eigen/Core>
+#include <memory>
+#include <vector>
+
+#include "mocca/qp/hqp_problem.hpp"
+#include "mocca/qp/status.hpp"
+
+namespace mocca::qp {
+
+namespace detail {
+class Cascade;
+}
+
+struct HqpOptions {
+  int maxIterations = 500;  ///< active-set iterations per level
+  double rankTol = 1e-9;    ///< rank decisions on rows scaled to unit norm (dimensionless)
+  double lsqRankTol =
+      1e-13;  ///< rank of a level's least-squares matrix, relative to its largest column
+  double primalTol = 1e-9;  ///< feasibility of row j, relative to max(|bound|, ‖C_j‖·max(1, ‖x‖∞))
+  double dualTol = 1e-10;   ///< multiplier signs, relative to the level's gradient scale
+  bool minimalNorm = true;  ///< after the last level, take the least-norm x among the optima
+  bool warmStart = true;    ///< reuse each level's active set from the previous solve()
+  /// Cold levels start from the higher level's active set (else from an empty one).
+  bool seedFromHigherLevel = true;
+};
+
+/// What happened at one level.
+struct LevelReport {
+  int freedom = 0;            ///< dimension of z on entry (remaining degrees of freedom)
+  int rank = 0;               ///< freedom consumed by this level's equality tasks
+  double residualNorm = 0.0;  ///< ‖A x − b‖₂ at the returned x (unweighted, task units)
+  double slackNorm = 0.0;     ///< ‖C x − clamp(C x, l, u)‖₂ at the returned x (violation)
+  int iterations = 0;         ///< active-set iterations at this level
+  int activeConstraints = 0;  ///< inequality rows at a bound (hard or soft) at the level's optimum
+  double timeUs = 0.0;        ///< wall time spent on this level, µs
+  bool skipped = false;       ///< no freedom left (or nothing to do): level not optimised
+};
+
+struct HqpResult {
+  SolveStatus status = SolveStatus::kBadInput;
+  Eigen::VectorXd x;    ///< n: the solution (zeros on bad input)
+  int numLevels = 0;    ///< levels of the problem solved
+  int numIneqRows = 0;  ///< inequality rows of the problem, all levels
+  /// Capacity max levels; entries [0, numLevels) describe the problem's levels.
+  std::vector<LevelReport> levels;
+  LevelReport minimalNorm;  ///< the final least-norm stage (skipped if disabled or no freedom)
+  int iterations = 0;       ///< total active-set iterations
+  double timeUs = 0.0;      ///< wall time of solve(), µs
+  /// Capacity max rows; entries [0, numIneqRows) are used. Per inequality row, all levels stacked:
+  /// −1 at its lower bound, +1 at its upper bound, 0 inactive, at the end of the last stage that
+  /// optimised something.
+  Eigen::VectorXi active;
+  /// Per inequality row, as `active`: multiplier λ of that stage's objective gradient, ∇f = Σ λⱼ
+  /// Cⱼᵀ
+  /// (+ higher equality rows); λ ≥ 0 at a lower bound, ≤ 0 at an upper bound.
+  Eigen::VectorXd lambda;
+  InputCheck input;  ///< why the input was rejected (status kBadInput)
+};
+
+class HqpSolver {
+ public:
+  /// @param n             number of variables
+  /// @param maxLevels     most levels a problem may have
+  /// @param maxEqRows     most equality rows, all levels together
+  /// @param maxIneqRows   most inequality rows, all levels together
+  HqpSolver(int n, int maxLevels, int maxEqRows, int maxIneqRows, HqpOptions options = {});
+  ~HqpSolver();
+  HqpSolver(HqpSolver&&) noexcept;
+  HqpSolver& operator=(HqpSolver&&) noexcept;
+
+  /// Solves the hierarchy; returns the solver-owned result (valid until the next call).
+  /// Never throws and never allocates once the problem fits the sizes given at construction.
+  const HqpResult& solve(const HqpProblem& problem);
+
+  /// Forgets the active sets (the next solve is cold).
+  void resetWarmStart();
+
+  const HqpOptions& options() const;
+  void setOptions(const HqpOptions& options);
+  const HqpResult& result() const { return result_; }
+
+ private:
+  std::unique_ptr<detail::Cascade> cascade_;
+  HqpResult result_;
+};
+
+}  // namespace mocca::qp

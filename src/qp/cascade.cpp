@@ -1,0 +1,613 @@
+#include "cascade.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+#include "householder.hpp"
+
+namespace mocca::qp::detail {
+
+namespace {
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+double microsSince(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
+}
+}  // namespace
+
+Cascade::Cascade(int n, int maxLevels, int maxEqRows, int maxIneqRows, const HqpOptions& opt)
+    : options(opt),
+      n_(n),
+      maxLevels_(maxLevels),
+      maxEq_(maxEqRows),
+      maxIneq_(maxIneqRows),
+      maxB_(std::max(maxEqRows, n) + maxIneqRows) {
+  const int nn = std::max(n, 1);
+  Ae.setZero(std::max(maxEq_, 1), nn);
+  be.setZero(std::max(maxEq_, 1));
+  sqrtWe.setOnes(std::max(maxEq_, 1));
+  Ci.setZero(std::max(maxIneq_, 1), nn);
+  li.setZero(std::max(maxIneq_, 1));
+  ui.setZero(std::max(maxIneq_, 1));
+  wi.setOnes(std::max(maxIneq_, 1));
+  eqBegin.assign(maxLevels_ + 2, 0);
+  ineqBegin.assign(maxLevels_ + 2, 0);
+  linear.setZero(nn);
+
+  const int mi = std::max(maxIneq_, 1);
+  Z_.setZero(nn, nn);
+  x_.setZero(nn);
+  CZt_.setZero(nn, mi);
+  czStamp_.assign(mi, -1);
+  px_.setZero(nn);
+  czNorm_.setZero(mi);
+  ciNorm_.setZero(mi);
+  aeNorm_.setZero(std::max(maxEq_, 1));
+  cv_.setZero(mi);
+  vz_.setZero(mi);
+  sAll_.setZero(mi);
+  lo_.setZero(mi);
+  hi_.setZero(mi);
+  lambda_.setZero(mi);
+  state_.assign(mi, 0);
+  warm_.assign(static_cast<size_t>(maxLevels_ + 1) * mi, 0);
+  warmValid_.assign(maxLevels_ + 1, 0);
+  sigEq_.assign(maxLevels_ + 2, -1);
+  sigIneq_.assign(maxLevels_ + 2, -1);
+
+  const int wide = std::max({nn, maxEq_, maxIneq_, 1}) + 1;
+  Nt_.setZero(nn, wide);
+  rowv_.setZero(nn + 1);
+  B_.setZero(maxB_, nn);
+  K_.setZero(maxB_, nn);
+  Ksort_.setZero(maxB_, nn);
+  rowNorm_.setZero(maxB_);
+  rowOrder_.assign(maxB_, 0);
+  d_.setZero(maxB_);
+  tauN_.setZero(wide);
+  tauK_.setZero(nn);
+  tauZ_.setZero(nn);
+  norm2_.setZero(2 * std::max(wide, maxB_) + 2);
+  e_.setZero(maxB_);
+  h_.setZero(nn);
+  ht_.setZero(nn);
+  q_.setZero(nn);
+  z_.setZero(nn);
+  p_.setZero(nn);
+  p0_.setZero(nn);
+  tmp_.setZero(std::max(nn, maxB_) + 1);
+  tmp2_.setZero(std::max(nn, maxB_) + 1);
+  grad_.setZero(nn);
+  cLin_.setZero(nn);
+  delta_.setZero(nn);
+  permN_.assign(wide, 0);
+  permK_.assign(nn, 0);
+  S_.assign(mi, 0);
+  V_.assign(mi, 0);
+  Seff_.assign(mi, 0);
+  pending_.assign(nn, 0);
+}
+
+void Cascade::resetWarm() { std::fill(warmValid_.begin(), warmValid_.end(), 0); }
+
+void Cascade::prepareResult(HqpResult& result) const {
+  result.x.setZero(n_);
+  result.levels.assign(maxLevels_, LevelReport{});
+  result.active.setZero(std::max(maxIneq_, 1));
+  result.lambda.setZero(std::max(maxIneq_, 1));
+}
+
+// min_q ½‖K q + e‖² + hᵀq with the least norm, K = K_(0:mB, 0:kdim), e = e_, h = h_.
+// Returns true when h has a component along the nullspace of K (the objective is unbounded along
+// a zero-curvature ray); q_ is then that descent direction.
+bool Cascade::minNormLsq(int mB, int kdim, bool hasLinear, double rayTol) {
+  if (kdim == 0) return false;
+  double* K = K_.data();
+  const int ld = static_cast<int>(K_.rows());
+  if (mB == 0)
+    for (int i = 0; i < kdim; ++i) permK_[i] = i;
+  const int rho = mB > 0 ? pivotedQr(K, ld, mB, kdim, options.lsqRankTol, 0.0, permK_.data(),
+                                     tauK_.data(), norm2_.data())
+                         : 0;
+  applyQt(K, ld, mB, rho, tauK_.data(), e_.data());
+  const bool trapezoid = rho < kdim && rho > 0;
+  if (trapezoid) rzFactor(K, ld, rho, kdim, tauZ_.data(), tmp_.data());
+  double* w = tmp2_.data();
+  bool ray = false;
+  if (hasLinear) {
+    for (int i = 0; i < kdim; ++i) ht_[i] = h_[permK_[i]];
+    if (trapezoid)
+      for (int i = rho - 1; i >= 0; --i)
+        applyRzReflector(K, ld, rho, kdim, tauZ_[i], i, ht_.data());
+    double nullPart = 0.0;
+    for (int i = rho; i < kdim; ++i) nullPart = std::max(nullPart, std::abs(ht_[i]));
+    if (nullPart > rayTol) {
+      ray = true;
+      for (int i = 0; i < rho; ++i) w[i] = 0.0;
+      for (int i = rho; i < kdim; ++i) w[i] = -ht_[i];
+    } else {
+      for (int i = 0; i < rho; ++i) tmp_[i] = ht_[i];
+      solveUpperT(K, ld, rho, tmp_.data());
+      for (int i = 0; i < rho; ++i) w[i] = -(e_[i] + tmp_[i]);
+      solveUpper(K, ld, rho, w);
+      for (int i = rho; i < kdim; ++i) w[i] = 0.0;
+    }
+  } else {
+    for (int i = 0; i < rho; ++i) w[i] = -e_[i];
+    solveUpper(K, ld, rho, w);
+    for (int i = rho; i < kdim; ++i) w[i] = 0.0;
+  }
+  if (trapezoid)
+    for (int i = 0; i < rho; ++i) applyRzReflector(K, ld, rho, kdim, tauZ_[i], i, w);
+  for (int i = 0; i < kdim; ++i) q_[permK_[i]] = w[i];
+  return ray;
+}
+
+void Cascade::run(HqpResult& result) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const int L = numLevels;
+  const int mE = eqBegin[L];
+  const int mI = ineqBegin[L];
+
+  // Warm start survives only if the shape is unchanged.
+  bool same = (L == sigLevels_) && (linearLevel == sigLinear_);
+  for (int k = 0; k <= L && same; ++k)
+    same = sigEq_[k] == eqBegin[k] && sigIneq_[k] == ineqBegin[k];
+  if (!same || !options.warmStart) {
+    resetWarm();
+    sigLevels_ = L;
+    sigLinear_ = linearLevel;
+    for (int k = 0; k <= L; ++k) {
+      sigEq_[k] = eqBegin[k];
+      sigIneq_[k] = ineqBegin[k];
+    }
+  }
+
+  Z_.setIdentity();
+  zOff_ = 0;
+  r_ = n_;
+  x_.setZero();
+  if (mI > 0) {
+    ciNorm_.head(mI) = Ci.topRows(mI).rowwise().norm();
+    lambda_.head(mI).setZero();
+  }
+  if (mE > 0) aeNorm_.head(mE) = Ae.topRows(mE).rowwise().norm();
+  std::fill(state_.begin(), state_.begin() + std::max(mI, 1), 0);
+
+  result.status = SolveStatus::kOptimal;
+  result.iterations = 0;
+  for (int j = 0; j < mI; ++j) {
+    result.active[j] = 0;
+    result.lambda[j] = 0.0;
+  }
+  for (int k = 0; k <= L; ++k) {
+    const bool minNorm = (k == L);
+    LevelReport& rep = minNorm ? result.minimalNorm : result.levels[k];
+    rep = LevelReport{};
+    rep.freedom = r_;
+    if (minNorm && !options.minimalNorm) {
+      rep.skipped = true;
+      break;
+    }
+    const auto tl = std::chrono::steady_clock::now();
+    SolveStatus st = solveStage(k, minNorm, rep, result);
+    const int rows = minNorm ? mI : ineqBegin[k + 1];
+    if (multiplierStage < 0 ? !rep.skipped : k == multiplierStage) {
+      for (int j = 0; j < mI; ++j) {
+        const bool used = j < rows && !rep.skipped;
+        result.active[j] = used ? state_[j] : 0;
+        result.lambda[j] = used ? lambda_[j] : 0.0;
+      }
+    }
+    if (st != SolveStatus::kOptimal && result.status == SolveStatus::kOptimal) result.status = st;
+    if (!minNorm) eliminate(k, rep);
+    rep.timeUs = microsSince(tl);
+    result.iterations += rep.iterations;
+    if (st == SolveStatus::kUnbounded) {
+      for (int j = k + 1; j < L; ++j) result.levels[j] = LevelReport{};
+      break;
+    }
+  }
+
+  // Report at the returned x.
+  result.x.head(n_) = x_;
+  for (int k = 0; k < L; ++k) {
+    LevelReport& rep = result.levels[k];
+    double r2 = 0.0;
+    for (int i = eqBegin[k]; i < eqBegin[k + 1]; ++i) {
+      const double ri = Ae.row(i).dot(x_) - be[i];
+      r2 += ri * ri;
+    }
+    double s2 = 0.0;
+    for (int j = ineqBegin[k]; j < ineqBegin[k + 1]; ++j) {
+      const double c = Ci.row(j).dot(x_);
+      const double w = c - std::clamp(c, li[j], ui[j]);
+      s2 += w * w;
+    }
+    rep.residualNorm = std::sqrt(r2);
+    rep.slackNorm = std::sqrt(s2);
+  }
+  result.timeUs = microsSince(t0);
+}
+
+SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult& result) {
+  (void)result;
+  const int r = r_;
+  const int iMid = minNorm ? ineqBegin[numLevels] : ineqBegin[k];
+  const int iEnd = minNorm ? iMid : ineqBegin[k + 1];
+  const int e0 = minNorm ? 0 : eqBegin[k];
+  const int mEq = minNorm ? n_ : eqBegin[k + 1] - eqBegin[k];
+  const bool hasLinear = !minNorm && (k == linearLevel);
+  const double tolP = options.primalTol;
+  // Feasibility tolerance of row j: relative to its bound and to the size of its terms.
+  const double xScale = std::max(1.0, x_.cwiseAbs().maxCoeff());
+  auto rowTol = [&](int j, double bnd) {
+    return tolP * std::max(std::abs(bnd), ciNorm_[j] * xScale);
+  };
+
+  // Current-level rows start with their own bounds.
+  for (int j = iMid; j < iEnd; ++j) {
+    lo_[j] = li[j];
+    hi_[j] = ui[j];
+  }
+  const bool nothing = (mEq == 0 && iEnd == iMid && !hasLinear);
+  if (r == 0 || nothing) {
+    rep.skipped = true;
+    for (int j = iMid; j < iEnd; ++j) state_[j] = 0;
+    // Relax the current rows by their (constant) violation.
+    for (int j = iMid; j < iEnd; ++j) {
+      const double c = Ci.row(j).dot(x_);
+      const double w = c - std::clamp(c, li[j], ui[j]);
+      lo_[j] = li[j] + w;
+      hi_[j] = ui[j] + w;
+    }
+    if (!minNorm) {
+      std::copy(state_.begin(), state_.begin() + iEnd,
+                warm_.begin() + static_cast<long>(k) * std::max(maxIneq_, 1));
+      warmValid_[k] = 1;
+    }
+    return SolveStatus::kOptimal;
+  }
+
+  auto Zr = Z_.middleCols(zOff_, r);
+  // Projected least-squares rows of this stage.
+  if (minNorm) {
+    B_.topLeftCorner(n_, r) = Zr;
+    d_.head(n_) = -x_;
+  } else if (mEq > 0) {
+    B_.topLeftCorner(mEq, r).noalias() = Ae.middleRows(e0, mEq) * Zr;
+    for (int i = 0; i < mEq; ++i) {
+      const double s = sqrtWe[e0 + i];
+      const double rowNorm = B_.row(i).head(r).norm();
+      if (rowNorm <= options.rankTol * aeNorm_[e0 + i]) {
+        B_.row(i).head(r).setZero();
+        d_[i] = 0.0;
+      } else {
+        B_.row(i).head(r) *= s;
+        d_[i] = s * (be[e0 + i] - Ae.row(e0 + i).dot(x_));
+      }
+    }
+  }
+  // Rows are projected on demand (only working-set and soft-active rows need C_j Z); the ratio
+  // test works in x-space.
+  ++stamp_;
+  auto ensure = [&](int j) {
+    if (czStamp_[j] != stamp_) {
+      czStamp_[j] = stamp_;
+      CZt_.col(j).head(r).noalias() = Zr.transpose() * Ci.row(j).transpose();
+      const double nz = CZt_.col(j).head(r).norm();
+      czNorm_[j] = nz <= options.rankTol * ciNorm_[j] ? 0.0 : nz;
+    }
+    return czNorm_[j] > 0.0;
+  };
+  if (iEnd > 0) {
+    cv_.head(iEnd).noalias() = Ci.topRows(iEnd) * x_;
+    vz_.head(iEnd).setZero();
+    lambda_.head(iEnd).setZero();
+  }
+  double linScale = 0.0;
+  if (hasLinear) {
+    cLin_.head(r).noalias() = Zr.transpose() * linear;
+    linScale = cLin_.head(r).cwiseAbs().maxCoeff();
+  }
+
+  // Initial active sets: the warm guess (or the higher level's active set), then the rows that the
+  // start point violates must be soft-active.
+  const long wOff = static_cast<long>(k) * std::max(maxIneq_, 1);
+  const bool warm = options.warmStart && !minNorm && warmValid_[k];
+  for (int j = 0; j < iEnd; ++j) {
+    if (warm) state_[j] = warm_[wOff + j];
+    if (!warm && (j >= iMid || !options.seedFromHigherLevel)) state_[j] = 0;
+    if (ciNorm_[j] == 0.0) {
+      state_[j] = 0;
+      continue;
+    }
+    if (j >= iMid) {
+      const double c = cv_[j];
+      if (c > hi_[j] + rowTol(j, hi_[j]))
+        state_[j] = 1;
+      else if (c < lo_[j] - rowTol(j, lo_[j]))
+        state_[j] = -1;
+      else if ((state_[j] > 0 && hi_[j] == kInf) || (state_[j] < 0 && lo_[j] == -kInf))
+        state_[j] = 0;
+    } else if ((state_[j] > 0 && hi_[j] == kInf) || (state_[j] < 0 && lo_[j] == -kInf)) {
+      state_[j] = 0;
+    }
+    if (state_[j] != 0 && !ensure(j)) state_[j] = 0;  // fixed by higher levels
+  }
+
+  z_.head(r).setZero();
+  const int ldN = static_cast<int>(Nt_.rows());
+  SolveStatus status = SolveStatus::kMaxIterations;
+  int it = 0;
+  int t = 0, nV = 0, rho = 0;
+  for (; it < options.maxIterations; ++it) {
+    t = 0;
+    nV = 0;
+    for (int j = 0; j < iMid; ++j)
+      if (state_[j] != 0) S_[t++] = j;
+    for (int j = iMid; j < iEnd; ++j)
+      if (state_[j] != 0) V_[nV++] = j;
+
+    // Working set of hard rows: Nᵀ Π = Q R, rows scaled to unit norm.
+    for (int c = 0; c < t; ++c) Nt_.col(c).head(r) = CZt_.col(S_[c]).head(r) / czNorm_[S_[c]];
+    rho = t > 0 ? pivotedQr(Nt_.data(), ldN, r, t, 0.0, options.rankTol, permN_.data(),
+                            tauN_.data(), norm2_.data())
+                : 0;
+    for (int c = rho; c < t; ++c) state_[S_[permN_[c]]] = 0;  // dependent on the others
+    for (int i = 0; i < rho; ++i) Seff_[i] = S_[permN_[i]];
+
+    // Rows of the working set that the current point does not meet yet (warm guesses).
+    bool anyPending = false;
+    for (int i = 0; i < rho; ++i) {
+      const int j = Seff_[i];
+      const double bnd = state_[j] > 0 ? hi_[j] : lo_[j];
+      const double gap = bnd - (cv_[j] + vz_[j]);
+      pending_[i] = std::abs(gap) > rowTol(j, bnd);
+      anyPending = anyPending || pending_[i];
+      delta_[i] = gap / czNorm_[j];
+    }
+    p0_.head(r).setZero();
+    if (anyPending) {
+      for (int i = 0; i < rho; ++i) p0_[i] = delta_[i];
+      solveUpperT(Nt_.data(), ldN, rho, p0_.data());
+      applyQ(Nt_.data(), ldN, r, rho, tauN_.data(), p0_.data());
+    }
+
+    // The working set's nullspace is Q₂ = Q[:, ρ:], kept implicit: its products are formed by
+    // applying the ρ reflectors (cheaper than forming Q₂).
+    const int kdim = r - rho;
+    // Soft rows of this level join the least-squares matrix.
+    for (int a = 0; a < nV; ++a) {
+      const int j = V_[a];
+      const double s = std::sqrt(wi[j]);
+      B_.row(mEq + a).head(r) = s * CZt_.col(j).head(r).transpose();
+      d_[mEq + a] = s * ((state_[j] > 0 ? ui[j] : li[j]) - cv_[j]);
+    }
+    const int mB = mEq + nV;
+    auto B = B_.topLeftCorner(mB, r);
+    tmp_.head(r) = z_.head(r) + p0_.head(r);
+    e_.head(mB).noalias() = B * tmp_.head(r);
+    e_.head(mB) -= d_.head(mB);
+    if (rho == 0) {
+      K_.topLeftCorner(mB, r) = B;
+    } else {
+      for (int i = 0; i < mB; ++i) {
+        rowv_.head(r) = B.row(i).transpose();
+        applyQt(Nt_.data(), ldN, r, rho, tauN_.data(), rowv_.data());
+        K_.row(i).head(kdim) = rowv_.segment(rho, kdim).transpose();
+      }
+    }
+    if (hasLinear) {
+      rowv_.head(r) = cLin_.head(r);
+      applyQt(Nt_.data(), ldN, r, rho, tauN_.data(), rowv_.data());
+      h_.head(kdim) = rowv_.segment(rho, kdim);
+    }
+    // Rows in decreasing norm: Householder QR with column pivoting is then accurate for rows of
+    // very different scales (row-wise stability, Powell–Reid / Cox–Higham).
+    if (mB > 1 && kdim > 0) {
+      for (int i = 0; i < mB; ++i) {
+        rowOrder_[i] = i;
+        rowNorm_[i] = K_.row(i).head(kdim).squaredNorm();
+      }
+      std::sort(rowOrder_.begin(), rowOrder_.begin() + mB,
+                [&](int a, int b) { return rowNorm_[a] > rowNorm_[b]; });
+      for (int i = 0; i < mB; ++i) {
+        Ksort_.row(i).head(kdim) = K_.row(rowOrder_[i]).head(kdim);
+        rowNorm_[i] = e_[rowOrder_[i]];
+      }
+      K_.topLeftCorner(mB, kdim) = Ksort_.topLeftCorner(mB, kdim);
+      e_.head(mB) = rowNorm_.head(mB);
+    }
+    const bool ray = minNormLsq(mB, kdim, hasLinear, options.dualTol * linScale);
+    if (ray && anyPending) {
+      for (int i = 0; i < rho; ++i)
+        if (pending_[i]) state_[Seff_[i]] = 0;
+      continue;
+    }
+    if (rho == 0) {
+      p_.head(r) = q_.head(r);
+    } else {
+      p_.head(rho).setZero();
+      p_.segment(rho, kdim) = q_.head(kdim);
+      applyQ(Nt_.data(), ldN, r, rho, tauN_.data(), p_.data());
+    }
+    if (!ray) p_.head(r) += p0_.head(r);
+
+    // Ratio test over the rows that are not in a working set.
+    double alpha = ray ? kInf : 1.0;
+    int block = -1;
+    signed char side = 0;
+    const double pNorm = p_.head(r).cwiseAbs().maxCoeff();
+    if (iEnd > 0 && pNorm > 0.0) {
+      px_.noalias() = Zr * p_.head(r);
+      const double pxNorm = px_.norm();
+      sAll_.head(iEnd).noalias() = Ci.topRows(iEnd) * px_;
+      for (int j = 0; j < iEnd; ++j) {
+        if (state_[j] != 0 || (czStamp_[j] == stamp_ && czNorm_[j] == 0.0)) continue;
+        const double s = sAll_[j];
+        if (std::abs(s) <= 1e-13 * ciNorm_[j] * pxNorm) continue;
+        const double val = cv_[j] + vz_[j];
+        if (s > 0.0 && hi_[j] < kInf) {
+          const double a = std::max(0.0, hi_[j] - val) / s;
+          if (a < alpha) {
+            alpha = a;
+            block = j;
+            side = 1;
+          }
+        } else if (s < 0.0 && lo_[j] > -kInf) {
+          const double a = std::max(0.0, val - lo_[j]) / (-s);
+          if (a < alpha) {
+            alpha = a;
+            block = j;
+            side = -1;
+          }
+        }
+      }
+    }
+    if (ray && block < 0) {
+      status = SolveStatus::kUnbounded;
+      ++it;
+      break;
+    }
+    if (alpha > 0.0) {
+      z_.head(r) += alpha * p_.head(r);
+      if (iEnd > 0 && pNorm > 0.0) vz_.head(iEnd) += alpha * sAll_.head(iEnd);
+    }
+    if (block >= 0) {
+      if (ensure(block)) state_[block] = side;
+      if (anyPending)
+        for (int i = 0; i < rho; ++i) {
+          if (!pending_[i]) continue;
+          const int j = Seff_[i];
+          const double bnd = state_[j] > 0 ? hi_[j] : lo_[j];
+          if (std::abs(bnd - (cv_[j] + vz_[j])) > rowTol(j, bnd)) state_[j] = 0;
+        }
+      continue;
+    }
+
+    // Full step: z minimises the level on its working set. Check the multipliers.
+    e_.head(mB).noalias() = B * z_.head(r);
+    e_.head(mB) -= d_.head(mB);
+    grad_.head(r).noalias() = B.transpose() * e_.head(mB);
+    if (hasLinear) grad_.head(r) += cLin_.head(r);
+    tmp_.head(r).noalias() = B.transpose() * d_.head(mB);
+    // Relative to the gradient where we are, with a floor at rounding level of the gradient's
+    // terms (a consistent level has a vanishing gradient at its optimum).
+    const double tolD = options.dualTol * std::max(grad_.head(r).cwiseAbs().maxCoeff(), linScale) +
+                        1e-14 * tmp_.head(r).cwiseAbs().maxCoeff();
+    for (int i = 0; i < r; ++i) tmp_[i] = grad_[i];
+    applyQt(Nt_.data(), ldN, r, rho, tauN_.data(), tmp_.data());
+    solveUpper(Nt_.data(), ldN, rho, tmp_.data());
+    int worst = -1;
+    double worstViol = tolD;
+    for (int i = 0; i < rho; ++i) {
+      const int j = Seff_[i];
+      const double lamHat = tmp_[i];
+      lambda_[j] = lamHat / czNorm_[j];
+      const double viol = state_[j] < 0 ? -lamHat : lamHat;
+      if (viol > worstViol) {
+        worstViol = viol;
+        worst = j;
+      }
+    }
+    for (int a = 0; a < nV; ++a) {
+      const int j = V_[a];
+      const double bnd = state_[j] > 0 ? ui[j] : li[j];
+      const double w = cv_[j] + vz_[j] - bnd;
+      lambda_[j] = -wi[j] * w;
+      // A soft row's multiplier is its violation: its sign is judged in the row's own units
+      // (scale-invariant), its size against the others in gradient units.
+      const double wrong = state_[j] > 0 ? -w : w;
+      if (wrong > rowTol(j, bnd)) {
+        const double viol = std::max(wi[j] * wrong * czNorm_[j], worstViol * (1.0 + 1e-12));
+        if (worst < 0 || viol > worstViol) {
+          worstViol = viol;
+          worst = j;
+        }
+      }
+    }
+    if (worst < 0) {
+      status = SolveStatus::kOptimal;
+      ++it;
+      break;
+    }
+    if (worst >= iMid) {
+      // A soft row leaves at the side of its interval where it now is (normally inside).
+      const double val = cv_[worst] + vz_[worst];
+      const signed char was = state_[worst];
+      state_[worst] = 0;
+      if (was > 0 && val < li[worst]) state_[worst] = -1;
+      if (was < 0 && val > ui[worst]) state_[worst] = 1;
+    } else {
+      state_[worst] = 0;
+    }
+    lambda_[worst] = 0.0;
+  }
+  // Rows not in a working set carry no multiplier.
+  for (int j = 0; j < iEnd; ++j)
+    if (state_[j] == 0) lambda_[j] = 0.0;
+
+  rep.iterations = it;
+  int active = 0;
+  for (int j = 0; j < iEnd; ++j) active += state_[j] != 0;
+  rep.activeConstraints = active;
+
+  x_.noalias() += Zr * z_.head(r);
+  // This level's rows become hard for the levels below, relaxed by their optimal violation.
+  for (int j = iMid; j < iEnd; ++j) {
+    const double c = Ci.row(j).dot(x_);
+    const double w = c - std::clamp(c, li[j], ui[j]);
+    lo_[j] = li[j] + w;
+    hi_[j] = ui[j] + w;
+  }
+  if (!minNorm) {
+    std::copy(state_.begin(), state_.begin() + iEnd, warm_.begin() + wOff);
+    warmValid_[k] = 1;
+  }
+  return status;
+}
+
+// Shrinks the nullspace basis by this level's equality rows: Z ← Z Q₂ with (A_k Z)ᵀ Π = Q R.
+void Cascade::eliminate(int k, LevelReport& rep) {
+  const int e0 = eqBegin[k];
+  const int m = eqBegin[k + 1] - e0;
+  const int r = r_;
+  if ((m == 0 && k != linearLevel) || r == 0) return;
+  const int ldN = static_cast<int>(Nt_.rows());
+  auto Zr = Z_.middleCols(zOff_, r);
+  int cols = 0;
+  for (int i = 0; i < m; ++i) {
+    if (aeNorm_[e0 + i] == 0.0) continue;
+    Nt_.col(cols).head(r).noalias() = Zr.transpose() * Ae.row(e0 + i).transpose();
+    Nt_.col(cols).head(r) /= aeNorm_[e0 + i];
+    ++cols;
+  }
+  // A linear term is part of the level's value too: the optimal set keeps cᵀx (c ⟂ the rows).
+  if (k == linearLevel) {
+    const double cn = linear.norm();
+    if (cn > 0.0) {
+      Nt_.col(cols).head(r).noalias() = Zr.transpose() * linear;
+      Nt_.col(cols).head(r) /= cn;
+      ++cols;
+    }
+  }
+  const int rho = cols > 0 ? pivotedQr(Nt_.data(), ldN, r, cols, 0.0, options.rankTol,
+                                       permN_.data(), tauN_.data(), norm2_.data())
+                           : 0;
+  for (int j = 0; j < rho; ++j) {
+    const int len = r - j;
+    tmp_[0] = 1.0;
+    for (int i = 1; i < len; ++i) tmp_[i] = Nt_(j + i, j);
+    auto blk = Zr.middleCols(j, len);
+    tmp2_.head(n_).noalias() = blk * tmp_.head(len);
+    blk.noalias() -= tauN_[j] * tmp2_.head(n_) * tmp_.head(len).transpose();
+  }
+  zOff_ += rho;
+  r_ -= rho;
+  rep.rank = rho;
+}
+
+}  // namespace mocca::qp::detail

@@ -1,0 +1,76 @@
+#pragma once
+// The engine shared by HqpSolver and QpSolver (internal to mocca_qp): a cascade of least-squares
+// levels solved by nullspace elimination and a primal active-set method. The caller stages the
+// rows in the public buffers (sized at construction), then calls run(). See docs/qp.md.
+
+#include <Eigen/Core>
+#include <vector>
+
+#include "mocca/qp/hqp_solver.hpp"
+
+namespace mocca::qp::detail {
+
+class Cascade {
+ public:
+  Cascade(int n, int maxLevels, int maxEqRows, int maxIneqRows, const HqpOptions& options);
+
+  // ---- staging (filled by the caller before run()) ----
+  int numLevels = 0;
+  Eigen::MatrixXd Ae;          ///< maxEq × n equality rows, all levels stacked
+  Eigen::VectorXd be;          ///< targets
+  Eigen::VectorXd sqrtWe;      ///< square roots of the weights
+  Eigen::MatrixXd Ci;          ///< maxIneq × n inequality rows, all levels stacked
+  Eigen::VectorXd li, ui;      ///< bounds (±inf allowed)
+  Eigen::VectorXd wi;          ///< weights of the violations
+  std::vector<int> eqBegin;    ///< level k owns equality rows [eqBegin[k], eqBegin[k+1])
+  std::vector<int> ineqBegin;  ///< level k owns inequality rows [ineqBegin[k], ineqBegin[k+1])
+  Eigen::VectorXd linear;      ///< n: linear objective term cᵀx of level linearLevel
+  int linearLevel = -1;        ///< −1: no linear term anywhere
+  /// Stage whose active set and multipliers go to the result; −1: the last stage that optimised.
+  int multiplierStage = -1;
+  HqpOptions options;
+
+  /// Solves the staged cascade into `result` (x, levels, minimalNorm, active, lambda, iterations,
+  /// status). `result` must have been sized by prepareResult().
+  void run(HqpResult& result);
+  void prepareResult(HqpResult& result) const;
+  void resetWarm();
+
+  int n() const { return n_; }
+  int maxLevels() const { return maxLevels_; }
+  int maxEqRows() const { return maxEq_; }
+  int maxIneqRows() const { return maxIneq_; }
+
+ private:
+  SolveStatus solveStage(int k, bool minNormStage, LevelReport& report, HqpResult& result);
+  bool minNormLsq(int mB, int kdim, bool hasLinear, double rayTol);
+  void eliminate(int k, LevelReport& report);
+
+  int n_, maxLevels_, maxEq_, maxIneq_, maxB_;
+  // Nullspace basis: columns [zOff_, zOff_ + r_) of Z_ (orthonormal, n × r).
+  Eigen::MatrixXd Z_;
+  int zOff_ = 0, r_ = 0;
+  Eigen::VectorXd x_;
+  // Inequality rows, projected.
+  Eigen::MatrixXd CZt_;  // column j: (C_j Z)ᵀ, valid when czStamp_[j] == stamp_
+  std::vector<int> czStamp_;
+  int stamp_ = 0;
+  Eigen::VectorXd px_;
+  Eigen::VectorXd czNorm_, ciNorm_, aeNorm_, cv_, vz_, sAll_, lo_, hi_, lambda_;
+  std::vector<signed char> state_;
+  std::vector<signed char> warm_;  // (maxLevels+1) × maxIneq
+  std::vector<char> warmValid_;
+  std::vector<int> sigEq_, sigIneq_;
+  int sigLevels_ = -1, sigLinear_ = -2;
+  // Active-set iteration workspace.
+  Eigen::MatrixXd Nt_, B_, K_, Ksort_;
+  Eigen::VectorXd rowv_;
+  Eigen::VectorXd rowNorm_;
+  std::vector<int> rowOrder_;
+  Eigen::VectorXd d_, tauN_, tauK_, tauZ_, norm2_, e_, h_, ht_, q_, z_, p_, p0_, tmp_, tmp2_, grad_,
+      cLin_, delta_;
+  std::vector<int> permN_, permK_, S_, V_, Seff_;
+  std::vector<char> pending_;
+};
+
+}  // namespace mocca::qp::detail

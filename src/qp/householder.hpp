@@ -1,0 +1,187 @@
+#pragma once
+// Householder kernels on column-major blocks of preallocated storage (internal to mocca_qp).
+// Eigen's own decompositions resize their buffers to each problem's size (a heap allocation),
+// so the solver factorises in place in its own workspace with these few routines. A reflector is
+// H = I − τ v vᵀ with v = [1; tail]; the tail is stored where the zeroed entries were.
+
+#include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
+
+namespace mocca::qp::detail {
+
+/// Turns x[0..len) into a reflector: on return x[0] = β (H x = β e₀), x[1..len) the tail of v.
+/// Returns τ (0 when x is already a multiple of e₀: H = I).
+inline double makeReflector(double* x, int len) {
+  const double tail2 =
+      len > 1 ? Eigen::Map<const Eigen::VectorXd>(x + 1, len - 1).squaredNorm() : 0.0;
+  if (tail2 == 0.0) return 0.0;
+  const double alpha = x[0];
+  const double beta = -std::copysign(std::sqrt(alpha * alpha + tail2), alpha);
+  Eigen::Map<Eigen::VectorXd>(x + 1, len - 1) *= 1.0 / (alpha - beta);
+  x[0] = beta;
+  return (beta - alpha) / beta;
+}
+
+/// y ← H y for a reflector with tail v[1..len) (v[0] is implicit 1), y contiguous.
+inline void applyReflector(const double* v, double tau, double* y, int len) {
+  if (tau == 0.0) return;
+  Eigen::Map<const Eigen::VectorXd> vt(v + 1, len - 1);
+  Eigen::Map<Eigen::VectorXd> yt(y + 1, len - 1);
+  const double s = tau * (y[0] + vt.dot(yt));
+  y[0] -= s;
+  yt -= s * vt;
+}
+
+/// Householder QR with column pivoting of the m×n block W (leading dimension ld): W Π = Q R.
+/// Stops when the largest remaining column norm is ≤ max(absTol, relTol·(largest initial norm)),
+/// and returns that numerical rank ρ. perm[i] is the original column now at position i; tau[i]
+/// and the sub-diagonal of column i hold reflector i; R is the upper trapezoid of rows 0..ρ−1.
+/// norm2 is scratch of length 2n.
+inline int pivotedQr(double* W, int ld, int m, int n, double relTol, double absTol, int* perm,
+                     double* tau, double* norm2) {
+  for (int j = 0; j < n; ++j) perm[j] = j;
+  const int steps = std::min(m, n);
+  // Column norms are downdated after each reflector and recomputed when cancellation makes the
+  // downdate inaccurate (as LAPACK's xLAQP2). norm2[n + c] keeps the norm at the last recompute.
+  double* ref = norm2 + n;
+  double first = 0.0;
+  for (int c = 0; c < n; ++c) {
+    const double s =
+        Eigen::Map<const Eigen::VectorXd>(W + static_cast<long>(c) * ld, m).squaredNorm();
+    norm2[c] = ref[c] = s;
+    first = std::max(first, s);
+  }
+  first = std::sqrt(first);
+  for (int j = 0; j < steps; ++j) {
+    int best = j;
+    for (int c = j + 1; c < n; ++c)
+      if (norm2[c] > norm2[best]) best = c;
+    const double norm = std::sqrt(std::max(norm2[best], 0.0));
+    if (norm <= std::max(absTol, relTol * first) || norm == 0.0) {
+      // Confirm with exact norms before declaring the rank.
+      double exact = 0.0;
+      for (int c = j; c < n; ++c) {
+        const double s = Eigen::Map<const Eigen::VectorXd>(W + static_cast<long>(c) * ld + j, m - j)
+                             .squaredNorm();
+        norm2[c] = ref[c] = s;
+        if (s > exact) {
+          exact = s;
+          best = c;
+        }
+      }
+      if (std::sqrt(exact) <= std::max(absTol, relTol * first) || exact == 0.0) return j;
+    }
+    if (best != j) {
+      std::swap_ranges(W + static_cast<long>(j) * ld, W + static_cast<long>(j) * ld + m,
+                       W + static_cast<long>(best) * ld);
+      std::swap(perm[j], perm[best]);
+      std::swap(norm2[j], norm2[best]);
+      std::swap(ref[j], ref[best]);
+    }
+    double* cj = W + static_cast<long>(j) * ld + j;
+    tau[j] = makeReflector(cj, m - j);
+    for (int c = j + 1; c < n; ++c) {
+      double* col = W + static_cast<long>(c) * ld;
+      applyReflector(cj, tau[j], col + j, m - j);
+      norm2[c] -= col[j] * col[j];
+      if (norm2[c] <= 1e-8 * ref[c]) {
+        const double s =
+            m > j + 1 ? Eigen::Map<const Eigen::VectorXd>(col + j + 1, m - j - 1).squaredNorm()
+                      : 0.0;
+        norm2[c] = ref[c] = s;
+      }
+    }
+  }
+  return steps;
+}
+
+/// y ← Qᵀ y for the first k reflectors of a factorised block (y has length m).
+inline void applyQt(const double* W, int ld, int m, int k, const double* tau, double* y) {
+  for (int j = 0; j < k; ++j)
+    applyReflector(W + static_cast<long>(j) * ld + j, tau[j], y + j, m - j);
+}
+
+/// y ← Q y for the first k reflectors of a factorised block (y has length m).
+inline void applyQ(const double* W, int ld, int m, int k, const double* tau, double* y) {
+  for (int j = k - 1; j >= 0; --j)
+    applyReflector(W + static_cast<long>(j) * ld + j, tau[j], y + j, m - j);
+}
+
+/// Solves R x = y in place (R upper triangular ρ×ρ, leading dimension ld).
+inline void solveUpper(const double* R, int ld, int rho, double* y) {
+  for (int i = rho - 1; i >= 0; --i) {
+    double s = y[i];
+    for (int c = i + 1; c < rho; ++c) s -= R[i + static_cast<long>(c) * ld] * y[c];
+    y[i] = s / R[i + static_cast<long>(i) * ld];
+  }
+}
+
+/// Solves Rᵀ x = y in place (R upper triangular ρ×ρ, leading dimension ld).
+inline void solveUpperT(const double* R, int ld, int rho, double* y) {
+  for (int i = 0; i < rho; ++i) {
+    const double* col = R + static_cast<long>(i) * ld;
+    double s = y[i];
+    for (int r = 0; r < i; ++r) s -= col[r] * y[r];
+    y[i] = s / col[i];
+  }
+}
+
+/// Complete orthogonal decomposition, second half: right reflectors P_i (i = ρ−1 … 0) that zero the
+/// columns ρ..n−1 of the ρ×n upper trapezoid [R11 R12] in place, leaving [T 0] with T upper
+/// triangular: [R11 R12] = [T 0] Yᵀ, Y = P_{ρ−1}⋯P_0. The tail of P_i is stored in row i,
+/// columns ρ..n−1; its τ in tauZ[i]. tmp is scratch of length n.
+inline void rzFactor(double* W, int ld, int rho, int n, double* tauZ, double* tmp) {
+  const int tail = n - rho;
+  for (int i = rho - 1; i >= 0; --i) {
+    tmp[0] = W[i + static_cast<long>(i) * ld];
+    for (int c = 0; c < tail; ++c) tmp[1 + c] = W[i + static_cast<long>(rho + c) * ld];
+    const double t = makeReflector(tmp, tail + 1);
+    tauZ[i] = t;
+    W[i + static_cast<long>(i) * ld] = tmp[0];
+    for (int c = 0; c < tail; ++c) W[i + static_cast<long>(rho + c) * ld] = tmp[1 + c];
+    if (t == 0.0) continue;
+    for (int r = 0; r < i; ++r) {
+      double s = W[r + static_cast<long>(i) * ld];
+      for (int c = 0; c < tail; ++c) s += tmp[1 + c] * W[r + static_cast<long>(rho + c) * ld];
+      s *= t;
+      W[r + static_cast<long>(i) * ld] -= s;
+      for (int c = 0; c < tail; ++c) W[r + static_cast<long>(rho + c) * ld] -= s * tmp[1 + c];
+    }
+  }
+}
+
+/// Applies P_i (from rzFactor) to a vector y of length n: components i and ρ..n−1.
+inline void applyRzReflector(const double* W, int ld, int rho, int n, double tau, int i,
+                             double* y) {
+  if (tau == 0.0) return;
+  double s = y[i];
+  for (int c = rho; c < n; ++c) s += W[i + static_cast<long>(c) * ld] * y[c];
+  s *= tau;
+  y[i] -= s;
+  for (int c = rho; c < n; ++c) y[c] -= s * W[i + static_cast<long>(c) * ld];
+}
+
+/// Least-norm least-squares solution of min ‖K s − rhs‖ for the m×k block K (destroyed), with
+/// numerical rank decided at relTol·(largest column norm). rhs (length m) is destroyed; sol gets
+/// k entries. Scratch: perm, tau, tauZ, tmp of length ≥ max(m, k) + 1, norm2 of 2k. Returns the
+/// rank.
+inline int minNormSolve(double* K, int ld, int m, int k, double relTol, double* rhs, double* sol,
+                        int* perm, double* tau, double* tauZ, double* norm2, double* tmp) {
+  if (k == 0) return 0;
+  if (m == 0)
+    for (int i = 0; i < k; ++i) perm[i] = i;
+  const int rho = m > 0 ? pivotedQr(K, ld, m, k, relTol, 0.0, perm, tau, norm2) : 0;
+  applyQt(K, ld, m, rho, tau, rhs);
+  const bool trapezoid = rho < k && rho > 0;
+  if (trapezoid) rzFactor(K, ld, rho, k, tauZ, tmp);
+  for (int i = 0; i < rho; ++i) tmp[i] = rhs[i];
+  solveUpper(K, ld, rho, tmp);
+  for (int i = rho; i < k; ++i) tmp[i] = 0.0;
+  if (trapezoid)
+    for (int i = 0; i < rho; ++i) applyRzReflector(K, ld, rho, k, tauZ[i], i, tmp);
+  for (int i = 0; i < k; ++i) sol[perm[i]] = tmp[i];
+  return rho;
+}
+
+}  // namespace mocca::qp::detail
