@@ -1,0 +1,22 @@
+# A forward jump of 0.3 m with both feet: 1.5 s of double support, 0.3 s of flight, landing and
+# coming to rest. Mocca humanoid.
+robot: ../robots/humanoid.yaml
+duration_s: 4.0
+effectors:
+  - name: left_foot
+    type: surface
+    half_extents_m: [0.11, 0.06]
+    friction: 0.7
+    contacts:
+      - {start_s: 0, end_s: 1.5, position_m: [0, 0.1, 0]}
+      - {start_s: 1.8, end_s: 4, position_m: [0.3, 0.1, 0]}
+  - name: right_foot
+    type: surface
+    half_extents_m: [0.11, 0.06]
+    friction: 0.7
+    contacts:
+      - {start_s: 0, end_s: 1.5, position_m: [0, -0.1, 0]}
+      - {start_s: 1.8, end_s: 4, position_m: [0.3, -0.1, 0]}
+planner:
+  knot_dt_s: 0.05
+  weights: {force_rate: 1.0e-3}
