@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cstdio>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "commands.hpp"
 #include "mocca/io/json.hpp"
@@ -144,6 +145,34 @@ void registerSim(CLI::App& app, Action& selected) {
   sim->add_option("--out", out, "run directory (metrics.json, log.csv, plots)")->required();
   sim->add_flag("--video", video, "also render video.mp4 offscreen");
   sim->callback([&selected] { selected = [] { return runSim(file, out, video); }; });
+}
+
+void registerPushSweep(CLI::App& app, Action& selected) {
+  auto* sw = app.add_subcommand(
+      "push-sweep", "Bisect the largest push survived per direction, vs the capture-point bound");
+  static std::string file, out, bodies = "base";
+  static int directions = 8, bisections = 6;
+  sw->add_option("SCENARIO", file, "scenario YAML with one push (its duration is used)")
+      ->required();
+  sw->add_option("--out", out, "output directory (sweep.csv, sweep.png, metrics.json)")->required();
+  sw->add_option("--directions", directions, "number of horizontal directions");
+  sw->add_option("--bisections", bisections, "bisection steps per direction");
+  sw->add_option("--bodies", bodies, "comma-separated bodies to push ('base' = floating base)");
+  sw->callback([&selected] {
+    selected = [] {
+      const auto spec = scenario::loadScenario(file);
+      scenario::SweepOptions o;
+      o.out_dir = out;
+      o.directions = directions;
+      o.bisections = bisections;
+      o.bodies.clear();
+      std::stringstream ss(bodies);
+      for (std::string b; std::getline(ss, b, ',');) o.bodies.push_back(b);
+      const auto m = scenario::pushSweep(spec, o);
+      std::printf("%s\n", io::encodeNonFinite(m).dump(2).c_str());
+      return m["success"].get<bool>() ? 0 : 1;
+    };
+  });
 }
 
 void registerBenchModel(CLI::App& bench, Action& selected) {

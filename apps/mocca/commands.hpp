@@ -10,10 +10,12 @@ namespace mocca::cli {
 
 using Action = std::function<int()>;
 
-void registerModel(CLI::App& app, Action& selected);         // mocca model info ROBOT.yaml
-void registerSim(CLI::App& app, Action& selected);           // mocca sim SCENARIO.yaml --out DIR
-void registerQp(CLI::App& app, Action& selected);            // mocca qp solve FILE
-void registerPlan(CLI::App& app, Action& selected);          // mocca plan PLAN.yaml --out DIR
+void registerModel(CLI::App& app, Action& selected);  // mocca model info ROBOT.yaml
+void registerSim(CLI::App& app, Action& selected);    // mocca sim SCENARIO.yaml --out DIR
+void registerPushSweep(CLI::App& app,
+                       Action& selected);            // mocca push-sweep SCENARIO.yaml --out DIR
+void registerQp(CLI::App& app, Action& selected);    // mocca qp solve FILE
+void registerPlan(CLI::App& app, Action& selected);  // mocca plan PLAN.yaml --out DIR
 void registerBenchPlan(CLI::App& bench, Action& selected);   // mocca bench plan
 void registerBenchHqp(CLI::App& bench, Action& selected);    // mocca bench hqp
 void registerBenchModel(CLI::App& bench, Action& selected);  // mocca bench model

@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
   mocca::cli::Action selected;
   mocca::cli::registerModel(app, selected);
   mocca::cli::registerSim(app, selected);
+  mocca::cli::registerPushSweep(app, selected);
   mocca::cli::registerQp(app, selected);
   mocca::cli::registerPlan(app, selected);
   CLI::App* bench = app.add_subcommand("bench", "Benchmarks that print JSON timings");

@@ -1,17 +1,21 @@
 #include "mocca/scenario/scenario.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <numbers>
 
 #include "mocca/common/error.hpp"
 #include "mocca/common/yaml.hpp"
+#include "mocca/feedback/momentum_feedback.hpp"
 #include "mocca/io/csv.hpp"
 #include "mocca/io/json.hpp"
 #include "mocca/io/plot.hpp"
 #include "mocca/io/video.hpp"
 #include "mocca/robot/robot_data.hpp"
 #include "mocca/scenario/joint_pd.hpp"
+#include "mocca/wbc/controller.hpp"
 
 namespace mocca::scenario {
 
@@ -111,8 +115,8 @@ sim::WorldSpec readWorld(const YamlNode& w) {
 
 ScenarioSpec loadScenario(const fs::path& file) {
   const auto root = YamlNode::loadFile(file);
-  root.allowOnly(
-      {"name", "robot", "duration_s", "world", "controller", "video", "fall_height_fraction"});
+  root.allowOnly({"name", "robot", "duration_s", "world", "controller", "video",
+                  "fall_height_fraction", "single_leg"});
   ScenarioSpec spec;
   spec.file = fs::absolute(file).lexically_normal();
   spec.name = root.required("name").asString();
@@ -127,28 +131,55 @@ ScenarioSpec loadScenario(const fs::path& file) {
   spec.duration_s = positive(root.required("duration_s"));
   if (const auto w = root.optional("world")) spec.world = readWorld(*w);
   const auto c = root.required("controller");
-  c.allowOnly({"type", "static_feedforward", "gains"});
+  c.allowOnly({"type", "static_feedforward", "gains", "description"});
   const auto type = c.required("type");
-  if (type.asString() != "joint_pd") {
-    type.fail("unknown controller type '" + type.asString() + "' (available: joint_pd)");
-  }
-  if (const auto ff = c.optional("static_feedforward")) {
-    spec.controller.static_feedforward = ff->asBool();
-  }
-  for (const auto& g : c.required("gains").elements()) {
-    g.allowOnly({"joints", "kp", "kd"});
-    GainRule rule;
-    const auto pattern = g.required("joints");
-    rule.pattern = pattern.asString();
-    try {
-      (void)std::regex(rule.pattern);
-    } catch (const std::regex_error&) {
-      pattern.fail("not a valid regular expression: '" + rule.pattern + "'");
+  spec.controller_type = type.asString();
+  if (spec.controller_type == "wbc") {
+    const auto d = c.required("description");
+    spec.wbc_description = d.asString();
+    if (spec.wbc_description.is_relative()) {
+      spec.wbc_description = spec.file.parent_path() / spec.wbc_description;
     }
-    rule.kp = g.required("kp").asDouble();
-    rule.kd = g.required("kd").asDouble();
-    if (rule.kp < 0 || rule.kd < 0) g.fail("gains must be non-negative");
-    spec.controller.gains.push_back(rule);
+    spec.wbc_description = spec.wbc_description.lexically_normal();
+    if (!fs::is_regular_file(spec.wbc_description, ec)) {
+      d.fail("controller description not found: " + spec.wbc_description.string());
+    }
+  } else if (spec.controller_type == "joint_pd") {
+    if (const auto ff = c.optional("static_feedforward")) {
+      spec.controller.static_feedforward = ff->asBool();
+    }
+    for (const auto& g : c.required("gains").elements()) {
+      g.allowOnly({"joints", "kp", "kd"});
+      GainRule rule;
+      const auto pattern = g.required("joints");
+      rule.pattern = pattern.asString();
+      try {
+        (void)std::regex(rule.pattern);
+      } catch (const std::regex_error&) {
+        pattern.fail("not a valid regular expression: '" + rule.pattern + "'");
+      }
+      rule.kp = g.required("kp").asDouble();
+      rule.kd = g.required("kd").asDouble();
+      if (rule.kp < 0 || rule.kd < 0) g.fail("gains must be non-negative");
+      spec.controller.gains.push_back(rule);
+    }
+  } else {
+    type.fail("unknown controller type '" + spec.controller_type + "' (available: joint_pd, wbc)");
+  }
+  if (const auto sl = root.optional("single_leg")) {
+    sl->allowOnly({"support", "shift_start_s", "shift_duration_s", "unload_duration_s",
+                   "lift_height_m", "lift_duration_s", "swing_amplitude_m", "swing_frequency_hz"});
+    SingleLegSpec leg;
+    leg.support = sl->required("support").asString();
+    if (const auto x = sl->optional("shift_start_s")) leg.shift_start_s = x->asDouble();
+    if (const auto x = sl->optional("shift_duration_s")) leg.shift_duration_s = positive(*x);
+    if (const auto x = sl->optional("unload_duration_s")) leg.unload_duration_s = positive(*x);
+    if (const auto x = sl->optional("lift_height_m")) leg.lift_height_m = x->asDouble();
+    if (const auto x = sl->optional("lift_duration_s")) leg.lift_duration_s = positive(*x);
+    if (const auto x = sl->optional("swing_amplitude_m")) leg.swing_amplitude_m = x->asDouble();
+    if (const auto x = sl->optional("swing_frequency_hz")) leg.swing_frequency_hz = positive(*x);
+    if (spec.controller_type != "wbc") sl->fail("single_leg needs controller type wbc");
+    spec.single_leg = leg;
   }
   if (const auto v = root.optional("video")) {
     v->allowOnly({"fps", "width", "height", "distance_m", "azimuth_rad", "elevation_rad"});
@@ -168,10 +199,145 @@ ScenarioSpec loadScenario(const fs::path& file) {
   return spec;
 }
 
+namespace {
+
+double smooth(double x) {
+  x = std::clamp(x, 0.0, 1.0);
+  return x * x * (3.0 - 2.0 * x);
+}
+double smoothRate(double x) { return (x <= 0.0 || x >= 1.0) ? 0.0 : 6.0 * x * (1.0 - x); }
+double smoothAcc(double x) { return (x <= 0.0 || x >= 1.0) ? 0.0 : 6.0 - 12.0 * x; }
+
+double median(std::vector<double> v) {
+  if (v.empty()) return std::nan("");
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+double percentile(std::vector<double> v, double p) {
+  if (v.empty()) return std::nan("");
+  std::sort(v.begin(), v.end());
+  return v[std::min(v.size() - 1, static_cast<std::size_t>(p * v.size()))];
+}
+
+// The whole-body controller, its momentum feedback and the references a scenario gives it.
+struct WbcRunner {
+  WbcRunner(const robot::RobotModel& model, const ScenarioSpec& spec, const robot::RobotData& d0)
+      : model(model),
+        spec(spec),
+        desc(wbc::loadControllerDescription(spec.wbc_description, model)),
+        controller(model, desc, spec.world.control_dt),
+        pd(model.totalMass(), desc.kp_com, desc.kd_com, desc.kd_kappa),
+        refs(controller.makeReferences()) {
+    com0 = d0.com();
+    refs.R_base = d0.rotation(model.baseFrame());
+    if (spec.single_leg) {
+      support = controller.contactIndex(spec.single_leg->support);
+      if (support < 0) {
+        throw InputError(spec.file.string(), "single_leg.support",
+                         "'" + spec.single_leg->support + "' is not a contact of controller '" +
+                             desc.name + "'");
+      }
+      swing = support == 0 ? 1 : 0;
+      const int f = controller.contacts()[support].frame;
+      com_target = d0.position(f);
+      com_target.z() = com0.z();
+      swing_p0 = d0.position(controller.contacts()[swing].frame);
+      swing_R0 = d0.rotation(controller.contacts()[swing].frame);
+    }
+  }
+
+  // CoM reference r, ṙ, r̈ at time t.
+  void comReference(double t, Eigen::Vector3d* r, Eigen::Vector3d* rd, Eigen::Vector3d* rdd) const {
+    *r = com0;
+    rd->setZero();
+    rdd->setZero();
+    if (!spec.single_leg) return;
+    const auto& leg = *spec.single_leg;
+    const double x = (t - leg.shift_start_s) / leg.shift_duration_s;
+    const Eigen::Vector3d delta = com_target - com0;
+    *r = com0 + smooth(x) * delta;
+    *rd = smoothRate(x) / leg.shift_duration_s * delta;
+    *rdd = smoothAcc(x) / (leg.shift_duration_s * leg.shift_duration_s) * delta;
+  }
+
+  void scheduleContacts(double t, const sim::World& world) {
+    for (std::size_t c = 0; c < refs.contacts.size(); ++c) {
+      auto& cr = refs.contacts[c];
+      world.surfaceMotion(world.foot(static_cast<int>(c)).p_WS, &cr.X_surface, &cr.V_surface,
+                          &cr.A_surface);
+    }
+    if (!spec.single_leg) return;
+    const auto& leg = *spec.single_leg;
+    auto& cr = refs.contacts[swing];
+    const double unload_start = leg.shift_start_s + leg.shift_duration_s;
+    const double lift_start = unload_start + leg.unload_duration_s;
+    const double weight = model.totalMass() * 9.81;
+    if (t < unload_start) {
+      cr.active = true;
+      cr.max_normal_force = 1e9;
+      return;
+    }
+    if (t < lift_start) {
+      cr.active = true;
+      cr.max_normal_force = weight * (1.0 - (t - unload_start) / leg.unload_duration_s);
+      return;
+    }
+    cr.active = false;
+    cr.has_swing = true;
+    cr.R_swing = swing_R0;
+    const double xl = (t - lift_start) / leg.lift_duration_s;
+    Eigen::Vector3d p = swing_p0, v = Eigen::Vector3d::Zero(), a = Eigen::Vector3d::Zero();
+    p.z() += leg.lift_height_m * smooth(xl);
+    v.z() = leg.lift_height_m * smoothRate(xl) / leg.lift_duration_s;
+    a.z() = leg.lift_height_m * smoothAcc(xl) / (leg.lift_duration_s * leg.lift_duration_s);
+    const double ts = t - lift_start - leg.lift_duration_s;
+    if (ts > 0.0) {
+      // x = A sin²(π f τ): starts and turns with zero velocity.
+      const double w = std::numbers::pi * leg.swing_frequency_hz;
+      const double A = leg.swing_amplitude_m;
+      p.x() += A * std::sin(w * ts) * std::sin(w * ts);
+      v.x() = A * w * std::sin(2 * w * ts);
+      a.x() = 2 * A * w * w * std::cos(2 * w * ts);
+    }
+    cr.p_swing = p;
+    cr.V_swing.head<3>() = v;
+    cr.A_swing.head<3>() = a;
+    swing_error = (world.foot(swing).p_WS - p).norm();
+  }
+
+  Eigen::VectorXd operator()(double t, const sim::World& world, const robot::RobotData& d) {
+    scheduleContacts(t, world);
+    feedback::CentroidalState x;
+    x.r = d.com();
+    x.l = d.centroidalMomentum().head<3>();
+    x.kappa = d.centroidalMomentum().tail<3>();
+    feedback::CentroidalReference ref;
+    Eigen::Vector3d rd, rdd;
+    comReference(t, &ref.state.r, &rd, &rdd);
+    ref.state.l = model.totalMass() * rd;
+    ref.rate.head<3>() = model.totalMass() * rdd;
+    refs.momentum_rate = pd.desiredRate(t, x, ref);
+    com_ref = ref.state.r;
+    return controller.update(world.q(), world.v(), refs);
+  }
+
+  const robot::RobotModel& model;
+  const ScenarioSpec& spec;
+  wbc::ControllerDescription desc;
+  wbc::WholeBodyController controller;
+  feedback::MomentumPd pd;
+  wbc::References refs;
+  Eigen::Vector3d com0, com_target, com_ref, swing_p0;
+  Eigen::Matrix3d swing_R0;
+  int support = -1, swing = -1;
+  double swing_error = 0.0;
+};
+
+}  // namespace
+
 nlohmann::json runScenario(const ScenarioSpec& spec, const RunOptions& options) {
   const auto wall_start = std::chrono::steady_clock::now();
   const robot::RobotModel model = robot::RobotModel::fromYaml(spec.robot_file);
-  JointPdController controller(model, spec.controller, spec.file.string());
   // The world checks names against the model; its errors belong to this scenario file.
   std::unique_ptr<sim::World> world_ptr;
   try {
@@ -182,6 +348,15 @@ nlohmann::json runScenario(const ScenarioSpec& spec, const RunOptions& options) 
   }
   sim::World& world = *world_ptr;
   robot::RobotData data(model);
+  data.update(world.q(), world.v());
+
+  std::unique_ptr<JointPdController> joint_pd;
+  std::unique_ptr<WbcRunner> wbc;
+  if (spec.controller_type == "wbc") {
+    wbc = std::make_unique<WbcRunner>(model, spec, data);
+  } else {
+    joint_pd = std::make_unique<JointPdController>(model, spec.controller, spec.file.string());
+  }
 
   fs::create_directories(options.out_dir);
   const fs::path metrics_path = options.out_dir / "metrics.json";
@@ -192,6 +367,7 @@ nlohmann::json runScenario(const ScenarioSpec& spec, const RunOptions& options) 
   const auto& feet = model.feet();
   std::vector<std::string> cols = {"t_s"};
   for (const char* a : {"x", "y", "z"}) cols.push_back(std::string("com_") + a + "_m");
+  for (const char* a : {"x", "y", "z"}) cols.push_back(std::string("com_ref_") + a + "_m");
   for (const char* a : {"x", "y", "z"}) cols.push_back(std::string("l_") + a + "_ns");
   for (const char* a : {"x", "y", "z"}) cols.push_back(std::string("kappa_") + a + "_nms");
   cols.push_back("base_z_m");
@@ -205,7 +381,13 @@ nlohmann::json runScenario(const ScenarioSpec& spec, const RunOptions& options) 
   }
   for (const char* a : {"x", "y", "z"}) cols.push_back(std::string("push_") + a + "_n");
   for (const auto& j : model.actuatedJointNames()) cols.push_back("tau_" + j + "_nm");
+  for (const auto& j : model.actuatedJointNames()) cols.push_back("q_" + j + "_rad");
   cols.push_back("other_contacts");
+  cols.push_back("solve_time_us");
+  cols.push_back("controller_ok");
+  cols.push_back("hard_slack");
+  cols.push_back("swing_error_m");
+  cols.push_back("platform");
   const fs::path csv_path = options.out_dir / "log.csv";
   io::CsvWriter log(csv_path, cols);
 
@@ -225,17 +407,25 @@ nlohmann::json runScenario(const ScenarioSpec& spec, const RunOptions& options) 
     video_status = "written";
   }
 
-  data.update(world.q(), world.v());
   const Eigen::Vector3d com0 = data.com();
   const double base_z0 = world.q()[2];
   std::vector<Eigen::Vector3d> foot0;
-  for (std::size_t i = 0; i < feet.size(); ++i) foot0.push_back(world.foot(i).p_WS);
+  std::vector<Eigen::Matrix3d> footR0;
+  for (std::size_t i = 0; i < feet.size(); ++i) {
+    foot0.push_back(world.foot(i).p_WS);
+    footR0.push_back(world.foot(i).R_WS);
+  }
 
-  double max_com_dev = 0.0, max_tilt = 0.0, min_base_z = base_z0, max_slip = 0.0;
-  double max_torque_ratio = 0.0, recovery_time = 0.0;
+  double max_com_dev = 0.0, max_com_err = 0.0, max_tilt = 0.0, min_base_z = base_z0;
+  double max_slip = 0.0, max_foot_rot = 0.0, max_torque_ratio = 0.0, recovery_time = 0.0;
+  double max_hard_slack = 0.0, max_swing_err = 0.0, max_momentum_norm = 0.0;
+  int cop_violations = 0, friction_violations = 0, fallbacks = 0;
+  double max_cop_excess = 0.0, max_friction_ratio = 0.0;
+  std::vector<double> solve_times, tick_times;
   double last_push_end = 0.0;
-  for (const auto& p : spec.world.pushes)
+  for (const auto& p : spec.world.pushes) {
     last_push_end = std::max(last_push_end, p.start_s + p.duration_s);
+  }
   bool fell = false;
   double fall_time = std::nan("");  // "nan" in metrics.json when it did not fall
   int max_other = 0;
@@ -255,8 +445,27 @@ nlohmann::json runScenario(const ScenarioSpec& spec, const RunOptions& options) 
     const double tilt = std::acos(std::clamp(R(2, 2), -1.0, 1.0));
     max_tilt = std::max(max_tilt, tilt);
     min_base_z = std::min(min_base_z, world.q()[2]);
+    max_momentum_norm = std::max(max_momentum_norm, data.centroidalMomentum().norm());
+    // Measured contact quality of the feet that carry load.
     for (std::size_t i = 0; i < feet.size(); ++i) {
-      max_slip = std::max(max_slip, (world.foot(i).p_WS - foot0[i]).head<2>().norm());
+      const auto& fc = world.foot(i);
+      const auto& frame = model.frames()[feet[i]];
+      const bool loaded = fc.wrench[2] > 1.0;
+      if (!wbc || !wbc->spec.single_leg || static_cast<int>(i) != wbc->swing ||
+          wbc->refs.contacts[i].active) {
+        max_slip = std::max(max_slip, (fc.p_WS - foot0[i]).head<2>().norm());
+        max_foot_rot =
+            std::max(max_foot_rot, wbc::rotationLog(fc.R_WS * footR0[i].transpose()).norm());
+      }
+      if (!loaded) continue;
+      const Eigen::Vector2d cop = fc.cop();
+      const double excess = std::max(std::abs(cop.x()) - frame.half_extents.x(),
+                                     std::abs(cop.y()) - frame.half_extents.y());
+      max_cop_excess = std::max(max_cop_excess, excess);
+      if (excess > 1e-3) ++cop_violations;
+      const double ratio = fc.wrench.head<2>().norm() / fc.wrench[2];
+      max_friction_ratio = std::max(max_friction_ratio, ratio);
+      if (ratio > frame.friction) ++friction_violations;
     }
     max_other = std::max(max_other, world.otherContacts());
     if (!fell &&
@@ -265,13 +474,35 @@ nlohmann::json runScenario(const ScenarioSpec& spec, const RunOptions& options) 
       fall_time = t;
     }
 
-    tau = controller(world.q(), world.v());
+    Eigen::Vector3d com_ref = com0;
+    double solve_us = 0.0, hard_slack = 0.0, ok = 1.0;
+    if (wbc) {
+      const auto t0 = std::chrono::steady_clock::now();
+      tau = (*wbc)(t, world, data);
+      tick_times.push_back(
+          std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
+      const auto& rep = wbc->controller.report();
+      solve_us = rep.solve_us;
+      solve_times.push_back(solve_us);
+      hard_slack = rep.hard_slack;
+      max_hard_slack = std::max(max_hard_slack, hard_slack);
+      ok = rep.ok ? 1.0 : 0.0;
+      if (!rep.ok) ++fallbacks;
+      com_ref = wbc->com_ref;
+      max_com_err = std::max(max_com_err, (com - com_ref).norm());
+      if (wbc->spec.single_leg && !wbc->refs.contacts[wbc->swing].active) {
+        max_swing_err = std::max(max_swing_err, wbc->swing_error);
+      }
+    } else {
+      tau = (*joint_pd)(world.q(), world.v());
+    }
     for (int i = 0; i < model.na(); ++i) {
       max_torque_ratio = std::max(max_torque_ratio, std::abs(tau[i]) / model.torqueLimits()[i]);
     }
 
     log.add(t);
     log.add(com);
+    log.add(com_ref);
     log.add(data.centroidalMomentum());
     log.add(world.q()[2]);
     log.add(tilt);
@@ -281,7 +512,13 @@ nlohmann::json runScenario(const ScenarioSpec& spec, const RunOptions& options) 
     }
     log.add(world.pushForce());
     log.add(tau);
+    for (int i = 0; i < model.na(); ++i) log.add(world.q()[model.actuatedQposIndices()[i]]);
     log.add(static_cast<double>(world.otherContacts()));
+    log.add(solve_us);
+    log.add(ok);
+    log.add(hard_slack);
+    log.add(wbc ? wbc->swing_error : 0.0);
+    log.add(world.platformPosition());
     log.endRow();
     if (video) video->addFrameIfDue(world.mjData_());
     if (options.progress && k > 0 && k % progress_every == 0) {
@@ -293,40 +530,55 @@ nlohmann::json runScenario(const ScenarioSpec& spec, const RunOptions& options) 
 
   // Plots.
   const fs::path dir = options.out_dir;
-  io::plotCsvPanels(
-      csv_path, dir / "com_momentum.png",
-      {.title = spec.name + ": centre of mass and centroidal momentum",
-       .panels = {{.title = "CoM, horizontal", .y_columns = {"com_x_m", "com_y_m"}},
-                  {.title = "CoM height", .y_columns = {"com_z_m"}},
-                  {.title = "linear momentum", .y_columns = {"l_x_ns", "l_y_ns", "l_z_ns"}},
-                  {.title = "angular momentum about the CoM",
-                   .y_columns = {"kappa_x_nms", "kappa_y_nms", "kappa_z_nms"},
-                   .y_label = "[N·m·s]"}}});
-  std::vector<io::PlotPanel> wrench_panels;
-  for (int f : feet) {
-    const std::string n = model.frames()[f].name;
-    wrench_panels.push_back(
-        {.title = n + " force (sole frame)", .y_columns = {n + "_fx_n", n + "_fy_n", n + "_fz_n"}});
-    wrench_panels.push_back({.title = n + " centre of pressure (sole frame)",
-                             .y_columns = {n + "_cop_x_m", n + "_cop_y_m"}});
+  if (options.plots) {
+    io::plotCsvPanels(
+        csv_path, dir / "com_momentum.png",
+        {.title = spec.name + ": centre of mass and centroidal momentum",
+         .panels = {{.title = "CoM, horizontal (measured and reference)",
+                     .y_columns = {"com_x_m", "com_y_m", "com_ref_x_m", "com_ref_y_m"}},
+                    {.title = "CoM height", .y_columns = {"com_z_m", "com_ref_z_m"}},
+                    {.title = "linear momentum", .y_columns = {"l_x_ns", "l_y_ns", "l_z_ns"}},
+                    {.title = "angular momentum about the CoM",
+                     .y_columns = {"kappa_x_nms", "kappa_y_nms", "kappa_z_nms"},
+                     .y_label = "[N·m·s]"}}});
+    std::vector<io::PlotPanel> wrench_panels;
+    for (int f : feet) {
+      const std::string n = model.frames()[f].name;
+      wrench_panels.push_back({.title = n + " force (sole frame)",
+                               .y_columns = {n + "_fx_n", n + "_fy_n", n + "_fz_n"}});
+      wrench_panels.push_back({.title = n + " centre of pressure (sole frame)",
+                               .y_columns = {n + "_cop_x_m", n + "_cop_y_m"}});
+    }
+    wrench_panels.push_back({.title = "push", .y_columns = {"push_x_n", "push_y_n", "push_z_n"}});
+    io::plotCsvPanels(
+        csv_path, dir / "contacts.png",
+        {.title = spec.name + ": measured contact wrenches", .panels = wrench_panels});
+    std::vector<std::string> leg_taus;
+    for (const auto& j : model.actuatedJointNames()) {
+      if (std::regex_search(j, std::regex("leg|hip|knee|ankle"))) {
+        leg_taus.push_back("tau_" + j + "_nm");
+      }
+    }
+    if (leg_taus.empty()) {
+      for (const auto& j : model.actuatedJointNames()) leg_taus.push_back("tau_" + j + "_nm");
+    }
+    io::plotCsv(csv_path, dir / "torques.png",
+                {.title = spec.name + ": leg joint torques (commanded)", .y_columns = leg_taus});
+    std::vector<io::PlotPanel> base_panels = {
+        {.title = "base height", .y_columns = {"base_z_m"}},
+        {.title = "base tilt", .y_columns = {"base_tilt_rad"}}};
+    if (wbc) {
+      base_panels.push_back({.title = "controller solve time", .y_columns = {"solve_time_us"}});
+    }
+    if (spec.world.platform) {
+      base_panels.push_back({.title = "platform position", .y_columns = {"platform"}});
+    }
+    if (spec.single_leg) {
+      base_panels.push_back({.title = "swing-foot tracking error", .y_columns = {"swing_error_m"}});
+    }
+    io::plotCsvPanels(csv_path, dir / "base.png",
+                      {.title = spec.name + ": base and controller", .panels = base_panels});
   }
-  wrench_panels.push_back({.title = "push", .y_columns = {"push_x_n", "push_y_n", "push_z_n"}});
-  io::plotCsvPanels(csv_path, dir / "contacts.png",
-                    {.title = spec.name + ": measured contact wrenches", .panels = wrench_panels});
-  std::vector<std::string> leg_taus;
-  for (const auto& j : model.actuatedJointNames()) {
-    if (std::regex_search(j, std::regex("leg|hip|knee|ankle")))
-      leg_taus.push_back("tau_" + j + "_nm");
-  }
-  if (leg_taus.empty()) {
-    for (const auto& j : model.actuatedJointNames()) leg_taus.push_back("tau_" + j + "_nm");
-  }
-  io::plotCsv(csv_path, dir / "torques.png",
-              {.title = spec.name + ": leg joint torques", .y_columns = leg_taus});
-  io::plotCsvPanels(csv_path, dir / "base.png",
-                    {.title = spec.name + ": base",
-                     .panels = {{.title = "base height", .y_columns = {"base_z_m"}},
-                                {.title = "base tilt", .y_columns = {"base_tilt_rad"}}}});
 
   double impulse = 0.0;
   for (const auto& p : spec.world.pushes) impulse += p.impulse();
@@ -337,7 +589,7 @@ nlohmann::json runScenario(const ScenarioSpec& spec, const RunOptions& options) 
   m["status"] = fell ? "fell" : "ok";
   m["scenario"] = spec.name;
   m["robot"] = model.description().name;
-  m["controller"] = "joint_pd";
+  m["controller"] = wbc ? "wbc:" + wbc->desc.name : "joint_pd";
   m["duration_s"] = spec.duration_s;
   m["fall_time_s"] = fall_time;
   m["push_impulse_ns"] = impulse;
@@ -348,11 +600,179 @@ nlohmann::json runScenario(const ScenarioSpec& spec, const RunOptions& options) 
   m["max_base_tilt_rad"] = max_tilt;
   m["min_base_height_m"] = min_base_z;
   m["max_foot_slip_m"] = max_slip;
+  m["max_foot_rotation_rad"] = max_foot_rot;
   m["max_torque_ratio"] = max_torque_ratio;
   m["max_other_contacts"] = max_other;
+  m["max_momentum_norm"] = max_momentum_norm;
+  m["measured_cop_violations"] = cop_violations;
+  m["max_cop_excess_m"] = max_cop_excess;
+  m["measured_friction_violations"] = friction_violations;
+  m["max_friction_ratio"] = max_friction_ratio;
+  if (wbc) {
+    m["max_com_error_m"] = max_com_err;
+    m["fallback_ticks"] = fallbacks;
+    m["max_hard_slack"] = max_hard_slack;
+    m["solve_time"] = {{"median_us", median(solve_times)},
+                       {"p99_us", percentile(solve_times, 0.99)},
+                       {"max_us", percentile(solve_times, 1.0)},
+                       {"n", solve_times.size()}};
+    m["controller_tick"] = {{"median_us", median(tick_times)},
+                            {"p99_us", percentile(tick_times, 0.99)},
+                            {"max_us", percentile(tick_times, 1.0)},
+                            {"n", tick_times.size()}};
+    if (spec.single_leg) m["max_swing_error_m"] = max_swing_err;
+    std::vector<nlohmann::json> levels;
+    const auto* res = wbc->controller.report().result;
+    for (std::size_t k = 0; res != nullptr && k < wbc->desc.levels.size(); ++k) {
+      levels.push_back({{"name", wbc->desc.levels[k].name},
+                        {"freedom", res->levels[k].freedom},
+                        {"rank", res->levels[k].rank},
+                        {"residual_norm", res->levels[k].residualNorm},
+                        {"slack_norm", res->levels[k].slackNorm},
+                        {"active_constraints", res->levels[k].activeConstraints},
+                        {"skipped", res->levels[k].skipped}});
+    }
+    m["levels_at_end"] = levels;
+  }
   m["video"] = video_status;
   m["wall_time_s"] = wall;
+  m["real_time_factor"] = spec.duration_s / wall;
   io::writeJsonFile(metrics_path, io::encodeNonFinite(m));
+  return m;
+}
+
+double capturePointBound(const robot::RobotModel& model, const robot::RobotData& data,
+                         double angle_rad) {
+  // Support polygon: the convex hull of the sole corners (projected on the ground).
+  std::vector<Eigen::Vector2d> pts;
+  for (int f : model.feet()) {
+    const auto& he = model.frames()[f].half_extents;
+    for (int sx : {-1, 1}) {
+      for (int sy : {-1, 1}) {
+        const Eigen::Vector3d c =
+            data.position(f) + data.rotation(f) * Eigen::Vector3d(sx * he.x(), sy * he.y(), 0);
+        pts.push_back(c.head<2>());
+      }
+    }
+  }
+  const Eigen::Vector2d r = data.com().head<2>();
+  const Eigen::Vector2d d(std::cos(angle_rad), std::sin(angle_rad));
+  // The ray r + s d leaves the hull at the smallest s over the hull's supporting lines: for a
+  // convex hull of points, s* = min over edges; an equivalent, simpler test: the largest s with
+  // r + s d inside is found by bisection on "inside" (point-in-convex-hull by half-planes of
+  // every pair of points that has all others on one side).
+  auto inside = [&](const Eigen::Vector2d& p) {
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+      for (std::size_t j = 0; j < pts.size(); ++j) {
+        if (i == j) continue;
+        const Eigen::Vector2d e = pts[j] - pts[i];
+        bool edge = true;
+        for (const auto& q : pts) {
+          const double cr = e.x() * (q - pts[i]).y() - e.y() * (q - pts[i]).x();
+          if (cr < -1e-12) {
+            edge = false;
+            break;
+          }
+        }
+        if (edge && e.x() * (p - pts[i]).y() - e.y() * (p - pts[i]).x() < 0) return false;
+      }
+    }
+    return true;
+  };
+  double lo = 0.0, hi = 2.0;
+  if (!inside(r)) return 0.0;
+  for (int k = 0; k < 50; ++k) {
+    const double mid = 0.5 * (lo + hi);
+    (inside(r + mid * d) ? lo : hi) = mid;
+  }
+  const double z = data.com().z() - data.position(model.feet()[0]).z();
+  const double omega = std::sqrt(-model.gravity().z() / z);
+  return model.totalMass() * omega * lo;
+}
+
+nlohmann::json pushSweep(const ScenarioSpec& spec, const SweepOptions& options) {
+  if (spec.world.pushes.empty()) {
+    throw InputError(spec.file.string(), "world.pushes", "a push sweep needs a push to vary");
+  }
+  const robot::RobotModel model = robot::RobotModel::fromYaml(spec.robot_file);
+  robot::RobotData data(model);
+  data.update(model.nominalConfiguration(), Eigen::VectorXd::Zero(model.nv()));
+  fs::create_directories(options.out_dir);
+  std::error_code ec;
+  fs::remove(options.out_dir / "metrics.json", ec);
+  const sim::PushSpec base_push = spec.world.pushes.front();
+  std::vector<std::string> cols = {"t_s", "direction_rad"};
+  for (const auto& b : options.bodies) {
+    cols.push_back(b + "_survived_ns");
+    cols.push_back(b + "_bound_ns");
+  }
+  // The CSV's first column is t_s by convention; here it is the trial index.
+  io::CsvWriter csv(options.out_dir / "sweep.csv", cols);
+  nlohmann::json m;
+  double worst_ratio = 1e9;
+  int trials = 0;
+  for (int i = 0; i < options.directions; ++i) {
+    const double angle = 2.0 * std::numbers::pi * i / options.directions;
+    csv.add(static_cast<double>(i));
+    csv.add(angle);
+    for (const auto& body : options.bodies) {
+      const double bound = capturePointBound(model, data, angle);
+      double lo = 0.0, hi = 2.0 * bound;
+      auto survives = [&](double impulse) {
+        ScenarioSpec trial = spec;
+        sim::PushSpec p = base_push;
+        p.body = body;
+        p.direction = Eigen::Vector3d(std::cos(angle), std::sin(angle), 0.0);
+        p.shape = sim::PushSpec::Shape::kRectangular;
+        p.peak_n = impulse / p.duration_s;
+        trial.world.pushes = {p};
+        const fs::path dir = options.out_dir / "trial";
+        const auto r =
+            runScenario(trial, {.out_dir = dir, .video = false, .progress = false, .plots = false});
+        ++trials;
+        const bool ok = r["success"].get<bool>() &&
+                        io::toDouble(r["max_foot_rotation_rad"]) < options.max_foot_rotation_rad;
+        if (options.progress) {
+          std::fprintf(stderr, "sweep %s: %s %.0f°: %.1f N·s %s\n", spec.name.c_str(), body.c_str(),
+                       angle * 180 / std::numbers::pi, impulse, ok ? "survived" : "failed");
+        }
+        return ok;
+      };
+      for (int k = 0; k < options.bisections; ++k) {
+        const double mid = 0.5 * (lo + hi);
+        (survives(mid) ? lo : hi) = mid;
+      }
+      csv.add(lo);
+      csv.add(bound);
+      worst_ratio = std::min(worst_ratio, lo / bound);
+      m["directions"].push_back({{"body", body},
+                                 {"direction_rad", angle},
+                                 {"survived_ns", lo},
+                                 {"failed_ns", hi},
+                                 {"capture_point_bound_ns", bound},
+                                 {"ratio", lo / bound}});
+    }
+    csv.endRow();
+  }
+  csv.close();
+  fs::remove_all(options.out_dir / "trial", ec);
+  std::vector<std::string> ys;
+  for (const auto& b : options.bodies) {
+    ys.push_back(b + "_survived_ns");
+    ys.push_back(b + "_bound_ns");
+  }
+  io::plotCsv(options.out_dir / "sweep.csv", options.out_dir / "sweep.png",
+              {.title = spec.name + ": largest impulse survived vs capture-point bound",
+               .x_column = "direction_rad",
+               .x_label = "push direction [rad]",
+               .y_columns = ys});
+  m["success"] = worst_ratio >= 0.5;
+  m["status"] = worst_ratio >= 0.5 ? "ok" : "below half the capture-point bound";
+  m["scenario"] = spec.name;
+  m["robot"] = model.description().name;
+  m["min_ratio_to_bound"] = worst_ratio;
+  m["trials"] = trials;
+  io::writeJsonFile(options.out_dir / "metrics.json", io::encodeNonFinite(m));
   return m;
 }
 

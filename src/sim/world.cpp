@@ -213,7 +213,11 @@ World::World(const robot::RobotModel& robot, const WorldSpec& spec)
     throw std::runtime_error("the world model lost robot joints or actuators");
   }
   for (std::size_t i = 0; i < spec.pushes.size(); ++i) {
-    const int b = mj_name2id(m, mjOBJ_BODY, spec.pushes[i].body.c_str());
+    // "base" names the robot's floating base whatever its body is called.
+    const std::string& name = spec.pushes[i].body == "base" && mj_name2id(m, mjOBJ_BODY, "base") < 0
+                                  ? robot.description().base_body
+                                  : spec.pushes[i].body;
+    const int b = mj_name2id(m, mjOBJ_BODY, name.c_str());
     if (b <= 0 || b >= robot_nbody_) {
       std::string names;
       for (const auto& n : robot.bodyNames()) names += (names.empty() ? "" : ", ") + n;
@@ -311,6 +315,36 @@ void World::step(const Eigen::VectorXd& tau) {
 double World::platformPosition() const {
   if (platform_joint_ < 0) return 0.0;
   return data_->qpos[model_->jnt_qposadr[platform_joint_]];
+}
+
+void World::surfaceMotion(const Eigen::Vector3d& p_W, Eigen::Isometry3d* X,
+                          Eigen::Matrix<double, 6, 1>* V, Eigen::Matrix<double, 6, 1>* A) const {
+  X->setIdentity();
+  V->setZero();
+  A->setZero();
+  if (platform_joint_ < 0) return;
+  const mjModel* m = model_.get();
+  const mjData* d = data_.get();
+  const double x = d->qpos[m->jnt_qposadr[platform_joint_]];
+  const double xd = d->qvel[m->jnt_dofadr[platform_joint_]];
+  const double xdd = d->qacc[m->jnt_dofadr[platform_joint_]];
+  const auto& p = *spec_.platform;
+  const Eigen::Vector3d axis = p.axis.normalized();
+  if (p.kind == PlatformSpec::Kind::kRolling) {
+    X->translation() = axis * x;
+    V->head<3>() = axis * xd;
+    A->head<3>() = axis * xdd;
+    return;
+  }
+  const Eigen::Vector3d hinge = p.top_center;
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(x, axis).toRotationMatrix();
+  X->linear() = R;
+  X->translation() = hinge - R * hinge;
+  const Eigen::Vector3d w = axis * xd, alpha = axis * xdd, r = p_W - hinge;
+  V->head<3>() = w.cross(r);
+  V->tail<3>() = w;
+  A->head<3>() = alpha.cross(r) + w.cross(w.cross(r));
+  A->tail<3>() = alpha;
 }
 
 void World::sense() {

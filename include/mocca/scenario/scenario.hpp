@@ -6,10 +6,12 @@
 #include <nlohmann/json.hpp>
 
 #include <filesystem>
+#include <optional>
 #include <regex>
 #include <string>
 #include <vector>
 
+#include "mocca/robot/robot_data.hpp"
 #include "mocca/sim/world.hpp"
 
 namespace mocca::scenario {
@@ -38,13 +40,29 @@ struct VideoSpec {
   double elevation_rad = -0.3;
 };
 
+/// A single-leg phase: shift the CoM over `support`, unload and lift the other foot, then swing
+/// it along a sinusoid.
+struct SingleLegSpec {
+  std::string support;         ///< the foot that stays down
+  double shift_start_s = 0.5;  ///< CoM shift towards the support foot starts [s]
+  double shift_duration_s = 1.5;
+  double unload_duration_s = 0.3;  ///< the lifted foot's normal-force bound ramps to 0 [s]
+  double lift_height_m = 0.05;
+  double lift_duration_s = 0.5;
+  double swing_amplitude_m = 0.05;  ///< forward-backward sinusoid of the swing foot [m]
+  double swing_frequency_hz = 0.5;
+};
+
 struct ScenarioSpec {
   std::filesystem::path file;
   std::string name;
   std::filesystem::path robot_file;  ///< robot description YAML (absolute)
   double duration_s = 5.0;
   sim::WorldSpec world;
-  JointPdSpec controller;
+  std::string controller_type = "joint_pd";  ///< "joint_pd" or "wbc"
+  JointPdSpec controller;                    ///< for joint_pd
+  std::filesystem::path wbc_description;     ///< for wbc: a controller description YAML
+  std::optional<SingleLegSpec> single_leg;
   VideoSpec video;
   /// A fall: the base below this fraction of its initial height, or a non-foot contact.
   double fall_height_fraction = 0.75;
@@ -57,10 +75,35 @@ struct RunOptions {
   std::filesystem::path out_dir;
   bool video = false;
   bool progress = true;  ///< progress lines on stderr
+  bool plots = true;     ///< PNG plots of the log
 };
 
 /// Runs a scenario, writes the run directory and returns the metrics (also in metrics.json,
 /// written last: a directory without metrics.json is an incomplete run).
 nlohmann::json runScenario(const ScenarioSpec& spec, const RunOptions& options);
+
+}  // namespace mocca::scenario
+
+namespace mocca::scenario {
+
+/// The no-stepping capture-point bound on an impulse along the horizontal direction `angle_rad`:
+/// the largest J for which the instantaneous capture point r + J / (m ω), ω = sqrt(g / z_com),
+/// stays inside the support polygon (the convex hull of the soles) [N·s].
+double capturePointBound(const robot::RobotModel& model, const robot::RobotData& data,
+                         double angle_rad);
+
+struct SweepOptions {
+  std::filesystem::path out_dir;
+  int directions = 8;
+  std::vector<std::string> bodies = {"base"};
+  int bisections = 6;                   ///< bisection steps per direction
+  double max_foot_rotation_rad = 0.05;  ///< "soles kept flat"
+  bool progress = true;
+};
+
+/// Runs the scenario's first push from `directions` horizontal directions on each body and
+/// bisects the largest impulse survived (no fall, soles kept flat). Writes sweep.csv, sweep.png
+/// and metrics.json into out_dir; returns the metrics.
+nlohmann::json pushSweep(const ScenarioSpec& spec, const SweepOptions& options);
 
 }  // namespace mocca::scenario

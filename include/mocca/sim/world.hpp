@@ -8,6 +8,7 @@
 #include <mujoco/mujoco.h>
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <filesystem>
 #include <memory>
 #include <optional>
@@ -122,6 +123,11 @@ class World {
   double appliedImpulse() const { return applied_impulse_; }
   /// Platform joint position [m or rad] (0 without a platform).
   double platformPosition() const;
+  /// Motion of the supporting surface at world point p_W: its displacement since the platform
+  /// was at 0, and the twist and acceleration of the surface point at p_W, world-aligned
+  /// [linear; angular]. Identity and zeros without a platform.
+  void surfaceMotion(const Eigen::Vector3d& p_W, Eigen::Isometry3d* X,
+                     Eigen::Matrix<double, 6, 1>* V, Eigen::Matrix<double, 6, 1>* A) const;
 
   const mjModel* mj() const { return model_.get(); }
   const mjData* mjData_() const { return data_.get(); }

@@ -1,0 +1,95 @@
+#pragma once
+// The whole-body controller: a strict hierarchy of tasks on x = [v̇; λ], assembled from a YAML
+// controller description (docs/controller.md) and solved with mocca::qp::HqpSolver every tick.
+// τ is recovered from the actuated rows of the dynamics. update() allocates nothing.
+
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "mocca/qp/hqp_solver.hpp"
+#include "mocca/wbc/tasks.hpp"
+
+namespace mocca::wbc {
+
+struct TaskSpec {
+  std::string type;
+  double weight = 1.0;
+  double kp = -1.0, kd = -1.0;  ///< < 0: the task's default
+  int facets = 4;
+  double max_deceleration = 20.0;
+  Eigen::Matrix<double, 6, 1> axis_weights = Eigen::Matrix<double, 6, 1>::Ones();
+};
+
+struct LevelSpec {
+  std::string name;
+  std::vector<TaskSpec> tasks;
+};
+
+struct ControllerDescription {
+  std::filesystem::path file;
+  std::string name;
+  std::vector<std::string> contacts;  ///< feet of the robot description
+  std::vector<LevelSpec> levels;
+  /// Momentum PD gains (per axis): CoM stiffness [1/s²], damping [1/s], κ damping [1/s].
+  Eigen::Vector3d kp_com{20.0, 20.0, 20.0}, kd_com{10.0, 10.0, 10.0}, kd_kappa{5.0, 5.0, 5.0};
+};
+
+/// Reads and validates a description against the robot. @throws InputError (file, field, value)
+/// for unknown tasks or contacts, empty levels, negative gains or weights.
+ControllerDescription loadControllerDescription(const std::filesystem::path& file,
+                                                const robot::RobotModel& model);
+
+struct ControllerReport {
+  bool ok = true;      ///< false: fallback torques were returned
+  std::string reason;  ///< why not ok ("", "bad state", "solver: …", "hard constraints violated")
+  double time_us = 0.0;  ///< whole update() [µs]
+  double solve_us = 0.0;
+  qp::SolveStatus status = qp::SolveStatus::kOptimal;
+  int hard_level = -1;      ///< the level with the wrench cones and limits
+  double hard_slack = 0.0;  ///< its slack norm
+  const qp::HqpResult* result = nullptr;
+};
+
+class WholeBodyController {
+ public:
+  WholeBodyController(const robot::RobotModel& model, const ControllerDescription& description,
+                      double dt = 0.001);
+  ~WholeBodyController();
+
+  /// A references object sized for this controller (contacts, posture), to fill and pass back.
+  References makeReferences() const;
+  int contactIndex(const std::string& name) const;
+  const std::vector<ContactState>& contacts() const { return contacts_; }
+
+  /// Joint torques (na, actuator order) [N·m] for the measured state. Never NaN, never beyond
+  /// the torque limits: on a bad state, a failed solve or violated hard constraints it returns
+  /// the last good torques clamped (zero before any) and report().ok = false.
+  const Eigen::VectorXd& update(const Eigen::VectorXd& q, const Eigen::VectorXd& v,
+                                const References& refs);
+  const ControllerReport& report() const { return report_; }
+  const robot::RobotData& data() const { return data_; }
+  const Eigen::VectorXd& solution() const { return x_; }
+  const ControllerDescription& description() const { return desc_; }
+  /// Level names and task types, for logs.
+  const qp::HqpProblem& problem() const { return problem_; }
+
+ private:
+  void fallback(const char* reason);
+
+  const robot::RobotModel& model_;
+  ControllerDescription desc_;
+  robot::RobotData data_;
+  std::vector<ContactState> contacts_;
+  std::vector<std::vector<std::unique_ptr<Task>>> levels_;
+  Eigen::MatrixXd J_lambda_;
+  Context ctx_;
+  qp::HqpProblem problem_;
+  std::unique_ptr<qp::HqpSolver> solver_;
+  Eigen::VectorXd x_, tau_, tau_good_;
+  ControllerReport report_;
+  int hard_level_ = -1;
+};
+
+}  // namespace mocca::wbc

@@ -1,0 +1,142 @@
+#pragma once
+// Whole-body tasks and constraints: each produces rows on x = [v̇; λ] — equality rows A x = b
+// and/or inequality rows l ≤ C x ≤ u — with a fixed row count, so the hierarchy's shape never
+// changes (inactive parts write zero rows, which the solver drops).
+
+#include <memory>
+#include <string>
+
+#include "mocca/wbc/context.hpp"
+
+namespace mocca::wbc {
+
+using RowBlock = Eigen::Block<Eigen::MatrixXd>;
+using VecBlock = Eigen::VectorBlock<Eigen::VectorXd>;
+
+class Task {
+ public:
+  virtual ~Task() = default;
+  virtual const char* type() const = 0;
+  virtual int equalityRows(const Context& ctx) const {
+    (void)ctx;
+    return 0;
+  }
+  virtual int inequalityRows(const Context& ctx) const {
+    (void)ctx;
+    return 0;
+  }
+  /// Writes equality rows (A, b have equalityRows() rows, n columns) — zero-initialised.
+  virtual void equalities(const Context& ctx, RowBlock A, VecBlock b) const {
+    (void)ctx;
+    (void)A;
+    (void)b;
+  }
+  /// Writes inequality rows (C, l, u) — zero-initialised, l = −inf, u = +inf on entry.
+  virtual void inequalities(const Context& ctx, RowBlock C, VecBlock l, VecBlock u) const {
+    (void)ctx;
+    (void)C;
+    (void)l;
+    (void)u;
+  }
+  double weight = 1.0;
+};
+
+/// The unactuated rows of M v̇ + h = Sᵀτ + Jλ λ: M_u v̇ − Jλ_u λ = −h_u.
+class NewtonEulerTask : public Task {
+ public:
+  const char* type() const override { return "newton_euler"; }
+  int equalityRows(const Context& ctx) const override;
+  void equalities(const Context& ctx, RowBlock A, VecBlock b) const override;
+};
+
+/// Active contacts: J_c v̇ + J̇_c v = A_S − Kd (V_c − V_S) − Kp e, e the sole's pose error from
+/// its landing pose carried by the surface.
+class ContactTask : public Task {
+ public:
+  const char* type() const override { return "contact"; }
+  int equalityRows(const Context& ctx) const override;
+  void equalities(const Context& ctx, RowBlock A, VecBlock b) const override;
+  double kp = 100.0, kd = 20.0;
+};
+
+/// Contact wrench cones (Caron et al. 2015) on every contact, plus f_z ≤ max_normal_force.
+class WrenchConeTask : public Task {
+ public:
+  explicit WrenchConeTask(int facets = 4) : facets(facets) {}
+  const char* type() const override { return "wrench_cone"; }
+  int inequalityRows(const Context& ctx) const override;
+  void inequalities(const Context& ctx, RowBlock C, VecBlock l, VecBlock u) const override;
+  int facets;
+};
+
+/// |τ| ≤ τ_max with τ = M_a v̇ + h_a − Jλ_a λ.
+class TorqueLimitTask : public Task {
+ public:
+  const char* type() const override { return "torque_limits"; }
+  int inequalityRows(const Context& ctx) const override;
+  void inequalities(const Context& ctx, RowBlock C, VecBlock l, VecBlock u) const override;
+};
+
+/// Joint position and velocity limits as viable acceleration bounds: the joint can always stop
+/// before its position limit with deceleration max_deceleration, and stays under its velocity
+/// limit.
+class JointLimitTask : public Task {
+ public:
+  const char* type() const override { return "joint_limits"; }
+  int inequalityRows(const Context& ctx) const override;
+  void inequalities(const Context& ctx, RowBlock C, VecBlock l, VecBlock u) const override;
+  double max_deceleration = 20.0;  ///< [rad/s²]
+};
+
+/// ḣ_G through the contact wrenches and gravity: Σ [R f; (p − r) × R f + R τ] = ḣ_des − [m g; 0].
+class MomentumTask : public Task {
+ public:
+  const char* type() const override { return "momentum"; }
+  int equalityRows(const Context& ctx) const override {
+    (void)ctx;
+    return 6;
+  }
+  void equalities(const Context& ctx, RowBlock A, VecBlock b) const override;
+  Eigen::Matrix<double, 6, 1> axis_weights = Eigen::Matrix<double, 6, 1>::Ones();
+};
+
+/// Inactive contacts with a swing reference: SE(3) PD + feed-forward on the sole frame.
+class SwingFootTask : public Task {
+ public:
+  const char* type() const override { return "swing_foot"; }
+  int equalityRows(const Context& ctx) const override;
+  void equalities(const Context& ctx, RowBlock A, VecBlock b) const override;
+  double kp = 400.0, kd = 40.0;
+};
+
+/// The base's angular acceleration: J_r v̇ + J̇_r v = Kp log(R_ref Rᵀ) + Kd (ω_ref − ω).
+class BaseOrientationTask : public Task {
+ public:
+  const char* type() const override { return "base_orientation"; }
+  int equalityRows(const Context& ctx) const override {
+    (void)ctx;
+    return 3;
+  }
+  void equalities(const Context& ctx, RowBlock A, VecBlock b) const override;
+  double kp = 100.0, kd = 20.0;
+};
+
+/// Actuated joints: v̇_a = Kp (q_ref − q) − Kd v_a.
+class PostureTask : public Task {
+ public:
+  const char* type() const override { return "posture"; }
+  int equalityRows(const Context& ctx) const override;
+  void equalities(const Context& ctx, RowBlock A, VecBlock b) const override;
+  double kp = 50.0, kd = 14.0;
+};
+
+/// λ towards a distribution: the reference's preferred wrench, else an even split of the
+/// weight over the active contacts (f_z = m g / n_active, everything else 0).
+class ForceRegularisationTask : public Task {
+ public:
+  const char* type() const override { return "force_regularisation"; }
+  int equalityRows(const Context& ctx) const override { return ctx.nlambda; }
+  void equalities(const Context& ctx, RowBlock A, VecBlock b) const override;
+};
+
+}  // namespace mocca::wbc

@@ -1,0 +1,312 @@
+#include "mocca/wbc/controller.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+#include "mocca/common/error.hpp"
+#include "mocca/common/yaml.hpp"
+
+namespace mocca::wbc {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+const char* const kTaskTypes[] = {
+    "newton_euler", "contact",    "wrench_cone",      "torque_limits", "joint_limits",
+    "momentum",     "swing_foot", "base_orientation", "posture",       "force_regularisation"};
+
+std::unique_ptr<Task> makeTask(const TaskSpec& s) {
+  std::unique_ptr<Task> t;
+  auto gains = [&](auto* task) {
+    if (s.kp >= 0) task->kp = s.kp;
+    if (s.kd >= 0) task->kd = s.kd;
+  };
+  if (s.type == "newton_euler") {
+    t = std::make_unique<NewtonEulerTask>();
+  } else if (s.type == "contact") {
+    auto c = std::make_unique<ContactTask>();
+    gains(c.get());
+    t = std::move(c);
+  } else if (s.type == "wrench_cone") {
+    t = std::make_unique<WrenchConeTask>(s.facets);
+  } else if (s.type == "torque_limits") {
+    t = std::make_unique<TorqueLimitTask>();
+  } else if (s.type == "joint_limits") {
+    auto j = std::make_unique<JointLimitTask>();
+    j->max_deceleration = s.max_deceleration;
+    t = std::move(j);
+  } else if (s.type == "momentum") {
+    auto m = std::make_unique<MomentumTask>();
+    m->axis_weights = s.axis_weights;
+    t = std::move(m);
+  } else if (s.type == "swing_foot") {
+    auto w = std::make_unique<SwingFootTask>();
+    gains(w.get());
+    t = std::move(w);
+  } else if (s.type == "base_orientation") {
+    auto b = std::make_unique<BaseOrientationTask>();
+    gains(b.get());
+    t = std::move(b);
+  } else if (s.type == "posture") {
+    auto p = std::make_unique<PostureTask>();
+    gains(p.get());
+    t = std::move(p);
+  } else if (s.type == "force_regularisation") {
+    t = std::make_unique<ForceRegularisationTask>();
+  }
+  t->weight = s.weight;
+  return t;
+}
+
+double nonNegative(const YamlNode& n) {
+  const double v = n.asDouble();
+  if (!(v >= 0.0) || !std::isfinite(v))
+    n.fail("must be non-negative and finite, got " + n.asString());
+  return v;
+}
+
+}  // namespace
+
+ControllerDescription loadControllerDescription(const std::filesystem::path& file,
+                                                const robot::RobotModel& model) {
+  const auto root = YamlNode::loadFile(file);
+  root.allowOnly({"name", "contacts", "momentum_feedback", "levels"});
+  ControllerDescription d;
+  d.file = std::filesystem::absolute(file).lexically_normal();
+  d.name = root.required("name").asString();
+  for (const auto& c : root.required("contacts").elements()) {
+    const std::string name = c.asString();
+    const int f = model.frameIndex(name);
+    if (f < 0 || model.frames()[f].role != robot::Frame::Role::kFoot) {
+      std::string feet;
+      for (int i : model.feet()) feet += (feet.empty() ? "" : ", ") + model.frames()[i].name;
+      c.fail("'" + name + "' is not a foot of robot '" + model.description().name +
+             "' (its feet: " + feet + ")");
+    }
+    d.contacts.push_back(name);
+  }
+  if (const auto mf = root.optional("momentum_feedback")) {
+    mf->allowOnly({"kp_com", "kd_com", "kd_kappa"});
+    auto gain3 = [](const YamlNode& n) {
+      const Eigen::Vector3d g = n.asVector(3);
+      if (!(g.minCoeff() >= 0.0)) n.fail("gains must be non-negative");
+      return g;
+    };
+    if (const auto g = mf->optional("kp_com")) d.kp_com = gain3(*g);
+    if (const auto g = mf->optional("kd_com")) d.kd_com = gain3(*g);
+    if (const auto g = mf->optional("kd_kappa")) d.kd_kappa = gain3(*g);
+  }
+  const auto levels = root.required("levels");
+  for (const auto& l : levels.elements()) {
+    l.allowOnly({"name", "tasks"});
+    LevelSpec level;
+    level.name = l.required("name").asString();
+    const auto tasks = l.required("tasks");
+    for (const auto& t : tasks.elements()) {
+      t.allowOnly({"type", "weight", "kp", "kd", "facets", "max_deceleration", "axis_weights"});
+      TaskSpec s;
+      const auto type = t.required("type");
+      s.type = type.asString();
+      bool known = false;
+      std::string list;
+      for (const char* k : kTaskTypes) {
+        known = known || s.type == k;
+        list += (list.empty() ? "" : ", ") + std::string(k);
+      }
+      if (!known) type.fail("unknown task '" + s.type + "' (tasks: " + list + ")");
+      if (const auto w = t.optional("weight")) {
+        s.weight = w->asDouble();
+        if (!(s.weight > 0.0) || !std::isfinite(s.weight))
+          w->fail("weight must be positive, got " + w->asString());
+      }
+      if (const auto k = t.optional("kp")) s.kp = nonNegative(*k);
+      if (const auto k = t.optional("kd")) s.kd = nonNegative(*k);
+      if (const auto f = t.optional("facets")) {
+        s.facets = f->asInt();
+        if (s.facets < 3) f->fail("a friction pyramid needs at least 3 facets");
+      }
+      if (const auto a = t.optional("max_deceleration")) s.max_deceleration = nonNegative(*a);
+      if (const auto a = t.optional("axis_weights")) {
+        s.axis_weights = a->asVector(6);
+        if (!(s.axis_weights.minCoeff() >= 0.0)) a->fail("weights must be non-negative");
+      }
+      level.tasks.push_back(s);
+    }
+    if (level.tasks.empty()) tasks.fail("level '" + level.name + "' has no tasks");
+    d.levels.push_back(level);
+  }
+  if (d.levels.empty()) levels.fail("no levels");
+  return d;
+}
+
+WholeBodyController::WholeBodyController(const robot::RobotModel& model,
+                                         const ControllerDescription& description, double dt)
+    : model_(model), desc_(description), data_(model) {
+  const int nv = model.nv();
+  for (const auto& name : desc_.contacts) {
+    ContactState c;
+    c.frame = model.frameIndex(name);
+    c.half_extents = model.frames()[c.frame].half_extents;
+    c.friction = model.frames()[c.frame].friction;
+    contacts_.push_back(c);
+  }
+  const int nlambda = 6 * static_cast<int>(contacts_.size());
+  J_lambda_.setZero(nv, nlambda);
+  ctx_.model = &model;
+  ctx_.data = &data_;
+  ctx_.contacts = &contacts_;
+  ctx_.J_lambda = &J_lambda_;
+  ctx_.dt = dt;
+  ctx_.nv = nv;
+  ctx_.nlambda = nlambda;
+  std::vector<bool> actuated(nv, false);
+  for (int i : model.actuatedDofs()) actuated[i] = true;
+  for (int i = 0; i < nv; ++i) {
+    if (!actuated[i]) ctx_.unactuated.push_back(i);
+  }
+  // Shapes need references for nothing but sizes: row counts depend on the model and contacts.
+  const int n = nv + nlambda;
+  problem_.n = n;
+  int eq_total = 0, ineq_total = 0;
+  for (std::size_t k = 0; k < desc_.levels.size(); ++k) {
+    std::vector<std::unique_ptr<Task>> tasks;
+    qp::HqpLevel level;
+    level.name = desc_.levels[k].name;
+    int eq = 0, ineq = 0;
+    bool hard = false;
+    for (const auto& spec : desc_.levels[k].tasks) {
+      tasks.push_back(makeTask(spec));
+      eq += tasks.back()->equalityRows(ctx_);
+      ineq += tasks.back()->inequalityRows(ctx_);
+      hard = hard || spec.type == "wrench_cone" || spec.type == "torque_limits";
+    }
+    if (hard && hard_level_ < 0) hard_level_ = static_cast<int>(k);
+    level.A.setZero(eq, n);
+    level.b.setZero(eq);
+    level.wA.setOnes(eq);
+    level.C.setZero(ineq, n);
+    level.l.setZero(ineq);
+    level.u.setZero(ineq);
+    level.wC.setOnes(ineq);
+    eq_total += eq;
+    ineq_total += ineq;
+    problem_.levels.push_back(std::move(level));
+    levels_.push_back(std::move(tasks));
+  }
+  solver_ = std::make_unique<qp::HqpSolver>(n, static_cast<int>(problem_.levels.size()), eq_total,
+                                            ineq_total);
+  x_.setZero(n);
+  tau_.setZero(model.na());
+  tau_good_.setZero(model.na());
+  report_.hard_level = hard_level_;
+}
+
+WholeBodyController::~WholeBodyController() = default;
+
+References WholeBodyController::makeReferences() const {
+  References r;
+  r.contacts.resize(contacts_.size());
+  r.q_posture.resize(model_.na());
+  for (int a = 0; a < model_.na(); ++a) {
+    r.q_posture[a] = model_.nominalConfiguration()[model_.actuatedQposIndices()[a]];
+  }
+  r.momentum_rate.setZero();
+  return r;
+}
+
+int WholeBodyController::contactIndex(const std::string& name) const {
+  for (std::size_t c = 0; c < desc_.contacts.size(); ++c) {
+    if (desc_.contacts[c] == name) return static_cast<int>(c);
+  }
+  return -1;
+}
+
+void WholeBodyController::fallback(const char* reason) {
+  report_.ok = false;
+  report_.reason = reason;
+  for (int a = 0; a < model_.na(); ++a) {
+    const double lim = model_.torqueLimits()[a];
+    tau_[a] = std::isfinite(tau_good_[a]) ? std::clamp(tau_good_[a], -lim, lim) : 0.0;
+  }
+}
+
+const Eigen::VectorXd& WholeBodyController::update(const Eigen::VectorXd& q,
+                                                   const Eigen::VectorXd& v,
+                                                   const References& refs) {
+  const auto t0 = std::chrono::steady_clock::now();
+  report_.ok = true;
+  report_.reason.clear();
+  if (!q.allFinite() || !v.allFinite() || refs.contacts.size() != contacts_.size()) {
+    fallback("bad state");
+    return tau_;
+  }
+  data_.update(q, v);
+  ctx_.refs = &refs;
+  for (std::size_t c = 0; c < contacts_.size(); ++c) {
+    auto& st = contacts_[c];
+    const bool active = refs.contacts[c].active;
+    if (active && !st.was_active) {
+      // Landing: the contact holds the sole where it is now (relative to its surface).
+      const Eigen::Isometry3d X_inv = refs.contacts[c].X_surface.inverse();
+      st.p_land = X_inv * data_.position(st.frame);
+      st.R_land = X_inv.linear() * data_.rotation(st.frame);
+    }
+    st.was_active = active;
+    const Eigen::Matrix3d& R = data_.rotation(st.frame);
+    const auto& J = data_.jacobian(st.frame);
+    J_lambda_.block(0, 6 * c, ctx_.nv, 3).noalias() = J.topRows<3>().transpose() * R;
+    J_lambda_.block(0, 6 * c + 3, ctx_.nv, 3).noalias() = J.bottomRows<3>().transpose() * R;
+  }
+  for (std::size_t k = 0; k < levels_.size(); ++k) {
+    auto& level = problem_.levels[k];
+    level.A.setZero();
+    level.b.setZero();
+    level.C.setZero();
+    level.l.setConstant(-kInf);
+    level.u.setConstant(kInf);
+    int eq = 0, ineq = 0;
+    for (const auto& task : levels_[k]) {
+      const int me = task->equalityRows(ctx_), mi = task->inequalityRows(ctx_);
+      if (me > 0) {
+        task->equalities(ctx_, level.A.middleRows(eq, me), level.b.segment(eq, me));
+        level.wA.segment(eq, me).setConstant(task->weight);
+      }
+      if (mi > 0) {
+        task->inequalities(ctx_, level.C.middleRows(ineq, mi), level.l.segment(ineq, mi),
+                           level.u.segment(ineq, mi));
+        level.wC.segment(ineq, mi).setConstant(task->weight);
+      }
+      eq += me;
+      ineq += mi;
+    }
+  }
+  const auto& result = solver_->solve(problem_);
+  report_.result = &result;
+  report_.status = result.status;
+  report_.solve_us = result.timeUs;
+  report_.hard_slack = hard_level_ >= 0 ? result.levels[hard_level_].slackNorm : 0.0;
+  x_ = result.x;
+  if (result.status != qp::SolveStatus::kOptimal || !x_.allFinite()) {
+    fallback("solver failed");
+  } else if (report_.hard_slack > 1e-6 * model_.totalMass() * 9.81) {
+    fallback("hard constraints violated");
+  } else {
+    const auto& M = data_.massMatrix();
+    const auto& h = data_.nonlinearEffects();
+    for (int a = 0; a < model_.na(); ++a) {
+      const int i = model_.actuatedDofs()[a];
+      const double t =
+          M.row(i).dot(x_.head(ctx_.nv)) + h[i] - J_lambda_.row(i).dot(x_.tail(ctx_.nlambda));
+      const double lim = model_.torqueLimits()[a];
+      tau_[a] = std::clamp(t, -lim, lim);
+    }
+    tau_good_ = tau_;
+  }
+  report_.time_us =
+      std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
+  return tau_;
+}
+
+}  // namespace mocca::wbc

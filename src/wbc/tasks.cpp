@@ -1,0 +1,208 @@
+#include "mocca/wbc/tasks.hpp"
+
+#include <cmath>
+#include <limits>
+
+#include "mocca/contact/wrench_cone.hpp"
+
+namespace mocca::wbc {
+
+namespace {
+
+Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
+  Eigen::Matrix3d S;
+  S << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
+  return S;
+}
+
+int numContacts(const Context& ctx) { return static_cast<int>(ctx.contacts->size()); }
+
+// Pose error of a frame from (p_t, R_t), world-aligned [linear; angular].
+Vector6 poseError(const robot::RobotData& d, int frame, const Eigen::Vector3d& p_t,
+                  const Eigen::Matrix3d& R_t) {
+  Vector6 e;
+  e.head<3>() = d.position(frame) - p_t;
+  e.tail<3>() = rotationLog(d.rotation(frame) * R_t.transpose());
+  return e;
+}
+
+}  // namespace
+
+Eigen::Vector3d rotationLog(const Eigen::Matrix3d& R) {
+  const Eigen::AngleAxisd aa(R);
+  return aa.angle() * aa.axis();
+}
+
+int NewtonEulerTask::equalityRows(const Context& ctx) const {
+  return static_cast<int>(ctx.unactuated.size());
+}
+
+void NewtonEulerTask::equalities(const Context& ctx, RowBlock A, VecBlock b) const {
+  const auto& M = ctx.data->massMatrix();
+  const auto& h = ctx.data->nonlinearEffects();
+  for (std::size_t r = 0; r < ctx.unactuated.size(); ++r) {
+    const int i = ctx.unactuated[r];
+    A.row(r).head(ctx.nv) = M.row(i);
+    A.row(r).tail(ctx.nlambda) = -ctx.J_lambda->row(i);
+    b[r] = -h[i];
+  }
+}
+
+int ContactTask::equalityRows(const Context& ctx) const { return 6 * numContacts(ctx); }
+
+void ContactTask::equalities(const Context& ctx, RowBlock A, VecBlock b) const {
+  for (int c = 0; c < numContacts(ctx); ++c) {
+    const auto& ref = ctx.refs->contacts[c];
+    if (!ref.active) continue;
+    const auto& st = (*ctx.contacts)[c];
+    const Eigen::Vector3d p_t = ref.X_surface * st.p_land;
+    const Eigen::Matrix3d R_t = ref.X_surface.linear() * st.R_land;
+    const Vector6 e = poseError(*ctx.data, st.frame, p_t, R_t);
+    A.block(6 * c, 0, 6, ctx.nv) = ctx.data->jacobian(st.frame);
+    b.segment<6>(6 * c) = ref.A_surface - kd * (ctx.data->twist(st.frame) - ref.V_surface) -
+                          kp * e - ctx.data->drift(st.frame);
+  }
+}
+
+int WrenchConeTask::inequalityRows(const Context& ctx) const {
+  return (contact::surfaceWrenchConeRows(facets) + 1) * numContacts(ctx);
+}
+
+void WrenchConeTask::inequalities(const Context& ctx, RowBlock C, VecBlock, VecBlock u) const {
+  const int rows = contact::surfaceWrenchConeRows(facets);
+  for (int c = 0; c < numContacts(ctx); ++c) {
+    const auto& st = (*ctx.contacts)[c];
+    const auto& ref = ctx.refs->contacts[c];
+    const int r0 = (rows + 1) * c;
+    const int col = ctx.nv + 6 * c;
+    C.block(r0, col, rows, 6) = contact::surfaceWrenchCone(st.half_extents, st.friction, facets);
+    u.segment(r0, rows).setZero();
+    // The normal force bound: 0 for an inactive contact (the cone then forces λ_c = 0).
+    C(r0 + rows, col + 2) = 1.0;
+    u[r0 + rows] = ref.active ? std::max(0.0, ref.max_normal_force) : 0.0;
+  }
+}
+
+int TorqueLimitTask::inequalityRows(const Context& ctx) const { return ctx.model->na(); }
+
+void TorqueLimitTask::inequalities(const Context& ctx, RowBlock C, VecBlock l, VecBlock u) const {
+  const auto& M = ctx.data->massMatrix();
+  const auto& h = ctx.data->nonlinearEffects();
+  const auto& dofs = ctx.model->actuatedDofs();
+  for (int a = 0; a < ctx.model->na(); ++a) {
+    const int i = dofs[a];
+    C.row(a).head(ctx.nv) = M.row(i);
+    C.row(a).tail(ctx.nlambda) = -ctx.J_lambda->row(i);
+    l[a] = -ctx.model->torqueLimits()[a] - h[i];
+    u[a] = ctx.model->torqueLimits()[a] - h[i];
+  }
+}
+
+int JointLimitTask::inequalityRows(const Context& ctx) const { return ctx.model->na(); }
+
+void JointLimitTask::inequalities(const Context& ctx, RowBlock C, VecBlock l, VecBlock u) const {
+  const auto& model = *ctx.model;
+  const double dt = ctx.dt, a_max = max_deceleration;
+  for (int a = 0; a < model.na(); ++a) {
+    const double q = ctx.data->q()[model.actuatedQposIndices()[a]];
+    const double v = ctx.data->v()[model.actuatedDofs()[a]];
+    C(a, model.actuatedDofs()[a]) = 1.0;
+    // Viability under semi-implicit Euler (v⁺ = v + a dt, q⁺ = q + v⁺ dt, as MuJoCo): after one
+    // step the joint must still be able to stop before its limit with deceleration a_max,
+    // v⁺ ≤ sqrt(2 a_max (q_max − q⁺)), i.e. v⁺ ≤ −a_max dt + sqrt((a_max dt)² + 2 a_max (q_max −
+    // q)). Never ask for more than a_max of deceleration (the bounds stay consistent when a limit
+    // is already violated).
+    double hi = std::numeric_limits<double>::infinity(), lo = -hi;
+    const double ad = a_max * dt;
+    if (std::isfinite(model.positionUpper()[a])) {
+      const double room = std::max(0.0, model.positionUpper()[a] - q);
+      hi = (-ad + std::sqrt(ad * ad + 2.0 * a_max * room) - v) / dt;
+    }
+    if (std::isfinite(model.positionLower()[a])) {
+      const double room = std::max(0.0, q - model.positionLower()[a]);
+      lo = (ad - std::sqrt(ad * ad + 2.0 * a_max * room) - v) / dt;
+    }
+    const double v_max = model.velocityLimits()[a];
+    if (std::isfinite(v_max)) {
+      hi = std::min(hi, (v_max - v) / dt);
+      lo = std::max(lo, (-v_max - v) / dt);
+    }
+    hi = std::max(hi, -a_max);
+    lo = std::min(lo, a_max);
+    if (lo > hi) lo = hi = 0.5 * (lo + hi);
+    l[a] = lo;
+    u[a] = hi;
+  }
+}
+
+void MomentumTask::equalities(const Context& ctx, RowBlock A, VecBlock b) const {
+  const Eigen::Vector3d r = ctx.data->com();
+  for (int c = 0; c < numContacts(ctx); ++c) {
+    const auto& st = (*ctx.contacts)[c];
+    const Eigen::Matrix3d& R = ctx.data->rotation(st.frame);
+    const Eigen::Vector3d p = ctx.data->position(st.frame);
+    const int col = ctx.nv + 6 * c;
+    A.block<3, 3>(0, col) = R;
+    A.block<3, 3>(3, col) = skew(p - r) * R;
+    A.block<3, 3>(3, col + 3) = R;
+  }
+  b = ctx.refs->momentum_rate;
+  b.head<3>() -= ctx.model->totalMass() * ctx.model->gravity();
+  for (int i = 0; i < 6; ++i) {
+    A.row(i) *= axis_weights[i];
+    b[i] *= axis_weights[i];
+  }
+}
+
+int SwingFootTask::equalityRows(const Context& ctx) const { return 6 * numContacts(ctx); }
+
+void SwingFootTask::equalities(const Context& ctx, RowBlock A, VecBlock b) const {
+  for (int c = 0; c < numContacts(ctx); ++c) {
+    const auto& ref = ctx.refs->contacts[c];
+    if (ref.active || !ref.has_swing) continue;
+    const int f = (*ctx.contacts)[c].frame;
+    const Vector6 e = poseError(*ctx.data, f, ref.p_swing, ref.R_swing);
+    A.block(6 * c, 0, 6, ctx.nv) = ctx.data->jacobian(f);
+    b.segment<6>(6 * c) =
+        ref.A_swing - kp * e + kd * (ref.V_swing - ctx.data->twist(f)) - ctx.data->drift(f);
+  }
+}
+
+void BaseOrientationTask::equalities(const Context& ctx, RowBlock A, VecBlock b) const {
+  const int f = ctx.model->baseFrame();
+  A.leftCols(ctx.nv) = ctx.data->jacobian(f).bottomRows<3>();
+  b = kp * rotationLog(ctx.refs->R_base * ctx.data->rotation(f).transpose()) +
+      kd * (ctx.refs->w_base - ctx.data->twist(f).tail<3>()) - ctx.data->drift(f).tail<3>();
+}
+
+int PostureTask::equalityRows(const Context& ctx) const { return ctx.model->na(); }
+
+void PostureTask::equalities(const Context& ctx, RowBlock A, VecBlock b) const {
+  const auto& model = *ctx.model;
+  for (int a = 0; a < model.na(); ++a) {
+    A(a, model.actuatedDofs()[a]) = 1.0;
+    b[a] = kp * (ctx.refs->q_posture[a] - ctx.data->q()[model.actuatedQposIndices()[a]]) -
+           kd * ctx.data->v()[model.actuatedDofs()[a]];
+  }
+}
+
+void ForceRegularisationTask::equalities(const Context& ctx, RowBlock A, VecBlock b) const {
+  int active = 0;
+  for (const auto& ref : ctx.refs->contacts) active += ref.active ? 1 : 0;
+  const double share = active > 0 ? -ctx.model->totalMass() * ctx.model->gravity().z() / active : 0;
+  A.rightCols(ctx.nlambda).setIdentity();
+  for (int c = 0; c < numContacts(ctx); ++c) {
+    const auto& ref = ctx.refs->contacts[c];
+    Vector6 w = Vector6::Zero();
+    if (ref.has_preferred) {
+      w = ref.preferred;
+    } else if (ref.active) {
+      // The weight's share along the sole normal, in the sole frame.
+      w.head<3>() =
+          ctx.data->rotation((*ctx.contacts)[c].frame).transpose() * Eigen::Vector3d(0, 0, share);
+    }
+    b.segment<6>(6 * c) = w;
+  }
+}
+
+}  // namespace mocca::wbc

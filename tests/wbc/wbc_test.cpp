@@ -1,0 +1,228 @@
+// The whole-body controller: task rows against physics (the momentum rows agree with A_G through
+// the Newton–Euler rows), viability of the joint-limit bounds, the hierarchy's report, fallbacks,
+// bad descriptions, and no heap allocation in update().
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <fstream>
+#include <new>
+#include <random>
+
+#include "mocca/common/error.hpp"
+#include "mocca/common/paths.hpp"
+#include "mocca/contact/wrench_cone.hpp"
+#include "mocca/wbc/controller.hpp"
+
+namespace {
+std::atomic<long> g_allocations{0};
+std::atomic<bool> g_counting{false};
+}  // namespace
+
+void* operator new(std::size_t n) {
+  if (g_counting.load(std::memory_order_relaxed)) ++g_allocations;
+  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+
+namespace {
+
+namespace fs = std::filesystem;
+using mocca::robot::RobotData;
+using mocca::robot::RobotModel;
+using mocca::wbc::WholeBodyController;
+
+const RobotModel& humanoid() {
+  static const RobotModel m = RobotModel::fromYaml(mocca::sourceDir() / "robots/humanoid.yaml");
+  return m;
+}
+
+mocca::wbc::ControllerDescription description(const std::string& name) {
+  return mocca::wbc::loadControllerDescription(
+      mocca::sourceDir() / "controllers" / (name + ".yaml"), humanoid());
+}
+
+TEST(Wbc, SolutionSatisfiesDynamicsConesAndLimitsAndMomentumRowsAgreeWithAG) {
+  const auto& model = humanoid();
+  WholeBodyController ctrl(model, description("default"));
+  auto refs = ctrl.makeReferences();
+  refs.momentum_rate << 5.0, -3.0, 2.0, 0.5, -0.4, 0.2;
+  Eigen::VectorXd q = model.nominalConfiguration(), v = Eigen::VectorXd::Zero(model.nv());
+  std::mt19937 rng(3);
+  std::normal_distribution<double> n(0.0, 0.05);
+  for (int i = 6; i < model.nv(); ++i) v[i] = n(rng);
+  const Eigen::VectorXd tau = ctrl.update(q, v, refs);
+  ASSERT_TRUE(ctrl.report().ok) << ctrl.report().reason;
+  const Eigen::VectorXd& x = ctrl.solution();
+  const int nv = model.nv();
+  const Eigen::VectorXd vdot = x.head(nv), lambda = x.tail(x.size() - nv);
+  const RobotData& d = ctrl.data();
+  // Full dynamics with the recovered torques: M v̇ + h = Sᵀτ + Σ J_cᵀ [R f; R τ_c].
+  Eigen::VectorXd gen =
+      model.selection().transpose() * tau - d.nonlinearEffects() - d.massMatrix() * vdot;
+  Eigen::Matrix<double, 6, 1> hdot = Eigen::Matrix<double, 6, 1>::Zero();
+  hdot.head<3>() = model.totalMass() * model.gravity();
+  for (std::size_t c = 0; c < ctrl.contacts().size(); ++c) {
+    const int f = ctrl.contacts()[c].frame;
+    const Eigen::Matrix3d& R = d.rotation(f);
+    Eigen::Matrix<double, 6, 1> w;
+    w << R * lambda.segment<3>(6 * c), R * lambda.segment<3>(6 * c + 3);
+    gen += d.jacobian(f).transpose() * w;
+    hdot.head<3>() += w.head<3>();
+    hdot.tail<3>() += (d.position(f) - d.com()).cross(w.head<3>()) + w.tail<3>();
+    // Every contact wrench inside its cone (to the solver's feasibility tolerance).
+    const auto cone = mocca::contact::surfaceWrenchCone(ctrl.contacts()[c].half_extents,
+                                                        ctrl.contacts()[c].friction);
+    EXPECT_LT((cone * lambda.segment<6>(6 * c)).maxCoeff(), 1e-6);
+  }
+  const double mg = model.totalMass() * 9.81;
+  EXPECT_LT(gen.cwiseAbs().maxCoeff(), 1e-8 * mg);
+  // The momentum task's rows (through λ and gravity) equal the true rate A_G v̇ + Ȧ_G v.
+  const Eigen::Matrix<double, 6, 1> true_rate =
+      d.centroidalMomentumMatrix() * vdot + d.centroidalDrift();
+  EXPECT_LT((hdot - true_rate).cwiseAbs().maxCoeff(), 1e-7 * mg);
+  // Linear momentum is at level 3 and achieved exactly.
+  EXPECT_LT((hdot.head<3>() - refs.momentum_rate.head<3>()).norm(), 1e-6 * mg);
+  EXPECT_TRUE((tau.cwiseAbs().array() <= model.torqueLimits().array() + 1e-9).all());
+  // Contacts hold: at landing (no pose error) each sole's acceleration is −Kd times its twist
+  // (Kd = 12 in controllers/default.yaml).
+  for (const auto& c : ctrl.contacts()) {
+    const Eigen::Matrix<double, 6, 1> a = d.jacobian(c.frame) * vdot + d.drift(c.frame);
+    EXPECT_LT((a + 12.0 * d.twist(c.frame)).norm(), 1e-6);
+  }
+}
+
+TEST(Wbc, InactiveContactCarriesNoWrench) {
+  const auto& model = humanoid();
+  WholeBodyController ctrl(model, description("default"));
+  auto refs = ctrl.makeReferences();
+  refs.contacts[1].active = false;
+  ctrl.update(model.nominalConfiguration(), Eigen::VectorXd::Zero(model.nv()), refs);
+  const Eigen::VectorXd lambda = ctrl.solution().tail(12);
+  EXPECT_LT(lambda.segment<6>(6).cwiseAbs().maxCoeff(), 1e-9);
+  EXPECT_GT(lambda[2], 0.5 * model.totalMass() * 9.81);
+  // A normal-force bound between 0 and the weight caps f_z (ramping before lift-off).
+  refs.contacts[1].active = true;
+  refs.contacts[1].max_normal_force = 100.0;
+  ctrl.update(model.nominalConfiguration(), Eigen::VectorXd::Zero(model.nv()), refs);
+  EXPECT_LE(ctrl.solution()[model.nv() + 6 + 2], 100.0 + 1e-6);
+}
+
+TEST(Wbc, JointLimitBoundsAreViable) {
+  // A joint driven at its upper acceleration bound from high speed towards its limit stops
+  // before it (the bound is viable, not a one-step bound).
+  const auto& model = humanoid();
+  mocca::wbc::JointLimitTask task;
+  task.max_deceleration = 20.0;
+  RobotData data(model);
+  mocca::wbc::Context ctx;
+  ctx.model = &model;
+  ctx.data = &data;
+  ctx.nv = model.nv();
+  ctx.dt = 0.001;
+  Eigen::VectorXd q = model.nominalConfiguration(), v = Eigen::VectorXd::Zero(model.nv());
+  const int a = 3;  // left knee
+  const int qi = model.actuatedQposIndices()[a], vi = model.actuatedDofs()[a];
+  q[qi] = model.positionUpper()[a] - 0.3;
+  v[vi] = 3.0;
+  const int na = model.na();
+  Eigen::MatrixXd C = Eigen::MatrixXd::Zero(na, model.nv());
+  Eigen::VectorXd l(na), u(na);
+  double max_q = q[qi];
+  for (int k = 0; k < 2000; ++k) {
+    data.update(q, v);
+    C.setZero();
+    task.inequalities(ctx, C.block(0, 0, na, model.nv()), l.segment(0, na), u.segment(0, na));
+    ASSERT_LE(l[a], u[a]);
+    v[vi] += u[a] * ctx.dt;  // push as hard as allowed (semi-implicit Euler, as MuJoCo)
+    q[qi] += v[vi] * ctx.dt;
+    max_q = std::max(max_q, q[qi]);
+  }
+  EXPECT_LE(max_q, model.positionUpper()[a] + 1e-6);
+  EXPECT_GT(max_q, model.positionUpper()[a] - 0.01);  // and it gets close: not overly cautious
+}
+
+TEST(Wbc, DefaultHierarchyHasNoDeadLevelAndPaperShowsItsDeadLevels) {
+  const auto& model = humanoid();
+  for (const std::string name : {"default", "paper"}) {
+    WholeBodyController ctrl(model, description(name));
+    auto refs = ctrl.makeReferences();
+    ctrl.update(model.nominalConfiguration(), Eigen::VectorXd::Zero(model.nv()), refs);
+    ASSERT_TRUE(ctrl.report().ok) << name << ": " << ctrl.report().reason;
+    const auto& res = *ctrl.report().result;
+    // A dead level has no freedom left that its rows can use: rank 0.
+    int dead = 0;
+    for (int k = 0; k < res.numLevels; ++k) dead += res.levels[k].rank == 0 ? 1 : 0;
+    if (name == "default") {
+      EXPECT_EQ(dead, 0);
+    } else {
+      // The low-weight posture at level 3 takes every joint-motion direction: the base
+      // orientation (level 4) is dead; only internal forces are left for level 5.
+      EXPECT_EQ(dead, 1);
+      EXPECT_EQ(res.levels[3].rank, 0);
+      EXPECT_GT(res.levels[4].rank, 0);
+    }
+  }
+}
+
+TEST(Wbc, BadStateGivesFallbackTorquesWithinLimits) {
+  const auto& model = humanoid();
+  WholeBodyController ctrl(model, description("default"));
+  auto refs = ctrl.makeReferences();
+  const Eigen::VectorXd good =
+      ctrl.update(model.nominalConfiguration(), Eigen::VectorXd::Zero(model.nv()), refs);
+  ASSERT_TRUE(ctrl.report().ok);
+  Eigen::VectorXd q = model.nominalConfiguration();
+  q[9] = std::nan("");
+  const Eigen::VectorXd tau = ctrl.update(q, Eigen::VectorXd::Zero(model.nv()), refs);
+  EXPECT_FALSE(ctrl.report().ok);
+  EXPECT_TRUE(tau.allFinite());
+  EXPECT_TRUE((tau.cwiseAbs().array() <= model.torqueLimits().array()).all());
+  EXPECT_LT((tau - good).norm(), 1e-12);  // the last good torques
+}
+
+TEST(Wbc, UpdateDoesNotAllocate) {
+  const auto& model = humanoid();
+  WholeBodyController ctrl(model, description("default"));
+  auto refs = ctrl.makeReferences();
+  Eigen::VectorXd q = model.nominalConfiguration(), v = Eigen::VectorXd::Zero(model.nv());
+  ctrl.update(q, v, refs);  // warm-up
+  q[9] += 1e-3;
+  g_allocations = 0;
+  g_counting = true;
+  ctrl.update(q, v, refs);
+  g_counting = false;
+  EXPECT_EQ(g_allocations.load(), 0);
+}
+
+void expectBad(const std::string& name, const std::string& text, const std::string& fragment) {
+  const fs::path p = fs::temp_directory_path() / ("mocca_wbc_" + name + ".yaml");
+  std::ofstream(p) << text;
+  try {
+    mocca::wbc::loadControllerDescription(p, humanoid());
+    FAIL() << name;
+  } catch (const mocca::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(p.string()), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
+  }
+}
+
+TEST(Wbc, BadDescriptionsFailAtLoad) {
+  const std::string head = "name: t\ncontacts: [left_foot, right_foot]\n";
+  expectBad("task", head + "levels:\n  - name: a\n    tasks:\n      - type: dance\n",
+            "unknown task 'dance'");
+  expectBad(
+      "contact",
+      "name: t\ncontacts: [left_hand]\nlevels:\n  - name: a\n    tasks:\n      - type: contact\n",
+      "'left_hand' is not a foot");
+  expectBad("empty", head + "levels:\n  - name: a\n    tasks: []\n", "has no tasks");
+  expectBad("gain",
+            head + "levels:\n  - name: a\n    tasks:\n      - type: posture\n        kp: -1\n",
+            "levels[0].tasks[0].kp");
+  expectBad("key", head + "levels: []\ncolour: red\n", "unknown key 'colour'");
+}
+
+}  // namespace
