@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include "support/temp.hpp"
+
 #include <fstream>
 
 #include "mocca/common/error.hpp"
@@ -55,7 +57,7 @@ TEST(RobotDescription, TalosReducedAndFullFigures) {
 class BadDescription : public ::testing::Test {
  protected:
   std::filesystem::path write(const std::string& text) {
-    const auto dir = std::filesystem::temp_directory_path() / "mocca_desc_test";
+    const auto dir = mocca::test::tempDir();
     std::filesystem::create_directories(dir);
     const auto path = dir / "robot.yaml";
     std::ofstream(path) << text;
@@ -114,7 +116,7 @@ TEST_F(BadDescription, MissingModelFile) {
 }
 
 TEST_F(BadDescription, MalformedModelFile) {
-  const auto dir = std::filesystem::temp_directory_path() / "mocca_desc_test";
+  const auto dir = mocca::test::tempDir();
   std::filesystem::create_directories(dir);
   std::ofstream(dir / "broken.xml") << "<mujoco><worldbody><body></mujoco>";
   expectError(

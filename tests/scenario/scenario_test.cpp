@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include "support/temp.hpp"
+
 #include <fstream>
 
 #include "mocca/common/error.hpp"
@@ -18,7 +20,7 @@ namespace fs = std::filesystem;
 using mocca::InputError;
 
 fs::path writeScenario(const std::string& name, const std::string& text) {
-  const fs::path dir = fs::temp_directory_path() / "mocca_scenario_test";
+  const fs::path dir = mocca::test::tempDir();
   fs::create_directories(dir);
   const fs::path p = dir / (name + ".yaml");
   std::ofstream(p) << text;
@@ -100,7 +102,7 @@ TEST(Scenario, JointPdStaticTorquesBalanceTheNominalPosture) {
 
 TEST(Scenario, ShortRunWritesValidMetricsLast) {
   const auto spec = mocca::scenario::loadScenario(writeScenario("run", scenarioText()));
-  const fs::path out = fs::temp_directory_path() / "mocca_scenario_run";
+  const fs::path out = mocca::test::tempDir() / "run";
   fs::remove_all(out);
   const auto m =
       mocca::scenario::runScenario(spec, {.out_dir = out, .video = false, .progress = false});

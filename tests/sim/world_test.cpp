@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include "support/temp.hpp"
+
 #include <fstream>
 
 #include "mocca/common/error.hpp"
@@ -147,7 +149,7 @@ TEST(World, ContactWrenchSignDoesNotDependOnGeomOrder) {
         "mass='10'/></body>";
     const std::string xml =
         "<mujoco><worldbody>" + (plane_first ? plane + box : box + plane) + "</worldbody></mujoco>";
-    const auto path = std::filesystem::temp_directory_path() / "mocca_sign_test.xml";
+    const auto path = mocca::test::tempDir() / "sign_test.xml";
     std::ofstream(path) << xml;
     auto m = mocca::robot::loadMjModel(path);
     mjData* d = mj_makeData(m.get());

@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include "support/temp.hpp"
+
 #include <atomic>
 #include <cstdlib>
 #include <fstream>
@@ -199,7 +201,7 @@ TEST(Wbc, UpdateDoesNotAllocate) {
 }
 
 void expectBad(const std::string& name, const std::string& text, const std::string& fragment) {
-  const fs::path p = fs::temp_directory_path() / ("mocca_wbc_" + name + ".yaml");
+  const fs::path p = mocca::test::tempDir() / (name + ".yaml");
   std::ofstream(p) << text;
   try {
     mocca::wbc::loadControllerDescription(p, humanoid());
