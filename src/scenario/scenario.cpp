@@ -230,6 +230,10 @@ struct WbcRunner {
         refs(controller.makeReferences()) {
     com0 = d0.com();
     refs.R_base = d0.rotation(model.baseFrame());
+    feet_mid0.setZero();
+    for (const auto& c : controller.contacts()) {
+      feet_mid0 += d0.position(c.frame) / static_cast<double>(controller.contacts().size());
+    }
     if (spec.single_leg) {
       support = controller.contactIndex(spec.single_leg->support);
       if (support < 0) {
@@ -316,6 +320,20 @@ struct WbcRunner {
     comReference(t, &ref.state.r, &rd, &rdd);
     ref.state.l = model.totalMass() * rd;
     ref.rate.head<3>() = model.totalMass() * rdd;
+    // On a moving platform the CoM reference rides along with the support (the feet's
+    // midpoint as the surface carries it; for a tilting board about the feet this is ~0).
+    const int nc = static_cast<int>(refs.contacts.size());
+    Eigen::Vector3d shift = Eigen::Vector3d::Zero(), v_s = Eigen::Vector3d::Zero(),
+                    a_s = Eigen::Vector3d::Zero();
+    for (int c = 0; c < nc; ++c) {
+      const auto& cr = refs.contacts[c];
+      shift += (cr.X_surface * feet_mid0 - feet_mid0) / nc;
+      v_s += cr.V_surface.head<3>() / nc;
+      a_s += cr.A_surface.head<3>() / nc;
+    }
+    ref.state.r += shift;
+    ref.state.l += model.totalMass() * v_s;
+    ref.rate.head<3>() += model.totalMass() * a_s;
     refs.momentum_rate = pd.desiredRate(t, x, ref);
     com_ref = ref.state.r;
     return controller.update(world.q(), world.v(), refs);
@@ -327,7 +345,7 @@ struct WbcRunner {
   wbc::WholeBodyController controller;
   feedback::MomentumPd pd;
   wbc::References refs;
-  Eigen::Vector3d com0, com_target, com_ref, swing_p0;
+  Eigen::Vector3d com0, com_target, com_ref, swing_p0, feet_mid0;
   Eigen::Matrix3d swing_R0;
   int support = -1, swing = -1;
   double swing_error = 0.0;
@@ -453,9 +471,14 @@ nlohmann::json runScenario(const ScenarioSpec& spec, const RunOptions& options) 
       const bool loaded = fc.wrench[2] > 1.0;
       if (!wbc || !wbc->spec.single_leg || static_cast<int>(i) != wbc->swing ||
           wbc->refs.contacts[i].active) {
-        max_slip = std::max(max_slip, (fc.p_WS - foot0[i]).head<2>().norm());
-        max_foot_rot =
-            std::max(max_foot_rot, wbc::rotationLog(fc.R_WS * footR0[i].transpose()).norm());
+        // Slip and rotation relative to the supporting surface (it moves on a platform).
+        Eigen::Isometry3d X;
+        Eigen::Matrix<double, 6, 1> V, A;
+        world.surfaceMotion(foot0[i], &X, &V, &A);
+        const Eigen::Vector3d slip = fc.p_WS - X * foot0[i];
+        max_slip = std::max(max_slip, slip.norm());
+        max_foot_rot = std::max(
+            max_foot_rot, wbc::rotationLog(fc.R_WS * (X.linear() * footR0[i]).transpose()).norm());
       }
       if (!loaded) continue;
       const Eigen::Vector2d cop = fc.cop();

@@ -327,7 +327,8 @@ void World::surfaceMotion(const Eigen::Vector3d& p_W, Eigen::Isometry3d* X,
   const mjData* d = data_.get();
   const double x = d->qpos[m->jnt_qposadr[platform_joint_]];
   const double xd = d->qvel[m->jnt_dofadr[platform_joint_]];
-  const double xdd = d->qacc[m->jnt_dofadr[platform_joint_]];
+  // The measured joint acceleration rings with the stiff drive: take the profile's.
+  const double xdd = spec_.platform->profile.evaluate(d->time)[2];
   const auto& p = *spec_.platform;
   const Eigen::Vector3d axis = p.axis.normalized();
   if (p.kind == PlatformSpec::Kind::kRolling) {
