@@ -65,7 +65,7 @@ mocca_module(scenario DEPS mocca_robot mocca_sim mocca_io mocca_wbc)
 
 file(GLOB app_srcs CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/apps/mocca/*.cpp")
 add_executable(mocca ${app_srcs})
-target_link_libraries(mocca PRIVATE mocca_centroidal mocca_contact mocca_scenario mocca_sim mocca_io mocca_robot mocca_qp mocca_common CLI11::CLI11)
+target_link_libraries(mocca PRIVATE mocca_wbc mocca_centroidal mocca_contact mocca_scenario mocca_sim mocca_io mocca_robot mocca_qp mocca_common CLI11::CLI11)
 target_compile_definitions(mocca PRIVATE MOCCA_SOURCE_DIR="${MOCCA_SOURCE_DIR}" MOCCA_VERSION="${PROJECT_VERSION}")
 
 if(MOCCA_BUILD_TESTS)

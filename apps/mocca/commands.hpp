@@ -19,5 +19,6 @@ void registerPlan(CLI::App& app, Action& selected);  // mocca plan PLAN.yaml --o
 void registerBenchPlan(CLI::App& bench, Action& selected);   // mocca bench plan
 void registerBenchHqp(CLI::App& bench, Action& selected);    // mocca bench hqp
 void registerBenchModel(CLI::App& bench, Action& selected);  // mocca bench model
+void registerBenchWbc(CLI::App& bench, Action& selected);    // mocca bench wbc
 
 }  // namespace mocca::cli

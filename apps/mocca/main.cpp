@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
   bench->require_subcommand(1);
   mocca::cli::registerBenchHqp(*bench, selected);
   mocca::cli::registerBenchModel(*bench, selected);
+  mocca::cli::registerBenchWbc(*bench, selected);
   mocca::cli::registerBenchPlan(*bench, selected);
 
   try {

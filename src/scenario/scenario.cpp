@@ -274,17 +274,28 @@ struct WbcRunner {
     const auto& leg = *spec.single_leg;
     auto& cr = refs.contacts[swing];
     const double unload_start = leg.shift_start_s + leg.shift_duration_s;
-    const double lift_start = unload_start + leg.unload_duration_s;
-    const double weight = model.totalMass() * 9.81;
+    const double unload_end = unload_start + leg.unload_duration_s;
+    // A short hold with the bound at zero before the contact is released, so the measured force
+    // has vanished when the swing begins.
+    const double lift_start = unload_end + 0.05;
     if (t < unload_start) {
       cr.active = true;
       cr.max_normal_force = 1e9;
       return;
     }
     if (t < lift_start) {
+      // Unload: the normal-force bound ramps to zero from the force the foot carries now.
+      if (unload_from < 0.0) unload_from = std::max(0.0, world.foot(swing).wrench[2]);
       cr.active = true;
-      cr.max_normal_force = weight * (1.0 - (t - unload_start) / leg.unload_duration_s);
+      cr.max_normal_force =
+          unload_from * std::max(0.0, 1.0 - (t - unload_start) / leg.unload_duration_s);
       return;
+    }
+    if (cr.active) {
+      // Lift-off: swing from where the sole is now, so the swing task pulls it nowhere sideways
+      // while it still touches.
+      swing_p0 = world.foot(swing).p_WS;
+      swing_R0 = world.foot(swing).R_WS;
     }
     cr.active = false;
     cr.has_swing = true;
@@ -349,6 +360,7 @@ struct WbcRunner {
   Eigen::Matrix3d swing_R0;
   int support = -1, swing = -1;
   double swing_error = 0.0;
+  double unload_from = -1.0;  ///< the swing foot's normal force when unloading began [N]
 };
 
 }  // namespace
@@ -380,6 +392,10 @@ nlohmann::json runScenario(const ScenarioSpec& spec, const RunOptions& options) 
   const fs::path metrics_path = options.out_dir / "metrics.json";
   std::error_code ec;
   fs::remove(metrics_path, ec);  // a directory without metrics.json is an incomplete run
+  for (const char* stale :
+       {"video.mp4", "log.csv", "com_momentum.png", "contacts.png", "torques.png", "base.png"}) {
+    fs::remove(options.out_dir / stale, ec);  // nothing of an earlier run passes as this one's
+  }
 
   // Log columns.
   const auto& feet = model.feet();
@@ -468,7 +484,10 @@ nlohmann::json runScenario(const ScenarioSpec& spec, const RunOptions& options) 
     for (std::size_t i = 0; i < feet.size(); ++i) {
       const auto& fc = world.foot(i);
       const auto& frame = model.frames()[feet[i]];
-      const bool loaded = fc.wrench[2] > 1.0;
+      // CoP and friction ratio are judged on feet that carry at least 0.5 % of the weight:
+      // below that they divide by MuJoCo's contact-softness residue (a sole released by the
+      // controller still rests with ~1 N while it lifts off).
+      const bool loaded = fc.wrench[2] > 0.005 * model.totalMass() * -model.gravity().z();
       if (!wbc || !wbc->spec.single_leg || static_cast<int>(i) != wbc->swing ||
           wbc->refs.contacts[i].active) {
         // Slip and rotation relative to the supporting surface (it moves on a platform).

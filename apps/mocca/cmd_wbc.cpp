@@ -1,0 +1,81 @@
+// `mocca bench wbc`: per-tick cost of the whole-body controller (model update + tasks +
+// hierarchical solve) on a robot standing in double support and in single support, with the
+// state changing slightly every tick as in a control loop.
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+#include <random>
+
+#include "commands.hpp"
+#include "mocca/common/paths.hpp"
+#include "mocca/wbc/controller.hpp"
+
+namespace mocca::cli {
+
+namespace {
+
+nlohmann::json timeCase(const robot::RobotModel& model, const wbc::ControllerDescription& desc,
+                        bool single_support, int ticks) {
+  wbc::WholeBodyController ctrl(model, desc);
+  auto refs = ctrl.makeReferences();
+  if (single_support && refs.contacts.size() > 1) {
+    refs.contacts[1].active = false;
+    refs.contacts[1].has_swing = true;
+  }
+  robot::RobotData data(model);
+  Eigen::VectorXd q = model.nominalConfiguration(), v = Eigen::VectorXd::Zero(model.nv());
+  data.update(q, v);
+  if (single_support) {
+    const int f = ctrl.contacts()[1].frame;
+    refs.contacts[1].p_swing = data.position(f) + Eigen::Vector3d(0, 0, 0.05);
+    refs.contacts[1].R_swing = data.rotation(f);
+  }
+  std::mt19937 rng(7);
+  std::normal_distribution<double> n(0.0, 1.0);
+  std::vector<double> us;
+  int failures = 0;
+  for (int k = 0; k < ticks; ++k) {
+    for (int i = 6; i < model.nv(); ++i) v[i] = 0.05 * std::sin(0.01 * k + i);
+    refs.momentum_rate << 5 * std::sin(0.003 * k), 5 * std::cos(0.002 * k), 0, 0, 0, 0;
+    const auto t0 = std::chrono::steady_clock::now();
+    ctrl.update(q, v, refs);
+    us.push_back(
+        std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
+    if (!ctrl.report().ok) ++failures;
+  }
+  std::sort(us.begin(), us.end());
+  return {{"median_us", us[us.size() / 2]},
+          {"p99_us", us[us.size() * 99 / 100]},
+          {"max_us", us.back()},
+          {"n", ticks},
+          {"fallbacks", failures}};
+}
+
+int benchWbc(const std::string& robot_file, const std::string& controller_file, int ticks) {
+  const auto model = robot::RobotModel::fromYaml(robot_file);
+  const auto desc = wbc::loadControllerDescription(controller_file, model);
+  nlohmann::json j;
+  j["benchmark"] = "wbc";
+  j["robot"] = model.description().name;
+  j["controller"] = desc.name;
+  j["cases"]["double_support"] = timeCase(model, desc, false, ticks);
+  j["cases"]["single_support"] = timeCase(model, desc, true, ticks);
+  std::printf("%s\n", j.dump(2).c_str());
+  return 0;
+}
+
+}  // namespace
+
+void registerBenchWbc(CLI::App& bench, Action& selected) {
+  auto* b = bench.add_subcommand("wbc", "Per-tick cost of the whole-body controller");
+  static std::string robot = (sourceDir() / "robots/talos.yaml").string();
+  static std::string controller = (sourceDir() / "controllers/default.yaml").string();
+  static int ticks = 2000;
+  b->add_option("--robot", robot, "robot description YAML (default: TALOS)");
+  b->add_option("--controller", controller, "controller description YAML");
+  b->add_option("-n", ticks, "ticks per case");
+  b->callback([&selected] { selected = [] { return benchWbc(robot, controller, ticks); }; });
+}
+
+}  // namespace mocca::cli
