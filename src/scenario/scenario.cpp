@@ -494,8 +494,11 @@ nlohmann::json runScenario(const ScenarioSpec& spec, const RunOptions& options) 
         Eigen::Isometry3d X;
         Eigen::Matrix<double, 6, 1> V, A;
         world.surfaceMotion(foot0[i], &X, &V, &A);
-        const Eigen::Vector3d slip = fc.p_WS - X * foot0[i];
-        max_slip = std::max(max_slip, slip.norm());
+        // Tangential only, in the sole's frame on the surface: sinking into MuJoCo's soft
+        // contact is not slip.
+        const Eigen::Vector3d slip =
+            (X.linear() * footR0[i]).transpose() * (fc.p_WS - X * foot0[i]);
+        max_slip = std::max(max_slip, slip.head<2>().norm());
         max_foot_rot = std::max(
             max_foot_rot, wbc::rotationLog(fc.R_WS * (X.linear() * footR0[i]).transpose()).norm());
       }
