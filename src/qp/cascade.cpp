@@ -40,6 +40,9 @@ Cascade::Cascade(int n, int maxLevels, int maxEqRows, int maxIneqRows, const Hqp
   Z_.setZero(nn, nn);
   x_.setZero(nn);
   CZt_.setZero(nn, mi);
+  CiT_.setZero(nn, mi);
+  Qd_.setZero(nn, nn);
+  Rd_.setZero(nn, nn);
   czStamp_.assign(mi, -1);
   px_.setZero(nn);
   czNorm_.setZero(mi);
@@ -170,7 +173,8 @@ void Cascade::run(HqpResult& result) {
   r_ = n_;
   x_.setZero();
   if (mI > 0) {
-    ciNorm_.head(mI) = Ci.topRows(mI).rowwise().norm();
+    CiT_.leftCols(mI) = Ci.topRows(mI).transpose();
+    ciNorm_.head(mI) = CiT_.leftCols(mI).colwise().norm().transpose();
     lambda_.head(mI).setZero();
   }
   if (mE > 0) aeNorm_.head(mE) = Ae.topRows(mE).rowwise().norm();
@@ -296,7 +300,7 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
   auto ensure = [&](int j) {
     if (czStamp_[j] != stamp_) {
       czStamp_[j] = stamp_;
-      CZt_.col(j).head(r).noalias() = Zr.transpose() * Ci.row(j).transpose();
+      CZt_.col(j).head(r).noalias() = Zr.transpose() * CiT_.col(j);
       const double nz = CZt_.col(j).head(r).norm();
       czNorm_[j] = nz <= options.rankTol * ciNorm_[j] ? 0.0 : nz;
     }
@@ -343,21 +347,95 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
   SolveStatus status = SolveStatus::kMaxIterations;
   int it = 0;
   int t = 0, nV = 0, rho = 0;
+  // Factorisation of the working set of hard rows. `fact`: Nt_ (implicit Householder Q) or, when
+  // `explicitQ`, Qd_/Rd_ (explicit Q, updated by Givens rotations when one row enters or leaves)
+  // hold Nᵀ = Q R for the rows Seff_[0..rho) in that order.
+  bool fact = false, explicitQ = false;
+  const int ldQ = static_cast<int>(Qd_.rows());
+  const bool updates = options.factorizationUpdates;
+  auto Q1 = [&]() { return Qd_.topLeftCorner(r, rho); };
+  auto Q2 = [&]() { return Qd_.block(0, rho, r, r - rho); };
+  auto makeExplicit = [&]() {
+    Qd_.topLeftCorner(r, r).setIdentity();
+    applyQtToRows(Nt_.data(), ldN, r, rho, tauN_.data(), Qd_.data(), ldQ, r, tmp2_.data(),
+                  rowv_.data());
+    for (int c = 0; c < rho; ++c) Rd_.col(c).head(c + 1) = Nt_.col(c).head(c + 1);
+    explicitQ = true;
+  };
+  // Appends row j (unit-scaled C_j Z) to the factorisation; false if it depends on the others.
+  auto addRow = [&](int j) {
+    if (!explicitQ) makeExplicit();
+    tmp_.head(r).noalias() = Q2().transpose() * CZt_.col(j).head(r);
+    tmp_.head(r - rho) /= czNorm_[j];
+    for (int i = r - rho - 1; i >= 1; --i) {
+      const double a = tmp_[i - 1], b = tmp_[i];
+      if (b == 0.0) continue;
+      const double h = std::hypot(a, b), c = a / h, sn = b / h;
+      tmp_[i - 1] = h;
+      tmp_[i] = 0.0;
+      auto qa = Qd_.col(rho + i - 1).head(r);
+      auto qb = Qd_.col(rho + i).head(r);
+      for (int e = 0; e < r; ++e) {
+        const double x = qa[e], y = qb[e];
+        qa[e] = c * x + sn * y;
+        qb[e] = -sn * x + c * y;
+      }
+    }
+    if (rho >= r || !(std::abs(tmp_[0]) > options.rankTol)) return false;
+    Rd_.col(rho).head(rho).noalias() = Q1().transpose() * CZt_.col(j).head(r);
+    Rd_.col(rho).head(rho) /= czNorm_[j];
+    Rd_(rho, rho) = tmp_[0];
+    Seff_[rho] = j;
+    ++rho;
+    return true;
+  };
+  // Removes the row at position pos of the factorisation.
+  auto dropRow = [&](int pos) {
+    if (!explicitQ) makeExplicit();
+    for (int c = pos; c + 1 < rho; ++c) {
+      Rd_.col(c).head(c + 2) = Rd_.col(c + 1).head(c + 2);
+      Seff_[c] = Seff_[c + 1];
+    }
+    for (int c = pos; c + 1 < rho; ++c) {
+      const double a = Rd_(c, c), b = Rd_(c + 1, c);
+      if (b == 0.0) continue;
+      const double h = std::hypot(a, b), cs = a / h, sn = b / h;
+      Rd_(c, c) = h;
+      Rd_(c + 1, c) = 0.0;
+      for (int e = c + 1; e + 1 < rho; ++e) {
+        const double x = Rd_(c, e), y = Rd_(c + 1, e);
+        Rd_(c, e) = cs * x + sn * y;
+        Rd_(c + 1, e) = -sn * x + cs * y;
+      }
+      auto qa = Qd_.col(c).head(r);
+      auto qb = Qd_.col(c + 1).head(r);
+      for (int e = 0; e < r; ++e) {
+        const double x = qa[e], y = qb[e];
+        qa[e] = cs * x + sn * y;
+        qb[e] = -sn * x + cs * y;
+      }
+    }
+    --rho;
+  };
   for (; it < options.maxIterations; ++it) {
     t = 0;
     nV = 0;
-    for (int j = 0; j < iMid; ++j)
-      if (state_[j] != 0) S_[t++] = j;
     for (int j = iMid; j < iEnd; ++j)
       if (state_[j] != 0) V_[nV++] = j;
 
-    // Working set of hard rows: Nᵀ Π = Q R, rows scaled to unit norm.
-    for (int c = 0; c < t; ++c) Nt_.col(c).head(r) = CZt_.col(S_[c]).head(r) / czNorm_[S_[c]];
-    rho = t > 0 ? pivotedQr(Nt_.data(), ldN, r, t, 0.0, options.rankTol, permN_.data(),
-                            tauN_.data(), norm2_.data())
-                : 0;
-    for (int c = rho; c < t; ++c) state_[S_[permN_[c]]] = 0;  // dependent on the others
-    for (int i = 0; i < rho; ++i) Seff_[i] = S_[permN_[i]];
+    if (!fact) {
+      for (int j = 0; j < iMid; ++j)
+        if (state_[j] != 0) S_[t++] = j;
+      // Working set of hard rows: Nᵀ Π = Q R, rows scaled to unit norm.
+      for (int c = 0; c < t; ++c) Nt_.col(c).head(r) = CZt_.col(S_[c]).head(r) / czNorm_[S_[c]];
+      rho = t > 0 ? pivotedQr(Nt_.data(), ldN, r, t, 0.0, options.rankTol, permN_.data(),
+                              tauN_.data(), norm2_.data())
+                  : 0;
+      for (int c = rho; c < t; ++c) state_[S_[permN_[c]]] = 0;  // dependent on the others
+      for (int i = 0; i < rho; ++i) Seff_[i] = S_[permN_[i]];
+      fact = updates;
+      explicitQ = false;
+    }
 
     // Rows of the working set that the current point does not meet yet (warm guesses).
     bool anyPending = false;
@@ -370,7 +448,11 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
       delta_[i] = gap / czNorm_[j];
     }
     p0_.head(r).setZero();
-    if (anyPending) {
+    if (anyPending && explicitQ) {
+      for (int i = 0; i < rho; ++i) tmp_[i] = delta_[i];
+      solveUpperT(Rd_.data(), ldQ, rho, tmp_.data());
+      p0_.head(r).noalias() = Q1() * tmp_.head(rho);
+    } else if (anyPending) {
       for (int i = 0; i < rho; ++i) p0_[i] = delta_[i];
       solveUpperT(Nt_.data(), ldN, rho, p0_.data());
       applyQ(Nt_.data(), ldN, r, rho, tauN_.data(), p0_.data());
@@ -391,16 +473,21 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
     tmp_.head(r) = z_.head(r) + p0_.head(r);
     e_.head(mB).noalias() = B * tmp_.head(r);
     e_.head(mB) -= d_.head(mB);
-    if (rho == 0) {
+    if (explicitQ) {
+      K_.topLeftCorner(mB, kdim).noalias() = B * Q2();
+    } else if (rho == 0) {
       K_.topLeftCorner(mB, r) = B;
     } else {
-      for (int i = 0; i < mB; ++i) {
-        rowv_.head(r) = B.row(i).transpose();
-        applyQt(Nt_.data(), ldN, r, rho, tauN_.data(), rowv_.data());
-        K_.row(i).head(kdim) = rowv_.segment(rho, kdim).transpose();
-      }
+      // K = B Q₂: the reflectors applied from the right to all rows at once (column-wise), then
+      // the columns ρ.. shifted to the front.
+      K_.topLeftCorner(mB, r) = B;
+      applyQtToRows(Nt_.data(), ldN, r, rho, tauN_.data(), K_.data(), static_cast<int>(K_.rows()),
+                    mB, tmp2_.data(), rowv_.data());
+      for (int c = 0; c < kdim; ++c) K_.col(c).head(mB) = K_.col(rho + c).head(mB);
     }
-    if (hasLinear) {
+    if (hasLinear && explicitQ) {
+      h_.head(kdim).noalias() = Q2().transpose() * cLin_.head(r);
+    } else if (hasLinear) {
       rowv_.head(r) = cLin_.head(r);
       applyQt(Nt_.data(), ldN, r, rho, tauN_.data(), rowv_.data());
       h_.head(kdim) = rowv_.segment(rho, kdim);
@@ -425,9 +512,12 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
     if (ray && anyPending) {
       for (int i = 0; i < rho; ++i)
         if (pending_[i]) state_[Seff_[i]] = 0;
+      fact = false;
       continue;
     }
-    if (rho == 0) {
+    if (explicitQ) {
+      p_.head(r).noalias() = Q2() * q_.head(kdim);
+    } else if (rho == 0) {
       p_.head(r) = q_.head(r);
     } else {
       p_.head(rho).setZero();
@@ -477,14 +567,20 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
       if (iEnd > 0 && pNorm > 0.0) vz_.head(iEnd) += alpha * sAll_.head(iEnd);
     }
     if (block >= 0) {
-      if (ensure(block)) state_[block] = side;
       if (anyPending)
         for (int i = 0; i < rho; ++i) {
           if (!pending_[i]) continue;
           const int j = Seff_[i];
           const double bnd = state_[j] > 0 ? hi_[j] : lo_[j];
-          if (std::abs(bnd - (cv_[j] + vz_[j])) > rowTol(j, bnd)) state_[j] = 0;
+          if (std::abs(bnd - (cv_[j] + vz_[j])) > rowTol(j, bnd)) {
+            state_[j] = 0;
+            fact = false;
+          }
         }
+      if (ensure(block)) {
+        state_[block] = side;
+        if (fact && block < iMid && !addRow(block)) state_[block] = 0;  // dependent
+      }
       continue;
     }
 
@@ -498,9 +594,14 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
     // terms (a consistent level has a vanishing gradient at its optimum).
     const double tolD = options.dualTol * std::max(grad_.head(r).cwiseAbs().maxCoeff(), linScale) +
                         1e-14 * tmp_.head(r).cwiseAbs().maxCoeff();
-    for (int i = 0; i < r; ++i) tmp_[i] = grad_[i];
-    applyQt(Nt_.data(), ldN, r, rho, tauN_.data(), tmp_.data());
-    solveUpper(Nt_.data(), ldN, rho, tmp_.data());
+    if (explicitQ) {
+      tmp_.head(rho).noalias() = Q1().transpose() * grad_.head(r);
+      solveUpper(Rd_.data(), ldQ, rho, tmp_.data());
+    } else {
+      for (int i = 0; i < r; ++i) tmp_[i] = grad_[i];
+      applyQt(Nt_.data(), ldN, r, rho, tauN_.data(), tmp_.data());
+      solveUpper(Nt_.data(), ldN, rho, tmp_.data());
+    }
     int worst = -1;
     double worstViol = tolD;
     for (int i = 0; i < rho; ++i) {
@@ -543,6 +644,11 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
       if (was < 0 && val > ui[worst]) state_[worst] = 1;
     } else {
       state_[worst] = 0;
+      if (fact) {
+        int pos = 0;
+        while (Seff_[pos] != worst) ++pos;
+        dropRow(pos);
+      }
     }
     lambda_[worst] = 0.0;
   }
@@ -579,10 +685,11 @@ void Cascade::eliminate(int k, LevelReport& rep) {
   const int ldN = static_cast<int>(Nt_.rows());
   auto Zr = Z_.middleCols(zOff_, r);
   int cols = 0;
+  // The projected rows A_i Z are still in B_ (rows 0..m of this stage, weighted by √w; zero where
+  // the projection was negligible, which the rank decision below would not pick either).
   for (int i = 0; i < m; ++i) {
     if (aeNorm_[e0 + i] == 0.0) continue;
-    Nt_.col(cols).head(r).noalias() = Zr.transpose() * Ae.row(e0 + i).transpose();
-    Nt_.col(cols).head(r) /= aeNorm_[e0 + i];
+    Nt_.col(cols).head(r) = B_.row(i).head(r).transpose() / (sqrtWe[e0 + i] * aeNorm_[e0 + i]);
     ++cols;
   }
   // A linear term is part of the level's value too: the optimal set keeps cᵀx (c ⟂ the rows).

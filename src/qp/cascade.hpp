@@ -53,6 +53,7 @@ class Cascade {
   Eigen::VectorXd x_;
   // Inequality rows, projected.
   Eigen::MatrixXd CZt_;  // column j: (C_j Z)ᵀ, valid when czStamp_[j] == stamp_
+  Eigen::MatrixXd CiT_;  // n × maxIneq: Cᵀ (rows contiguous for the projections)
   std::vector<int> czStamp_;
   int stamp_ = 0;
   Eigen::VectorXd px_;
@@ -64,6 +65,7 @@ class Cascade {
   int sigLevels_ = -1, sigLinear_ = -2;
   // Active-set iteration workspace.
   Eigen::MatrixXd Nt_, B_, K_, Ksort_;
+  Eigen::MatrixXd Qd_, Rd_;  // explicit Q (r × r) and R (ρ × ρ) of the working set, updated
   Eigen::VectorXd rowv_;
   Eigen::VectorXd rowNorm_;
   std::vector<int> rowOrder_;

@@ -108,6 +108,28 @@ inline void applyQ(const double* W, int ld, int m, int k, const double* tau, dou
     applyReflector(W + static_cast<long>(j) * ld + j, tau[j], y + j, m - j);
 }
 
+/// X ← X Q for the first k reflectors of a factorised block (m = its number of rows): every row
+/// x of the rows×m block X (leading dimension ldx) becomes (Qᵀ xᵀ)ᵀ, as applyQt does to one
+/// vector, but for all rows at once (a matrix–vector product and a rank-1 update per reflector).
+/// w (length rows) and v (length m) are scratch.
+inline void applyQtToRows(const double* W, int ld, int m, int k, const double* tau, double* X,
+                          int ldx, int rows, double* w, double* v) {
+  if (rows == 0) return;
+  using Block = Eigen::Map<Eigen::MatrixXd, 0, Eigen::OuterStride<>>;
+  Eigen::Map<Eigen::VectorXd> wv(w, rows);
+  for (int j = 0; j < k; ++j) {
+    if (tau[j] == 0.0) continue;
+    const int len = m - j;
+    const double* tail = W + static_cast<long>(j) * ld + j;  // tail[0] is v[0] = 1, implicit
+    v[0] = 1.0;
+    for (int i = 1; i < len; ++i) v[i] = tail[i];
+    Eigen::Map<const Eigen::VectorXd> vv(v, len);
+    Block xb(X + static_cast<long>(j) * ldx, rows, len, Eigen::OuterStride<>(ldx));
+    wv.noalias() = xb * vv;
+    xb.noalias() -= tau[j] * wv * vv.transpose();
+  }
+}
+
 /// Solves R x = y in place (R upper triangular ρ×ρ, leading dimension ld).
 inline void solveUpper(const double* R, int ld, int rho, double* y) {
   for (int i = rho - 1; i >= 0; --i) {

@@ -52,14 +52,18 @@ InputCheck checkProblem(const HqpProblem& p) {
       return fail(k, "l/u", -1, "l and u must have as many entries as C has rows");
     if (L.wC.size() != 0 && L.wC.size() != mC)
       return fail(k, "wC", -1, "wC must be empty or have as many entries as C has rows");
+    // Whole-matrix checks first (contiguous); rows are scanned only to name the offending one.
+    const bool aFinite = L.A.allFinite(), cFinite = L.C.allFinite();
     for (int i = 0; i < mA; ++i) {
-      if (!L.A.row(i).allFinite()) return fail(k, "A", i, "A has a NaN or infinite entry");
+      if (!aFinite && !L.A.row(i).allFinite())
+        return fail(k, "A", i, "A has a NaN or infinite entry");
       if (!std::isfinite(L.b[i])) return fail(k, "b", i, "b has a NaN or infinite entry");
       if (L.wA.size() && !(std::isfinite(L.wA[i]) && L.wA[i] > 0.0))
         return fail(k, "wA", i, "weights must be finite and > 0");
     }
     for (int i = 0; i < mC; ++i) {
-      if (!L.C.row(i).allFinite()) return fail(k, "C", i, "C has a NaN or infinite entry");
+      if (!cFinite && !L.C.row(i).allFinite())
+        return fail(k, "C", i, "C has a NaN or infinite entry");
       if (std::isnan(L.l[i]) || std::isnan(L.u[i])) return fail(k, "l/u", i, "a bound is NaN");
       if (L.l[i] > L.u[i]) return fail(k, "l/u", i, "lower bound above upper bound (l > u)");
       if (L.l[i] == INFINITY || L.u[i] == -INFINITY)

@@ -194,6 +194,56 @@ TEST(HqpSolver, WarmSequenceMatchesColdSolves) {
   EXPECT_LT(warmIt * 3, coldIt);  // warm starts must pay off on slow drift
 }
 
+// Givens updates of the working set's factors (HqpOptions::factorizationUpdates) against
+// refactorising from scratch at every iteration: the same lexicographic optimum (per-level
+// objectives to rounding), the same status, on random hierarchies (rank-deficient, redundant and
+// unsatisfiable rows, weights) and on cold and warm TALOS-sized problems, where a cold level needs
+// dozens of row additions and removals.
+TEST(HqpSolver, FactorizationUpdatesMatchRefactorisation) {
+  HqpOptions noUpd;
+  noUpd.factorizationUpdates = false;
+  auto compare = [](const HqpProblem& p, const HqpResult& ru, const HqpResult& rf,
+                    const std::string& what) {
+    ASSERT_EQ(ru.status, rf.status) << what;
+    for (size_t k = 0; k < p.levels.size(); ++k) {
+      const double fu = levelObjective(p.levels[k], ru.x), ff = levelObjective(p.levels[k], rf.x);
+      EXPECT_LE(std::abs(fu - ff), 1e-9 * std::max(1.0, std::abs(ff))) << what << " level " << k;
+    }
+    // x is unique (least-norm stage), so it agrees too, relative to its size.
+    EXPECT_LE((ru.x - rf.x).cwiseAbs().maxCoeff(), 1e-7 * std::max(1.0, rf.x.cwiseAbs().maxCoeff()))
+        << what;
+  };
+  std::mt19937_64 rng(2027);
+  for (int trial = 0; trial < 200; ++trial) {
+    const int n = 2 + trial % 7;
+    const HqpProblem p = randomHierarchy(rng, n, 1 + trial % 4, trial % 3 == 0, trial % 2 == 0);
+    HqpSolver upd = makeSolver(p), ref = makeSolver(p, noUpd);
+    const HqpResult& ru = upd.solve(p);
+    const HqpResult& rf = ref.solve(p);
+    compare(p, ru, rf, "random trial " + std::to_string(trial));
+  }
+  TalosLikeGenerator gen(5);
+  HqpProblem p;
+  gen.sample(p);
+  HqpSolver upd = makeSolver(p), ref = makeSolver(p, noUpd);
+  int updatedIterations = 0;
+  for (int t = 0; t < 40; ++t) {
+    if (t % 10 == 0) {
+      gen.sample(p);  // cold: many additions and removals per level
+      upd.resetWarmStart();
+      ref.resetWarmStart();
+    } else {
+      gen.drift(p, 1e-2);
+    }
+    const HqpResult& ru = upd.solve(p);
+    const HqpResult& rf = ref.solve(p);
+    ASSERT_EQ(ru.status, SolveStatus::kOptimal);
+    compare(p, ru, rf, "talos tick " + std::to_string(t));
+    updatedIterations += ru.iterations;
+  }
+  EXPECT_GT(updatedIterations, 200);  // the update path was exercised
+}
+
 TEST(HqpSolver, ConflictingTasksFollowPriority) {
   // Level 1: x1 + x2 = 2. Level 2: x1 = 3, x2 = 3 (conflicts). Level 3: x1 = 0 (no freedom left
   // in that direction once level 2 is optimal).

@@ -4,7 +4,8 @@
 // Levels are solved in order. Level k is a convex QP over x = x* + Z z, where Z is an orthonormal
 // basis of the directions that keep every higher level's equality-task values A_j x fixed, and
 // every higher-level inequality row is a hard constraint relaxed by its optimal slack. Each level
-// is solved by a primal active-set method with rank-revealing Householder factorisations; its
+// is solved by a primal active-set method with rank-revealing Householder factorisations (the
+// working set's factors updated by Givens rotations as rows enter and leave); its
 // equality tasks then shrink Z. The active sets of each level are kept for the next call (warm
 // start). All buffers are sized at construction: solve() does not allocate.
 
@@ -32,6 +33,9 @@ struct HqpOptions {
   bool warmStart = true;    ///< reuse each level's active set from the previous solve()
   /// Cold levels start from the higher level's active set (else from an empty one).
   bool seedFromHigherLevel = true;
+  /// Within a level, update the working set's QR factors by Givens rotations when one row enters
+  /// or leaves (O(r²)) instead of refactorising (O(r³)); false: refactorise every iteration.
+  bool factorizationUpdates = true;
 };
 
 /// What happened at one level.
