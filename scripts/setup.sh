@@ -40,7 +40,7 @@ case "$what" in
   build) ;;
   demo)
     ./build/mocca sim scenarios/demo.yaml --out out/demo --video
-    echo "demo: outputs in out/demo (metrics.json, CSV, PNG plots, demo.mp4)" >&2
+    echo "demo: outputs in out/demo (metrics.json, log.csv, PNG plots, video.mp4)" >&2
     ;;
   test)
     ctest --test-dir build --output-on-failure -j"$jobs"
