@@ -95,6 +95,20 @@ double YamlNode::asDouble() const {
   }
 }
 
+double YamlNode::asPositive() const {
+  const double v = asDouble();
+  if (!(v > 0.0) || !std::isfinite(v)) fail("must be positive and finite, got " + node_.Scalar());
+  return v;
+}
+
+double YamlNode::asNonNegative() const {
+  const double v = asDouble();
+  if (!(v >= 0.0) || !std::isfinite(v)) {
+    fail("must be non-negative and finite, got " + node_.Scalar());
+  }
+  return v;
+}
+
 int YamlNode::asInt() const {
   const double v = asDouble();
   if (!std::isfinite(v) || v != std::floor(v) || std::abs(v) > 2e9) {

@@ -22,17 +22,7 @@ FrameRef readFrame(const YamlNode& node) {
 double readFriction(const YamlNode& node) {
   const auto mu = node.optional("friction");
   if (!mu) return 0.8;
-  const double v = mu->asDouble();
-  if (!(v > 0.0) || !std::isfinite(v))
-    mu->fail("friction must be positive and finite, got " + std::to_string(v));
-  return v;
-}
-
-double readPositive(const YamlNode& node) {
-  const double v = node.asDouble();
-  if (!(v > 0.0) || !std::isfinite(v))
-    node.fail("must be positive and finite, got " + std::to_string(v));
-  return v;
+  return mu->asPositive();
 }
 
 }  // namespace
@@ -111,7 +101,7 @@ RobotDescription loadRobotDescription(const std::filesystem::path& yaml_file) {
   if (const auto limits = root.optional("limits")) {
     limits->allowOnly({"torque", "position", "velocity"});
     if (const auto t = limits->optional("torque")) {
-      for (const auto& name : t->keys()) desc.torque_limits[name] = readPositive(t->required(name));
+      for (const auto& name : t->keys()) desc.torque_limits[name] = t->required(name).asPositive();
     }
     if (const auto p = limits->optional("position")) {
       for (const auto& name : p->keys()) {
@@ -123,17 +113,17 @@ RobotDescription loadRobotDescription(const std::filesystem::path& yaml_file) {
     }
     if (const auto v = limits->optional("velocity")) {
       for (const auto& name : v->keys())
-        desc.velocity_limits[name] = readPositive(v->required(name));
+        desc.velocity_limits[name] = v->required(name).asPositive();
     }
   }
 
   if (const auto planning = root.optional("planning")) {
     planning->allowOnly({"max_contact_distance_m", "nominal_com_height_m"});
     if (const auto d = planning->optional("max_contact_distance_m")) {
-      desc.max_contact_distance = readPositive(*d);
+      desc.max_contact_distance = d->asPositive();
     }
     if (const auto h = planning->optional("nominal_com_height_m")) {
-      desc.nominal_com_height = readPositive(*h);
+      desc.nominal_com_height = h->asPositive();
     }
   }
   return desc;

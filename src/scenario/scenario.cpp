@@ -23,13 +23,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-double positive(const YamlNode& n) {
-  const double v = n.asDouble();
-  if (!(v > 0.0) || !std::isfinite(v))
-    n.fail("must be positive and finite, got " + std::to_string(v));
-  return v;
-}
-
 Eigen::Vector3d unitVector(const YamlNode& n) {
   const Eigen::Vector3d v = n.asVector(3);
   if (!(v.norm() > 1e-9)) n.fail("must be a non-zero vector");
@@ -48,9 +41,9 @@ sim::WorldSpec readWorld(const YamlNode& w) {
   sim::WorldSpec spec;
   if (const auto g = w.optional("ground")) spec.ground = g->asBool();
   if (const auto g = w.optional("ground_height_m")) spec.ground_height = g->asDouble();
-  if (const auto f = w.optional("friction")) spec.friction = positive(*f);
-  if (const auto d = w.optional("physics_dt_s")) spec.physics_dt = positive(*d);
-  if (const auto d = w.optional("control_dt_s")) spec.control_dt = positive(*d);
+  if (const auto f = w.optional("friction")) spec.friction = f->asPositive();
+  if (const auto d = w.optional("physics_dt_s")) spec.physics_dt = d->asPositive();
+  if (const auto d = w.optional("control_dt_s")) spec.control_dt = d->asPositive();
   if (const auto stones = w.optional("stones")) {
     for (const auto& s : stones->elements()) {
       s.allowOnly({"top_center_m", "half_extents_m", "rpy_rad"});
@@ -78,9 +71,9 @@ sim::WorldSpec readWorld(const YamlNode& w) {
     if (const auto c = p->optional("top_center_m")) platform.top_center = c->asVector(3);
     if (const auto h = p->optional("half_extents_m")) platform.half_extents = positiveVector(*h);
     if (const auto a = p->optional("axis")) platform.axis = unitVector(*a);
-    if (const auto m = p->optional("mass_kg")) platform.mass = positive(*m);
+    if (const auto m = p->optional("mass_kg")) platform.mass = m->asPositive();
     platform.profile.amplitude = p->required("amplitude").asDouble();
-    if (const auto f = p->optional("frequency_hz")) platform.profile.frequency_hz = positive(*f);
+    if (const auto f = p->optional("frequency_hz")) platform.profile.frequency_hz = f->asPositive();
     if (const auto s = p->optional("start_s")) platform.profile.start_s = s->asDouble();
     if (const auto r = p->optional("ramp_s")) platform.profile.ramp_s = r->asDouble();
     spec.platform = platform;
@@ -102,9 +95,9 @@ sim::WorldSpec readWorld(const YamlNode& w) {
           s->fail("must be 'rectangular' or 'half_sine', got '" + shape + "'");
         }
       }
-      push.peak_n = positive(p.required("peak_n"));
+      push.peak_n = p.required("peak_n").asPositive();
       push.start_s = p.required("start_s").asDouble();
-      push.duration_s = positive(p.required("duration_s"));
+      push.duration_s = p.required("duration_s").asPositive();
       spec.pushes.push_back(push);
     }
   }
@@ -128,7 +121,7 @@ ScenarioSpec loadScenario(const fs::path& file) {
   if (!fs::is_regular_file(spec.robot_file, ec)) {
     robot.fail("robot description not found: " + spec.robot_file.string());
   }
-  spec.duration_s = positive(root.required("duration_s"));
+  spec.duration_s = root.required("duration_s").asPositive();
   if (const auto w = root.optional("world")) spec.world = readWorld(*w);
   const auto c = root.required("controller");
   c.allowOnly({"type", "static_feedforward", "gains", "description"});
@@ -172,21 +165,21 @@ ScenarioSpec loadScenario(const fs::path& file) {
     SingleLegSpec leg;
     leg.support = sl->required("support").asString();
     if (const auto x = sl->optional("shift_start_s")) leg.shift_start_s = x->asDouble();
-    if (const auto x = sl->optional("shift_duration_s")) leg.shift_duration_s = positive(*x);
-    if (const auto x = sl->optional("unload_duration_s")) leg.unload_duration_s = positive(*x);
+    if (const auto x = sl->optional("shift_duration_s")) leg.shift_duration_s = x->asPositive();
+    if (const auto x = sl->optional("unload_duration_s")) leg.unload_duration_s = x->asPositive();
     if (const auto x = sl->optional("lift_height_m")) leg.lift_height_m = x->asDouble();
-    if (const auto x = sl->optional("lift_duration_s")) leg.lift_duration_s = positive(*x);
+    if (const auto x = sl->optional("lift_duration_s")) leg.lift_duration_s = x->asPositive();
     if (const auto x = sl->optional("swing_amplitude_m")) leg.swing_amplitude_m = x->asDouble();
-    if (const auto x = sl->optional("swing_frequency_hz")) leg.swing_frequency_hz = positive(*x);
+    if (const auto x = sl->optional("swing_frequency_hz")) leg.swing_frequency_hz = x->asPositive();
     if (spec.controller_type != "wbc") sl->fail("single_leg needs controller type wbc");
     spec.single_leg = leg;
   }
   if (const auto v = root.optional("video")) {
     v->allowOnly({"fps", "width", "height", "distance_m", "azimuth_rad", "elevation_rad"});
-    if (const auto x = v->optional("fps")) spec.video.fps = positive(*x);
+    if (const auto x = v->optional("fps")) spec.video.fps = x->asPositive();
     if (const auto x = v->optional("width")) spec.video.width = x->asInt();
     if (const auto x = v->optional("height")) spec.video.height = x->asInt();
-    if (const auto x = v->optional("distance_m")) spec.video.distance_m = positive(*x);
+    if (const auto x = v->optional("distance_m")) spec.video.distance_m = x->asPositive();
     if (const auto x = v->optional("azimuth_rad")) spec.video.azimuth_rad = x->asDouble();
     if (const auto x = v->optional("elevation_rad")) spec.video.elevation_rad = x->asDouble();
     if (spec.video.width <= 0 || spec.video.height <= 0 || spec.video.width % 2 != 0 ||
@@ -195,7 +188,7 @@ ScenarioSpec loadScenario(const fs::path& file) {
     }
   }
   if (const auto f = root.optional("fall_height_fraction"))
-    spec.fall_height_fraction = positive(*f);
+    spec.fall_height_fraction = f->asPositive();
   return spec;
 }
 

@@ -60,13 +60,6 @@ std::unique_ptr<Task> makeTask(const TaskSpec& s) {
   return t;
 }
 
-double nonNegative(const YamlNode& n) {
-  const double v = n.asDouble();
-  if (!(v >= 0.0) || !std::isfinite(v))
-    n.fail("must be non-negative and finite, got " + n.asString());
-  return v;
-}
-
 }  // namespace
 
 ControllerDescription loadControllerDescription(const std::filesystem::path& file,
@@ -121,13 +114,13 @@ ControllerDescription loadControllerDescription(const std::filesystem::path& fil
         if (!(s.weight > 0.0) || !std::isfinite(s.weight))
           w->fail("weight must be positive, got " + w->asString());
       }
-      if (const auto k = t.optional("kp")) s.kp = nonNegative(*k);
-      if (const auto k = t.optional("kd")) s.kd = nonNegative(*k);
+      if (const auto k = t.optional("kp")) s.kp = k->asNonNegative();
+      if (const auto k = t.optional("kd")) s.kd = k->asNonNegative();
       if (const auto f = t.optional("facets")) {
         s.facets = f->asInt();
         if (s.facets < 3) f->fail("a friction pyramid needs at least 3 facets");
       }
-      if (const auto a = t.optional("max_deceleration")) s.max_deceleration = nonNegative(*a);
+      if (const auto a = t.optional("max_deceleration")) s.max_deceleration = a->asNonNegative();
       if (const auto a = t.optional("axis_weights")) {
         s.axis_weights = a->asVector(6);
         if (!(s.axis_weights.minCoeff() >= 0.0)) a->fail("weights must be non-negative");

@@ -42,6 +42,9 @@ class YamlNode {
   std::vector<YamlNode> elements() const;
 
   double asDouble() const;
+  /// A finite number > 0 (≥ 0); @throws InputError naming the value otherwise.
+  double asPositive() const;
+  double asNonNegative() const;
   int asInt() const;
   bool asBool() const;
   std::string asString() const;
