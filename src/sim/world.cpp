@@ -303,7 +303,15 @@ void World::step(const Eigen::VectorXd& tau) {
     applyPushes(d->time);
     drivePlatform(d->time + m->opt.timestep);
     applied_impulse_ += push_force_.norm() * m->opt.timestep;
-    mj_step(m, d);
+    // The sensing mj_forward of the previous period already ran the position and velocity
+    // stages (collision detection included) at this very state: the first substep only needs
+    // the acceleration stage with the new controls and the integration (mj_step2; it has no
+    // RK4, so that integrator takes the full step).
+    if (k == 0 && m->opt.integrator != mjINT_RK4) {
+      mj_step2(m, d);
+    } else {
+      mj_step(m, d);
+    }
   }
   // mj_step leaves forces of the state before integration: recompute them for the new state,
   // with the same controls and pushes, so sensing is of the current state.
