@@ -449,6 +449,7 @@ nlohmann::json runScenario(const ScenarioSpec& spec, const RunOptions& options) 
   int cop_violations = 0, friction_violations = 0, fallbacks = 0;
   double max_cop_excess = 0.0, max_friction_ratio = 0.0;
   std::vector<double> solve_times, tick_times;
+  std::vector<double> times, momentum_norms, swing_errors;  // per tick, for the per-push report
   double last_push_end = 0.0;
   for (const auto& p : spec.world.pushes) {
     last_push_end = std::max(last_push_end, p.start_s + p.duration_s);
@@ -473,6 +474,11 @@ nlohmann::json runScenario(const ScenarioSpec& spec, const RunOptions& options) 
     max_tilt = std::max(max_tilt, tilt);
     min_base_z = std::min(min_base_z, world.q()[2]);
     max_momentum_norm = std::max(max_momentum_norm, data.centroidalMomentum().norm());
+    times.push_back(t);
+    momentum_norms.push_back(data.centroidalMomentum().norm());
+    swing_errors.push_back(wbc && wbc->spec.single_leg && !wbc->refs.contacts[wbc->swing].active
+                               ? wbc->swing_error
+                               : std::nan(""));
     // Measured contact quality of the feet that carry load.
     for (std::size_t i = 0; i < feet.size(); ++i) {
       const auto& fc = world.foot(i);
@@ -671,6 +677,45 @@ nlohmann::json runScenario(const ScenarioSpec& spec, const RunOptions& options) 
                         {"skipped", res->levels[k].skipped}});
     }
     m["levels_at_end"] = levels;
+  }
+  // Per push: the momentum's peak and settling time (after the pulse, until |h_G| stays below
+  // 10 % of that peak up to the next push; nan if it never does), and the swing foot's tracking
+  // error in the 0.5 s before and the 1 s after.
+  for (const auto& p : spec.world.pushes) {
+    const double end = p.start_s + p.duration_s;
+    double next = spec.duration_s + 1.0;  // the window ends at the next push
+    for (const auto& o : spec.world.pushes) {
+      if (o.start_s > p.start_s) next = std::min(next, o.start_s);
+    }
+    double peak = 0.0, before = 0.0, after = 0.0;
+    for (std::size_t i = 0; i < times.size(); ++i) {
+      if (times[i] >= p.start_s && times[i] < end + 1.5) peak = std::max(peak, momentum_norms[i]);
+      if (!std::isnan(swing_errors[i])) {
+        if (times[i] >= p.start_s - 0.5 && times[i] < p.start_s)
+          before = std::max(before, swing_errors[i]);
+        if (times[i] >= p.start_s && times[i] < end + 1.0) after = std::max(after, swing_errors[i]);
+      }
+    }
+    double settled = std::nan("");
+    for (std::size_t i = times.size(); i-- > 0;) {
+      if (times[i] >= next) continue;
+      if (times[i] < end) break;
+      if (momentum_norms[i] > 0.1 * peak) {
+        settled = i + 1 < times.size() ? times[i + 1] - end : std::nan("");
+        break;
+      }
+    }
+    nlohmann::json pj = {{"body", p.body},
+                         {"direction", {p.direction.x(), p.direction.y(), p.direction.z()}},
+                         {"start_s", p.start_s},
+                         {"impulse_ns", p.impulse()},
+                         {"peak_momentum_norm", peak},
+                         {"settling_time_s", settled}};
+    if (spec.single_leg) {
+      pj["swing_error_before_m"] = before;
+      pj["swing_error_after_m"] = after;
+    }
+    m["pushes"].push_back(pj);
   }
   m["video"] = video_status;
   m["wall_time_s"] = wall;
