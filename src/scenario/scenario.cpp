@@ -201,15 +201,17 @@ double smooth(double x) {
 double smoothRate(double x) { return (x <= 0.0 || x >= 1.0) ? 0.0 : 6.0 * x * (1.0 - x); }
 double smoothAcc(double x) { return (x <= 0.0 || x >= 1.0) ? 0.0 : 6.0 - 12.0 * x; }
 
-double median(std::vector<double> v) {
-  if (v.empty()) return std::nan("");
-  std::sort(v.begin(), v.end());
-  return v[v.size() / 2];
-}
-double percentile(std::vector<double> v, double p) {
-  if (v.empty()) return std::nan("");
-  std::sort(v.begin(), v.end());
-  return v[std::min(v.size() - 1, static_cast<std::size_t>(p * v.size()))];
+// The bench JSON of DESIGN.md for a series of timings [µs]: one sort, nan when empty.
+nlohmann::json timingSummary(std::vector<double> us) {
+  const double nan = std::nan("");
+  std::sort(us.begin(), us.end());
+  auto at = [&](double p) {
+    return us.empty() ? nan : us[std::min(us.size() - 1, static_cast<std::size_t>(p * us.size()))];
+  };
+  return {{"median_us", us.empty() ? nan : us[us.size() / 2]},
+          {"p99_us", at(0.99)},
+          {"max_us", at(1.0)},
+          {"n", us.size()}};
 }
 
 // The whole-body controller, its momentum feedback and the references a scenario gives it.
@@ -656,14 +658,8 @@ nlohmann::json runScenario(const ScenarioSpec& spec, const RunOptions& options) 
     m["max_com_error_m"] = max_com_err;
     m["fallback_ticks"] = fallbacks;
     m["max_hard_slack"] = max_hard_slack;
-    m["solve_time"] = {{"median_us", median(solve_times)},
-                       {"p99_us", percentile(solve_times, 0.99)},
-                       {"max_us", percentile(solve_times, 1.0)},
-                       {"n", solve_times.size()}};
-    m["controller_tick"] = {{"median_us", median(tick_times)},
-                            {"p99_us", percentile(tick_times, 0.99)},
-                            {"max_us", percentile(tick_times, 1.0)},
-                            {"n", tick_times.size()}};
+    m["solve_time"] = timingSummary(solve_times);
+    m["controller_tick"] = timingSummary(tick_times);
     if (spec.single_leg) m["max_swing_error_m"] = max_swing_err;
     std::vector<nlohmann::json> levels;
     const auto* res = wbc->controller.report().result;
