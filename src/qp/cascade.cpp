@@ -91,6 +91,57 @@ Cascade::Cascade(int n, int maxLevels, int maxEqRows, int maxIneqRows, const Hqp
   V_.assign(mi, 0);
   Seff_.assign(mi, 0);
   pending_.assign(nn, 0);
+  depEpoch_.assign(mi, -1);
+  sparseCap_ = nn / 4;
+  ciNnz_.assign(mi, -1);
+  aeNnz_.assign(std::max(maxEq_, 1), -1);
+  ciIdx_.assign(static_cast<size_t>(mi) * (sparseCap_ + 1), 0);
+  ciVal_.assign(static_cast<size_t>(mi) * (sparseCap_ + 1), 0.0);
+  aeIdx_.assign(static_cast<size_t>(std::max(maxEq_, 1)) * (sparseCap_ + 1), 0);
+  aeVal_.assign(static_cast<size_t>(std::max(maxEq_, 1)) * (sparseCap_ + 1), 0.0);
+}
+
+void Cascade::scanSparsity(int mE, int mI) {
+  const size_t stride = sparseCap_ + 1;
+  for (int j = 0; j < mI; ++j) {
+    const double* c = CiT_.col(j).data();
+    int nnz = 0;
+    for (int i = 0; i < n_ && nnz <= sparseCap_; ++i)
+      if (c[i] != 0.0) {
+        if (nnz < sparseCap_) {
+          ciIdx_[j * stride + nnz] = i;
+          ciVal_[j * stride + nnz] = c[i];
+        }
+        ++nnz;
+      }
+    ciNnz_[j] = nnz <= sparseCap_ ? nnz : -1;
+  }
+  for (int e = 0; e < mE; ++e) {
+    int nnz = 0;
+    for (int i = 0; i < n_ && nnz <= sparseCap_; ++i) {
+      const double a = Ae(e, i);
+      if (a != 0.0) {
+        if (nnz < sparseCap_) {
+          aeIdx_[e * stride + nnz] = i;
+          aeVal_[e * stride + nnz] = a;
+        }
+        ++nnz;
+      }
+    }
+    aeNnz_[e] = nnz <= sparseCap_ ? nnz : -1;
+  }
+}
+
+void Cascade::projectSparse(const int* idx, const double* val, int nnz, double* out,
+                            int stride) const {
+  const int r = r_;
+  const int ldZ = static_cast<int>(Z_.rows());
+  for (int c = 0; c < r; ++c) {
+    const double* zc = Z_.data() + static_cast<long>(zOff_ + c) * ldZ;
+    double acc = 0.0;
+    for (int t = 0; t < nnz; ++t) acc += val[t] * zc[idx[t]];
+    out[static_cast<long>(c) * stride] = acc;
+  }
 }
 
 void Cascade::resetWarm() { std::fill(warmValid_.begin(), warmValid_.end(), 0); }
@@ -178,6 +229,7 @@ void Cascade::run(HqpResult& result) {
     lambda_.head(mI).setZero();
   }
   if (mE > 0) aeNorm_.head(mE) = Ae.topRows(mE).rowwise().norm();
+  scanSparsity(mE, mI);
   std::fill(state_.begin(), state_.begin() + std::max(mI, 1), 0);
 
   result.status = SolveStatus::kOptimal;
@@ -281,7 +333,21 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
     B_.topLeftCorner(n_, r) = Zr;
     d_.head(n_) = -x_;
   } else if (mEq > 0) {
-    B_.topLeftCorner(mEq, r).noalias() = Ae.middleRows(e0, mEq) * Zr;
+    bool anySparse = false;
+    for (int i = 0; i < mEq && !anySparse; ++i) anySparse = aeNnz_[e0 + i] >= 0;
+    if (!anySparse) {
+      B_.topLeftCorner(mEq, r).noalias() = Ae.middleRows(e0, mEq) * Zr;
+    } else {
+      const size_t stride = sparseCap_ + 1;
+      const int ldB = static_cast<int>(B_.rows());
+      for (int i = 0; i < mEq; ++i) {
+        const int e = e0 + i;
+        if (aeNnz_[e] >= 0)
+          projectSparse(&aeIdx_[e * stride], &aeVal_[e * stride], aeNnz_[e], B_.data() + i, ldB);
+        else
+          B_.row(i).head(r).noalias() = Ae.row(e) * Zr;
+      }
+    }
     for (int i = 0; i < mEq; ++i) {
       const double s = sqrtWe[e0 + i];
       const double rowNorm = B_.row(i).head(r).norm();
@@ -294,13 +360,19 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
       }
     }
   }
+  ++epoch_;
   // Rows are projected on demand (only working-set and soft-active rows need C_j Z); the ratio
   // test works in x-space.
   ++stamp_;
   auto ensure = [&](int j) {
     if (czStamp_[j] != stamp_) {
       czStamp_[j] = stamp_;
-      CZt_.col(j).head(r).noalias() = Zr.transpose() * CiT_.col(j);
+      if (ciNnz_[j] >= 0) {
+        const size_t at = static_cast<size_t>(j) * (sparseCap_ + 1);
+        projectSparse(&ciIdx_[at], &ciVal_[at], ciNnz_[j], CZt_.col(j).data(), 1);
+      } else {
+        CZt_.col(j).head(r).noalias() = Zr.transpose() * CiT_.col(j);
+      }
       const double nz = CZt_.col(j).head(r).norm();
       czNorm_[j] = nz <= options.rankTol * ciNorm_[j] ? 0.0 : nz;
     }
@@ -431,7 +503,10 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
       rho = t > 0 ? pivotedQr(Nt_.data(), ldN, r, t, 0.0, options.rankTol, permN_.data(),
                               tauN_.data(), norm2_.data())
                   : 0;
-      for (int c = rho; c < t; ++c) state_[S_[permN_[c]]] = 0;  // dependent on the others
+      for (int c = rho; c < t; ++c) {  // dependent on the others
+        state_[S_[permN_[c]]] = 0;
+        depEpoch_[S_[permN_[c]]] = epoch_;
+      }
       for (int i = 0; i < rho; ++i) Seff_[i] = S_[permN_[i]];
       fact = updates;
       explicitQ = false;
@@ -513,6 +588,7 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
       for (int i = 0; i < rho; ++i)
         if (pending_[i]) state_[Seff_[i]] = 0;
       fact = false;
+      ++epoch_;
       continue;
     }
     if (explicitQ) {
@@ -537,6 +613,7 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
       sAll_.head(iEnd).noalias() = Ci.topRows(iEnd) * px_;
       for (int j = 0; j < iEnd; ++j) {
         if (state_[j] != 0 || (czStamp_[j] == stamp_ && czNorm_[j] == 0.0)) continue;
+        if (depEpoch_[j] == epoch_) continue;
         const double s = sAll_[j];
         if (std::abs(s) <= 1e-13 * ciNorm_[j] * pxNorm) continue;
         const double val = cv_[j] + vz_[j];
@@ -575,11 +652,17 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
           if (std::abs(bnd - (cv_[j] + vz_[j])) > rowTol(j, bnd)) {
             state_[j] = 0;
             fact = false;
+            ++epoch_;
           }
         }
       if (ensure(block)) {
         state_[block] = side;
-        if (fact && block < iMid && !addRow(block)) state_[block] = 0;  // dependent
+        if (fact && block < iMid && !addRow(block)) {
+          // Dependent on the working set (to rankTol): it cannot block a step in the working
+          // set's nullspace by more than rounding, so it is passed over until a row leaves.
+          state_[block] = 0;
+          depEpoch_[block] = epoch_;
+        }
       }
       continue;
     }
@@ -644,6 +727,7 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
       if (was < 0 && val > ui[worst]) state_[worst] = 1;
     } else {
       state_[worst] = 0;
+      ++epoch_;  // the working set lost a row: dependent rows may block again
       if (fact) {
         int pos = 0;
         while (Seff_[pos] != worst) ++pos;

@@ -73,6 +73,18 @@ class Cascade {
       cLin_, delta_;
   std::vector<int> permN_, permK_, S_, V_, Seff_;
   std::vector<char> pending_;
+  // Rows found dependent on the working set since it last lost a row (depEpoch_[j] == epoch_)
+  // do not block the ratio test.
+  std::vector<int> depEpoch_;
+  int epoch_ = 0;
+  // Sparse rows (at most n/4 non-zeros, e.g. bounds, posture and wrench rows): their projections
+  // onto Z are sums of a few rows of Z. nnz −1: dense. Indices and values from k·(n/4 + 1).
+  int sparseCap_ = 0;
+  std::vector<int> ciNnz_, aeNnz_, ciIdx_, aeIdx_;
+  std::vector<double> ciVal_, aeVal_;
+  void scanSparsity(int mE, int mI);
+  /// out ← (row Z)ᵀ for a sparse row (nnz entries idx/val), Z = the r columns from zOff_.
+  void projectSparse(const int* idx, const double* val, int nnz, double* out, int stride) const;
 };
 
 }  // namespace mocca::qp::detail

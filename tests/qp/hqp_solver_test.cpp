@@ -311,6 +311,28 @@ TEST(HqpSolver, DegenerateActiveSet) {
   EXPECT_LE(r.levels[1].activeConstraints, 2);  // independent working set
 }
 
+TEST(HqpSolver, NearlyDependentBlockingRowDoesNotCycle) {
+  // Level 1: x1 ≤ 0 and x1 + 1e-11·x2 ≤ 0, both at their bound at x = 0; the second is dependent
+  // on the first to within rankTol. Level 2 pulls towards (1, 1). Once x1 ≤ 0 is in the working
+  // set, the step (0, 1) touches the second row by 1e-11 only: it must not block (with a zero
+  // step, forever — as a 1 kHz TALOS problem once did); the answer is (0, 1), the second row
+  // violated by 1e-11, within primalTol.
+  HqpProblem p;
+  p.n = 2;
+  p.levels.push_back(level(none(2), vec({}), Eigen::Matrix2d{{1, 0}, {1, 1e-11}},
+                           vec({-kInf, -kInf}), vec({0, 0})));
+  p.levels.push_back(level(Eigen::Matrix2d::Identity(), vec({1, 1}), none(2), vec({}), vec({})));
+  for (const bool updates : {true, false}) {
+    HqpOptions o;
+    o.factorizationUpdates = updates;
+    HqpSolver s = makeSolver(p, o);
+    const HqpResult& r = s.solve(p);
+    ASSERT_EQ(r.status, SolveStatus::kOptimal) << "updates " << updates;
+    EXPECT_LE(r.iterations, 10) << "updates " << updates;
+    EXPECT_LE((r.x - Eigen::Vector2d(0, 1)).norm(), 1e-9) << "updates " << updates;
+  }
+}
+
 TEST(HqpSolver, EmptyLevelsAndNoFreedom) {
   HqpProblem p;
   p.n = 3;
