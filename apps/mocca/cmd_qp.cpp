@@ -123,6 +123,9 @@ int runBench(const BenchArgs& a) {
   };
   std::vector<double> coldT, warmT;
   double coldIt = 0, warmIt = 0;
+  // Per level (and the final least-norm stage): times and iterations of the warm sequence.
+  std::vector<std::vector<double>> levelT(levels + 1);
+  std::vector<double> levelIt(levels + 1, 0.0);
   for (int i = 0; i < a.cold; ++i) {
     gen.sample(p);
     solver.resetWarmStart();
@@ -140,6 +143,11 @@ int runBench(const BenchArgs& a) {
     const qp::HqpResult& r = solver.solve(p);
     warmT.push_back(r.timeUs);
     warmIt += r.iterations;
+    for (int k = 0; k <= levels; ++k) {
+      const qp::LevelReport& L = k < levels ? r.levels[k] : r.minimalNorm;
+      levelT[k].push_back(L.timeUs);
+      levelIt[k] += L.iterations;
+    }
     allOptimal = allOptimal && r.status == qp::SolveStatus::kOptimal;
     if (t % (a.oracleEvery * 5) == 0) check(r);
   }
@@ -148,6 +156,13 @@ int runBench(const BenchArgs& a) {
   j["cases"]["cold"] = stats(coldT, coldIt);
   j["cases"]["warm"] = stats(warmT, warmIt);
   j["max_lexicographic_error"] = lexError;
+  nlohmann::json perLevel = nlohmann::json::array();
+  for (int k = 0; k <= levels; ++k) {
+    nlohmann::json e = stats(levelT[k], levelIt[k]);
+    e["level"] = k < levels ? p.levels[k].name : std::string("minimal norm");
+    perLevel.push_back(e);
+  }
+  j["warm_levels"] = perLevel;
   std::printf("%s\n", io::encodeNonFinite(j).dump(2).c_str());
   return allOptimal ? 0 : 1;
 }
