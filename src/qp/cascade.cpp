@@ -102,34 +102,28 @@ Cascade::Cascade(int n, int maxLevels, int maxEqRows, int maxIneqRows, const Hqp
 }
 
 void Cascade::scanSparsity(int mE, int mI) {
-  const size_t stride = sparseCap_ + 1;
-  for (int j = 0; j < mI; ++j) {
-    const double* c = CiT_.col(j).data();
-    int nnz = 0;
-    for (int i = 0; i < n_ && nnz <= sparseCap_; ++i)
-      if (c[i] != 0.0) {
-        if (nnz < sparseCap_) {
-          ciIdx_[j * stride + nnz] = i;
-          ciVal_[j * stride + nnz] = c[i];
+  // One pass over the (column-major) staging matrices, column by column.
+  const int cap = sparseCap_;
+  const size_t stride = cap + 1;
+  auto scan = [&](const Eigen::MatrixXd& M, int rows, std::vector<int>& nnz, std::vector<int>& idx,
+                  std::vector<double>& val) {
+    std::fill(nnz.begin(), nnz.begin() + rows, 0);
+    for (int i = 0; i < n_; ++i) {
+      const double* col = M.col(i).data();
+      for (int e = 0; e < rows; ++e) {
+        if (col[e] == 0.0) continue;
+        const int t = nnz[e]++;
+        if (t < cap) {
+          idx[e * stride + t] = i;
+          val[e * stride + t] = col[e];
         }
-        ++nnz;
-      }
-    ciNnz_[j] = nnz <= sparseCap_ ? nnz : -1;
-  }
-  for (int e = 0; e < mE; ++e) {
-    int nnz = 0;
-    for (int i = 0; i < n_ && nnz <= sparseCap_; ++i) {
-      const double a = Ae(e, i);
-      if (a != 0.0) {
-        if (nnz < sparseCap_) {
-          aeIdx_[e * stride + nnz] = i;
-          aeVal_[e * stride + nnz] = a;
-        }
-        ++nnz;
       }
     }
-    aeNnz_[e] = nnz <= sparseCap_ ? nnz : -1;
-  }
+    for (int e = 0; e < rows; ++e)
+      if (nnz[e] > cap) nnz[e] = -1;
+  };
+  scan(Ci, mI, ciNnz_, ciIdx_, ciVal_);
+  scan(Ae, mE, aeNnz_, aeIdx_, aeVal_);
 }
 
 void Cascade::projectSparse(const int* idx, const double* val, int nnz, double* out,
