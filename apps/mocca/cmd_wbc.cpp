@@ -33,7 +33,8 @@ nlohmann::json timeCase(const robot::RobotModel& model, const wbc::ControllerDes
   }
   std::mt19937 rng(7);
   std::normal_distribution<double> n(0.0, 1.0);
-  std::vector<double> us;
+  std::vector<double> us, solve;
+  std::vector<std::vector<double>> levelUs;
   int failures = 0;
   for (int k = 0; k < ticks; ++k) {
     for (int i = 6; i < model.nv(); ++i) v[i] = 0.05 * std::sin(0.01 * k + i);
@@ -43,13 +44,28 @@ nlohmann::json timeCase(const robot::RobotModel& model, const wbc::ControllerDes
     us.push_back(
         std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
     if (!ctrl.report().ok) ++failures;
+    solve.push_back(ctrl.report().solve_us);
+    if (const qp::HqpResult* r = ctrl.report().result) {
+      levelUs.resize(r->numLevels);
+      for (int l = 0; l < r->numLevels; ++l) levelUs[l].push_back(r->levels[l].timeUs);
+    }
   }
+  auto median = [](std::vector<double> t) {
+    std::sort(t.begin(), t.end());
+    return t.empty() ? 0.0 : t[t.size() / 2];
+  };
   std::sort(us.begin(), us.end());
+  // Where the tick goes: the hierarchical solve and, inside it, each level (medians).
+  nlohmann::json levels = nlohmann::json::array();
+  for (size_t l = 0; l < levelUs.size(); ++l)
+    levels.push_back({{"level", ctrl.problem().levels[l].name}, {"median_us", median(levelUs[l])}});
   return {{"median_us", us[us.size() / 2]},
           {"p99_us", us[us.size() * 99 / 100]},
           {"max_us", us.back()},
           {"n", ticks},
-          {"fallbacks", failures}};
+          {"fallbacks", failures},
+          {"solve_median_us", median(solve)},
+          {"levels", levels}};
 }
 
 int benchWbc(const std::string& robot_file, const std::string& controller_file, int ticks) {
