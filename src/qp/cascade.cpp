@@ -533,7 +533,8 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
     // Soft rows of this level join the least-squares matrix.
     for (int a = 0; a < nV; ++a) {
       const int j = V_[a];
-      const double s = std::sqrt(wi[j]);
+      // Violations count in the row's own scale: dist(C_j x, [l, u]) / ‖C_j‖ (docs/qp.md).
+      const double s = std::sqrt(wi[j]) / ciNorm_[j];
       B_.row(mEq + a).head(r) = s * CZt_.col(j).head(r).transpose();
       d_[mEq + a] = s * ((state_[j] > 0 ? ui[j] : li[j]) - cv_[j]);
     }
@@ -695,12 +696,13 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
       const int j = V_[a];
       const double bnd = state_[j] > 0 ? ui[j] : li[j];
       const double w = cv_[j] + vz_[j] - bnd;
-      lambda_[j] = -wi[j] * w;
+      const double we = wi[j] / (ciNorm_[j] * ciNorm_[j]);
+      lambda_[j] = -we * w;
       // A soft row's multiplier is its violation: its sign is judged in the row's own units
       // (scale-invariant), its size against the others in gradient units.
       const double wrong = state_[j] > 0 ? -w : w;
       if (wrong > rowTol(j, bnd)) {
-        const double viol = std::max(wi[j] * wrong * czNorm_[j], worstViol * (1.0 + 1e-12));
+        const double viol = std::max(we * wrong * czNorm_[j], worstViol * (1.0 + 1e-12));
         if (worst < 0 || viol > worstViol) {
           worstViol = viol;
           worst = j;

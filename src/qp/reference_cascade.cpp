@@ -16,7 +16,8 @@ double levelObjective(const HqpLevel& L, const Eigen::VectorXd& x) {
   }
   for (Eigen::Index i = 0; i < L.C.rows(); ++i) {
     const double c = L.C.row(i).dot(x);
-    const double w = c - std::clamp(c, L.l[i], L.u[i]);
+    const double cn = L.C.row(i).norm();
+    const double w = (c - std::clamp(c, L.l[i], L.u[i])) / (cn > 0.0 ? cn : 1.0);
     f += 0.5 * (L.wC.size() ? L.wC[i] : 1.0) * w * w;
   }
   return f;
@@ -49,7 +50,10 @@ ReferenceCascade solveReferenceCascade(const HqpProblem& p, const HqpOptions& op
       q.H.topLeftCorner(n, n) = L.A.transpose() * wA.asDiagonal() * L.A;
       q.g.head(n) = -(L.A.transpose() * wA.asDiagonal() * L.b);
     }
-    for (int i = 0; i < mC; ++i) q.H(n + i, n + i) = wC[i];
+    for (int i = 0; i < mC; ++i) {
+      const double cn = L.C.row(i).norm();
+      q.H(n + i, n + i) = wC[i] / (cn > 0.0 ? cn * cn : 1.0);
+    }
     q.A = Eigen::MatrixXd::Zero(eqRows.rows(), nz);
     q.A.leftCols(n) = eqRows;
     q.b = eqRows * x;

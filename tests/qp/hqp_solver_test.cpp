@@ -363,11 +363,9 @@ TEST(HqpSolver, MinimalNormAfterLastLevel) {
   EXPECT_EQ(s.result().minimalNorm.freedom, 2);
 }
 
-// KNOWN FAILURE (disabled, see docs/qp.md "Limitations"): when the soft inequality rows of one
-// level differ in scale by ~1e12, the multiplier test of the level (relative to the level's
-// gradient, dominated by the large rows) accepts a point where a small row is still violated
-// by ~1e-10 of the gradient scale, which is O(1) in x. Run with --gtest_also_run_disabled_tests.
-TEST(HqpSolver, DISABLED_BadlyScaledRowsGiveTheSameSolution) {
+// Row scaling (docs/qp.md: inequality violations are distances in x): the same answer whatever
+// the scale of each row, 1e-6 … 1e6 apart inside one level.
+TEST(HqpSolver, BadlyScaledRowsGiveTheSameSolution) {
   // Scaling a row and its bounds/target by 10^±6 leaves the feasible sets and, for tasks that are
   // consistent with the levels above, the solution unchanged. Relative tolerance 1e-8 of ‖x‖.
   std::mt19937_64 rng(3);
@@ -457,8 +455,10 @@ namespace mocca::qp::test {
 namespace {
 
 TEST(HqpSolver, LevelsScaledBy1e6GiveTheSameSolution) {
-  // Each level (rows, targets and bounds together) scaled by its own factor in 1e-6 … 1e6: the
-  // lexicographic optimum is unchanged; x agrees to 1e-8 of ‖x‖ (tolerances are relative).
+  // Each level (rows, targets and bounds together) scaled by its own factor f in 1e-6 … 1e6: the
+  // lexicographic optimum is unchanged; x agrees to 1e-8 of ‖x‖ (tolerances are relative). The
+  // equality part of a level's objective scales by f², its inequality part (distances in x) not
+  // at all, so the inequality weights are scaled by f² to keep the trade-off between the two.
   std::mt19937_64 rng(4);
   for (int trial = 0; trial < 200; ++trial) {
     const HqpProblem p = randomHierarchy(rng, 3 + trial % 7, 3, trial % 4 == 0, trial % 2 == 0);
@@ -470,6 +470,8 @@ TEST(HqpSolver, LevelsScaledBy1e6GiveTheSameSolution) {
       L.C *= f;
       L.l *= f;
       L.u *= f;
+      if (L.wC.size() == 0) L.wC = Eigen::VectorXd::Ones(L.C.rows());
+      L.wC *= f * f;
     }
     HqpSolver s = makeSolver(p), sq = makeSolver(q);
     const Eigen::VectorXd x = s.solve(p).x;

@@ -143,7 +143,7 @@ inline OracleResult ipoptSolve(const DenseQp& qp) {
   return nlp->result;
 }
 
-/// Level objective ½ Σ wA (A x − b)² + ½ Σ wC dist(C x, [l, u])².
+/// Level objective ½ Σ wA (A x − b)² + ½ Σ wC (dist(C x, [l, u]) / ‖C‖)².
 inline double levelObjective(const HqpLevel& L, const Eigen::VectorXd& x) {
   double f = 0.0;
   for (int i = 0; i < L.A.rows(); ++i) {
@@ -152,7 +152,8 @@ inline double levelObjective(const HqpLevel& L, const Eigen::VectorXd& x) {
   }
   for (int i = 0; i < L.C.rows(); ++i) {
     const double c = L.C.row(i).dot(x);
-    const double w = c - std::clamp(c, L.l[i], L.u[i]);
+    const double cn = L.C.row(i).norm();
+    const double w = (c - std::clamp(c, L.l[i], L.u[i])) / (cn > 0.0 ? cn : 1.0);
     f += 0.5 * (L.wC.size() ? L.wC[i] : 1.0) * w * w;
   }
   return f;
@@ -186,7 +187,10 @@ inline CascadeOracle ipoptCascade(const HqpProblem& p) {
       qp.H.topLeftCorner(n, n) = L.A.transpose() * wA.asDiagonal() * L.A;
       qp.g.head(n) = -L.A.transpose() * wA.asDiagonal() * L.b;
     }
-    for (int i = 0; i < mC; ++i) qp.H(n + i, n + i) = wC[i];
+    for (int i = 0; i < mC; ++i) {
+      const double cn = L.C.row(i).norm();
+      qp.H(n + i, n + i) = wC[i] / (cn > 0.0 ? cn * cn : 1.0);
+    }
     // Higher equality tasks keep their values: an orthonormal basis of their row space.
     Eigen::MatrixXd Q(0, nz);
     if (eqRows.rows() > 0) {

@@ -2,9 +2,11 @@
 // A strict-priority hierarchy of least-squares tasks on one decision vector x ∈ Rⁿ.
 //
 // Level k holds equality tasks A x = b and inequality tasks l ≤ C x ≤ u (±inf for one side).
-// Its objective is ½ Σᵢ wAᵢ (Aᵢx − bᵢ)² + ½ Σⱼ wCⱼ dist(Cⱼx, [lⱼ, uⱼ])²: an inequality is met
-// if it can be, and otherwise violated as little as possible. Level k is minimised only among
-// the minimisers of levels 1..k−1. Units are those of the caller's rows.
+// Its objective is ½ Σᵢ wAᵢ (Aᵢx − bᵢ)² + ½ Σⱼ wCⱼ (dist(Cⱼx, [lⱼ, uⱼ]) / ‖Cⱼ‖)²: an inequality
+// is met if it can be, and otherwise violated as little as possible, its violation measured as
+// the distance of x from the row's slab (so that scaling a row changes nothing). Level k is
+// minimised only among the minimisers of levels 1..k−1. Units of the equality tasks are those of
+// the caller's rows.
 
 #include <Eigen/Core>
 #include <string>

@@ -21,8 +21,8 @@ struct ReferenceCascade {
   Eigen::VectorXd x;               ///< the last level's solution
 };
 
-/// Level objective ½ Σ wA (A x − b)² + ½ Σ wC dist(C x, [l, u])² (units: those of the rows,
-/// squared).
+/// Level objective ½ Σ wA (A x − b)² + ½ Σ wC (dist(C x, [l, u]) / ‖C‖)² (equality part in the
+/// rows' units squared; an inequality's violation as a distance in x, see docs/qp.md).
 double levelObjective(const HqpLevel& level, const Eigen::VectorXd& x);
 
 ReferenceCascade solveReferenceCascade(const HqpProblem& problem, const HqpOptions& options = {});
