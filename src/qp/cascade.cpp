@@ -247,7 +247,7 @@ void Cascade::run(HqpResult& result) {
     if (multiplierStage < 0 ? !rep.skipped : k == multiplierStage) {
       for (int j = 0; j < mI; ++j) {
         const bool used = j < rows && !rep.skipped;
-        result.active[j] = used ? state_[j] : 0;
+        result.active[j] = used ? (state_[j] > 0) - (state_[j] < 0) : 0;
         result.lambda[j] = used ? lambda_[j] : 0.0;
       }
     }
@@ -486,12 +486,15 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
   for (; it < options.maxIterations; ++it) {
     t = 0;
     nV = 0;
+    // Soft rows of this level: ±1 in the objective (V), ±2 held at their bound as hard rows.
     for (int j = iMid; j < iEnd; ++j)
-      if (state_[j] != 0) V_[nV++] = j;
+      if (state_[j] == 1 || state_[j] == -1) V_[nV++] = j;
 
     if (!fact) {
       for (int j = 0; j < iMid; ++j)
         if (state_[j] != 0) S_[t++] = j;
+      for (int j = iMid; j < iEnd; ++j)
+        if (state_[j] == 2 || state_[j] == -2) S_[t++] = j;
       // Working set of hard rows: Nᵀ Π = Q R, rows scaled to unit norm.
       for (int c = 0; c < t; ++c) Nt_.col(c).head(r) = CZt_.col(S_[c]).head(r) / czNorm_[S_[c]];
       rho = t > 0 ? pivotedQr(Nt_.data(), ldN, r, t, 0.0, options.rankTol, permN_.data(),
@@ -651,12 +654,20 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
           }
         }
       if (ensure(block)) {
-        state_[block] = side;
-        if (fact && block < iMid && !addRow(block)) {
-          // Dependent on the working set (to rankTol): it cannot block a step in the working
-          // set's nullspace by more than rounding, so it is passed over until a row leaves.
-          state_[block] = 0;
-          depEpoch_[block] = epoch_;
+        // A soft row of this level that reaches its bound is held there as a hard row (its
+        // factors updated, not the least-squares matrix refactorised) until its multiplier asks
+        // for a violation (then it joins the objective) or for the inside (then it leaves).
+        const bool hold = block >= iMid && options.holdSoftRows;
+        state_[block] = hold ? static_cast<signed char>(2 * side) : side;
+        if (fact && (block < iMid || hold) && !addRow(block)) {
+          if (hold) {
+            state_[block] = side;  // dependent on the working set: in the objective instead
+          } else {
+            // Dependent on the working set (to rankTol): it cannot block a step in the working
+            // set's nullspace by more than rounding, so it is passed over until a row leaves.
+            state_[block] = 0;
+            depEpoch_[block] = epoch_;
+          }
         }
       }
       continue;
@@ -681,6 +692,7 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
       solveUpper(Nt_.data(), ldN, rho, tmp_.data());
     }
     int worst = -1;
+    bool toObjective = false;  // the worst is a held soft row that asks to be violated
     double worstViol = tolD;
     for (int i = 0; i < rho; ++i) {
       const int j = Seff_[i];
@@ -690,6 +702,11 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
       if (viol > worstViol) {
         worstViol = viol;
         worst = j;
+        toObjective = false;
+      } else if (j >= iMid && -viol > worstViol) {
+        worstViol = -viol;
+        worst = j;
+        toObjective = true;
       }
     }
     for (int a = 0; a < nV; ++a) {
@@ -714,7 +731,16 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
       ++it;
       break;
     }
-    if (worst >= iMid) {
+    if (worst >= iMid && (state_[worst] == 2 || state_[worst] == -2)) {
+      // A held soft row: into the objective (still at its bound) or out of the working set.
+      state_[worst] = toObjective ? static_cast<signed char>(state_[worst] / 2) : 0;
+      ++epoch_;
+      if (fact) {
+        int pos = 0;
+        while (Seff_[pos] != worst) ++pos;
+        dropRow(pos);
+      }
+    } else if (worst >= iMid) {
       // A soft row leaves at the side of its interval where it now is (normally inside).
       const double val = cv_[worst] + vz_[worst];
       const signed char was = state_[worst];

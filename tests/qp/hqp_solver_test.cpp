@@ -244,6 +244,57 @@ TEST(HqpSolver, FactorizationUpdatesMatchRefactorisation) {
   EXPECT_GT(updatedIterations, 200);  // the update path was exercised
 }
 
+// Soft rows held at their bound as hard rows (HqpOptions::holdSoftRows) against putting them in
+// the least-squares objective at once: the same lexicographic optimum, on random hierarchies
+// (unsatisfiable rows included: held rows must move into the objective) and TALOS-sized ones
+// (the contact level's soft rows), cold and warm, with and without factorisation updates.
+TEST(HqpSolver, HeldSoftRowsMatchObjectiveRows) {
+  for (const bool updates : {true, false}) {
+    HqpOptions held, objective;
+    held.factorizationUpdates = objective.factorizationUpdates = updates;
+    objective.holdSoftRows = false;
+    auto compare = [&](const HqpProblem& p, const HqpResult& rh, const HqpResult& ro,
+                       const std::string& what) {
+      ASSERT_EQ(rh.status, ro.status) << what;
+      for (size_t k = 0; k < p.levels.size(); ++k) {
+        const double fh = levelObjective(p.levels[k], rh.x), fo = levelObjective(p.levels[k], ro.x);
+        EXPECT_LE(std::abs(fh - fo), 1e-9 * std::max(1.0, std::abs(fo)))
+            << what << " level " << k << " updates " << updates;
+      }
+      EXPECT_LE((rh.x - ro.x).cwiseAbs().maxCoeff(),
+                1e-7 * std::max(1.0, ro.x.cwiseAbs().maxCoeff()))
+          << what << " updates " << updates;
+    };
+    std::mt19937_64 rng(2028);
+    int unsatisfiable = 0;
+    for (int trial = 0; trial < 200; ++trial) {
+      const bool infeasibleTop = trial % 3 == 0;
+      unsatisfiable += infeasibleTop;
+      const HqpProblem p =
+          randomHierarchy(rng, 2 + trial % 7, 1 + trial % 4, infeasibleTop, trial % 2 == 0);
+      HqpSolver sh = makeSolver(p, held), so = makeSolver(p, objective);
+      compare(p, sh.solve(p), so.solve(p), "random trial " + std::to_string(trial));
+    }
+    EXPECT_GT(unsatisfiable, 50);
+    TalosLikeGenerator gen(6);
+    HqpProblem p;
+    gen.sample(p);
+    HqpSolver sh = makeSolver(p, held), so = makeSolver(p, objective);
+    for (int t = 0; t < 30; ++t) {
+      if (t % 10 == 0) {
+        gen.sample(p);
+        sh.resetWarmStart();
+        so.resetWarmStart();
+      } else {
+        gen.drift(p, 1e-2);
+      }
+      const HqpResult& rh = sh.solve(p);
+      ASSERT_EQ(rh.status, SolveStatus::kOptimal);
+      compare(p, rh, so.solve(p), "talos tick " + std::to_string(t));
+    }
+  }
+}
+
 TEST(HqpSolver, ConflictingTasksFollowPriority) {
   // Level 1: x1 + x2 = 2. Level 2: x1 = 3, x2 = 3 (conflicts). Level 3: x1 = 0 (no freedom left
   // in that direction once level 2 is optimal).

@@ -36,6 +36,10 @@ struct HqpOptions {
   /// Within a level, update the working set's QR factors by Givens rotations when one row enters
   /// or leaves (O(r²)) instead of refactorising (O(r³)); false: refactorise every iteration.
   bool factorizationUpdates = true;
+  /// A soft inequality row of the level being solved that reaches its bound is held there as a
+  /// hard row of the working set (cheap factor updates) until its multiplier asks for a
+  /// violation; false: it joins the least-squares objective at once (same optimum, for testing).
+  bool holdSoftRows = true;
 };
 
 /// What happened at one level.
