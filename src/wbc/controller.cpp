@@ -236,6 +236,33 @@ const Eigen::VectorXd& WholeBodyController::update(const Eigen::VectorXd& q,
     return tau_;
   }
   data_.update(q, v);
+  compute(data_, refs);
+  report_.time_us =
+      std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
+  return tau_;
+}
+
+const Eigen::VectorXd& WholeBodyController::update(const robot::RobotData& data,
+                                                   const References& refs) {
+  const auto t0 = std::chrono::steady_clock::now();
+  report_.ok = true;
+  report_.reason.clear();
+  if (&data.model() != &model_) {
+    fallback("bad state: data of another model");
+    return tau_;
+  }
+  if (!data.q().allFinite() || !data.v().allFinite() || refs.contacts.size() != contacts_.size()) {
+    fallback("bad state");
+    return tau_;
+  }
+  compute(data, refs);
+  report_.time_us =
+      std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
+  return tau_;
+}
+
+void WholeBodyController::compute(const robot::RobotData& data, const References& refs) {
+  ctx_.data = &data;
   ctx_.refs = &refs;
   for (std::size_t c = 0; c < contacts_.size(); ++c) {
     auto& st = contacts_[c];
@@ -243,12 +270,12 @@ const Eigen::VectorXd& WholeBodyController::update(const Eigen::VectorXd& q,
     if (active && !st.was_active) {
       // Landing: the contact holds the sole where it is now (relative to its surface).
       const Eigen::Isometry3d X_inv = refs.contacts[c].X_surface.inverse();
-      st.p_land = X_inv * data_.position(st.frame);
-      st.R_land = X_inv.linear() * data_.rotation(st.frame);
+      st.p_land = X_inv * data.position(st.frame);
+      st.R_land = X_inv.linear() * data.rotation(st.frame);
     }
     st.was_active = active;
-    const Eigen::Matrix3d& R = data_.rotation(st.frame);
-    const auto& J = data_.jacobian(st.frame);
+    const Eigen::Matrix3d& R = data.rotation(st.frame);
+    const auto& J = data.jacobian(st.frame);
     J_lambda_.block(0, 6 * c, ctx_.nv, 3).noalias() = J.topRows<3>().transpose() * R;
     J_lambda_.block(0, 6 * c + 3, ctx_.nv, 3).noalias() = J.bottomRows<3>().transpose() * R;
   }
@@ -286,8 +313,8 @@ const Eigen::VectorXd& WholeBodyController::update(const Eigen::VectorXd& q,
   } else if (report_.hard_slack > 1e-6 * model_.totalMass() * 9.81) {
     fallback("hard constraints violated");
   } else {
-    const auto& M = data_.massMatrix();
-    const auto& h = data_.nonlinearEffects();
+    const auto& M = data.massMatrix();
+    const auto& h = data.nonlinearEffects();
     for (int a = 0; a < model_.na(); ++a) {
       const int i = model_.actuatedDofs()[a];
       const double t =
@@ -297,9 +324,6 @@ const Eigen::VectorXd& WholeBodyController::update(const Eigen::VectorXd& q,
     }
     tau_good_ = tau_;
   }
-  report_.time_us =
-      std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
-  return tau_;
 }
 
 }  // namespace mocca::wbc

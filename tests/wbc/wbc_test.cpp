@@ -200,6 +200,48 @@ TEST(Wbc, UpdateDoesNotAllocate) {
   EXPECT_EQ(g_allocations.load(), 0);
 }
 
+TEST(Wbc, CallersModelDataGivesTheSameTorquesWithoutAllocating) {
+  // update(data, refs) with data the caller updated at (q, v) must equal update(q, v, refs)
+  // bit for bit, tick after tick (the contacts' landing memory included), and read the caller's
+  // data rather than a copy.
+  const auto& model = humanoid();
+  WholeBodyController own(model, description("default")), shared(model, description("default"));
+  auto refs = own.makeReferences();
+  refs.momentum_rate << 4.0, -2.0, 1.0, 0.3, -0.2, 0.1;
+  RobotData data(model);
+  Eigen::VectorXd q = model.nominalConfiguration(), v = Eigen::VectorXd::Zero(model.nv());
+  std::mt19937 rng(5);
+  std::normal_distribution<double> n(0.0, 0.02);
+  for (int k = 0; k < 5; ++k) {
+    if (k == 3) {
+      refs.contacts[1].active = false;  // a lift-off and its swing references
+      refs.contacts[1].has_swing = true;
+      refs.contacts[1].p_swing = data.position(own.contacts()[1].frame);
+    }
+    for (int i = 6; i < model.nv(); ++i) v[i] = n(rng);
+    q[9] += 1e-3;
+    const Eigen::VectorXd a = own.update(q, v, refs);
+    data.update(q, v);
+    g_allocations = 0;
+    g_counting = true;
+    const Eigen::VectorXd& b = shared.update(data, refs);
+    g_counting = false;
+    EXPECT_EQ(g_allocations.load(), 0) << "tick " << k;
+    ASSERT_TRUE(own.report().ok && shared.report().ok) << shared.report().reason;
+    EXPECT_EQ(a, b) << "tick " << k;
+    EXPECT_EQ(&shared.data(), &data);
+  }
+  // Data of another model object (even of the same robot) is refused, with the last good torques.
+  const RobotModel other = RobotModel::fromYaml(mocca::sourceDir() / "robots/humanoid.yaml");
+  RobotData foreign(other);
+  foreign.update(q, v);
+  const Eigen::VectorXd good = shared.update(data, refs);
+  const Eigen::VectorXd tau = shared.update(foreign, refs);
+  EXPECT_FALSE(shared.report().ok);
+  EXPECT_NE(shared.report().reason.find("another model"), std::string::npos);
+  EXPECT_LT((tau - good).norm(), 1e-12);
+}
+
 void expectBad(const std::string& name, const std::string& text, const std::string& fragment) {
   const fs::path p = mocca::test::tempDir() / (name + ".yaml");
   std::ofstream(p) << text;

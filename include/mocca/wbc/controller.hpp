@@ -68,8 +68,14 @@ class WholeBodyController {
   /// the last good torques clamped (zero before any) and report().ok = false.
   const Eigen::VectorXd& update(const Eigen::VectorXd& q, const Eigen::VectorXd& v,
                                 const References& refs);
+  /// The same for the measured state of `data`: a RobotData of this controller's model (the same
+  /// RobotModel object) that the caller has already updated at (q, v), so that the model is
+  /// updated once per tick. It is read, not copied: it must stay unchanged until the next
+  /// update(). Data of another model is a bad state (fallback torques, report().ok = false).
+  const Eigen::VectorXd& update(const robot::RobotData& data, const References& refs);
   const ControllerReport& report() const { return report_; }
-  const robot::RobotData& data() const { return data_; }
+  /// The model data of the last update(): the controller's own, or the caller's.
+  const robot::RobotData& data() const { return *ctx_.data; }
   const Eigen::VectorXd& solution() const { return x_; }
   const ControllerDescription& description() const { return desc_; }
   /// Level names and task types, for logs.
@@ -77,6 +83,8 @@ class WholeBodyController {
 
  private:
   void fallback(const char* reason);
+  /// Tasks, solve and τ for the state of `data` (already updated).
+  void compute(const robot::RobotData& data, const References& refs);
 
   const robot::RobotModel& model_;
   ControllerDescription desc_;
