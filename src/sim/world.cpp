@@ -264,13 +264,16 @@ void World::reset(const Eigen::VectorXd& q, const Eigen::VectorXd& v) {
   sense();
 }
 
-void World::applyPushes(double t) {
+void World::applyPushes(double t, bool kinematics_current) {
   mjData* d = data_.get();
   mju_zero(d->xfrc_applied, 6 * model_->nbody);
-  if (spec_.pushes.empty()) return;
-  // The lever arm must be that of the state about to be simulated: refresh the kinematics.
-  mj_kinematics(model_.get(), d);
   push_force_.setZero();
+  bool active = false;
+  for (const auto& p : spec_.pushes) active = active || p.magnitude(t) != 0.0;
+  if (!active) return;
+  // The lever arm must be that of the state about to be simulated: refresh the kinematics unless
+  // they are of this state already.
+  if (!kinematics_current) mj_kinematics(model_.get(), d);
   for (std::size_t i = 0; i < spec_.pushes.size(); ++i) {
     const auto& p = spec_.pushes[i];
     const double mag = p.magnitude(t);
@@ -300,7 +303,10 @@ void World::step(const Eigen::VectorXd& tau) {
   const auto& gears = robot_->actuatorGears();
   for (int i = 0; i < robot_->na(); ++i) d->ctrl[ids[i]] = tau[i] / gears[i];
   for (int k = 0; k < substeps_; ++k) {
-    applyPushes(d->time);
+    // The first substep starts from the state of the last mj_forward (in reset() or the end of
+    // the previous step()); later ones from an mj_step, which leaves the kinematics before its
+    // integration.
+    applyPushes(d->time, k == 0);
     drivePlatform(d->time + m->opt.timestep);
     applied_impulse_ += push_force_.norm() * m->opt.timestep;
     // The sensing mj_forward of the previous period already ran the position and velocity
@@ -315,7 +321,7 @@ void World::step(const Eigen::VectorXd& tau) {
   }
   // mj_step leaves forces of the state before integration: recompute them for the new state,
   // with the same controls and pushes, so sensing is of the current state.
-  applyPushes(d->time);
+  applyPushes(d->time, false);
   mj_forward(m, d);
   sense();
 }

@@ -136,7 +136,9 @@ class World {
   const robot::RobotModel& robot() const { return *robot_; }
 
  private:
-  void applyPushes(double t);
+  /// Sets xfrc_applied for the pushes at time t. `kinematics_current`: the mjData's kinematics
+  /// are of its qpos already (else they are recomputed when a push is active).
+  void applyPushes(double t, bool kinematics_current);
   void drivePlatform(double t);
   void sense();
 
