@@ -94,8 +94,16 @@ class TempFile {
   std::filesystem::path path_;
 };
 
+// "inf", "-inf", "+inf" (any case): the CSV's spelling of the infinities.
+bool isInfinity(std::string_view cell) {
+  if (!cell.empty() && (cell.front() == '-' || cell.front() == '+')) cell.remove_prefix(1);
+  return !cell.empty() && (cell.front() == 'i' || cell.front() == 'I');
+}
+
 // Copies the x column and the listed columns (in that order) of the CSV to a headerless
-// comma-separated file, so that gnuplot reads a small file once per series.
+// comma-separated file, so that gnuplot reads a small file once per series. Infinities become
+// "nan", which gnuplot reads as an undefined point (a gap in the line), so that they neither
+// break the autoscaling nor need a per-point filter function in the plot command.
 void extractColumns(const std::filesystem::path& csv_path, const std::vector<std::size_t>& indices,
                     const std::filesystem::path& out_path) {
   std::ifstream in(csv_path);
@@ -121,7 +129,7 @@ void extractColumns(const std::filesystem::path& csv_path, const std::vector<std
     for (std::size_t k = 0; k < indices.size(); ++k) {
       if (k > 0) row += ',';
       if (indices[k] < cells.size()) {
-        row += cells[indices[k]];
+        row += isInfinity(cells[indices[k]]) ? std::string_view("nan") : cells[indices[k]];
       } else {
         row += "nan";
       }
@@ -191,7 +199,6 @@ void plotCsvPanels(const std::filesystem::path& csv_path, const std::filesystem:
        " noenhanced font 'Sans,10' linewidth 1.5\n";
   s += "set output " + quote(png_path.string()) + "\n";
   s += "set datafile separator ','\n";
-  s += "finite(x) = (x == x && abs(x) < 1e308) ? x : NaN\n";
   s += "set grid xtics ytics mxtics mytics lt 1 lw 0.8 lc rgb '#b0b0b0', lt 1 lw 0.4 lc rgb "
        "'#e4e4e4'\n";
   s += "set mxtics\nset mytics\n";
@@ -214,9 +221,8 @@ void plotCsvPanels(const std::filesystem::path& csv_path, const std::filesystem:
       if (k > 0) s += ", \\\n     ";
       const std::string& label = panel.legend.empty() ? panel.y_columns[k] : panel.legend[k];
       s += (k == 0 ? quote(data.path().string()) : std::string("''")) +
-           " using (finite(column(1))):(finite(column(" +
-           std::to_string(panel_cols[static_cast<std::size_t>(p)][k]) + "))) with lines title " +
-           quote(label);
+           " using 1:" + std::to_string(panel_cols[static_cast<std::size_t>(p)][k]) +
+           " with lines title " + quote(label);
     }
     s += "\n";
   }
