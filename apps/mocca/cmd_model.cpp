@@ -152,12 +152,19 @@ void registerPushSweep(CLI::App& app, Action& selected) {
       "push-sweep", "Bisect the largest push survived per direction, vs the capture-point bound");
   static std::string file, out, bodies = "base";
   static int directions = 8, bisections = 6;
-  sw->add_option("SCENARIO", file, "scenario YAML with one push (its duration is used)")
+  static double duration = 0.0;
+  sw->add_option("SCENARIO", file,
+                 "scenario YAML with a push (the first push's start, duration and shape are used)")
       ->required();
   sw->add_option("--out", out, "output directory (sweep.csv, sweep.png, metrics.json)")->required();
-  sw->add_option("--directions", directions, "number of horizontal directions");
-  sw->add_option("--bisections", bisections, "bisection steps per direction");
+  sw->add_option("--directions", directions, "number of horizontal directions")
+      ->check(CLI::PositiveNumber);
+  sw->add_option("--bisections", bisections, "bisection steps per direction")
+      ->check(CLI::NonNegativeNumber);
   sw->add_option("--bodies", bodies, "comma-separated bodies to push ('base' = floating base)");
+  sw->add_option("--duration", duration,
+                 "simulated time of each trial [s] (default: the scenario's)")
+      ->check(CLI::PositiveNumber);
   sw->callback([&selected] {
     selected = [] {
       const auto spec = scenario::loadScenario(file);
@@ -165,6 +172,7 @@ void registerPushSweep(CLI::App& app, Action& selected) {
       o.out_dir = out;
       o.directions = directions;
       o.bisections = bisections;
+      o.duration_s = duration;
       o.bodies.clear();
       std::stringstream ss(bodies);
       for (std::string b; std::getline(ss, b, ',');) o.bodies.push_back(b);

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <future>
 #include <numbers>
 
 #include "mocca/common/error.hpp"
@@ -214,6 +215,27 @@ nlohmann::json timingSummary(std::vector<double> us) {
           {"n", us.size()}};
 }
 
+// The wall time of a run by part: lap(p) adds the time since the previous lap to part p.
+struct WallSplit {
+  enum Part { kSetup, kPhysics, kModel, kController, kLogging, kPlots, kParts };
+  explicit WallSplit(std::chrono::steady_clock::time_point start) : last(start) {}
+  /// @return the lap's duration [s]
+  double lap(Part p) {
+    const auto now = std::chrono::steady_clock::now();
+    const double dt = std::chrono::duration<double>(now - last).count();
+    s[p] += dt;
+    last = now;
+    return dt;
+  }
+  nlohmann::json toJson() const {
+    return {{"setup_s", s[kSetup]},        {"physics_s", s[kPhysics]},
+            {"model_update_s", s[kModel]}, {"controller_s", s[kController]},
+            {"logging_s", s[kLogging]},    {"plots_s", s[kPlots]}};
+  }
+  std::chrono::steady_clock::time_point last;
+  double s[kParts] = {};
+};
+
 // The whole-body controller, its momentum feedback and the references a scenario gives it.
 struct WbcRunner {
   WbcRunner(const robot::RobotModel& model, const ScenarioSpec& spec, const robot::RobotData& d0)
@@ -269,10 +291,9 @@ struct WbcRunner {
     const auto& leg = *spec.single_leg;
     auto& cr = refs.contacts[swing];
     const double unload_start = leg.shift_start_s + leg.shift_duration_s;
-    const double unload_end = unload_start + leg.unload_duration_s;
     // A short hold with the bound at zero before the contact is released, so the measured force
     // has vanished when the swing begins.
-    const double lift_start = unload_end + 0.05;
+    const double lift_start = leg.liftOffTime();
     if (t < unload_start) {
       cr.active = true;
       cr.max_normal_force = 1e9;
@@ -315,7 +336,7 @@ struct WbcRunner {
     swing_error = (world.foot(swing).p_WS - p).norm();
   }
 
-  Eigen::VectorXd operator()(double t, const sim::World& world, const robot::RobotData& d) {
+  const Eigen::VectorXd& operator()(double t, const sim::World& world, const robot::RobotData& d) {
     scheduleContacts(t, world);
     feedback::CentroidalState x;
     x.r = d.com();
@@ -342,7 +363,8 @@ struct WbcRunner {
     ref.rate.head<3>() += model.totalMass() * a_s;
     refs.momentum_rate = pd.desiredRate(t, x, ref);
     com_ref = ref.state.r;
-    return controller.update(world.q(), world.v(), refs);
+    // `d` is at the world's sensed state already: the controller reuses it.
+    return controller.update(d, refs);
   }
 
   const robot::RobotModel& model;
@@ -451,7 +473,9 @@ nlohmann::json runScenario(const ScenarioSpec& spec, const RunOptions& options) 
   int cop_violations = 0, friction_violations = 0, fallbacks = 0;
   double max_cop_excess = 0.0, max_friction_ratio = 0.0;
   std::vector<double> solve_times, tick_times;
-  std::vector<double> times, momentum_norms, swing_errors;  // per tick, for the per-push report
+  // Per tick, for the per-push report: |h_G|, the swing foot's error, the largest rotation of a
+  // sole in contact.
+  std::vector<double> times, momentum_norms, swing_errors, foot_rotations;
   double last_push_end = 0.0;
   for (const auto& p : spec.world.pushes) {
     last_push_end = std::max(last_push_end, p.start_s + p.duration_s);
@@ -459,12 +483,33 @@ nlohmann::json runScenario(const ScenarioSpec& spec, const RunOptions& options) 
   bool fell = false;
   double fall_time = std::nan("");  // "nan" in metrics.json when it did not fall
   int max_other = 0;
+  // Single leg: ticks, once the swing foot has lifted, with its sole touching anything.
+  int swing_contact_ticks = 0;
+  int swing_foot = -1;  // its index in the model's feet (the world's foot order)
+  if (wbc && spec.single_leg) {
+    const int frame = wbc->controller.contacts()[wbc->swing].frame;
+    for (std::size_t i = 0; i < feet.size(); ++i) {
+      if (feet[i] == frame) swing_foot = static_cast<int>(i);
+    }
+  }
   const int steps = static_cast<int>(std::lround(spec.duration_s / spec.world.control_dt));
   const int progress_every = static_cast<int>(std::lround(1.0 / spec.world.control_dt));
   Eigen::VectorXd tau = Eigen::VectorXd::Zero(model.na());
+  times.reserve(steps + 1);
+  momentum_norms.reserve(steps + 1);
+  swing_errors.reserve(steps + 1);
+  foot_rotations.reserve(steps + 1);
+  if (wbc) {
+    solve_times.reserve(steps + 1);
+    tick_times.reserve(steps + 1);
+  }
+  WallSplit split(wall_start);
+  split.lap(WallSplit::kSetup);
   for (int k = 0; k <= steps; ++k) {
     if (k > 0) world.step(tau);
+    split.lap(WallSplit::kPhysics);
     data.update(world.q(), world.v());
+    split.lap(WallSplit::kModel);
     const double t = world.time();
     const Eigen::Vector3d com = data.com();
     const double dev = (com - com0).norm();
@@ -482,6 +527,7 @@ nlohmann::json runScenario(const ScenarioSpec& spec, const RunOptions& options) 
                                ? wbc->swing_error
                                : std::nan(""));
     // Measured contact quality of the feet that carry load.
+    double foot_rot = 0.0;
     for (std::size_t i = 0; i < feet.size(); ++i) {
       const auto& fc = world.foot(i);
       const auto& frame = model.frames()[feet[i]];
@@ -500,8 +546,8 @@ nlohmann::json runScenario(const ScenarioSpec& spec, const RunOptions& options) 
         const Eigen::Vector3d slip =
             (X.linear() * footR0[i]).transpose() * (fc.p_WS - X * foot0[i]);
         max_slip = std::max(max_slip, slip.head<2>().norm());
-        max_foot_rot = std::max(
-            max_foot_rot, wbc::rotationLog(fc.R_WS * (X.linear() * footR0[i]).transpose()).norm());
+        foot_rot = std::max(
+            foot_rot, wbc::rotationLog(fc.R_WS * (X.linear() * footR0[i]).transpose()).norm());
       }
       if (!loaded) continue;
       const Eigen::Vector2d cop = fc.cop();
@@ -513,20 +559,27 @@ nlohmann::json runScenario(const ScenarioSpec& spec, const RunOptions& options) 
       max_friction_ratio = std::max(max_friction_ratio, ratio);
       if (ratio > frame.friction) ++friction_violations;
     }
+    max_foot_rot = std::max(max_foot_rot, foot_rot);
+    foot_rotations.push_back(foot_rot);
     max_other = std::max(max_other, world.otherContacts());
+    if (swing_foot >= 0 && t >= spec.single_leg->liftedTime() &&
+        world.foot(swing_foot).contacts > 0) {
+      ++swing_contact_ticks;
+    }
     if (!fell &&
         (world.q()[2] < spec.fall_height_fraction * base_z0 || world.otherContacts() > 0)) {
       fell = true;
       fall_time = t;
     }
 
+    if (options.on_tick) options.on_tick(t, data);
+
     Eigen::Vector3d com_ref = com0;
     double solve_us = 0.0, hard_slack = 0.0, ok = 1.0;
     if (wbc) {
-      const auto t0 = std::chrono::steady_clock::now();
+      split.lap(WallSplit::kLogging);
       tau = (*wbc)(t, world, data);
-      tick_times.push_back(
-          std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
+      tick_times.push_back(1e6 * split.lap(WallSplit::kController));
       const auto& rep = wbc->controller.report();
       solve_us = rep.solve_us;
       solve_times.push_back(solve_us);
@@ -570,23 +623,30 @@ nlohmann::json runScenario(const ScenarioSpec& spec, const RunOptions& options) 
     if (options.progress && k > 0 && k % progress_every == 0) {
       std::fprintf(stderr, "sim %s: t = %.1f / %.1f s\n", spec.name.c_str(), t, spec.duration_s);
     }
+    split.lap(WallSplit::kLogging);
   }
   log.close();
   if (video) video->close();
+  split.lap(WallSplit::kLogging);
 
-  // Plots.
+  // Plots: four independent gnuplot runs, drawn concurrently.
   const fs::path dir = options.out_dir;
   if (options.plots) {
-    io::plotCsvPanels(
-        csv_path, dir / "com_momentum.png",
-        {.title = spec.name + ": centre of mass and centroidal momentum",
-         .panels = {{.title = "CoM, horizontal (measured and reference)",
-                     .y_columns = {"com_x_m", "com_y_m", "com_ref_x_m", "com_ref_y_m"}},
-                    {.title = "CoM height", .y_columns = {"com_z_m", "com_ref_z_m"}},
-                    {.title = "linear momentum", .y_columns = {"l_x_ns", "l_y_ns", "l_z_ns"}},
-                    {.title = "angular momentum about the CoM",
-                     .y_columns = {"kappa_x_nms", "kappa_y_nms", "kappa_z_nms"},
-                     .y_label = "[N·m·s]"}}});
+    std::vector<std::future<void>> plots;
+    auto draw = [&](const fs::path& png, io::MultiPlotSpec plot) {
+      plots.push_back(std::async(std::launch::async, [&csv_path, png, plot = std::move(plot)] {
+        io::plotCsvPanels(csv_path, png, plot);
+      }));
+    };
+    draw(dir / "com_momentum.png",
+         {.title = spec.name + ": centre of mass and centroidal momentum",
+          .panels = {{.title = "CoM, horizontal (measured and reference)",
+                      .y_columns = {"com_x_m", "com_y_m", "com_ref_x_m", "com_ref_y_m"}},
+                     {.title = "CoM height", .y_columns = {"com_z_m", "com_ref_z_m"}},
+                     {.title = "linear momentum", .y_columns = {"l_x_ns", "l_y_ns", "l_z_ns"}},
+                     {.title = "angular momentum about the CoM",
+                      .y_columns = {"kappa_x_nms", "kappa_y_nms", "kappa_z_nms"},
+                      .y_label = "[N·m·s]"}}});
     std::vector<io::PlotPanel> wrench_panels;
     for (int f : feet) {
       const std::string n = model.frames()[f].name;
@@ -596,9 +656,8 @@ nlohmann::json runScenario(const ScenarioSpec& spec, const RunOptions& options) 
                                .y_columns = {n + "_cop_x_m", n + "_cop_y_m"}});
     }
     wrench_panels.push_back({.title = "push", .y_columns = {"push_x_n", "push_y_n", "push_z_n"}});
-    io::plotCsvPanels(
-        csv_path, dir / "contacts.png",
-        {.title = spec.name + ": measured contact wrenches", .panels = wrench_panels});
+    draw(dir / "contacts.png",
+         {.title = spec.name + ": measured contact wrenches", .panels = wrench_panels});
     std::vector<std::string> leg_taus;
     for (const auto& j : model.actuatedJointNames()) {
       if (std::regex_search(j, std::regex("leg|hip|knee|ankle"))) {
@@ -608,8 +667,10 @@ nlohmann::json runScenario(const ScenarioSpec& spec, const RunOptions& options) 
     if (leg_taus.empty()) {
       for (const auto& j : model.actuatedJointNames()) leg_taus.push_back("tau_" + j + "_nm");
     }
-    io::plotCsv(csv_path, dir / "torques.png",
-                {.title = spec.name + ": leg joint torques (commanded)", .y_columns = leg_taus});
+    plots.push_back(std::async(std::launch::async, [&csv_path, &dir, &spec, leg_taus] {
+      io::plotCsv(csv_path, dir / "torques.png",
+                  {.title = spec.name + ": leg joint torques (commanded)", .y_columns = leg_taus});
+    }));
     std::vector<io::PlotPanel> base_panels = {
         {.title = "base height", .y_columns = {"base_z_m"}},
         {.title = "base tilt", .y_columns = {"base_tilt_rad"}}};
@@ -622,10 +683,12 @@ nlohmann::json runScenario(const ScenarioSpec& spec, const RunOptions& options) 
     if (spec.single_leg) {
       base_panels.push_back({.title = "swing-foot tracking error", .y_columns = {"swing_error_m"}});
     }
-    io::plotCsvPanels(csv_path, dir / "base.png",
-                      {.title = spec.name + ": base and controller", .panels = base_panels});
+    draw(dir / "base.png", {.title = spec.name + ": base and controller", .panels = base_panels});
+    for (auto& p : plots) p.wait();
+    for (auto& p : plots) p.get();  // rethrows a failure
   }
 
+  split.lap(WallSplit::kPlots);
   double impulse = 0.0;
   for (const auto& p : spec.world.pushes) impulse += p.impulse();
   const double wall =
@@ -660,7 +723,10 @@ nlohmann::json runScenario(const ScenarioSpec& spec, const RunOptions& options) 
     m["max_hard_slack"] = max_hard_slack;
     m["solve_time"] = timingSummary(solve_times);
     m["controller_tick"] = timingSummary(tick_times);
-    if (spec.single_leg) m["max_swing_error_m"] = max_swing_err;
+    if (spec.single_leg) {
+      m["max_swing_error_m"] = max_swing_err;
+      m["swing_foot_contact_ticks"] = swing_contact_ticks;
+    }
     std::vector<nlohmann::json> levels;
     const auto* res = wbc->controller.report().result;
     for (std::size_t k = 0; res != nullptr && k < wbc->desc.levels.size(); ++k) {
@@ -683,8 +749,10 @@ nlohmann::json runScenario(const ScenarioSpec& spec, const RunOptions& options) 
     for (const auto& o : spec.world.pushes) {
       if (o.start_s > p.start_s) next = std::min(next, o.start_s);
     }
-    double peak = 0.0, before = 0.0, after = 0.0;
+    double peak = 0.0, before = 0.0, after = 0.0, rotation = 0.0;
     for (std::size_t i = 0; i < times.size(); ++i) {
+      if (times[i] >= p.start_s && times[i] < next)
+        rotation = std::max(rotation, foot_rotations[i]);
       if (times[i] >= p.start_s && times[i] < end + 1.5) peak = std::max(peak, momentum_norms[i]);
       if (!std::isnan(swing_errors[i])) {
         if (times[i] >= p.start_s - 0.5 && times[i] < p.start_s)
@@ -706,7 +774,8 @@ nlohmann::json runScenario(const ScenarioSpec& spec, const RunOptions& options) 
                          {"start_s", p.start_s},
                          {"impulse_ns", p.impulse()},
                          {"peak_momentum_norm", peak},
-                         {"settling_time_s", settled}};
+                         {"settling_time_s", settled},
+                         {"max_foot_rotation_rad", rotation}};
     if (spec.single_leg) {
       pj["swing_error_before_m"] = before;
       pj["swing_error_after_m"] = after;
@@ -716,15 +785,18 @@ nlohmann::json runScenario(const ScenarioSpec& spec, const RunOptions& options) 
   m["video"] = video_status;
   m["wall_time_s"] = wall;
   m["real_time_factor"] = spec.duration_s / wall;
+  m["wall_time_split"] = split.toJson();
   io::writeJsonFile(metrics_path, io::encodeNonFinite(m));
   return m;
 }
 
 double capturePointBound(const robot::RobotModel& model, const robot::RobotData& data,
-                         double angle_rad) {
+                         double angle_rad, const std::vector<int>& support_feet) {
+  const std::vector<int>& soles = support_feet.empty() ? model.feet() : support_feet;
   // Support polygon: the convex hull of the sole corners (projected on the ground).
   std::vector<Eigen::Vector2d> pts;
-  for (int f : model.feet()) {
+  double z_soles = 0.0;
+  for (int f : soles) {
     const auto& he = model.frames()[f].half_extents;
     for (int sx : {-1, 1}) {
       for (int sy : {-1, 1}) {
@@ -733,13 +805,16 @@ double capturePointBound(const robot::RobotModel& model, const robot::RobotData&
         pts.push_back(c.head<2>());
       }
     }
+    z_soles += data.position(f).z() / static_cast<double>(soles.size());
   }
-  const Eigen::Vector2d r = data.com().head<2>();
+  const double z = data.com().z() - z_soles;
+  const double omega = std::sqrt(-model.gravity().z() / z);
+  // The instantaneous capture point before the push.
+  const Eigen::Vector2d r = data.com().head<2>() + data.comVelocity().head<2>() / omega;
   const Eigen::Vector2d d(std::cos(angle_rad), std::sin(angle_rad));
-  // The ray r + s d leaves the hull at the smallest s over the hull's supporting lines: for a
-  // convex hull of points, s* = min over edges; an equivalent, simpler test: the largest s with
-  // r + s d inside is found by bisection on "inside" (point-in-convex-hull by half-planes of
-  // every pair of points that has all others on one side).
+  // The largest s with r + s d inside the hull, by bisection on "inside" (point-in-convex-hull by
+  // the half-planes of every pair of points that has all others on one side: the hull's edges,
+  // counter-clockwise).
   auto inside = [&](const Eigen::Vector2d& p) {
     for (std::size_t i = 0; i < pts.size(); ++i) {
       for (std::size_t j = 0; j < pts.size(); ++j) {
@@ -764,8 +839,6 @@ double capturePointBound(const robot::RobotModel& model, const robot::RobotData&
     const double mid = 0.5 * (lo + hi);
     (inside(r + mid * d) ? lo : hi) = mid;
   }
-  const double z = data.com().z() - data.position(model.feet()[0]).z();
-  const double omega = std::sqrt(-model.gravity().z() / z);
   return model.totalMass() * omega * lo;
 }
 
@@ -774,12 +847,72 @@ nlohmann::json pushSweep(const ScenarioSpec& spec, const SweepOptions& options) 
     throw InputError(spec.file.string(), "world.pushes", "a push sweep needs a push to vary");
   }
   const robot::RobotModel model = robot::RobotModel::fromYaml(spec.robot_file);
-  robot::RobotData data(model);
-  data.update(model.nominalConfiguration(), Eigen::VectorXd::Zero(model.nv()));
+  const sim::PushSpec base_push = spec.world.pushes.front();
+  const double push_end = base_push.start_s + base_push.duration_s;
+  const double duration = options.duration_s > 0.0 ? options.duration_s : spec.duration_s;
+  if (!(duration > push_end)) {
+    throw InputError("", "--duration",
+                     "a trial of " + std::to_string(duration) + " s ends before the push (" +
+                         std::to_string(push_end) + " s)");
+  }
+  // The soles that support the robot when the push hits.
+  std::vector<int> support;
+  std::string stance;
+  if (spec.single_leg) {
+    stance = spec.single_leg->support;
+    support = {model.frameIndex(stance)};
+    if (support[0] < 0 || model.frames()[support[0]].role != robot::Frame::Role::kFoot) {
+      throw InputError(
+          spec.file.string(), "single_leg.support",
+          "'" + stance + "' is not a foot of robot '" + model.description().name + "'");
+    }
+    if (base_push.start_s < spec.single_leg->liftedTime()) {
+      throw InputError(spec.file.string(), "world.pushes[0].start_s",
+                       "a single-support sweep pushes on one foot: the push must start once the "
+                       "swing foot has lifted (t >= " +
+                           std::to_string(spec.single_leg->liftedTime()) + " s), got " +
+                           std::to_string(base_push.start_s));
+    }
+  } else {
+    support = model.feet();
+  }
   fs::create_directories(options.out_dir);
   std::error_code ec;
   fs::remove(options.out_dir / "metrics.json", ec);
-  const sim::PushSpec base_push = spec.world.pushes.front();
+  const fs::path trial_dir = options.out_dir / "trial";
+  int trials = 0;
+  // "Survived": no fall (base height, non-sole contacts), the soles in contact kept flat from the
+  // push on, and on one foot the swing foot touching nothing once lifted.
+  auto survived = [&](const nlohmann::json& r) {
+    return r["success"].get<bool>() &&
+           io::toDouble(r["pushes"][0]["max_foot_rotation_rad"]) < options.max_foot_rotation_rad &&
+           (!spec.single_leg || r["swing_foot_contact_ticks"].get<int>() == 0);
+  };
+
+  // The unpushed run (the push with zero force): it must survive, and its state at the push's
+  // start gives the bound.
+  robot::RobotData data(model);
+  bool have_state = false;
+  ScenarioSpec unpushed = spec;
+  unpushed.duration_s = duration;
+  unpushed.world.pushes = {base_push};
+  unpushed.world.pushes[0].peak_n = 0.0;
+  const auto r0 = runScenario(unpushed, {.out_dir = trial_dir,
+                                         .video = false,
+                                         .progress = false,
+                                         .plots = false,
+                                         .on_tick = [&](double t, const robot::RobotData& d) {
+                                           if (have_state || t < base_push.start_s - 1e-9) return;
+                                           data.update(d.q(), d.v());
+                                           have_state = true;
+                                         }});
+  ++trials;
+  const bool unpushed_ok = survived(r0) && have_state;
+  if (options.progress) {
+    std::fprintf(stderr, "sweep %s: unpushed run %s\n", spec.name.c_str(),
+                 unpushed_ok ? "survived" : "failed");
+  }
+
   std::vector<std::string> cols = {"t_s", "direction_rad"};
   for (const auto& b : options.bodies) {
     cols.push_back(b + "_survived_ns");
@@ -788,53 +921,54 @@ nlohmann::json pushSweep(const ScenarioSpec& spec, const SweepOptions& options) 
   // The CSV's first column is t_s by convention; here it is the trial index.
   io::CsvWriter csv(options.out_dir / "sweep.csv", cols);
   nlohmann::json m;
+  m["directions"] = nlohmann::json::array();
   double worst_ratio = 1e9;
-  int trials = 0;
   for (int i = 0; i < options.directions; ++i) {
     const double angle = 2.0 * std::numbers::pi * i / options.directions;
     csv.add(static_cast<double>(i));
     csv.add(angle);
     for (const auto& body : options.bodies) {
-      const double bound = capturePointBound(model, data, angle);
+      const double bound = have_state ? capturePointBound(model, data, angle, support) : 0.0;
       double lo = 0.0, hi = 2.0 * bound;
       auto survives = [&](double impulse) {
         ScenarioSpec trial = spec;
+        trial.duration_s = duration;
         sim::PushSpec p = base_push;
         p.body = body;
         p.direction = Eigen::Vector3d(std::cos(angle), std::sin(angle), 0.0);
-        p.shape = sim::PushSpec::Shape::kRectangular;
-        p.peak_n = impulse / p.duration_s;
+        p.peak_n = 1.0;
+        p.peak_n = impulse / p.impulse();  // the scenario's pulse shape and duration
         trial.world.pushes = {p};
-        const fs::path dir = options.out_dir / "trial";
-        const auto r =
-            runScenario(trial, {.out_dir = dir, .video = false, .progress = false, .plots = false});
+        const auto r = runScenario(
+            trial, {.out_dir = trial_dir, .video = false, .progress = false, .plots = false});
         ++trials;
-        const bool ok = r["success"].get<bool>() &&
-                        io::toDouble(r["max_foot_rotation_rad"]) < options.max_foot_rotation_rad;
+        const bool ok = survived(r);
         if (options.progress) {
-          std::fprintf(stderr, "sweep %s: %s %.0f°: %.1f N·s %s\n", spec.name.c_str(), body.c_str(),
+          std::fprintf(stderr, "sweep %s: %s %.0f°: %.2f N·s %s\n", spec.name.c_str(), body.c_str(),
                        angle * 180 / std::numbers::pi, impulse, ok ? "survived" : "failed");
         }
         return ok;
       };
-      for (int k = 0; k < options.bisections; ++k) {
+      for (int k = 0; unpushed_ok && k < options.bisections; ++k) {
         const double mid = 0.5 * (lo + hi);
         (survives(mid) ? lo : hi) = mid;
       }
+      if (!unpushed_ok) hi = 0.0;
+      const double ratio = bound > 0.0 ? lo / bound : 0.0;
       csv.add(lo);
       csv.add(bound);
-      worst_ratio = std::min(worst_ratio, lo / bound);
+      worst_ratio = std::min(worst_ratio, ratio);
       m["directions"].push_back({{"body", body},
                                  {"direction_rad", angle},
                                  {"survived_ns", lo},
                                  {"failed_ns", hi},
                                  {"capture_point_bound_ns", bound},
-                                 {"ratio", lo / bound}});
+                                 {"ratio", ratio}});
     }
     csv.endRow();
   }
   csv.close();
-  fs::remove_all(options.out_dir / "trial", ec);
+  fs::remove_all(trial_dir, ec);
   std::vector<std::string> ys;
   for (const auto& b : options.bodies) {
     ys.push_back(b + "_survived_ns");
@@ -845,10 +979,24 @@ nlohmann::json pushSweep(const ScenarioSpec& spec, const SweepOptions& options) 
                .x_column = "direction_rad",
                .x_label = "push direction [rad]",
                .y_columns = ys});
-  m["success"] = worst_ratio >= 0.5;
-  m["status"] = worst_ratio >= 0.5 ? "ok" : "below half the capture-point bound";
+  const bool ok = unpushed_ok && worst_ratio >= 0.5;
+  m["success"] = ok;
+  m["status"] = !unpushed_ok ? "fails without a push"
+                : ok         ? "ok"
+                             : "below half the capture-point bound";
   m["scenario"] = spec.name;
   m["robot"] = model.description().name;
+  m["support"] = spec.single_leg ? "single" : "double";
+  std::vector<std::string> soles;
+  for (int f : support) soles.push_back(model.frames()[f].name);
+  m["support_soles"] = soles;
+  m["push_start_s"] = base_push.start_s;
+  m["push_duration_s"] = base_push.duration_s;
+  m["push_shape"] =
+      base_push.shape == sim::PushSpec::Shape::kRectangular ? "rectangular" : "half_sine";
+  m["trial_duration_s"] = duration;
+  m["bisections"] = options.bisections;
+  m["unpushed_survived"] = unpushed_ok;
   m["min_ratio_to_bound"] = worst_ratio;
   m["trials"] = trials;
   io::writeJsonFile(options.out_dir / "metrics.json", io::encodeNonFinite(m));

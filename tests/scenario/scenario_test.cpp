@@ -6,6 +6,7 @@
 #include "support/temp.hpp"
 
 #include <fstream>
+#include <numbers>
 
 #include "mocca/common/error.hpp"
 #include "mocca/common/paths.hpp"
@@ -112,6 +113,70 @@ TEST(Scenario, ShortRunWritesValidMetricsLast) {
   EXPECT_EQ(read["status"], "ok");
   EXPECT_EQ(read["fall_time_s"], "nan");
   EXPECT_LT(mocca::io::toDouble(read["max_com_deviation_m"]), 0.005);
+}
+
+TEST(Scenario, CapturePointBoundOfOneSoleIsItsEdgeFromTheCapturePoint) {
+  using mocca::scenario::capturePointBound;
+  constexpr double pi = std::numbers::pi;
+  const auto model =
+      mocca::robot::RobotModel::fromYaml(mocca::sourceDir() / "robots/humanoid.yaml");
+  const int left = model.frameIndex("left_foot");
+  ASSERT_GE(left, 0);
+  mocca::robot::RobotData data(model);
+  Eigen::VectorXd q = model.nominalConfiguration(), v = Eigen::VectorXd::Zero(model.nv());
+  data.update(q, v);
+  ASSERT_LT((data.rotation(left) - Eigen::Matrix3d::Identity()).norm(), 1e-6);  // axis-aligned
+  const double m = model.totalMass();
+  // The nominal CoM is between the feet: inside both soles' hull, outside the left sole alone.
+  const double both_left = capturePointBound(model, data, pi / 2);
+  EXPECT_GT(both_left, 0.0);
+  EXPECT_EQ(capturePointBound(model, data, pi / 2, {left}), 0.0);
+  // A base velocity that puts the capture point r + ṙ/ω over the left sole's centre: the bound
+  // along ±x and ±y is m ω times the sole's half extent, sideways less than the two soles'.
+  const double omega = std::sqrt(-model.gravity().z() / (data.com().z() - data.position(left).z()));
+  v.head<2>() = omega * (data.position(left) - data.com()).head<2>();
+  data.update(q, v);
+  ASSERT_LT((data.comVelocity().head<2>() - v.head<2>()).norm(), 1e-9);  // a pure translation
+  const auto& he = model.frames()[left].half_extents;
+  EXPECT_NEAR(capturePointBound(model, data, 0.0, {left}), m * omega * he.x(), 1e-6);
+  EXPECT_NEAR(capturePointBound(model, data, pi, {left}), m * omega * he.x(), 1e-6);
+  EXPECT_NEAR(capturePointBound(model, data, pi / 2, {left}), m * omega * he.y(), 1e-6);
+  EXPECT_NEAR(capturePointBound(model, data, -pi / 2, {left}), m * omega * he.y(), 1e-6);
+  EXPECT_LT(m * omega * he.y(), both_left);
+  // 0.1 m/s more forward moves the capture point by 0.1 / ω: the bound is m (ω h_x ∓ 0.1).
+  v[0] += 0.1;
+  data.update(q, v);
+  EXPECT_NEAR(capturePointBound(model, data, 0.0, {left}), m * (omega * he.x() - 0.1), 1e-6);
+  EXPECT_NEAR(capturePointBound(model, data, pi, {left}), m * (omega * he.x() + 0.1), 1e-6);
+}
+
+TEST(Scenario, SingleLegCountsSwingFootContactsOnceLifted) {
+  // With a lift of −2 cm and no swing, the "swing" foot is pressed into the ground after its
+  // release: the ticks after the lift time count; before that (a support, then lifting) nothing.
+  const std::string text =
+      "name: t\nrobot: " + (mocca::sourceDir() / "robots/humanoid.yaml").string() +
+      "\nduration_s: 1.1\ncontroller:\n  type: wbc\n  description: " +
+      (mocca::sourceDir() / "controllers/default.yaml").string() +
+      "\nsingle_leg:\n  support: left_foot\n  shift_start_s: 0.1\n"
+      "  shift_duration_s: 0.5\n  unload_duration_s: 0.1\n"
+      "  lift_height_m: -0.02\n  lift_duration_s: 0.2\n"
+      "  swing_amplitude_m: 0.0\n";
+  const auto spec = mocca::scenario::loadScenario(writeScenario("flat_swing", text));
+  ASSERT_TRUE(spec.single_leg);
+  EXPECT_NEAR(spec.single_leg->liftedTime(), 0.1 + 0.5 + 0.1 + 0.05 + 0.2, 1e-12);
+  const fs::path out = mocca::test::tempDir() / "flat_swing";
+  int ticks_seen = 0;
+  const auto m = mocca::scenario::runScenario(
+      spec, {.out_dir = out,
+             .video = false,
+             .progress = false,
+             .plots = false,
+             .on_tick = [&](double, const mocca::robot::RobotData&) { ++ticks_seen; }});
+  EXPECT_EQ(ticks_seen, 1101);
+  const int contact_ticks = m["swing_foot_contact_ticks"].get<int>();
+  // Ticks from 0.95 to 1.1 s: 151 at most (counted from the release at 0.75 s: up to 351).
+  EXPECT_GT(contact_ticks, 100);
+  EXPECT_LE(contact_ticks, 151);
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include <filesystem>
+#include <functional>
 #include <optional>
 #include <regex>
 #include <string>
@@ -51,6 +52,15 @@ struct SingleLegSpec {
   double lift_duration_s = 0.5;
   double swing_amplitude_m = 0.05;  ///< forward-backward sinusoid of the swing foot [m]
   double swing_frequency_hz = 0.5;
+
+  /// The zero-bound hold after unloading, before the contact is released [s].
+  static constexpr double kReleaseHold = 0.05;
+  /// The swing contact is released (lift-off starts) at this time [s].
+  double liftOffTime() const {
+    return shift_start_s + shift_duration_s + unload_duration_s + kReleaseHold;
+  }
+  /// The swing foot has reached its lift height (the swing begins) at this time [s].
+  double liftedTime() const { return liftOffTime() + lift_duration_s; }
 };
 
 struct ScenarioSpec {
@@ -76,6 +86,9 @@ struct RunOptions {
   bool video = false;
   bool progress = true;  ///< progress lines on stderr
   bool plots = true;     ///< PNG plots of the log
+  /// Called every control tick after the model update, before the controller: the time and the
+  /// robot's model data at the sensed state (for sweeps and tests; may be empty).
+  std::function<void(double t, const robot::RobotData& data)> on_tick = nullptr;
 };
 
 /// Runs a scenario, writes the run directory and returns the metrics (also in metrics.json,
@@ -87,23 +100,32 @@ nlohmann::json runScenario(const ScenarioSpec& spec, const RunOptions& options);
 namespace mocca::scenario {
 
 /// The no-stepping capture-point bound on an impulse along the horizontal direction `angle_rad`:
-/// the largest J for which the instantaneous capture point r + J / (m ω), ω = sqrt(g / z_com),
-/// stays inside the support polygon (the convex hull of the soles) [N·s].
+/// the largest J for which the instantaneous capture point r + ṙ / ω + J / (m ω),
+/// ω = sqrt(g / z), z the CoM's height above the support soles, stays inside the support polygon
+/// (the convex hull of the corners of the soles `support_feet`, robot frames; empty: every foot
+/// of the model) [N·s]. 0 if the capture point is outside already.
 double capturePointBound(const robot::RobotModel& model, const robot::RobotData& data,
-                         double angle_rad);
+                         double angle_rad, const std::vector<int>& support_feet = {});
 
 struct SweepOptions {
   std::filesystem::path out_dir;
   int directions = 8;
   std::vector<std::string> bodies = {"base"};
   int bisections = 6;                   ///< bisection steps per direction
-  double max_foot_rotation_rad = 0.05;  ///< "soles kept flat"
+  double max_foot_rotation_rad = 0.05;  ///< "soles kept flat" (from the push on) [rad]
+  double duration_s = 0.0;              ///< simulated time of each trial [s]; 0: the scenario's
   bool progress = true;
 };
 
-/// Runs the scenario's first push from `directions` horizontal directions on each body and
-/// bisects the largest impulse survived (no fall, soles kept flat). Writes sweep.csv, sweep.png
-/// and metrics.json into out_dir; returns the metrics.
+/// Runs the scenario's first push (its start, duration and shape; the scenario's other pushes
+/// are dropped) from `directions` horizontal directions on each body and bisects on [0, 2 × the
+/// capture-point bound] the largest impulse survived: no fall (base height, non-sole contacts),
+/// the soles in contact kept flat from the push on, and in a single_leg scenario the swing foot
+/// touching nothing once lifted.
+/// A single_leg sweep pushes on one foot: the push must start after the swing foot has lifted,
+/// and the bound uses the stance sole alone. The bound is taken at the state of an unpushed run
+/// at the push's start; that run must survive too. Writes sweep.csv, sweep.png and metrics.json
+/// into out_dir; returns the metrics. @throws InputError for a scenario that cannot be swept.
 nlohmann::json pushSweep(const ScenarioSpec& spec, const SweepOptions& options);
 
 }  // namespace mocca::scenario
