@@ -263,16 +263,18 @@ void Cascade::run(HqpResult& result) {
 
   // Report at the returned x.
   result.x.head(n_) = x_;
+  if (mE > 0) e_.head(mE).noalias() = Ae.topRows(mE) * x_;
+  if (mI > 0) sAll_.head(mI).noalias() = Ci.topRows(mI) * x_;
   for (int k = 0; k < L; ++k) {
     LevelReport& rep = result.levels[k];
     double r2 = 0.0;
     for (int i = eqBegin[k]; i < eqBegin[k + 1]; ++i) {
-      const double ri = Ae.row(i).dot(x_) - be[i];
+      const double ri = e_[i] - be[i];
       r2 += ri * ri;
     }
     double s2 = 0.0;
     for (int j = ineqBegin[k]; j < ineqBegin[k + 1]; ++j) {
-      const double c = Ci.row(j).dot(x_);
+      const double c = sAll_[j];
       const double w = c - std::clamp(c, li[j], ui[j]);
       s2 += w * w;
     }
@@ -769,8 +771,10 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
 
   x_.noalias() += Zr * z_.head(r);
   // This level's rows become hard for the levels below, relaxed by their optimal violation.
+  if (iEnd > iMid)
+    sAll_.segment(iMid, iEnd - iMid).noalias() = Ci.middleRows(iMid, iEnd - iMid) * x_;
   for (int j = iMid; j < iEnd; ++j) {
-    const double c = Ci.row(j).dot(x_);
+    const double c = sAll_[j];
     const double w = c - std::clamp(c, li[j], ui[j]);
     lo_[j] = li[j] + w;
     hi_[j] = ui[j] + w;

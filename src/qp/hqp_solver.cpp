@@ -35,6 +35,12 @@ InputCheck fail(int level, const char* field, int row, const char* what) {
   return c;
 }
 
+/// All entries finite: x·0 is 0 for a finite x and NaN otherwise, and the sum keeps a NaN
+/// (vectorised, unlike a per-entry test).
+bool allFiniteFast(const Eigen::MatrixXd& m) {
+  return m.size() == 0 || (m.array() * 0.0).sum() == 0.0;
+}
+
 }  // namespace
 
 InputCheck checkProblem(const HqpProblem& p) {
@@ -53,7 +59,7 @@ InputCheck checkProblem(const HqpProblem& p) {
     if (L.wC.size() != 0 && L.wC.size() != mC)
       return fail(k, "wC", -1, "wC must be empty or have as many entries as C has rows");
     // Whole-matrix checks first (contiguous); rows are scanned only to name the offending one.
-    const bool aFinite = L.A.allFinite(), cFinite = L.C.allFinite();
+    const bool aFinite = allFiniteFast(L.A), cFinite = allFiniteFast(L.C);
     for (int i = 0; i < mA; ++i) {
       if (!aFinite && !L.A.row(i).allFinite())
         return fail(k, "A", i, "A has a NaN or infinite entry");
