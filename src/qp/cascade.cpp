@@ -102,28 +102,27 @@ Cascade::Cascade(int n, int maxLevels, int maxEqRows, int maxIneqRows, const Hqp
 }
 
 void Cascade::scanSparsity(int mE, int mI) {
-  // One pass over the (column-major) staging matrices, column by column.
+  // Row by row, stopping at the first non-zero beyond the cap (a dense row costs ~cap reads).
   const int cap = sparseCap_;
   const size_t stride = cap + 1;
-  auto scan = [&](const Eigen::MatrixXd& M, int rows, std::vector<int>& nnz, std::vector<int>& idx,
-                  std::vector<double>& val) {
-    std::fill(nnz.begin(), nnz.begin() + rows, 0);
+  auto scan = [&](const double* row, long step, int& nnz, int* idx, double* val) {
+    nnz = 0;
     for (int i = 0; i < n_; ++i) {
-      const double* col = M.col(i).data();
-      for (int e = 0; e < rows; ++e) {
-        if (col[e] == 0.0) continue;
-        const int t = nnz[e]++;
-        if (t < cap) {
-          idx[e * stride + t] = i;
-          val[e * stride + t] = col[e];
-        }
+      const double a = row[i * step];
+      if (a == 0.0) continue;
+      if (nnz == cap) {
+        nnz = -1;
+        return;
       }
+      idx[nnz] = i;
+      val[nnz++] = a;
     }
-    for (int e = 0; e < rows; ++e)
-      if (nnz[e] > cap) nnz[e] = -1;
   };
-  scan(Ci, mI, ciNnz_, ciIdx_, ciVal_);
-  scan(Ae, mE, aeNnz_, aeIdx_, aeVal_);
+  for (int j = 0; j < mI; ++j)
+    scan(CiT_.col(j).data(), 1, ciNnz_[j], &ciIdx_[j * stride], &ciVal_[j * stride]);
+  const long ldA = Ae.rows();
+  for (int e = 0; e < mE; ++e)
+    scan(Ae.data() + e, ldA, aeNnz_[e], &aeIdx_[e * stride], &aeVal_[e * stride]);
 }
 
 void Cascade::projectSparse(const int* idx, const double* val, int nnz, double* out,
