@@ -264,6 +264,14 @@ struct WbcRunner {
       com_target.z() = com0.z();
       swing_p0 = d0.position(controller.contacts()[swing].frame);
       swing_R0 = d0.rotation(controller.contacts()[swing].frame);
+      // The world lists the model's feet in their own order, not the controller's.
+      const auto& feet = model.feet();
+      for (std::size_t i = 0; i < feet.size(); ++i)
+        if (feet[i] == controller.contacts()[swing].frame) swing_world = static_cast<int>(i);
+      if (swing_world < 0) {
+        throw InputError(spec.file.string(), "single_leg.support",
+                         "the swing contact's frame is not a foot of the robot");
+      }
     }
   }
 
@@ -301,7 +309,7 @@ struct WbcRunner {
     }
     if (t < lift_start) {
       // Unload: the normal-force bound ramps to zero from the force the foot carries now.
-      if (unload_from < 0.0) unload_from = std::max(0.0, world.foot(swing).wrench[2]);
+      if (unload_from < 0.0) unload_from = std::max(0.0, world.foot(swing_world).wrench[2]);
       cr.active = true;
       cr.max_normal_force =
           unload_from * std::max(0.0, 1.0 - (t - unload_start) / leg.unload_duration_s);
@@ -310,8 +318,8 @@ struct WbcRunner {
     if (cr.active) {
       // Lift-off: swing from where the sole is now, so the swing task pulls it nowhere sideways
       // while it still touches.
-      swing_p0 = world.foot(swing).p_WS;
-      swing_R0 = world.foot(swing).R_WS;
+      swing_p0 = world.foot(swing_world).p_WS;
+      swing_R0 = world.foot(swing_world).R_WS;
     }
     cr.active = false;
     cr.has_swing = true;
@@ -333,7 +341,7 @@ struct WbcRunner {
     cr.p_swing = p;
     cr.V_swing.head<3>() = v;
     cr.A_swing.head<3>() = a;
-    swing_error = (world.foot(swing).p_WS - p).norm();
+    swing_error = (world.foot(swing_world).p_WS - p).norm();
   }
 
   const Eigen::VectorXd& operator()(double t, const sim::World& world, const robot::RobotData& d) {
@@ -376,6 +384,7 @@ struct WbcRunner {
   Eigen::Vector3d com0, com_target, com_ref, swing_p0, feet_mid0;
   Eigen::Matrix3d swing_R0;
   int support = -1, swing = -1;
+  int swing_world = -1;  // the swing foot's index in the world's (the model's) feet
   double swing_error = 0.0;
   double unload_from = -1.0;  ///< the swing foot's normal force when unloading began [N]
 };
@@ -485,13 +494,7 @@ nlohmann::json runScenario(const ScenarioSpec& spec, const RunOptions& options) 
   int max_other = 0;
   // Single leg: ticks, once the swing foot has lifted, with its sole touching anything.
   int swing_contact_ticks = 0;
-  int swing_foot = -1;  // its index in the model's feet (the world's foot order)
-  if (wbc && spec.single_leg) {
-    const int frame = wbc->controller.contacts()[wbc->swing].frame;
-    for (std::size_t i = 0; i < feet.size(); ++i) {
-      if (feet[i] == frame) swing_foot = static_cast<int>(i);
-    }
-  }
+  const int swing_foot = wbc && spec.single_leg ? wbc->swing_world : -1;
   const int steps = static_cast<int>(std::lround(spec.duration_s / spec.world.control_dt));
   const int progress_every = static_cast<int>(std::lround(1.0 / spec.world.control_dt));
   Eigen::VectorXd tau = Eigen::VectorXd::Zero(model.na());

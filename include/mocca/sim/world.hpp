@@ -20,13 +20,6 @@
 namespace mocca::sim {
 
 /// A box with its top face centred at `top_center` (world) before rotation about that point by
-/// The total wrench the environment (world body 0 and bodies ≥ robot_nbody) applies to `body`
-/// through MuJoCo's current contacts, at p_WS in the frame R_WS ([f; τ]), whichever geom MuJoCo
-/// lists first. Returns the number of contacts.
-int contactWrench(const mjModel* m, const mjData* d, int body, int robot_nbody,
-                  const Eigen::Vector3d& p_WS, const Eigen::Matrix3d& R_WS,
-                  Eigen::Matrix<double, 6, 1>* wrench);
-
 /// R = Rz(yaw)·Ry(pitch)·Rx(roll).
 struct StoneSpec {
   Eigen::Vector3d top_center = Eigen::Vector3d::Zero();  ///< [m]
