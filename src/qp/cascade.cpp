@@ -679,11 +679,19 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
     e_.head(mB) -= d_.head(mB);
     grad_.head(r).noalias() = B.transpose() * e_.head(mB);
     if (hasLinear) grad_.head(r) += cLin_.head(r);
-    tmp_.head(r).noalias() = B.transpose() * d_.head(mB);
     // Relative to the gradient where we are, with a floor at rounding level of the gradient's
-    // terms (a consistent level has a vanishing gradient at its optimum).
+    // terms, |B|ᵀ|d| (a consistent level has a vanishing gradient at its optimum, and so has an
+    // inconsistent one whose residual the remaining freedom cannot reduce: there Bᵀd cancels,
+    // and a floor from it let multipliers of rounding size (1e-13 against |d| = 361 N in a
+    // 1 kHz TALOS tick) release and re-add the same row until the iteration limit).
+    double termScale = 0.0;
+    for (int c = 0; c < r; ++c) {
+      double sum = 0.0;
+      for (int i = 0; i < mB; ++i) sum += std::abs(B(i, c)) * std::abs(d_[i]);
+      termScale = std::max(termScale, sum);
+    }
     const double tolD = options.dualTol * std::max(grad_.head(r).cwiseAbs().maxCoeff(), linScale) +
-                        1e-14 * tmp_.head(r).cwiseAbs().maxCoeff();
+                        1e-14 * termScale;
     if (explicitQ) {
       tmp_.head(rho).noalias() = Q1().transpose() * grad_.head(r);
       solveUpper(Rd_.data(), ldQ, rho, tmp_.data());

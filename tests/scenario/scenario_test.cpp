@@ -150,6 +150,23 @@ TEST(Scenario, CapturePointBoundOfOneSoleIsItsEdgeFromTheCapturePoint) {
   EXPECT_NEAR(capturePointBound(model, data, pi, {left}), m * (omega * he.x() + 0.1), 1e-6);
 }
 
+TEST(Scenario, RollingPlatformNeedsNoFallbackTorques) {
+  // The shipped humanoid on the rolling platform, first second: the hierarchical solve must
+  // succeed at every tick. (With an experimental force regularisation that weighted the soles'
+  // torques by 1/half-length, at t ≈ 0.76 s its level released and re-added the same row until
+  // the iteration limit: multipliers of rounding size against a residual the remaining freedom
+  // could not reduce, and a dual-tolerance floor that had cancelled; three fallback ticks. With
+  // the shipped regularisation this run did not hit it; the test keeps the property.)
+  auto spec = mocca::scenario::loadScenario(mocca::sourceDir() / "scenarios/rolling-platform.yaml");
+  spec.duration_s = 1.0;
+  const fs::path out = mocca::test::tempDir() / "rolling";
+  const auto m = mocca::scenario::runScenario(
+      spec, {.out_dir = out, .video = false, .progress = false, .plots = false});
+  EXPECT_TRUE(m["success"].get<bool>());
+  EXPECT_EQ(m["fallback_ticks"].get<int>(), 0);
+  EXPECT_EQ(m["measured_cop_violations"].get<int>(), 0);
+}
+
 TEST(Scenario, SingleLegCountsSwingFootContactsOnceLifted) {
   // With a lift of −2 cm and no swing, the "swing" foot is pressed into the ground after its
   // release: the ticks after the lift time count; before that (a support, then lifting) nothing.
