@@ -3,8 +3,8 @@
 # Usage: model_cli.sh MOCCA SOURCE_DIR
 set -u
 mocca="$1"; src="$2"
-fail=0
-check() { if ! eval "$2"; then echo "FAIL: $1"; fail=1; else echo "ok: $1"; fi; }
+# shellcheck source=../support/cli.sh
+source "$src/tests/support/cli.sh"
 
 out=$("$mocca" model info "$src/robots/humanoid.yaml")
 check "humanoid info exits 0" "[ $? -eq 0 ]"
@@ -23,8 +23,6 @@ else
   echo "skip: ../shared absent, TALOS not checked"
 fi
 
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
 bad() {  # bad NAME YAML EXPECTED-FRAGMENT
   printf '%s\n' "$2" >"$tmp/$1.yaml"
   err=$("$mocca" model info "$tmp/$1.yaml" 2>&1 >/dev/null); code=$?

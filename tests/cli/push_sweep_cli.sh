@@ -6,10 +6,8 @@
 # Usage: push_sweep_cli.sh MOCCA SOURCE_DIR
 set -u
 mocca="$1"; src="$2"
-fail=0
-check() { if ! eval "$2"; then echo "FAIL: $1"; fail=1; else echo "ok: $1"; fi; }
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
+# shellcheck source=../support/cli.sh
+source "$src/tests/support/cli.sh"
 
 # Lifted at 0.2 + 1.0 + 0.3 + 0.05 + 0.5 = 2.05 s; the push at 2.3 s.
 sed -e 's/shift_start_s: .*/shift_start_s: 0.2/' -e 's/shift_duration_s: .*/shift_duration_s: 1.0/' \

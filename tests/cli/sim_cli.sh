@@ -4,10 +4,8 @@
 # Usage: sim_cli.sh MOCCA SOURCE_DIR
 set -u
 mocca="$1"; src="$2"
-fail=0
-check() { if ! eval "$2"; then echo "FAIL: $1"; fail=1; else echo "ok: $1"; fi; }
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
+# shellcheck source=../support/cli.sh
+source "$src/tests/support/cli.sh"
 
 sed -e 's/^duration_s: .*/duration_s: 1.0/' -e 's/start_s: 2.0/start_s: 0.3/' \
     -e "s#robot: ../robots/humanoid.yaml#robot: $src/robots/humanoid.yaml#" \
