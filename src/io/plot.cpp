@@ -205,6 +205,9 @@ void plotCsvPanels(const std::filesystem::path& csv_path, const std::filesystem:
   s += "set key outside right top vertical Left reverse\n";
   s += "set lmargin 12\nset rmargin " + std::to_string(longest_label + 8) + "\n";
   s += "set autoscale xfixmin\nset autoscale xfixmax\n";
+  // A little room above and below the data, so that a plateau at the extreme of a panel (a
+  // rectangular push, a saturated torque) is not hidden under the frame.
+  s += "set offsets 0, 0, graph 0.05, graph 0.05\n";
   const std::string x_label = spec.x_label.empty() ? defaultXLabel(spec.x_column) : spec.x_label;
   s += "set multiplot layout " + std::to_string(n) + ",1";
   if (!spec.title.empty()) s += " title " + quote(spec.title) + " font 'Sans,12'";
