@@ -248,6 +248,18 @@ struct WbcRunner {
     com0 = d0.com();
     refs.R_base = d0.rotation(model.baseFrame());
     feet_mid0.setZero();
+    // The world lists the model's feet in their own order, not the controller's.
+    const auto& feet = model.feet();
+    for (const auto& c : controller.contacts()) {
+      int w = -1;
+      for (std::size_t i = 0; i < feet.size(); ++i)
+        if (feet[i] == c.frame) w = static_cast<int>(i);
+      if (w < 0) {
+        throw InputError(spec.file.string(), "controller.contacts",
+                         "a contact's frame is not a foot of the robot");
+      }
+      world_foot.push_back(w);
+    }
     for (const auto& c : controller.contacts()) {
       feet_mid0 += d0.position(c.frame) / static_cast<double>(controller.contacts().size());
     }
@@ -264,14 +276,37 @@ struct WbcRunner {
       com_target.z() = com0.z();
       swing_p0 = d0.position(controller.contacts()[swing].frame);
       swing_R0 = d0.rotation(controller.contacts()[swing].frame);
-      // The world lists the model's feet in their own order, not the controller's.
-      const auto& feet = model.feet();
-      for (std::size_t i = 0; i < feet.size(); ++i)
-        if (feet[i] == controller.contacts()[swing].frame) swing_world = static_cast<int>(i);
-      if (swing_world < 0) {
-        throw InputError(spec.file.string(), "single_leg.support",
-                         "the swing contact's frame is not a foot of the robot");
-      }
+      swing_world = world_foot[swing];
+    }
+  }
+
+  // While both feet carry weight during the shift: the preferred wrenches split the weight by
+  // where the CoM reference lies between the two soles (then the regularisation shifts weight
+  // from foot to foot instead of driving each centre of pressure to its sole's edge), the swing
+  // foot's share capped by its normal-force bound.
+  void preferDistribution(double t, const sim::World& world, double swing_max) {
+    Eigen::Vector3d r, rd, rdd;
+    comReference(t, &r, &rd, &rdd);
+    const Eigen::Vector3d ps = world.foot(world_foot[support]).p_WS;
+    const Eigen::Vector3d pw = world.foot(swing_world).p_WS;
+    const Eigen::Vector2d d = (ps - pw).head<2>();
+    const double share = d.squaredNorm() > 0.0
+                             ? std::clamp((r - pw).head<2>().dot(d) / d.squaredNorm(), 0.0, 1.0)
+                             : 0.5;
+    const double weight = model.totalMass() * -model.gravity().z();
+    const double fw = std::min((1.0 - share) * weight, swing_max);
+    const double fs = weight - fw;
+    // The horizontal force that accelerates the CoM reference, split in the same proportion
+    // (an even split would leave the unloading foot near its friction limit as it lightens).
+    const Eigen::Vector2d fh = model.totalMass() * rdd.head<2>();
+    for (int c : {support, swing}) {
+      auto& cr = refs.contacts[c];
+      const double fz = c == support ? fs : fw;
+      const Eigen::Vector2d ft = fz / weight * fh;
+      cr.has_preferred = true;
+      cr.preferred.setZero();
+      cr.preferred.head<3>() =
+          world.foot(world_foot[c]).R_WS.transpose() * Eigen::Vector3d(ft.x(), ft.y(), fz);
     }
   }
 
@@ -292,7 +327,7 @@ struct WbcRunner {
   void scheduleContacts(double t, const sim::World& world) {
     for (std::size_t c = 0; c < refs.contacts.size(); ++c) {
       auto& cr = refs.contacts[c];
-      world.surfaceMotion(world.foot(static_cast<int>(c)).p_WS, &cr.X_surface, &cr.V_surface,
+      world.surfaceMotion(world.foot(world_foot[c]).p_WS, &cr.X_surface, &cr.V_surface,
                           &cr.A_surface);
     }
     if (!spec.single_leg) return;
@@ -305,6 +340,7 @@ struct WbcRunner {
     if (t < unload_start) {
       cr.active = true;
       cr.max_normal_force = 1e9;
+      preferDistribution(t, world, 1e9);
       return;
     }
     if (t < lift_start) {
@@ -313,8 +349,10 @@ struct WbcRunner {
       cr.active = true;
       cr.max_normal_force =
           unload_from * std::max(0.0, 1.0 - (t - unload_start) / leg.unload_duration_s);
+      preferDistribution(t, world, cr.max_normal_force);
       return;
     }
+    for (auto& c : refs.contacts) c.has_preferred = false;
     if (cr.active) {
       // Lift-off: swing from where the sole is now, so the swing task pulls it nowhere sideways
       // while it still touches.
@@ -384,7 +422,8 @@ struct WbcRunner {
   Eigen::Vector3d com0, com_target, com_ref, swing_p0, feet_mid0;
   Eigen::Matrix3d swing_R0;
   int support = -1, swing = -1;
-  int swing_world = -1;  // the swing foot's index in the world's (the model's) feet
+  std::vector<int> world_foot;  // per controller contact: its index in the world's feet
+  int swing_world = -1;         // the swing foot's index in the world's (the model's) feet
   double swing_error = 0.0;
   double unload_from = -1.0;  ///< the swing foot's normal force when unloading began [N]
 };
