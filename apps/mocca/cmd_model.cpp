@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "bench_timing.hpp"
 #include "commands.hpp"
 #include "mocca/io/json.hpp"
 #include "mocca/robot/robot_data.hpp"
@@ -113,13 +114,9 @@ int benchModel(const std::string& file, int n) {
     us.push_back(
         std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
   }
-  std::sort(us.begin(), us.end());
   nlohmann::json j;
   j["benchmark"] = "model";
-  j["cases"][model.description().name] = {{"median_us", us[us.size() / 2]},
-                                          {"p99_us", us[us.size() * 99 / 100]},
-                                          {"max_us", us.back()},
-                                          {"n", n}};
+  j["cases"][model.description().name] = timingCase(std::move(us));
   std::printf("%s\n", j.dump(2).c_str());
   return 0;
 }

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <random>
 
+#include "bench_timing.hpp"
 #include "commands.hpp"
 #include "mocca/common/paths.hpp"
 #include "mocca/wbc/controller.hpp"
@@ -50,22 +51,16 @@ nlohmann::json timeCase(const robot::RobotModel& model, const wbc::ControllerDes
       for (int l = 0; l < r->numLevels; ++l) levelUs[l].push_back(r->levels[l].timeUs);
     }
   }
-  auto median = [](std::vector<double> t) {
-    std::sort(t.begin(), t.end());
-    return t.empty() ? 0.0 : t[t.size() / 2];
-  };
-  std::sort(us.begin(), us.end());
   // Where the tick goes: the hierarchical solve and, inside it, each level (medians).
   nlohmann::json levels = nlohmann::json::array();
   for (size_t l = 0; l < levelUs.size(); ++l)
-    levels.push_back({{"level", ctrl.problem().levels[l].name}, {"median_us", median(levelUs[l])}});
-  return {{"median_us", us[us.size() / 2]},
-          {"p99_us", us[us.size() * 99 / 100]},
-          {"max_us", us.back()},
-          {"n", ticks},
-          {"fallbacks", failures},
-          {"solve_median_us", median(solve)},
-          {"levels", levels}};
+    levels.push_back({{"level", ctrl.problem().levels[l].name},
+                      {"median_us", timingCase(levelUs[l])["median_us"]}});
+  nlohmann::json c = timingCase(std::move(us));
+  c["fallbacks"] = failures;
+  c["solve_median_us"] = timingCase(std::move(solve))["median_us"];
+  c["levels"] = levels;
+  return c;
 }
 
 int benchWbc(const std::string& robot_file, const std::string& controller_file, int ticks) {
