@@ -43,17 +43,8 @@ Eigen::VectorXd vec(std::initializer_list<double> v) {
   return x;
 }
 
-// Lexicographic comparison of per-level objectives: level by level, mocca must match the oracle
-// to `tol` relative; returns the largest relative difference.
-double lexicographicError(const HqpProblem& p, const Eigen::VectorXd& x,
-                          const std::vector<double>& oracle) {
-  double err = 0.0;
-  for (size_t k = 0; k < p.levels.size(); ++k) {
-    const double f = levelObjective(p.levels[k], x);
-    err = std::max(err, std::abs(f - oracle[k]) / std::max(1.0, std::abs(oracle[k])));
-  }
-  return err;
-}
+// lexicographicError (reference_cascade.hpp): the largest per-level objective difference,
+// relative to max(1, |oracle|).
 
 // A random hierarchy: conflicting equality tasks, sometimes rank-deficient or with duplicated
 // rows, inequalities feasible at a random point, optionally an unsatisfiable pair at level 1.

@@ -13,6 +13,7 @@
 
 #include "mocca/qp/hqp_problem.hpp"
 #include "mocca/qp/qp_solver.hpp"
+#include "mocca/qp/reference_cascade.hpp"
 
 namespace mocca::qp::test {
 
@@ -143,21 +144,9 @@ inline OracleResult ipoptSolve(const DenseQp& qp) {
   return nlp->result;
 }
 
-/// Level objective ½ Σ wA (A x − b)² + ½ Σ wC (dist(C x, [l, u]) / ‖C‖)².
-inline double levelObjective(const HqpLevel& L, const Eigen::VectorXd& x) {
-  double f = 0.0;
-  for (int i = 0; i < L.A.rows(); ++i) {
-    const double r = L.A.row(i).dot(x) - L.b[i];
-    f += 0.5 * (L.wA.size() ? L.wA[i] : 1.0) * r * r;
-  }
-  for (int i = 0; i < L.C.rows(); ++i) {
-    const double c = L.C.row(i).dot(x);
-    const double cn = L.C.row(i).norm();
-    const double w = (c - std::clamp(c, L.l[i], L.u[i])) / (cn > 0.0 ? cn : 1.0);
-    f += 0.5 * (L.wC.size() ? L.wC[i] : 1.0) * w * w;
-  }
-  return f;
-}
+/// The level objective is the library's definition (docs/qp.md), one function for both oracles;
+/// the Ipopt cascade below encodes it independently in its QP (slack weights wC / ‖C‖²).
+using mocca::qp::levelObjective;
 
 /// The oracle cascade: per-level optimal objectives (and the last x). Level k is the QP over
 /// (x, w) minimising the level objective, with Q x = Q x_{k−1} for an orthonormal (SVD) basis Q
