@@ -276,7 +276,6 @@ struct WbcRunner {
       com_target.z() = com0.z();
       swing_p0 = d0.position(controller.contacts()[swing].frame);
       swing_R0 = d0.rotation(controller.contacts()[swing].frame);
-      swing_world = world_foot[swing];
     }
   }
 
@@ -288,7 +287,7 @@ struct WbcRunner {
     Eigen::Vector3d r, rd, rdd;
     comReference(t, &r, &rd, &rdd);
     const Eigen::Vector3d ps = world.foot(world_foot[support]).p_WS;
-    const Eigen::Vector3d pw = world.foot(swing_world).p_WS;
+    const Eigen::Vector3d pw = world.foot(world_foot[swing]).p_WS;
     const Eigen::Vector2d d = (ps - pw).head<2>();
     const double share = d.squaredNorm() > 0.0
                              ? std::clamp((r - pw).head<2>().dot(d) / d.squaredNorm(), 0.0, 1.0)
@@ -345,7 +344,7 @@ struct WbcRunner {
     }
     if (t < lift_start) {
       // Unload: the normal-force bound ramps to zero from the force the foot carries now.
-      if (unload_from < 0.0) unload_from = std::max(0.0, world.foot(swing_world).wrench[2]);
+      if (unload_from < 0.0) unload_from = std::max(0.0, world.foot(world_foot[swing]).wrench[2]);
       cr.active = true;
       cr.max_normal_force =
           unload_from * std::max(0.0, 1.0 - (t - unload_start) / leg.unload_duration_s);
@@ -356,8 +355,8 @@ struct WbcRunner {
     if (cr.active) {
       // Lift-off: swing from where the sole is now, so the swing task pulls it nowhere sideways
       // while it still touches.
-      swing_p0 = world.foot(swing_world).p_WS;
-      swing_R0 = world.foot(swing_world).R_WS;
+      swing_p0 = world.foot(world_foot[swing]).p_WS;
+      swing_R0 = world.foot(world_foot[swing]).R_WS;
     }
     cr.active = false;
     cr.has_swing = true;
@@ -379,7 +378,7 @@ struct WbcRunner {
     cr.p_swing = p;
     cr.V_swing.head<3>() = v;
     cr.A_swing.head<3>() = a;
-    swing_error = (world.foot(swing_world).p_WS - p).norm();
+    swing_error = (world.foot(world_foot[swing]).p_WS - p).norm();
   }
 
   const Eigen::VectorXd& operator()(double t, const sim::World& world, const robot::RobotData& d) {
@@ -423,7 +422,6 @@ struct WbcRunner {
   Eigen::Matrix3d swing_R0;
   int support = -1, swing = -1;
   std::vector<int> world_foot;  // per controller contact: its index in the world's feet
-  int swing_world = -1;         // the swing foot's index in the world's (the model's) feet
   double swing_error = 0.0;
   double unload_from = -1.0;  ///< the swing foot's normal force when unloading began [N]
 };
@@ -533,7 +531,7 @@ nlohmann::json runScenario(const ScenarioSpec& spec, const RunOptions& options) 
   int max_other = 0;
   // Single leg: ticks, once the swing foot has lifted, with its sole touching anything.
   int swing_contact_ticks = 0;
-  const int swing_foot = wbc && spec.single_leg ? wbc->swing_world : -1;
+  const int swing_foot = wbc && spec.single_leg ? wbc->world_foot[wbc->swing] : -1;
   const int steps = static_cast<int>(std::lround(spec.duration_s / spec.world.control_dt));
   const int progress_every = static_cast<int>(std::lround(1.0 / spec.world.control_dt));
   Eigen::VectorXd tau = Eigen::VectorXd::Zero(model.na());
