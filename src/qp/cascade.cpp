@@ -25,10 +25,10 @@ Cascade::Cascade(int n, int maxLevels, int maxEqRows, int maxIneqRows, const Hqp
       maxIneq_(maxIneqRows),
       maxB_(std::max(maxEqRows, n) + maxIneqRows) {
   const int nn = std::max(n, 1);
-  Ae.setZero(std::max(maxEq_, 1), nn);
+  AeT.setZero(nn, std::max(maxEq_, 1));
   be.setZero(std::max(maxEq_, 1));
   sqrtWe.setOnes(std::max(maxEq_, 1));
-  Ci.setZero(std::max(maxIneq_, 1), nn);
+  CiT.setZero(nn, std::max(maxIneq_, 1));
   li.setZero(std::max(maxIneq_, 1));
   ui.setZero(std::max(maxIneq_, 1));
   wi.setOnes(std::max(maxIneq_, 1));
@@ -40,7 +40,6 @@ Cascade::Cascade(int n, int maxLevels, int maxEqRows, int maxIneqRows, const Hqp
   Z_.setZero(nn, nn);
   x_.setZero(nn);
   CZt_.setZero(nn, mi);
-  CiT_.setZero(nn, mi);
   Qd_.setZero(nn, nn);
   Rd_.setZero(nn, nn);
   czStamp_.assign(mi, -1);
@@ -106,28 +105,66 @@ Cascade::Cascade(int n, int maxLevels, int maxEqRows, int maxIneqRows, const Hqp
   aeVal_.assign(static_cast<size_t>(std::max(maxEq_, 1)) * (sparseCap_ + 1), 0.0);
 }
 
-void Cascade::scanSparsity(int mE, int mI) {
-  // Row by row, stopping at the first non-zero beyond the cap (a dense row costs ~cap reads).
+bool Cascade::takeRow(const double* src, long step, double* dst, double& norm, int& nnz, int* idx,
+                      double* val) const {
+  // Copy, sum of squares and a NaN probe (a·0 is 0 for a finite a, NaN otherwise) in one pass;
+  // then the non-zeros of the copy, stopping at the first one beyond the cap (a dense row costs
+  // about cap reads).
+  const int n = n_;  // a local: the stores below could alias a member
+  double ss = 0.0, probe = 0.0;
+  for (int i = 0; i < n; ++i) {
+    const double a = src[i * step];
+    dst[i] = a;
+    ss += a * a;
+    probe += a * 0.0;
+  }
+  norm = std::sqrt(ss);
   const int cap = sparseCap_;
-  const size_t stride = cap + 1;
-  auto scan = [&](const double* row, long step, int& nnz, int* idx, double* val) {
-    nnz = 0;
-    for (int i = 0; i < n_; ++i) {
-      const double a = row[i * step];
-      if (a == 0.0) continue;
-      if (nnz == cap) {
-        nnz = -1;
-        return;
-      }
-      idx[nnz] = i;
-      val[nnz++] = a;
+  int count = 0;
+  for (int i = 0; i < n; ++i) {
+    const double a = dst[i];
+    if (a == 0.0) continue;
+    if (count == cap) {
+      count = -1;
+      break;
     }
-  };
-  for (int j = 0; j < mI; ++j)
-    scan(CiT_.col(j).data(), 1, ciNnz_[j], &ciIdx_[j * stride], &ciVal_[j * stride]);
-  const long ldA = Ae.rows();
-  for (int e = 0; e < mE; ++e)
-    scan(Ae.data() + e, ldA, aeNnz_[e], &aeIdx_[e * stride], &aeVal_[e * stride]);
+    idx[count] = i;
+    val[count++] = a;
+  }
+  nnz = count;
+  return probe == 0.0;
+}
+
+bool Cascade::stageRows(const double* src, long ld, long step, int m, int at, bool eq) {
+  const size_t stride = sparseCap_ + 1;
+  Eigen::MatrixXd& store = eq ? AeT : CiT;
+  Eigen::VectorXd& norms = eq ? aeNorm_ : ciNorm_;
+  int* nnz = eq ? aeNnz_.data() : ciNnz_.data();
+  int* idx = eq ? aeIdx_.data() : ciIdx_.data();
+  double* val = eq ? aeVal_.data() : ciVal_.data();
+  bool finite = true;
+  for (int i = 0; i < m; ++i) {
+    const int row = at + i;
+    finite &= takeRow(src + i * ld, step, store.col(row).data(), norms[row], nnz[row],
+                      idx + row * stride, val + row * stride);
+  }
+  return finite;
+}
+
+bool Cascade::stageEq(int at, const Eigen::MatrixXd& rows) {
+  return stageRows(rows.data(), 1, rows.rows(), static_cast<int>(rows.rows()), at, true);
+}
+
+bool Cascade::stageIneq(int at, const Eigen::MatrixXd& rows) {
+  return stageRows(rows.data(), 1, rows.rows(), static_cast<int>(rows.rows()), at, false);
+}
+
+void Cascade::analyseEq(int at, int m) {
+  if (m > 0) stageRows(AeT.col(at).data(), AeT.rows(), 1, m, at, true);
+}
+
+void Cascade::analyseIneq(int at, int m) {
+  if (m > 0) stageRows(CiT.col(at).data(), CiT.rows(), 1, m, at, false);
 }
 
 void Cascade::projectSparse(const int* idx, const double* val, int nnz, double* out,
@@ -224,13 +261,7 @@ void Cascade::run(HqpResult& result) {
   zOff_ = 0;
   r_ = n_;
   x_.setZero();
-  if (mI > 0) {
-    CiT_.leftCols(mI) = Ci.topRows(mI).transpose();
-    ciNorm_.head(mI) = CiT_.leftCols(mI).colwise().norm().transpose();
-    lambda_.head(mI).setZero();
-  }
-  if (mE > 0) aeNorm_.head(mE) = Ae.topRows(mE).rowwise().norm();
-  scanSparsity(mE, mI);
+  if (mI > 0) lambda_.head(mI).setZero();
   std::fill(state_.begin(), state_.begin() + std::max(mI, 1), 0);
   std::fill(fixed_.begin(), fixed_.begin() + std::max(mI, 1), 0);
 
@@ -272,8 +303,8 @@ void Cascade::run(HqpResult& result) {
 
   // Report at the returned x.
   result.x.head(n_) = x_;
-  if (mE > 0) e_.head(mE).noalias() = Ae.topRows(mE) * x_;
-  if (mI > 0) sAll_.head(mI).noalias() = Ci.topRows(mI) * x_;
+  if (mE > 0) e_.head(mE).noalias() = AeT.leftCols(mE).transpose() * x_;
+  if (mI > 0) sAll_.head(mI).noalias() = CiT.leftCols(mI).transpose() * x_;
   for (int k = 0; k < L; ++k) {
     LevelReport& rep = result.levels[k];
     double r2 = 0.0;
@@ -321,7 +352,7 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
     for (int j = iMid; j < iEnd; ++j) state_[j] = 0;
     // Relax the current rows by their (constant) violation.
     for (int j = iMid; j < iEnd; ++j) {
-      const double c = Ci.row(j).dot(x_);
+      const double c = CiT.col(j).dot(x_);
       const double w = c - std::clamp(c, li[j], ui[j]);
       lo_[j] = li[j] + w;
       hi_[j] = ui[j] + w;
@@ -343,9 +374,9 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
     bool anySparse = false;
     for (int i = 0; i < mEq && !anySparse; ++i) anySparse = aeNnz_[e0 + i] >= 0;
     if (zIdentity_) {
-      B_.topLeftCorner(mEq, r) = Ae.middleRows(e0, mEq);
+      B_.topLeftCorner(mEq, r) = AeT.middleCols(e0, mEq).transpose();
     } else if (!anySparse) {
-      B_.topLeftCorner(mEq, r).noalias() = Ae.middleRows(e0, mEq) * Zr;
+      B_.topLeftCorner(mEq, r).noalias() = AeT.middleCols(e0, mEq).transpose() * Zr;
     } else {
       const size_t stride = sparseCap_ + 1;
       const int ldB = static_cast<int>(B_.rows());
@@ -354,7 +385,7 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
         if (aeNnz_[e] >= 0)
           projectSparse(&aeIdx_[e * stride], &aeVal_[e * stride], aeNnz_[e], B_.data() + i, ldB);
         else
-          B_.row(i).head(r).noalias() = Ae.row(e) * Zr;
+          B_.row(i).head(r).noalias() = AeT.col(e).transpose() * Zr;
       }
     }
     for (int i = 0; i < mEq; ++i) {
@@ -365,7 +396,7 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
         d_[i] = 0.0;
       } else {
         B_.row(i).head(r) *= s;
-        d_[i] = s * (be[e0 + i] - Ae.row(e0 + i).dot(x_));
+        d_[i] = s * (be[e0 + i] - AeT.col(e0 + i).dot(x_));
       }
     }
   }
@@ -377,12 +408,12 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
     if (czStamp_[j] != stamp_) {
       czStamp_[j] = stamp_;
       if (zIdentity_) {
-        CZt_.col(j).head(r) = CiT_.col(j);
+        CZt_.col(j).head(r) = CiT.col(j);
       } else if (ciNnz_[j] >= 0) {
         const size_t at = static_cast<size_t>(j) * (sparseCap_ + 1);
         projectSparse(&ciIdx_[at], &ciVal_[at], ciNnz_[j], CZt_.col(j).data(), 1);
       } else {
-        CZt_.col(j).head(r).noalias() = Zr.transpose() * CiT_.col(j);
+        CZt_.col(j).head(r).noalias() = Zr.transpose() * CiT.col(j);
       }
       const double nz = CZt_.col(j).head(r).norm();
       czNorm_[j] = nz <= options.rankTol * ciNorm_[j] ? 0.0 : nz;
@@ -390,7 +421,7 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
     return czNorm_[j] > 0.0;
   };
   if (iEnd > 0) {
-    cv_.head(iEnd).noalias() = Ci.topRows(iEnd) * x_;
+    cv_.head(iEnd).noalias() = CiT.leftCols(iEnd).transpose() * x_;
     vz_.head(iEnd).setZero();
     lambda_.head(iEnd).setZero();
   }
@@ -462,6 +493,7 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
     }
   }
   int pendingBlocks = 0;  // blocked steps while warm rows were still pending
+  bool lsqStale = false;  // a row joined the working set after the last least-squares solve
   constexpr int kPendingBlocks = 4;
   int t = 0, nV = 0, rho = 0;
   // Factorisation of the working set of hard rows. `fact`: Nt_ (implicit Householder Q) or, when
@@ -597,7 +629,17 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
     tmp_.head(r) = z_.head(r) + p0_.head(r);
     e_.head(mB).noalias() = B * tmp_.head(r);
     e_.head(mB) -= d_.head(mB);
-    if (explicitQ) {
+    // Q₂ formed (backward accumulation, 4ρr(r − ρ), then products with it) when that is cheaper
+    // than applying the ρ reflectors to the mB rows of B (4 mB r ρ): little freedom left.
+    const bool q2Formed = !explicitQ && rho > 0 && kdim > 0 &&
+                          kdim * (4.0 * rho + 2.0 * mB) < 4.0 * mB * rho;
+    if (q2Formed) {
+      auto W = Q2();
+      W.setZero();
+      W.bottomRows(kdim).setIdentity();
+      accumulateQ2(r, rho, W);
+    }
+    if (explicitQ || q2Formed) {
       K_.topLeftCorner(mB, kdim).noalias() = B * Q2();
     } else if (rho == 0) {
       K_.topLeftCorner(mB, r) = B;
@@ -609,7 +651,7 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
                     mB, tmp2_.data(), rowv_.data());
       for (int c = 0; c < kdim; ++c) K_.col(c).head(mB) = K_.col(rho + c).head(mB);
     }
-    if (hasLinear && explicitQ) {
+    if (hasLinear && (explicitQ || q2Formed)) {
       h_.head(kdim).noalias() = Q2().transpose() * cLin_.head(r);
     } else if (hasLinear) {
       rowv_.head(r) = cLin_.head(r);
@@ -640,7 +682,7 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
       ++epoch_;
       continue;
     }
-    if (explicitQ) {
+    if (explicitQ || q2Formed) {
       p_.head(r).noalias() = Q2() * q_.head(kdim);
     } else if (rho == 0) {
       p_.head(r) = q_.head(r);
@@ -662,7 +704,7 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
       else
         px_.noalias() = Zr * p_.head(r);
       const double pxNorm = px_.norm();
-      sAll_.head(iEnd).noalias() = Ci.topRows(iEnd) * px_;
+      sAll_.head(iEnd).noalias() = CiT.leftCols(iEnd).transpose() * px_;
       for (int j = 0; j < iEnd; ++j) {
         if (state_[j] != 0 || fixed_[j] != 0 || (czStamp_[j] == stamp_ && czNorm_[j] == 0.0))
           continue;
@@ -696,16 +738,18 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
       z_.head(r) += alpha * p_.head(r);
       if (iEnd > 0 && pNorm > 0.0) vz_.head(iEnd) += alpha * sAll_.head(iEnd);
     }
+    bool atMinimiser = false;
+    lsqStale = false;
     if (block >= 0) {
-      // Warm rows not reached yet stay in the working set (the next step aims at them again
-      // with the blocking row added: each block adds an independent row, so this ends). They
-      // are dropped, and found again by the ratio test if they matter, only when the way to them
-      // looks wrong: a step blocked early (0 < α < ½) or blocked again and again. A zero step
-      // (a row already at its bound) says nothing about the guess. Dropping them at every block
-      // made ticks whose first step stopped at 97 % (or at a degenerate row) re-add 25 rows one
-      // by one.
+      // Warm rows not reached yet stay in the working set: the next step aims at them again
+      // with the blocking row added (each block adds an independent row, so this ends). They
+      // are dropped, and found again by the ratio test if they matter, only after more than
+      // kPendingBlocks blocked steps. Dropping them whenever a step was blocked early (α < ½,
+      // session 3's rule) made some ticks of slow drift re-add 20–90 rows one by one
+      // (test WarmGuessSurvivesABlockedFirstStep). A zero step (a row already at its bound)
+      // says nothing about the guess.
       const bool positive = alpha > 1e-12;
-      if (anyPending && positive && (alpha < 0.5 || ++pendingBlocks > kPendingBlocks))
+      if (anyPending && positive && ++pendingBlocks > kPendingBlocks)
         for (int i = 0; i < rho; ++i) {
           if (!pending_[i]) continue;
           const int j = Seff_[i];
@@ -716,24 +760,33 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
             ++epoch_;
           }
         }
+      // Blocked within rounding of the full step: the point is the minimiser on the working set
+      // and stays so with the blocking row held at its bound (or passed over), so the
+      // multipliers are checked now rather than after another, zero-length step. Warm ticks
+      // meet this every other tick: a row reaching its bound together with the guessed ones.
+      const bool full = !ray && 1.0 - alpha <= 1e-12;
       if (ensure(block)) {
         // A soft row of this level that reaches its bound is held there as a hard row (its
         // factors updated, not the least-squares matrix refactorised) until its multiplier asks
         // for a violation (then it joins the objective) or for the inside (then it leaves).
         const bool hold = block >= iMid && options.holdSoftRows;
         state_[block] = hold ? static_cast<signed char>(2 * side) : side;
-        if (fact && (block < iMid || hold) && !addRow(block)) {
-          if (hold) {
+        if (fact && (block < iMid || hold)) {
+          if (addRow(block)) {
+            atMinimiser = full;
+            lsqStale = full;  // lsqRank_ is of B Q₂ without this row
+          } else if (hold) {
             state_[block] = side;  // dependent on the working set: in the objective instead
           } else {
             // Dependent on the working set (to rankTol): it cannot block a step in the working
             // set's nullspace by more than rounding, so it is passed over until a row leaves.
             state_[block] = 0;
             depEpoch_[block] = epoch_;
+            atMinimiser = full;
           }
         }
       }
-      continue;
+      if (!atMinimiser) continue;
     }
 
     // Full step: z minimises the level on its working set. Check the multipliers.
@@ -822,7 +875,7 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
         }
         // Every row of the working set and of the objective fixed, and together they span z:
         // no freedom is left, which the factors already show (no elimination QR needed).
-        fixesAll_ = nFix_ == rho + nV && rho + lsqRank_ == r;
+        fixesAll_ = !lsqStale && nFix_ == rho + nV && rho + lsqRank_ == r;
       }
       break;
     }
@@ -868,7 +921,8 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
     x_.noalias() += Zr * z_.head(r);
   // This level's rows become hard for the levels below, relaxed by their optimal violation.
   if (iEnd > iMid)
-    sAll_.segment(iMid, iEnd - iMid).noalias() = Ci.middleRows(iMid, iEnd - iMid) * x_;
+    sAll_.segment(iMid, iEnd - iMid).noalias() =
+        CiT.middleCols(iMid, iEnd - iMid).transpose() * x_;
   for (int j = iMid; j < iEnd; ++j) {
     const double c = sAll_[j];
     const double w = c - std::clamp(c, li[j], ui[j]);
@@ -880,6 +934,22 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
     warmValid_[k] = 1;
   }
   return status;
+}
+
+// W ← H₀ ⋯ H_{ρ−1} W for W = [0; I] (r × (r − ρ)), the reflectors of Nt_/tauN_: Q₂ by
+// backward accumulation (W must hold [0; I] on entry).
+void Cascade::accumulateQ2(int r, int rho, Eigen::Ref<Eigen::MatrixXd, 0, Eigen::OuterStride<>> W) {
+  const int keep = r - rho;
+  for (int j = rho - 1; j >= 0; --j) {
+    const double tau = tauN_[j];
+    if (tau == 0.0) continue;
+    const int len = r - j;
+    tmp_[0] = 1.0;
+    for (int i = 1; i < len; ++i) tmp_[i] = Nt_(j + i, j);
+    auto blk = W.bottomRows(len);
+    tmp2_.head(keep).noalias() = blk.transpose() * tmp_.head(len);
+    blk.noalias() -= tau * tmp_.head(len) * tmp2_.head(keep).transpose();
+  }
 }
 
 // Shrinks the nullspace basis by this level's equality rows and the inequality rows it fixes:
@@ -939,22 +1009,9 @@ void Cascade::eliminate(int k, LevelReport& rep) {
   // (2nr(r − ρ)), cheaper when little freedom is left. No freedom left: Z is not needed any more.
   const int keep = r - rho;
   const bool reflect = 4.0 * n_ * rho <= keep * (4.0 * rho + 2.0 * n_);
-  // W ← H₀ ⋯ H_{ρ−1} W for W = [0; I] (r × keep): Q₂ by backward accumulation.
-  auto accumulateQ2 = [&](auto&& W) {
-    for (int j = rho - 1; j >= 0; --j) {
-      const double tau = tauN_[j];
-      if (tau == 0.0) continue;
-      const int len = r - j;
-      tmp_[0] = 1.0;
-      for (int i = 1; i < len; ++i) tmp_[i] = Nt_(j + i, j);
-      auto blk = W.bottomRows(len);
-      tmp2_.head(keep).noalias() = blk.transpose() * tmp_.head(len);
-      blk.noalias() -= tau * tmp_.head(len) * tmp2_.head(keep).transpose();
-    }
-  };
   if (rho > 0 && keep > 0 && zIdentity_) {
     // Z = I: its columns ρ.. are [0; I] already, so Z Q₂ = Q₂ is accumulated in place.
-    accumulateQ2(Z_.middleCols(rho, keep));
+    accumulateQ2(r, rho, Z_.middleCols(rho, keep));
   } else if (rho > 0 && keep > 0 && reflect) {
     for (int j = 0; j < rho; ++j) {
       const int len = r - j;
@@ -968,7 +1025,7 @@ void Cascade::eliminate(int k, LevelReport& rep) {
     auto W = Qd_.topLeftCorner(r, keep);
     W.setZero();
     W.bottomRows(keep).setIdentity();
-    accumulateQ2(W);
+    accumulateQ2(r, rho, W);
     Ksort_.topLeftCorner(n_, keep).noalias() = Zr * W;
     Z_.middleCols(zOff_ + rho, keep) = Ksort_.topLeftCorner(n_, keep);
   }

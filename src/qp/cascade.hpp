@@ -10,16 +10,22 @@
 
 namespace mocca::qp::detail {
 
+/// checkProblem(), optionally without the pass over the matrices' entries (HqpSolver checks
+/// those while staging them).
+InputCheck checkProblem(const HqpProblem& problem, bool matrixEntries);
+
 class Cascade {
  public:
   Cascade(int n, int maxLevels, int maxEqRows, int maxIneqRows, const HqpOptions& options);
 
   // ---- staging (filled by the caller before run()) ----
   int numLevels = 0;
-  Eigen::MatrixXd Ae;          ///< maxEq × n equality rows, all levels stacked
+  /// n × maxEq: the equality rows of all levels stacked, one per column (written by stageEq(),
+  /// or directly and then analyseEq()).
+  Eigen::MatrixXd AeT;
   Eigen::VectorXd be;          ///< targets
   Eigen::VectorXd sqrtWe;      ///< square roots of the weights
-  Eigen::MatrixXd Ci;          ///< maxIneq × n inequality rows, all levels stacked
+  Eigen::MatrixXd CiT;         ///< n × maxIneq: the inequality rows, one per column (as AeT)
   Eigen::VectorXd li, ui;      ///< bounds (±inf allowed)
   Eigen::VectorXd wi;          ///< weights of the violations
   std::vector<int> eqBegin;    ///< level k owns equality rows [eqBegin[k], eqBegin[k+1])
@@ -29,6 +35,14 @@ class Cascade {
   /// Stage whose active set and multipliers go to the result; −1: the last stage that optimised.
   int multiplierStage = -1;
   HqpOptions options;
+
+  /// Stages rows [at, at + m) from the m × n matrix `rows` (transposed into AeT / CiT, with
+  /// their norms and sparsity, in one pass). Returns false if an entry is not finite.
+  bool stageEq(int at, const Eigen::MatrixXd& rows);
+  bool stageIneq(int at, const Eigen::MatrixXd& rows);
+  /// Records norms and sparsity of rows [at, at + m) written into AeT / CiT directly.
+  void analyseEq(int at, int m);
+  void analyseIneq(int at, int m);
 
   /// Solves the staged cascade into `result` (x, levels, minimalNorm, active, lambda, iterations,
   /// status). `result` must have been sized by prepareResult().
@@ -45,6 +59,7 @@ class Cascade {
   SolveStatus solveStage(int k, bool minNormStage, LevelReport& report, HqpResult& result);
   bool minNormLsq(int mB, int kdim, bool hasLinear, double rayTol);
   void eliminate(int k, LevelReport& report);
+  void accumulateQ2(int r, int rho, Eigen::Ref<Eigen::MatrixXd, 0, Eigen::OuterStride<>> W);
 
   int n_, maxLevels_, maxEq_, maxIneq_, maxB_;
   // Nullspace basis: columns [zOff_, zOff_ + r_) of Z_ (orthonormal, n × r).
@@ -54,7 +69,6 @@ class Cascade {
   Eigen::VectorXd x_;
   // Inequality rows, projected.
   Eigen::MatrixXd CZt_;  // column j: (C_j Z)ᵀ, valid when czStamp_[j] == stamp_
-  Eigen::MatrixXd CiT_;  // n × maxIneq: Cᵀ (rows contiguous for the projections)
   std::vector<int> czStamp_;
   int stamp_ = 0;
   Eigen::VectorXd px_;
@@ -94,7 +108,14 @@ class Cascade {
   int sparseCap_ = 0;
   std::vector<int> ciNnz_, aeNnz_, ciIdx_, aeIdx_;
   std::vector<double> ciVal_, aeVal_;
-  void scanSparsity(int mE, int mI);
+  /// Copies one row (n entries `step` apart) to dst, records its norm and, with at most
+  /// sparseCap_ non-zeros, their indices and values (nnz −1: dense). Returns false if an entry is
+  /// not finite.
+  bool takeRow(const double* src, long step, double* dst, double& norm, int& nnz, int* idx,
+               double* val) const;
+  /// takeRow() for m rows into AeT (eq) or CiT from column `at`: row i starts at src + i·ld, its
+  /// entries `step` apart.
+  bool stageRows(const double* src, long ld, long step, int m, int at, bool eq);
   /// out ← (row Z)ᵀ for a sparse row (nnz entries idx/val), Z = the r columns from zOff_.
   void projectSparse(const int* idx, const double* val, int nnz, double* out, int stride) const;
 };

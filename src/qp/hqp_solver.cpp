@@ -43,7 +43,9 @@ bool allFiniteFast(const Eigen::MatrixXd& m) {
 
 }  // namespace
 
-InputCheck checkProblem(const HqpProblem& p) {
+InputCheck checkProblem(const HqpProblem& p) { return detail::checkProblem(p, true); }
+
+InputCheck detail::checkProblem(const HqpProblem& p, bool matrixEntries) {
   if (p.n <= 0) return fail(-1, "n", -1, "the number of variables must be positive");
   for (int k = 0; k < static_cast<int>(p.levels.size()); ++k) {
     const HqpLevel& L = p.levels[k];
@@ -59,7 +61,8 @@ InputCheck checkProblem(const HqpProblem& p) {
     if (L.wC.size() != 0 && L.wC.size() != mC)
       return fail(k, "wC", -1, "wC must be empty or have as many entries as C has rows");
     // Whole-matrix checks first (contiguous); rows are scanned only to name the offending one.
-    const bool aFinite = allFiniteFast(L.A), cFinite = allFiniteFast(L.C);
+    const bool aFinite = !matrixEntries || allFiniteFast(L.A);
+    const bool cFinite = !matrixEntries || allFiniteFast(L.C);
     for (int i = 0; i < mA; ++i) {
       if (!aFinite && !L.A.row(i).allFinite())
         return fail(k, "A", i, "A has a NaN or infinite entry");
@@ -87,6 +90,7 @@ HqpSolver::HqpSolver(int n, int maxLevels, int maxEqRows, int maxIneqRows, HqpOp
 }
 
 HqpSolver::~HqpSolver() = default;
+
 HqpSolver::HqpSolver(HqpSolver&&) noexcept = default;
 HqpSolver& HqpSolver::operator=(HqpSolver&&) noexcept = default;
 
@@ -94,46 +98,66 @@ const HqpOptions& HqpSolver::options() const { return cascade_->options; }
 void HqpSolver::setOptions(const HqpOptions& options) { cascade_->options = options; }
 void HqpSolver::resetWarmStart() { cascade_->resetWarm(); }
 
+const HqpResult& HqpSolver::fail(const InputCheck& why,
+                                 std::chrono::steady_clock::time_point t0) {
+  result_.input = why;
+  result_.numLevels = 0;
+  result_.numIneqRows = 0;
+  result_.status = SolveStatus::kBadInput;
+  result_.x.setZero();
+  result_.iterations = 0;
+  for (LevelReport& r : result_.levels) r = LevelReport{};
+  result_.minimalNorm = LevelReport{};
+  result_.active.setZero();
+  result_.lambda.setZero();
+  result_.timeUs =
+      std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
+  return result_;
+}
+
 const HqpResult& HqpSolver::solve(const HqpProblem& problem) {
   const auto t0 = std::chrono::steady_clock::now();
   detail::Cascade& c = *cascade_;
-  result_.input = checkProblem(problem);
+  // The matrices' entries are checked while they are staged (one pass); any failure is reported
+  // by the full check, which names the first offending level, field and row.
+  if (!detail::checkProblem(problem, false).ok) return fail(checkProblem(problem), t0);
   int mE = 0, mI = 0;
   for (const HqpLevel& L : problem.levels) {
     mE += static_cast<int>(L.A.rows());
     mI += static_cast<int>(L.C.rows());
   }
-  if (result_.input.ok) {
-    if (problem.n != c.n())
-      result_.input = InputCheck{false, -1, "n", -1, "n differs from the solver's size"};
-    else if (static_cast<int>(problem.levels.size()) > c.maxLevels())
-      result_.input = InputCheck{false, -1, "levels", -1, "more levels than the solver's maximum"};
-    else if (mE > c.maxEqRows())
-      result_.input =
-          InputCheck{false, -1, "A", -1, "more equality rows than the solver's maximum"};
-    else if (mI > c.maxIneqRows())
-      result_.input =
-          InputCheck{false, -1, "C", -1, "more inequality rows than the solver's maximum"};
-  }
-  result_.numLevels = result_.input.ok ? static_cast<int>(problem.levels.size()) : 0;
-  result_.numIneqRows = result_.input.ok ? mI : 0;
-  if (!result_.input.ok) {
-    result_.status = SolveStatus::kBadInput;
-    result_.x.setZero();
-    result_.iterations = 0;
-    for (LevelReport& r : result_.levels) r = LevelReport{};
-    result_.minimalNorm = LevelReport{};
-    result_.active.setZero();
-    result_.lambda.setZero();
-    result_.timeUs =
-        std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
-    return result_;
+  InputCheck size;
+  if (problem.n != c.n())
+    size = InputCheck{false, -1, "n", -1, "n differs from the solver's size"};
+  else if (static_cast<int>(problem.levels.size()) > c.maxLevels())
+    size = InputCheck{false, -1, "levels", -1, "more levels than the solver's maximum"};
+  else if (mE > c.maxEqRows())
+    size = InputCheck{false, -1, "A", -1, "more equality rows than the solver's maximum"};
+  else if (mI > c.maxIneqRows())
+    size = InputCheck{false, -1, "C", -1, "more inequality rows than the solver's maximum"};
+  if (!size.ok) {
+    const InputCheck entries = checkProblem(problem);  // a bad entry is reported first
+    return fail(entries.ok ? size : entries, t0);
   }
 
   const int L = static_cast<int>(problem.levels.size());
+  bool finite = true;
+  int ie = 0, ii = 0;
+  for (int k = 0; k < L; ++k) {
+    const HqpLevel& lv = problem.levels[k];
+    finite &= c.stageEq(ie, lv.A);
+    finite &= c.stageIneq(ii, lv.C);
+    ie += static_cast<int>(lv.A.rows());
+    ii += static_cast<int>(lv.C.rows());
+  }
+  if (!finite) return fail(checkProblem(problem), t0);
+  result_.input = InputCheck{};
+  result_.numLevels = L;
+  result_.numIneqRows = mI;
   c.numLevels = L;
   c.linearLevel = -1;
-  int ie = 0, ii = 0;
+  ie = 0;
+  ii = 0;
   for (int k = 0; k < L; ++k) {
     const HqpLevel& lv = problem.levels[k];
     c.eqBegin[k] = ie;
@@ -141,7 +165,6 @@ const HqpResult& HqpSolver::solve(const HqpProblem& problem) {
     const int mA = static_cast<int>(lv.A.rows());
     const int mC = static_cast<int>(lv.C.rows());
     if (mA > 0) {
-      c.Ae.middleRows(ie, mA) = lv.A;
       c.be.segment(ie, mA) = lv.b;
       if (lv.wA.size())
         c.sqrtWe.segment(ie, mA) = lv.wA.cwiseSqrt();
@@ -149,7 +172,6 @@ const HqpResult& HqpSolver::solve(const HqpProblem& problem) {
         c.sqrtWe.segment(ie, mA).setOnes();
     }
     if (mC > 0) {
-      c.Ci.middleRows(ii, mC) = lv.C;
       c.li.segment(ii, mC) = lv.l;
       c.ui.segment(ii, mC) = lv.u;
       if (lv.wC.size())

@@ -174,12 +174,12 @@ const QpResult& QpSolver::solve(const QpProblem& p) {
   c.eqBegin[2] = mE + rank;
   c.ineqBegin[0] = 0;
   if (mE > 0) {
-    c.Ae.topRows(mE) = p.A;
+    c.stageEq(0, p.A);  // finite: checked above
     c.be.head(mE) = p.b;
   }
   c.sqrtWe.head(mE + rank).setOnes();
   if (mI > 0) {
-    c.Ci.topRows(mI) = p.C;
+    c.stageIneq(0, p.C);
     c.li.head(mI) = p.l;
     c.ui.head(mI) = p.u;
   }
@@ -192,30 +192,32 @@ const QpResult& QpSolver::solve(const QpProblem& p) {
       continue;
     }
     w.boundRow[i] = mb;
-    c.Ci.row(mb).setZero();
-    c.Ci(mb, i) = 1.0;
+    c.CiT.col(mb).setZero();
+    c.CiT(i, mb) = 1.0;
     c.li[mb] = lo;
     c.ui[mb] = hi;
     ++mb;
   }
+  c.analyseIneq(mI, mb - mI);
   c.wi.head(std::max(mb, 1)).setOnes();
   c.ineqBegin[1] = mb;
   c.ineqBegin[2] = mb;
   // Rows of R: R(j, perm[i]) = L(i, j); g = Rᵀd + g⊥ with d least squares.
   for (int j = 0; j < rank; ++j) {
-    auto row = c.Ae.row(mE + j);
+    auto row = c.AeT.col(mE + j);
     row.setZero();
     for (int i = j; i < n; ++i) row[w.perm[i]] = w.L(i, j);
   }
+  c.analyseEq(mE, rank);
   c.linearLevel = -1;
   if (rank > 0) {
-    w.K.topLeftCorner(n, rank) = c.Ae.middleRows(mE, rank).transpose();
+    w.K.topLeftCorner(n, rank) = c.AeT.middleCols(mE, rank);
     w.rhs.head(n) = p.g;
     detail::minNormSolve(w.K.data(), static_cast<int>(w.K.rows()), n, rank, 1e-14, w.rhs.data(),
                          w.sol.data(), w.permK.data(), w.tau.data(), w.tauZ.data(), w.norm2.data(),
                          w.tmp.data());
     c.be.segment(mE, rank) = -w.sol.head(rank);
-    c.linear.head(n).noalias() = -(c.Ae.middleRows(mE, rank).transpose() * w.sol.head(rank));
+    c.linear.head(n).noalias() = -(c.AeT.middleCols(mE, rank) * w.sol.head(rank));
     c.linear.head(n) += p.g;
   } else {
     c.linear.head(n) = p.g;

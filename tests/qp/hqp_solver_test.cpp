@@ -187,28 +187,31 @@ TEST(HqpSolver, WarmSequenceMatchesColdSolves) {
 
 // A warm level whose remembered rows are not all met yet first steps towards them; that step may
 // be blocked (by a row already at its bound, or near its end). The guess must not be thrown away
-// then: on slow drift every level of every tick needs only a few iterations (with the guess
-// dropped at each block, ticks of this sequence took up to 98 iterations at the momentum level).
+// then: on slow drift every level of every tick needs only a few iterations. Dropping the guess
+// at each block took ticks of seed 1 up to 98 iterations at the momentum level; dropping it when
+// the first step was blocked early (α < ½) still took 53–98 on every seed here.
 TEST(HqpSolver, WarmGuessSurvivesABlockedFirstStep) {
-  TalosLikeGenerator gen(1);
-  HqpProblem p;
-  gen.sample(p);
-  HqpSolver s = makeSolver(p);
-  s.solve(p);
-  int worst = 0, worstTick = -1, worstLevel = -1;
-  for (int t = 0; t < 1000; ++t) {
-    gen.drift(p);
-    const HqpResult& r = s.solve(p);
-    ASSERT_EQ(r.status, SolveStatus::kOptimal) << "tick " << t;
-    for (int k = 0; k < 5; ++k) {
-      if (r.levels[k].iterations > worst) {
-        worst = r.levels[k].iterations;
-        worstTick = t;
-        worstLevel = k;
+  for (int seed = 1; seed <= 3; ++seed) {
+    TalosLikeGenerator gen(seed);
+    HqpProblem p;
+    gen.sample(p);
+    HqpSolver s = makeSolver(p);
+    s.solve(p);
+    int worst = 0, worstTick = -1, worstLevel = -1;
+    for (int t = 0; t < 2000; ++t) {
+      gen.drift(p);
+      const HqpResult& r = s.solve(p);
+      ASSERT_EQ(r.status, SolveStatus::kOptimal) << "seed " << seed << " tick " << t;
+      for (int k = 0; k < 5; ++k) {
+        if (r.levels[k].iterations > worst) {
+          worst = r.levels[k].iterations;
+          worstTick = t;
+          worstLevel = k;
+        }
       }
     }
+    EXPECT_LE(worst, 30) << "seed " << seed << " tick " << worstTick << " level " << worstLevel;
   }
-  EXPECT_LE(worst, 10) << "tick " << worstTick << " level " << worstLevel;
 }
 
 // Givens updates of the working set's factors (HqpOptions::factorizationUpdates) against

@@ -11,6 +11,7 @@
 // start). All buffers are sized at construction: solve() does not allocate.
 
 #include <Eigen/Core>
+#include <chrono>
 #include <memory>
 #include <vector>
 
@@ -99,6 +100,7 @@ class HqpSolver {
   const HqpResult& result() const { return result_; }
 
  private:
+  const HqpResult& fail(const InputCheck& why, std::chrono::steady_clock::time_point t0);
   std::unique_ptr<detail::Cascade> cascade_;
   HqpResult result_;
 };
