@@ -38,7 +38,8 @@ Eigen::Vector3d positiveVector(const YamlNode& n) {
 
 sim::WorldSpec readWorld(const YamlNode& w) {
   w.allowOnly({"ground", "ground_height_m", "friction", "physics_dt_s", "control_dt_s",
-               "integrator", "self_collision", "stones", "platform", "pushes"});
+               "integrator", "self_collision", "collision_prefilter", "stones", "platform",
+               "pushes"});
   sim::WorldSpec spec;
   if (const auto g = w.optional("ground")) spec.ground = g->asBool();
   if (const auto g = w.optional("ground_height_m")) spec.ground_height = g->asDouble();
@@ -46,6 +47,7 @@ sim::WorldSpec readWorld(const YamlNode& w) {
   if (const auto d = w.optional("physics_dt_s")) spec.physics_dt = d->asPositive();
   if (const auto d = w.optional("control_dt_s")) spec.control_dt = d->asPositive();
   if (const auto c = w.optional("self_collision")) spec.self_collision = c->asBool();
+  if (const auto c = w.optional("collision_prefilter")) spec.collision_prefilter = c->asBool();
   if (const auto i = w.optional("integrator")) {
     const std::string name = i->asString();
     using Integrator = sim::WorldSpec::Integrator;

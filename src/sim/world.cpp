@@ -7,6 +7,7 @@
 #include <regex>
 #include <sstream>
 
+#include "collision_prefilter.hpp"
 #include "mocca/common/error.hpp"
 
 namespace mocca::sim {
@@ -316,6 +317,7 @@ World::World(const robot::RobotModel& robot, const WorldSpec& spec,
     }
   }
   if (!spec.self_collision) disableSelfCollision();
+  if (spec.collision_prefilter) prefilter_ = std::make_unique<detail::CollisionPrefilter>(m);
   feet_.resize(robot.feet().size());
   foot_of_body_.assign(m->nbody, -1);
   for (std::size_t i = 0; i < robot.feet().size(); ++i) {
@@ -327,6 +329,8 @@ World::World(const robot::RobotModel& robot, const WorldSpec& spec,
 }
 
 World::~World() = default;
+
+bool World::collisionPrefilterActive() const { return prefilter_ && prefilter_->registered(); }
 
 void World::disableSelfCollision() {
   // MuJoCo tests geoms a and b when (contype_a & conaffinity_b) || (contype_b & conaffinity_a).

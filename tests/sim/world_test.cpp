@@ -439,3 +439,53 @@ TEST(World, UnknownPushBodyIsAnInputError) {
 }
 
 }  // namespace
+
+// The collision prefilter discards only pairs the narrow phase finds no contact in: with TALOS's
+// arms swept through their ranges (hitting the torso, the head and the thighs), the world moves
+// the same, bit for bit, with it, without it, and with MuJoCo's own filter alone (no callback).
+TEST(World, TalosCollisionPrefilterKeepsEveryContact) {
+  if (!mocca::sharedDir()) GTEST_SKIP() << "../shared (TALOS) is absent";
+  const auto model = RobotModel::fromYaml(mocca::test::robotYaml("talos"));
+  const mjModel* r = model.mj();
+  StandController stand(model);
+  auto flail = [&](const World& w) {
+    Eigen::VectorXd tau = stand(w.q(), w.v());
+    for (int i = 0; i < model.na(); ++i) {
+      const int dof = model.actuatedDofs()[i];
+      const int j = r->dof_jntid[dof];
+      if (std::string(mj_id2name(r, mjOBJ_JOINT, j)).rfind("arm_", 0) != 0) continue;
+      const double lo = r->jnt_range[2 * j], hi = r->jnt_range[2 * j + 1];
+      const double target = 0.5 * (lo + hi) + 0.45 * (hi - lo) * std::sin(4.0 * w.time() + i);
+      const double t = 300.0 * (target - w.q()[model.actuatedQposIndices()[i]]) - 10.0 * w.v()[dof];
+      tau[i] = std::clamp(t, -model.torqueLimits()[i], model.torqueLimits()[i]);
+    }
+    return tau;
+  };
+  constexpr int kSteps = 1200;
+  auto run = [&](bool prefilter, std::vector<int>* selfContacts) {
+    WorldSpec spec;
+    spec.integrator = WorldSpec::Integrator::kEuler;
+    spec.collision_prefilter = prefilter;
+    World world(model, spec);
+    EXPECT_EQ(world.collisionPrefilterActive(), prefilter);
+    for (int k = 0; k < kSteps; ++k) {
+      world.step(flail(world));
+      selfContacts->push_back(world.selfContacts());
+    }
+    return world.q();
+  };
+  const mjfConFilt before = mjcb_contactfilter;
+  mjcb_contactfilter = nullptr;  // MuJoCo's own filter only
+  std::vector<int> selfA, selfB, selfC;
+  const Eigen::VectorXd qA = run(false, &selfA);
+  const Eigen::VectorXd qB = run(true, &selfB);   // installs the callback
+  const Eigen::VectorXd qC = run(false, &selfC);  // callback installed, this model not registered
+  mjcb_contactfilter = before;
+  int touching = 0;
+  for (int c : selfA) touching += c > 0;
+  EXPECT_GT(touching, kSteps / 20) << touching << " steps with self-contacts: too few for this test";
+  EXPECT_EQ(selfA, selfB);
+  EXPECT_EQ(selfA, selfC);
+  EXPECT_EQ(qA, qB);
+  EXPECT_EQ(qA, qC);
+}

@@ -19,6 +19,10 @@
 
 namespace mocca::sim {
 
+namespace detail {
+class CollisionPrefilter;
+}
+
 /// A box with its top face centred at `top_center` (world) before rotation about that point by
 /// R = Rz(yaw)·Ry(pitch)·Rx(roll).
 struct StoneSpec {
@@ -80,6 +84,10 @@ struct WorldSpec {
   /// false: contacts between two robot bodies are not detected (robot-vs-environment contacts,
   /// which detect falls, all stay). Saves the robot's mesh-vs-mesh tests every physics step.
   bool self_collision = true;
+  /// Discards, before MuJoCo's narrow phase, geom pairs whose oriented bounding boxes are
+  /// clearly apart (more than the margin + 1 mm): the same contacts, so the same simulation, at
+  /// about half TALOS's collision time. false: MuJoCo's own filtering only.
+  bool collision_prefilter = true;
 };
 
 /// The name of an integrator setting as the scenario files write it ("model", "euler", ...).
@@ -128,6 +136,9 @@ class World {
   int otherContacts() const { return other_contacts_; }
   /// Contacts between two robot bodies (self-collision; not a fall).
   int selfContacts() const { return self_contacts_; }
+  /// The collision prefilter is on (spec.collision_prefilter, and no other contact-filter
+  /// callback was installed in MuJoCo before).
+  bool collisionPrefilterActive() const;
   /// The external force applied this control period [N] (world) and the impulse so far [N·s].
   const Eigen::Vector3d& pushForce() const { return push_force_; }
   double appliedImpulse() const { return applied_impulse_; }
@@ -173,6 +184,7 @@ class World {
   Eigen::VectorXd q_, v_;
   std::vector<FootContact> feet_;
   std::vector<int> foot_of_body_;  ///< world body id → foot index or -1
+  std::unique_ptr<detail::CollisionPrefilter> prefilter_;  ///< spec.collision_prefilter
   int other_contacts_ = 0;
   int self_contacts_ = 0;
   Eigen::Vector3d push_force_ = Eigen::Vector3d::Zero();
