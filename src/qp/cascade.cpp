@@ -748,8 +748,7 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
       // session 3's rule) made some ticks of slow drift re-add 20–90 rows one by one
       // (test WarmGuessSurvivesABlockedFirstStep). A zero step (a row already at its bound)
       // says nothing about the guess.
-      const bool positive = alpha > 1e-12;
-      if (anyPending && positive && ++pendingBlocks > kPendingBlocks)
+      auto dropPending = [&]() {
         for (int i = 0; i < rho; ++i) {
           if (!pending_[i]) continue;
           const int j = Seff_[i];
@@ -760,6 +759,9 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
             ++epoch_;
           }
         }
+      };
+      const bool positive = alpha > 1e-12;
+      if (anyPending && positive && ++pendingBlocks > kPendingBlocks) dropPending();
       // Blocked within rounding of the full step: the point is the minimiser on the working set
       // and stays so with the blocking row held at its bound (or passed over), so the
       // multipliers are checked now rather than after another, zero-length step. Warm ticks
@@ -777,6 +779,14 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
             lsqStale = full;  // lsqRank_ is of B Q₂ without this row
           } else if (hold) {
             state_[block] = side;  // dependent on the working set: in the objective instead
+          } else if (anyPending && !full) {
+            // Dependent on the working set, but the step also moves the pending (guessed) rows,
+            // and with them this row: the guess and this row's bound do not go together. The
+            // pending rows are dropped; the next step stays in the working set's nullspace.
+            // (Passing the row over instead let a lower level step through five such rows of
+            // the contact level, 3.9 N·m of torque over its limit, humanoid single-leg t=10.169.)
+            state_[block] = 0;
+            dropPending();
           } else {
             // Dependent on the working set (to rankTol): it cannot block a step in the working
             // set's nullspace by more than rounding, so it is passed over until a row leaves.

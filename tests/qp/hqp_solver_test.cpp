@@ -214,6 +214,31 @@ TEST(HqpSolver, WarmGuessSurvivesABlockedFirstStep) {
   }
 }
 
+// A warm guess that a higher level's row now contradicts: level 1 holds x₁ ≤ 1, x₂ ≤ 1 and
+// x₁ + x₂ ≤ c; level 2 pulls x towards (3, 3). With c = 2.5 its optimum is (1, 1) on the first
+// two rows; with c = 1.5 next tick, the step towards the remembered (1, 1) is blocked by the
+// third row, which depends on the two remembered ones. Passing that row over (as a dependent row
+// may be when the step stays in the working set's nullspace) let the step reach (1, 1),
+// 0.5 beyond it; the optimum is (0.75, 0.75).
+TEST(HqpSolver, WarmGuessContradictedByADependentRowIsDropped) {
+  Eigen::MatrixXd C(3, 2);
+  C << 1, 0, 0, 1, 1, 1;
+  HqpProblem p;
+  p.n = 2;
+  p.levels.push_back(level(none(2), Eigen::VectorXd(0), C, vec({-kInf, -kInf, -kInf}),
+                           vec({1.0, 1.0, 2.5})));
+  p.levels.push_back(level(Eigen::Matrix2d::Identity(), vec({3.0, 3.0}), none(2),
+                           Eigen::VectorXd(0), Eigen::VectorXd(0)));
+  HqpSolver warm = makeSolver(p);
+  ASSERT_EQ(warm.solve(p).status, SolveStatus::kOptimal);
+  EXPECT_NEAR((warm.result().x - vec({1.0, 1.0})).norm(), 0.0, 1e-12);
+  p.levels[0].u[2] = 1.5;
+  const HqpResult& r = warm.solve(p);
+  ASSERT_EQ(r.status, SolveStatus::kOptimal);
+  EXPECT_LE(r.levels[0].slackNorm, 1e-12);
+  EXPECT_NEAR((r.x - vec({0.75, 0.75})).norm(), 0.0, 1e-12) << r.x.transpose();
+}
+
 // Givens updates of the working set's factors (HqpOptions::factorizationUpdates) against
 // refactorising from scratch at every iteration: the same lexicographic optimum (per-level
 // objectives to rounding), the same status, on random hierarchies (rank-deficient, redundant and
