@@ -234,6 +234,21 @@ TEST(Scenario, RollingPlatformNeedsNoFallbackTorques) {
   EXPECT_EQ(m["measured_cop_violations"].get<int>(), 0);
 }
 
+TEST(Scenario, ShippedSingleLegNeedsNoFallbackTorques) {
+  // The shipped humanoid single-leg scenario, whole: shocks on one foot with a swinging leg. At
+  // t = 10.169 s a warm start once stepped the force-regularisation level through five torque
+  // rows of the contact level (a dependent row passed over while pending warm rows moved it),
+  // and the controller fell back twice (qp test WarmGuessContradictedByADependentRowIsDropped).
+  auto spec = mocca::scenario::loadScenario(mocca::sourceDir() / "scenarios/single-leg.yaml");
+  const fs::path out = mocca::test::tempDir() / "single_leg_full";
+  const auto m = mocca::scenario::runScenario(
+      spec, {.out_dir = out, .video = false, .progress = false, .plots = false});
+  EXPECT_TRUE(m["success"].get<bool>());
+  EXPECT_EQ(m["fallback_ticks"].get<int>(), 0);
+  EXPECT_EQ(m["measured_cop_violations"].get<int>(), 0);
+  EXPECT_EQ(m["measured_friction_violations"].get<int>(), 0);
+}
+
 TEST(Scenario, SingleLegCountsSwingFootContactsOnceLifted) {
   // With a lift of −2 cm and no swing, the "swing" foot is pressed into the ground after its
   // release: the ticks after the lift time count; before that (a support, then lifting) nothing.
