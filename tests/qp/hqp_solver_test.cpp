@@ -239,6 +239,62 @@ TEST(HqpSolver, WarmGuessContradictedByADependentRowIsDropped) {
   EXPECT_NEAR((r.x - vec({0.75, 0.75})).norm(), 0.0, 1e-12) << r.x.transpose();
 }
 
+// Warm = cold on hierarchies whose first level has rows that are sums and differences of its other
+// rows (as torque, friction and CoP rows of a controller depend on each other), with bounds and
+// targets drifting: 40 random problems × 400 ticks, every level's objective. Session 3's solver
+// differed at 2,037 of these ticks (a dependent row passed over while pending warm rows moved it).
+TEST(HqpSolver, WarmEqualsColdWithDependentRows) {
+  constexpr int n = 4, m1 = 7;
+  int differing = 0;
+  for (int seed = 1; seed <= 40; ++seed) {
+    std::mt19937_64 rng(seed);
+    std::normal_distribution<double> gauss(0.0, 1.0);
+    Eigen::MatrixXd C(m1, n);
+    for (int i = 0; i < 4; ++i)
+      for (int j = 0; j < n; ++j) C(i, j) = gauss(rng);
+    C.row(4) = C.row(0) + C.row(1);
+    C.row(5) = C.row(1) - C.row(2);
+    C.row(6) = C.row(0) + C.row(2) + C.row(3);
+    Eigen::VectorXd lo(m1), hi(m1);
+    for (int i = 0; i < m1; ++i) {
+      lo[i] = -uniform(rng, 0.2, 1.0);
+      hi[i] = uniform(rng, 0.2, 1.0);
+    }
+    const Eigen::Vector3d target(3 * gauss(rng), 3 * gauss(rng), 3 * gauss(rng));
+    HqpProblem p;
+    p.n = n;
+    p.levels.push_back(level(none(n), Eigen::VectorXd(0), C, lo, hi));
+    p.levels.push_back(level(Eigen::MatrixXd::Identity(3, n), target, none(n), Eigen::VectorXd(0),
+                             Eigen::VectorXd(0)));
+    p.levels.push_back(level(Eigen::MatrixXd::Identity(n, n), Eigen::VectorXd::Zero(n), none(n),
+                             Eigen::VectorXd(0), Eigen::VectorXd(0)));
+    HqpSolver warm = makeSolver(p);
+    HqpOptions coldOptions;
+    coldOptions.warmStart = false;
+    HqpSolver cold = makeSolver(p, coldOptions);
+    for (int t = 0; t < 400; ++t) {
+      for (int i = 0; i < m1; ++i) {
+        p.levels[0].u[i] = hi[i] * (1.0 + 0.5 * std::sin(0.05 * t + i));
+        p.levels[0].l[i] = lo[i] * (1.0 + 0.5 * std::cos(0.04 * t + i));
+      }
+      for (int i = 0; i < 3; ++i) p.levels[1].b[i] = target[i] * std::cos(0.03 * t + 2 * i);
+      const Eigen::VectorXd xw = warm.solve(p).x;
+      const HqpResult& rc = cold.solve(p);
+      ASSERT_EQ(rc.status, SolveStatus::kOptimal);
+      for (int k = 0; k < 3; ++k) {
+        const double fw = levelObjective(p.levels[k], xw), fc = levelObjective(p.levels[k], rc.x);
+        if (std::abs(fw - fc) > 1e-9 * std::max(1.0, fc)) {
+          ++differing;
+          ADD_FAILURE() << "seed " << seed << " tick " << t << " level " << k << ": warm " << fw
+                        << ", cold " << fc;
+          break;
+        }
+      }
+      if (differing > 5) return;
+    }
+  }
+}
+
 // Givens updates of the working set's factors (HqpOptions::factorizationUpdates) against
 // refactorising from scratch at every iteration: the same lexicographic optimum (per-level
 // objectives to rounding), the same status, on random hierarchies (rank-deficient, redundant and
