@@ -658,6 +658,14 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
       applyQt(Nt_.data(), ldN, r, rho, tauN_.data(), rowv_.data());
       h_.head(kdim) = rowv_.segment(rho, kdim);
     }
+    // A row that the working set's nullspace annihilates (to rankTol of its own size: it depends
+    // on the working set, e.g. a soft row parallel to a held one) cannot be moved by the step;
+    // what is left of it is rounding, which the least squares would amplify into a huge step
+    // (1e16 on an unsatisfiable level with opposite rows). It is zeroed.
+    if (rho > 0)
+      for (int i = 0; i < mB; ++i)
+        if (K_.row(i).head(kdim).norm() <= options.rankTol * B_.row(i).head(r).norm())
+          K_.row(i).head(kdim).setZero();
     // Rows in decreasing norm: Householder QR with column pivoting is then accurate for rows of
     // very different scales (row-wise stability, Powell–Reid / Cox–Higham).
     if (mB > 1 && kdim > 0) {
@@ -708,7 +716,11 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
       for (int j = 0; j < iEnd; ++j) {
         if (state_[j] != 0 || fixed_[j] != 0 || (czStamp_[j] == stamp_ && czNorm_[j] == 0.0))
           continue;
-        if (depEpoch_[j] == epoch_) continue;
+        // Rows found dependent on the working set cannot block a step in its nullspace by more
+        // than rounding; a step that also moves pending warm rows moves them too, so then they
+        // are tested like any other (a rank-1 working set of one pending row and two rows
+        // dependent on it let a last level step 0.5 through one of them).
+        if (!anyPending && depEpoch_[j] == epoch_) continue;
         const double s = sAll_[j];
         if (std::abs(s) <= 1e-13 * ciNorm_[j] * pxNorm) continue;
         const double val = cv_[j] + vz_[j];
