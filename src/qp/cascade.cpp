@@ -772,8 +772,13 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
           }
         }
       };
+      // Without factorisation updates every iteration refactorises the working set, which
+      // cannot tell a blocking row that depends on it from an independent one before the next
+      // step: the pending rows are dropped at the first block (else a dependent row blocking
+      // with the pending rows' motion cycled to the iteration limit).
       const bool positive = alpha > 1e-12;
-      if (anyPending && positive && ++pendingBlocks > kPendingBlocks) dropPending();
+      if (anyPending && (!updates || (positive && ++pendingBlocks > kPendingBlocks)))
+        dropPending();
       // Blocked within rounding of the full step: the point is the minimiser on the working set
       // and stays so with the blocking row held at its bound (or passed over), so the
       // multipliers are checked now rather than after another, zero-length step. Warm ticks

@@ -302,7 +302,9 @@ TEST(HqpSolver, WarmEqualsColdWithDependentRows) {
 // this test a soft row that the working set's nullspace annihilated kept its rounding remainder
 // in the least squares (steps of 1e16, cold answers 1e9 off, iteration limits), and rows found
 // dependent were skipped by the ratio test even when the step moved pending warm rows: 4,909 of
-// 90,000 ticks of this generator differed from the reference, 1,151 hit the iteration limit.
+// 90,000 ticks of this generator differed from the reference, 1,151 hit the iteration limit;
+// without factorisation updates, warm solves cycled on dependent rows that blocked the pending
+// rows' motion (3,512 of 90,000 at the iteration limit).
 HqpProblem degenerateHierarchy(std::mt19937_64& rng, int n, int L) {
   std::normal_distribution<double> g(0.0, 1.0);
   HqpProblem p;
@@ -347,8 +349,12 @@ TEST(HqpSolver, DegenerateHierarchiesWarmAndColdAgainstIpopt) {
     const int n = 3 + trial % 6, L = 2 + trial % 3;
     HqpProblem p = degenerateHierarchy(rng, n, L);
     const HqpProblem p0 = p;
-    HqpSolver warm = makeSolver(p);
-    HqpOptions coldOptions;
+    HqpOptions options;  // the non-default settings too
+    options.holdSoftRows = trial % 5 != 0;
+    options.factorizationUpdates = trial % 7 != 0;
+    options.minimalNorm = trial % 3 != 0;
+    HqpSolver warm = makeSolver(p, options);
+    HqpOptions coldOptions = options;
     coldOptions.warmStart = false;
     HqpSolver cold = makeSolver(p, coldOptions);
     const double speed = uniform(rng, 0.02, 0.12);
