@@ -140,30 +140,19 @@ const HqpResult& HqpSolver::solve(const HqpProblem& problem) {
     return fail(entries.ok ? size : entries, t0);
   }
 
+  // One pass over the levels; the staged buffers are all rewritten by the next call, so a
+  // non-finite entry found on the way leaves nothing behind (run() is not reached).
   const int L = static_cast<int>(problem.levels.size());
   bool finite = true;
   int ie = 0, ii = 0;
-  for (int k = 0; k < L; ++k) {
-    const HqpLevel& lv = problem.levels[k];
-    finite &= c.stageEq(ie, lv.A);
-    finite &= c.stageIneq(ii, lv.C);
-    ie += static_cast<int>(lv.A.rows());
-    ii += static_cast<int>(lv.C.rows());
-  }
-  if (!finite) return fail(checkProblem(problem), t0);
-  result_.input = InputCheck{};
-  result_.numLevels = L;
-  result_.numIneqRows = mI;
-  c.numLevels = L;
-  c.linearLevel = -1;
-  ie = 0;
-  ii = 0;
   for (int k = 0; k < L; ++k) {
     const HqpLevel& lv = problem.levels[k];
     c.eqBegin[k] = ie;
     c.ineqBegin[k] = ii;
     const int mA = static_cast<int>(lv.A.rows());
     const int mC = static_cast<int>(lv.C.rows());
+    finite &= c.stageEq(ie, lv.A);
+    finite &= c.stageIneq(ii, lv.C);
     if (mA > 0) {
       c.be.segment(ie, mA) = lv.b;
       if (lv.wA.size())
@@ -182,6 +171,12 @@ const HqpResult& HqpSolver::solve(const HqpProblem& problem) {
     ie += mA;
     ii += mC;
   }
+  if (!finite) return fail(checkProblem(problem), t0);
+  result_.input = InputCheck{};
+  result_.numLevels = L;
+  result_.numIneqRows = mI;
+  c.numLevels = L;
+  c.linearLevel = -1;
   c.eqBegin[L] = ie;
   c.ineqBegin[L] = ii;
   c.run(result_);
