@@ -105,6 +105,20 @@ TEST(Scenario, RobotModelThatDoesNotCompileIsTheDescriptionsInputError) {
   }
 }
 
+// Runs a scenario without video, progress or plots (metrics, log) into the test's temp dir.
+nlohmann::json runQuietly(const mocca::scenario::ScenarioSpec& spec, const fs::path& out) {
+  return mocca::scenario::runScenario(
+      spec, {.out_dir = out, .video = false, .progress = false, .plots = false});
+}
+
+// Success with no fallback torques and no measured CoP or friction violations.
+void expectCleanRun(const nlohmann::json& m) {
+  EXPECT_TRUE(m["success"].get<bool>());
+  EXPECT_EQ(m["fallback_ticks"].get<int>(), 0);
+  EXPECT_EQ(m["measured_cop_violations"].get<int>(), 0);
+  EXPECT_EQ(m["measured_friction_violations"].get<int>(), 0);
+}
+
 TEST(Scenario, IntegratorSettingIsReadAndReachesTheRun) {
   using Integrator = mocca::sim::WorldSpec::Integrator;
   EXPECT_EQ(mocca::scenario::loadScenario(writeScenario("integ_default", scenarioText()))
@@ -132,13 +146,9 @@ TEST(Scenario, IntegratorSettingIsReadAndReachesTheRun) {
       writeScenario("integ_run", scenarioText("", "world:\n  integrator: euler\n")));
   spec.duration_s = 0.02;
   const auto dir = mocca::test::tempDir() / "integ_run";
-  const auto m = mocca::scenario::runScenario(
-      spec, {.out_dir = dir, .video = false, .progress = false, .plots = false});
-  EXPECT_EQ(m["physics_integrator"], "euler");
+  EXPECT_EQ(runQuietly(spec, dir)["physics_integrator"], "euler");
   spec.world.integrator = Integrator::kModel;
-  const auto m2 = mocca::scenario::runScenario(
-      spec, {.out_dir = dir, .video = false, .progress = false, .plots = false});
-  EXPECT_EQ(m2["physics_integrator"], "implicit");
+  EXPECT_EQ(runQuietly(spec, dir)["physics_integrator"], "implicit");
 }
 
 TEST(Scenario, JointPdStaticTorquesBalanceTheNominalPosture) {
@@ -226,12 +236,7 @@ TEST(Scenario, RollingPlatformNeedsNoFallbackTorques) {
   // the shipped regularisation this run did not hit it; the test keeps the property.)
   auto spec = mocca::scenario::loadScenario(mocca::sourceDir() / "scenarios/rolling-platform.yaml");
   spec.duration_s = 1.0;
-  const fs::path out = mocca::test::tempDir() / "rolling";
-  const auto m = mocca::scenario::runScenario(
-      spec, {.out_dir = out, .video = false, .progress = false, .plots = false});
-  EXPECT_TRUE(m["success"].get<bool>());
-  EXPECT_EQ(m["fallback_ticks"].get<int>(), 0);
-  EXPECT_EQ(m["measured_cop_violations"].get<int>(), 0);
+  expectCleanRun(runQuietly(spec, mocca::test::tempDir() / "rolling"));
 }
 
 TEST(Scenario, ShippedSingleLegNeedsNoFallbackTorques) {
@@ -240,13 +245,7 @@ TEST(Scenario, ShippedSingleLegNeedsNoFallbackTorques) {
   // rows of the contact level (a dependent row passed over while pending warm rows moved it),
   // and the controller fell back twice (qp test WarmGuessContradictedByADependentRowIsDropped).
   auto spec = mocca::scenario::loadScenario(mocca::sourceDir() / "scenarios/single-leg.yaml");
-  const fs::path out = mocca::test::tempDir() / "single_leg_full";
-  const auto m = mocca::scenario::runScenario(
-      spec, {.out_dir = out, .video = false, .progress = false, .plots = false});
-  EXPECT_TRUE(m["success"].get<bool>());
-  EXPECT_EQ(m["fallback_ticks"].get<int>(), 0);
-  EXPECT_EQ(m["measured_cop_violations"].get<int>(), 0);
-  EXPECT_EQ(m["measured_friction_violations"].get<int>(), 0);
+  expectCleanRun(runQuietly(spec, mocca::test::tempDir() / "single_leg_full"));
 }
 
 TEST(Scenario, SingleLegCountsSwingFootContactsOnceLifted) {
