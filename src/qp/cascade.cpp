@@ -4,6 +4,9 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #include "householder.hpp"
 
@@ -11,6 +14,59 @@ namespace mocca::qp::detail {
 
 namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
+
+/// One pass over x[0..n): returns the number of non-zero entries (NaN counts as non-zero) and
+/// sets ss to the sum of squares. Two entries at a time where SSE2 is available (GCC vectorises
+/// neither the count nor, without reassociation, the sum).
+int scanRow(const double* x, int n, double& ss) {
+  int count = 0, i = 0;
+  double sum = 0.0;
+#if defined(__SSE2__)
+  const __m128d zero = _mm_setzero_pd();
+  __m128d acc0 = zero, acc1 = zero;
+  for (; i + 4 <= n; i += 4) {
+    const __m128d u = _mm_loadu_pd(x + i), v = _mm_loadu_pd(x + i + 2);
+    acc0 = _mm_add_pd(acc0, _mm_mul_pd(u, u));
+    acc1 = _mm_add_pd(acc1, _mm_mul_pd(v, v));
+    const int mu = _mm_movemask_pd(_mm_cmpneq_pd(u, zero));
+    const int mv = _mm_movemask_pd(_mm_cmpneq_pd(v, zero));
+    count += (mu & 1) + (mu >> 1) + (mv & 1) + (mv >> 1);
+  }
+  double lanes[2];
+  _mm_storeu_pd(lanes, _mm_add_pd(acc0, acc1));
+  sum = lanes[0] + lanes[1];
+#endif
+  for (; i < n; ++i) {
+    sum += x[i] * x[i];
+    count += x[i] != 0.0;
+  }
+  ss = sum;
+  return count;
+}
+
+/// Writes the indices and values of the `count` non-zeros of x[0..n), skipping zero quadruples
+/// with one test where SSE2 is available, and stopping after the last non-zero.
+void compactRow(const double* x, int n, int count, int* idx, double* val) {
+  int t = 0, i = 0;
+#if defined(__SSE2__)
+  const __m128d zero = _mm_setzero_pd();
+  for (; i + 4 <= n && t < count; i += 4) {
+    const int mask = _mm_movemask_pd(_mm_cmpneq_pd(_mm_loadu_pd(x + i), zero)) |
+                     _mm_movemask_pd(_mm_cmpneq_pd(_mm_loadu_pd(x + i + 2), zero)) << 2;
+    if (mask == 0) continue;
+    for (int b = 0; b < 4; ++b)
+      if (mask & (1 << b)) {
+        idx[t] = i + b;
+        val[t++] = x[i + b];
+      }
+  }
+#endif
+  for (; i < n && t < count; ++i)
+    if (x[i] != 0.0) {
+      idx[t] = i;
+      val[t++] = x[i];
+    }
+}
 
 double microsSince(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
@@ -105,66 +161,116 @@ Cascade::Cascade(int n, int maxLevels, int maxEqRows, int maxIneqRows, const Hqp
   aeVal_.assign(static_cast<size_t>(std::max(maxEq_, 1)) * (sparseCap_ + 1), 0.0);
 }
 
-bool Cascade::takeRow(const double* src, long step, double* dst, double& norm, int& nnz, int* idx,
-                      double* val) const {
-  // Copy, sum of squares and a NaN probe (a·0 is 0 for a finite a, NaN otherwise) in one pass;
-  // then the non-zeros of the copy, stopping at the first one beyond the cap (a dense row costs
-  // about cap reads).
-  const int n = n_;  // a local: the stores below could alias a member
-  double ss = 0.0, probe = 0.0;
-  for (int i = 0; i < n; ++i) {
-    const double a = src[i * step];
-    dst[i] = a;
-    ss += a * a;
-    probe += a * 0.0;
-  }
-  norm = std::sqrt(ss);
-  const int cap = sparseCap_;
-  int count = 0;
-  for (int i = 0; i < n; ++i) {
-    const double a = dst[i];
-    if (a == 0.0) continue;
-    if (count == cap) {
-      count = -1;
-      break;
-    }
-    idx[count] = i;
-    val[count++] = a;
-  }
-  nnz = count;
-  return probe == 0.0;
-}
-
-bool Cascade::stageRows(const double* src, long ld, long step, int m, int at, bool eq) {
+bool Cascade::analyseRows(int at, int m, bool eq) {
+  // Per row (contiguous in the store): its norm, its non-zeros when there are at most sparseCap_
+  // of them (nnz −1: dense), and whether it is finite. A NaN or infinite entry makes the sum of
+  // squares non-finite; so does overflow of a finite row (|a| > 1e154), which the exact test then
+  // tells apart.
   const size_t stride = sparseCap_ + 1;
   Eigen::MatrixXd& store = eq ? AeT : CiT;
   Eigen::VectorXd& norms = eq ? aeNorm_ : ciNorm_;
   int* nnz = eq ? aeNnz_.data() : ciNnz_.data();
   int* idx = eq ? aeIdx_.data() : ciIdx_.data();
   double* val = eq ? aeVal_.data() : ciVal_.data();
+  const int n = n_;
+  const int cap = sparseCap_;
   bool finite = true;
   for (int i = 0; i < m; ++i) {
     const int row = at + i;
-    finite &= takeRow(src + i * ld, step, store.col(row).data(), norms[row], nnz[row],
-                      idx + row * stride, val + row * stride);
+    const auto col = store.col(row).head(n);
+    double ss;
+    const int count = scanRow(col.data(), n, ss);
+    if (!std::isfinite(ss) && !col.allFinite()) finite = false;
+    norms[row] = std::sqrt(ss);
+    if (count > cap) {
+      nnz[row] = -1;
+      continue;
+    }
+    nnz[row] = count;
+    compactRow(col.data(), n, count, idx + row * stride, val + row * stride);
   }
   return finite;
 }
 
-bool Cascade::stageEq(int at, const Eigen::MatrixXd& rows) {
-  return stageRows(rows.data(), 1, rows.rows(), static_cast<int>(rows.rows()), at, true);
+bool Cascade::stageRows(const Eigen::MatrixXd& rows, int at, bool eq) {
+  // One pass down the source's columns (contiguous): each entry is stored at its place in the
+  // transposed store and added to its row's sum of squares and non-zero count; then the sparse rows are compacted from the store (contiguous). Finiteness as in
+  // analyseRows().
+  const int m = static_cast<int>(rows.rows());
+  if (m == 0) return true;
+  const int n = n_;
+  const size_t stride = sparseCap_ + 1;
+  Eigen::MatrixXd& store = eq ? AeT : CiT;
+  Eigen::VectorXd& norms = eq ? aeNorm_ : ciNorm_;
+  int* nnz = eq ? aeNnz_.data() : ciNnz_.data();
+  int* idx = eq ? aeIdx_.data() : ciIdx_.data();
+  double* val = eq ? aeVal_.data() : ciVal_.data();
+  const long ldT = store.rows();
+  double* ss = rowNorm_.data();  // scratch (maxB_ ≥ maxEq_, maxIneq_)
+  double* count = d_.data();     // scratch, counts as doubles (exact)
+  std::fill(ss, ss + m, 0.0);
+  std::fill(count, count + m, 0.0);
+  double* dst = store.data() + at * ldT;
+  int c = 0;
+#if defined(__SSE2__)
+  // Two columns at a time: a 2 × 2 block of the source becomes two 2-entry stores.
+  const __m128d zero = _mm_setzero_pd(), one = _mm_set1_pd(1.0);
+  for (; c + 2 <= n; c += 2) {
+    const double* s0 = rows.data() + static_cast<long>(c) * m;
+    const double* s1 = s0 + m;
+    int i = 0;
+    for (; i + 2 <= m; i += 2) {
+      const __m128d a = _mm_loadu_pd(s0 + i), b = _mm_loadu_pd(s1 + i);
+      const __m128d sq = _mm_add_pd(_mm_mul_pd(a, a), _mm_mul_pd(b, b));
+      _mm_storeu_pd(ss + i, _mm_add_pd(_mm_loadu_pd(ss + i), sq));
+      const __m128d nz = _mm_add_pd(_mm_and_pd(_mm_cmpneq_pd(a, zero), one),
+                                    _mm_and_pd(_mm_cmpneq_pd(b, zero), one));
+      _mm_storeu_pd(count + i, _mm_add_pd(_mm_loadu_pd(count + i), nz));
+      _mm_storeu_pd(dst + i * ldT + c, _mm_unpacklo_pd(a, b));
+      _mm_storeu_pd(dst + (i + 1) * ldT + c, _mm_unpackhi_pd(a, b));
+    }
+    for (; i < m; ++i) {
+      const double a = s0[i], b = s1[i];
+      ss[i] += a * a + b * b;
+      count[i] += (a != 0.0) + (b != 0.0);
+      dst[i * ldT + c] = a;
+      dst[i * ldT + c + 1] = b;
+    }
+  }
+#endif
+  for (; c < n; ++c) {
+    const double* src = rows.data() + static_cast<long>(c) * m;
+    for (int i = 0; i < m; ++i) {
+      const double a = src[i];
+      ss[i] += a * a;
+      count[i] += a != 0.0;
+      dst[i * ldT + c] = a;
+    }
+  }
+  bool finite = true;
+  const int cap = sparseCap_;
+  for (int i = 0; i < m; ++i) {
+    const int row = at + i;
+    const auto col = store.col(row).head(n);
+    if (!std::isfinite(ss[i]) && !col.allFinite()) finite = false;
+    norms[row] = std::sqrt(ss[i]);
+    const int k = static_cast<int>(count[i]);
+    nnz[row] = k > cap ? -1 : k;
+    if (k <= cap) compactRow(col.data(), n, k, idx + row * stride, val + row * stride);
+  }
+  return finite;
 }
 
-bool Cascade::stageIneq(int at, const Eigen::MatrixXd& rows) {
-  return stageRows(rows.data(), 1, rows.rows(), static_cast<int>(rows.rows()), at, false);
-}
+bool Cascade::stageEq(int at, const Eigen::MatrixXd& rows) { return stageRows(rows, at, true); }
+
+bool Cascade::stageIneq(int at, const Eigen::MatrixXd& rows) { return stageRows(rows, at, false); }
 
 void Cascade::analyseEq(int at, int m) {
-  if (m > 0) stageRows(AeT.col(at).data(), AeT.rows(), 1, m, at, true);
+  if (m > 0) analyseRows(at, m, true);
 }
 
 void Cascade::analyseIneq(int at, int m) {
-  if (m > 0) stageRows(CiT.col(at).data(), CiT.rows(), 1, m, at, false);
+  if (m > 0) analyseRows(at, m, false);
 }
 
 void Cascade::projectSparse(const int* idx, const double* val, int nnz, double* out,
@@ -388,9 +494,12 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
           B_.row(i).head(r).noalias() = AeT.col(e).transpose() * Zr;
       }
     }
+    // Row norms column by column (B_ is column-major: a row's entries are strided).
+    rowNorm_.head(mEq).setZero();
+    for (int c = 0; c < r; ++c) rowNorm_.head(mEq) += B_.col(c).head(mEq).cwiseAbs2();
     for (int i = 0; i < mEq; ++i) {
       const double s = sqrtWe[e0 + i];
-      const double rowNorm = B_.row(i).head(r).norm();
+      const double rowNorm = std::sqrt(rowNorm_[i]);
       if (rowNorm <= options.rankTol * aeNorm_[e0 + i]) {
         B_.row(i).head(r).setZero();
         d_[i] = 0.0;
@@ -662,23 +771,36 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
     // on the working set, e.g. a soft row parallel to a held one) cannot be moved by the step;
     // what is left of it is rounding, which the least squares would amplify into a huge step
     // (1e16 on an unsatisfiable level with opposite rows). It is zeroed.
-    if (rho > 0)
+    // Squared row norms of K (rowNorm_) and of B (norm2_), column by column (contiguous).
+    const bool sortRows = mB > 1 && kdim > 0;
+    if (rho > 0 || sortRows) {
+      rowNorm_.head(mB).setZero();
+      for (int c = 0; c < kdim; ++c) rowNorm_.head(mB) += K_.col(c).head(mB).cwiseAbs2();
+    }
+    if (rho > 0) {
+      auto bNorm2 = norm2_.head(mB);
+      bNorm2.setZero();
+      for (int c = 0; c < r; ++c) bNorm2 += B_.col(c).head(mB).cwiseAbs2();
+      const double tol2 = options.rankTol * options.rankTol;
       for (int i = 0; i < mB; ++i)
-        if (K_.row(i).head(kdim).norm() <= options.rankTol * B_.row(i).head(r).norm())
+        if (rowNorm_[i] <= tol2 * bNorm2[i]) {
           K_.row(i).head(kdim).setZero();
+          rowNorm_[i] = 0.0;
+        }
+    }
     // Rows in decreasing norm: Householder QR with column pivoting is then accurate for rows of
     // very different scales (row-wise stability, Powell–Reid / Cox–Higham).
-    if (mB > 1 && kdim > 0) {
-      for (int i = 0; i < mB; ++i) {
-        rowOrder_[i] = i;
-        rowNorm_[i] = K_.row(i).head(kdim).squaredNorm();
-      }
+    if (sortRows) {
+      for (int i = 0; i < mB; ++i) rowOrder_[i] = i;
       std::sort(rowOrder_.begin(), rowOrder_.begin() + mB,
                 [&](int a, int b) { return rowNorm_[a] > rowNorm_[b]; });
-      for (int i = 0; i < mB; ++i) {
-        Ksort_.row(i).head(kdim) = K_.row(rowOrder_[i]).head(kdim);
-        rowNorm_[i] = e_[rowOrder_[i]];
+      const int ldK = static_cast<int>(K_.rows());
+      for (int c = 0; c < kdim; ++c) {
+        const double* src = K_.data() + static_cast<long>(c) * ldK;
+        double* dst = Ksort_.data() + static_cast<long>(c) * ldK;
+        for (int i = 0; i < mB; ++i) dst[i] = src[rowOrder_[i]];
       }
+      for (int i = 0; i < mB; ++i) rowNorm_[i] = e_[rowOrder_[i]];
       K_.topLeftCorner(mB, kdim) = Ksort_.topLeftCorner(mB, kdim);
       e_.head(mB) = rowNorm_.head(mB);
     }
@@ -827,11 +949,9 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
     // and a floor from it let multipliers of rounding size (1e-13 against |d| = 361 N in a
     // 1 kHz TALOS tick) release and re-add the same row until the iteration limit).
     double termScale = 0.0;
-    for (int c = 0; c < r; ++c) {
-      double sum = 0.0;
-      for (int i = 0; i < mB; ++i) sum += std::abs(B(i, c)) * std::abs(d_[i]);
-      termScale = std::max(termScale, sum);
-    }
+    tmp2_.head(mB) = d_.head(mB).cwiseAbs();
+    for (int c = 0; c < r; ++c)
+      termScale = std::max(termScale, B.col(c).cwiseAbs().dot(tmp2_.head(mB)));
     const double tolD = options.dualTol * std::max(grad_.head(r).cwiseAbs().maxCoeff(), linScale) +
                         1e-14 * termScale;
     if (explicitQ) {

@@ -108,14 +108,13 @@ class Cascade {
   int sparseCap_ = 0;
   std::vector<int> ciNnz_, aeNnz_, ciIdx_, aeIdx_;
   std::vector<double> ciVal_, aeVal_;
-  /// Copies one row (n entries `step` apart) to dst, records its norm and, with at most
-  /// sparseCap_ non-zeros, their indices and values (nnz −1: dense). Returns false if an entry is
-  /// not finite.
-  bool takeRow(const double* src, long step, double* dst, double& norm, int& nnz, int* idx,
-               double* val) const;
-  /// takeRow() for m rows into AeT (eq) or CiT from column `at`: row i starts at src + i·ld, its
-  /// entries `step` apart.
-  bool stageRows(const double* src, long ld, long step, int m, int at, bool eq);
+  /// Records the norms, sparsity and finiteness of rows [at, at + m) of AeT (eq) or CiT: for
+  /// each, its norm and, with at most sparseCap_ non-zeros, their indices and values (nnz −1:
+  /// dense). Returns false if an entry is not finite.
+  bool analyseRows(int at, int m, bool eq);
+  /// Stages the m × n matrix `rows` from column `at` of AeT (eq) or CiT, with what
+  /// analyseRows() records, in one pass over the source. Returns false if an entry is not finite.
+  bool stageRows(const Eigen::MatrixXd& rows, int at, bool eq);
   /// out ← (row Z)ᵀ for a sparse row (nnz entries idx/val), Z = the r columns from zOff_.
   void projectSparse(const int* idx, const double* val, int nnz, double* out, int stride) const;
 };
