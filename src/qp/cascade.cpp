@@ -604,6 +604,8 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
   int pendingBlocks = 0;  // blocked steps while warm rows were still pending
   bool lsqStale = false;  // a row joined the working set after the last least-squares solve
   constexpr int kPendingBlocks = 4;
+  constexpr int kGuessAdds = 8;  // rows a blocked warm guess may be completed with (see below)
+  int guessAdds = 0;
   int t = 0, nV = 0, rho = 0;
   // Factorisation of the working set of hard rows. `fact`: Nt_ (implicit Householder Q) or, when
   // `explicitQ`, Qd_/Rd_ (explicit Q, updated by Givens rotations when one row enters or leaves)
@@ -623,7 +625,7 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
   // Appends row j (unit-scaled C_j Z) to the factorisation; false if it depends on the others.
   auto addRow = [&](int j) {
     if (!explicitQ) makeExplicit();
-    tmp_.head(r).noalias() = Q2().transpose() * CZt_.col(j).head(r);
+    tmp_.head(r - rho).noalias() = Q2().transpose() * CZt_.col(j).head(r);
     tmp_.head(r - rho) /= czNorm_[j];
     for (int i = r - rho - 1; i >= 1; --i) {
       const double a = tmp_[i - 1], b = tmp_[i];
@@ -824,6 +826,10 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
     if (!ray) p_.head(r) += p0_.head(r);
 
     // Ratio test over the rows that are not in a working set.
+    const bool guessing = anyPending && !ray && guessAdds < kGuessAdds;
+    double endViolation = 0.0;  // largest violation (in the row's own scale) at the step's end
+    int endRow = -1;
+    signed char endSide = 0;
     double alpha = ray ? kInf : 1.0;
     int block = -1;
     signed char side = 0;
@@ -853,6 +859,12 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
             block = j;
             side = 1;
           }
+          const double over = val + s - hi_[j];  // at the end of the step
+          if (guessing && over > rowTol(j, hi_[j]) && over / ciNorm_[j] > endViolation) {
+            endViolation = over / ciNorm_[j];
+            endRow = j;
+            endSide = 1;
+          }
         } else if (s < 0.0 && lo_[j] > -kInf) {
           const double a = std::max(0.0, val - lo_[j]) / (-s);
           if (a < alpha) {
@@ -860,8 +872,26 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
             block = j;
             side = -1;
           }
+          const double under = lo_[j] - val - s;
+          if (guessing && under > rowTol(j, lo_[j]) && under / ciNorm_[j] > endViolation) {
+            endViolation = under / ciNorm_[j];
+            endRow = j;
+            endSide = -1;
+          }
         }
       }
+    }
+    // A step towards a warm guess that is blocked: the guess is completed with the row that the
+    // end of the step violates most, and the point does not move (that row, not at its bound
+    // yet, becomes one more pending row). The first row crossed on the way is usually not one
+    // the optimum needs: adding it, stepping to it and dropping the guess after kPendingBlocks
+    // such steps took 38–58 iterations on ticks whose optimal set differed from the guess by
+    // two rows (TALOS-like drift, seeds 3, 6, 9, 10; test WarmGuessSurvivesABlockedFirstStep).
+    if (guessing && block >= 0 && endRow >= 0) {
+      alpha = 0.0;
+      block = endRow;
+      side = endSide;
+      ++guessAdds;
     }
     if (ray && block < 0) {
       status = SolveStatus::kUnbounded;

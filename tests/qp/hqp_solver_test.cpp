@@ -189,9 +189,11 @@ TEST(HqpSolver, WarmSequenceMatchesColdSolves) {
 // be blocked (by a row already at its bound, or near its end). The guess must not be thrown away
 // then: on slow drift every level of every tick needs only a few iterations. Dropping the guess
 // at each block took ticks of seed 1 up to 98 iterations at the momentum level; dropping it when
-// the first step was blocked early (α < ½) still took 53–98 on every seed here.
+// the first step was blocked early (α < ½) still took 53–98 on every seed here; adding the first
+// row crossed (rather than the row the step's end violates most) took 38–58 on seeds 3, 6, 9, 10.
 TEST(HqpSolver, WarmGuessSurvivesABlockedFirstStep) {
-  for (int seed = 1; seed <= 3; ++seed) {
+  // Ten seeds: session 4's solver passed seeds 1–3 only.
+  for (int seed = 1; seed <= 10; ++seed) {
     TalosLikeGenerator gen(seed);
     HqpProblem p;
     gen.sample(p);
