@@ -126,6 +126,11 @@ Cascade::Cascade(int n, int maxLevels, int maxEqRows, int maxIneqRows, const Hqp
   B_.setZero(maxB_, nn);
   K_.setZero(maxB_, nn);
   Ksort_.setZero(maxB_, nn);
+  Vw_.setZero(nn, nn);
+  Tw_.setZero(nn, nn);
+  Yw_.setZero(nn, nn);
+  Pw_.setZero(std::max(maxB_, nn), nn);
+  gw_.setZero(nn);
   rowNorm_.setZero(maxB_);
   rowOrder_.assign(maxB_, 0);
   d_.setZero(maxB_);
@@ -1113,6 +1118,38 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
   return status;
 }
 
+// Compact-WY form of the ρ reflectors of Nt_/tauN_ (r rows): H₀ ⋯ H_{ρ−1} = I − V T Vᵀ, with V
+// (r × ρ, unit lower trapezoidal) in Vw_, T (ρ × ρ, upper triangular, zero below) in Tw_ (LAPACK's
+// xLARFT, forward and column-wise), and Y = V T in Yw_.
+void Cascade::formWY(int r, int rho) {
+  auto V = Vw_.topLeftCorner(r, rho);
+  for (int c = 0; c < rho; ++c) {
+    V.col(c).head(c).setZero();
+    V(c, c) = 1.0;
+    V.col(c).tail(r - c - 1) = Nt_.col(c).segment(c + 1, r - c - 1);
+  }
+  auto T = Tw_.topLeftCorner(rho, rho);
+  T.setZero();
+  for (int i = 0; i < rho; ++i) {
+    const double t = tauN_[i];
+    T(i, i) = t;
+    if (i == 0 || t == 0.0) continue;
+    // T(0:i, i) = −τᵢ T(0:i, 0:i) V(:, 0:i)ᵀ vᵢ, vᵢ zero above row i.
+    gw_.head(i).noalias() = V.block(i, 0, r - i, i).transpose() * V.col(i).tail(r - i);
+    gw_.head(i) *= -t;
+    T.col(i).head(i).noalias() =
+        T.topLeftCorner(i, i).template triangularView<Eigen::Upper>() * gw_.head(i);
+  }
+  Yw_.topLeftCorner(r, rho).noalias() = V * T;
+}
+
+// W ← Q₂ = (H₀ ⋯ H_{ρ−1})[:, ρ:r] = [0; I] − Y V₂ᵀ (r × (r − ρ)), V₂ = V's rows ρ..r, from formWY().
+void Cascade::formQ2(int r, int rho, Eigen::Ref<Eigen::MatrixXd, 0, Eigen::OuterStride<>> W) {
+  const int keep = r - rho;
+  W.noalias() = -Yw_.topLeftCorner(r, rho) * Vw_.block(rho, 0, keep, rho).transpose();
+  W.bottomRows(keep).diagonal().array() += 1.0;
+}
+
 // W ← H₀ ⋯ H_{ρ−1} W for W = [0; I] (r × (r − ρ)), the reflectors of Nt_/tauN_: Q₂ by
 // backward accumulation (W must hold [0; I] on entry).
 void Cascade::accumulateQ2(int r, int rho, Eigen::Ref<Eigen::MatrixXd, 0, Eigen::OuterStride<>> W) {
@@ -1187,8 +1224,9 @@ void Cascade::eliminate(int k, LevelReport& rep) {
   const int keep = r - rho;
   const bool reflect = 4.0 * n_ * rho <= keep * (4.0 * rho + 2.0 * n_);
   if (rho > 0 && keep > 0 && zIdentity_) {
-    // Z = I: its columns ρ.. are [0; I] already, so Z Q₂ = Q₂ is accumulated in place.
-    accumulateQ2(r, rho, Z_.middleCols(rho, keep));
+    // Z = I: Z Q₂ = Q₂, formed in place from the compact-WY form (one rank-ρ product).
+    formWY(r, rho);
+    formQ2(r, rho, Z_.middleCols(rho, keep));
   } else if (rho > 0 && keep > 0 && reflect) {
     for (int j = 0; j < rho; ++j) {
       const int len = r - j;

@@ -60,6 +60,8 @@ class Cascade {
   bool minNormLsq(int mB, int kdim, bool hasLinear, double rayTol);
   void eliminate(int k, LevelReport& report);
   void accumulateQ2(int r, int rho, Eigen::Ref<Eigen::MatrixXd, 0, Eigen::OuterStride<>> W);
+  void formWY(int r, int rho);
+  void formQ2(int r, int rho, Eigen::Ref<Eigen::MatrixXd, 0, Eigen::OuterStride<>> W);
 
   int n_, maxLevels_, maxEq_, maxIneq_, maxB_;
   // Nullspace basis: columns [zOff_, zOff_ + r_) of Z_ (orthonormal, n × r).
@@ -91,6 +93,9 @@ class Cascade {
   int sigLevels_ = -1, sigLinear_ = -2;
   // Active-set iteration workspace.
   Eigen::MatrixXd Nt_, B_, K_, Ksort_;
+  // Compact-WY form of the reflectors in Nt_ (formWY()): V, T, Y = V T; P: products with Y.
+  Eigen::MatrixXd Vw_, Tw_, Yw_, Pw_;
+  Eigen::VectorXd gw_;
   Eigen::MatrixXd Qd_, Rd_;  // explicit Q (r × r) and R (ρ × ρ) of the working set, updated
   Eigen::VectorXd rowv_;
   Eigen::VectorXd rowNorm_;
