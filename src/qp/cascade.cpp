@@ -199,8 +199,8 @@ bool Cascade::analyseRows(int at, int m, bool eq) {
 
 bool Cascade::stageRows(const Eigen::MatrixXd& rows, int at, bool eq) {
   // One pass down the source's columns (contiguous): each entry is stored at its place in the
-  // transposed store and added to its row's sum of squares and non-zero count; then the sparse rows are compacted from the store (contiguous). Finiteness as in
-  // analyseRows().
+  // transposed store and added to its row's sum of squares and non-zero count; then the sparse rows
+  // are compacted from the store (contiguous). Finiteness as in analyseRows().
   const int m = static_cast<int>(rows.rows());
   if (m == 0) return true;
   const int n = n_;
@@ -302,9 +302,49 @@ void Cascade::prepareResult(HqpResult& result) const {
 // min_q ½‖K q + e‖² + hᵀq with the least norm, K = K_(0:mB, 0:kdim), e = e_, h = h_.
 // Returns true when h has a component along the nullspace of K (the objective is unbounded along
 // a zero-curvature ray); q_ is then that descent direction.
+// min_q ½‖K q + e‖² with the least norm for a wide K (mB < kdim), from the QR of Kᵀ with column
+// pivoting, i.e. of K's rows: Kᵀ Π = Q [R; 0], R = [R₁₁ R₁₂] of rank ρ. With q = Q [y; 0] the
+// residual is Π [R₁₁ᵀ; R₁₂ᵀ] y + e: y = −R₁₁⁻ᵀ (Πᵀe) when K has full row rank (ρ = mB), else the
+// least squares of the mB × ρ matrix [R₁₁ᵀ; R₁₂ᵀ] (full column rank). Fewer and longer
+// reflector products than the QR of K and its RZ step; the rank is decided on K's rows.
+void Cascade::minNormLsqWide(int mB, int kdim) {
+  const int ldS = static_cast<int>(Ksort_.rows());
+  double* Kt = Ksort_.data();
+  Ksort_.topLeftCorner(kdim, mB) = K_.topLeftCorner(mB, kdim).transpose();
+  const int rho = pivotedQr(Kt, ldS, kdim, mB, options.lsqRankTol, 0.0, permK_.data(), tauK_.data(),
+                            norm2_.data());
+  lsqRank_ = rho;
+  double* y = tmp2_.data();
+  for (int i = 0; i < mB; ++i) tmp_[i] = -e_[permK_[i]];  // −Πᵀe
+  if (rho == mB) {
+    for (int i = 0; i < rho; ++i) y[i] = tmp_[i];
+    solveUpperT(Kt, ldS, rho, y);
+  } else if (rho > 0) {
+    // M = [R₁₁ᵀ; R₁₂ᵀ] into K_ (free now): M(i, c) = R(c, i).
+    double* M = K_.data();
+    const int ldK = static_cast<int>(K_.rows());
+    for (int c = 0; c < rho; ++c)
+      for (int i = 0; i < mB; ++i)
+        M[i + static_cast<long>(c) * ldK] = i >= c ? Kt[c + static_cast<long>(i) * ldS] : 0.0;
+    const int rm =
+        pivotedQr(M, ldK, mB, rho, 0.0, 0.0, rowOrder_.data(), tauZ_.data(), norm2_.data());
+    applyQt(M, ldK, mB, rm, tauZ_.data(), tmp_.data());
+    solveUpper(M, ldK, rm, tmp_.data());
+    for (int i = 0; i < rho; ++i) y[i] = 0.0;
+    for (int i = 0; i < rm; ++i) y[rowOrder_[i]] = tmp_[i];
+  }
+  q_.head(kdim).setZero();
+  for (int i = 0; i < rho; ++i) q_[i] = y[i];
+  applyQ(Kt, ldS, kdim, rho, tauK_.data(), q_.data());
+}
+
 bool Cascade::minNormLsq(int mB, int kdim, bool hasLinear, double rayTol) {
   lsqRank_ = 0;
   if (kdim == 0) return false;
+  if (!hasLinear && mB > 0 && mB < kdim) {
+    minNormLsqWide(mB, kdim);
+    return false;
+  }
   double* K = K_.data();
   const int ld = static_cast<int>(K_.rows());
   if (mB == 0)
@@ -747,8 +787,8 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
     e_.head(mB) -= d_.head(mB);
     // Q₂ formed (backward accumulation, 4ρr(r − ρ), then products with it) when that is cheaper
     // than applying the ρ reflectors to the mB rows of B (4 mB r ρ): little freedom left.
-    const bool q2Formed = !explicitQ && rho > 0 && kdim > 0 &&
-                          kdim * (4.0 * rho + 2.0 * mB) < 4.0 * mB * rho;
+    const bool q2Formed =
+        !explicitQ && rho > 0 && kdim > 0 && kdim * (4.0 * rho + 2.0 * mB) < 4.0 * mB * rho;
     if (q2Formed) {
       auto W = Q2();
       W.setZero();
@@ -779,7 +819,7 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
     // what is left of it is rounding, which the least squares would amplify into a huge step
     // (1e16 on an unsatisfiable level with opposite rows). It is zeroed.
     // Squared row norms of K (rowNorm_) and of B (norm2_), column by column (contiguous).
-    const bool sortRows = mB > 1 && kdim > 0;
+    const bool sortRows = mB > 1 && kdim > 0 && (hasLinear || mB >= kdim);  // see minNormLsqWide()
     if (rho > 0 || sortRows) {
       rowNorm_.head(mB).setZero();
       for (int c = 0; c < kdim; ++c) rowNorm_.head(mB) += K_.col(c).head(mB).cwiseAbs2();
@@ -934,8 +974,7 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
       // step: the pending rows are dropped at the first block (else a dependent row blocking
       // with the pending rows' motion cycled to the iteration limit).
       const bool positive = alpha > 1e-12;
-      if (anyPending && (!updates || (positive && ++pendingBlocks > kPendingBlocks)))
-        dropPending();
+      if (anyPending && (!updates || (positive && ++pendingBlocks > kPendingBlocks))) dropPending();
       // Blocked within rounding of the full step: the point is the minimiser on the working set
       // and stays so with the blocking row held at its bound (or passed over), so the
       // multipliers are checked now rather than after another, zero-length step. Warm ticks
@@ -1103,8 +1142,7 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
     x_.noalias() += Zr * z_.head(r);
   // This level's rows become hard for the levels below, relaxed by their optimal violation.
   if (iEnd > iMid)
-    sAll_.segment(iMid, iEnd - iMid).noalias() =
-        CiT.middleCols(iMid, iEnd - iMid).transpose() * x_;
+    sAll_.segment(iMid, iEnd - iMid).noalias() = CiT.middleCols(iMid, iEnd - iMid).transpose() * x_;
   for (int j = iMid; j < iEnd; ++j) {
     const double c = sAll_[j];
     const double w = c - std::clamp(c, li[j], ui[j]);
@@ -1143,7 +1181,8 @@ void Cascade::formWY(int r, int rho) {
   Yw_.topLeftCorner(r, rho).noalias() = V * T;
 }
 
-// W ← Q₂ = (H₀ ⋯ H_{ρ−1})[:, ρ:r] = [0; I] − Y V₂ᵀ (r × (r − ρ)), V₂ = V's rows ρ..r, from formWY().
+// W ← Q₂ = (H₀ ⋯ H_{ρ−1})[:, ρ:r] = [0; I] − Y V₂ᵀ (r × (r − ρ)), V₂ = V's rows ρ..r, from
+// formWY().
 void Cascade::formQ2(int r, int rho, Eigen::Ref<Eigen::MatrixXd, 0, Eigen::OuterStride<>> W) {
   const int keep = r - rho;
   W.noalias() = -Yw_.topLeftCorner(r, rho) * Vw_.block(rho, 0, keep, rho).transpose();

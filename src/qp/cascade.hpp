@@ -58,6 +58,7 @@ class Cascade {
  private:
   SolveStatus solveStage(int k, bool minNormStage, LevelReport& report, HqpResult& result);
   bool minNormLsq(int mB, int kdim, bool hasLinear, double rayTol);
+  void minNormLsqWide(int mB, int kdim);
   void eliminate(int k, LevelReport& report);
   void accumulateQ2(int r, int rho, Eigen::Ref<Eigen::MatrixXd, 0, Eigen::OuterStride<>> W);
   void formWY(int r, int rho);
@@ -86,7 +87,7 @@ class Cascade {
   /// ≥ 0: the stage left the QR of its (equality-only, independent) rows in Nt_, of this rank,
   /// for eliminate(); −1: eliminate() factorises.
   int presetRank_ = -1;
-  Eigen::VectorXd fixLambda_;  // their multiplier at the stage that fixed them
+  Eigen::VectorXd fixLambda_;      // their multiplier at the stage that fixed them
   std::vector<signed char> warm_;  // (maxLevels+1) × maxIneq
   std::vector<char> warmValid_;
   std::vector<int> sigEq_, sigIneq_;
