@@ -5,6 +5,7 @@
 #include <utility>
 
 #include "mocca/common/error.hpp"
+#include "mocca/robot/model_cache.hpp"
 
 namespace mocca::robot {
 
@@ -40,6 +41,7 @@ std::shared_ptr<mjModel> loadMjModel(const std::filesystem::path& file) {
   if (!std::filesystem::is_regular_file(file, ec)) {
     throw InputError(file.string(), "", "model file not found");
   }
+  if (auto cached = loadCachedModel(file)) return cached;
   char error[1024] = "";
   mjModel* m = mj_loadXML(file.string().c_str(), nullptr, error, sizeof(error));
   if (m == nullptr) {
@@ -49,6 +51,7 @@ std::shared_ptr<mjModel> loadMjModel(const std::filesystem::path& file) {
     }
     throw InputError(file.string(), "", "MuJoCo cannot load the model: " + msg);
   }
+  storeCachedModel(file, m);
   return std::shared_ptr<mjModel>(m, mj_deleteModel);
 }
 

@@ -28,7 +28,8 @@ struct Frame {
   double friction = 0.0;                                   ///< contacts: friction coefficient [-]
 };
 
-/// Loads an MJCF or URDF file with MuJoCo. @throws InputError with MuJoCo's message.
+/// Loads an MJCF or URDF file with MuJoCo, from the compiled-model cache when it holds this
+/// content (model_cache.hpp). @throws InputError with MuJoCo's message.
 std::shared_ptr<mjModel> loadMjModel(const std::filesystem::path& file);
 
 class RobotModel {
