@@ -166,50 +166,41 @@ Cascade::Cascade(int n, int maxLevels, int maxEqRows, int maxIneqRows, const Hqp
   aeVal_.assign(static_cast<size_t>(std::max(maxEq_, 1)) * (sparseCap_ + 1), 0.0);
 }
 
-bool Cascade::analyseRows(int at, int m, bool eq) {
-  // Per row (contiguous in the store): its norm, its non-zeros when there are at most sparseCap_
-  // of them (nnz −1: dense), and whether it is finite. A NaN or infinite entry makes the sum of
-  // squares non-finite; so does overflow of a finite row (|a| > 1e154), which the exact test then
-  // tells apart.
+bool Cascade::recordRow(int row, double ss, int count, bool eq) {
   const size_t stride = sparseCap_ + 1;
-  Eigen::MatrixXd& store = eq ? AeT : CiT;
-  Eigen::VectorXd& norms = eq ? aeNorm_ : ciNorm_;
-  int* nnz = eq ? aeNnz_.data() : ciNnz_.data();
-  int* idx = eq ? aeIdx_.data() : ciIdx_.data();
-  double* val = eq ? aeVal_.data() : ciVal_.data();
-  const int n = n_;
-  const int cap = sparseCap_;
+  const auto col = (eq ? AeT : CiT).col(row).head(n_);
+  // A NaN or infinite entry makes the sum of squares non-finite; so does overflow of a finite row
+  // (|a| > 1e154), which the exact test then tells apart.
+  const bool finite = std::isfinite(ss) || col.allFinite();
+  (eq ? aeNorm_ : ciNorm_)[row] = std::sqrt(ss);
+  int& nnz = (eq ? aeNnz_ : ciNnz_)[row];
+  nnz = count > sparseCap_ ? -1 : count;
+  if (nnz >= 0)
+    compactRow(col.data(), n_, count, (eq ? aeIdx_ : ciIdx_).data() + row * stride,
+               (eq ? aeVal_ : ciVal_).data() + row * stride);
+  return finite;
+}
+
+bool Cascade::analyseRows(int at, int m, bool eq) {
+  // Per row, contiguous in the store: one pass for its sum of squares and non-zero count.
+  const Eigen::MatrixXd& store = eq ? AeT : CiT;
   bool finite = true;
-  for (int i = 0; i < m; ++i) {
-    const int row = at + i;
-    const auto col = store.col(row).head(n);
+  for (int row = at; row < at + m; ++row) {
     double ss;
-    const int count = scanRow(col.data(), n, ss);
-    if (!std::isfinite(ss) && !col.allFinite()) finite = false;
-    norms[row] = std::sqrt(ss);
-    if (count > cap) {
-      nnz[row] = -1;
-      continue;
-    }
-    nnz[row] = count;
-    compactRow(col.data(), n, count, idx + row * stride, val + row * stride);
+    const int count = scanRow(store.col(row).data(), n_, ss);
+    finite &= recordRow(row, ss, count, eq);
   }
   return finite;
 }
 
 bool Cascade::stageRows(const Eigen::MatrixXd& rows, int at, bool eq) {
   // One pass down the source's columns (contiguous): each entry is stored at its place in the
-  // transposed store and added to its row's sum of squares and non-zero count; then the sparse rows
-  // are compacted from the store (contiguous). Finiteness as in analyseRows().
+  // transposed store and added to its row's sum of squares and non-zero count; then each row is
+  // recorded (recordRow()).
   const int m = static_cast<int>(rows.rows());
   if (m == 0) return true;
   const int n = n_;
-  const size_t stride = sparseCap_ + 1;
   Eigen::MatrixXd& store = eq ? AeT : CiT;
-  Eigen::VectorXd& norms = eq ? aeNorm_ : ciNorm_;
-  int* nnz = eq ? aeNnz_.data() : ciNnz_.data();
-  int* idx = eq ? aeIdx_.data() : ciIdx_.data();
-  double* val = eq ? aeVal_.data() : ciVal_.data();
   const long ldT = store.rows();
   double* ss = rowNorm_.data();  // scratch (maxB_ ≥ maxEq_, maxIneq_)
   double* count = d_.data();     // scratch, counts as doubles (exact)
@@ -253,16 +244,7 @@ bool Cascade::stageRows(const Eigen::MatrixXd& rows, int at, bool eq) {
     }
   }
   bool finite = true;
-  const int cap = sparseCap_;
-  for (int i = 0; i < m; ++i) {
-    const int row = at + i;
-    const auto col = store.col(row).head(n);
-    if (!std::isfinite(ss[i]) && !col.allFinite()) finite = false;
-    norms[row] = std::sqrt(ss[i]);
-    const int k = static_cast<int>(count[i]);
-    nnz[row] = k > cap ? -1 : k;
-    if (k <= cap) compactRow(col.data(), n, k, idx + row * stride, val + row * stride);
-  }
+  for (int i = 0; i < m; ++i) finite &= recordRow(at + i, ss[i], static_cast<int>(count[i]), eq);
   return finite;
 }
 
