@@ -129,7 +129,6 @@ Cascade::Cascade(int n, int maxLevels, int maxEqRows, int maxIneqRows, const Hqp
   Vw_.setZero(nn, nn);
   Tw_.setZero(nn, nn);
   Yw_.setZero(nn, nn);
-  Pw_.setZero(std::max(maxB_, nn), nn);
   gw_.setZero(nn);
   rowNorm_.setZero(maxB_);
   rowOrder_.assign(maxB_, 0);

@@ -94,8 +94,8 @@ class Cascade {
   int sigLevels_ = -1, sigLinear_ = -2;
   // Active-set iteration workspace.
   Eigen::MatrixXd Nt_, B_, K_, Ksort_;
-  // Compact-WY form of the reflectors in Nt_ (formWY()): V, T, Y = V T; P: products with Y.
-  Eigen::MatrixXd Vw_, Tw_, Yw_, Pw_;
+  // Compact-WY form of the reflectors in Nt_ (formWY()): V, T and Y = V T.
+  Eigen::MatrixXd Vw_, Tw_, Yw_;
   Eigen::VectorXd gw_;
   Eigen::MatrixXd Qd_, Rd_;  // explicit Q (r × r) and R (ρ × ρ) of the working set, updated
   Eigen::VectorXd rowv_;
