@@ -280,9 +280,6 @@ void Cascade::prepareResult(HqpResult& result) const {
   result.lambda.setZero(std::max(maxIneq_, 1));
 }
 
-// min_q ½‖K q + e‖² + hᵀq with the least norm, K = K_(0:mB, 0:kdim), e = e_, h = h_.
-// Returns true when h has a component along the nullspace of K (the objective is unbounded along
-// a zero-curvature ray); q_ is then that descent direction.
 // min_q ½‖K q + e‖² with the least norm for a wide K (mB < kdim), from the QR of Kᵀ with column
 // pivoting, i.e. of K's rows: Kᵀ Π = Q [R; 0], R = [R₁₁ R₁₂] of rank ρ. With q = Q [y; 0] the
 // residual is Π [R₁₁ᵀ; R₁₂ᵀ] y + e: y = −R₁₁⁻ᵀ (Πᵀe) when K has full row rank (ρ = mB), else the
@@ -319,6 +316,9 @@ void Cascade::minNormLsqWide(int mB, int kdim) {
   applyQ(Kt, ldS, kdim, rho, tauK_.data(), q_.data());
 }
 
+// min_q ½‖K q + e‖² + hᵀq with the least norm, K = K_(0:mB, 0:kdim), e = e_, h = h_.
+// Returns true when h has a component along the nullspace of K (the objective is unbounded along
+// a zero-curvature ray); q_ is then that descent direction.
 bool Cascade::minNormLsq(int mB, int kdim, bool hasLinear, double rayTol) {
   lsqRank_ = 0;
   if (kdim == 0) return false;
@@ -795,16 +795,16 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
       applyQt(Nt_.data(), ldN, r, rho, tauN_.data(), rowv_.data());
       h_.head(kdim) = rowv_.segment(rho, kdim);
     }
-    // A row that the working set's nullspace annihilates (to rankTol of its own size: it depends
-    // on the working set, e.g. a soft row parallel to a held one) cannot be moved by the step;
-    // what is left of it is rounding, which the least squares would amplify into a huge step
-    // (1e16 on an unsatisfiable level with opposite rows). It is zeroed.
     // Squared row norms of K (rowNorm_) and of B (norm2_), column by column (contiguous).
     const bool sortRows = mB > 1 && kdim > 0 && (hasLinear || mB >= kdim);  // see minNormLsqWide()
     if (rho > 0 || sortRows) {
       rowNorm_.head(mB).setZero();
       for (int c = 0; c < kdim; ++c) rowNorm_.head(mB) += K_.col(c).head(mB).cwiseAbs2();
     }
+    // A row that the working set's nullspace annihilates (to rankTol of its own size: it depends
+    // on the working set, e.g. a soft row parallel to a held one) cannot be moved by the step;
+    // what is left of it is rounding, which the least squares would amplify into a huge step
+    // (1e16 on an unsatisfiable level with opposite rows). It is zeroed.
     if (rho > 0) {
       auto bNorm2 = norm2_.head(mB);
       bNorm2.setZero();
@@ -1137,10 +1137,12 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
   return status;
 }
 
-// Compact-WY form of the ρ reflectors of Nt_/tauN_ (r rows): H₀ ⋯ H_{ρ−1} = I − V T Vᵀ, with V
-// (r × ρ, unit lower trapezoidal) in Vw_, T (ρ × ρ, upper triangular, zero below) in Tw_ (LAPACK's
-// xLARFT, forward and column-wise), and Y = V T in Yw_.
-void Cascade::formWY(int r, int rho) {
+// W ← Q₂ = (H₀ ⋯ H_{ρ−1})[:, ρ:r] (r × (r − ρ)) for the ρ reflectors of Nt_/tauN_, from their
+// compact-WY form H₀ ⋯ H_{ρ−1} = I − V T Vᵀ (LAPACK's xLARFT, forward and column-wise): V (r × ρ,
+// unit lower trapezoidal) in Vw_, T (ρ × ρ, upper triangular) in Tw_, then Q₂ = [0; I] − (V T) V₂ᵀ,
+// V₂ = V's rows ρ..r: one product.
+void Cascade::formQ2Compact(int r, int rho,
+                            Eigen::Ref<Eigen::MatrixXd, 0, Eigen::OuterStride<>> W) {
   auto V = Vw_.topLeftCorner(r, rho);
   for (int c = 0; c < rho; ++c) {
     V.col(c).head(c).setZero();
@@ -1159,14 +1161,10 @@ void Cascade::formWY(int r, int rho) {
     T.col(i).head(i).noalias() =
         T.topLeftCorner(i, i).template triangularView<Eigen::Upper>() * gw_.head(i);
   }
-  Yw_.topLeftCorner(r, rho).noalias() = V * T;
-}
-
-// W ← Q₂ = (H₀ ⋯ H_{ρ−1})[:, ρ:r] = [0; I] − Y V₂ᵀ (r × (r − ρ)), V₂ = V's rows ρ..r, from
-// formWY().
-void Cascade::formQ2(int r, int rho, Eigen::Ref<Eigen::MatrixXd, 0, Eigen::OuterStride<>> W) {
+  auto Y = Yw_.topLeftCorner(r, rho);
+  Y.noalias() = V * T;
   const int keep = r - rho;
-  W.noalias() = -Yw_.topLeftCorner(r, rho) * Vw_.block(rho, 0, keep, rho).transpose();
+  W.noalias() = -Y * Vw_.block(rho, 0, keep, rho).transpose();
   W.bottomRows(keep).diagonal().array() += 1.0;
 }
 
@@ -1245,8 +1243,7 @@ void Cascade::eliminate(int k, LevelReport& rep) {
   const bool reflect = 4.0 * n_ * rho <= keep * (4.0 * rho + 2.0 * n_);
   if (rho > 0 && keep > 0 && zIdentity_) {
     // Z = I: Z Q₂ = Q₂, formed in place from the compact-WY form (one rank-ρ product).
-    formWY(r, rho);
-    formQ2(r, rho, Z_.middleCols(rho, keep));
+    formQ2Compact(r, rho, Z_.middleCols(rho, keep));
   } else if (rho > 0 && keep > 0 && reflect) {
     for (int j = 0; j < rho; ++j) {
       const int len = r - j;

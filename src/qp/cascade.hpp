@@ -61,8 +61,7 @@ class Cascade {
   void minNormLsqWide(int mB, int kdim);
   void eliminate(int k, LevelReport& report);
   void accumulateQ2(int r, int rho, Eigen::Ref<Eigen::MatrixXd, 0, Eigen::OuterStride<>> W);
-  void formWY(int r, int rho);
-  void formQ2(int r, int rho, Eigen::Ref<Eigen::MatrixXd, 0, Eigen::OuterStride<>> W);
+  void formQ2Compact(int r, int rho, Eigen::Ref<Eigen::MatrixXd, 0, Eigen::OuterStride<>> W);
 
   int n_, maxLevels_, maxEq_, maxIneq_, maxB_;
   // Nullspace basis: columns [zOff_, zOff_ + r_) of Z_ (orthonormal, n × r).
@@ -94,7 +93,7 @@ class Cascade {
   int sigLevels_ = -1, sigLinear_ = -2;
   // Active-set iteration workspace.
   Eigen::MatrixXd Nt_, B_, K_, Ksort_;
-  // Compact-WY form of the reflectors in Nt_ (formWY()): V, T and Y = V T.
+  // Compact-WY form of the reflectors in Nt_ (formQ2Compact()): V, T and Y = V T.
   Eigen::MatrixXd Vw_, Tw_, Yw_;
   Eigen::VectorXd gw_;
   Eigen::MatrixXd Qd_, Rd_;  // explicit Q (r × r) and R (ρ × ρ) of the working set, updated
