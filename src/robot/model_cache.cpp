@@ -141,7 +141,14 @@ std::optional<fs::path> modelCacheFile(const fs::path& xml_file) {
 }
 
 std::shared_ptr<mjModel> loadCachedModel(const fs::path& xml_file) {
-  const auto file = modelCacheFile(xml_file);
+  return loadCacheEntry(modelCacheFile(xml_file));
+}
+
+void storeCachedModel(const fs::path& xml_file, const mjModel* model) {
+  storeCacheEntry(modelCacheFile(xml_file), model);
+}
+
+std::shared_ptr<mjModel> loadCacheEntry(const std::optional<fs::path>& file) {
   std::error_code ec;
   if (!file || !fs::is_regular_file(*file, ec)) return nullptr;
   mjModel* m = mj_loadModel(file->string().c_str(), nullptr);
@@ -153,8 +160,7 @@ std::shared_ptr<mjModel> loadCachedModel(const fs::path& xml_file) {
   return std::shared_ptr<mjModel>(m, mj_deleteModel);
 }
 
-void storeCachedModel(const fs::path& xml_file, const mjModel* model) {
-  const auto file = modelCacheFile(xml_file);
+void storeCacheEntry(const std::optional<fs::path>& file, const mjModel* model) {
   if (!file || model == nullptr) return;
   std::error_code ec;
   fs::create_directories(file->parent_path(), ec);

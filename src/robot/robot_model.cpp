@@ -41,7 +41,8 @@ std::shared_ptr<mjModel> loadMjModel(const std::filesystem::path& file) {
   if (!std::filesystem::is_regular_file(file, ec)) {
     throw InputError(file.string(), "", "model file not found");
   }
-  if (auto cached = loadCachedModel(file)) return cached;
+  const auto entry = modelCacheFile(file);
+  if (auto cached = loadCacheEntry(entry)) return cached;
   char error[1024] = "";
   mjModel* m = mj_loadXML(file.string().c_str(), nullptr, error, sizeof(error));
   if (m == nullptr) {
@@ -51,7 +52,7 @@ std::shared_ptr<mjModel> loadMjModel(const std::filesystem::path& file) {
     }
     throw InputError(file.string(), "", "MuJoCo cannot load the model: " + msg);
   }
-  storeCachedModel(file, m);
+  storeCacheEntry(entry, m);
   return std::shared_ptr<mjModel>(m, mj_deleteModel);
 }
 

@@ -34,4 +34,9 @@ std::shared_ptr<mjModel> loadCachedModel(const std::filesystem::path& xml_file);
 /// ignored: the cache is an optimisation.
 void storeCachedModel(const std::filesystem::path& xml_file, const mjModel* model);
 
+/// loadCachedModel() and storeCachedModel() for an entry from modelCacheFile() (computing it,
+/// which reads the whole folder tree, once for both; nullopt: nothing is loaded or stored).
+std::shared_ptr<mjModel> loadCacheEntry(const std::optional<std::filesystem::path>& entry);
+void storeCacheEntry(const std::optional<std::filesystem::path>& entry, const mjModel* model);
+
 }  // namespace mocca::robot
