@@ -129,7 +129,7 @@ std::optional<fs::path> modelCacheFile(const fs::path& xml_file) {
   std::sort(files.begin(), files.end());
   Hasher h;
   h.add(std::string(mj_versionString()) + " mjtNum " + std::to_string(sizeof(mjtNum)));
-  h.add(fs::relative(fs::absolute(xml_file), root).string());
+  h.add(xml_file.filename().string());  // which file of the tree is the model
   std::string content;
   for (const fs::path& f : files) {
     if (!readAll(root / f, content)) return std::nullopt;
