@@ -439,11 +439,17 @@ void World::step(const Eigen::VectorXd& tau) {
       mj_step(m, d);
     }
   }
-  // mj_step leaves forces of the state before integration: recompute them for the new state,
-  // with the same controls and pushes, so sensing is of the current state.
-  applyPushes(d->time, false);
-  mj_forward(m, d);
-  sense();
+  // The measured contact wrenches are the forces of the constraint solve that drove this step:
+  // the forces that acted. They are read before the new state's position stage replaces the
+  // contacts (the kinematics are still those of the step's start, as the contacts are). Then the
+  // position and velocity stages of the new state, which the next period's mj_step2 continues
+  // from; no second constraint solve (an mj_forward here solved the constraints again at the new
+  // state under the old controls, only for sensing: 20-40 % of the physics, bench/RESULTS.md).
+  // pushForce() stays the push of that step, as the wrenches are its contact forces.
+  senseContacts();
+  mj_fwdPosition(m, d);
+  mj_fwdVelocity(m, d);
+  senseState();
 }
 
 double World::platformPosition() const {
@@ -483,19 +489,33 @@ void World::surfaceMotion(const Eigen::Vector3d& p_W, Eigen::Isometry3d* X,
 }
 
 void World::sense() {
-  const mjModel* m = model_.get();
+  senseContacts();
+  senseState();
+}
+
+void World::senseFootPoses() {
   const mjData* d = data_.get();
-  q_ = Eigen::Map<const Eigen::VectorXd>(d->qpos, robot_->nq());
-  v_ = Eigen::Map<const Eigen::VectorXd>(d->qvel, robot_->nv());
   for (std::size_t i = 0; i < feet_.size(); ++i) {
     const auto& def = robot_->frames()[robot_->feet()[i]];
     const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> R_WB(d->xmat +
                                                                               9 * def.body);
     feet_[i].p_WS = Eigen::Map<const Eigen::Vector3d>(d->xpos + 3 * def.body) + R_WB * def.p_BF;
     feet_[i].R_WS = R_WB * def.R_BF;
-    feet_[i].wrench.setZero();
-    feet_[i].contacts = 0;
   }
+}
+
+void World::senseState() {
+  const mjData* d = data_.get();
+  q_ = Eigen::Map<const Eigen::VectorXd>(d->qpos, robot_->nq());
+  v_ = Eigen::Map<const Eigen::VectorXd>(d->qvel, robot_->nv());
+  senseFootPoses();
+}
+
+void World::senseContacts() {
+  const mjModel* m = model_.get();
+  const mjData* d = data_.get();
+  // The soles where the contacts are (the kinematics of the contacts' state).
+  senseFootPoses();
   other_contacts_ = 0;
   self_contacts_ = 0;
   for (int c = 0; c < d->ncon; ++c) {

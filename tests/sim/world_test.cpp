@@ -85,10 +85,11 @@ TEST(World, StandingRobotFeelsItsWeightUnderTheSoles) {
 }
 
 TEST(World, NewtonEulerHoldsForSensedWrenchesAndPushes) {
-  // ḣ_G = A_G v̇ + Ȧ_G v must equal [m g + Σ f + F; Σ (p − r) × f + τ + (p_F − r) × F] at every
-  // sensed state: the world's sensing (sign, sole frame, current state), the push's point
-  // correction and the model's centroidal quantities all enter. MuJoCo's constraint forces and
-  // qacc come from one solve, so the identity is exact up to round-off: 1e-6 of m g.
+  // ḣ_G = A_G v̇ + Ȧ_G v must equal [m g + Σ f + F; Σ (p − r) × f + τ + (p_F − r) × F] over every
+  // physics step: the world's sensing (sign, sole frame, the step's own contact forces), the
+  // push's point correction and the model's centroidal quantities all enter. The sensed forces
+  // and qacc come from the step's one constraint solve at the state it started from, so the
+  // identity is exact up to round-off there: 1e-6 of m g.
   const auto& model = humanoid();
   WorldSpec spec;
   mocca::sim::PushSpec push;
@@ -105,9 +106,16 @@ TEST(World, NewtonEulerHoldsForSensedWrenchesAndPushes) {
   const double mg = model.totalMass() * 9.81;
   double max_err = 0.0;
   int pushed = 0;
+  const int torso = mj_name2id(world.mj(), mjOBJ_BODY, "torso");
   for (int k = 0; k < 500; ++k) {
-    world.step(ctrl(world.q(), world.v()));
-    data.update(world.q(), world.v());
+    // The state the step starts from: configuration, soles and the torso's pose.
+    const Eigen::VectorXd q = world.q(), v = world.v();
+    const mocca::sim::FootContact start[2] = {world.foot(0), world.foot(1)};
+    const Eigen::Vector3d torso_p = Eigen::Map<const Eigen::Vector3d>(world.mjData_()->xpos + 3 * torso);
+    const Eigen::Matrix3d torso_R =
+        Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(world.mjData_()->xmat + 9 * torso);
+    world.step(ctrl(q, v));
+    data.update(q, v);
     const Eigen::VectorXd vdot =
         Eigen::Map<const Eigen::VectorXd>(world.mjData_()->qacc, model.nv());
     const Eigen::Matrix<double, 6, 1> hdot =
@@ -115,19 +123,15 @@ TEST(World, NewtonEulerHoldsForSensedWrenchesAndPushes) {
     Eigen::Matrix<double, 6, 1> ext = Eigen::Matrix<double, 6, 1>::Zero();
     ext.head<3>() = model.totalMass() * model.gravity();
     for (int i = 0; i < 2; ++i) {
-      const auto& foot = world.foot(i);
-      const Eigen::Vector3d f = foot.R_WS * foot.wrench.head<3>();
-      const Eigen::Vector3d t = foot.R_WS * foot.wrench.tail<3>();
+      const auto& wrench = world.foot(i).wrench;
+      const Eigen::Vector3d f = start[i].R_WS * wrench.head<3>();
+      const Eigen::Vector3d t = start[i].R_WS * wrench.tail<3>();
       ext.head<3>() += f;
-      ext.tail<3>() += (foot.p_WS - data.com()).cross(f) + t;
+      ext.tail<3>() += (start[i].p_WS - data.com()).cross(f) + t;
     }
     if (world.pushForce().norm() > 0) {
       ++pushed;
-      const int b = mj_name2id(world.mj(), mjOBJ_BODY, "torso");
-      const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> R(world.mjData_()->xmat +
-                                                                             9 * b);
-      const Eigen::Vector3d p =
-          Eigen::Map<const Eigen::Vector3d>(world.mjData_()->xpos + 3 * b) + R * push.point_B;
+      const Eigen::Vector3d p = torso_p + torso_R * push.point_B;
       ext.head<3>() += world.pushForce();
       ext.tail<3>() += (p - data.com()).cross(world.pushForce());
     }

@@ -96,7 +96,10 @@ const char* integratorName(WorldSpec::Integrator integrator);
 const char* mujocoIntegratorName(int mj_integrator);
 
 /// One foot's sensed contact: the total wrench the environment applies to the foot, at the sole
-/// frame's origin, in the sole frame ([f; τ], [N, N·m]), and the number of MuJoCo contacts.
+/// frame's origin, in the sole frame ([f; τ], [N, N·m]), and the number of MuJoCo contacts. After
+/// step(), the wrench and the contacts are those of the physics step just taken (the forces that
+/// acted, as a sole-mounted force/torque sensor reads them), and p_WS, R_WS the sole's pose in
+/// the new state.
 struct FootContact {
   Eigen::Matrix<double, 6, 1> wrench = Eigen::Matrix<double, 6, 1>::Zero();
   int contacts = 0;
@@ -123,7 +126,8 @@ class World {
   void reset(const Eigen::VectorXd& q, const Eigen::VectorXd& v);
 
   /// Applies joint torques τ (na, actuator order; clamped by MuJoCo to the motor ranges) for one
-  /// control period, with pushes and platform motion, then senses the new state.
+  /// control period, with pushes and platform motion, then senses the new state and the contact
+  /// forces of the period's last physics step (one constraint solve per physics step).
   void step(const Eigen::VectorXd& tau);
 
   double time() const { return data_->time; }
@@ -139,7 +143,7 @@ class World {
   /// The collision prefilter is on (spec.collision_prefilter, and no other contact-filter
   /// callback was installed in MuJoCo before).
   bool collisionPrefilterActive() const;
-  /// The external force applied this control period [N] (world) and the impulse so far [N·s].
+  /// The external force applied in the last physics step [N] (world) and the impulse so far [N·s].
   const Eigen::Vector3d& pushForce() const { return push_force_; }
   double appliedImpulse() const { return applied_impulse_; }
   /// Platform joint position [m or rad] (0 without a platform).
@@ -171,7 +175,14 @@ class World {
   /// Filters out robot-vs-robot geom pairs (spec.self_collision false).
   void disableSelfCollision();
   void drivePlatform(double t);
+  /// Reads the state and the contacts (after a full mj_forward).
   void sense();
+  /// The contacts, their count per foot and the soles' wrenches, from d->contact and efc_force,
+  /// at the kinematics those contacts were found at.
+  void senseContacts();
+  /// q, v and the sole poses of the current kinematics.
+  void senseState();
+  void senseFootPoses();
 
   const robot::RobotModel* robot_;
   WorldSpec spec_;
