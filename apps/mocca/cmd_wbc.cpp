@@ -57,9 +57,18 @@ nlohmann::json timeCase(const robot::RobotModel& model, const wbc::ControllerDes
   }
   // Where the tick goes: the hierarchical solve and, inside it, each level (medians).
   nlohmann::json levels = nlohmann::json::array();
-  for (size_t l = 0; l < levelUs.size(); ++l)
-    levels.push_back({{"level", ctrl.problem().levels[l].name},
-                      {"median_us", timingCase(levelUs[l])["median_us"]}});
+  // With the shape of the last tick: freedom on entry, freedom consumed, rows at a bound.
+  const qp::HqpResult* last = ctrl.report().result;
+  for (size_t l = 0; l < levelUs.size(); ++l) {
+    nlohmann::json lv = {{"level", ctrl.problem().levels[l].name},
+                         {"median_us", timingCase(levelUs[l])["median_us"]}};
+    if (last != nullptr && static_cast<int>(l) < last->numLevels) {
+      lv["freedom"] = last->levels[l].freedom;
+      lv["rank"] = last->levels[l].rank;
+      lv["active_constraints"] = last->levels[l].activeConstraints;
+    }
+    levels.push_back(lv);
+  }
   nlohmann::json c = timingCase(std::move(us));
   c["fallbacks"] = failures;
   c["solve_median_us"] = timingCase(std::move(solve))["median_us"];
