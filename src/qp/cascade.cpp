@@ -643,8 +643,7 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
   auto Q2 = [&]() { return Qd_.block(0, rho, r, r - rho); };
   auto makeExplicit = [&]() {
     Qd_.topLeftCorner(r, r).setIdentity();
-    applyQtToRows(Nt_.data(), ldN, r, rho, tauN_.data(), Qd_.data(), ldQ, r, tmp2_.data(),
-                  rowv_.data());
+    applyQtToRows(Nt_.data(), ldN, r, rho, tauN_.data(), Qd_.data(), ldQ, r);
     for (int c = 0; c < rho; ++c) Rd_.col(c).head(c + 1) = Nt_.col(c).head(c + 1);
     explicitQ = true;
   };
@@ -785,7 +784,7 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
       // the columns ρ.. shifted to the front.
       K_.topLeftCorner(mB, r) = B;
       applyQtToRows(Nt_.data(), ldN, r, rho, tauN_.data(), K_.data(), static_cast<int>(K_.rows()),
-                    mB, tmp2_.data(), rowv_.data());
+                    mB);
       for (int c = 0; c < kdim; ++c) K_.col(c).head(mB) = K_.col(rho + c).head(mB);
     }
     if (hasLinear && (explicitQ || q2Formed)) {
@@ -1172,16 +1171,8 @@ void Cascade::formQ2Compact(int r, int rho,
 // backward accumulation (W must hold [0; I] on entry).
 void Cascade::accumulateQ2(int r, int rho, Eigen::Ref<Eigen::MatrixXd, 0, Eigen::OuterStride<>> W) {
   const int keep = r - rho;
-  for (int j = rho - 1; j >= 0; --j) {
-    const double tau = tauN_[j];
-    if (tau == 0.0) continue;
-    const int len = r - j;
-    tmp_[0] = 1.0;
-    for (int i = 1; i < len; ++i) tmp_[i] = Nt_(j + i, j);
-    auto blk = W.bottomRows(len);
-    tmp2_.head(keep).noalias() = blk.transpose() * tmp_.head(len);
-    blk.noalias() -= tau * tmp_.head(len) * tmp2_.head(keep).transpose();
-  }
+  for (int j = rho - 1; j >= 0; --j)
+    applyReflectorToColumns(&Nt_(j, j), tauN_[j], W.data() + j, W.outerStride(), r - j, keep);
 }
 
 // Shrinks the nullspace basis by this level's equality rows and the inequality rows it fixes:
@@ -1245,14 +1236,9 @@ void Cascade::eliminate(int k, LevelReport& rep) {
     // Z = I: Z Q₂ = Q₂, formed in place from the compact-WY form (one rank-ρ product).
     formQ2Compact(r, rho, Z_.middleCols(rho, keep));
   } else if (rho > 0 && keep > 0 && reflect) {
-    for (int j = 0; j < rho; ++j) {
-      const int len = r - j;
-      tmp_[0] = 1.0;
-      for (int i = 1; i < len; ++i) tmp_[i] = Nt_(j + i, j);
-      auto blk = Zr.middleCols(j, len);
-      tmp2_.head(n_).noalias() = blk * tmp_.head(len);
-      blk.noalias() -= tauN_[j] * tmp2_.head(n_) * tmp_.head(len).transpose();
-    }
+    const long ldZ = Z_.rows();
+    for (int j = 0; j < rho; ++j)
+      applyReflectorToRows(&Nt_(j, j), tauN_[j], Zr.data() + j * ldZ, ldZ, n_, r - j);
   } else if (rho > 0 && keep > 0) {
     auto W = Qd_.topLeftCorner(r, keep);
     W.setZero();

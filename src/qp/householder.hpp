@@ -7,6 +7,9 @@
 #include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 namespace mocca::qp::detail {
 
@@ -31,6 +34,124 @@ inline void applyReflector(const double* v, double tau, double* y, int len) {
   const double s = tau * (y[0] + vt.dot(yt));
   y[0] -= s;
   yt -= s * vt;
+}
+
+/// Applies the reflector H = I − τ v vᵀ, v = [1; v[1..len)] (v[0] is not read), from the left to
+/// the `ncols` columns of length len starting at W (leading dimension ld): each column y ← H y.
+/// Two columns per pass share the loads of v (SSE2 where available); Eigen's dot and axpy on one
+/// short column at a time spent much of their time on setup.
+inline void applyReflectorToColumns(const double* v, double tau, double* W, long ld, int len,
+                                    int ncols) {
+  if (tau == 0.0 || ncols <= 0) return;
+  int c = 0;
+#if defined(__SSE2__)
+  for (; c + 2 <= ncols; c += 2) {
+    double* a = W + c * ld;
+    double* b = a + ld;
+    __m128d sa0 = _mm_setzero_pd(), sa1 = sa0, sb0 = sa0, sb1 = sa0;
+    int i = 1;
+    for (; i + 4 <= len; i += 4) {
+      const __m128d v0 = _mm_loadu_pd(v + i), v1 = _mm_loadu_pd(v + i + 2);
+      sa0 = _mm_add_pd(sa0, _mm_mul_pd(v0, _mm_loadu_pd(a + i)));
+      sa1 = _mm_add_pd(sa1, _mm_mul_pd(v1, _mm_loadu_pd(a + i + 2)));
+      sb0 = _mm_add_pd(sb0, _mm_mul_pd(v0, _mm_loadu_pd(b + i)));
+      sb1 = _mm_add_pd(sb1, _mm_mul_pd(v1, _mm_loadu_pd(b + i + 2)));
+    }
+    double ta[2], tb[2];
+    _mm_storeu_pd(ta, _mm_add_pd(sa0, sa1));
+    _mm_storeu_pd(tb, _mm_add_pd(sb0, sb1));
+    double s = a[0] + (ta[0] + ta[1]), t = b[0] + (tb[0] + tb[1]);
+    for (int k = i; k < len; ++k) {
+      s += v[k] * a[k];
+      t += v[k] * b[k];
+    }
+    s *= tau;
+    t *= tau;
+    a[0] -= s;
+    b[0] -= t;
+    const __m128d ss = _mm_set1_pd(s), tt = _mm_set1_pd(t);
+    i = 1;
+    for (; i + 2 <= len; i += 2) {
+      const __m128d vi = _mm_loadu_pd(v + i);
+      _mm_storeu_pd(a + i, _mm_sub_pd(_mm_loadu_pd(a + i), _mm_mul_pd(ss, vi)));
+      _mm_storeu_pd(b + i, _mm_sub_pd(_mm_loadu_pd(b + i), _mm_mul_pd(tt, vi)));
+    }
+    for (; i < len; ++i) {
+      a[i] -= s * v[i];
+      b[i] -= t * v[i];
+    }
+  }
+#endif
+  for (; c < ncols; ++c) {
+    double* a = W + c * ld;
+    double s = a[0];
+    for (int k = 1; k < len; ++k) s += v[k] * a[k];
+    s *= tau;
+    a[0] -= s;
+    for (int k = 1; k < len; ++k) a[k] -= s * v[k];
+  }
+}
+
+/// Applies the same reflector from the right to the `rows` × len block X (column-major, leading
+/// dimension ldx): each row x ← x H, i.e. X ← X − τ (X v) vᵀ. Eight, then two rows at a time
+/// (SSE2 lanes are adjacent rows of a column, so no horizontal sums), the block's rows kept in
+/// registers between the product and the update.
+inline void applyReflectorToRows(const double* v, double tau, double* X, long ldx, int rows,
+                                 int len) {
+  if (tau == 0.0 || rows <= 0) return;
+  int i = 0;
+#if defined(__SSE2__)
+  for (; i + 8 <= rows; i += 8) {
+    double* x0 = X + i;
+    __m128d s0 = _mm_loadu_pd(x0), s1 = _mm_loadu_pd(x0 + 2), s2 = _mm_loadu_pd(x0 + 4),
+            s3 = _mm_loadu_pd(x0 + 6);
+    for (int c = 1; c < len; ++c) {
+      const double* xc = x0 + c * ldx;
+      const __m128d vc = _mm_set1_pd(v[c]);
+      s0 = _mm_add_pd(s0, _mm_mul_pd(_mm_loadu_pd(xc), vc));
+      s1 = _mm_add_pd(s1, _mm_mul_pd(_mm_loadu_pd(xc + 2), vc));
+      s2 = _mm_add_pd(s2, _mm_mul_pd(_mm_loadu_pd(xc + 4), vc));
+      s3 = _mm_add_pd(s3, _mm_mul_pd(_mm_loadu_pd(xc + 6), vc));
+    }
+    const __m128d t = _mm_set1_pd(tau);
+    s0 = _mm_mul_pd(s0, t);
+    s1 = _mm_mul_pd(s1, t);
+    s2 = _mm_mul_pd(s2, t);
+    s3 = _mm_mul_pd(s3, t);
+    _mm_storeu_pd(x0, _mm_sub_pd(_mm_loadu_pd(x0), s0));
+    _mm_storeu_pd(x0 + 2, _mm_sub_pd(_mm_loadu_pd(x0 + 2), s1));
+    _mm_storeu_pd(x0 + 4, _mm_sub_pd(_mm_loadu_pd(x0 + 4), s2));
+    _mm_storeu_pd(x0 + 6, _mm_sub_pd(_mm_loadu_pd(x0 + 6), s3));
+    for (int c = 1; c < len; ++c) {
+      double* xc = x0 + c * ldx;
+      const __m128d vc = _mm_set1_pd(v[c]);
+      _mm_storeu_pd(xc, _mm_sub_pd(_mm_loadu_pd(xc), _mm_mul_pd(s0, vc)));
+      _mm_storeu_pd(xc + 2, _mm_sub_pd(_mm_loadu_pd(xc + 2), _mm_mul_pd(s1, vc)));
+      _mm_storeu_pd(xc + 4, _mm_sub_pd(_mm_loadu_pd(xc + 4), _mm_mul_pd(s2, vc)));
+      _mm_storeu_pd(xc + 6, _mm_sub_pd(_mm_loadu_pd(xc + 6), _mm_mul_pd(s3, vc)));
+    }
+  }
+  for (; i + 2 <= rows; i += 2) {
+    double* x0 = X + i;
+    __m128d s0 = _mm_loadu_pd(x0);
+    for (int c = 1; c < len; ++c)
+      s0 = _mm_add_pd(s0, _mm_mul_pd(_mm_loadu_pd(x0 + c * ldx), _mm_set1_pd(v[c])));
+    s0 = _mm_mul_pd(s0, _mm_set1_pd(tau));
+    _mm_storeu_pd(x0, _mm_sub_pd(_mm_loadu_pd(x0), s0));
+    for (int c = 1; c < len; ++c) {
+      double* xc = x0 + c * ldx;
+      _mm_storeu_pd(xc, _mm_sub_pd(_mm_loadu_pd(xc), _mm_mul_pd(s0, _mm_set1_pd(v[c]))));
+    }
+  }
+#endif
+  for (; i < rows; ++i) {
+    double* x0 = X + i;
+    double s = x0[0];
+    for (int c = 1; c < len; ++c) s += x0[c * ldx] * v[c];
+    s *= tau;
+    x0[0] -= s;
+    for (int c = 1; c < len; ++c) x0[c * ldx] -= s * v[c];
+  }
 }
 
 /// Householder QR with column pivoting of the m×n block W (leading dimension ld): W Π = Q R.
@@ -81,9 +202,10 @@ inline int pivotedQr(double* W, int ld, int m, int n, double relTol, double absT
     }
     double* cj = W + static_cast<long>(j) * ld + j;
     tau[j] = makeReflector(cj, m - j);
+    applyReflectorToColumns(cj, tau[j], W + static_cast<long>(j + 1) * ld + j, ld, m - j,
+                            n - j - 1);
     for (int c = j + 1; c < n; ++c) {
       double* col = W + static_cast<long>(c) * ld;
-      applyReflector(cj, tau[j], col + j, m - j);
       norm2[c] -= col[j] * col[j];
       if (norm2[c] <= 1e-8 * ref[c]) {
         const double s =
@@ -110,24 +232,12 @@ inline void applyQ(const double* W, int ld, int m, int k, const double* tau, dou
 
 /// X ← X Q for the first k reflectors of a factorised block (m = its number of rows): every row
 /// x of the rows×m block X (leading dimension ldx) becomes (Qᵀ xᵀ)ᵀ, as applyQt does to one
-/// vector, but for all rows at once (a matrix–vector product and a rank-1 update per reflector).
-/// w (length rows) and v (length m) are scratch.
+/// vector, but for all rows at once (applyReflectorToRows()).
 inline void applyQtToRows(const double* W, int ld, int m, int k, const double* tau, double* X,
-                          int ldx, int rows, double* w, double* v) {
-  if (rows == 0) return;
-  using Block = Eigen::Map<Eigen::MatrixXd, 0, Eigen::OuterStride<>>;
-  Eigen::Map<Eigen::VectorXd> wv(w, rows);
-  for (int j = 0; j < k; ++j) {
-    if (tau[j] == 0.0) continue;
-    const int len = m - j;
-    const double* tail = W + static_cast<long>(j) * ld + j;  // tail[0] is v[0] = 1, implicit
-    v[0] = 1.0;
-    for (int i = 1; i < len; ++i) v[i] = tail[i];
-    Eigen::Map<const Eigen::VectorXd> vv(v, len);
-    Block xb(X + static_cast<long>(j) * ldx, rows, len, Eigen::OuterStride<>(ldx));
-    wv.noalias() = xb * vv;
-    xb.noalias() -= tau[j] * wv * vv.transpose();
-  }
+                          int ldx, int rows) {
+  for (int j = 0; j < k; ++j)
+    applyReflectorToRows(W + static_cast<long>(j) * ld + j, tau[j], X + static_cast<long>(j) * ldx,
+                         ldx, rows, m - j);
 }
 
 /// Solves R x = y in place (R upper triangular ρ×ρ, leading dimension ld).
