@@ -271,6 +271,38 @@ void Cascade::projectSparse(const int* idx, const double* val, int nnz, double* 
   }
 }
 
+void Cascade::ineqValues(int begin, int end, const double* x, double* out) const {
+  // Row j is column j of CiT: a sparse row (bounds, wrench-cone rows) is a few products from its
+  // recorded non-zeros; a dense one a dot product of length n (two accumulators).
+  const size_t stride = sparseCap_ + 1;
+  const long ld = CiT.rows();
+  const int n = n_;
+  for (int j = begin; j < end; ++j) {
+    const int nnz = ciNnz_[j];
+    double acc = 0.0;
+    if (nnz >= 0) {
+      const int* idx = &ciIdx_[j * stride];
+      const double* val = &ciVal_[j * stride];
+      for (int t = 0; t < nnz; ++t) acc += val[t] * x[idx[t]];
+    } else {
+      const double* c = CiT.data() + j * ld;
+      int i = 0;
+#if defined(__SSE2__)
+      __m128d a0 = _mm_setzero_pd(), a1 = a0;
+      for (; i + 4 <= n; i += 4) {
+        a0 = _mm_add_pd(a0, _mm_mul_pd(_mm_loadu_pd(c + i), _mm_loadu_pd(x + i)));
+        a1 = _mm_add_pd(a1, _mm_mul_pd(_mm_loadu_pd(c + i + 2), _mm_loadu_pd(x + i + 2)));
+      }
+      double lanes[2];
+      _mm_storeu_pd(lanes, _mm_add_pd(a0, a1));
+      acc = lanes[0] + lanes[1];
+#endif
+      for (; i < n; ++i) acc += c[i] * x[i];
+    }
+    out[j] = acc;
+  }
+}
+
 void Cascade::resetWarm() { std::fill(warmValid_.begin(), warmValid_.end(), 0); }
 
 void Cascade::prepareResult(HqpResult& result) const {
@@ -436,7 +468,7 @@ void Cascade::run(HqpResult& result) {
   // Report at the returned x.
   result.x.head(n_) = x_;
   if (mE > 0) e_.head(mE).noalias() = AeT.leftCols(mE).transpose() * x_;
-  if (mI > 0) sAll_.head(mI).noalias() = CiT.leftCols(mI).transpose() * x_;
+  ineqValues(0, mI, x_.data(), sAll_.data());
   for (int k = 0; k < L; ++k) {
     LevelReport& rep = result.levels[k];
     double r2 = 0.0;
@@ -484,7 +516,8 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
     for (int j = iMid; j < iEnd; ++j) state_[j] = 0;
     // Relax the current rows by their (constant) violation.
     for (int j = iMid; j < iEnd; ++j) {
-      const double c = CiT.col(j).dot(x_);
+      ineqValues(j, j + 1, x_.data(), sAll_.data());
+      const double c = sAll_[j];
       const double w = c - std::clamp(c, li[j], ui[j]);
       lo_[j] = li[j] + w;
       hi_[j] = ui[j] + w;
@@ -556,7 +589,7 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
     return czNorm_[j] > 0.0;
   };
   if (iEnd > 0) {
-    cv_.head(iEnd).noalias() = CiT.leftCols(iEnd).transpose() * x_;
+    ineqValues(0, iEnd, x_.data(), cv_.data());
     vz_.head(iEnd).setZero();
     lambda_.head(iEnd).setZero();
   }
@@ -865,7 +898,7 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
       else
         px_.noalias() = Zr * p_.head(r);
       const double pxNorm = px_.norm();
-      sAll_.head(iEnd).noalias() = CiT.leftCols(iEnd).transpose() * px_;
+      ineqValues(0, iEnd, px_.data(), sAll_.data());
       for (int j = 0; j < iEnd; ++j) {
         if (state_[j] != 0 || fixed_[j] != 0 || (czStamp_[j] == stamp_ && czNorm_[j] == 0.0))
           continue;
@@ -1122,7 +1155,7 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
     x_.noalias() += Zr * z_.head(r);
   // This level's rows become hard for the levels below, relaxed by their optimal violation.
   if (iEnd > iMid)
-    sAll_.segment(iMid, iEnd - iMid).noalias() = CiT.middleCols(iMid, iEnd - iMid).transpose() * x_;
+    ineqValues(iMid, iEnd, x_.data(), sAll_.data());
   for (int j = iMid; j < iEnd; ++j) {
     const double c = sAll_[j];
     const double w = c - std::clamp(c, li[j], ui[j]);

@@ -123,6 +123,8 @@ class Cascade {
   /// Stages the m × n matrix `rows` from column `at` of AeT (eq) or CiT, with what
   /// analyseRows() records, in one pass over the source. Returns false if an entry is not finite.
   bool stageRows(const Eigen::MatrixXd& rows, int at, bool eq);
+  /// out[j] ← C_j x for the inequality rows j in [begin, end) (sparse rows from their non-zeros).
+  void ineqValues(int begin, int end, const double* x, double* out) const;
   /// out ← (row Z)ᵀ for a sparse row (nnz entries idx/val), Z = the r columns from zOff_.
   void projectSparse(const int* idx, const double* val, int nnz, double* out, int stride) const;
 };
