@@ -420,7 +420,7 @@ void Cascade::run(HqpResult& result) {
     }
   }
 
-  Z_.setIdentity();
+  // Z = I is implicit until a level eliminates something (zIdentity_: Z_ is not read).
   zIdentity_ = true;
   zOff_ = 0;
   r_ = n_;
@@ -533,7 +533,10 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
   auto Zr = Z_.middleCols(zOff_, r);
   // Projected least-squares rows of this stage.
   if (minNorm) {
-    B_.topLeftCorner(n_, r) = Zr;
+    if (zIdentity_)
+      B_.topLeftCorner(n_, r).setIdentity();
+    else
+      B_.topLeftCorner(n_, r) = Zr;
     d_.head(n_) = -x_;
   } else if (mEq > 0) {
     bool anySparse = false;
@@ -1245,7 +1248,10 @@ void Cascade::eliminate(int k, LevelReport& rep) {
     if (k == linearLevel) {
       const double cn = linear.norm();
       if (cn > 0.0) {
-        Nt_.col(cols).head(r).noalias() = Zr.transpose() * linear;
+        if (zIdentity_)
+          Nt_.col(cols).head(r) = linear;
+        else
+          Nt_.col(cols).head(r).noalias() = Zr.transpose() * linear;
         Nt_.col(cols).head(r) /= cn;
         ++cols;
       }
