@@ -68,6 +68,14 @@ void compactRow(const double* x, int n, int count, int* idx, double* val) {
     }
 }
 
+/// √(a² + b²) for a Givens rotation. The entries rotated here are of unit-scaled rows (|a|, |b| ≤
+/// about 1), so the square cannot overflow; std::hypot, which guards against that at every call,
+/// took 5 % of a cold solve. Where the squares underflow, hypot decides.
+inline double givensNorm(double a, double b) {
+  const double h = std::sqrt(a * a + b * b);
+  return h > 1e-150 ? h : std::hypot(a, b);
+}
+
 double microsSince(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
 }
@@ -126,6 +134,7 @@ Cascade::Cascade(int n, int maxLevels, int maxEqRows, int maxIneqRows, const Hqp
   B_.setZero(maxB_, nn);
   K_.setZero(maxB_, nn);
   Ksort_.setZero(maxB_, nn);
+  Kq_.setZero(maxB_, nn);
   Vw_.setZero(nn, nn);
   Tw_.setZero(nn, nn);
   Yw_.setZero(nn, nn);
@@ -153,6 +162,7 @@ Cascade::Cascade(int n, int maxLevels, int maxEqRows, int maxIneqRows, const Hqp
   permK_.assign(nn, 0);
   S_.assign(mi, 0);
   V_.assign(mi, 0);
+  kqV_.assign(mi, 0);
   Seff_.assign(mi, 0);
   pending_.assign(nn, 0);
   depEpoch_.assign(mi, -1);
@@ -675,6 +685,23 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
   bool fact = false, explicitQ = false;
   const int ldQ = static_cast<int>(Qd_.rows());
   const bool updates = options.factorizationUpdates;
+  // K = B Q₂ of the last least-squares step, kept across iterations (kq*): when a row enters or
+  // leaves, the rotations that update Q₂ update K's columns too (O(mB r) instead of the O(mB r²)
+  // product); valid while the factorisation is only updated and the least-squares rows are the
+  // same (equality rows, and the same soft rows in the objective).
+  bool kqValid = false;
+  int kqMB = 0, kqNV = 0, kqUpdates = 0;
+  constexpr int kKqUpdates = 32;  // updates before K is formed afresh (rounding)
+  const int ldKq = static_cast<int>(Kq_.rows());
+  auto rotateKq = [&](int a, int b, double c, double sn) {
+    double* ka = Kq_.data() + static_cast<long>(a) * ldKq;
+    double* kb = Kq_.data() + static_cast<long>(b) * ldKq;
+    for (int e = 0; e < kqMB; ++e) {
+      const double x = ka[e], y = kb[e];
+      ka[e] = c * x + sn * y;
+      kb[e] = -sn * x + c * y;
+    }
+  };
   auto Q1 = [&]() { return Qd_.topLeftCorner(r, rho); };
   auto Q2 = [&]() { return Qd_.block(0, rho, r, r - rho); };
   auto makeExplicit = [&]() {
@@ -691,7 +718,7 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
     for (int i = r - rho - 1; i >= 1; --i) {
       const double a = tmp_[i - 1], b = tmp_[i];
       if (b == 0.0) continue;
-      const double h = std::hypot(a, b), c = a / h, sn = b / h;
+      const double h = givensNorm(a, b), c = a / h, sn = b / h;
       tmp_[i - 1] = h;
       tmp_[i] = 0.0;
       auto qa = Qd_.col(rho + i - 1).head(r);
@@ -701,8 +728,13 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
         qa[e] = c * x + sn * y;
         qb[e] = -sn * x + c * y;
       }
+      if (kqValid) rotateKq(i - 1, i, c, sn);
     }
     if (rho >= r || !(std::abs(tmp_[0]) > options.rankTol)) return false;
+    if (kqValid) {  // Q₂'s first column joins Q₁: K loses its first column
+      for (int c = 0; c + 1 < r - rho; ++c) Kq_.col(c).head(kqMB) = Kq_.col(c + 1).head(kqMB);
+      kqValid = ++kqUpdates < kKqUpdates;
+    }
     Rd_.col(rho).head(rho).noalias() = Q1().transpose() * CZt_.col(j).head(r);
     Rd_.col(rho).head(rho) /= czNorm_[j];
     Rd_(rho, rho) = tmp_[0];
@@ -720,7 +752,7 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
     for (int c = pos; c + 1 < rho; ++c) {
       const double a = Rd_(c, c), b = Rd_(c + 1, c);
       if (b == 0.0) continue;
-      const double h = std::hypot(a, b), cs = a / h, sn = b / h;
+      const double h = givensNorm(a, b), cs = a / h, sn = b / h;
       Rd_(c, c) = h;
       Rd_(c + 1, c) = 0.0;
       for (int e = c + 1; e + 1 < rho; ++e) {
@@ -737,6 +769,11 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
       }
     }
     --rho;
+    if (kqValid) {  // Q₁'s last column joins Q₂ in front: K gains B q as its first column
+      for (int c = r - rho - 1; c >= 1; --c) Kq_.col(c).head(kqMB) = Kq_.col(c - 1).head(kqMB);
+      Kq_.col(0).head(kqMB).noalias() = B_.topLeftCorner(kqMB, r) * Qd_.col(rho).head(r);
+      kqValid = ++kqUpdates < kKqUpdates;
+    }
   };
   for (; presetRank_ < 0 && it < options.maxIterations; ++it) {
     t = 0;
@@ -762,6 +799,7 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
       for (int i = 0; i < rho; ++i) Seff_[i] = S_[permN_[i]];
       fact = updates;
       explicitQ = false;
+      kqValid = false;
     }
 
     // Rows of the working set that the current point does not meet yet (warm guesses).
@@ -805,13 +843,17 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
     // than applying the ρ reflectors to the mB rows of B (4 mB r ρ): little freedom left.
     const bool q2Formed =
         !explicitQ && rho > 0 && kdim > 0 && kdim * (4.0 * rho + 2.0 * mB) < 4.0 * mB * rho;
+    const bool reuseK = kqValid && fact && mB == kqMB && nV == kqNV &&
+                        std::equal(V_.begin(), V_.begin() + nV, kqV_.begin());
     if (q2Formed) {
       auto W = Q2();
       W.setZero();
       W.bottomRows(kdim).setIdentity();
       accumulateQ2(r, rho, W);
     }
-    if (explicitQ || q2Formed) {
+    if (reuseK) {
+      K_.topLeftCorner(mB, kdim) = Kq_.topLeftCorner(mB, kdim);
+    } else if (explicitQ || q2Formed) {
       K_.topLeftCorner(mB, kdim).noalias() = B * Q2();
     } else if (rho == 0) {
       K_.topLeftCorner(mB, r) = B;
@@ -822,6 +864,14 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
       applyQtToRows(Nt_.data(), ldN, r, rho, tauN_.data(), K_.data(), static_cast<int>(K_.rows()),
                     mB);
       for (int c = 0; c < kdim; ++c) K_.col(c).head(mB) = K_.col(rho + c).head(mB);
+    }
+    if (!reuseK && fact) {
+      Kq_.topLeftCorner(mB, kdim) = K_.topLeftCorner(mB, kdim);
+      kqValid = true;
+      kqMB = mB;
+      kqNV = nV;
+      kqUpdates = 0;
+      std::copy(V_.begin(), V_.begin() + nV, kqV_.begin());
     }
     if (hasLinear && (explicitQ || q2Formed)) {
       h_.head(kdim).noalias() = Q2().transpose() * cLin_.head(r);

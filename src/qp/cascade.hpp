@@ -93,6 +93,8 @@ class Cascade {
   int sigLevels_ = -1, sigLinear_ = -2;
   // Active-set iteration workspace.
   Eigen::MatrixXd Nt_, B_, K_, Ksort_;
+  Eigen::MatrixXd Kq_;     // B Q₂ kept across the iterations of a level (see solveStage())
+  std::vector<int> kqV_;   // the soft rows whose B rows Kq_ was formed with
   // Compact-WY form of the reflectors in Nt_ (formQ2Compact()): V, T and Y = V T.
   Eigen::MatrixXd Vw_, Tw_, Yw_;
   Eigen::VectorXd gw_;
