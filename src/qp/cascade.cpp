@@ -1325,9 +1325,8 @@ void Cascade::eliminate(int k, LevelReport& rep) {
     // Z = I: Z Q₂ = Q₂, formed in place from the compact-WY form (one rank-ρ product).
     formQ2Compact(r, rho, Z_.middleCols(rho, keep));
   } else if (rho > 0 && keep > 0 && reflect) {
-    const long ldZ = Z_.rows();
-    for (int j = 0; j < rho; ++j)
-      applyReflectorToRows(&Nt_(j, j), tauN_[j], Zr.data() + j * ldZ, ldZ, n_, r - j);
+    applyQtToRows(Nt_.data(), ldN, r, rho, tauN_.data(), Zr.data(), static_cast<int>(Z_.rows()),
+                  n_);
   } else if (rho > 0 && keep > 0) {
     auto W = Qd_.topLeftCorner(r, keep);
     W.setZero();

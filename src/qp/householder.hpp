@@ -154,6 +154,69 @@ inline void applyReflectorToRows(const double* v, double tau, double* X, long ld
   }
 }
 
+/// X ← X H₁ H₂ for two consecutive reflectors of a factorisation: H₁ = I − τ₁ u₁u₁ᵀ on the len
+/// columns of X (u₁ = [1; v1[1..len)]) and H₂ = I − τ₂ u₂u₂ᵀ on its columns 1.. (u₂ = [0; 1;
+/// v2[1..len−1)]), as two applyReflectorToRows() calls give but in one pass over X for both
+/// products and one for both updates: with s₁ = X u₁, s₂ = X u₂, a₁ = τ₁ s₁ and
+/// a₂ = τ₂ (s₂ − (u₁ᵀu₂) a₁), X ← X − a₁ u₁ᵀ − a₂ u₂ᵀ. len ≥ 2.
+inline void applyTwoReflectorsToRows(const double* v1, double tau1, const double* v2, double tau2,
+                                     double* X, long ldx, int rows, int len) {
+  if (rows <= 0) return;
+  double g = v1[1];  // u₁ᵀu₂
+  for (int c = 2; c < len; ++c) g += v1[c] * v2[c - 1];
+  int i = 0;
+#if defined(__SSE2__)
+  const __m128d t1 = _mm_set1_pd(tau1), t2 = _mm_set1_pd(tau2), gg = _mm_set1_pd(g);
+  for (; i + 4 <= rows; i += 4) {
+    double* x0 = X + i;
+    __m128d p0 = _mm_loadu_pd(x0), p1 = _mm_loadu_pd(x0 + 2);  // s₁ (u₁[0] = 1)
+    const __m128d y0 = _mm_loadu_pd(x0 + ldx), y1 = _mm_loadu_pd(x0 + ldx + 2);
+    const __m128d w1 = _mm_set1_pd(v1[1]);
+    p0 = _mm_add_pd(p0, _mm_mul_pd(y0, w1));
+    p1 = _mm_add_pd(p1, _mm_mul_pd(y1, w1));
+    __m128d q0 = y0, q1 = y1;  // s₂ (u₂[1] = 1)
+    for (int c = 2; c < len; ++c) {
+      const double* xc = x0 + c * ldx;
+      const __m128d a = _mm_loadu_pd(xc), b = _mm_loadu_pd(xc + 2);
+      const __m128d e1 = _mm_set1_pd(v1[c]), e2 = _mm_set1_pd(v2[c - 1]);
+      p0 = _mm_add_pd(p0, _mm_mul_pd(a, e1));
+      p1 = _mm_add_pd(p1, _mm_mul_pd(b, e1));
+      q0 = _mm_add_pd(q0, _mm_mul_pd(a, e2));
+      q1 = _mm_add_pd(q1, _mm_mul_pd(b, e2));
+    }
+    p0 = _mm_mul_pd(p0, t1);  // a₁
+    p1 = _mm_mul_pd(p1, t1);
+    q0 = _mm_mul_pd(_mm_sub_pd(q0, _mm_mul_pd(gg, p0)), t2);  // a₂
+    q1 = _mm_mul_pd(_mm_sub_pd(q1, _mm_mul_pd(gg, p1)), t2);
+    _mm_storeu_pd(x0, _mm_sub_pd(_mm_loadu_pd(x0), p0));
+    _mm_storeu_pd(x0 + 2, _mm_sub_pd(_mm_loadu_pd(x0 + 2), p1));
+    double* x1 = x0 + ldx;
+    _mm_storeu_pd(x1, _mm_sub_pd(y0, _mm_add_pd(_mm_mul_pd(p0, w1), q0)));
+    _mm_storeu_pd(x1 + 2, _mm_sub_pd(y1, _mm_add_pd(_mm_mul_pd(p1, w1), q1)));
+    for (int c = 2; c < len; ++c) {
+      double* xc = x0 + c * ldx;
+      const __m128d e1 = _mm_set1_pd(v1[c]), e2 = _mm_set1_pd(v2[c - 1]);
+      _mm_storeu_pd(xc, _mm_sub_pd(_mm_loadu_pd(xc),
+                                   _mm_add_pd(_mm_mul_pd(p0, e1), _mm_mul_pd(q0, e2))));
+      _mm_storeu_pd(xc + 2, _mm_sub_pd(_mm_loadu_pd(xc + 2),
+                                       _mm_add_pd(_mm_mul_pd(p1, e1), _mm_mul_pd(q1, e2))));
+    }
+  }
+#endif
+  for (; i < rows; ++i) {
+    double* x0 = X + i;
+    double s1 = x0[0] + x0[ldx] * v1[1], s2 = x0[ldx];
+    for (int c = 2; c < len; ++c) {
+      s1 += x0[c * ldx] * v1[c];
+      s2 += x0[c * ldx] * v2[c - 1];
+    }
+    const double a1 = tau1 * s1, a2 = tau2 * (s2 - g * a1);
+    x0[0] -= a1;
+    x0[ldx] -= a1 * v1[1] + a2;
+    for (int c = 2; c < len; ++c) x0[c * ldx] -= a1 * v1[c] + a2 * v2[c - 1];
+  }
+}
+
 /// Householder QR with column pivoting of the m×n block W (leading dimension ld): W Π = Q R.
 /// Stops when the largest remaining column norm is ≤ max(absTol, relTol·(largest initial norm)),
 /// and returns that numerical rank ρ. perm[i] is the original column now at position i; tau[i]
@@ -235,7 +298,12 @@ inline void applyQ(const double* W, int ld, int m, int k, const double* tau, dou
 /// vector, but for all rows at once (applyReflectorToRows()).
 inline void applyQtToRows(const double* W, int ld, int m, int k, const double* tau, double* X,
                           int ldx, int rows) {
-  for (int j = 0; j < k; ++j)
+  int j = 0;
+  for (; j + 1 < k && m - j >= 2; j += 2)
+    applyTwoReflectorsToRows(W + static_cast<long>(j) * ld + j, tau[j],
+                             W + static_cast<long>(j + 1) * ld + j + 1, tau[j + 1],
+                             X + static_cast<long>(j) * ldx, ldx, rows, m - j);
+  for (; j < k; ++j)
     applyReflectorToRows(W + static_cast<long>(j) * ld + j, tau[j], X + static_cast<long>(j) * ldx,
                          ldx, rows, m - j);
 }

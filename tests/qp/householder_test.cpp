@@ -14,6 +14,7 @@ namespace {
 using mocca::qp::detail::applyQtToRows;
 using mocca::qp::detail::applyReflectorToColumns;
 using mocca::qp::detail::applyReflectorToRows;
+using mocca::qp::detail::applyTwoReflectorsToRows;
 using mocca::qp::detail::makeReflector;
 using mocca::qp::detail::pivotedQr;
 
@@ -83,6 +84,26 @@ TEST(Householder, RowKernelMatchesDenseProductAndTouchesNothingElse) {
       Eigen::MatrixXd expected = before;
       expected.block(2, 1, rows, len) = before.block(2, 1, rows, len) * H;
       EXPECT_LT((store - expected).cwiseAbs().maxCoeff(), 1e-14) << rows << " × " << len;
+    }
+  }
+}
+
+TEST(Householder, TwoReflectorKernelMatchesTwoSingleOnes) {
+  // H₁ on columns 0.., H₂ on columns 1.. (as consecutive reflectors of a factorisation), in one
+  // pass, against the two products one after the other, for every row class of the kernel.
+  std::mt19937 rng(6);
+  for (int len = 2; len <= 11; ++len) {
+    for (int rows : {0, 1, 2, 3, 4, 5, 7, 8, 9, 13}) {
+      std::vector<double> v1, v2;
+      double tau1, tau2;
+      reflector(rng, len, v1, tau1);
+      reflector(rng, len - 1, v2, tau2);
+      const int ld = rows + 3;
+      Eigen::MatrixXd X = Eigen::MatrixXd::Random(ld, len + 1), Y = X;
+      applyTwoReflectorsToRows(v1.data(), tau1, v2.data(), tau2, X.data() + 1, ld, rows, len);
+      applyReflectorToRows(v1.data(), tau1, Y.data() + 1, ld, rows, len);
+      applyReflectorToRows(v2.data(), tau2, Y.data() + 1 + ld, ld, rows, len - 1);
+      EXPECT_LT((X - Y).cwiseAbs().maxCoeff(), 1e-14) << rows << " × " << len;
     }
   }
 }
