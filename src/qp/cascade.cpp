@@ -163,6 +163,7 @@ Cascade::Cascade(int n, int maxLevels, int maxEqRows, int maxIneqRows, const Hqp
   S_.assign(mi, 0);
   V_.assign(mi, 0);
   kqV_.assign(mi, 0);
+  eqRow_.assign(std::max(maxEq_, 1), 0);
   Seff_.assign(mi, 0);
   pending_.assign(nn, 0);
   depEpoch_.assign(mi, -1);
@@ -503,8 +504,19 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
   const int r = r_;
   const int iMid = minNorm ? ineqBegin[numLevels] : ineqBegin[k];
   const int iEnd = minNorm ? iMid : ineqBegin[k + 1];
-  const int e0 = minNorm ? 0 : eqBegin[k];
-  const int mEq = minNorm ? n_ : eqBegin[k + 1] - eqBegin[k];
+  // The stage's equality rows: all n identity rows of the least-norm stage, else the level's rows
+  // that are not identically zero (eqRow_: a zero row, e.g. a task axis of weight 0 or an
+  // inactive contact's, adds nothing to the least squares nor to the elimination).
+  int mEq = 0;
+  if (minNorm) {
+    mEq = n_;
+  } else {
+    for (int e = eqBegin[k]; e < eqBegin[k + 1]; ++e)
+      if (aeNorm_[e] > 0.0) eqRow_[mEq++] = e;
+  }
+  const bool eqContiguous = !minNorm && mEq == eqBegin[k + 1] - eqBegin[k];
+  mEqRows_ = minNorm ? 0 : mEq;
+  presetRank_ = -1;
   const bool hasLinear = !minNorm && (k == linearLevel);
   const double tolP = options.primalTol;
   // Feasibility tolerance of row j: relative to its bound and to the size of its terms.
@@ -550,16 +562,18 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
     d_.head(n_) = -x_;
   } else if (mEq > 0) {
     bool anySparse = false;
-    for (int i = 0; i < mEq && !anySparse; ++i) anySparse = aeNnz_[e0 + i] >= 0;
-    if (zIdentity_) {
-      B_.topLeftCorner(mEq, r) = AeT.middleCols(e0, mEq).transpose();
-    } else if (!anySparse) {
-      B_.topLeftCorner(mEq, r).noalias() = AeT.middleCols(e0, mEq).transpose() * Zr;
+    for (int i = 0; i < mEq && !anySparse; ++i) anySparse = aeNnz_[eqRow_[i]] >= 0;
+    if (zIdentity_ && eqContiguous) {
+      B_.topLeftCorner(mEq, r) = AeT.middleCols(eqRow_[0], mEq).transpose();
+    } else if (zIdentity_) {
+      for (int i = 0; i < mEq; ++i) B_.row(i).head(r) = AeT.col(eqRow_[i]).transpose();
+    } else if (!anySparse && eqContiguous) {
+      B_.topLeftCorner(mEq, r).noalias() = AeT.middleCols(eqRow_[0], mEq).transpose() * Zr;
     } else {
       const size_t stride = sparseCap_ + 1;
       const int ldB = static_cast<int>(B_.rows());
       for (int i = 0; i < mEq; ++i) {
-        const int e = e0 + i;
+        const int e = eqRow_[i];
         if (aeNnz_[e] >= 0)
           projectSparse(&aeIdx_[e * stride], &aeVal_[e * stride], aeNnz_[e], B_.data() + i, ldB);
         else
@@ -570,14 +584,15 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
     rowNorm_.head(mEq).setZero();
     for (int c = 0; c < r; ++c) rowNorm_.head(mEq) += B_.col(c).head(mEq).cwiseAbs2();
     for (int i = 0; i < mEq; ++i) {
-      const double s = sqrtWe[e0 + i];
+      const int e = eqRow_[i];
+      const double s = sqrtWe[e];
       const double rowNorm = std::sqrt(rowNorm_[i]);
-      if (rowNorm <= options.rankTol * aeNorm_[e0 + i]) {
+      if (rowNorm <= options.rankTol * aeNorm_[e]) {
         B_.row(i).head(r).setZero();
         d_[i] = 0.0;
       } else {
         B_.row(i).head(r) *= s;
-        d_[i] = s * (be[e0 + i] - AeT.col(e0 + i).dot(x_));
+        d_[i] = s * (be[e] - AeT.col(e).dot(x_));
       }
     }
   }
@@ -648,11 +663,10 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
   // first): if its rows are independent, the level is consistent and its least-norm step is
   // z = Q [R⁻ᵀ Πᵀ d̂; 0] from the QR of its unit-scaled rows, (B̂)ᵀ Π = Q R, which the elimination
   // needs anyway; no least-squares factorisation and no iteration.
-  presetRank_ = -1;
   if (!minNorm && iEnd == 0 && !hasLinear && mEq > 0) {
     int cols = 0;
     for (int i = 0; i < mEq; ++i) {
-      const int e = e0 + i;
+      const int e = eqRow_[i];
       if (aeNorm_[e] == 0.0) continue;
       const double scale = 1.0 / (sqrtWe[e] * aeNorm_[e]);
       Nt_.col(cols).head(r) = B_.row(i).head(r).transpose() * scale;
@@ -1264,8 +1278,7 @@ void Cascade::accumulateQ2(int r, int rho, Eigen::Ref<Eigen::MatrixXd, 0, Eigen:
 // Shrinks the nullspace basis by this level's equality rows and the inequality rows it fixes:
 // Z ← Z Q₂ with (rows · Z)ᵀ Π = Q R.
 void Cascade::eliminate(int k, LevelReport& rep) {
-  const int e0 = eqBegin[k];
-  const int m = eqBegin[k + 1] - e0;
+  const int m = mEqRows_;  // the stage's non-zero equality rows, eqRow_[0..m)
   const int r = r_;
   if ((m == 0 && nFix_ == 0 && k != linearLevel) || r == 0) return;
   // The inequality rows this level fixes are held at their side by the levels below.
@@ -1290,8 +1303,8 @@ void Cascade::eliminate(int k, LevelReport& rep) {
     // The projected rows A_i Z are still in B_ (rows 0..m of this stage, weighted by √w; zero
     // where the projection was negligible, which the rank decision below would not pick either).
     for (int i = 0; i < m; ++i) {
-      if (aeNorm_[e0 + i] == 0.0) continue;
-      Nt_.col(cols).head(r) = B_.row(i).head(r).transpose() / (sqrtWe[e0 + i] * aeNorm_[e0 + i]);
+      const int e = eqRow_[i];
+      Nt_.col(cols).head(r) = B_.row(i).head(r).transpose() / (sqrtWe[e] * aeNorm_[e]);
       ++cols;
     }
     // A linear term is part of the level's value too: the optimal set keeps cᵀx (c ⟂ the rows).

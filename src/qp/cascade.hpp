@@ -82,6 +82,8 @@ class Cascade {
   std::vector<int> fixList_;
   int nFix_ = 0;
   bool fixesAll_ = false;  // the stage's fixed rows and equality rows leave no freedom
+  std::vector<int> eqRow_;  // the stage's non-zero equality rows (solveStage())
+  int mEqRows_ = 0;
   int lsqRank_ = 0;        // rank of the last least-squares matrix B Q₂
   /// ≥ 0: the stage left the QR of its (equality-only, independent) rows in Nt_, of this rank,
   /// for eliminate(); −1: eliminate() factorises.

@@ -708,6 +708,60 @@ TEST(HqpSolver, BadlyScaledRowsGiveTheSameSolution) {
   }
 }
 
+TEST(HqpSolver, ZeroEqualityRowsChangeNothing) {
+  // Rows of zeros in A (a task axis weighted 0, an inactive contact's rows) are constant
+  // residuals: inserted anywhere in random hierarchies, with any target, and as a level of their
+  // own, they leave x and every other level's objective as they were, warm and cold; the level
+  // of zero rows alone is skipped, and their residual |b| is reported.
+  std::mt19937_64 rng(11);
+  for (int trial = 0; trial < 60; ++trial) {
+    const int n = 7;
+    const HqpProblem p = randomHierarchy(rng, n, 3, trial % 4 == 0, trial % 3 == 0);
+    HqpProblem q = p;
+    for (HqpLevel& L : q.levels) {
+      const int m = static_cast<int>(L.A.rows()), add = 1 + trial % 3;
+      Eigen::MatrixXd A = Eigen::MatrixXd::Zero(m + add, n);
+      Eigen::VectorXd b(m + add), w(m + add);
+      // Zero rows first, between and after the original ones.
+      int row = 0, src = 0;
+      for (int i = 0; i < m + add; ++i) {
+        const bool zero = (i % 2 == 0 && row < add) || src >= m;
+        if (zero) {
+          b[i] = uniform(rng, -2.0, 2.0);
+          w[i] = 1.0;
+          ++row;
+        } else {
+          A.row(i) = L.A.row(src);
+          b[i] = L.b[src];
+          w[i] = L.wA.size() ? L.wA[src] : 1.0;
+          ++src;
+        }
+      }
+      L.A = A;
+      L.b = b;
+      if (L.wA.size()) L.wA = w;
+    }
+    HqpLevel zeros;
+    zeros.A = Eigen::MatrixXd::Zero(3, n);
+    zeros.b = vec({1.0, -2.0, 0.5});
+    zeros.C = none(n);
+    q.levels.insert(q.levels.begin() + 1, zeros);
+    HqpSolver sp = makeSolver(p), sq = makeSolver(q);
+    for (int pass = 0; pass < 2; ++pass) {  // cold, then warm
+      const HqpResult rp = sp.solve(p);
+      const HqpResult& rq = sq.solve(q);
+      ASSERT_EQ(rq.status, rp.status) << trial;
+      EXPECT_LE((rq.x - rp.x).norm(), 1e-9 * std::max(1.0, rp.x.norm())) << "trial " << trial;
+      EXPECT_TRUE(rq.levels[1].skipped) << trial;
+      EXPECT_NEAR(rq.levels[1].residualNorm, std::sqrt(1.0 + 4.0 + 0.25), 1e-12);
+      for (int k = 0; k < 3; ++k)
+        EXPECT_NEAR(rq.levels[k == 0 ? 0 : k + 1].slackNorm, rp.levels[k].slackNorm,
+                    1e-9 * std::max(1.0, rp.levels[k].slackNorm))
+            << trial;
+    }
+  }
+}
+
 TEST(HqpSolver, BadInputGivesStatusNotNan) {
   auto good = [] {
     HqpProblem p;
