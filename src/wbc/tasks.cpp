@@ -53,7 +53,14 @@ int ContactTask::equalityRows(const Context& ctx) const { return 6 * numContacts
 void ContactTask::equalities(const Context& ctx, RowBlock A, VecBlock b) const {
   for (int c = 0; c < numContacts(ctx); ++c) {
     const auto& ref = ctx.refs->contacts[c];
-    if (!ref.active) continue;
+    if (!ref.active) {
+      // An inactive contact's wrench is zero: λ_c = 0 in the same six rows (the problem's shape
+      // does not change). Its wrench cone (f_z ≤ 0) says so too, through 17 rows active at one
+      // degenerate vertex that every lower level would carry; as equalities of this level they
+      // are eliminated once and the cone rows project to nothing.
+      A.block(6 * c, ctx.nv + 6 * c, 6, 6).setIdentity();
+      continue;
+    }
     const auto& st = (*ctx.contacts)[c];
     const Eigen::Vector3d p_t = ref.X_surface * st.p_land;
     const Eigen::Matrix3d R_t = ref.X_surface.linear() * st.R_land;

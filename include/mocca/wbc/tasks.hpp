@@ -50,7 +50,7 @@ class NewtonEulerTask : public Task {
 };
 
 /// Active contacts: J_c v̇ + J̇_c v = A_S − Kd (V_c − V_S) − Kp e, e the sole's pose error from
-/// its landing pose carried by the surface.
+/// its landing pose carried by the surface. Inactive contacts: λ_c = 0 (same six rows).
 class ContactTask : public Task {
  public:
   const char* type() const override { return "contact"; }
