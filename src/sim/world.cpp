@@ -423,16 +423,15 @@ void World::step(const Eigen::VectorXd& tau) {
   const auto& gears = robot_->actuatorGears();
   for (int i = 0; i < robot_->na(); ++i) d->ctrl[ids[i]] = tau[i] / gears[i];
   for (int k = 0; k < substeps_; ++k) {
-    // The first substep starts from the state of the last mj_forward (in reset() or the end of
-    // the previous step()); later ones from an mj_step, which leaves the kinematics before its
-    // integration.
+    // The first substep starts from a state whose position and velocity stages have run
+    // (reset()'s mj_forward, or the end of the previous step()); later ones from an mj_step,
+    // which leaves the kinematics before its integration.
     applyPushes(d->time, k == 0);
     drivePlatform(d->time + m->opt.timestep);
     applied_impulse_ += push_force_.norm() * m->opt.timestep;
-    // The sensing mj_forward of the previous period already ran the position and velocity
-    // stages (collision detection included) at this very state: the first substep only needs
-    // the acceleration stage with the new controls and the integration (mj_step2; it has no
-    // RK4, so that integrator takes the full step).
+    // Those stages (collision detection included) are of this very state: the first substep
+    // only needs the acceleration stage with the new controls and the integration (mj_step2;
+    // it has no RK4, so that integrator takes the full step).
     if (k == 0 && m->opt.integrator != mjINT_RK4) {
       mj_step2(m, d);
     } else {
