@@ -106,11 +106,22 @@ TEST(Wbc, InactiveContactCarriesNoWrench) {
   const Eigen::VectorXd lambda = ctrl.solution().tail(12);
   EXPECT_LT(lambda.segment<6>(6).cwiseAbs().maxCoeff(), 1e-9);
   EXPECT_GT(lambda[2], 0.5 * model.totalMass() * 9.81);
+  // Its six contact rows say λ_c = 0 (the default description's contact task comes first in
+  // the contacts level): identity on its wrench, zero elsewhere, target 0.
+  const auto& L = ctrl.problem().levels[1];
+  ASSERT_EQ(L.name, "contacts_and_limits");
+  const int col = model.nv() + 6;
+  EXPECT_EQ(L.A.block(6, col, 6, 6), (Eigen::Matrix<double, 6, 6>::Identity()));
+  EXPECT_EQ(L.A.block(6, 0, 6, col).cwiseAbs().maxCoeff(), 0.0);
+  EXPECT_EQ(L.b.segment<6>(6).cwiseAbs().maxCoeff(), 0.0);
   // A normal-force bound between 0 and the weight caps f_z (ramping before lift-off).
   refs.contacts[1].active = true;
   refs.contacts[1].max_normal_force = 100.0;
   ctrl.update(model.nominalConfiguration(), Eigen::VectorXd::Zero(model.nv()), refs);
   EXPECT_LE(ctrl.solution()[model.nv() + 6 + 2], 100.0 + 1e-6);
+  // Active again: its rows are the sole's acceleration, nothing on the wrench.
+  EXPECT_EQ(ctrl.problem().levels[1].A.block(6, col, 6, 6).cwiseAbs().maxCoeff(), 0.0);
+  EXPECT_GT(ctrl.problem().levels[1].A.block(6, 0, 6, model.nv()).cwiseAbs().maxCoeff(), 0.1);
 }
 
 TEST(Wbc, JointLimitBoundsAreViable) {
