@@ -76,6 +76,16 @@ inline double givensNorm(double a, double b) {
   return h > 1e-150 ? h : std::hypot(a, b);
 }
 
+/// (a, b) ← (c a + s b, −s a + c b) entry by entry: one Givens rotation of two columns of length
+/// len (of Q, or of K = B Q₂, which follows the same rotations).
+inline void rotateColumns(double* a, double* b, int len, double c, double s) {
+  for (int e = 0; e < len; ++e) {
+    const double x = a[e], y = b[e];
+    a[e] = c * x + s * y;
+    b[e] = -s * x + c * y;
+  }
+}
+
 double microsSince(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
 }
@@ -314,6 +324,16 @@ void Cascade::ineqValues(int begin, int end, const double* x, double* out) const
   }
 }
 
+void Cascade::relaxByViolation(int begin, int end) {
+  ineqValues(begin, end, x_.data(), sAll_.data());
+  for (int j = begin; j < end; ++j) {
+    const double c = sAll_[j];
+    const double w = c - std::clamp(c, li[j], ui[j]);
+    lo_[j] = li[j] + w;
+    hi_[j] = ui[j] + w;
+  }
+}
+
 void Cascade::resetWarm() { std::fill(warmValid_.begin(), warmValid_.end(), 0); }
 
 void Cascade::prepareResult(HqpResult& result) const {
@@ -536,14 +556,7 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
   if (r == 0 || nothing) {
     rep.skipped = true;
     for (int j = iMid; j < iEnd; ++j) state_[j] = 0;
-    // Relax the current rows by their (constant) violation.
-    for (int j = iMid; j < iEnd; ++j) {
-      ineqValues(j, j + 1, x_.data(), sAll_.data());
-      const double c = sAll_[j];
-      const double w = c - std::clamp(c, li[j], ui[j]);
-      lo_[j] = li[j] + w;
-      hi_[j] = ui[j] + w;
-    }
+    relaxByViolation(iMid, iEnd);  // constant here
     if (!minNorm) {
       std::copy(state_.begin(), state_.begin() + iEnd,
                 warm_.begin() + static_cast<long>(k) * std::max(maxIneq_, 1));
@@ -667,7 +680,6 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
     int cols = 0;
     for (int i = 0; i < mEq; ++i) {
       const int e = eqRow_[i];
-      if (aeNorm_[e] == 0.0) continue;
       const double scale = 1.0 / (sqrtWe[e] * aeNorm_[e]);
       Nt_.col(cols).head(r) = B_.row(i).head(r).transpose() * scale;
       tmp2_[cols] = d_[i] * scale;
@@ -706,16 +718,6 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
   bool kqValid = false;
   int kqMB = 0, kqNV = 0, kqUpdates = 0;
   constexpr int kKqUpdates = 32;  // updates before K is formed afresh (rounding)
-  const int ldKq = static_cast<int>(Kq_.rows());
-  auto rotateKq = [&](int a, int b, double c, double sn) {
-    double* ka = Kq_.data() + static_cast<long>(a) * ldKq;
-    double* kb = Kq_.data() + static_cast<long>(b) * ldKq;
-    for (int e = 0; e < kqMB; ++e) {
-      const double x = ka[e], y = kb[e];
-      ka[e] = c * x + sn * y;
-      kb[e] = -sn * x + c * y;
-    }
-  };
   auto Q1 = [&]() { return Qd_.topLeftCorner(r, rho); };
   auto Q2 = [&]() { return Qd_.block(0, rho, r, r - rho); };
   auto makeExplicit = [&]() {
@@ -735,14 +737,8 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
       const double h = givensNorm(a, b), c = a / h, sn = b / h;
       tmp_[i - 1] = h;
       tmp_[i] = 0.0;
-      auto qa = Qd_.col(rho + i - 1).head(r);
-      auto qb = Qd_.col(rho + i).head(r);
-      for (int e = 0; e < r; ++e) {
-        const double x = qa[e], y = qb[e];
-        qa[e] = c * x + sn * y;
-        qb[e] = -sn * x + c * y;
-      }
-      if (kqValid) rotateKq(i - 1, i, c, sn);
+      rotateColumns(&Qd_(0, rho + i - 1), &Qd_(0, rho + i), r, c, sn);
+      if (kqValid) rotateColumns(&Kq_(0, i - 1), &Kq_(0, i), kqMB, c, sn);
     }
     if (rho >= r || !(std::abs(tmp_[0]) > options.rankTol)) return false;
     if (kqValid) {  // Q₂'s first column joins Q₁: K loses its first column
@@ -774,13 +770,7 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
         Rd_(c, e) = cs * x + sn * y;
         Rd_(c + 1, e) = -sn * x + cs * y;
       }
-      auto qa = Qd_.col(c).head(r);
-      auto qb = Qd_.col(c + 1).head(r);
-      for (int e = 0; e < r; ++e) {
-        const double x = qa[e], y = qb[e];
-        qa[e] = cs * x + sn * y;
-        qb[e] = -sn * x + cs * y;
-      }
+      rotateColumns(&Qd_(0, c), &Qd_(0, c + 1), r, cs, sn);
     }
     --rho;
     if (kqValid) {  // Q₁'s last column joins Q₂ in front: K gains B q as its first column
@@ -1221,14 +1211,7 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
   else
     x_.noalias() += Zr * z_.head(r);
   // This level's rows become hard for the levels below, relaxed by their optimal violation.
-  if (iEnd > iMid)
-    ineqValues(iMid, iEnd, x_.data(), sAll_.data());
-  for (int j = iMid; j < iEnd; ++j) {
-    const double c = sAll_[j];
-    const double w = c - std::clamp(c, li[j], ui[j]);
-    lo_[j] = li[j] + w;
-    hi_[j] = ui[j] + w;
-  }
+  relaxByViolation(iMid, iEnd);
   if (!minNorm) {
     std::copy(state_.begin(), state_.begin() + iEnd, warm_.begin() + wOff);
     warmValid_[k] = 1;

@@ -129,6 +129,9 @@ class Cascade {
   bool stageRows(const Eigen::MatrixXd& rows, int at, bool eq);
   /// out[j] ← C_j x for the inequality rows j in [begin, end) (sparse rows from their non-zeros).
   void ineqValues(int begin, int end, const double* x, double* out) const;
+  /// Bounds [lo_, hi_] of rows [begin, end) ← [l, u] shifted by their violation at x_ (sAll_ gets
+  /// their values): the rows hold for the levels below with their optimal slack.
+  void relaxByViolation(int begin, int end);
   /// out ← (row Z)ᵀ for a sparse row (nnz entries idx/val), Z = the r columns from zOff_.
   void projectSparse(const int* idx, const double* val, int nnz, double* out, int stride) const;
 };
