@@ -36,6 +36,7 @@ nlohmann::json timeCase(const robot::RobotModel& model, const wbc::ControllerDes
   std::normal_distribution<double> n(0.0, 1.0);
   std::vector<double> us, solve;
   std::vector<std::vector<double>> levelUs;
+  std::vector<long> levelIterations;
   int failures = 0;
   long iterations = 0;
   int maxIterations = 0;
@@ -52,7 +53,11 @@ nlohmann::json timeCase(const robot::RobotModel& model, const wbc::ControllerDes
       iterations += r->iterations;
       maxIterations = std::max(maxIterations, r->iterations);
       levelUs.resize(r->numLevels);
-      for (int l = 0; l < r->numLevels; ++l) levelUs[l].push_back(r->levels[l].timeUs);
+      levelIterations.resize(r->numLevels, 0);
+      for (int l = 0; l < r->numLevels; ++l) {
+        levelUs[l].push_back(r->levels[l].timeUs);
+        levelIterations[l] += r->levels[l].iterations;
+      }
     }
   }
   // Where the tick goes: the hierarchical solve and, inside it, each level (medians).
@@ -61,7 +66,8 @@ nlohmann::json timeCase(const robot::RobotModel& model, const wbc::ControllerDes
   const qp::HqpResult* last = ctrl.report().result;
   for (size_t l = 0; l < levelUs.size(); ++l) {
     nlohmann::json lv = {{"level", ctrl.problem().levels[l].name},
-                         {"median_us", timingCase(levelUs[l])["median_us"]}};
+                         {"median_us", timingCase(levelUs[l])["median_us"]},
+                         {"mean_iterations", static_cast<double>(levelIterations[l]) / ticks}};
     if (last != nullptr && static_cast<int>(l) < last->numLevels) {
       lv["freedom"] = last->levels[l].freedom;
       lv["rank"] = last->levels[l].rank;
