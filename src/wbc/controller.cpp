@@ -188,6 +188,16 @@ WholeBodyController::WholeBodyController(const robot::RobotModel& model,
     problem_.levels.push_back(std::move(level));
     levels_.push_back(std::move(tasks));
   }
+  // A wrench cone at or below the contact task's level need not say λ_c = 0 for an inactive
+  // contact: the contact task does (WrenchConeTask::inactive_wrench_fixed).
+  int contact_level = -1;
+  for (std::size_t k = 0; k < levels_.size() && contact_level < 0; ++k)
+    for (const auto& t : levels_[k])
+      if (dynamic_cast<const ContactTask*>(t.get()) != nullptr) contact_level = static_cast<int>(k);
+  for (std::size_t k = 0; contact_level >= 0 && k < levels_.size(); ++k)
+    for (auto& t : levels_[k])
+      if (auto* cone = dynamic_cast<WrenchConeTask*>(t.get()))
+        cone->inactive_wrench_fixed = static_cast<int>(k) >= contact_level;
   solver_ = std::make_unique<qp::HqpSolver>(n, static_cast<int>(problem_.levels.size()), eq_total,
                                             ineq_total);
   x_.setZero(n);
@@ -261,6 +271,14 @@ const Eigen::VectorXd& WholeBodyController::update(const robot::RobotData& data,
   return tau_;
 }
 
+double WholeBodyController::inactiveWrench(const References& refs) const {
+  double largest = 0.0;
+  for (std::size_t c = 0; c < contacts_.size(); ++c)
+    if (!refs.contacts[c].active)
+      largest = std::max(largest, x_.segment<6>(ctx_.nv + 6 * c).cwiseAbs().maxCoeff());
+  return largest;
+}
+
 void WholeBodyController::compute(const robot::RobotData& data, const References& refs) {
   ctx_.data = &data;
   ctx_.refs = &refs;
@@ -312,6 +330,8 @@ void WholeBodyController::compute(const robot::RobotData& data, const References
     fallback("solver failed");
   } else if (report_.hard_slack > 1e-6 * model_.totalMass() * 9.81) {
     fallback("hard constraints violated");
+  } else if (inactiveWrench(refs) > 1e-6 * model_.totalMass() * 9.81) {
+    fallback("an inactive contact carries a wrench");
   } else {
     const auto& M = data.massMatrix();
     const auto& h = data.nonlinearEffects();

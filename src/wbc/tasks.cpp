@@ -82,6 +82,9 @@ void WrenchConeTask::inequalities(const Context& ctx, RowBlock C, VecBlock, VecB
     const auto& ref = ctx.refs->contacts[c];
     const int r0 = (rows + 1) * c;
     const int col = ctx.nv + 6 * c;
+    // λ_c = 0 already (the contact task's equalities): the cone would only add its rows, all
+    // active at its vertex, to every working set below. They stay zero (the solver drops them).
+    if (!ref.active && inactive_wrench_fixed) continue;
     C.block(r0, col, rows, 6) = contact::surfaceWrenchCone(st.half_extents, st.friction, facets);
     u.segment(r0, rows).setZero();
     // The normal force bound: 0 for an inactive contact (the cone then forces λ_c = 0).

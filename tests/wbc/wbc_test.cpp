@@ -6,6 +6,7 @@
 
 #include "support/temp.hpp"
 
+#include <algorithm>
 #include <atomic>
 #include <cstdlib>
 #include <fstream>
@@ -122,6 +123,66 @@ TEST(Wbc, InactiveContactCarriesNoWrench) {
   // Active again: its rows are the sole's acceleration, nothing on the wrench.
   EXPECT_EQ(ctrl.problem().levels[1].A.block(6, col, 6, 6).cwiseAbs().maxCoeff(), 0.0);
   EXPECT_GT(ctrl.problem().levels[1].A.block(6, 0, 6, model.nv()).cwiseAbs().maxCoeff(), 0.1);
+}
+
+// The rows of contact 1's cone in the contacts level (the wrench cone is its first inequality
+// task: 17 rows per contact with 4 facets).
+Eigen::MatrixXd secondConeRows(const WholeBodyController& ctrl, int level) {
+  const int rows = mocca::contact::surfaceWrenchConeRows(4) + 1;
+  return ctrl.problem().levels[level].C.middleRows(rows, rows);
+}
+
+TEST(Wbc, InactiveConeIsDroppedOnlyWhereTheContactTaskFixesTheWrench) {
+  const auto& model = humanoid();
+  // Default: the contact task shares the cone's level and says λ_c = 0, so the inactive contact's
+  // cone rows are zero rows (not 17 rows active at the cone's vertex).
+  {
+    WholeBodyController ctrl(model, description("default"));
+    auto refs = ctrl.makeReferences();
+    refs.contacts[1].active = false;
+    ctrl.update(model.nominalConfiguration(), Eigen::VectorXd::Zero(model.nv()), refs);
+    ASSERT_TRUE(ctrl.report().ok) << ctrl.report().reason;
+    EXPECT_EQ(secondConeRows(ctrl, 1).cwiseAbs().maxCoeff(), 0.0);
+    refs.contacts[1].active = true;
+    ctrl.update(model.nominalConfiguration(), Eigen::VectorXd::Zero(model.nv()), refs);
+    EXPECT_GT(secondConeRows(ctrl, 1).cwiseAbs().maxCoeff(), 0.5);  // active: the cone is back
+  }
+  // The contact task one level below the cone: the cone (f_z ≤ 0) is what keeps λ_c = 0 there.
+  {
+    auto desc = description("default");
+    auto& tasks = desc.levels[1].tasks;
+    ASSERT_EQ(tasks.front().type, "contact");
+    desc.levels[2].tasks.push_back(tasks.front());
+    tasks.erase(tasks.begin());
+    WholeBodyController ctrl(model, desc);
+    auto refs = ctrl.makeReferences();
+    refs.contacts[1].active = false;
+    ctrl.update(model.nominalConfiguration(), Eigen::VectorXd::Zero(model.nv()), refs);
+    ASSERT_TRUE(ctrl.report().ok) << ctrl.report().reason;
+    EXPECT_GT(secondConeRows(ctrl, 1).cwiseAbs().maxCoeff(), 0.5);
+    EXPECT_LT(ctrl.solution().segment<6>(model.nv() + 6).cwiseAbs().maxCoeff(), 1e-9);
+  }
+}
+
+TEST(Wbc, AnInactiveContactCarryingAWrenchFallsBack) {
+  // Nothing says λ_c = 0 for an inactive contact (no contact task, no cone): the least-norm
+  // Newton–Euler solution spreads the weight over both feet, which the controller must not send.
+  const auto& model = humanoid();
+  auto desc = description("default");
+  auto& tasks = desc.levels[1].tasks;
+  tasks.erase(std::remove_if(tasks.begin(), tasks.end(),
+                             [](const auto& t) {
+                               return t.type == "contact" || t.type == "wrench_cone";
+                             }),
+              tasks.end());
+  ASSERT_FALSE(tasks.empty());
+  WholeBodyController ctrl(model, desc);
+  auto refs = ctrl.makeReferences();
+  refs.contacts[1].active = false;
+  ctrl.update(model.nominalConfiguration(), Eigen::VectorXd::Zero(model.nv()), refs);
+  EXPECT_FALSE(ctrl.report().ok);
+  EXPECT_NE(ctrl.report().reason.find("inactive contact"), std::string::npos)
+      << ctrl.report().reason;
 }
 
 TEST(Wbc, JointLimitBoundsAreViable) {

@@ -85,6 +85,8 @@ class WholeBodyController {
   void fallback(const char* reason);
   /// Tasks, solve and τ for the state of `data` (already updated).
   void compute(const robot::RobotData& data, const References& refs);
+  /// Largest |λ| entry of the inactive contacts in the solution (0 when all are active).
+  double inactiveWrench(const References& refs) const;
 
   const robot::RobotModel& model_;
   ControllerDescription desc_;

@@ -67,6 +67,10 @@ class WrenchConeTask : public Task {
   int inequalityRows(const Context& ctx) const override;
   void inequalities(const Context& ctx, RowBlock C, VecBlock l, VecBlock u) const override;
   int facets;
+  /// A contact task at this level or above makes an inactive contact's λ_c = 0 an equality
+  /// (the controller sets this): the inactive contact's cone rows are then zero rows. Otherwise
+  /// its cone with f_z ≤ 0 is what keeps λ_c = 0.
+  bool inactive_wrench_fixed = false;
 };
 
 /// |τ| ≤ τ_max with τ = M_a v̇ + h_a − Jλ_a λ.
