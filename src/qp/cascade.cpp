@@ -133,6 +133,8 @@ Cascade::Cascade(int n, int maxLevels, int maxEqRows, int maxIneqRows, const Hqp
   fixLambda_.setZero(mi);
   warm_.assign(static_cast<size_t>(maxLevels_ + 1) * mi, 0);
   warmValid_.assign(maxLevels_ + 1, 0);
+  blockedRecently_.assign(static_cast<size_t>(maxLevels_ + 1) * mi, 0);
+  weakGuess_.assign(mi, 0);
   sigEq_.assign(maxLevels_ + 2, -1);
   sigIneq_.assign(maxLevels_ + 2, -1);
 
@@ -334,7 +336,10 @@ void Cascade::relaxByViolation(int begin, int end) {
   }
 }
 
-void Cascade::resetWarm() { std::fill(warmValid_.begin(), warmValid_.end(), 0); }
+void Cascade::resetWarm() {
+  std::fill(warmValid_.begin(), warmValid_.end(), 0);
+  std::fill(blockedRecently_.begin(), blockedRecently_.end(), 0);
+}
 
 void Cascade::prepareResult(HqpResult& result) const {
   result.x.setZero(n_);
@@ -703,6 +708,7 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
   bool lsqStale = false;  // a row joined the working set after the last least-squares solve
   constexpr int kPendingBlocks = 4;
   constexpr int kGuessAdds = 8;  // rows a blocked warm guess may be completed with (see below)
+  constexpr unsigned char kBlockMemory = 100;  // solves a blocking row stays in the guess
   int guessAdds = 0;
   int t = 0, nV = 0, rho = 0;
   // Factorisation of the working set of hard rows. `fact`: Nt_ (implicit Householder Q) or, when
@@ -1055,6 +1061,7 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
         // factors updated, not the least-squares matrix refactorised) until its multiplier asks
         // for a violation (then it joins the objective) or for the inside (then it leaves).
         const bool hold = block >= iMid && options.holdSoftRows;
+        if (!minNorm) blockedRecently_[wOff + block] = kBlockMemory;
         state_[block] = hold ? static_cast<signed char>(2 * side) : side;
         if (fact && (block < iMid || hold)) {
           if (addRow(block)) {
@@ -1164,6 +1171,16 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
           const double w = cv_[j] + vz_[j] - bnd;
           if ((state_[j] > 0 ? w : -w) > rowTol(j, bnd)) fixList_[nFix_++] = j;
         }
+        // Every multiplier of rounding size, no row left violated, and freedom left beside the
+        // working set and the level's rows: the level is consistent and its optimum is not
+        // unique. The higher levels' rows it happened to reach, which have not blocked a step
+        // of this level recently, are left out of its next guess.
+        bool consistent = nFix_ == 0 && !lsqStale && rho + lsqRank_ < r;
+        for (int i = 0; i < rho && consistent; ++i) consistent = std::abs(tmp_[i]) <= tolStrong;
+        for (int i = 0; i < rho && consistent; ++i) {
+          const int j = Seff_[i];
+          weakGuess_[j] = j < iMid && blockedRecently_[wOff + j] == 0;
+        }
         // Every row of the working set and of the objective fixed, and together they span z:
         // no freedom is left, which the factors already show (no elimination QR needed).
         fixesAll_ = !lsqStale && nFix_ == rho + nV && rho + lsqRank_ == r;
@@ -1213,7 +1230,22 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
   // This level's rows become hard for the levels below, relaxed by their optimal violation.
   relaxByViolation(iMid, iEnd);
   if (!minNorm) {
+    // The next tick's guess: this optimum's active set, less (on a consistent level with
+    // freedom left) the higher levels' rows that have not blocked a step here within
+    // kBlockMemory solves. Such a level's optimum is not unique: the rows it happened to reach
+    // would stay in its guess, weakly active, tick after tick, each one costing the level's
+    // factorisations; one that matters blocks the next step and is remembered. (Where the
+    // working set and the level's rows fix z, the working set is what defines the point:
+    // dropping its 22 rows there let one tick of TALOS-like drift take 155 iterations, test
+    // WarmGuessSurvivesABlockedFirstStep.)
     std::copy(state_.begin(), state_.begin() + iEnd, warm_.begin() + wOff);
+    for (int j = 0; j < iMid; ++j)
+      if (weakGuess_[j]) {
+        warm_[wOff + j] = 0;
+        weakGuess_[j] = 0;
+      }
+    for (int j = 0; j < iEnd; ++j)
+      if (blockedRecently_[wOff + j] > 0) --blockedRecently_[wOff + j];
     warmValid_[k] = 1;
   }
   return status;

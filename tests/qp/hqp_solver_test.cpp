@@ -241,6 +241,39 @@ TEST(HqpSolver, WarmGuessContradictedByADependentRowIsDropped) {
   EXPECT_NEAR((r.x - vec({0.75, 0.75})).norm(), 0.0, 1e-12) << r.x.transpose();
 }
 
+// A consistent level that reached a higher level's row by chance does not keep it in its guess
+// for ever. Level 1 holds x₁ ≤ 1; level 2 asks x₁ + x₂ = b. With b = 2.5 the least-norm step
+// crosses x₁ = 1, so the row blocks and joins level 2's working set; with b = 1.5 from
+// then on the least-norm optimum (0.75, 0.75) is inside, but a guess that keeps the row steps to
+// it first and stays at (1, 0.5), weakly active, tick after tick. Remembered for the rows that
+// blocked (100 solves), it is left out afterwards; the solution is the same either way.
+TEST(HqpSolver, ConsistentLevelForgetsAWeaklyActiveRowItNoLongerMeets) {
+  Eigen::MatrixXd C(1, 3);
+  C << 1, 0, 0;
+  Eigen::MatrixXd A(1, 3);
+  A << 1, 1, 0;
+  HqpProblem p;
+  p.n = 3;
+  p.levels.push_back(level(none(3), Eigen::VectorXd(0), C, vec({-kInf}), vec({1.0})));
+  p.levels.push_back(level(A, vec({2.5}), none(3), Eigen::VectorXd(0), Eigen::VectorXd(0)));
+  HqpSolver warm = makeSolver(p);
+  ASSERT_EQ(warm.solve(p).status, SolveStatus::kOptimal);
+  EXPECT_EQ(warm.result().levels[1].activeConstraints, 1);
+  p.levels[1].b[0] = 1.5;
+  HqpSolver cold = makeSolver(p);
+  const Eigen::VectorXd expected = cold.solve(p).x;
+  EXPECT_NEAR((expected - vec({0.75, 0.75, 0.0})).norm(), 0.0, 1e-12);
+  std::vector<int> active;
+  for (int t = 0; t < 150; ++t) {
+    const HqpResult& r = warm.solve(p);
+    ASSERT_EQ(r.status, SolveStatus::kOptimal);
+    EXPECT_NEAR((r.x - expected).norm(), 0.0, 1e-12) << "tick " << t;
+    active.push_back(r.levels[1].activeConstraints);
+  }
+  EXPECT_EQ(active.front(), 1);  // the row that blocked is kept for a while
+  EXPECT_EQ(active.back(), 0);   // then forgotten
+}
+
 // Warm = cold on hierarchies whose first level has rows that are sums and differences of its other
 // rows (as torque, friction and CoP rows of a controller depend on each other), with bounds and
 // targets drifting: 40 random problems × 400 ticks, every level's objective. Session 3's solver
