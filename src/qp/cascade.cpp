@@ -147,7 +147,6 @@ Cascade::Cascade(int n, int maxLevels, int maxEqRows, int maxIneqRows, const Hqp
   K_.setZero(maxB_, nn);
   Ksort_.setZero(maxB_, nn);
   Kq_.setZero(maxB_, nn);
-  Vw_.setZero(nn, nn);
   Tw_.setZero(nn, nn);
   Yw_.setZero(nn, nn);
   gw_.setZero(nn);
@@ -1253,33 +1252,109 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
 
 // W ← Q₂ = (H₀ ⋯ H_{ρ−1})[:, ρ:r] (r × (r − ρ)) for the ρ reflectors of Nt_/tauN_, from their
 // compact-WY form H₀ ⋯ H_{ρ−1} = I − V T Vᵀ (LAPACK's xLARFT, forward and column-wise): V (r × ρ,
-// unit lower trapezoidal) in Vw_, T (ρ × ρ, upper triangular) in Tw_, then Q₂ = [0; I] − (V T) V₂ᵀ,
-// V₂ = V's rows ρ..r: one product.
+// unit lower trapezoidal, read from Nt_), T (ρ × ρ, upper triangular) in Tw_, then
+// Q₂ = [0; I] − (V T) V₂ᵀ, V₂ = V's rows ρ..r: one product. Written out: Eigen's products at
+// these sizes (ρ ≈ 6, r ≈ 48) spent more time on set-up than on flops.
 void Cascade::formQ2Compact(int r, int rho,
                             Eigen::Ref<Eigen::MatrixXd, 0, Eigen::OuterStride<>> W) {
-  auto V = Vw_.topLeftCorner(r, rho);
-  for (int c = 0; c < rho; ++c) {
-    V.col(c).head(c).setZero();
-    V(c, c) = 1.0;
-    V.col(c).tail(r - c - 1) = Nt_.col(c).segment(c + 1, r - c - 1);
-  }
+  // V is read from Nt_ in place: V(i, c) = 0 above the diagonal, 1 on it, Nt_(i, c) below.
+  const double* N = Nt_.data();
+  const long ldN = Nt_.rows();
   auto T = Tw_.topLeftCorner(rho, rho);
   T.setZero();
+  double* g = gw_.data();
   for (int i = 0; i < rho; ++i) {
     const double t = tauN_[i];
     T(i, i) = t;
     if (i == 0 || t == 0.0) continue;
-    // T(0:i, i) = −τᵢ T(0:i, 0:i) V(:, 0:i)ᵀ vᵢ, vᵢ zero above row i.
-    gw_.head(i).noalias() = V.block(i, 0, r - i, i).transpose() * V.col(i).tail(r - i);
-    gw_.head(i) *= -t;
-    T.col(i).head(i).noalias() =
-        T.topLeftCorner(i, i).template triangularView<Eigen::Upper>() * gw_.head(i);
+    // T(0:i, i) = −τᵢ T(0:i, 0:i) V(:, 0:i)ᵀ vᵢ, vᵢ = [0 (i); 1; Nt_(i+1.., i)].
+    const double* vi = N + i * ldN;
+    for (int c = 0; c < i; ++c) {
+      const double* vc = N + c * ldN;
+      double acc = vc[i];
+      for (int row = i + 1; row < r; ++row) acc += vc[row] * vi[row];
+      g[c] = -t * acc;
+    }
+    for (int c = 0; c < i; ++c) {
+      double acc = 0.0;
+      for (int q = c; q < i; ++q) acc += T(c, q) * g[q];
+      T(c, i) = acc;
+    }
   }
-  auto Y = Yw_.topLeftCorner(r, rho);
-  Y.noalias() = V * T;
+  // Y = V T (r × ρ): column j is Σ_{c ≤ j} T(c, j) V(:, c).
+  double* Y = Yw_.data();
+  const long ldY = Yw_.rows();
+  for (int j = 0; j < rho; ++j) {
+    double* y = Y + j * ldY;
+    std::fill(y, y + r, 0.0);
+    for (int c = 0; c <= j; ++c) {
+      const double tc = T(c, j);
+      if (tc == 0.0) continue;
+      const double* vc = N + c * ldN;
+      y[c] += tc;
+      for (int row = c + 1; row < r; ++row) y[row] += tc * vc[row];
+    }
+  }
+  // W = [0; I] − Y V₂ᵀ, V₂ = V's rows ρ.. (entries of Nt_ below the diagonal): two columns of W
+  // per pass, eight rows at a time, sharing the loads of Y.
   const int keep = r - rho;
-  W.noalias() = -Y * Vw_.block(rho, 0, keep, rho).transpose();
-  W.bottomRows(keep).diagonal().array() += 1.0;
+  const long ldW = W.outerStride();
+  double* Wd = W.data();
+  int c = 0;
+#if defined(__SSE2__)
+  for (; c + 2 <= keep; c += 2) {
+    double* w0 = Wd + c * ldW;
+    double* w1 = w0 + ldW;
+    int i = 0;
+    for (; i + 8 <= r; i += 8) {
+      __m128d a0 = _mm_setzero_pd(), a1 = a0, a2 = a0, a3 = a0, b0 = a0, b1 = a0, b2 = a0, b3 = a0;
+      for (int q = 0; q < rho; ++q) {
+        const double* yq = Y + q * ldY + i;
+        const __m128d s0 = _mm_set1_pd(N[rho + c + q * ldN]);
+        const __m128d s1 = _mm_set1_pd(N[rho + c + 1 + q * ldN]);
+        const __m128d y0 = _mm_loadu_pd(yq), y1 = _mm_loadu_pd(yq + 2), y2 = _mm_loadu_pd(yq + 4),
+                      y3 = _mm_loadu_pd(yq + 6);
+        a0 = _mm_add_pd(a0, _mm_mul_pd(y0, s0));
+        a1 = _mm_add_pd(a1, _mm_mul_pd(y1, s0));
+        a2 = _mm_add_pd(a2, _mm_mul_pd(y2, s0));
+        a3 = _mm_add_pd(a3, _mm_mul_pd(y3, s0));
+        b0 = _mm_add_pd(b0, _mm_mul_pd(y0, s1));
+        b1 = _mm_add_pd(b1, _mm_mul_pd(y1, s1));
+        b2 = _mm_add_pd(b2, _mm_mul_pd(y2, s1));
+        b3 = _mm_add_pd(b3, _mm_mul_pd(y3, s1));
+      }
+      const __m128d zero = _mm_setzero_pd();
+      _mm_storeu_pd(w0 + i, _mm_sub_pd(zero, a0));
+      _mm_storeu_pd(w0 + i + 2, _mm_sub_pd(zero, a1));
+      _mm_storeu_pd(w0 + i + 4, _mm_sub_pd(zero, a2));
+      _mm_storeu_pd(w0 + i + 6, _mm_sub_pd(zero, a3));
+      _mm_storeu_pd(w1 + i, _mm_sub_pd(zero, b0));
+      _mm_storeu_pd(w1 + i + 2, _mm_sub_pd(zero, b1));
+      _mm_storeu_pd(w1 + i + 4, _mm_sub_pd(zero, b2));
+      _mm_storeu_pd(w1 + i + 6, _mm_sub_pd(zero, b3));
+    }
+    for (; i < r; ++i) {
+      double s0 = 0.0, s1 = 0.0;
+      for (int q = 0; q < rho; ++q) {
+        s0 += Y[i + q * ldY] * N[rho + c + q * ldN];
+        s1 += Y[i + q * ldY] * N[rho + c + 1 + q * ldN];
+      }
+      w0[i] = -s0;
+      w1[i] = -s1;
+    }
+    w0[rho + c] += 1.0;
+    w1[rho + c + 1] += 1.0;
+  }
+#endif
+  for (; c < keep; ++c) {
+    double* w = Wd + c * ldW;
+    for (int i = 0; i < r; ++i) {
+      double acc = 0.0;
+      for (int q = 0; q < rho; ++q) acc += Y[i + q * ldY] * N[rho + c + q * ldN];
+      w[i] = -acc;
+    }
+    w[rho + c] += 1.0;
+  }
 }
 
 // W ← H₀ ⋯ H_{ρ−1} W for W = [0; I] (r × (r − ρ)), the reflectors of Nt_/tauN_: Q₂ by

@@ -101,8 +101,8 @@ class Cascade {
   Eigen::MatrixXd Nt_, B_, K_, Ksort_;
   Eigen::MatrixXd Kq_;     // B Q₂ kept across the iterations of a level (see solveStage())
   std::vector<int> kqV_;   // the soft rows whose B rows Kq_ was formed with
-  // Compact-WY form of the reflectors in Nt_ (formQ2Compact()): V, T and Y = V T.
-  Eigen::MatrixXd Vw_, Tw_, Yw_;
+  // Compact-WY form of the reflectors in Nt_ (formQ2Compact()): T and Y = V T.
+  Eigen::MatrixXd Tw_, Yw_;
   Eigen::VectorXd gw_;
   Eigen::MatrixXd Qd_, Rd_;  // explicit Q (r × r) and R (ρ × ρ) of the working set, updated
   Eigen::VectorXd rowv_;
