@@ -81,10 +81,10 @@ class Cascade {
   std::vector<signed char> fixed_;
   std::vector<int> fixList_;
   int nFix_ = 0;
-  bool fixesAll_ = false;  // the stage's fixed rows and equality rows leave no freedom
+  bool fixesAll_ = false;   // the stage's fixed rows and equality rows leave no freedom
   std::vector<int> eqRow_;  // the stage's non-zero equality rows (solveStage())
   int mEqRows_ = 0;
-  int lsqRank_ = 0;        // rank of the last least-squares matrix B Q₂
+  int lsqRank_ = 0;  // rank of the last least-squares matrix B Q₂
   /// ≥ 0: the stage left the QR of its (equality-only, independent) rows in Nt_, of this rank,
   /// for eliminate(); −1: eliminate() factorises.
   int presetRank_ = -1;
@@ -99,8 +99,8 @@ class Cascade {
   int sigLevels_ = -1, sigLinear_ = -2;
   // Active-set iteration workspace.
   Eigen::MatrixXd Nt_, B_, K_, Ksort_;
-  Eigen::MatrixXd Kq_;     // B Q₂ kept across the iterations of a level (see solveStage())
-  std::vector<int> kqV_;   // the soft rows whose B rows Kq_ was formed with
+  Eigen::MatrixXd Kq_;    // B Q₂ kept across the iterations of a level (see solveStage())
+  std::vector<int> kqV_;  // the soft rows whose B rows Kq_ was formed with
   // Compact-WY form of the reflectors in Nt_ (formQ2Compact()): T and Y = V T.
   Eigen::MatrixXd Tw_, Yw_;
   Eigen::VectorXd gw_;

@@ -170,11 +170,10 @@ TEST(Wbc, AnInactiveContactCarryingAWrenchFallsBack) {
   const auto& model = humanoid();
   auto desc = description("default");
   auto& tasks = desc.levels[1].tasks;
-  tasks.erase(std::remove_if(tasks.begin(), tasks.end(),
-                             [](const auto& t) {
-                               return t.type == "contact" || t.type == "wrench_cone";
-                             }),
-              tasks.end());
+  tasks.erase(
+      std::remove_if(tasks.begin(), tasks.end(),
+                     [](const auto& t) { return t.type == "contact" || t.type == "wrench_cone"; }),
+      tasks.end());
   ASSERT_FALSE(tasks.empty());
   WholeBodyController ctrl(model, desc);
   auto refs = ctrl.makeReferences();

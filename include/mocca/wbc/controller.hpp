@@ -42,8 +42,10 @@ ControllerDescription loadControllerDescription(const std::filesystem::path& fil
                                                 const robot::RobotModel& model);
 
 struct ControllerReport {
-  bool ok = true;      ///< false: fallback torques were returned
-  std::string reason;  ///< why not ok ("", "bad state", "solver: …", "hard constraints violated")
+  bool ok = true;  ///< false: fallback torques were returned
+  /// Why not ok: "", "bad state", "solver failed", "hard constraints violated", "an inactive
+  /// contact carries a wrench".
+  std::string reason;
   double time_us = 0.0;  ///< whole update() [µs]
   double solve_us = 0.0;
   qp::SolveStatus status = qp::SolveStatus::kOptimal;
