@@ -325,10 +325,13 @@ void Cascade::ineqValues(int begin, int end, const double* x, double* out) const
   }
 }
 
-void Cascade::relaxByViolation(int begin, int end) {
-  ineqValues(begin, end, x_.data(), sAll_.data());
+void Cascade::relaxByViolation(int begin, int end, const double* values) {
+  if (values == nullptr) {
+    ineqValues(begin, end, x_.data(), sAll_.data());
+    values = sAll_.data();
+  }
   for (int j = begin; j < end; ++j) {
-    const double c = sAll_[j];
+    const double c = values[j];
     const double w = c - std::clamp(c, li[j], ui[j]);
     lo_[j] = li[j] + w;
     hi_[j] = ui[j] + w;
@@ -458,6 +461,7 @@ void Cascade::run(HqpResult& result) {
   // Z = I is implicit until a level eliminates something (zIdentity_: Z_ is not read).
   zIdentity_ = true;
   zOff_ = 0;
+  cvRows_ = 0;
   r_ = n_;
   x_.setZero();
   if (mI > 0) lambda_.head(mI).setZero();
@@ -634,7 +638,9 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
     return czNorm_[j] > 0.0;
   };
   if (iEnd > 0) {
-    ineqValues(0, iEnd, x_.data(), cv_.data());
+    // C x: the rows a higher stage already had are carried (cv_ + vz_ at its end, below).
+    if (iEnd > cvRows_) ineqValues(cvRows_, iEnd, x_.data(), cv_.data());
+    cvRows_ = std::max(cvRows_, iEnd);
     vz_.head(iEnd).setZero();
     lambda_.head(iEnd).setZero();
   }
@@ -1226,8 +1232,11 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
     x_ += z_.head(r);
   else
     x_.noalias() += Zr * z_.head(r);
+  // C x at the new x: vz_ = C Z z accumulated step by step (one pass over the rows fewer per
+  // stage than recomputing them).
+  for (int j = 0; j < iEnd; ++j) cv_[j] += vz_[j];
   // This level's rows become hard for the levels below, relaxed by their optimal violation.
-  relaxByViolation(iMid, iEnd);
+  relaxByViolation(iMid, iEnd, cv_.data());
   if (!minNorm) {
     // The next tick's guess: this optimum's active set, less (on a consistent level with
     // freedom left) the higher levels' rows that have not blocked a step here within

@@ -75,6 +75,7 @@ class Cascade {
   int stamp_ = 0;
   Eigen::VectorXd px_;
   Eigen::VectorXd czNorm_, ciNorm_, aeNorm_, cv_, vz_, sAll_, lo_, hi_, lambda_;
+  int cvRows_ = 0;  // rows [0, cvRows_) of cv_ hold C x at x_
   std::vector<signed char> state_;
   // Rows fixed by a higher level's optimality (eliminated into Z with that level's equalities):
   // ±1 the side they are held at, 0 free. fixList_[0..nFix_): the rows the current stage fixes.
@@ -135,7 +136,8 @@ class Cascade {
   void ineqValues(int begin, int end, const double* x, double* out) const;
   /// Bounds [lo_, hi_] of rows [begin, end) ← [l, u] shifted by their violation at x_ (sAll_ gets
   /// their values): the rows hold for the levels below with their optimal slack.
-  void relaxByViolation(int begin, int end);
+  /// `values`: C x of the rows at x_ (nullptr: computed here).
+  void relaxByViolation(int begin, int end, const double* values = nullptr);
   /// out ← (row Z)ᵀ for a sparse row (nnz entries idx/val), Z = the r columns from zOff_.
   void projectSparse(const int* idx, const double* val, int nnz, double* out, int stride) const;
 };
