@@ -134,7 +134,6 @@ Cascade::Cascade(int n, int maxLevels, int maxEqRows, int maxIneqRows, const Hqp
   warm_.assign(static_cast<size_t>(maxLevels_ + 1) * mi, 0);
   warmValid_.assign(maxLevels_ + 1, 0);
   blockedRecently_.assign(static_cast<size_t>(maxLevels_ + 1) * mi, 0);
-  weakGuess_.assign(mi, 0);
   sigEq_.assign(maxLevels_ + 2, -1);
   sigIneq_.assign(maxLevels_ + 2, -1);
 
@@ -715,6 +714,7 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
   constexpr int kGuessAdds = 8;  // rows a blocked warm guess may be completed with (see below)
   constexpr unsigned char kBlockMemory = 100;  // solves a blocking row stays in the guess
   int guessAdds = 0;
+  bool forgetWeak = false;  // the optimum is that of a consistent level (see the end)
   int t = 0, nV = 0, rho = 0;
   // Factorisation of the working set of hard rows. `fact`: Nt_ (implicit Householder Q) or, when
   // `explicitQ`, Qd_/Rd_ (explicit Q, updated by Givens rotations when one row enters or leaves)
@@ -1180,12 +1180,8 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
         // working set and the level's rows: the level is consistent and its optimum is not
         // unique. The higher levels' rows it happened to reach, which have not blocked a step
         // of this level recently, are left out of its next guess.
-        bool consistent = nFix_ == 0 && !lsqStale && rho + lsqRank_ < r;
-        for (int i = 0; i < rho && consistent; ++i) consistent = std::abs(tmp_[i]) <= tolStrong;
-        for (int i = 0; i < rho && consistent; ++i) {
-          const int j = Seff_[i];
-          weakGuess_[j] = j < iMid && blockedRecently_[wOff + j] == 0;
-        }
+        forgetWeak = nFix_ == 0 && !lsqStale && rho + lsqRank_ < r;
+        for (int i = 0; i < rho && forgetWeak; ++i) forgetWeak = std::abs(tmp_[i]) <= tolStrong;
         // Every row of the working set and of the objective fixed, and together they span z:
         // no freedom is left, which the factors already show (no elimination QR needed).
         fixesAll_ = !lsqStale && nFix_ == rho + nV && rho + lsqRank_ == r;
@@ -1247,11 +1243,10 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
     // dropping its 22 rows there let one tick of TALOS-like drift take 155 iterations, test
     // WarmGuessSurvivesABlockedFirstStep.)
     std::copy(state_.begin(), state_.begin() + iEnd, warm_.begin() + wOff);
-    for (int j = 0; j < iMid; ++j)
-      if (weakGuess_[j]) {
-        warm_[wOff + j] = 0;
-        weakGuess_[j] = 0;
-      }
+    for (int i = 0; i < rho && forgetWeak; ++i) {
+      const int j = Seff_[i];
+      if (j < iMid && blockedRecently_[wOff + j] == 0) warm_[wOff + j] = 0;
+    }
     for (int j = 0; j < iEnd; ++j)
       if (blockedRecently_[wOff + j] > 0) --blockedRecently_[wOff + j];
     warmValid_[k] = 1;

@@ -95,7 +95,6 @@ class Cascade {
   /// Per level and row (as warm_): solves left during which the row, having blocked a step of
   /// that level, stays in its guess even when weakly active (see solveStage()).
   std::vector<unsigned char> blockedRecently_;
-  std::vector<char> weakGuess_;  // rows of the current stage's optimum left out of its guess
   std::vector<int> sigEq_, sigIneq_;
   int sigLevels_ = -1, sigLinear_ = -2;
   // Active-set iteration workspace.
