@@ -133,6 +133,7 @@ Cascade::Cascade(int n, int maxLevels, int maxEqRows, int maxIneqRows, const Hqp
   fixLambda_.setZero(mi);
   warm_.assign(static_cast<size_t>(maxLevels_ + 1) * mi, 0);
   warmValid_.assign(maxLevels_ + 1, 0);
+  lastActive_.assign(mi, 0);
   blockedRecently_.assign(static_cast<size_t>(maxLevels_ + 1) * mi, 0);
   sigEq_.assign(maxLevels_ + 2, -1);
   sigIneq_.assign(maxLevels_ + 2, -1);
@@ -283,9 +284,32 @@ void Cascade::analyseIneq(int at, int m) {
 void Cascade::projectSparse(const int* idx, const double* val, int nnz, double* out,
                             int stride) const {
   const int r = r_;
-  const int ldZ = static_cast<int>(Z_.rows());
-  for (int c = 0; c < r; ++c) {
-    const double* zc = Z_.data() + static_cast<long>(zOff_ + c) * ldZ;
+  const long ldZ = Z_.rows();
+  // Four columns per pass: four independent sums (each in the order of one column alone), so
+  // the additions' latency overlaps instead of chaining through one accumulator.
+  int c = 0;
+  for (; c + 4 <= r; c += 4) {
+    const double* z0 = Z_.data() + (zOff_ + c) * ldZ;
+    const double* z1 = z0 + ldZ;
+    const double* z2 = z1 + ldZ;
+    const double* z3 = z2 + ldZ;
+    double a0 = 0.0, a1 = 0.0, a2 = 0.0, a3 = 0.0;
+    for (int t = 0; t < nnz; ++t) {
+      const int i = idx[t];
+      const double w = val[t];
+      a0 += w * z0[i];
+      a1 += w * z1[i];
+      a2 += w * z2[i];
+      a3 += w * z3[i];
+    }
+    double* o = out + static_cast<long>(c) * stride;
+    o[0] = a0;
+    o[stride] = a1;
+    o[2L * stride] = a2;
+    o[3L * stride] = a3;
+  }
+  for (; c < r; ++c) {
+    const double* zc = Z_.data() + (zOff_ + c) * ldZ;
     double acc = 0.0;
     for (int t = 0; t < nnz; ++t) acc += val[t] * zc[idx[t]];
     out[static_cast<long>(c) * stride] = acc;
@@ -339,6 +363,7 @@ void Cascade::relaxByViolation(int begin, int end, const double* values) {
 
 void Cascade::resetWarm() {
   std::fill(warmValid_.begin(), warmValid_.end(), 0);
+  lastValid_ = false;
   std::fill(blockedRecently_.begin(), blockedRecently_.end(), 0);
 }
 
@@ -462,7 +487,11 @@ void Cascade::run(HqpResult& result) {
   zOff_ = 0;
   cvRows_ = 0;
   r_ = n_;
-  x_.setZero();
+  // From the previous solution (options.warmStartFromSolution): the cascade starts at its x, and
+  // every level's guess is its active set (lastActive_), instead of x = 0 and the level's own
+  // active set of the previous call.
+  fromSolution_ = options.warmStart && options.warmStartFromSolution && lastValid_;
+  if (!fromSolution_) x_.setZero();
   if (mI > 0) lambda_.head(mI).setZero();
   std::fill(state_.begin(), state_.begin() + std::max(mI, 1), 0);
   std::fill(fixed_.begin(), fixed_.begin() + std::max(mI, 1), 0);
@@ -503,8 +532,10 @@ void Cascade::run(HqpResult& result) {
     }
   }
 
-  // Report at the returned x.
+  // Report at the returned x; keep it, and its active set, for a warm start from the solution.
   result.x.head(n_) = x_;
+  lastValid_ = result.status == SolveStatus::kOptimal && x_.allFinite();
+  for (int j = 0; j < mI; ++j) lastActive_[j] = static_cast<signed char>(result.active[j]);
   if (mE > 0) e_.head(mE).noalias() = AeT.leftCols(mE).transpose() * x_;
   ineqValues(0, mI, x_.data(), sAll_.data());
   for (int k = 0; k < L; ++k) {
@@ -655,9 +686,9 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
   // Initial active sets: the warm guess (or the higher level's active set), then the rows that the
   // start point violates must be soft-active.
   const long wOff = static_cast<long>(k) * std::max(maxIneq_, 1);
-  const bool warm = options.warmStart && !minNorm && warmValid_[k];
+  const bool warm = options.warmStart && !minNorm && (fromSolution_ || warmValid_[k]);
   for (int j = 0; j < iEnd; ++j) {
-    if (warm) state_[j] = warm_[wOff + j];
+    if (warm) state_[j] = fromSolution_ ? lastActive_[j] : warm_[wOff + j];
     if (!warm && (j >= iMid || !options.seedFromHigherLevel)) state_[j] = 0;
     if (ciNorm_[j] == 0.0 || fixed_[j] != 0) {
       state_[j] = 0;

@@ -92,6 +92,10 @@ class Cascade {
   Eigen::VectorXd fixLambda_;      // their multiplier at the stage that fixed them
   std::vector<signed char> warm_;  // (maxLevels+1) × maxIneq
   std::vector<char> warmValid_;
+  // The previous solution's active set (result.active; x is x_ itself), valid when that solve
+  // was optimal and the shape has not changed since; fromSolution_: this solve starts from it.
+  std::vector<signed char> lastActive_;
+  bool lastValid_ = false, fromSolution_ = false;
   /// Per level and row (as warm_): solves left during which the row, having blocked a step of
   /// that level, stays in its guess even when weakly active (see solveStage()).
   std::vector<unsigned char> blockedRecently_;

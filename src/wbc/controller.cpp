@@ -198,8 +198,13 @@ WholeBodyController::WholeBodyController(const robot::RobotModel& model,
     for (auto& t : levels_[k])
       if (auto* cone = dynamic_cast<WrenchConeTask*>(t.get()))
         cone->inactive_wrench_fixed = static_cast<int>(k) >= contact_level;
+  // Each tick starts from the previous tick's solution (x and its active set): the controller's
+  // optimum moves little between ticks, and the higher levels' optima reached from there do not
+  // touch the wrench-cone rows that a path from x = 0 meets at the cone's vertex.
+  qp::HqpOptions options;
+  options.warmStartFromSolution = true;
   solver_ = std::make_unique<qp::HqpSolver>(n, static_cast<int>(problem_.levels.size()), eq_total,
-                                            ineq_total);
+                                            ineq_total, options);
   x_.setZero(n);
   tau_.setZero(model.na());
   tau_good_.setZero(model.na());

@@ -274,6 +274,87 @@ TEST(HqpSolver, ConsistentLevelForgetsAWeaklyActiveRowItNoLongerMeets) {
   EXPECT_EQ(active.back(), 0);   // then forgotten
 }
 
+// HqpOptions::warmStartFromSolution: the cascade starts at the previous x with its active set.
+// Level 1 asks x₁ − x₂ = 2 with x₂ ≥ −0.5; level 2 asks x₂ = 1. From x = 0 the least-norm step
+// of level 1 reaches (1, −1) across x₂ = −0.5, so the row blocks and level 1 ends at (1.5, −0.5)
+// with it held, weakly active; level 2 then moves to (3, 1), where no row is active. A level's
+// own guess keeps that row at level 1 call after call; from the solution, level 1 starts at
+// (3, 1), where its rows hold, and steps nowhere. Same x either way; after resetWarmStart() the
+// next solve starts from x = 0 again.
+TEST(HqpSolver, WarmStartFromSolutionStartsAtThePreviousOptimum) {
+  Eigen::MatrixXd A1(1, 2), C1(1, 2), A2(1, 2);
+  A1 << 1, -1;
+  C1 << 0, 1;
+  A2 << 0, 1;
+  HqpProblem p;
+  p.n = 2;
+  p.levels.push_back(level(A1, vec({2.0}), C1, vec({-0.5}), vec({kInf})));
+  p.levels.push_back(level(A2, vec({1.0}), none(2), Eigen::VectorXd(0), Eigen::VectorXd(0)));
+  HqpOptions fromSolution;
+  fromSolution.warmStartFromSolution = true;
+  HqpSolver levelGuess = makeSolver(p), solution = makeSolver(p, fromSolution);
+  for (int t = 0; t < 3; ++t) {
+    const HqpResult& g = levelGuess.solve(p);
+    const HqpResult& s = solution.solve(p);
+    ASSERT_EQ(g.status, SolveStatus::kOptimal);
+    ASSERT_EQ(s.status, SolveStatus::kOptimal);
+    EXPECT_NEAR((g.x - vec({3.0, 1.0})).norm(), 0.0, 1e-12) << "call " << t;
+    EXPECT_NEAR((s.x - vec({3.0, 1.0})).norm(), 0.0, 1e-12) << "call " << t;
+    EXPECT_EQ(g.levels[0].activeConstraints, 1) << "call " << t;
+    EXPECT_EQ(s.levels[0].activeConstraints, t == 0 ? 1 : 0) << "call " << t;
+  }
+  solution.resetWarmStart();
+  EXPECT_EQ(solution.solve(p).levels[0].activeConstraints, 1);
+  EXPECT_EQ(solution.solve(p).levels[0].activeConstraints, 0);
+  // A problem of another shape (a third level) starts from x = 0 too.
+  p.levels.push_back(level(none(2), Eigen::VectorXd(0), none(2), Eigen::VectorXd(0),
+                           Eigen::VectorXd(0)));
+  HqpSolver grown = makeSolver(p, fromSolution);
+  grown.solve(p);
+  EXPECT_EQ(grown.solve(p).levels[0].activeConstraints, 0);
+  p.levels.pop_back();
+  const HqpResult& r = grown.solve(p);
+  ASSERT_EQ(r.status, SolveStatus::kOptimal);
+  EXPECT_EQ(r.levels[0].activeConstraints, 1);
+  EXPECT_NEAR((r.x - vec({3.0, 1.0})).norm(), 0.0, 1e-12);
+}
+
+// Warm starts from the solution reach the cold solves' lexicographic optimum on TALOS-like drift
+// (six seeds, 300 ticks each, every level's objective), pay off as the level guesses do, and
+// take no level of any tick after the first through more than a few iterations.
+TEST(HqpSolver, WarmStartFromSolutionMatchesColdSolves) {
+  for (int seed = 1; seed <= 6; ++seed) {
+    TalosLikeGenerator gen(seed);
+    HqpProblem p;
+    gen.sample(p);
+    HqpOptions fromSolution;
+    fromSolution.warmStartFromSolution = true;
+    HqpSolver warm = makeSolver(p, fromSolution);
+    HqpOptions coldOpt;
+    coldOpt.warmStart = false;
+    HqpSolver cold = makeSolver(p, coldOpt);
+    long warmIt = 0, coldIt = 0;
+    int worst = 0;
+    for (int t = 0; t < 300; ++t) {
+      gen.drift(p);
+      const HqpResult& rw = warm.solve(p);
+      const HqpResult& rc = cold.solve(p);
+      ASSERT_EQ(rw.status, SolveStatus::kOptimal) << "seed " << seed << " tick " << t;
+      ASSERT_EQ(rc.status, SolveStatus::kOptimal) << "seed " << seed << " tick " << t;
+      for (int k = 0; k < 5; ++k) {
+        const double fw = levelObjective(p.levels[k], rw.x), fc = levelObjective(p.levels[k], rc.x);
+        ASSERT_LE(std::abs(fw - fc), 1e-9 * std::max(1.0, fc))
+            << "seed " << seed << " tick " << t << " level " << k;
+      }
+      warmIt += rw.iterations;
+      coldIt += rc.iterations;
+      for (int k = 0; k < 5 && t > 0; ++k) worst = std::max(worst, rw.levels[k].iterations);
+    }
+    EXPECT_LT(warmIt * 3, coldIt) << "seed " << seed;
+    EXPECT_LE(worst, 30) << "seed " << seed;  // after the first (cold) solve; 4–6 here
+  }
+}
+
 // Warm = cold on hierarchies whose first level has rows that are sums and differences of its other
 // rows (as torque, friction and CoP rows of a controller depend on each other), with bounds and
 // targets drifting: 40 random problems × 400 ticks, every level's objective. Session 3's solver
@@ -388,6 +469,7 @@ TEST(HqpSolver, DegenerateHierarchiesWarmAndColdAgainstIpopt) {
     options.holdSoftRows = trial % 5 != 0;
     options.factorizationUpdates = trial % 7 != 0;
     options.minimalNorm = trial % 3 != 0;
+    options.warmStartFromSolution = trial % 2 != 0;
     HqpSolver warm = makeSolver(p, options);
     HqpOptions coldOptions = options;
     coldOptions.warmStart = false;

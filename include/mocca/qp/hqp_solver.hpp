@@ -34,6 +34,13 @@ struct HqpOptions {
   double dualTol = 1e-10;   ///< multiplier signs, relative to the level's gradient scale
   bool minimalNorm = true;  ///< after the last level, take the least-norm x among the optima
   bool warmStart = true;    ///< reuse each level's active set from the previous solve()
+  /// With warmStart: start from the previous solution instead, i.e. at its x (not x = 0), each
+  /// level's guess being the active set of that solution (not the level's own of the previous
+  /// call). The optimum is the same lexicographic one; where it is not unique, the point chosen
+  /// is the one reached from the previous solution. Suited to a control loop whose optimum moves
+  /// little from tick to tick and is interior where the higher levels leave freedom (the
+  /// whole-body controller); see docs/qp.md, "Warm start".
+  bool warmStartFromSolution = false;
   /// Cold levels start from the higher level's active set (else from an empty one).
   bool seedFromHigherLevel = true;
   /// Within a level, update the working set's QR factors by Givens rotations when one row enters
