@@ -142,6 +142,8 @@ Cascade::Cascade(int n, int maxLevels, int maxEqRows, int maxIneqRows, const Hqp
   // rows, a linear term and the inequality rows it fixes).
   const int wide = std::max({nn, maxEq_ + maxIneq_ + 1, 1}) + 1;
   Nt_.setZero(nn, wide);
+  Ne_.setZero(nn, std::max(maxEq_, 1));
+  tauE_.setZero(std::max(maxEq_, 1));
   rowv_.setZero(nn + 1);
   B_.setZero(maxB_, nn);
   K_.setZero(maxB_, nn);
@@ -575,6 +577,7 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
   const bool eqContiguous = !minNorm && mEq == eqBegin[k + 1] - eqBegin[k];
   mEqRows_ = minNorm ? 0 : mEq;
   presetRank_ = -1;
+  savedRank_ = -1;
   const bool hasLinear = !minNorm && (k == linearLevel);
   const double tolP = options.primalTol;
   // Feasibility tolerance of row j: relative to its bound and to the size of its terms.
@@ -712,11 +715,19 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
   const int ldN = static_cast<int>(Nt_.rows());
   SolveStatus status = SolveStatus::kMaxIterations;
   int it = 0;
-  // A level of equality rows only, with no inequality row in it or above it (e.g. Newton–Euler
-  // first): if its rows are independent, the level is consistent and its least-norm step is
-  // z = Q [R⁻ᵀ Πᵀ d̂; 0] from the QR of its unit-scaled rows, (B̂)ᵀ Π = Q R, which the elimination
-  // needs anyway; no least-squares factorisation and no iteration.
-  if (!minNorm && iEnd == 0 && !hasLinear && mEq > 0) {
+  // A level whose equality rows are independent, with no linear term and an empty initial working
+  // set (no guess, no row violated at the start), e.g. Newton–Euler first: its least-squares
+  // optimum meets the rows exactly, and its least-norm step is z = Q [R⁻ᵀ Πᵀ d̂; 0] from the QR of
+  // its unit-scaled rows, (B̂)ᵀ Π = Q R, which the elimination needs anyway. If that step blocks
+  // on no inequality row (the ratio test below, as the iterations' first one would run it), it is
+  // the level's optimum (objective zero, nothing active): no least-squares factorisation and no
+  // iteration. Otherwise the iterations start from z = 0 as usual.
+  // When the step blocks, or the rows are dependent, the QR is kept (Ne_) for the elimination.
+  // With inequality rows about, only fewer rows than z has dimensions are tried: more are
+  // dependent, and a level whose rows take all the freedom needs no elimination either.
+  bool emptyStart = !minNorm && !hasLinear && mEq > 0 && (iEnd == 0 || mEq < r);
+  for (int j = 0; j < iEnd && emptyStart; ++j) emptyStart = state_[j] == 0;
+  if (emptyStart) {
     int cols = 0;
     for (int i = 0; i < mEq; ++i) {
       const int e = eqRow_[i];
@@ -725,18 +736,42 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
       tmp2_[cols] = d_[i] * scale;
       ++cols;
     }
-    const int rhoE = cols > 0 ? pivotedQr(Nt_.data(), ldN, r, cols, 0.0, options.rankTol,
-                                          permN_.data(), tauN_.data(), norm2_.data())
-                              : 0;
-    if (cols > 0 && rhoE == cols) {
+    const int rhoE = pivotedQr(Nt_.data(), ldN, r, cols, 0.0, options.rankTol, permN_.data(),
+                               tauN_.data(), norm2_.data());
+    bool full = rhoE == cols;
+    if (full) {
       p_.head(r).setZero();
       for (int c = 0; c < rhoE; ++c) p_[c] = tmp2_[permN_[c]];
       solveUpperT(Nt_.data(), ldN, rhoE, p_.data());
       applyQ(Nt_.data(), ldN, r, rhoE, tauN_.data(), p_.data());
+    }
+    const double pNorm = full ? p_.head(r).cwiseAbs().maxCoeff() : 0.0;
+    if (full && iEnd > 0 && pNorm > 0.0) {
+      if (zIdentity_)
+        px_ = p_.head(r);
+      else
+        px_.noalias() = Zr * p_.head(r);
+      const double pxNorm = px_.norm();
+      ineqValues(0, iEnd, px_.data(), sAll_.data());
+      for (int j = 0; j < iEnd && full; ++j) {
+        if (fixed_[j] != 0 || ciNorm_[j] == 0.0) continue;
+        const double sj = sAll_[j];
+        if (std::abs(sj) <= 1e-13 * ciNorm_[j] * pxNorm) continue;
+        const double end = cv_[j] + sj;
+        full = sj > 0.0 ? end <= hi_[j] : end >= lo_[j];
+      }
+      if (full) vz_.head(iEnd) = sAll_.head(iEnd);
+    }
+    if (full) {
       z_.head(r) = p_.head(r);
       presetRank_ = rhoE;
+      lsqRank_ = rhoE;
       status = SolveStatus::kOptimal;
       it = 1;
+    } else {
+      Ne_.topLeftCorner(r, cols) = Nt_.topLeftCorner(r, cols);
+      tauE_.head(rhoE) = tauN_.head(rhoE);
+      savedRank_ = rhoE;
     }
   }
   int pendingBlocks = 0;  // blocked steps while warm rows were still pending
@@ -1423,6 +1458,11 @@ void Cascade::eliminate(int k, LevelReport& rep) {
   int rho = 0;
   if (presetRank_ >= 0) {
     rho = presetRank_;  // the stage factorised exactly these rows already (independent, no others)
+  } else if (savedRank_ >= 0 && nFix_ == 0 && k != linearLevel) {
+    // The stage factorised exactly these rows before its iterations (and fixed no other row).
+    rho = savedRank_;
+    Nt_.topLeftCorner(r, m) = Ne_.topLeftCorner(r, m);
+    tauN_.head(rho) = tauE_.head(rho);
   } else {
     int cols = 0;
     // The projected rows A_i Z are still in B_ (rows 0..m of this stage, weighted by √w; zero

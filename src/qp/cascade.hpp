@@ -89,6 +89,12 @@ class Cascade {
   /// ≥ 0: the stage left the QR of its (equality-only, independent) rows in Nt_, of this rank,
   /// for eliminate(); −1: eliminate() factorises.
   int presetRank_ = -1;
+  /// ≥ 0: the stage factorised its unit-scaled equality rows before iterating (Ne_, tauE_: the QR
+  /// eliminate() would compute, of this rank) but needed the iterations; eliminate() reuses it
+  /// when the level fixed no inequality row. −1: none.
+  int savedRank_ = -1;
+  Eigen::MatrixXd Ne_;
+  Eigen::VectorXd tauE_;
   Eigen::VectorXd fixLambda_;      // their multiplier at the stage that fixed them
   std::vector<signed char> warm_;  // (maxLevels+1) × maxIneq
   std::vector<char> warmValid_;

@@ -688,6 +688,30 @@ TEST(HqpSolver, StronglyActiveRowsAreFixedForLowerLevels) {
 
 // A higher-level inequality that a level reaches but does not push against (multiplier 0) is not
 // fixed: a lower level may move it back inside.
+// As above with a third variable left free: level 2's direct least-norm step (x₂ = 3 from
+// x = 0, its one independent row) crosses x₂ − x₁ ≤ 0, so the level iterates, and the two rows it
+// pushes against are fixed with its own: the elimination must not reuse the QR of the
+// equality row alone that the direct step had computed. Level 3 then moves x₃ only.
+TEST(HqpSolver, ALevelWhoseDirectStepBlocksFixesTheRowsItPushesAgainst) {
+  HqpProblem p;
+  p.n = 3;
+  Eigen::MatrixXd C1(2, 3), A2(1, 3), A3(2, 3);
+  C1 << 1, 0, 0, -1, 1, 0;
+  A2 << 0, 1, 0;
+  A3 << 1, 0, 0, 0, 0, 1;
+  p.levels.push_back(level(none(3), vec({}), C1, vec({-kInf, -kInf}), vec({1, 0})));
+  p.levels.push_back(level(A2, vec({3}), none(3), vec({}), vec({})));
+  p.levels.push_back(level(A3, vec({5, 7}), none(3), vec({}), vec({})));
+  HqpSolver s = makeSolver(p);
+  for (int t = 0; t < 2; ++t) {  // cold, then warm
+    const HqpResult& r = s.solve(p);
+    ASSERT_EQ(r.status, SolveStatus::kOptimal);
+    EXPECT_LE((r.x - vec({1, 1, 7})).norm(), 1e-14) << r.x.transpose();
+    EXPECT_EQ(r.levels[1].rank, 2);
+    EXPECT_EQ(r.levels[2].freedom, 1);
+  }
+}
+
 TEST(HqpSolver, WeaklyActiveRowsStayFreeForLowerLevels) {
   // Level 1: x1 ≤ 1. Level 2: x1 + x2 = 2.2: the least-norm step to (1.1, 1.1) is blocked at
   // x1 = 1, and the level is then met exactly at (1, 1.2): the row is active with multiplier 0.
