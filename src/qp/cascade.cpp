@@ -217,57 +217,116 @@ bool Cascade::analyseRows(int at, int m, bool eq) {
 }
 
 bool Cascade::stageRows(const Eigen::MatrixXd& rows, int at, bool eq) {
-  // One pass down the source's columns (contiguous): each entry is stored at its place in the
-  // transposed store and added to its row's sum of squares and non-zero count; then each row is
-  // recorded (recordRow()).
+  // Two rows of the source at a time, along all its columns: each 2 × 2 block becomes two
+  // 2-entry stores in the transposed store, the rows' sums of squares stay in one register (each
+  // row's summed in its own column order), and the non-zeros are recorded as they are met (up to
+  // sparseCap_ + 1 of them, the row's slot; more: dense), so no second pass over a row compacts
+  // it.
   const int m = static_cast<int>(rows.rows());
   if (m == 0) return true;
   const int n = n_;
   Eigen::MatrixXd& store = eq ? AeT : CiT;
   const long ldT = store.rows();
-  double* ss = rowNorm_.data();  // scratch (maxB_ ≥ maxEq_, maxIneq_)
-  double* count = d_.data();     // scratch, counts as doubles (exact)
-  std::fill(ss, ss + m, 0.0);
-  std::fill(count, count + m, 0.0);
+  const int stride = sparseCap_ + 1;
+  int* idxBase = (eq ? aeIdx_ : ciIdx_).data() + static_cast<size_t>(at) * stride;
+  double* valBase = (eq ? aeVal_ : ciVal_).data() + static_cast<size_t>(at) * stride;
+  double* norms = (eq ? aeNorm_ : ciNorm_).data() + at;
+  int* nnz = (eq ? aeNnz_ : ciNnz_).data() + at;
   double* dst = store.data() + at * ldT;
-  int c = 0;
+  const double* src = rows.data();
+  bool finite = true;
+  auto record = [&](int i, double ss, int count) {
+    // A NaN or infinite entry makes the sum of squares non-finite; so does overflow of a finite
+    // row (|a| > 1e154), which the exact test then tells apart.
+    if (!std::isfinite(ss)) finite &= store.col(at + i).head(n).allFinite();
+    norms[i] = std::sqrt(ss);
+    nnz[i] = count > sparseCap_ ? -1 : count;
+  };
+  int i = 0;
 #if defined(__SSE2__)
-  // Two columns at a time: a 2 × 2 block of the source becomes two 2-entry stores.
-  const __m128d zero = _mm_setzero_pd(), one = _mm_set1_pd(1.0);
-  for (; c + 2 <= n; c += 2) {
-    const double* s0 = rows.data() + static_cast<long>(c) * m;
-    const double* s1 = s0 + m;
-    int i = 0;
-    for (; i + 2 <= m; i += 2) {
-      const __m128d a = _mm_loadu_pd(s0 + i), b = _mm_loadu_pd(s1 + i);
-      const __m128d sq = _mm_add_pd(_mm_mul_pd(a, a), _mm_mul_pd(b, b));
-      _mm_storeu_pd(ss + i, _mm_add_pd(_mm_loadu_pd(ss + i), sq));
-      const __m128d nz = _mm_add_pd(_mm_and_pd(_mm_cmpneq_pd(a, zero), one),
-                                    _mm_and_pd(_mm_cmpneq_pd(b, zero), one));
-      _mm_storeu_pd(count + i, _mm_add_pd(_mm_loadu_pd(count + i), nz));
-      _mm_storeu_pd(dst + i * ldT + c, _mm_unpacklo_pd(a, b));
-      _mm_storeu_pd(dst + (i + 1) * ldT + c, _mm_unpackhi_pd(a, b));
+  const __m128d zero = _mm_setzero_pd();
+  for (; i + 2 <= m; i += 2) {
+    int* idx0 = idxBase + i * stride;
+    int* idx1 = idx0 + stride;
+    double* val0 = valBase + i * stride;
+    double* val1 = val0 + stride;
+    int n0 = 0, n1 = 0;
+    __m128d ss = zero;
+    double* d0 = dst + i * ldT;
+    double* d1 = d0 + ldT;
+    int c = 0;
+    for (; c + 2 <= n; c += 2) {
+      const __m128d a = _mm_loadu_pd(src + static_cast<long>(c) * m + i);
+      const __m128d b = _mm_loadu_pd(src + static_cast<long>(c + 1) * m + i);
+      ss = _mm_add_pd(ss, _mm_add_pd(_mm_mul_pd(a, a), _mm_mul_pd(b, b)));
+      const __m128d lo = _mm_unpacklo_pd(a, b), hi = _mm_unpackhi_pd(a, b);
+      _mm_storeu_pd(d0 + c, lo);
+      _mm_storeu_pd(d1 + c, hi);
+      const int ma = _mm_movemask_pd(_mm_cmpneq_pd(a, zero));
+      const int mb = _mm_movemask_pd(_mm_cmpneq_pd(b, zero));
+      if ((ma | mb) == 0) continue;
+      if ((ma & 1) && n0 < stride) idx0[n0] = c, val0[n0] = d0[c];
+      n0 += ma & 1;
+      if ((mb & 1) && n0 < stride) idx0[n0] = c + 1, val0[n0] = d0[c + 1];
+      n0 += mb & 1;
+      if ((ma & 2) && n1 < stride) idx1[n1] = c, val1[n1] = d1[c];
+      n1 += (ma >> 1) & 1;
+      if ((mb & 2) && n1 < stride) idx1[n1] = c + 1, val1[n1] = d1[c + 1];
+      n1 += (mb >> 1) & 1;
     }
-    for (; i < m; ++i) {
-      const double a = s0[i], b = s1[i];
-      ss[i] += a * a + b * b;
-      count[i] += (a != 0.0) + (b != 0.0);
-      dst[i * ldT + c] = a;
-      dst[i * ldT + c + 1] = b;
+    double s2[2];
+    _mm_storeu_pd(s2, ss);
+    for (; c < n; ++c) {
+      const double a = src[static_cast<long>(c) * m + i], b = src[static_cast<long>(c) * m + i + 1];
+      s2[0] += a * a;
+      s2[1] += b * b;
+      d0[c] = a;
+      d1[c] = b;
+      if (a != 0.0) {
+        if (n0 < stride) idx0[n0] = c, val0[n0] = a;
+        ++n0;
+      }
+      if (b != 0.0) {
+        if (n1 < stride) idx1[n1] = c, val1[n1] = b;
+        ++n1;
+      }
     }
+    record(i, s2[0], n0);
+    record(i + 1, s2[1], n1);
   }
 #endif
-  for (; c < n; ++c) {
-    const double* src = rows.data() + static_cast<long>(c) * m;
-    for (int i = 0; i < m; ++i) {
-      const double a = src[i];
-      ss[i] += a * a;
-      count[i] += a != 0.0;
-      dst[i * ldT + c] = a;
+  for (; i < m; ++i) {
+    int* idx = idxBase + i * stride;
+    double* val = valBase + i * stride;
+    double* d = dst + i * ldT;
+    int count = 0;
+    double ss = 0.0;
+    int c = 0;
+    for (; c + 2 <= n; c += 2) {  // the sum of squares in the same order as above
+      const double a = src[static_cast<long>(c) * m + i], b = src[static_cast<long>(c + 1) * m + i];
+      ss += a * a + b * b;
+      d[c] = a;
+      d[c + 1] = b;
+      if (a != 0.0) {
+        if (count < stride) idx[count] = c, val[count] = a;
+        ++count;
+      }
+      if (b != 0.0) {
+        if (count < stride) idx[count] = c + 1, val[count] = b;
+        ++count;
+      }
     }
+    for (; c < n; ++c) {
+      const double a = src[static_cast<long>(c) * m + i];
+      ss += a * a;
+      d[c] = a;
+      if (a != 0.0) {
+        if (count < stride) idx[count] = c, val[count] = a;
+        ++count;
+      }
+    }
+    record(i, ss, count);
   }
-  bool finite = true;
-  for (int i = 0; i < m; ++i) finite &= recordRow(at + i, ss[i], static_cast<int>(count[i]), eq);
   return finite;
 }
 
