@@ -134,6 +134,7 @@ Cascade::Cascade(int n, int maxLevels, int maxEqRows, int maxIneqRows, const Hqp
   warm_.assign(static_cast<size_t>(maxLevels_ + 1) * mi, 0);
   warmValid_.assign(maxLevels_ + 1, 0);
   lastActive_.assign(mi, 0);
+  leftFreedom_.assign(maxLevels_ + 1, 0);
   blockedRecently_.assign(static_cast<size_t>(maxLevels_ + 1) * mi, 0);
   sigEq_.assign(maxLevels_ + 2, -1);
   sigIneq_.assign(maxLevels_ + 2, -1);
@@ -424,6 +425,7 @@ void Cascade::relaxByViolation(int begin, int end, const double* values) {
 
 void Cascade::resetWarm() {
   std::fill(warmValid_.begin(), warmValid_.end(), 0);
+  std::fill(leftFreedom_.begin(), leftFreedom_.end(), 0);
   lastValid_ = false;
   std::fill(blockedRecently_.begin(), blockedRecently_.end(), 0);
 }
@@ -584,7 +586,10 @@ void Cascade::run(HqpResult& result) {
       }
     }
     if (st != SolveStatus::kOptimal && result.status == SolveStatus::kOptimal) result.status = st;
-    if (!minNorm) eliminate(k, rep);
+    if (!minNorm) {
+      eliminate(k, rep);
+      leftFreedom_[k] = rep.rank < rep.freedom;
+    }
     rep.timeUs = microsSince(tl);
     result.iterations += rep.iterations;
     if (st == SolveStatus::kUnbounded) {
@@ -781,10 +786,15 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
   // on no inequality row (the ratio test below, as the iterations' first one would run it), it is
   // the level's optimum (objective zero, nothing active): no least-squares factorisation and no
   // iteration. Otherwise the iterations start from z = 0 as usual.
-  // When the step blocks, or the rows are dependent, the QR is kept (Ne_) for the elimination.
-  // With inequality rows about, only fewer rows than z has dimensions are tried: more are
-  // dependent, and a level whose rows take all the freedom needs no elimination either.
-  bool emptyStart = !minNorm && !hasLinear && mEq > 0 && (iEnd == 0 || mEq < r);
+  // Dependent rows (rank ρ < their number): the weighted least squares in their row space,
+  // z = Q [y; 0] with y = argmin ‖diag(σ) Π R(0:ρ, :)ᵀ y − d‖ (σᵢ the row's weight times its norm):
+  // one QR of the mB × ρ matrix instead of the pivoted QR and RZ of the level's own, and the
+  // rank is the one the elimination decides. When the step blocks, the QR is kept (Ne_) for the
+  // elimination. With inequality rows about, only levels with fewer rows than z has dimensions,
+  // or that left freedom at the last solve, are tried: a level whose rows take all the freedom
+  // needs no elimination, and its own least squares alone is cheaper.
+  bool emptyStart = !minNorm && !hasLinear && mEq > 0 &&
+                    (iEnd == 0 || mEq < r || leftFreedom_[k] != 0);
   for (int j = 0; j < iEnd && emptyStart; ++j) emptyStart = state_[j] == 0;
   if (emptyStart) {
     int cols = 0;
@@ -803,6 +813,26 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
       for (int c = 0; c < rhoE; ++c) p_[c] = tmp2_[permN_[c]];
       solveUpperT(Nt_.data(), ldN, rhoE, p_.data());
       applyQ(Nt_.data(), ldN, r, rhoE, tauN_.data(), p_.data());
+    } else if (rhoE > 0) {
+      double* M = K_.data();
+      const int ldK = static_cast<int>(K_.rows());
+      for (int c = 0; c < cols; ++c) {
+        const int e = eqRow_[permN_[c]];
+        const double sigma = sqrtWe[e] * aeNorm_[e];
+        const double* rc = Nt_.data() + static_cast<long>(c) * ldN;  // R(:, c), upper part
+        for (int q = 0; q < rhoE; ++q) M[c + static_cast<long>(q) * ldK] = q <= c ? sigma * rc[q] : 0.0;
+        tmp_[c] = d_[permN_[c]];
+      }
+      const int rm = pivotedQr(M, ldK, cols, rhoE, 0.0, 0.0, rowOrder_.data(), tauZ_.data(),
+                               norm2_.data());
+      if (rm == rhoE) {
+        applyQt(M, ldK, cols, rm, tauZ_.data(), tmp_.data());
+        solveUpper(M, ldK, rm, tmp_.data());
+        p_.head(r).setZero();
+        for (int q = 0; q < rm; ++q) p_[rowOrder_[q]] = tmp_[q];
+        applyQ(Nt_.data(), ldN, r, rhoE, tauN_.data(), p_.data());
+        full = true;
+      }
     }
     const double pNorm = full ? p_.head(r).cwiseAbs().maxCoeff() : 0.0;
     if (full && iEnd > 0 && pNorm > 0.0) {

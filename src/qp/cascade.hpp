@@ -93,6 +93,7 @@ class Cascade {
   /// eliminate() would compute, of this rank) but needed the iterations; eliminate() reuses it
   /// when the level fixed no inequality row. −1: none.
   int savedRank_ = -1;
+  std::vector<char> leftFreedom_;  // per level: its last solve left z freedom (rank < freedom)
   Eigen::MatrixXd Ne_;
   Eigen::VectorXd tauE_;
   Eigen::VectorXd fixLambda_;      // their multiplier at the stage that fixed them

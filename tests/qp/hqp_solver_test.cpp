@@ -712,6 +712,35 @@ TEST(HqpSolver, ALevelWhoseDirectStepBlocksFixesTheRowsItPushesAgainst) {
   }
 }
 
+// A level of dependent, conflicting, weighted rows solved from the elimination's QR (its direct
+// step, tried once the level has left freedom at a solve): x₁ = 1 with weight 1 and x₁ = 4 with
+// weight 2 meet at their weighted mean x₁ = 3, not the plain one (2.5); x₂ = 2 is met; level 3
+// gets x₃, which level 1's x₃ ≤ 10 lets it have.
+TEST(HqpSolver, DependentWeightedRowsMeetAtTheirWeightedMean) {
+  HqpProblem p;
+  p.n = 3;
+  Eigen::MatrixXd C1(1, 3), A2(3, 3), A3(1, 3);
+  C1 << 0, 0, 1;
+  A2 << 1, 0, 0, 1, 0, 0, 0, 1, 0;
+  A3 << 0, 0, 1;
+  p.levels.push_back(level(none(3), vec({}), C1, vec({-kInf}), vec({10})));
+  p.levels.push_back(level(A2, vec({1, 4, 2}), none(3), vec({}), vec({})));
+  p.levels.back().wA = vec({1, 2, 1});
+  p.levels.push_back(level(A3, vec({5}), none(3), vec({}), vec({})));
+  for (bool fromSolution : {false, true}) {
+    HqpOptions o;
+    o.warmStartFromSolution = fromSolution;
+    HqpSolver s = makeSolver(p, o);
+    for (int t = 0; t < 3; ++t) {
+      const HqpResult& r = s.solve(p);
+      ASSERT_EQ(r.status, SolveStatus::kOptimal);
+      EXPECT_LE((r.x - vec({3, 2, 5})).norm(), 1e-14) << "call " << t << ": " << r.x.transpose();
+      EXPECT_EQ(r.levels[1].rank, 2);
+      EXPECT_EQ(r.levels[1].iterations, 1);
+    }
+  }
+}
+
 TEST(HqpSolver, WeaklyActiveRowsStayFreeForLowerLevels) {
   // Level 1: x1 ≤ 1. Level 2: x1 + x2 = 2.2: the least-norm step to (1.1, 1.1) is blocked at
   // x1 = 1, and the level is then met exactly at (1, 1.2): the row is active with multiplier 0.
