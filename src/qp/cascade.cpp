@@ -754,6 +754,7 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
   // start point violates must be soft-active.
   const long wOff = static_cast<long>(k) * std::max(maxIneq_, 1);
   const bool warm = options.warmStart && !minNorm && (fromSolution_ || warmValid_[k]);
+  bool startViolated = false;  // a row of this level is outside its interval at the start
   for (int j = 0; j < iEnd; ++j) {
     if (warm) state_[j] = fromSolution_ ? lastActive_[j] : warm_[wOff + j];
     if (!warm && (j >= iMid || !options.seedFromHigherLevel)) state_[j] = 0;
@@ -764,9 +765,9 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
     if (j >= iMid) {
       const double c = cv_[j];
       if (c > hi_[j] + rowTol(j, hi_[j]))
-        state_[j] = 1;
+        state_[j] = 1, startViolated = true;
       else if (c < lo_[j] - rowTol(j, lo_[j]))
-        state_[j] = -1;
+        state_[j] = -1, startViolated = true;
       else if ((state_[j] > 0 && hi_[j] == kInf) || (state_[j] < 0 && lo_[j] == -kInf))
         state_[j] = 0;
     } else if ((state_[j] > 0 && hi_[j] == kInf) || (state_[j] < 0 && lo_[j] == -kInf)) {
@@ -793,9 +794,19 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
   // elimination. With inequality rows about, only levels with fewer rows than z has dimensions,
   // or that left freedom at the last solve, are tried: a level whose rows take all the freedom
   // needs no elimination, and its own least squares alone is cheaper.
+  //
+  // Started from the previous solution, a few guess rows (that solution's active set, usually
+  // rows a lower level pushes against) may be in the working set: with independent rows, the
+  // step then also puts them at their bounds, z = z₀ + Q [0; y₂] with y₂ the least-norm solution
+  // of (W Q₂) y₂ = w − W z₀ in the rows' nullspace (Q₂ = Q's last r − ρ columns), the least-norm
+  // z meeting both. If nothing blocks, the level's objective is zero there: its optimum, the
+  // guess rows weakly active.
+  constexpr int kDirectGuess = 8;
   bool emptyStart = !minNorm && !hasLinear && mEq > 0 &&
                     (iEnd == 0 || mEq < r || leftFreedom_[k] != 0);
-  for (int j = 0; j < iEnd && emptyStart; ++j) emptyStart = state_[j] == 0;
+  int nGuess = 0;
+  for (int j = 0; j < iEnd && emptyStart; ++j) nGuess += state_[j] != 0;
+  if (nGuess > 0 && !(fromSolution_ && !startViolated && nGuess <= kDirectGuess)) emptyStart = false;
   if (emptyStart) {
     int cols = 0;
     for (int i = 0; i < mEq; ++i) {
@@ -834,6 +845,36 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
         full = true;
       }
     }
+    if (nGuess > 0 && (!full || rhoE != cols || nGuess > r - rhoE)) full = false;
+    if (full && nGuess > 0) {
+      const int keep = r - rhoE;
+      double* G = Yw_.data();  // (W Q₂)ᵀ, unit-scaled rows (Yw_ is free until the elimination)
+      const int ldG = static_cast<int>(Yw_.rows());
+      int nW = 0;
+      for (int j = 0; j < iEnd; ++j) {
+        if (state_[j] == 0) continue;
+        tmp_.head(r) = CZt_.col(j).head(r);  // projected when the guess was taken
+        applyQt(Nt_.data(), ldN, r, rhoE, tauN_.data(), tmp_.data());
+        const double sc = 1.0 / czNorm_[j];
+        for (int q = 0; q < keep; ++q) G[q + static_cast<long>(nW) * ldG] = tmp_[rhoE + q] * sc;
+        const double bnd = state_[j] > 0 ? hi_[j] : lo_[j];
+        tmp2_[nW] = (bnd - cv_[j] - CZt_.col(j).head(r).dot(p_.head(r))) * sc;
+        ++nW;
+      }
+      const int rw = pivotedQr(G, ldG, keep, nW, 0.0, options.rankTol, permK_.data(),
+                               tauK_.data(), norm2_.data());
+      full = rw == nW;
+      if (full) {
+        q_.head(keep).setZero();
+        for (int c = 0; c < nW; ++c) q_[c] = tmp2_[permK_[c]];
+        solveUpperT(G, ldG, nW, q_.data());
+        applyQ(G, ldG, keep, nW, tauK_.data(), q_.data());
+        tmp_.head(rhoE).setZero();
+        tmp_.segment(rhoE, keep) = q_.head(keep);
+        applyQ(Nt_.data(), ldN, r, rhoE, tauN_.data(), tmp_.data());
+        p_.head(r) += tmp_.head(r);
+      }
+    }
     const double pNorm = full ? p_.head(r).cwiseAbs().maxCoeff() : 0.0;
     if (full && iEnd > 0 && pNorm > 0.0) {
       if (zIdentity_)
@@ -843,7 +884,7 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
       const double pxNorm = px_.norm();
       ineqValues(0, iEnd, px_.data(), sAll_.data());
       for (int j = 0; j < iEnd && full; ++j) {
-        if (fixed_[j] != 0 || ciNorm_[j] == 0.0) continue;
+        if (fixed_[j] != 0 || ciNorm_[j] == 0.0 || state_[j] != 0) continue;
         const double sj = sAll_[j];
         if (std::abs(sj) <= 1e-13 * ciNorm_[j] * pxNorm) continue;
         const double end = cv_[j] + sj;

@@ -319,6 +319,40 @@ TEST(HqpSolver, WarmStartFromSolutionStartsAtThePreviousOptimum) {
   EXPECT_NEAR((r.x - vec({3.0, 1.0})).norm(), 0.0, 1e-12);
 }
 
+// Started from the solution, a level of independent rows whose guess holds a row at its bound
+// steps to meet both: level 1 asks x₁ + x₂ = b with x₁ ≤ 1, level 2 pulls x₁ to 5. With b = 2
+// the solution is (1, 1), x₁ ≤ 1 active; with b = 3 level 1's least-norm step from (1, 1) alone
+// would reach (1.5, 1.5), across the row its guess holds; meeting the row too gives (1, 2),
+// where level 1's objective is zero (a step that left the row out would relax x₁ ≤ 1 by 0.5 for
+// level 2, which would then end at (1.5, 1.5)).
+TEST(HqpSolver, WarmStartFromSolutionMeetsItsGuessRowsOnTheDirectStep) {
+  Eigen::MatrixXd A1(1, 2), C1(1, 2), A2(1, 2);
+  A1 << 1, 1;
+  C1 << 1, 0;
+  A2 << 1, 0;
+  HqpProblem p;
+  p.n = 2;
+  p.levels.push_back(level(A1, vec({2.0}), C1, vec({-kInf}), vec({1.0})));
+  p.levels.push_back(level(A2, vec({5.0}), none(2), Eigen::VectorXd(0), Eigen::VectorXd(0)));
+  HqpOptions fromSolution;
+  fromSolution.warmStartFromSolution = true;
+  HqpSolver s = makeSolver(p, fromSolution);
+  const HqpResult& r0 = s.solve(p);
+  ASSERT_EQ(r0.status, SolveStatus::kOptimal);
+  EXPECT_NEAR((r0.x - vec({1.0, 1.0})).norm(), 0.0, 1e-14);
+  EXPECT_EQ(r0.active[0], 1);
+  p.levels[0].b[0] = 3.0;
+  for (int t = 0; t < 2; ++t) {
+    const HqpResult& r = s.solve(p);
+    ASSERT_EQ(r.status, SolveStatus::kOptimal);
+    EXPECT_NEAR((r.x - vec({1.0, 2.0})).norm(), 0.0, 1e-14) << "call " << t << ": " << r.x.transpose();
+    EXPECT_LE(r.levels[0].slackNorm, 1e-14);
+    EXPECT_LE(r.levels[0].residualNorm, 1e-14);
+    EXPECT_EQ(r.levels[0].iterations, 1);
+    EXPECT_EQ(r.levels[0].activeConstraints, 1);
+  }
+}
+
 // Warm starts from the solution reach the cold solves' lexicographic optimum on TALOS-like drift
 // (six seeds, 300 ticks each, every level's objective), pay off as the level guesses do, and
 // take no level of any tick after the first through more than a few iterations.
