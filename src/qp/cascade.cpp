@@ -410,6 +410,15 @@ void Cascade::ineqValues(int begin, int end, const double* x, double* out) const
   }
 }
 
+double Cascade::rowMotion(int end) {
+  if (zIdentity_)
+    px_ = p_.head(r_);
+  else
+    px_.noalias() = Z_.middleCols(zOff_, r_) * p_.head(r_);
+  ineqValues(0, end, px_.data(), sAll_.data());
+  return px_.norm();
+}
+
 void Cascade::relaxByViolation(int begin, int end, const double* values) {
   if (values == nullptr) {
     ineqValues(begin, end, x_.data(), sAll_.data());
@@ -877,12 +886,7 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
     }
     const double pNorm = full ? p_.head(r).cwiseAbs().maxCoeff() : 0.0;
     if (full && iEnd > 0 && pNorm > 0.0) {
-      if (zIdentity_)
-        px_ = p_.head(r);
-      else
-        px_.noalias() = Zr * p_.head(r);
-      const double pxNorm = px_.norm();
-      ineqValues(0, iEnd, px_.data(), sAll_.data());
+      const double pxNorm = rowMotion(iEnd);
       for (int j = 0; j < iEnd && full; ++j) {
         if (fixed_[j] != 0 || ciNorm_[j] == 0.0 || state_[j] != 0) continue;
         const double sj = sAll_[j];
@@ -1157,12 +1161,7 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
     signed char side = 0;
     const double pNorm = p_.head(r).cwiseAbs().maxCoeff();
     if (iEnd > 0 && pNorm > 0.0) {
-      if (zIdentity_)
-        px_ = p_.head(r);
-      else
-        px_.noalias() = Zr * p_.head(r);
-      const double pxNorm = px_.norm();
-      ineqValues(0, iEnd, px_.data(), sAll_.data());
+      const double pxNorm = rowMotion(iEnd);
       for (int j = 0; j < iEnd; ++j) {
         if (state_[j] != 0 || fixed_[j] != 0 || (czStamp_[j] == stamp_ && czNorm_[j] == 0.0))
           continue;

@@ -144,6 +144,9 @@ class Cascade {
   bool stageRows(const Eigen::MatrixXd& rows, int at, bool eq);
   /// out[j] ← C_j x for the inequality rows j in [begin, end) (sparse rows from their non-zeros).
   void ineqValues(int begin, int end, const double* x, double* out) const;
+  /// The step p_ (in z) in x-space, px_ = Z p, and the motion of rows [0, end) along it,
+  /// sAll_ = C px. Returns ‖px‖.
+  double rowMotion(int end);
   /// Bounds [lo_, hi_] of rows [begin, end) ← [l, u] shifted by their violation at x_ (sAll_ gets
   /// their values): the rows hold for the levels below with their optimal slack.
   /// `values`: C x of the rows at x_ (nullptr: computed here).
