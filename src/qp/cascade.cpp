@@ -1586,7 +1586,7 @@ void Cascade::eliminate(int k, LevelReport& rep) {
   auto Zr = Z_.middleCols(zOff_, r);
   int rho = 0;
   if (presetRank_ >= 0) {
-    rho = presetRank_;  // the stage factorised exactly these rows already (independent, no others)
+    rho = presetRank_;  // the stage's direct step factorised exactly these rows (nothing fixed)
   } else if (savedRank_ >= 0 && nFix_ == 0 && k != linearLevel) {
     // The stage factorised exactly these rows before its iterations (and fixed no other row).
     rho = savedRank_;

@@ -86,8 +86,8 @@ class Cascade {
   std::vector<int> eqRow_;  // the stage's non-zero equality rows (solveStage())
   int mEqRows_ = 0;
   int lsqRank_ = 0;  // rank of the last least-squares matrix B Q₂
-  /// ≥ 0: the stage left the QR of its (equality-only, independent) rows in Nt_, of this rank,
-  /// for eliminate(); −1: eliminate() factorises.
+  /// ≥ 0: the stage was solved by its direct step (solveStage()) and left the QR of its
+  /// unit-scaled equality rows in Nt_, of this rank, for eliminate(); −1: eliminate() factorises.
   int presetRank_ = -1;
   /// ≥ 0: the stage factorised its unit-scaled equality rows before iterating (Ne_, tauE_: the QR
   /// eliminate() would compute, of this rank) but needed the iterations; eliminate() reuses it
