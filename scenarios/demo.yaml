@@ -1,5 +1,6 @@
-# The main demo for now: the shipped humanoid stands for 5 s under the stand-in joint-PD
-# controller while a 12 N·s push (120 N for 0.1 s, forward, at the pelvis) hits it at t = 2 s.
+# The main demo: the shipped humanoid stands for 5 s under the whole-body controller (the
+# default hierarchy, controllers/default.yaml) while a 12 N·s push (120 N for 0.1 s, forward, at
+# the pelvis) hits it at t = 2 s.
 name: demo
 robot: ../robots/humanoid.yaml
 duration_s: 5.0
@@ -15,18 +16,8 @@ world:
       start_s: 2.0
       duration_s: 0.1
 controller:
-  type: joint_pd
-  static_feedforward: true
-  gains:
-    - joints: "hip|knee|ankle|torso"
-      kp: 1000.0
-      kd: 60.0
-    - joints: "shoulder|elbow"
-      kp: 100.0
-      kd: 4.0
-    - joints: "neck"
-      kp: 50.0
-      kd: 2.0
+  type: wbc
+  description: ../controllers/default.yaml
 video:
   fps: 30
   width: 800

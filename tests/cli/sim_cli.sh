@@ -9,6 +9,7 @@ source "$src/tests/support/cli.sh"
 
 sed -e 's/^duration_s: .*/duration_s: 1.0/' -e 's/start_s: 2.0/start_s: 0.3/' \
     -e "s#robot: ../robots/humanoid.yaml#robot: $src/robots/humanoid.yaml#" \
+    -e "s#description: ../controllers/#description: $src/controllers/#" \
     -e 's/width: 800/width: 320/' -e 's/height: 600/height: 240/' \
     "$src/scenarios/demo.yaml" >"$tmp/short.yaml"
 "$mocca" sim "$tmp/short.yaml" --out "$tmp/run" --video >"$tmp/stdout" 2>"$tmp/stderr"; code=$?
