@@ -190,7 +190,7 @@ Cascade::Cascade(int n, int maxLevels, int maxEqRows, int maxIneqRows, const Hqp
   aeVal_.assign(static_cast<size_t>(std::max(maxEq_, 1)) * (sparseCap_ + 1), 0.0);
 }
 
-bool Cascade::recordRow(int row, double ss, int count, bool eq) {
+bool Cascade::recordRow(int row, double ss, int count, bool eq, bool compact) {
   const size_t stride = sparseCap_ + 1;
   const auto col = (eq ? AeT : CiT).col(row).head(n_);
   // A NaN or infinite entry makes the sum of squares non-finite; so does overflow of a finite row
@@ -199,7 +199,7 @@ bool Cascade::recordRow(int row, double ss, int count, bool eq) {
   (eq ? aeNorm_ : ciNorm_)[row] = std::sqrt(ss);
   int& nnz = (eq ? aeNnz_ : ciNnz_)[row];
   nnz = count > sparseCap_ ? -1 : count;
-  if (nnz >= 0)
+  if (compact && nnz >= 0)
     compactRow(col.data(), n_, count, (eq ? aeIdx_ : ciIdx_).data() + row * stride,
                (eq ? aeVal_ : ciVal_).data() + row * stride);
   return finite;
@@ -231,18 +231,9 @@ bool Cascade::stageRows(const Eigen::MatrixXd& rows, int at, bool eq) {
   const int stride = sparseCap_ + 1;
   int* idxBase = (eq ? aeIdx_ : ciIdx_).data() + static_cast<size_t>(at) * stride;
   double* valBase = (eq ? aeVal_ : ciVal_).data() + static_cast<size_t>(at) * stride;
-  double* norms = (eq ? aeNorm_ : ciNorm_).data() + at;
-  int* nnz = (eq ? aeNnz_ : ciNnz_).data() + at;
   double* dst = store.data() + at * ldT;
   const double* src = rows.data();
   bool finite = true;
-  auto record = [&](int i, double ss, int count) {
-    // A NaN or infinite entry makes the sum of squares non-finite; so does overflow of a finite
-    // row (|a| > 1e154), which the exact test then tells apart.
-    if (!std::isfinite(ss)) finite &= store.col(at + i).head(n).allFinite();
-    norms[i] = std::sqrt(ss);
-    nnz[i] = count > sparseCap_ ? -1 : count;
-  };
   int i = 0;
 #if defined(__SSE2__)
   const __m128d zero = _mm_setzero_pd();
@@ -292,8 +283,8 @@ bool Cascade::stageRows(const Eigen::MatrixXd& rows, int at, bool eq) {
         ++n1;
       }
     }
-    record(i, s2[0], n0);
-    record(i + 1, s2[1], n1);
+    finite &= recordRow(at + i, s2[0], n0, eq, false);
+    finite &= recordRow(at + i + 1, s2[1], n1, eq, false);
   }
 #endif
   for (; i < m; ++i) {
@@ -326,7 +317,7 @@ bool Cascade::stageRows(const Eigen::MatrixXd& rows, int at, bool eq) {
         ++count;
       }
     }
-    record(i, ss, count);
+    finite &= recordRow(at + i, ss, count, eq, false);
   }
   return finite;
 }
@@ -833,7 +824,7 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
       for (int c = 0; c < rhoE; ++c) p_[c] = tmp2_[permN_[c]];
       solveUpperT(Nt_.data(), ldN, rhoE, p_.data());
       applyQ(Nt_.data(), ldN, r, rhoE, tauN_.data(), p_.data());
-    } else if (rhoE > 0) {
+    } else if (rhoE > 0 && nGuess == 0) {
       double* M = K_.data();
       const int ldK = static_cast<int>(K_.rows());
       for (int c = 0; c < cols; ++c) {
@@ -854,7 +845,7 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
         full = true;
       }
     }
-    if (nGuess > 0 && (!full || rhoE != cols || nGuess > r - rhoE)) full = false;
+    if (nGuess > r - rhoE) full = false;  // (with guess rows, full means independent rows)
     if (full && nGuess > 0) {
       const int keep = r - rhoE;
       double* G = Yw_.data();  // (W Q₂)ᵀ, unit-scaled rows (Yw_ is free until the elimination)

@@ -137,8 +137,9 @@ class Cascade {
   /// dense). Returns false if an entry is not finite.
   bool analyseRows(int at, int m, bool eq);
   /// Records row `row` of AeT (eq) or CiT from its sum of squares and non-zero count: its norm,
-  /// its sparsity (indices and values when at most sparseCap_). False if an entry is not finite.
-  bool recordRow(int row, double ss, int count, bool eq);
+  /// its sparsity (indices and values when at most sparseCap_, unless `compact` is false: the
+  /// caller wrote them). False if an entry is not finite.
+  bool recordRow(int row, double ss, int count, bool eq, bool compact = true);
   /// Stages the m × n matrix `rows` from column `at` of AeT (eq) or CiT, with what
   /// analyseRows() records, in one pass over the source. Returns false if an entry is not finite.
   bool stageRows(const Eigen::MatrixXd& rows, int at, bool eq);
