@@ -135,6 +135,9 @@ Cascade::Cascade(int n, int maxLevels, int maxEqRows, int maxIneqRows, const Hqp
   warmValid_.assign(maxLevels_ + 1, 0);
   lastActive_.assign(mi, 0);
   leftFreedom_.assign(maxLevels_ + 1, 0);
+  consistent_.assign(maxLevels_ + 1, 0);
+  guessRow_.assign(mi, 0);
+  guessStamp_.assign(mi, -1);
   blockedRecently_.assign(static_cast<size_t>(maxLevels_ + 1) * mi, 0);
   sigEq_.assign(maxLevels_ + 2, -1);
   sigIneq_.assign(maxLevels_ + 2, -1);
@@ -426,6 +429,7 @@ void Cascade::relaxByViolation(int begin, int end, const double* values) {
 void Cascade::resetWarm() {
   std::fill(warmValid_.begin(), warmValid_.end(), 0);
   std::fill(leftFreedom_.begin(), leftFreedom_.end(), 0);
+  std::fill(consistent_.begin(), consistent_.end(), 0);
   lastValid_ = false;
   std::fill(blockedRecently_.begin(), blockedRecently_.end(), 0);
 }
@@ -666,6 +670,7 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
       std::copy(state_.begin(), state_.begin() + iEnd,
                 warm_.begin() + static_cast<long>(k) * std::max(maxIneq_, 1));
       warmValid_[k] = 1;
+      consistent_[k] = 0;
     }
     return SolveStatus::kOptimal;
   }
@@ -755,6 +760,10 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
   const long wOff = static_cast<long>(k) * std::max(maxIneq_, 1);
   const bool warm = options.warmStart && !minNorm && (fromSolution_ || warmValid_[k]);
   bool startViolated = false;  // a row of this level is outside its interval at the start
+  // The guess of a consistent level (see the direct step below): its rows and sides, before the
+  // rows the start violates are put in the objective.
+  const bool consistentGuess = warm && !fromSolution_ && consistent_[k] != 0;
+  int nGuessed = 0;
   for (int j = 0; j < iEnd; ++j) {
     if (warm) state_[j] = fromSolution_ ? lastActive_[j] : warm_[wOff + j];
     if (!warm && (j >= iMid || !options.seedFromHigherLevel)) state_[j] = 0;
@@ -762,18 +771,20 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
       state_[j] = 0;
       continue;
     }
+    if ((state_[j] > 0 && hi_[j] == kInf) || (state_[j] < 0 && lo_[j] == -kInf)) state_[j] = 0;
+    const signed char guessed = state_[j];
     if (j >= iMid) {
       const double c = cv_[j];
       if (c > hi_[j] + rowTol(j, hi_[j]))
         state_[j] = 1, startViolated = true;
       else if (c < lo_[j] - rowTol(j, lo_[j]))
         state_[j] = -1, startViolated = true;
-      else if ((state_[j] > 0 && hi_[j] == kInf) || (state_[j] < 0 && lo_[j] == -kInf))
-        state_[j] = 0;
-    } else if ((state_[j] > 0 && hi_[j] == kInf) || (state_[j] < 0 && lo_[j] == -kInf)) {
-      state_[j] = 0;
     }
-    if (state_[j] != 0 && !ensure(j)) state_[j] = 0;  // fixed by higher levels
+    if (state_[j] != 0 && !ensure(j)) {  // fixed by higher levels
+      state_[j] = 0;
+      continue;
+    }
+    if (consistentGuess && guessed != 0) guessRow_[nGuessed++] = (guessed > 0 ? j + 1 : -(j + 1));
   }
 
   z_.head(r).setZero();
@@ -804,9 +815,17 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
   constexpr int kDirectGuess = 8;
   bool emptyStart = !minNorm && !hasLinear && mEq > 0 &&
                     (iEnd == 0 || mEq < r || leftFreedom_[k] != 0);
-  int nGuess = 0;
-  for (int j = 0; j < iEnd && emptyStart; ++j) nGuess += state_[j] != 0;
-  if (nGuess > 0 && !(fromSolution_ && !startViolated && nGuess <= kDirectGuess)) emptyStart = false;
+  int nGuess = 0, nDepGuess = 0, guessRank = 0;
+  bool forgetGuess = false;  // the direct step met a consistent level's guess, with freedom left
+  if (emptyStart && consistentGuess) {
+    nGuess = nGuessed;
+  } else if (emptyStart) {
+    for (int j = 0; j < iEnd; ++j)
+      if (state_[j] != 0) guessRow_[nGuess++] = state_[j] > 0 ? j + 1 : -(j + 1);
+    if (nGuess > 0 && !(fromSolution_ && !startViolated && nGuess <= kDirectGuess))
+      emptyStart = false;
+  }
+  for (int g = 0; g < nGuess && emptyStart; ++g) guessStamp_[std::abs(guessRow_[g]) - 1] = stamp_;
   if (emptyStart) {
     int cols = 0;
     for (int i = 0; i < mEq; ++i) {
@@ -851,43 +870,66 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
       double* G = Yw_.data();  // (W Q₂)ᵀ, unit-scaled rows (Yw_ is free until the elimination)
       const int ldG = static_cast<int>(Yw_.rows());
       int nW = 0;
-      for (int j = 0; j < iEnd; ++j) {
-        if (state_[j] == 0) continue;
+      for (int g = 0; g < nGuess; ++g) {
+        const int j = std::abs(guessRow_[g]) - 1;
         tmp_.head(r) = CZt_.col(j).head(r);  // projected when the guess was taken
         applyQt(Nt_.data(), ldN, r, rhoE, tauN_.data(), tmp_.data());
         const double sc = 1.0 / czNorm_[j];
         for (int q = 0; q < keep; ++q) G[q + static_cast<long>(nW) * ldG] = tmp_[rhoE + q] * sc;
-        const double bnd = state_[j] > 0 ? hi_[j] : lo_[j];
+        const double bnd = guessRow_[g] > 0 ? hi_[j] : lo_[j];
         tmp2_[nW] = (bnd - cv_[j] - CZt_.col(j).head(r).dot(p_.head(r))) * sc;
         ++nW;
       }
       const int rw = pivotedQr(G, ldG, keep, nW, 0.0, options.rankTol, permK_.data(),
                                tauK_.data(), norm2_.data());
-      full = rw == nW;
-      if (full) {
-        q_.head(keep).setZero();
-        for (int c = 0; c < nW; ++c) q_[c] = tmp2_[permK_[c]];
-        solveUpperT(G, ldG, nW, q_.data());
-        applyQ(G, ldG, keep, nW, tauK_.data(), q_.data());
-        tmp_.head(rhoE).setZero();
-        tmp_.segment(rhoE, keep) = q_.head(keep);
-        applyQ(Nt_.data(), ldN, r, rhoE, tauN_.data(), tmp_.data());
-        p_.head(r) += tmp_.head(r);
-      }
+      // Guess rows that depend on the others (the rw pivoted first are independent), e.g. a
+      // wrench cone's rows at its vertex, are left to the others and checked at the end.
+      nDepGuess = nW - rw;
+      guessRank = rw;
+      for (int c = rw; c < nW; ++c) guessStamp_[std::abs(guessRow_[permK_[c]]) - 1] = -stamp_ - 1;
+      q_.head(keep).setZero();
+      for (int c = 0; c < rw; ++c) q_[c] = tmp2_[permK_[c]];
+      solveUpperT(G, ldG, rw, q_.data());
+      applyQ(G, ldG, keep, rw, tauK_.data(), q_.data());
+      tmp_.head(rhoE).setZero();
+      tmp_.segment(rhoE, keep) = q_.head(keep);
+      applyQ(Nt_.data(), ldN, r, rhoE, tauN_.data(), tmp_.data());
+      p_.head(r) += tmp_.head(r);
     }
     const double pNorm = full ? p_.head(r).cwiseAbs().maxCoeff() : 0.0;
-    if (full && iEnd > 0 && pNorm > 0.0) {
+    if (full && iEnd > 0 && (pNorm > 0.0 || startViolated || nDepGuess > 0)) {
       const double pxNorm = rowMotion(iEnd);
       for (int j = 0; j < iEnd && full; ++j) {
-        if (fixed_[j] != 0 || ciNorm_[j] == 0.0 || state_[j] != 0) continue;
+        if (fixed_[j] != 0 || ciNorm_[j] == 0.0 || guessStamp_[j] == stamp_) continue;
         const double sj = sAll_[j];
-        if (std::abs(sj) <= 1e-13 * ciNorm_[j] * pxNorm) continue;
         const double end = cv_[j] + sj;
+        if (guessStamp_[j] == -stamp_ - 1) {  // a dependent guess row: met to rounding
+          full = end <= hi_[j] + rowTol(j, hi_[j]) && end >= lo_[j] - rowTol(j, lo_[j]);
+          continue;
+        }
+        if (state_[j] != 0) {  // outside its interval at the start: inside at the end
+          full = end <= hi_[j] && end >= lo_[j];
+          continue;
+        }
+        if (std::abs(sj) <= 1e-13 * ciNorm_[j] * pxNorm) continue;
         full = sj > 0.0 ? end <= hi_[j] : end >= lo_[j];
       }
       if (full) vz_.head(iEnd) = sAll_.head(iEnd);
     }
     if (full) {
+      // The guess rows are at their bounds, weakly active (held, for the level's own rows);
+      // nothing else is.
+      for (int j = 0; j < iEnd; ++j) state_[j] = 0;
+      for (int g = 0; g < nGuess; ++g) {
+        const int j = std::abs(guessRow_[g]) - 1;
+        const signed char side = guessRow_[g] > 0 ? 1 : -1;
+        if (guessStamp_[j] != stamp_) {  // dependent: active if it ended at its bound
+          const double bnd = side > 0 ? hi_[j] : lo_[j];
+          if (std::abs(cv_[j] + vz_[j] - bnd) > rowTol(j, bnd)) continue;
+        }
+        state_[j] = j >= iMid && options.holdSoftRows ? static_cast<signed char>(2 * side) : side;
+      }
+      forgetGuess = nGuess > 0 && rhoE + guessRank < r;
       z_.head(r) = p_.head(r);
       presetRank_ = rhoE;
       lsqRank_ = rhoE;
@@ -1433,9 +1475,14 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
       const int j = Seff_[i];
       if (j < iMid && blockedRecently_[wOff + j] == 0) warm_[wOff + j] = 0;
     }
+    for (int g = 0; g < nGuess && forgetGuess; ++g) {  // the same for the direct step's guess
+      const int j = std::abs(guessRow_[g]) - 1;
+      if (j < iMid && blockedRecently_[wOff + j] == 0) warm_[wOff + j] = 0;
+    }
     for (int j = 0; j < iEnd; ++j)
       if (blockedRecently_[wOff + j] > 0) --blockedRecently_[wOff + j];
     warmValid_[k] = 1;
+    consistent_[k] = status == SolveStatus::kOptimal && nFix_ == 0;
   }
   return status;
 }

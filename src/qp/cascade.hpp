@@ -94,6 +94,12 @@ class Cascade {
   /// when the level fixed no inequality row. −1: none.
   int savedRank_ = -1;
   std::vector<char> leftFreedom_;  // per level: its last solve left z freedom (rank < freedom)
+  /// Per level: its last solve ended optimal fixing no inequality row (no multiplier clearly
+  /// non-zero, no soft row left violated), so its next warm guess is tried by the direct step.
+  std::vector<char> consistent_;
+  /// The direct step's guess rows: j + 1 held at the upper bound, −(j + 1) at the lower;
+  /// guessStamp_[j] == stamp_ marks them.
+  std::vector<int> guessRow_, guessStamp_;
   Eigen::MatrixXd Ne_;
   Eigen::VectorXd tauE_;
   Eigen::VectorXd fixLambda_;      // their multiplier at the stage that fixed them

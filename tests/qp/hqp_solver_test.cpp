@@ -353,6 +353,67 @@ TEST(HqpSolver, WarmStartFromSolutionMeetsItsGuessRowsOnTheDirectStep) {
   }
 }
 
+// A consistent level steps onto its guess directly, even from a start its own rows do not meet.
+// x = (u, v, w, y). Level 1: u + v = b₁. Level 2: w = 1, u − y ≥ 1.5, u − y + 3w ≥ 4.5 (with
+// w = 1 the same row: the two depend on each other there), v ≤ c. With b₁ = 1.6 the start
+// (0.8, 0.8, 0, 0) meets v ≤ 0.9 and level 2 ends with the pair at its bounds (its objective
+// zero). With b₁ = 2 the start (1, 1, 0, 0) violates v ≤ 0.9; the direct step from the guess (the
+// pair at its bounds; the second left to the first, and met) is the least-norm change meeting
+// w = 1 and u − y = 1.5 along the freedom level 1 left,
+// (1, −1, 0, 0)/√2 and e_w, e_y: (7/6, 5/6, 1, −1/3), where v ≤ 0.9 holds strictly, so it is
+// level 2's optimum. (The active-set iterations, which put the violated row into the objective,
+// end at (1.1, 0.9, 1, −0.4), also optimal; minimalNorm is off to see which point was taken.)
+// With c = 0.8 that step ends outside v ≤ 0.8: the iterations take over and reach
+// (1.2, 0.8, 1, −0.3). With the second row's bound at 4.6 instead, the step meeting the first
+// leaves the second 0.1 short: the iterations take over too, and meet both.
+TEST(HqpSolver, AConsistentLevelStepsOntoItsGuessFromAStartItsRowsDoNotMeet) {
+  Eigen::MatrixXd A1(1, 4), A2(1, 4), C2(3, 4);
+  A1 << 1, 1, 0, 0;
+  A2 << 0, 0, 1, 0;
+  C2 << 1, 0, 0, -1,  //
+      1, 0, 3, -1,    //
+      0, 1, 0, 0;
+  HqpProblem p;
+  p.n = 4;
+  p.levels.push_back(level(A1, vec({1.6}), none(4), Eigen::VectorXd(0), Eigen::VectorXd(0)));
+  p.levels.push_back(level(A2, vec({1.0}), C2, vec({1.5, 4.5, -kInf}), vec({kInf, kInf, 0.9})));
+  const HqpProblem first = p;
+  HqpOptions options;
+  options.minimalNorm = false;
+  HqpSolver s = makeSolver(p, options), s2 = makeSolver(p, options);
+  const HqpResult& r0 = s.solve(p);
+  ASSERT_EQ(r0.status, SolveStatus::kOptimal);
+  EXPECT_EQ(r0.active[0], -1);
+  EXPECT_EQ(r0.active[1], -1);
+  EXPECT_EQ(r0.active[2], 0);
+  EXPECT_LE(r0.levels[1].slackNorm, 1e-14);
+  p.levels[0].b[0] = 2.0;
+  for (int t = 0; t < 2; ++t) {
+    const HqpResult& r = s.solve(p);
+    ASSERT_EQ(r.status, SolveStatus::kOptimal);
+    EXPECT_NEAR((r.x - vec({7.0 / 6, 5.0 / 6, 1.0, -1.0 / 3})).norm(), 0.0, 1e-14)
+        << "call " << t << ": " << r.x.transpose();
+    EXPECT_LE(r.levels[1].slackNorm, 1e-14);
+    EXPECT_LE(r.levels[1].residualNorm, 1e-14);
+    EXPECT_EQ(r.levels[1].iterations, 1);
+    EXPECT_EQ(r.levels[1].activeConstraints, 2);
+  }
+  p.levels[1].u[2] = 0.8;
+  const HqpResult& r = s.solve(p);
+  ASSERT_EQ(r.status, SolveStatus::kOptimal);
+  EXPECT_NEAR((r.x - vec({1.2, 0.8, 1.0, -0.3})).norm(), 0.0, 1e-14) << r.x.transpose();
+  EXPECT_LE(r.levels[1].slackNorm, 1e-14);
+  ASSERT_EQ(s2.solve(first).status, SolveStatus::kOptimal);
+  p = first;
+  p.levels[0].b[0] = 2.0;
+  p.levels[1].l[1] = 4.6;
+  const HqpResult& r2 = s2.solve(p);
+  ASSERT_EQ(r2.status, SolveStatus::kOptimal);
+  EXPECT_LE(r2.levels[1].slackNorm, 1e-14) << r2.x.transpose();
+  EXPECT_LE(r2.levels[1].residualNorm, 1e-14);
+  EXPECT_NEAR(r2.x[0] - r2.x[3], 1.6, 1e-14);
+}
+
 // Warm starts from the solution reach the cold solves' lexicographic optimum on TALOS-like drift
 // (six seeds, 300 ticks each, every level's objective), pay off as the level guesses do, and
 // take no level of any tick after the first through more than a few iterations.
