@@ -867,19 +867,22 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
     if (nGuess > r - rhoE) full = false;  // (with guess rows, full means independent rows)
     if (full && nGuess > 0) {
       const int keep = r - rhoE;
-      double* G = Yw_.data();  // (W Q₂)ᵀ, unit-scaled rows (Yw_ is free until the elimination)
+      // Qᵀ (W Z)ᵀ with W's rows unit-scaled, all columns at once (Yw_ is free until the
+      // elimination); its rows ρ.. are G = (W Q₂)ᵀ.
       const int ldG = static_cast<int>(Yw_.rows());
       int nW = 0;
       for (int g = 0; g < nGuess; ++g) {
         const int j = std::abs(guessRow_[g]) - 1;
-        tmp_.head(r) = CZt_.col(j).head(r);  // projected when the guess was taken
-        applyQt(Nt_.data(), ldN, r, rhoE, tauN_.data(), tmp_.data());
         const double sc = 1.0 / czNorm_[j];
-        for (int q = 0; q < keep; ++q) G[q + static_cast<long>(nW) * ldG] = tmp_[rhoE + q] * sc;
+        Yw_.col(nW).head(r) = CZt_.col(j).head(r) * sc;  // projected when the guess was taken
         const double bnd = guessRow_[g] > 0 ? hi_[j] : lo_[j];
         tmp2_[nW] = (bnd - cv_[j] - CZt_.col(j).head(r).dot(p_.head(r))) * sc;
         ++nW;
       }
+      for (int c = 0; c < rhoE; ++c)
+        applyReflectorToColumns(Nt_.data() + static_cast<long>(c) * ldN + c, tauN_[c],
+                                Yw_.data() + c, ldG, r - c, nW);
+      double* G = Yw_.data() + rhoE;
       const int rw = pivotedQr(G, ldG, keep, nW, 0.0, options.rankTol, permK_.data(),
                                tauK_.data(), norm2_.data());
       // Guess rows that depend on the others (the rw pivoted first are independent), e.g. a
