@@ -1119,6 +1119,36 @@ TEST(HqpSolver, IterationLimitGivesStatusAndFeasibleX) {
   EXPECT_GE(levelObjective(p.levels[1], r.x), level2 - 1e-9);
 }
 
+// A solve that did not end optimal is not started from: after a TALOS-sized solve cut short by
+// the iteration limit, a solver warm-started from the solution solves the next call exactly as one
+// without that option (from x = 0 with the levels' own guesses, which both kept from the cut
+// solve): same x, bit for bit, same iterations. Started from the cut solve's x and active set it
+// would take another path (mutation: iterations and x differ).
+TEST(HqpSolver, WarmStartFromSolutionDoesNotStartFromAFailedSolve) {
+  TalosLikeGenerator gen(9);
+  HqpProblem p;
+  gen.sample(p);
+  HqpOptions cut, fromSolution;
+  cut.maxIterations = 2;
+  cut.warmStartFromSolution = true;
+  fromSolution.warmStartFromSolution = true;
+  HqpOptions cutLevels = cut, levels = fromSolution;
+  cutLevels.warmStartFromSolution = levels.warmStartFromSolution = false;
+  HqpSolver a = makeSolver(p, cut), b = makeSolver(p, cutLevels);
+  ASSERT_EQ(a.solve(p).status, SolveStatus::kMaxIterations);
+  ASSERT_EQ(b.solve(p).status, SolveStatus::kMaxIterations);
+  EXPECT_EQ(a.result().x, b.result().x);
+  a.setOptions(fromSolution);
+  b.setOptions(levels);
+  gen.drift(p);
+  const HqpResult& ra = a.solve(p);
+  const HqpResult& rb = b.solve(p);
+  ASSERT_EQ(ra.status, SolveStatus::kOptimal);
+  ASSERT_EQ(rb.status, SolveStatus::kOptimal);
+  EXPECT_EQ(ra.x, rb.x);
+  EXPECT_EQ(ra.iterations, rb.iterations);
+}
+
 TEST(HqpSolver, NoLevelsGivesMinimalNormZero) {
   HqpProblem p;
   p.n = 4;
