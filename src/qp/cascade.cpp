@@ -883,8 +883,7 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
         applyReflectorToColumns(Nt_.data() + static_cast<long>(c) * ldN + c, tauN_[c],
                                 Yw_.data() + c, ldG, r - c, nW);
       double* G = Yw_.data() + rhoE;
-      const int rw = pivotedQr(G, ldG, keep, nW, 0.0, options.rankTol, permK_.data(),
-                               tauK_.data(), norm2_.data());
+      const int rw = deferredQr(G, ldG, keep, nW, options.rankTol, permK_.data(), tauK_.data());
       // Guess rows that depend on the others (the rw pivoted first are independent), e.g. a
       // wrench cone's rows at its vertex, are left to the others and checked at the end.
       nDepGuess = nW - rw;
@@ -1040,8 +1039,7 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
         if (state_[j] == 2 || state_[j] == -2) S_[t++] = j;
       // Working set of hard rows: Nᵀ Π = Q R, rows scaled to unit norm.
       for (int c = 0; c < t; ++c) Nt_.col(c).head(r) = CZt_.col(S_[c]).head(r) / czNorm_[S_[c]];
-      rho = t > 0 ? pivotedQr(Nt_.data(), ldN, r, t, 0.0, options.rankTol, permN_.data(),
-                              tauN_.data(), norm2_.data())
+      rho = t > 0 ? deferredQr(Nt_.data(), ldN, r, t, options.rankTol, permN_.data(), tauN_.data())
                   : 0;
       for (int c = rho; c < t; ++c) {  // dependent on the others
         state_[S_[permN_[c]]] = 0;

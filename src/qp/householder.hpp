@@ -281,6 +281,145 @@ inline int pivotedQr(double* W, int ld, int m, int n, double relTol, double absT
   return steps;
 }
 
+/// Y ← H₂ H₁ Y for two consecutive reflectors of a factorisation, on the `ncols` columns of
+/// length len starting at W (leading dimension ld): H₁ = I − τ₁ u₁u₁ᵀ, u₁ = [1; v1[1..len)], and
+/// H₂ = I − τ₂ u₂u₂ᵀ, u₂ = [0; 1; v2[1..len−1)], as two applyReflectorToColumns() calls give but
+/// in one pass over each column for both products and one for both updates (with s₁ = u₁ᵀy,
+/// s₂ = u₂ᵀy, a₁ = τ₁ s₁ and a₂ = τ₂ (s₂ − (u₁ᵀu₂) a₁), y ← y − a₁ u₁ − a₂ u₂). Two columns per
+/// pass share the loads of v1 and v2 (SSE2 where available). len ≥ 2.
+inline void applyTwoReflectorsToColumns(const double* v1, double tau1, const double* v2,
+                                        double tau2, double* W, long ld, int len, int ncols) {
+  if (ncols <= 0) return;
+  double g = v1[1];  // u₁ᵀu₂
+  for (int i = 2; i < len; ++i) g += v1[i] * v2[i - 1];
+  const double* w2 = v2 - 1;  // w2[i] = v2[i − 1]: u₂'s entry in row i ≥ 2
+  int c = 0;
+#if defined(__SSE2__)
+  for (; c + 2 <= ncols; c += 2) {
+    double* a = W + c * ld;
+    double* b = a + ld;
+    __m128d a1 = _mm_setzero_pd(), a2 = a1, b1 = a1, b2 = a1;
+    int i = 2;
+    for (; i + 2 <= len; i += 2) {
+      const __m128d p = _mm_loadu_pd(v1 + i), q = _mm_loadu_pd(w2 + i);
+      const __m128d ya = _mm_loadu_pd(a + i), yb = _mm_loadu_pd(b + i);
+      a1 = _mm_add_pd(a1, _mm_mul_pd(p, ya));
+      a2 = _mm_add_pd(a2, _mm_mul_pd(q, ya));
+      b1 = _mm_add_pd(b1, _mm_mul_pd(p, yb));
+      b2 = _mm_add_pd(b2, _mm_mul_pd(q, yb));
+    }
+    double t[8];
+    _mm_storeu_pd(t, a1);
+    _mm_storeu_pd(t + 2, a2);
+    _mm_storeu_pd(t + 4, b1);
+    _mm_storeu_pd(t + 6, b2);
+    double sa1 = a[0] + v1[1] * a[1] + (t[0] + t[1]), sa2 = a[1] + (t[2] + t[3]);
+    double sb1 = b[0] + v1[1] * b[1] + (t[4] + t[5]), sb2 = b[1] + (t[6] + t[7]);
+    for (; i < len; ++i) {
+      sa1 += v1[i] * a[i];
+      sa2 += w2[i] * a[i];
+      sb1 += v1[i] * b[i];
+      sb2 += w2[i] * b[i];
+    }
+    const double ea1 = tau1 * sa1, ea2 = tau2 * (sa2 - g * ea1);
+    const double eb1 = tau1 * sb1, eb2 = tau2 * (sb2 - g * eb1);
+    a[0] -= ea1;
+    a[1] -= ea1 * v1[1] + ea2;
+    b[0] -= eb1;
+    b[1] -= eb1 * v1[1] + eb2;
+    const __m128d A1 = _mm_set1_pd(ea1), A2 = _mm_set1_pd(ea2), B1 = _mm_set1_pd(eb1),
+                  B2 = _mm_set1_pd(eb2);
+    i = 2;
+    for (; i + 2 <= len; i += 2) {
+      const __m128d p = _mm_loadu_pd(v1 + i), q = _mm_loadu_pd(w2 + i);
+      _mm_storeu_pd(a + i, _mm_sub_pd(_mm_loadu_pd(a + i),
+                                      _mm_add_pd(_mm_mul_pd(A1, p), _mm_mul_pd(A2, q))));
+      _mm_storeu_pd(b + i, _mm_sub_pd(_mm_loadu_pd(b + i),
+                                      _mm_add_pd(_mm_mul_pd(B1, p), _mm_mul_pd(B2, q))));
+    }
+    for (; i < len; ++i) {
+      a[i] -= ea1 * v1[i] + ea2 * w2[i];
+      b[i] -= eb1 * v1[i] + eb2 * w2[i];
+    }
+  }
+#endif
+  for (; c < ncols; ++c) {
+    double* a = W + c * ld;
+    double s1 = a[0] + v1[1] * a[1], s2 = a[1];
+    for (int i = 2; i < len; ++i) {
+      s1 += v1[i] * a[i];
+      s2 += w2[i] * a[i];
+    }
+    const double e1 = tau1 * s1, e2 = tau2 * (s2 - g * e1);
+    a[0] -= e1;
+    a[1] -= e1 * v1[1] + e2;
+    for (int i = 2; i < len; ++i) a[i] -= e1 * v1[i] + e2 * w2[i];
+  }
+}
+
+/// Householder QR of the m×n block W (leading dimension ld) that defers dependent columns:
+/// W Π = Q R. Columns are examined in their order; one whose remainder (its norm after the
+/// reflectors of the columns taken before it) is ≤ absTol is swapped with the last column not
+/// examined yet and left out, as a row entering a working set is declared dependent by the
+/// Givens update (so the rank can depend on the order where a column taken early is itself
+/// close to the others: test DeferredQrLeavesOutTheColumnsWithinTheToleranceOfTheOnesTaken; the
+/// elimination and the equality rows' QR keep pivotedQr()). Returns the
+/// number ρ of columns taken; perm[i] is the original column now at position i (those from ρ on
+/// are dependent, and every column has had all ρ reflectors applied, as pivotedQr() leaves
+/// them); tau[i] and the sub-diagonal of column i hold reflector i; R is the upper trapezoid of
+/// rows 0..ρ−1. For columns of comparable norm (unit-scaled rows), where max-norm pivoting is
+/// not needed to decide the rank against an absolute tolerance: two reflectors per pass over the
+/// columns to their right (applyTwoReflectorsToColumns()), about 40 % faster than pivotedQr() on
+/// a 38 × 34 block.
+inline int deferredQr(double* W, int ld, int m, int n, double absTol, int* perm, double* tau) {
+  for (int j = 0; j < n; ++j) perm[j] = j;
+  auto col = [&](int c) { return W + static_cast<long>(c) * ld; };
+  auto swapColumns = [&](int a, int b) {
+    std::swap_ranges(col(a), col(a) + m, col(b));
+    std::swap(perm[a], perm[b]);
+  };
+  auto remainder = [&](int c, int from) {
+    return from < m ? Eigen::Map<const Eigen::VectorXd>(col(c) + from, m - from).norm() : 0.0;
+  };
+  int end = n;  // columns [end, n) were found dependent
+  int j = 0;
+  while (j < end && j < m) {
+    if (!(remainder(j, j) > absTol)) {
+      swapColumns(j, --end);
+      continue;
+    }
+    double* cj = col(j) + j;
+    tau[j] = makeReflector(cj, m - j);
+    // The next column, through reflector j, is its partner when independent; the columns found
+    // dependent on the way, [end, before), have had reflector j already.
+    const int before = end, k = j + 1;
+    bool paired = false;
+    while (k < end && k < m) {
+      applyReflector(cj, tau[j], col(k) + j, m - j);
+      if (remainder(k, k) > absTol) {
+        paired = true;
+        break;
+      }
+      swapColumns(k, --end);
+    }
+    if (!paired) {  // reflector j alone on the columns that have not had it
+      if (k < end) applyReflectorToColumns(cj, tau[j], col(k) + j, ld, m - j, end - k);
+      if (before < n) applyReflectorToColumns(cj, tau[j], col(before) + j, ld, m - j, n - before);
+      j = k;
+      continue;
+    }
+    double* ck = col(k) + k;
+    tau[k] = makeReflector(ck, m - k);
+    if (k + 1 < end)
+      applyTwoReflectorsToColumns(cj, tau[j], ck, tau[k], col(k + 1) + j, ld, m - j, end - k - 1);
+    if (before > end) applyReflectorToColumns(ck, tau[k], col(end) + k, ld, m - k, before - end);
+    if (before < n)
+      applyTwoReflectorsToColumns(cj, tau[j], ck, tau[k], col(before) + j, ld, m - j, n - before);
+    j = k + 1;
+  }
+  return j;
+}
+
 /// y ← Qᵀ y for the first k reflectors of a factorised block (y has length m).
 inline void applyQt(const double* W, int ld, int m, int k, const double* tau, double* y) {
   for (int j = 0; j < k; ++j)

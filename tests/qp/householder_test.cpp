@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <random>
 #include <vector>
 
@@ -14,9 +15,12 @@ namespace {
 using mocca::qp::detail::applyQtToRows;
 using mocca::qp::detail::applyReflectorToColumns;
 using mocca::qp::detail::applyReflectorToRows;
+using mocca::qp::detail::applyTwoReflectorsToColumns;
 using mocca::qp::detail::applyTwoReflectorsToRows;
+using mocca::qp::detail::deferredQr;
 using mocca::qp::detail::makeReflector;
 using mocca::qp::detail::pivotedQr;
+using mocca::qp::detail::applyQt;
 
 // A reflector of length len stored as the solver stores it: v[0] holds something else (the
 // kernels must treat it as 1), v[1..len) the tail. Returns the explicit H.
@@ -104,6 +108,94 @@ TEST(Householder, TwoReflectorKernelMatchesTwoSingleOnes) {
       applyReflectorToRows(v1.data(), tau1, Y.data() + 1, ld, rows, len);
       applyReflectorToRows(v2.data(), tau2, Y.data() + 1 + ld, ld, rows, len - 1);
       EXPECT_LT((X - Y).cwiseAbs().maxCoeff(), 1e-14) << rows << " × " << len;
+    }
+  }
+}
+
+TEST(Householder, TwoReflectorColumnKernelMatchesTwoSingleOnes) {
+  // The same for columns: H₁ on rows 0.., H₂ on rows 1.., for every column class of the kernel
+  // (pairs and a last single one) and every length class (pairs of rows, an odd one).
+  std::mt19937 rng(8);
+  for (int len = 2; len <= 11; ++len) {
+    for (int cols : {0, 1, 2, 3, 4, 5}) {
+      std::vector<double> v1, v2;
+      double tau1, tau2;
+      reflector(rng, len, v1, tau1);
+      reflector(rng, len - 1, v2, tau2);
+      const int ld = len + 3;
+      Eigen::MatrixXd X = Eigen::MatrixXd::Random(ld, cols + 1), Y = X;
+      applyTwoReflectorsToColumns(v1.data(), tau1, v2.data(), tau2, X.data() + 1, ld, len, cols);
+      applyReflectorToColumns(v1.data(), tau1, Y.data() + 1, ld, len, cols);
+      applyReflectorToColumns(v2.data(), tau2, Y.data() + 2, ld, len - 1, cols);
+      EXPECT_LT((X - Y).cwiseAbs().maxCoeff(), 1e-14) << len << " × " << cols;
+    }
+  }
+}
+
+// deferredQr() leaves out, at the back, the columns within absTol of the span of those taken:
+// on unit columns of random rank with duplicates and near-combinations in random places, the
+// rank is the one pivotedQr() finds, Qᵀ A Π is R on the columns taken, and every left-out column
+// has at most absTol outside the first ρ rows (all ρ reflectors applied to it too).
+TEST(Householder, DeferredQrLeavesOutTheColumnsWithinTheToleranceOfTheOnesTaken) {
+  std::mt19937 rng(12);
+  std::normal_distribution<double> n(0.0, 1.0);
+  std::uniform_int_distribution<int> u(0, 1 << 20);
+  const double tol = 1e-9;
+  for (int trial = 0; trial < 3000; ++trial) {
+    const int m = 2 + u(rng) % 40, cols = 1 + u(rng) % 45;
+    const int rank = 1 + u(rng) % std::min(m, cols);
+    const bool noisy = trial % 2 == 1;
+    Eigen::MatrixXd A = Eigen::MatrixXd::Zero(m, cols);
+    for (int c = 0; c < cols; ++c) {
+      if (c < rank) {
+        A.col(c) = Eigen::VectorXd::NullaryExpr(m, [&] { return n(rng); });
+      } else if (u(rng) % 3 == 0) {
+        A.col(c) = A.col(u(rng) % c);  // a duplicate
+      } else {
+        for (int q = 0; q < rank; ++q) A.col(c) += n(rng) * A.col(q);
+        // Every other trial within the tolerance of the span, not in it: what is left out must
+        // still have had every reflector (its entries in R's rows depend on that by more than
+        // rounding).
+        if (noisy)
+          A.col(c) += 1e-11 * A.col(c).norm() * Eigen::VectorXd::NullaryExpr(m, [&] { return n(rng); });
+      }
+      if (A.col(c).norm() > 0) A.col(c).normalize();
+    }
+    std::vector<int> order(cols);  // dependent columns anywhere, not only last
+    for (int c = 0; c < cols; ++c) order[c] = c;
+    std::shuffle(order.begin(), order.end(), rng);
+    const Eigen::MatrixXd ordered = A;
+    for (int c = 0; c < cols; ++c) A.col(c) = ordered.col(order[c]);
+    const int ld = m + 1;
+    Eigen::MatrixXd W = Eigen::MatrixXd::Zero(ld, cols), P = W;
+    W.topRows(m) = A;
+    P.topRows(m) = A;
+    std::vector<int> perm(cols), permP(cols);
+    std::vector<double> tau(cols), tauP(cols), norm2(2 * cols);
+    const int rho = deferredQr(W.data(), ld, m, cols, tol, perm.data(), tau.data());
+    // Exact combinations: the rank pivoting finds. (With the noise, a column taken early with a
+    // small remainder can tilt the span taken by noise / remainder, and a near-combination may
+    // then stay above the tolerance: the rank is the one the order decides, as for rows entering
+    // a working set one by one.)
+    if (!noisy) {
+      ASSERT_EQ(rho, pivotedQr(P.data(), ld, m, cols, 0.0, tol, permP.data(), tauP.data(),
+                               norm2.data()))
+          << "trial " << trial;
+    }
+    for (int c = 0; c < rho; ++c) ASSERT_GT(std::abs(W(c, c)), tol);
+    std::vector<int> seen(perm);
+    std::sort(seen.begin(), seen.end());
+    for (int c = 0; c < cols; ++c) ASSERT_EQ(seen[c], c);
+    for (int c = 0; c < cols; ++c) {
+      Eigen::VectorXd y = A.col(perm[c]);
+      applyQt(W.data(), ld, m, rho, tau.data(), y.data());
+      for (int i = 0; i < std::min(rho, c + 1); ++i)
+        ASSERT_NEAR(y[i], W(i, c), 1e-13) << "trial " << trial << " column " << c;
+      if (c < rho) {
+        for (int i = c + 1; i < m; ++i) ASSERT_NEAR(y[i], 0.0, 1e-13);
+      } else {
+        ASSERT_LE(y.tail(m - rho).norm(), tol) << "trial " << trial << " column " << c;
+      }
     }
   }
 }
