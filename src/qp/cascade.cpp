@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #if defined(__SSE2__)
 #include <emmintrin.h>
@@ -67,6 +68,32 @@ void compactRow(const double* x, int n, int count, int* idx, double* val) {
       val[t++] = x[i];
     }
 }
+
+#if defined(__SSE2__)
+/// The number of set bits of b (the x86-64 baseline has no popcnt instruction; GCC's builtin
+/// then calls into libgcc).
+inline int bitCount(std::uint64_t b) {
+  b -= (b >> 1) & 0x5555555555555555ULL;
+  b = (b & 0x3333333333333333ULL) + ((b >> 2) & 0x3333333333333333ULL);
+  b = (b + (b >> 4)) & 0x0f0f0f0f0f0f0f0fULL;
+  return static_cast<int>((b * 0x0101010101010101ULL) >> 56);
+}
+
+/// Adds the non-zeros of entries [c0, c0 + 64) of a staged row d (bit b of `bits` set: d[c0 + b]
+/// is non-zero) to the row's `count` so far, recording them in its slot (idx, val) while the row
+/// can still be sparse (at most cap non-zeros). Returns the new count.
+inline int appendNonZeros(std::uint64_t bits, int c0, const double* d, int count, int cap, int* idx,
+                          double* val) {
+  const int total = count + bitCount(bits);
+  if (total <= cap)
+    for (; bits != 0; bits &= bits - 1) {
+      const int c = c0 + __builtin_ctzll(bits);
+      idx[count] = c;
+      val[count++] = d[c];
+    }
+  return total;
+}
+#endif
 
 /// √(a² + b²) for a Givens rotation. The entries rotated here are of unit-scaled rows (|a|, |b| ≤
 /// about 1), so the square cannot overflow; std::hypot, which guards against that at every call,
@@ -223,9 +250,11 @@ bool Cascade::analyseRows(int at, int m, bool eq) {
 bool Cascade::stageRows(const Eigen::MatrixXd& rows, int at, bool eq) {
   // Two rows of the source at a time, along all its columns: each 2 × 2 block becomes two
   // 2-entry stores in the transposed store, the rows' sums of squares stay in one register (each
-  // row's summed in its own column order), and the non-zeros are recorded as they are met (up to
-  // sparseCap_ + 1 of them, the row's slot; more: dense), so no second pass over a row compacts
-  // it.
+  // row's summed in its own column order), and each stored pair, compared with zero, sets two of
+  // its row's non-zero bits (64 columns at a time). The bits give the counts, and the indices of
+  // the rows that stay sparse (at most sparseCap_ non-zeros), so no branch depends on the
+  // entries: recording the non-zeros as they were met, or compacting the staged rows afterwards,
+  // took about half the staging. A last odd row (or all, without SSE2): one entry at a time.
   const int m = static_cast<int>(rows.rows());
   if (m == 0) return true;
   const int n = n_;
@@ -239,55 +268,55 @@ bool Cascade::stageRows(const Eigen::MatrixXd& rows, int at, bool eq) {
   bool finite = true;
   int i = 0;
 #if defined(__SSE2__)
-  const __m128d zero = _mm_setzero_pd();
+  double* norm = (eq ? aeNorm_ : ciNorm_).data() + at;
+  int* nnz = (eq ? aeNnz_ : ciNnz_).data() + at;
+  const __m128d zero = _mm_setzero_pd(), inf = _mm_set1_pd(kInf);
   for (; i + 2 <= m; i += 2) {
     int* idx0 = idxBase + i * stride;
-    int* idx1 = idx0 + stride;
     double* val0 = valBase + i * stride;
-    double* val1 = val0 + stride;
-    int n0 = 0, n1 = 0;
-    __m128d ss = zero;
     double* d0 = dst + i * ldT;
     double* d1 = d0 + ldT;
-    int c = 0;
-    for (; c + 2 <= n; c += 2) {
-      const __m128d a = _mm_loadu_pd(src + static_cast<long>(c) * m + i);
-      const __m128d b = _mm_loadu_pd(src + static_cast<long>(c + 1) * m + i);
-      ss = _mm_add_pd(ss, _mm_add_pd(_mm_mul_pd(a, a), _mm_mul_pd(b, b)));
-      const __m128d lo = _mm_unpacklo_pd(a, b), hi = _mm_unpackhi_pd(a, b);
-      _mm_storeu_pd(d0 + c, lo);
-      _mm_storeu_pd(d1 + c, hi);
-      const int ma = _mm_movemask_pd(_mm_cmpneq_pd(a, zero));
-      const int mb = _mm_movemask_pd(_mm_cmpneq_pd(b, zero));
-      if ((ma | mb) == 0) continue;
-      if ((ma & 1) && n0 < stride) idx0[n0] = c, val0[n0] = d0[c];
-      n0 += ma & 1;
-      if ((mb & 1) && n0 < stride) idx0[n0] = c + 1, val0[n0] = d0[c + 1];
-      n0 += mb & 1;
-      if ((ma & 2) && n1 < stride) idx1[n1] = c, val1[n1] = d1[c];
-      n1 += (ma >> 1) & 1;
-      if ((mb & 2) && n1 < stride) idx1[n1] = c + 1, val1[n1] = d1[c + 1];
-      n1 += (mb >> 1) & 1;
-    }
-    double s2[2];
-    _mm_storeu_pd(s2, ss);
-    for (; c < n; ++c) {
-      const double a = src[static_cast<long>(c) * m + i], b = src[static_cast<long>(c) * m + i + 1];
-      s2[0] += a * a;
-      s2[1] += b * b;
-      d0[c] = a;
-      d1[c] = b;
-      if (a != 0.0) {
-        if (n0 < stride) idx0[n0] = c, val0[n0] = a;
-        ++n0;
+    int n0 = 0, n1 = 0;
+    __m128d ss = zero;
+    for (int c0 = 0; c0 < n; c0 += 64) {
+      const int c1 = std::min(n, c0 + 64);
+      // Per row, bit c − c0 set in either lane: its entry c is non-zero (`bit`: those of c and
+      // c + 1).
+      __m128i nz0 = _mm_setzero_si128(), nz1 = nz0, bit = _mm_set_epi64x(2, 1);
+      int c = c0;
+      for (; c + 2 <= c1; c += 2, bit = _mm_slli_epi64(bit, 2)) {
+        const __m128d a = _mm_loadu_pd(src + static_cast<long>(c) * m + i);
+        const __m128d b = _mm_loadu_pd(src + static_cast<long>(c + 1) * m + i);
+        ss = _mm_add_pd(ss, _mm_add_pd(_mm_mul_pd(a, a), _mm_mul_pd(b, b)));
+        const __m128d lo = _mm_unpacklo_pd(a, b), hi = _mm_unpackhi_pd(a, b);
+        _mm_storeu_pd(d0 + c, lo);
+        _mm_storeu_pd(d1 + c, hi);
+        nz0 = _mm_or_si128(nz0, _mm_and_si128(_mm_castpd_si128(_mm_cmpneq_pd(lo, zero)), bit));
+        nz1 = _mm_or_si128(nz1, _mm_and_si128(_mm_castpd_si128(_mm_cmpneq_pd(hi, zero)), bit));
       }
-      if (b != 0.0) {
-        if (n1 < stride) idx1[n1] = c, val1[n1] = b;
-        ++n1;
+      if (c < c1) {  // n odd: the last column
+        const __m128d a = _mm_loadu_pd(src + static_cast<long>(c) * m + i);
+        ss = _mm_add_pd(ss, _mm_mul_pd(a, a));
+        _mm_storel_pd(d0 + c, a);
+        _mm_storeh_pd(d1 + c, a);
+        const __m128d lo = _mm_unpacklo_pd(a, zero), hi = _mm_unpackhi_pd(a, zero);
+        nz0 = _mm_or_si128(nz0, _mm_and_si128(_mm_castpd_si128(_mm_cmpneq_pd(lo, zero)), bit));
+        nz1 = _mm_or_si128(nz1, _mm_and_si128(_mm_castpd_si128(_mm_cmpneq_pd(hi, zero)), bit));
       }
+      std::uint64_t bits[4];
+      _mm_storeu_si128(reinterpret_cast<__m128i*>(bits), nz0);
+      _mm_storeu_si128(reinterpret_cast<__m128i*>(bits + 2), nz1);
+      n0 = appendNonZeros(bits[0] | bits[1], c0, d0, n0, sparseCap_, idx0, val0);
+      n1 = appendNonZeros(bits[2] | bits[3], c0, d1, n1, sparseCap_, idx0 + stride,
+                          val0 + stride);
     }
-    finite &= recordRow(at + i, s2[0], n0, eq, false);
-    finite &= recordRow(at + i + 1, s2[1], n1, eq, false);
+    // What recordRow() records, for both rows at once. A finite sum of squares has only finite
+    // terms, so testing both rows' entries exactly when either sum is not finite tests that row.
+    _mm_storeu_pd(norm + i, _mm_sqrt_pd(ss));
+    nnz[i] = n0 > sparseCap_ ? -1 : n0;
+    nnz[i + 1] = n1 > sparseCap_ ? -1 : n1;
+    if (_mm_movemask_pd(_mm_cmplt_pd(ss, inf)) != 3)
+      finite &= store.col(at + i).head(n).allFinite() && store.col(at + i + 1).head(n).allFinite();
   }
 #endif
   for (; i < m; ++i) {
