@@ -1002,7 +1002,34 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
     explicitQ = true;
   };
   // Appends row j (unit-scaled C_j Z) to the factorisation; false if it depends on the others.
+  // The first row after a factorisation from scratch (on a warm tick, usually the one row that
+  // completes the guess) joins the implicit Q as one more Householder column (Qᵀu, then a
+  // reflector on its last r − ρ entries: what the QR does with a last column), without forming
+  // Q, which costs about as much as that factorisation (bench hqp's momentum level: p99 tick
+  // −8 µs). Later rows go by Givens rotations on the explicit Q: with Q implicit, each later
+  // iteration's K = B Q₂ costs 4 mB r ρ flops instead of 2 mB r (r − ρ) (cold solves slower).
+  constexpr int kImplicitAdds = 1;
+  int implicitAdds = 0;
   auto addRow = [&](int j) {
+    if (!explicitQ && implicitAdds > 0) {
+      --implicitAdds;
+      if (rho >= r) return false;
+      double* col = Nt_.data() + static_cast<long>(rho) * ldN;
+      const double inv = 1.0 / czNorm_[j];
+      for (int i = 0; i < r; ++i) col[i] = CZt_(i, j) * inv;
+      applyQt(Nt_.data(), ldN, r, rho, tauN_.data(), col);
+      const double rest = Eigen::Map<const Eigen::VectorXd>(col + rho, r - rho).norm();
+      if (!(rest > options.rankTol)) return false;
+      tauN_[rho] = makeReflector(col + rho, r - rho);
+      if (kqValid) {  // K = B Q₂ ← K H (the new reflector on Q₂'s columns), less its first column
+        applyReflectorToRows(col + rho, tauN_[rho], Kq_.data(), Kq_.rows(), kqMB, r - rho);
+        for (int c = 0; c + 1 < r - rho; ++c) Kq_.col(c).head(kqMB) = Kq_.col(c + 1).head(kqMB);
+        kqValid = ++kqUpdates < kKqUpdates;
+      }
+      Seff_[rho] = j;
+      ++rho;
+      return true;
+    }
     if (!explicitQ) makeExplicit();
     tmp_.head(r - rho).noalias() = Q2().transpose() * CZt_.col(j).head(r);
     tmp_.head(r - rho) /= czNorm_[j];
@@ -1078,6 +1105,7 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
       fact = updates;
       explicitQ = false;
       kqValid = false;
+      implicitAdds = kImplicitAdds;
     }
 
     // Rows of the working set that the current point does not meet yet (warm guesses).
