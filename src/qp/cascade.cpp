@@ -913,7 +913,7 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
                                 Yw_.data() + c, ldG, r - c, nW);
       double* G = Yw_.data() + rhoE;
       const int rw = deferredQr(G, ldG, keep, nW, options.rankTol, permK_.data(), tauK_.data());
-      // Guess rows that depend on the others (the rw pivoted first are independent), e.g. a
+      // Guess rows that depend on the others (the rw taken first are independent), e.g. a
       // wrench cone's rows at its vertex, are left to the others and checked at the end.
       nDepGuess = nW - rw;
       guessRank = rw;

@@ -71,8 +71,11 @@ class Cascade {
   Eigen::VectorXd x_;
   // Inequality rows, projected.
   Eigen::MatrixXd CZt_;  // column j: (C_j Z)ᵀ, valid when czStamp_[j] == stamp_
-  std::vector<int> czStamp_;
-  int stamp_ = 0;
+  // Stamps and epochs count stages and working-set changes for as long as the solver lives
+  // (tens of thousands a second at 1 kHz): 64-bit, so they do not wrap (a 32-bit int would
+  // overflow, undefined behaviour, after about two days).
+  std::vector<long long> czStamp_;
+  long long stamp_ = 0;
   Eigen::VectorXd px_;
   Eigen::VectorXd czNorm_, ciNorm_, aeNorm_, cv_, vz_, sAll_, lo_, hi_, lambda_;
   int cvRows_ = 0;  // rows [0, cvRows_) of cv_ hold C x at x_
@@ -99,7 +102,8 @@ class Cascade {
   std::vector<char> consistent_;
   /// The direct step's guess rows: j + 1 held at the upper bound, −(j + 1) at the lower;
   /// guessStamp_[j] == stamp_ marks them.
-  std::vector<int> guessRow_, guessStamp_;
+  std::vector<int> guessRow_;
+  std::vector<long long> guessStamp_;
   Eigen::MatrixXd Ne_;
   Eigen::VectorXd tauE_;
   Eigen::VectorXd fixLambda_;      // their multiplier at the stage that fixed them
@@ -131,8 +135,8 @@ class Cascade {
   std::vector<char> pending_;
   // Rows found dependent on the working set since it last lost a row (depEpoch_[j] == epoch_)
   // do not block the ratio test.
-  std::vector<int> depEpoch_;
-  int epoch_ = 0;
+  std::vector<long long> depEpoch_;
+  long long epoch_ = 0;
   // Sparse rows (at most n/4 non-zeros, e.g. bounds, posture and wrench rows): their projections
   // onto Z are sums of a few rows of Z. nnz −1: dense. Indices and values from k·(n/4 + 1).
   int sparseCap_ = 0;
