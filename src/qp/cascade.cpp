@@ -793,6 +793,9 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
   // rows the start violates are put in the objective.
   const bool consistentGuess = warm && !fromSolution_ && consistent_[k] != 0;
   int nGuessed = 0;
+  // guessRow_[g]: row j held at its upper bound as j + 1, at its lower as −(j + 1).
+  auto guessCode = [](int j, int side) { return side > 0 ? j + 1 : -(j + 1); };
+  auto guessAt = [&](int g) { return std::abs(guessRow_[g]) - 1; };
   for (int j = 0; j < iEnd; ++j) {
     if (warm) state_[j] = fromSolution_ ? lastActive_[j] : warm_[wOff + j];
     if (!warm && (j >= iMid || !options.seedFromHigherLevel)) state_[j] = 0;
@@ -813,7 +816,7 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
       state_[j] = 0;
       continue;
     }
-    if (consistentGuess && guessed != 0) guessRow_[nGuessed++] = (guessed > 0 ? j + 1 : -(j + 1));
+    if (consistentGuess && guessed != 0) guessRow_[nGuessed++] = guessCode(j, guessed);
   }
 
   z_.head(r).setZero();
@@ -841,6 +844,12 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
   // of (W Q₂) y₂ = w − W z₀ in the rows' nullspace (Q₂ = Q's last r − ρ columns), the least-norm
   // z meeting both. If nothing blocks, the level's objective is zero there: its optimum, the
   // guess rows weakly active.
+  //
+  // A level whose last solve was consistent (consistentGuess) tries its own guess the same way
+  // in the default warm start, whatever its start violates: guess rows that depend on the
+  // others are left to them and must end within rowTol of their bound, and the step's end is
+  // checked instead of its path (every other row inside its interval, those violated at the
+  // start included): the objective is zero there and every higher row holds.
   constexpr int kDirectGuess = 8;
   bool emptyStart = !minNorm && !hasLinear && mEq > 0 &&
                     (iEnd == 0 || mEq < r || leftFreedom_[k] != 0);
@@ -850,11 +859,11 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
     nGuess = nGuessed;
   } else if (emptyStart) {
     for (int j = 0; j < iEnd; ++j)
-      if (state_[j] != 0) guessRow_[nGuess++] = state_[j] > 0 ? j + 1 : -(j + 1);
+      if (state_[j] != 0) guessRow_[nGuess++] = guessCode(j, state_[j]);
     if (nGuess > 0 && !(fromSolution_ && !startViolated && nGuess <= kDirectGuess))
       emptyStart = false;
   }
-  for (int g = 0; g < nGuess && emptyStart; ++g) guessStamp_[std::abs(guessRow_[g]) - 1] = stamp_;
+  for (int g = 0; g < nGuess && emptyStart; ++g) guessStamp_[guessAt(g)] = stamp_;
   if (emptyStart) {
     int cols = 0;
     for (int i = 0; i < mEq; ++i) {
@@ -893,7 +902,8 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
         full = true;
       }
     }
-    if (nGuess > r - rhoE) full = false;  // (with guess rows, full means independent rows)
+    // More guess rows than freedom (at most n columns fit in Yw_): the iterations instead.
+    if (nGuess > r - rhoE) full = false;
     if (full && nGuess > 0) {
       const int keep = r - rhoE;
       // Qᵀ (W Z)ᵀ with W's rows unit-scaled, all columns at once (Yw_ is free until the
@@ -901,7 +911,7 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
       const int ldG = static_cast<int>(Yw_.rows());
       int nW = 0;
       for (int g = 0; g < nGuess; ++g) {
-        const int j = std::abs(guessRow_[g]) - 1;
+        const int j = guessAt(g);
         const double sc = 1.0 / czNorm_[j];
         Yw_.col(nW).head(r) = CZt_.col(j).head(r) * sc;  // projected when the guess was taken
         const double bnd = guessRow_[g] > 0 ? hi_[j] : lo_[j];
@@ -917,7 +927,7 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
       // wrench cone's rows at its vertex, are left to the others and checked at the end.
       nDepGuess = nW - rw;
       guessRank = rw;
-      for (int c = rw; c < nW; ++c) guessStamp_[std::abs(guessRow_[permK_[c]]) - 1] = -stamp_ - 1;
+      for (int c = rw; c < nW; ++c) guessStamp_[guessAt(permK_[c])] = -stamp_ - 1;
       q_.head(keep).setZero();
       for (int c = 0; c < rw; ++c) q_[c] = tmp2_[permK_[c]];
       solveUpperT(G, ldG, rw, q_.data());
@@ -952,7 +962,7 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
       // nothing else is.
       for (int j = 0; j < iEnd; ++j) state_[j] = 0;
       for (int g = 0; g < nGuess; ++g) {
-        const int j = std::abs(guessRow_[g]) - 1;
+        const int j = guessAt(g);
         const signed char side = guessRow_[g] > 0 ? 1 : -1;
         if (guessStamp_[j] != stamp_) {  // dependent: active if it ended at its bound
           const double bnd = side > 0 ? hi_[j] : lo_[j];
@@ -1010,21 +1020,23 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
   // iteration's K = B Q₂ costs 4 mB r ρ flops instead of 2 mB r (r − ρ) (cold solves slower).
   constexpr int kImplicitAdds = 1;
   int implicitAdds = 0;
+  // Q₂'s first column has joined Q₁ (a row entered): K = B Q₂ loses its first column.
+  auto kqLoseFirstColumn = [&]() {
+    for (int c = 0; c + 1 < r - rho; ++c) Kq_.col(c).head(kqMB) = Kq_.col(c + 1).head(kqMB);
+    kqValid = ++kqUpdates < kKqUpdates;
+  };
   auto addRow = [&](int j) {
     if (!explicitQ && implicitAdds > 0) {
       --implicitAdds;
       if (rho >= r) return false;
+      Nt_.col(rho).head(r) = CZt_.col(j).head(r) * (1.0 / czNorm_[j]);
       double* col = Nt_.data() + static_cast<long>(rho) * ldN;
-      const double inv = 1.0 / czNorm_[j];
-      for (int i = 0; i < r; ++i) col[i] = CZt_(i, j) * inv;
       applyQt(Nt_.data(), ldN, r, rho, tauN_.data(), col);
-      const double rest = Eigen::Map<const Eigen::VectorXd>(col + rho, r - rho).norm();
-      if (!(rest > options.rankTol)) return false;
+      if (!(Nt_.col(rho).segment(rho, r - rho).norm() > options.rankTol)) return false;
       tauN_[rho] = makeReflector(col + rho, r - rho);
-      if (kqValid) {  // K = B Q₂ ← K H (the new reflector on Q₂'s columns), less its first column
+      if (kqValid) {  // K = B Q₂ ← K H (the new reflector on Q₂'s columns)
         applyReflectorToRows(col + rho, tauN_[rho], Kq_.data(), Kq_.rows(), kqMB, r - rho);
-        for (int c = 0; c + 1 < r - rho; ++c) Kq_.col(c).head(kqMB) = Kq_.col(c + 1).head(kqMB);
-        kqValid = ++kqUpdates < kKqUpdates;
+        kqLoseFirstColumn();
       }
       Seff_[rho] = j;
       ++rho;
@@ -1043,10 +1055,7 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
       if (kqValid) rotateColumns(&Kq_(0, i - 1), &Kq_(0, i), kqMB, c, sn);
     }
     if (rho >= r || !(std::abs(tmp_[0]) > options.rankTol)) return false;
-    if (kqValid) {  // Q₂'s first column joins Q₁: K loses its first column
-      for (int c = 0; c + 1 < r - rho; ++c) Kq_.col(c).head(kqMB) = Kq_.col(c + 1).head(kqMB);
-      kqValid = ++kqUpdates < kKqUpdates;
-    }
+    if (kqValid) kqLoseFirstColumn();  // Q₂'s first column joins Q₁
     Rd_.col(rho).head(rho).noalias() = Q1().transpose() * CZt_.col(j).head(r);
     Rd_.col(rho).head(rho) /= czNorm_[j];
     Rd_(rho, rho) = tmp_[0];
@@ -1529,14 +1538,11 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
     // dropping its 22 rows there let one tick of TALOS-like drift take 155 iterations, test
     // WarmGuessSurvivesABlockedFirstStep.)
     std::copy(state_.begin(), state_.begin() + iEnd, warm_.begin() + wOff);
-    for (int i = 0; i < rho && forgetWeak; ++i) {
-      const int j = Seff_[i];
+    auto forgetIfWeak = [&](int j) {
       if (j < iMid && blockedRecently_[wOff + j] == 0) warm_[wOff + j] = 0;
-    }
-    for (int g = 0; g < nGuess && forgetGuess; ++g) {  // the same for the direct step's guess
-      const int j = std::abs(guessRow_[g]) - 1;
-      if (j < iMid && blockedRecently_[wOff + j] == 0) warm_[wOff + j] = 0;
-    }
+    };
+    for (int i = 0; i < rho && forgetWeak; ++i) forgetIfWeak(Seff_[i]);
+    for (int g = 0; g < nGuess && forgetGuess; ++g) forgetIfWeak(guessAt(g));  // direct step's
     for (int j = 0; j < iEnd; ++j)
       if (blockedRecently_[wOff + j] > 0) --blockedRecently_[wOff + j];
     warmValid_[k] = 1;

@@ -378,13 +378,13 @@ inline int deferredQr(double* W, int ld, int m, int n, double absTol, int* perm,
     std::swap_ranges(col(a), col(a) + m, col(b));
     std::swap(perm[a], perm[b]);
   };
-  auto remainder = [&](int c, int from) {
-    return from < m ? Eigen::Map<const Eigen::VectorXd>(col(c) + from, m - from).norm() : 0.0;
+  auto remainder = [&](int c) {  // column c's norm from row c on (c < m)
+    return Eigen::Map<const Eigen::VectorXd>(col(c) + c, m - c).norm();
   };
   int end = n;  // columns [end, n) were found dependent
   int j = 0;
   while (j < end && j < m) {
-    if (!(remainder(j, j) > absTol)) {
+    if (!(remainder(j) > absTol)) {
       swapColumns(j, --end);
       continue;
     }
@@ -396,7 +396,7 @@ inline int deferredQr(double* W, int ld, int m, int n, double absTol, int* perm,
     bool paired = false;
     while (k < end && k < m) {
       applyReflector(cj, tau[j], col(k) + j, m - j);
-      if (remainder(k, k) > absTol) {
+      if (remainder(k) > absTol) {
         paired = true;
         break;
       }
