@@ -15,6 +15,10 @@ namespace mocca::qp::detail {
 
 namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
+// ε of the dual start (solveStage()), relative to the largest diagonal entry of BᵀB: small enough
+// that the strictly convex QP's active set is one of the level's optima (bench hqp), large enough
+// that H's condition number (≤ 1e8) leaves the dual method's factors accurate.
+constexpr double kDualRegularisation = 1e-8;
 
 /// One pass over x[0..n): returns the number of non-zero entries (NaN counts as non-zero) and
 /// sets ss to the sum of squares. Two entries at a time where SSE2 is available (GCC vectorises
@@ -124,7 +128,8 @@ Cascade::Cascade(int n, int maxLevels, int maxEqRows, int maxIneqRows, const Hqp
       maxLevels_(maxLevels),
       maxEq_(maxEqRows),
       maxIneq_(maxIneqRows),
-      maxB_(std::max(maxEqRows, n) + maxIneqRows) {
+      maxB_(std::max(maxEqRows, n) + maxIneqRows),
+      dual_(std::max(n, 1), std::max(maxIneqRows, 1)) {
   const int nn = std::max(n, 1);
   AeT.setZero(nn, std::max(maxEq_, 1));
   be.setZero(std::max(maxEq_, 1));
@@ -166,6 +171,14 @@ Cascade::Cascade(int n, int maxLevels, int maxEqRows, int maxIneqRows, const Hqp
   guessRow_.assign(mi, 0);
   guessStamp_.assign(mi, -1);
   blockedRecently_.assign(static_cast<size_t>(maxLevels_ + 1) * mi, 0);
+  Hd_.setZero(nn, nn);
+  Nd_.setZero(nn, mi);
+  gd_.setZero(nn);
+  cd_.setZero(mi);
+  lod_.setZero(mi);
+  hid_.setZero(mi);
+  tolD_.setZero(mi);
+  crashRow_.assign(mi, 0);
   sigEq_.assign(maxLevels_ + 2, -1);
   sigIneq_.assign(maxLevels_ + 2, -1);
 
@@ -819,6 +832,55 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
     if (consistentGuess && guessed != 0) guessRow_[nGuessed++] = guessCode(j, guessed);
   }
 
+  // A cold level whose objective is its equality tasks alone, under the higher levels' rows,
+  // starts from the active set of the same QP made strictly convex, min ½‖B z − d‖² + ½ε‖z‖²
+  // (ε = kDualRegularisation × the largest diagonal entry of BᵀB), solved by the Goldfarb–Idnani
+  // dual method (dual_qp.hpp): it adds the rows the optimum holds about once each, where the
+  // primal iterations from the higher level's active set add and release many more (bench hqp's
+  // momentum level: 77 iterations for 32 active rows). The guess only decides where the primal
+  // iterations below start; they make the point the level's exact optimum (ε does not enter
+  // it). If the dual solve stops short (iteration limit, rounding), the usual start is kept.
+  constexpr unsigned char kBlockMemory = 100;  // solves a blocking row stays in the guess
+  int dualIterations = 0;
+  if (!warm && options.dualStart && !minNorm && !hasLinear && mEq > 0 && iMid == iEnd && iMid > 0) {
+    int mc = 0;
+    for (int j = 0; j < iMid; ++j) {
+      if (fixed_[j] != 0 || ciNorm_[j] == 0.0 || (lo_[j] == -kInf && hi_[j] == kInf)) continue;
+      if (!ensure(j)) continue;
+      crashRow_[mc] = j;
+      Nd_.col(mc).head(r) = CZt_.col(j).head(r);
+      cd_[mc] = cv_[j];
+      lod_[mc] = lo_[j];
+      hid_[mc] = hi_[j];
+      tolD_[mc] = rowTol(j, std::max(lo_[j] == -kInf ? 0.0 : std::abs(lo_[j]),
+                                     hi_[j] == kInf ? 0.0 : std::abs(hi_[j])));
+      ++mc;
+    }
+    auto B = B_.topLeftCorner(mEq, r);
+    auto H = Hd_.topLeftCorner(r, r);
+    H.noalias() = B.transpose() * B;
+    const double hMax = H.diagonal().maxCoeff();
+    if (mc > 0 && hMax > 0.0) {
+      H.diagonal().array() += kDualRegularisation * hMax;
+      gd_.head(r).noalias() = -(B.transpose() * d_.head(mEq));
+      const SolveStatus ds =
+          dual_.solve(r, mc, Hd_.data(), static_cast<int>(Hd_.rows()), gd_.data(), Nd_.data(),
+                      static_cast<int>(Nd_.rows()), cd_.data(), lod_.data(), hid_.data(),
+                      tolD_.data(), options.maxIterations / 2);
+      dualIterations = dual_.iterations();
+      if (ds == SolveStatus::kOptimal) {
+        for (int c = 0; c < mc; ++c) state_[crashRow_[c]] = 0;
+        // The rows it holds are the ones the level's least-norm preference pushes against, as a
+        // row blocking a primal step is: remembered alike (see the next tick's guess, below).
+        for (int a = 0; a < dual_.numActive(); ++a) {
+          const int j = crashRow_[dual_.activeRow(a)];
+          state_[j] = static_cast<signed char>(dual_.activeSide(a));
+          blockedRecently_[wOff + j] = kBlockMemory;
+        }
+      }
+    }
+  }
+
   z_.head(r).setZero();
   const int ldN = static_cast<int>(Nt_.rows());
   SolveStatus status = SolveStatus::kMaxIterations;
@@ -986,7 +1048,6 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
   bool lsqStale = false;  // a row joined the working set after the last least-squares solve
   constexpr int kPendingBlocks = 4;
   constexpr int kGuessAdds = 8;  // rows a blocked warm guess may be completed with (see below)
-  constexpr unsigned char kBlockMemory = 100;  // solves a blocking row stays in the guess
   int guessAdds = 0;
   bool forgetWeak = false;  // the optimum is that of a consistent level (see the end)
   int t = 0, nV = 0, rho = 0;
@@ -1090,7 +1151,9 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
       kqValid = ++kqUpdates < kKqUpdates;
     }
   };
-  for (; presetRank_ < 0 && it < options.maxIterations; ++it) {
+  // The iteration limit bounds the level's additions and drops, the dual start's included (it
+  // may take half of them).
+  for (; presetRank_ < 0 && it + dualIterations < options.maxIterations; ++it) {
     t = 0;
     nV = 0;
     // Soft rows of this level: ±1 in the objective (V), ±2 held at their bound as hard rows.
@@ -1514,7 +1577,8 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
   for (int j = 0; j < iEnd; ++j)
     if (state_[j] == 0) lambda_[j] = 0.0;
 
-  rep.iterations = it;
+  rep.iterations = it + dualIterations;
+  rep.dualIterations = dualIterations;
   int active = 0;
   for (int j = 0; j < iEnd; ++j) active += state_[j] != 0;
   rep.activeConstraints = active;
@@ -1537,9 +1601,18 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
     // working set and the level's rows fix z, the working set is what defines the point:
     // dropping its 22 rows there let one tick of TALOS-like drift take 155 iterations, test
     // WarmGuessSurvivesABlockedFirstStep.)
+    // One row is forgotten per solve: rows remembered together (those a cold solve's dual start
+    // held, or that blocked its iterations) would otherwise all leave the guess on the same
+    // tick, and the ones that matter be found again one iteration each (seed 1 of
+    // WarmGuessSurvivesABlockedFirstStep: 101 iterations at tick 100). Forgotten one at a time,
+    // a row that matters blocks the next step and is remembered again.
     std::copy(state_.begin(), state_.begin() + iEnd, warm_.begin() + wOff);
+    bool forgotten = false;
     auto forgetIfWeak = [&](int j) {
-      if (j < iMid && blockedRecently_[wOff + j] == 0) warm_[wOff + j] = 0;
+      if (!forgotten && j < iMid && blockedRecently_[wOff + j] == 0 && warm_[wOff + j] != 0) {
+        warm_[wOff + j] = 0;
+        forgotten = true;
+      }
     };
     for (int i = 0; i < rho && forgetWeak; ++i) forgetIfWeak(Seff_[i]);
     for (int g = 0; g < nGuess && forgetGuess; ++g) forgetIfWeak(guessAt(g));  // direct step's

@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 #include <vector>
 
+#include "dual_qp.hpp"
 #include "mocca/qp/hqp_solver.hpp"
 
 namespace mocca::qp::detail {
@@ -64,6 +65,7 @@ class Cascade {
   void formQ2Compact(int r, int rho, Eigen::Ref<Eigen::MatrixXd, 0, Eigen::OuterStride<>> W);
 
   int n_, maxLevels_, maxEq_, maxIneq_, maxB_;
+  DualQp dual_;  // a cold level's starting active set (solveStage())
   // Nullspace basis: columns [zOff_, zOff_ + r_) of Z_ (orthonormal, n × r).
   Eigen::MatrixXd Z_;
   int zOff_ = 0, r_ = 0;
@@ -116,6 +118,11 @@ class Cascade {
   /// Per level and row (as warm_): solves left during which the row, having blocked a step of
   /// that level, stays in its guess even when weakly active (see solveStage()).
   std::vector<unsigned char> blockedRecently_;
+  // The dual start's strictly convex QP (solveStage()): Hessian, gradient, the candidate rows'
+  // projected normals, values, bounds and tolerances, and which rows they are.
+  Eigen::MatrixXd Hd_, Nd_;
+  Eigen::VectorXd gd_, cd_, lod_, hid_, tolD_;
+  std::vector<int> crashRow_;
   std::vector<int> sigEq_, sigIneq_;
   int sigLevels_ = -1, sigLinear_ = -2;
   // Active-set iteration workspace.

@@ -10,7 +10,9 @@ fail() { echo "FAIL: $*" >&2; exit 1; }
 
 out="$("$MOCCA" qp solve "$SRC/examples/hqp/two_tasks.json")" || fail "solve of the example exited $?"
 grep -q '^status: optimal' <<<"$out" || fail "no 'status: optimal' in: $out"
-grep -q '^x: 1 -9 ' <<<"$out" || fail "unexpected solution in: $out"
+# The lexicographic optimum is (1, −9, 8); printed to 17 digits, so compared to rounding.
+awk '/^x: / { ok = ($2 - 1)^2 + ($3 + 9)^2 + ($4 - 8)^2 < 1e-24 } END { exit !ok }' <<<"$out" ||
+  fail "unexpected solution in: $out"
 [ "$(grep -c '^[123] ' <<<"$out")" = 3 ] || fail "expected 3 level rows in: $out"
 
 json="$("$MOCCA" qp solve --json --reference "$SRC/examples/hqp/two_tasks.json")" || fail "--json exited $?"

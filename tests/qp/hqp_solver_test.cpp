@@ -565,6 +565,7 @@ TEST(HqpSolver, DegenerateHierarchiesWarmAndColdAgainstIpopt) {
     options.factorizationUpdates = trial % 7 != 0;
     options.minimalNorm = trial % 3 != 0;
     options.warmStartFromSolution = trial % 2 != 0;
+    options.dualStart = trial % 4 != 1;
     HqpSolver warm = makeSolver(p, options);
     HqpOptions coldOptions = options;
     coldOptions.warmStart = false;
@@ -611,7 +612,10 @@ TEST(HqpSolver, DegenerateHierarchiesWarmAndColdAgainstIpopt) {
 // unsatisfiable rows, weights) and on cold and warm TALOS-sized problems, where a cold level needs
 // dozens of row additions and removals.
 TEST(HqpSolver, FactorizationUpdatesMatchRefactorisation) {
-  HqpOptions noUpd;
+  // Without the dual start: its guess leaves cold levels a few iterations, not the dozens the
+  // updates are to be checked on.
+  HqpOptions upOptions, noUpd;
+  upOptions.dualStart = noUpd.dualStart = false;
   noUpd.factorizationUpdates = false;
   auto compare = [](const HqpProblem& p, const HqpResult& ru, const HqpResult& rf,
                     const std::string& what) {
@@ -628,7 +632,7 @@ TEST(HqpSolver, FactorizationUpdatesMatchRefactorisation) {
   for (int trial = 0; trial < 200; ++trial) {
     const int n = 2 + trial % 7;
     const HqpProblem p = randomHierarchy(rng, n, 1 + trial % 4, trial % 3 == 0, trial % 2 == 0);
-    HqpSolver upd = makeSolver(p), ref = makeSolver(p, noUpd);
+    HqpSolver upd = makeSolver(p, upOptions), ref = makeSolver(p, noUpd);
     const HqpResult& ru = upd.solve(p);
     const HqpResult& rf = ref.solve(p);
     compare(p, ru, rf, "random trial " + std::to_string(trial));
@@ -636,7 +640,7 @@ TEST(HqpSolver, FactorizationUpdatesMatchRefactorisation) {
   TalosLikeGenerator gen(5);
   HqpProblem p;
   gen.sample(p);
-  HqpSolver upd = makeSolver(p), ref = makeSolver(p, noUpd);
+  HqpSolver upd = makeSolver(p, upOptions), ref = makeSolver(p, noUpd);
   int updatedIterations = 0;
   for (int t = 0; t < 40; ++t) {
     if (t % 10 == 0) {
@@ -653,6 +657,57 @@ TEST(HqpSolver, FactorizationUpdatesMatchRefactorisation) {
     updatedIterations += ru.iterations;
   }
   EXPECT_GT(updatedIterations, 200);  // the update path was exercised
+}
+
+// The dual start (HqpOptions::dualStart): a cold level whose objective is its equality tasks
+// starts from the active set of its ε-regularised QP (Goldfarb–Idnani). The optimum is the one
+// the primal start reaches (per-level objectives, and x, unique after the least-norm stage), on
+// random hierarchies and cold TALOS-sized problems; there the momentum level's guess is its
+// optimal active set, which the primal iterations confirm in one or two iterations (a guess of
+// no use, e.g. the dual solve's sides flipped or its rows dropped, leaves them dozens).
+TEST(HqpSolver, DualStartReachesThePrimalStartsOptimumFromTheRightActiveSet) {
+  HqpOptions primal;
+  primal.dualStart = false;
+  auto compare = [](const HqpProblem& p, const HqpResult& rd, const HqpResult& rp,
+                    const std::string& what) {
+    ASSERT_EQ(rd.status, rp.status) << what;
+    for (size_t k = 0; k < p.levels.size(); ++k) {
+      const double fd = levelObjective(p.levels[k], rd.x), fp = levelObjective(p.levels[k], rp.x);
+      EXPECT_LE(std::abs(fd - fp), 1e-9 * std::max(1.0, std::abs(fp))) << what << " level " << k;
+    }
+    EXPECT_LE((rd.x - rp.x).cwiseAbs().maxCoeff(), 1e-7 * std::max(1.0, rp.x.cwiseAbs().maxCoeff()))
+        << what;
+  };
+  std::mt19937_64 rng(2028);
+  int dualStarts = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    const int n = 2 + trial % 7;
+    HqpProblem p = randomHierarchy(rng, n, 2 + trial % 3, trial % 3 == 0, trial % 2 == 0);
+    for (size_t k = 1; k < p.levels.size(); ++k) {  // levels of equality tasks alone
+      if ((trial + k) % 3 == 0) continue;
+      HqpLevel& lv = p.levels[k];
+      lv.C.resize(0, n);
+      lv.l.resize(0);
+      lv.u.resize(0);
+      lv.wC.resize(0);
+    }
+    HqpSolver dual = makeSolver(p), ref = makeSolver(p, primal);
+    const HqpResult& rd = dual.solve(p);
+    for (int k = 0; k < rd.numLevels; ++k) dualStarts += rd.levels[k].dualIterations > 0;
+    compare(p, rd, ref.solve(p), "random trial " + std::to_string(trial));
+  }
+  EXPECT_GT(dualStarts, 50);
+  for (int seed = 1; seed <= 20; ++seed) {
+    TalosLikeGenerator gen(seed);
+    HqpProblem p;
+    gen.sample(p);
+    HqpSolver dual = makeSolver(p), ref = makeSolver(p, primal);
+    const HqpResult& rd = dual.solve(p);
+    const LevelReport& momentum = rd.levels[2];
+    EXPECT_GT(momentum.dualIterations, 20) << "seed " << seed;
+    EXPECT_LE(momentum.iterations - momentum.dualIterations, 2) << "seed " << seed;
+    compare(p, rd, ref.solve(p), "talos seed " + std::to_string(seed));
+  }
 }
 
 // Soft rows held at their bound as hard rows (HqpOptions::holdSoftRows) against putting them in

@@ -43,6 +43,12 @@ struct HqpOptions {
   bool warmStartFromSolution = false;
   /// Cold levels start from the higher level's active set (else from an empty one).
   bool seedFromHigherLevel = true;
+  /// A cold level whose objective is its equality tasks alone (no inequality rows of its own, no
+  /// linear term) starts instead from the active set of its QP made strictly convex by a tiny
+  /// ε‖z‖² (ε = 1e-8 of the largest diagonal entry of its Hessian), solved by the Goldfarb–Idnani
+  /// dual method; the primal iterations then reach the exact optimum from there (ε does not enter
+  /// the solution). Their count includes the dual method's additions and drops. See docs/qp.md.
+  bool dualStart = true;
   /// Within a level, update the working set's QR factors by Givens rotations when one row enters
   /// or leaves (O(r²)) instead of refactorising (O(r³)); false: refactorise every iteration.
   bool factorizationUpdates = true;
@@ -59,6 +65,7 @@ struct LevelReport {
   double residualNorm = 0.0;  ///< ‖A x − b‖₂ at the returned x (unweighted, task units)
   double slackNorm = 0.0;     ///< ‖C x − clamp(C x, l, u)‖₂ at the returned x (violation)
   int iterations = 0;         ///< active-set iterations at this level
+  int dualIterations = 0;     ///< of which the dual start's (HqpOptions::dualStart)
   int activeConstraints = 0;  ///< inequality rows at a bound (hard or soft) at the level's optimum
   double timeUs = 0.0;        ///< wall time spent on this level, µs
   bool skipped = false;       ///< no freedom left (or nothing to do): level not optimised

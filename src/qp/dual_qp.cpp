@@ -1,0 +1,210 @@
+#include "dual_qp.hpp"
+
+#include "householder.hpp"
+
+#include <cmath>
+#include <limits>
+
+namespace mocca::qp::detail {
+
+namespace {
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// (a, b) ← (c a + s b, −s a + c b) entry by entry: J's columns follow the rotations that
+// triangularise d = Jᵀ n (or R) so that Jᵀ N_A stays [R; 0].
+inline void rotate(double* a, double* b, int len, double c, double s) {
+  for (int e = 0; e < len; ++e) {
+    const double x = a[e], y = b[e];
+    a[e] = c * x + s * y;
+    b[e] = -s * x + c * y;
+  }
+}
+// √(a² + b²), through hypot only where the squares would underflow.
+inline double givens(double a, double b) {
+  const double h = std::sqrt(a * a + b * b);
+  return h > 1e-150 ? h : std::hypot(a, b);
+}
+}  // namespace
+
+DualQp::DualQp(int maxN, int maxRows)
+    : maxN_(maxN),
+      maxRows_(maxRows),
+      J_(maxN, maxN),
+      R_(maxN, maxN),
+      z_(maxN),
+      d_(maxN),
+      step_(maxN),
+      r_(maxN),
+      u_(maxN + 1),
+      value_(maxRows),
+      norm_(maxRows),
+      np_(maxN),
+      row_(maxN + 1),
+      side_(maxN + 1),
+      active_(maxRows) {}
+
+void DualQp::drop(int l, int n) {
+  const int q = q_;
+  for (int c = l; c + 1 < q; ++c) {
+    R_.col(c).head(c + 2) = R_.col(c + 1).head(c + 2);
+    u_[c] = u_[c + 1];
+    row_[c] = row_[c + 1];
+    side_[c] = side_[c + 1];
+  }
+  for (int c = l; c + 1 < q; ++c) {
+    const double a = R_(c, c), b = R_(c + 1, c);
+    if (b == 0.0) continue;
+    const double h = givens(a, b), cs = a / h, sn = b / h;
+    R_(c, c) = h;
+    R_(c + 1, c) = 0.0;
+    for (int e = c + 1; e + 1 < q; ++e) {
+      const double x = R_(c, e), y = R_(c + 1, e);
+      R_(c, e) = cs * x + sn * y;
+      R_(c + 1, e) = -sn * x + cs * y;
+    }
+    rotate(&J_(0, c), &J_(0, c + 1), n, cs, sn);
+  }
+  --q_;
+}
+
+SolveStatus DualQp::solve(int n, int m, const double* H, int ldH, const double* g,
+                          const double* N, int ldN, const double* c, const double* lo,
+                          const double* hi, const double* tol, int maxIterations) {
+  q_ = 0;
+  iterations_ = 0;
+  if (n < 0 || m < 0 || n > maxN_ || m > maxRows_) return SolveStatus::kBadInput;
+  if (n == 0) return SolveStatus::kOptimal;
+  // H = L Lᵀ (L in R_'s lower triangle, which the solve overwrites with R later).
+  double diagMax = 0.0;
+  for (int i = 0; i < n; ++i) diagMax = std::max(diagMax, H[i + static_cast<long>(i) * ldH]);
+  if (!(diagMax > 0.0) || !std::isfinite(diagMax)) return SolveStatus::kBadInput;
+  for (int k = 0; k < n; ++k) {
+    double s = H[k + static_cast<long>(k) * ldH];
+    for (int p = 0; p < k; ++p) s -= R_(k, p) * R_(k, p);
+    // A pivot lost to rounding against the largest diagonal entry: not positive definite.
+    if (!(s > 1e-14 * diagMax)) return SolveStatus::kBadInput;
+    const double lkk = std::sqrt(s);
+    R_(k, k) = lkk;
+    for (int i = k + 1; i < n; ++i) {
+      double t = H[i + static_cast<long>(k) * ldH];
+      for (int p = 0; p < k; ++p) t -= R_(i, p) * R_(k, p);
+      R_(i, k) = t / lkk;
+    }
+  }
+  // J = L⁻ᵀ (upper triangular), column by column: Lᵀ J_k = e_k.
+  for (int k = 0; k < n; ++k) {
+    double* Jk = &J_(0, k);
+    for (int i = k + 1; i < n; ++i) Jk[i] = 0.0;
+    Jk[k] = 1.0 / R_(k, k);
+    for (int i = k - 1; i >= 0; --i) {
+      double s = 0.0;
+      for (int p = i + 1; p <= k; ++p) s += R_(p, i) * Jk[p];
+      Jk[i] = -s / R_(i, i);
+    }
+  }
+  auto J = J_.topLeftCorner(n, n);
+  Eigen::Map<const Eigen::VectorXd> gv(g, n);
+  Eigen::Map<const Eigen::MatrixXd, 0, Eigen::OuterStride<>> Nm(N, n, m, Eigen::OuterStride<>(ldN));
+  // Unconstrained minimum z = −H⁻¹ g = −J Jᵀ g.
+  d_.head(n).noalias() = J.transpose() * gv;
+  z_.head(n).noalias() = -(J * d_.head(n));
+  for (int j = 0; j < m; ++j) {
+    norm_[j] = Nm.col(j).norm();
+    active_[j] = 0;
+  }
+  for (;;) {
+    // Row values at z (once per row added: the steps in between need only the entering row's).
+    if (m > 0) {
+      value_.head(m).noalias() = Nm.transpose() * z_.head(n);
+      value_.head(m) += Eigen::Map<const Eigen::VectorXd>(c, m);
+    }
+    // The most violated row, in its own scale.
+    int p = -1;
+    signed char pSide = 0;
+    double worst = 0.0;
+    for (int j = 0; j < m; ++j) {
+      if (active_[j] != 0) continue;
+      const double v = value_[j];
+      double over = 0.0;
+      signed char s = 0;
+      if (v < lo[j] - tol[j]) {
+        over = lo[j] - v;
+        s = -1;
+      } else if (v > hi[j] + tol[j]) {
+        over = v - hi[j];
+        s = 1;
+      } else {
+        continue;
+      }
+      if (norm_[j] == 0.0) return SolveStatus::kInfeasible;  // a constant row out of its bounds
+      if (over / norm_[j] > worst) {
+        worst = over / norm_[j];
+        p = j;
+        pSide = s;
+      }
+    }
+    if (p < 0) return SolveStatus::kOptimal;
+    // Row p oriented into its interval: npᵀ z ≥ b, its slack sp = npᵀ z − b < 0.
+    const double orient = pSide < 0 ? 1.0 : -1.0;
+    np_.head(n) = orient * Nm.col(p);
+    double sp = orient * (value_[p] - (pSide < 0 ? lo[p] : hi[p]));
+    double uPlus = 0.0;
+    for (;;) {
+      if (iterations_ >= maxIterations) return SolveStatus::kMaxIterations;
+      const int q = q_;
+      d_.head(n).noalias() = J.transpose() * np_.head(n);
+      // Dual step: how the active multipliers change, R r = d₁ (back-substitution by columns,
+      // contiguous in R's storage).
+      r_.head(q) = d_.head(q);
+      for (int i = q - 1; i >= 0; --i) {
+        r_[i] /= R_(i, i);
+        r_.head(i) -= r_[i] * R_.col(i).head(i);
+      }
+      double t1 = kInf;
+      int l = -1;
+      for (int i = 0; i < q; ++i)
+        if (r_[i] > 0.0 && u_[i] / r_[i] < t1) {
+          t1 = u_[i] / r_[i];
+          l = i;
+        }
+      // Primal step: z moves along J₂ d₂ (J₂ = J's columns q..n), which changes np's value at the
+      // rate ‖d₂‖²; zero (to rounding) when np depends on the active normals.
+      const double dd = d_.segment(q, n - q).squaredNorm();
+      if (!(dd > 1e-24 * d_.head(n).squaredNorm())) {
+        if (l < 0) return SolveStatus::kInfeasible;
+        u_.head(q) -= t1 * r_.head(q);
+        uPlus += t1;
+        active_[row_[l]] = 0;
+        drop(l, n);
+        ++iterations_;
+        continue;
+      }
+      step_.head(n).noalias() = J.rightCols(n - q) * d_.segment(q, n - q);
+      const double t2 = -sp / dd;
+      const double t = std::min(t1, t2);
+      z_.head(n) += t * step_.head(n);
+      u_.head(q) -= t * r_.head(q);
+      uPlus += t;
+      sp += t * dd;
+      ++iterations_;
+      if (t2 <= t1) {
+        // Row p enters: a reflector H maps d₂ onto β e₀, and J₂ ← J₂ H keeps Jᵀ N_A = [R; 0]
+        // with R's new column (d₁, β) (fewer flops than a sweep of Givens rotations).
+        const double tau = makeReflector(d_.data() + q, n - q);
+        applyReflectorToRows(d_.data() + q, tau, J_.data() + static_cast<long>(q) * J_.rows(),
+                             J_.rows(), n, n - q);
+        R_.col(q).head(q + 1) = d_.head(q + 1);
+        row_[q] = p;
+        side_[q] = pSide;
+        u_[q] = uPlus;
+        active_[p] = 1;
+        ++q_;
+        break;
+      }
+      active_[row_[l]] = 0;
+      drop(l, n);
+    }
+  }
+}
+
+}  // namespace mocca::qp::detail

@@ -1,0 +1,66 @@
+#pragma once
+// Goldfarb–Idnani dual active-set method for a strictly convex QP with two-sided rows (internal
+// to mocca_qp; the cascade uses it to find a cold level's active set, see docs/qp.md):
+//
+//   min ½ zᵀ H z + gᵀ z   subject to   lo_j ≤ c_j + N_jᵀ z ≤ hi_j,   j = 0 … m−1,
+//
+// with H symmetric positive definite, N an n × m matrix whose column j is row j's normal, and
+// bounds ±inf allowed. The method starts at the unconstrained minimum and adds, one at a time,
+// the row that is most violated (in its own scale, violation / ‖N_j‖), keeping the iterate optimal
+// for the rows taken so far (dual feasible) and dropping a row whose multiplier would change sign
+// (Goldfarb & Idnani, Math. Programming 27, 1983). The factors are those of the paper: H = L Lᵀ
+// and J = L⁻ᵀ Q with Qᵀ-triangularised active normals, Jᵀ N_A = [R; 0], updated when a row
+// enters (one Householder reflector on J's last columns) or leaves (Givens rotations), O(n²) each. Most QPs it is used on end with few
+// drops: the number of iterations is close to the number of rows active at the optimum.
+//
+// All storage is sized at construction; solve() does not allocate.
+
+#include <Eigen/Core>
+#include <vector>
+
+#include "mocca/qp/status.hpp"
+
+namespace mocca::qp::detail {
+
+class DualQp {
+ public:
+  DualQp(int maxN, int maxRows);
+
+  /// Solves the QP above. H: n × n, leading dimension ldH, lower triangle read. N: n × m,
+  /// leading dimension ldN. tol[j] ≥ 0: how far row j may be outside [lo_j, hi_j] at the
+  /// solution. Returns kOptimal; kInfeasible when a violated row cannot be met with the rows
+  /// taken (the constraints have no common point); kBadInput when H is not positive definite
+  /// (to rounding) or a size exceeds the capacity; kMaxIterations after maxIterations row
+  /// additions and drops. z, the active set and the multipliers describe the last iterate.
+  SolveStatus solve(int n, int m, const double* H, int ldH, const double* g, const double* N,
+                    int ldN, const double* c, const double* lo, const double* hi,
+                    const double* tol, int maxIterations);
+
+  /// The solution (first n entries).
+  const Eigen::VectorXd& z() const { return z_; }
+  int numActive() const { return q_; }
+  /// Row of the i-th active constraint, i < numActive().
+  int activeRow(int i) const { return row_[i]; }
+  /// +1: held at its upper bound hi, −1: at its lower bound lo.
+  int activeSide(int i) const { return side_[i]; }
+  /// Multiplier of the i-th active constraint, ≥ 0 for the row oriented into its interval:
+  /// ∇f(z) = Σ_i u_i σ_i N_row(i) with σ_i = −activeSide(i).
+  double multiplier(int i) const { return u_[i]; }
+  /// Row additions and drops of the last solve.
+  int iterations() const { return iterations_; }
+
+ private:
+  // Removes active constraint l (R's column l) and restores R's triangular form with Givens
+  // rotations, which J's columns follow.
+  void drop(int l, int n);
+
+  int maxN_, maxRows_;
+  Eigen::MatrixXd J_;  // n × n: L⁻ᵀ Q
+  Eigen::MatrixXd R_;  // q × q upper triangular
+  Eigen::VectorXd z_, d_, step_, r_, u_, value_, norm_, np_;
+  std::vector<int> row_;
+  std::vector<signed char> side_, active_;
+  int q_ = 0, iterations_ = 0;
+};
+
+}  // namespace mocca::qp::detail
