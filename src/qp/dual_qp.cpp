@@ -67,9 +67,9 @@ void DualQp::drop(int l, int n) {
   --q_;
 }
 
-SolveStatus DualQp::solve(int n, int m, const double* H, int ldH, const double* g,
-                          const double* N, int ldN, const double* c, const double* lo,
-                          const double* hi, const double* tol, int maxIterations) {
+SolveStatus DualQp::solve(int n, int m, const double* H, int ldH, const double* g, const double* N,
+                          int ldN, const double* c, const double* lo, const double* hi,
+                          const double* tol, int maxIterations) {
   q_ = 0;
   iterations_ = 0;
   if (n < 0 || m < 0 || n > maxN_ || m > maxRows_) return SolveStatus::kBadInput;
@@ -78,18 +78,20 @@ SolveStatus DualQp::solve(int n, int m, const double* H, int ldH, const double* 
   double diagMax = 0.0;
   for (int i = 0; i < n; ++i) diagMax = std::max(diagMax, H[i + static_cast<long>(i) * ldH]);
   if (!(diagMax > 0.0) || !std::isfinite(diagMax)) return SolveStatus::kBadInput;
+  // Right-looking, by columns (contiguous): column k is scaled, then subtracted from the later
+  // columns' lower parts.
+  for (int j = 0; j < n; ++j)
+    R_.col(j).segment(j, n - j) =
+        Eigen::Map<const Eigen::VectorXd>(H + j + static_cast<long>(j) * ldH, n - j);
   for (int k = 0; k < n; ++k) {
-    double s = H[k + static_cast<long>(k) * ldH];
-    for (int p = 0; p < k; ++p) s -= R_(k, p) * R_(k, p);
+    const double s = R_(k, k);
     // A pivot lost to rounding against the largest diagonal entry: not positive definite.
     if (!(s > 1e-14 * diagMax)) return SolveStatus::kBadInput;
     const double lkk = std::sqrt(s);
     R_(k, k) = lkk;
-    for (int i = k + 1; i < n; ++i) {
-      double t = H[i + static_cast<long>(k) * ldH];
-      for (int p = 0; p < k; ++p) t -= R_(i, p) * R_(k, p);
-      R_(i, k) = t / lkk;
-    }
+    R_.col(k).segment(k + 1, n - k - 1) *= 1.0 / lkk;
+    for (int j = k + 1; j < n; ++j)
+      R_.col(j).segment(j, n - j) -= R_(j, k) * R_.col(k).segment(j, n - j);
   }
   // J = L⁻ᵀ (upper triangular), column by column: Lᵀ J_k = e_k.
   for (int k = 0; k < n; ++k) {

@@ -10,8 +10,9 @@
 // for the rows taken so far (dual feasible) and dropping a row whose multiplier would change sign
 // (Goldfarb & Idnani, Math. Programming 27, 1983). The factors are those of the paper: H = L Lᵀ
 // and J = L⁻ᵀ Q with Qᵀ-triangularised active normals, Jᵀ N_A = [R; 0], updated when a row
-// enters (one Householder reflector on J's last columns) or leaves (Givens rotations), O(n²) each. Most QPs it is used on end with few
-// drops: the number of iterations is close to the number of rows active at the optimum.
+// enters (one Householder reflector on J's last columns) or leaves (Givens rotations), O(n²)
+// each. Every iteration adds or drops one row, and the dual objective rises at every step of
+// positive length; bench hqp's momentum level takes about 2.5 per row active at its optimum.
 //
 // All storage is sized at construction; solve() does not allocate.
 
@@ -33,8 +34,8 @@ class DualQp {
   /// (to rounding) or a size exceeds the capacity; kMaxIterations after maxIterations row
   /// additions and drops. z, the active set and the multipliers describe the last iterate.
   SolveStatus solve(int n, int m, const double* H, int ldH, const double* g, const double* N,
-                    int ldN, const double* c, const double* lo, const double* hi,
-                    const double* tol, int maxIterations);
+                    int ldN, const double* c, const double* lo, const double* hi, const double* tol,
+                    int maxIterations);
 
   /// The solution (first n entries).
   const Eigen::VectorXd& z() const { return z_; }
