@@ -1124,9 +1124,35 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
     ++rho;
     return true;
   };
-  // Removes the row at position pos of the factorisation.
+  // Removes the row at position pos of the factorisation. With Q implicit, the first pos
+  // reflectors are those of the rows before pos (the QR takes its columns in order), so they are
+  // kept and only the rows after pos are factorised again, through them: on a warm tick the row
+  // released is usually one of the last (rows in index order, limits last), where forming Q for
+  // Givens rotations cost about as much as the working set's factorisation (bench hqp's p99 ticks:
+  // the momentum level releases one limit row of its guess).
   auto dropRow = [&](int pos) {
-    if (!explicitQ) makeExplicit();
+    if (!explicitQ) {
+      const int tail = rho - 1 - pos;
+      double* T = Nt_.data() + static_cast<long>(pos) * ldN;
+      for (int c = 0; c < tail; ++c) {
+        const int j = Seff_[pos + 1 + c];
+        Seff_[pos + c] = j;
+        Nt_.col(pos + c).head(r) = CZt_.col(j).head(r) * (1.0 / czNorm_[j]);
+      }
+      for (int c = 0; c < pos && tail > 0; ++c)
+        applyReflectorToColumns(Nt_.data() + static_cast<long>(c) * ldN + c, tauN_[c], T + c, ldN,
+                                r - c, tail);
+      // The rows after pos stay independent of the others (to rounding): deferredQr() then
+      // leaves them in their order. If it finds one dependent, the working set is factorised
+      // from scratch at the next iteration instead, which drops it as usual.
+      const int rk = tail > 0 ? deferredQr(T + pos, ldN, r - pos, tail, options.rankTol,
+                                           permK_.data(), tauN_.data() + pos)
+                              : 0;
+      if (rk < tail) fact = false;
+      rho = pos + rk;
+      kqValid = false;
+      return;
+    }
     for (int c = pos; c + 1 < rho; ++c) {
       Rd_.col(c).head(c + 2) = Rd_.col(c + 1).head(c + 2);
       Seff_[c] = Seff_[c + 1];
