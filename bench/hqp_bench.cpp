@@ -1,6 +1,12 @@
 // Google Benchmark of the qp module: the TALOS-sized hierarchy of `mocca bench hqp`, cold and warm,
-// and a dense QP. Figures and machine in bench/RESULTS.md (## qp).
+// and the Goldfarb–Idnani solver of a cold level's dual start on a QP of the momentum level's
+// shape. Figures and machine in bench/RESULTS.md (## qp).
 #include <benchmark/benchmark.h>
+
+#include <Eigen/Core>
+#include <random>
+
+#include "../src/qp/dual_qp.hpp"
 
 #include "mocca/qp/hqp_solver.hpp"
 #include "mocca/qp/random_problems.hpp"
@@ -46,6 +52,43 @@ void BM_HqpTalosWarm(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(solver.solve(ticks[i++ % ticks.size()]).x.data());
 }
 BENCHMARK(BM_HqpTalosWarm)->Unit(benchmark::kMicrosecond);
+
+// The dual start's QP at bench hqp's momentum level: 38 free directions, a least-squares
+// objective of rank 12 made strictly convex by ε = 1e-8 of its largest diagonal entry, 86 two-sided
+// random rows that z = 0 meets, a target outside them: 35 rows end active after 115 iterations
+// (more than the momentum level's 31 and 77: random normals make more rows matter).
+void BM_DualQpMomentumLevelShape(benchmark::State& state) {
+  const int n = 38, m = 86, mB = 12;
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> N01(0.0, 1.0);
+  std::uniform_real_distribution<double> U(0.2, 1.0);
+  Eigen::MatrixXd B(mB, n), Nt(n, m);
+  Eigen::VectorXd d(mB), c = Eigen::VectorXd::Zero(m), lo(m), hi(m), tol(m);
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < mB; ++i) B(i, j) = N01(rng);
+  for (int j = 0; j < m; ++j)
+    for (int i = 0; i < n; ++i) Nt(i, j) = N01(rng);
+  for (int i = 0; i < mB; ++i) d[i] = 3.0 * N01(rng);
+  for (int j = 0; j < m; ++j) {
+    lo[j] = -U(rng);
+    hi[j] = U(rng);
+    tol[j] = 1e-9;
+  }
+  Eigen::MatrixXd H = B.transpose() * B;
+  H.diagonal().array() += 1e-8 * H.diagonal().maxCoeff();
+  const Eigen::VectorXd g = -(B.transpose() * d);
+  mocca::qp::detail::DualQp solver(n, m);
+  int iterations = 0, active = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(solver.solve(n, m, H.data(), n, g.data(), Nt.data(), n, c.data(),
+                                          lo.data(), hi.data(), tol.data(), 1000));
+    iterations = solver.iterations();
+    active = solver.numActive();
+  }
+  state.counters["iterations"] = iterations;
+  state.counters["active"] = active;
+}
+BENCHMARK(BM_DualQpMomentumLevelShape)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 
