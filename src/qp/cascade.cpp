@@ -9,6 +9,7 @@
 #include <emmintrin.h>
 #endif
 
+#include "givens.hpp"
 #include "householder.hpp"
 
 namespace mocca::qp::detail {
@@ -98,24 +99,6 @@ inline int appendNonZeros(std::uint64_t bits, int c0, const double* d, int count
   return total;
 }
 #endif
-
-/// √(a² + b²) for a Givens rotation. The entries rotated here are of unit-scaled rows (|a|, |b| ≤
-/// about 1), so the square cannot overflow; std::hypot, which guards against that at every call,
-/// took 5 % of a cold solve. Where the squares underflow, hypot decides.
-inline double givensNorm(double a, double b) {
-  const double h = std::sqrt(a * a + b * b);
-  return h > 1e-150 ? h : std::hypot(a, b);
-}
-
-/// (a, b) ← (c a + s b, −s a + c b) entry by entry: one Givens rotation of two columns of length
-/// len (of Q, or of K = B Q₂, which follows the same rotations).
-inline void rotateColumns(double* a, double* b, int len, double c, double s) {
-  for (int e = 0; e < len; ++e) {
-    const double x = a[e], y = b[e];
-    a[e] = c * x + s * y;
-    b[e] = -s * x + c * y;
-  }
-}
 
 double microsSince(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
@@ -1153,23 +1136,8 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
       kqValid = false;
       return;
     }
-    for (int c = pos; c + 1 < rho; ++c) {
-      Rd_.col(c).head(c + 2) = Rd_.col(c + 1).head(c + 2);
-      Seff_[c] = Seff_[c + 1];
-    }
-    for (int c = pos; c + 1 < rho; ++c) {
-      const double a = Rd_(c, c), b = Rd_(c + 1, c);
-      if (b == 0.0) continue;
-      const double h = givensNorm(a, b), cs = a / h, sn = b / h;
-      Rd_(c, c) = h;
-      Rd_(c + 1, c) = 0.0;
-      for (int e = c + 1; e + 1 < rho; ++e) {
-        const double x = Rd_(c, e), y = Rd_(c + 1, e);
-        Rd_(c, e) = cs * x + sn * y;
-        Rd_(c + 1, e) = -sn * x + cs * y;
-      }
-      rotateColumns(&Qd_(0, c), &Qd_(0, c + 1), r, cs, sn);
-    }
+    for (int c = pos; c + 1 < rho; ++c) Seff_[c] = Seff_[c + 1];
+    deleteTriangularColumn(Rd_.data(), ldQ, rho, pos, Qd_.data(), ldQ, r);
     --rho;
     if (kqValid) {  // Q₁'s last column joins Q₂ in front: K gains B q as its first column
       for (int c = r - rho - 1; c >= 1; --c) Kq_.col(c).head(kqMB) = Kq_.col(c - 1).head(kqMB);

@@ -1,5 +1,6 @@
 #include "dual_qp.hpp"
 
+#include "givens.hpp"
 #include "householder.hpp"
 
 #include <cmath>
@@ -9,21 +10,6 @@ namespace mocca::qp::detail {
 
 namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
-
-// (a, b) ← (c a + s b, −s a + c b) entry by entry: J's columns follow the rotations that
-// triangularise d = Jᵀ n (or R) so that Jᵀ N_A stays [R; 0].
-inline void rotate(double* a, double* b, int len, double c, double s) {
-  for (int e = 0; e < len; ++e) {
-    const double x = a[e], y = b[e];
-    a[e] = c * x + s * y;
-    b[e] = -s * x + c * y;
-  }
-}
-// √(a² + b²), through hypot only where the squares would underflow.
-inline double givens(double a, double b) {
-  const double h = std::sqrt(a * a + b * b);
-  return h > 1e-150 ? h : std::hypot(a, b);
-}
 }  // namespace
 
 DualQp::DualQp(int maxN, int maxRows)
@@ -44,26 +30,13 @@ DualQp::DualQp(int maxN, int maxRows)
       active_(maxRows) {}
 
 void DualQp::drop(int l, int n) {
-  const int q = q_;
-  for (int c = l; c + 1 < q; ++c) {
-    R_.col(c).head(c + 2) = R_.col(c + 1).head(c + 2);
+  for (int c = l; c + 1 < q_; ++c) {
     u_[c] = u_[c + 1];
     row_[c] = row_[c + 1];
     side_[c] = side_[c + 1];
   }
-  for (int c = l; c + 1 < q; ++c) {
-    const double a = R_(c, c), b = R_(c + 1, c);
-    if (b == 0.0) continue;
-    const double h = givens(a, b), cs = a / h, sn = b / h;
-    R_(c, c) = h;
-    R_(c + 1, c) = 0.0;
-    for (int e = c + 1; e + 1 < q; ++e) {
-      const double x = R_(c, e), y = R_(c + 1, e);
-      R_(c, e) = cs * x + sn * y;
-      R_(c + 1, e) = -sn * x + cs * y;
-    }
-    rotate(&J_(0, c), &J_(0, c + 1), n, cs, sn);
-  }
+  // J's columns follow the rotations, so that Jᵀ N_A stays [R; 0].
+  deleteTriangularColumn(R_.data(), R_.rows(), q_, l, J_.data(), J_.rows(), n);
   --q_;
 }
 

@@ -20,6 +20,17 @@ struct Rows {
   Eigen::VectorXd c, lo, hi, tol;
 };
 
+// The box lo ≤ z ≤ hi as n rows (identity normals), tolerance 1e-12.
+Rows box(int n, double lo, double hi) {
+  Rows r;
+  r.N = Eigen::MatrixXd::Identity(n, n);
+  r.c = Eigen::VectorXd::Zero(n);
+  r.lo = Eigen::VectorXd::Constant(n, lo);
+  r.hi = Eigen::VectorXd::Constant(n, hi);
+  r.tol = Eigen::VectorXd::Constant(n, 1e-12);
+  return r;
+}
+
 SolveStatus solveDual(DualQp& s, const Eigen::MatrixXd& H, const Eigen::VectorXd& g, const Rows& r,
                       int maxIterations = 1000) {
   const int n = static_cast<int>(g.size()), m = static_cast<int>(r.N.cols());
@@ -70,12 +81,7 @@ TEST(DualQp, BoxOnADiagonalHessianIsTheClampedMinimum) {
   Eigen::MatrixXd H = Eigen::VectorXd::LinSpaced(n, 1.0, 6.0).asDiagonal();
   Eigen::VectorXd g(n);
   g << 3, -8, 1, 20, -0.5, -30;
-  Rows r;
-  r.N = Eigen::MatrixXd::Identity(n, n);
-  r.c = Eigen::VectorXd::Zero(n);
-  r.lo = Eigen::VectorXd::Constant(n, -1.0);
-  r.hi = Eigen::VectorXd::Constant(n, 2.0);
-  r.tol = Eigen::VectorXd::Constant(n, 1e-12);
+  const Rows r = box(n, -1.0, 2.0);
   DualQp s(n, n);
   ASSERT_EQ(solveDual(s, H, g, r), SolveStatus::kOptimal);
   Eigen::VectorXd expected(n);
@@ -190,12 +196,7 @@ TEST(DualQp, TheIterationLimitIsReported) {
   const int n = 6;
   Eigen::MatrixXd H = Eigen::MatrixXd::Identity(n, n);
   Eigen::VectorXd g = Eigen::VectorXd::Constant(n, -10.0);
-  Rows r;
-  r.N = Eigen::MatrixXd::Identity(n, n);
-  r.c = Eigen::VectorXd::Zero(n);
-  r.lo = Eigen::VectorXd::Constant(n, -1.0);
-  r.hi = Eigen::VectorXd::Constant(n, 1.0);
-  r.tol = Eigen::VectorXd::Constant(n, 1e-12);
+  const Rows r = box(n, -1.0, 1.0);
   DualQp s(n, n);
   EXPECT_EQ(solveDual(s, H, g, r, 3), SolveStatus::kMaxIterations);
   EXPECT_EQ(s.iterations(), 3);

@@ -606,6 +606,20 @@ TEST(HqpSolver, DegenerateHierarchiesWarmAndColdAgainstIpopt) {
   EXPECT_LE(oracleFailures, 4);
 }
 
+// Two solves of the same hierarchy reach the same optimum: the same status, per-level objectives
+// to rounding (1e-9 relative) and, x being unique after the least-norm stage, the same x (1e-7
+// of its size).
+void expectSameOptimum(const HqpProblem& p, const HqpResult& a, const HqpResult& b,
+                       const std::string& what) {
+  ASSERT_EQ(a.status, b.status) << what;
+  for (size_t k = 0; k < p.levels.size(); ++k) {
+    const double fa = levelObjective(p.levels[k], a.x), fb = levelObjective(p.levels[k], b.x);
+    EXPECT_LE(std::abs(fa - fb), 1e-9 * std::max(1.0, std::abs(fb))) << what << " level " << k;
+  }
+  EXPECT_LE((a.x - b.x).cwiseAbs().maxCoeff(), 1e-7 * std::max(1.0, b.x.cwiseAbs().maxCoeff()))
+      << what;
+}
+
 // Givens updates of the working set's factors (HqpOptions::factorizationUpdates) against
 // refactorising from scratch at every iteration: the same lexicographic optimum (per-level
 // objectives to rounding), the same status, on random hierarchies (rank-deficient, redundant and
@@ -617,17 +631,6 @@ TEST(HqpSolver, FactorizationUpdatesMatchRefactorisation) {
   HqpOptions upOptions, noUpd;
   upOptions.dualStart = noUpd.dualStart = false;
   noUpd.factorizationUpdates = false;
-  auto compare = [](const HqpProblem& p, const HqpResult& ru, const HqpResult& rf,
-                    const std::string& what) {
-    ASSERT_EQ(ru.status, rf.status) << what;
-    for (size_t k = 0; k < p.levels.size(); ++k) {
-      const double fu = levelObjective(p.levels[k], ru.x), ff = levelObjective(p.levels[k], rf.x);
-      EXPECT_LE(std::abs(fu - ff), 1e-9 * std::max(1.0, std::abs(ff))) << what << " level " << k;
-    }
-    // x is unique (least-norm stage), so it agrees too, relative to its size.
-    EXPECT_LE((ru.x - rf.x).cwiseAbs().maxCoeff(), 1e-7 * std::max(1.0, rf.x.cwiseAbs().maxCoeff()))
-        << what;
-  };
   std::mt19937_64 rng(2027);
   for (int trial = 0; trial < 200; ++trial) {
     const int n = 2 + trial % 7;
@@ -635,7 +638,7 @@ TEST(HqpSolver, FactorizationUpdatesMatchRefactorisation) {
     HqpSolver upd = makeSolver(p, upOptions), ref = makeSolver(p, noUpd);
     const HqpResult& ru = upd.solve(p);
     const HqpResult& rf = ref.solve(p);
-    compare(p, ru, rf, "random trial " + std::to_string(trial));
+    expectSameOptimum(p, ru, rf, "random trial " + std::to_string(trial));
   }
   TalosLikeGenerator gen(5);
   HqpProblem p;
@@ -653,7 +656,7 @@ TEST(HqpSolver, FactorizationUpdatesMatchRefactorisation) {
     const HqpResult& ru = upd.solve(p);
     const HqpResult& rf = ref.solve(p);
     ASSERT_EQ(ru.status, SolveStatus::kOptimal);
-    compare(p, ru, rf, "talos tick " + std::to_string(t));
+    expectSameOptimum(p, ru, rf, "talos tick " + std::to_string(t));
     updatedIterations += ru.iterations;
   }
   EXPECT_GT(updatedIterations, 200);  // the update path was exercised
@@ -663,21 +666,11 @@ TEST(HqpSolver, FactorizationUpdatesMatchRefactorisation) {
 // starts from the active set of its ε-regularised QP (Goldfarb–Idnani). The optimum is the one
 // the primal start reaches (per-level objectives, and x, unique after the least-norm stage), on
 // random hierarchies and cold TALOS-sized problems; there the momentum level's guess is its
-// optimal active set, which the primal iterations confirm in one or two iterations (a guess of
-// no use, e.g. the dual solve's sides flipped or its rows dropped, leaves them dozens).
+// optimal active set, which the primal iterations confirm in one or two iterations (with every
+// other row of the dual solve's left out of the guess they needed 51 and 100 on seeds 1 and 2).
 TEST(HqpSolver, DualStartReachesThePrimalStartsOptimumFromTheRightActiveSet) {
   HqpOptions primal;
   primal.dualStart = false;
-  auto compare = [](const HqpProblem& p, const HqpResult& rd, const HqpResult& rp,
-                    const std::string& what) {
-    ASSERT_EQ(rd.status, rp.status) << what;
-    for (size_t k = 0; k < p.levels.size(); ++k) {
-      const double fd = levelObjective(p.levels[k], rd.x), fp = levelObjective(p.levels[k], rp.x);
-      EXPECT_LE(std::abs(fd - fp), 1e-9 * std::max(1.0, std::abs(fp))) << what << " level " << k;
-    }
-    EXPECT_LE((rd.x - rp.x).cwiseAbs().maxCoeff(), 1e-7 * std::max(1.0, rp.x.cwiseAbs().maxCoeff()))
-        << what;
-  };
   std::mt19937_64 rng(2028);
   int dualStarts = 0;
   for (int trial = 0; trial < 200; ++trial) {
@@ -694,7 +687,7 @@ TEST(HqpSolver, DualStartReachesThePrimalStartsOptimumFromTheRightActiveSet) {
     HqpSolver dual = makeSolver(p), ref = makeSolver(p, primal);
     const HqpResult& rd = dual.solve(p);
     for (int k = 0; k < rd.numLevels; ++k) dualStarts += rd.levels[k].dualIterations > 0;
-    compare(p, rd, ref.solve(p), "random trial " + std::to_string(trial));
+    expectSameOptimum(p, rd, ref.solve(p), "random trial " + std::to_string(trial));
   }
   EXPECT_GT(dualStarts, 50);
   for (int seed = 1; seed <= 20; ++seed) {
@@ -706,7 +699,7 @@ TEST(HqpSolver, DualStartReachesThePrimalStartsOptimumFromTheRightActiveSet) {
     const LevelReport& momentum = rd.levels[2];
     EXPECT_GT(momentum.dualIterations, 20) << "seed " << seed;
     EXPECT_LE(momentum.iterations - momentum.dualIterations, 2) << "seed " << seed;
-    compare(p, rd, ref.solve(p), "talos seed " + std::to_string(seed));
+    expectSameOptimum(p, rd, ref.solve(p), "talos seed " + std::to_string(seed));
   }
 }
 
@@ -719,18 +712,7 @@ TEST(HqpSolver, HeldSoftRowsMatchObjectiveRows) {
     HqpOptions held, objective;
     held.factorizationUpdates = objective.factorizationUpdates = updates;
     objective.holdSoftRows = false;
-    auto compare = [&](const HqpProblem& p, const HqpResult& rh, const HqpResult& ro,
-                       const std::string& what) {
-      ASSERT_EQ(rh.status, ro.status) << what;
-      for (size_t k = 0; k < p.levels.size(); ++k) {
-        const double fh = levelObjective(p.levels[k], rh.x), fo = levelObjective(p.levels[k], ro.x);
-        EXPECT_LE(std::abs(fh - fo), 1e-9 * std::max(1.0, std::abs(fo)))
-            << what << " level " << k << " updates " << updates;
-      }
-      EXPECT_LE((rh.x - ro.x).cwiseAbs().maxCoeff(),
-                1e-7 * std::max(1.0, ro.x.cwiseAbs().maxCoeff()))
-          << what << " updates " << updates;
-    };
+    const std::string mode = updates ? " (updates)" : " (refactorising)";
     std::mt19937_64 rng(2028);
     int unsatisfiable = 0;
     for (int trial = 0; trial < 200; ++trial) {
@@ -739,7 +721,7 @@ TEST(HqpSolver, HeldSoftRowsMatchObjectiveRows) {
       const HqpProblem p =
           randomHierarchy(rng, 2 + trial % 7, 1 + trial % 4, infeasibleTop, trial % 2 == 0);
       HqpSolver sh = makeSolver(p, held), so = makeSolver(p, objective);
-      compare(p, sh.solve(p), so.solve(p), "random trial " + std::to_string(trial));
+      expectSameOptimum(p, sh.solve(p), so.solve(p), "random trial " + std::to_string(trial) + mode);
     }
     EXPECT_GT(unsatisfiable, 50);
     TalosLikeGenerator gen(6);
@@ -756,7 +738,7 @@ TEST(HqpSolver, HeldSoftRowsMatchObjectiveRows) {
       }
       const HqpResult& rh = sh.solve(p);
       ASSERT_EQ(rh.status, SolveStatus::kOptimal);
-      compare(p, rh, so.solve(p), "talos tick " + std::to_string(t));
+      expectSameOptimum(p, rh, so.solve(p), "talos tick " + std::to_string(t) + mode);
     }
   }
 }
