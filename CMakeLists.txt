@@ -90,11 +90,17 @@ if(MOCCA_BUILD_TESTS)
   endfunction()
   mocca_tests(common DEPS mocca_common)
   mocca_tests(qp DEPS mocca_qp mocca_io PkgConfig::IPOPT)
+  # The allocation tests count malloc, calloc and realloc too (tests/support/alloc_counter.hpp):
+  # Eigen's temporaries come from std::malloc, not operator new.
+  set(alloc_wrap "LINKER:--wrap=malloc,--wrap=calloc,--wrap=realloc")
+  target_link_options(test_qp PRIVATE ${alloc_wrap})
   mocca_tests(robot DEPS mocca_robot mocca_sim)
   mocca_tests(contact DEPS mocca_contact)
   mocca_tests(centroidal DEPS mocca_centroidal mocca_contact PkgConfig::IPOPT)
   mocca_tests(io DEPS mocca_io PNG::PNG)
+  target_link_options(test_io PRIVATE ${alloc_wrap})
   mocca_tests(wbc DEPS mocca_wbc mocca_sim)
+  target_link_options(test_wbc PRIVATE ${alloc_wrap})
   mocca_tests(sim DEPS mocca_sim mocca_robot)
   mocca_tests(scenario DEPS mocca_scenario)
   # The command-line tool, end to end (exit codes, outputs).

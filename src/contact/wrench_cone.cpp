@@ -21,17 +21,15 @@ void frictionRows(double mu, int facets, Eigen::Ref<Eigen::MatrixXd> rows) {
 }
 }  // namespace
 
-Eigen::Matrix<double, Eigen::Dynamic, 6> surfaceWrenchCone(const Eigen::Vector2d& half_extents,
-                                                           double friction, int facets) {
+void surfaceWrenchCone(const Eigen::Vector2d& half_extents, double friction, int facets,
+                       Eigen::Ref<Eigen::MatrixXd> A) {
   assert(half_extents.x() > 0.0 && half_extents.y() > 0.0 && friction > 0.0 && facets >= 3);
+  assert(A.rows() == surfaceWrenchConeRows(facets) && A.cols() == 6);
   const double X = half_extents.x();
   const double Y = half_extents.y();
   const double mu = friction / std::numbers::sqrt2;  // inscribed four-sided pyramid (Caron et al.)
-  Eigen::Matrix<double, Eigen::Dynamic, 6> A =
-      Eigen::Matrix<double, Eigen::Dynamic, 6>::Zero(surfaceWrenchConeRows(facets), 6);
-  Eigen::MatrixXd fr(facets, 3);
-  frictionRows(friction, facets, fr);
-  A.block(0, 0, facets, 3) = fr;
+  A.setZero();
+  frictionRows(friction, facets, A.block(0, 0, facets, 3));
   int row = facets;
   // CoP: |tau_x| <= Y f_z, |tau_y| <= X f_z.
   for (const double s : {1.0, -1.0}) {
@@ -65,6 +63,12 @@ Eigen::Matrix<double, Eigen::Dynamic, 6> surfaceWrenchCone(const Eigen::Vector2d
       ++row;
     }
   }
+}
+
+Eigen::Matrix<double, Eigen::Dynamic, 6> surfaceWrenchCone(const Eigen::Vector2d& half_extents,
+                                                           double friction, int facets) {
+  Eigen::MatrixXd A(surfaceWrenchConeRows(facets), 6);
+  surfaceWrenchCone(half_extents, friction, facets, A);
   return A;
 }
 

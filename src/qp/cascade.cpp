@@ -845,7 +845,10 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
     const double hMax = H.diagonal().maxCoeff();
     if (mc > 0 && hMax > 0.0) {
       H.diagonal().array() += kDualRegularisation * hMax;
-      gd_.head(r).noalias() = -(B.transpose() * d_.head(mEq));
+      // −Bᵀd as a product and a sign flip: Eigen evaluates a negated product into a temporary
+      // on the heap, noalias() or not (tests/qp/alloc_test.cpp sees it).
+      gd_.head(r).noalias() = B.transpose() * d_.head(mEq);
+      gd_.head(r) = -gd_.head(r);
       const SolveStatus ds =
           dual_.solve(r, mc, Hd_.data(), static_cast<int>(Hd_.rows()), gd_.data(), Nd_.data(),
                       static_cast<int>(Nd_.rows()), cd_.data(), lod_.data(), hid_.data(),

@@ -82,7 +82,8 @@ SolveStatus DualQp::solve(int n, int m, const double* H, int ldH, const double* 
   Eigen::Map<const Eigen::MatrixXd, 0, Eigen::OuterStride<>> Nm(N, n, m, Eigen::OuterStride<>(ldN));
   // Unconstrained minimum z = −H⁻¹ g = −J Jᵀ g.
   d_.head(n).noalias() = J.transpose() * gv;
-  z_.head(n).noalias() = -(J * d_.head(n));
+  z_.head(n).noalias() = J * d_.head(n);  // a negated product would need a heap temporary
+  z_.head(n) = -z_.head(n);
   for (int j = 0; j < m; ++j) {
     norm_[j] = Nm.col(j).norm();
     active_[j] = 0;

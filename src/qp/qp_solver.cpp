@@ -217,7 +217,9 @@ const QpResult& QpSolver::solve(const QpProblem& p) {
                          w.sol.data(), w.permK.data(), w.tau.data(), w.tauZ.data(), w.norm2.data(),
                          w.tmp.data());
     c.be.segment(mE, rank) = -w.sol.head(rank);
-    c.linear.head(n).noalias() = -(c.AeT.middleCols(mE, rank) * w.sol.head(rank));
+    // A product and a sign flip: Eigen evaluates a negated product into a heap temporary.
+    c.linear.head(n).noalias() = c.AeT.middleCols(mE, rank) * w.sol.head(rank);
+    c.linear.head(n) = -c.linear.head(n);
     c.linear.head(n) += p.g;
   } else {
     c.linear.head(n) = p.g;

@@ -85,7 +85,7 @@ void WrenchConeTask::inequalities(const Context& ctx, RowBlock C, VecBlock, VecB
     // λ_c = 0 already (the contact task's equalities): the cone would only add its rows, all
     // active at its vertex, to every working set below. They stay zero (the solver drops them).
     if (!ref.active && inactive_wrench_fixed) continue;
-    C.block(r0, col, rows, 6) = contact::surfaceWrenchCone(st.half_extents, st.friction, facets);
+    contact::surfaceWrenchCone(st.half_extents, st.friction, facets, C.block(r0, col, rows, 6));
     u.segment(r0, rows).setZero();
     // The normal force bound: 0 for an inactive contact (the cone then forces λ_c = 0).
     C(r0 + rows, col + 2) = 1.0;

@@ -1,5 +1,5 @@
 // Counts heap allocations to check that logging a CSV row allocates nothing (DESIGN.md's rule for
-// the 1 kHz path). The global operator new of this test program is replaced by a counting one.
+// the 1 kHz path). operator new and malloc/calloc/realloc are counted (support/alloc_counter.hpp).
 
 #include <gtest/gtest.h>
 
@@ -9,21 +9,7 @@
 
 #include "io/test_util.hpp"
 #include "mocca/io/csv.hpp"
-
-namespace {
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-void* operator new(std::size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t size) { return ::operator new(size); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+#include "support/alloc_counter.hpp"
 
 namespace mocca::io {
 namespace {
@@ -40,7 +26,7 @@ TEST(CsvWriter, RowsDoNotAllocate) {
   CsvWriter w(dir / "rows.csv", names);
   std::vector<double> row(names.size(), 0.125);
   const Eigen::VectorXd tail = Eigen::VectorXd::Constant(196, -3.5e-12);
-  const long before = g_allocations.load();
+  mocca::test::AllocationCounter counter;
   for (int k = 0; k < 5000; ++k) {  // about 10 MB: several buffer flushes
     row[0] = k * 1e-3;
     w.writeRow(row);
@@ -49,11 +35,11 @@ TEST(CsvWriter, RowsDoNotAllocate) {
     w.add(tail);
     w.endRow();
   }
-  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_EQ(counter.count(), 0);
   // The hook itself works: a string too long for the small-string buffer allocates.
-  const long probe = g_allocations.load();
+  const long probe = counter.count();
   const std::string long_text = std::to_string(123456789012345678LL);
-  EXPECT_GT(g_allocations.load() - probe, 0) << long_text;
+  EXPECT_GT(counter.count() - probe, 0) << long_text;
   w.close();
   EXPECT_EQ(readCsv(dir / "rows.csv").numRows(), 10000u);
 }

@@ -1,60 +1,42 @@
-// No heap allocation in a warm HqpSolver::solve() or QpSolver::solve(): the global operator
-// new/delete are replaced by counting versions, armed only around the solve calls.
+// No heap allocation in a warm or cold HqpSolver::solve() or in QpSolver::solve(): operator new
+// and malloc/calloc/realloc are counted (support/alloc_counter.hpp), armed only around the
+// solve calls.
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cstdlib>
-#include <new>
+#include <Eigen/Core>
+#include <cmath>
+#include <vector>
 
 #include "mocca/qp/hqp_solver.hpp"
 #include "mocca/qp/qp_solver.hpp"
 #include "mocca/qp/random_problems.hpp"
 #include "random_qp.hpp"
-
-namespace {
-std::atomic<bool> gArmed{false};
-std::atomic<long> gAllocations{0};
-}  // namespace
-
-void* operator new(std::size_t size) {
-  if (gArmed.load(std::memory_order_relaxed)) gAllocations.fetch_add(1);
-  if (void* p = std::malloc(size ? size : 1)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t size) { return operator new(size); }
-void* operator new(std::size_t size, const std::nothrow_t&) noexcept {
-  if (gArmed.load(std::memory_order_relaxed)) gAllocations.fetch_add(1);
-  return std::malloc(size ? size : 1);
-}
-void* operator new[](std::size_t size, const std::nothrow_t& t) noexcept {
-  return operator new(size, t);
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+#include "support/alloc_counter.hpp"
 
 namespace mocca::qp::test {
 namespace {
 
-struct Armed {
-  Armed() {
-    gAllocations = 0;
-    gArmed = true;
-  }
-  ~Armed() { gArmed = false; }
-};
+using Armed = mocca::test::AllocationCounter;
 
 TEST(Allocation, CounterSeesAllocations) {
-  // The hook works: a vector allocation while armed is counted.
+  // The hooks work: a vector (operator new) and an Eigen temporary (std::malloc: a product
+  // wrapped in a negation is evaluated into one, noalias() or not) are counted.
   long seen;
   {
     Armed a;
     std::vector<double>* v = new std::vector<double>(100);
     delete v;
-    seen = gAllocations;
+    seen = a.count();
   }
   EXPECT_GE(seen, 2);
+  Eigen::MatrixXd M = Eigen::MatrixXd::Random(20, 20);
+  Eigen::VectorXd x = Eigen::VectorXd::Random(20), y(20);
+  {
+    Armed a;
+    y.noalias() = -(M * x);
+    seen = a.count();
+  }
+  EXPECT_GE(seen, 1);
 }
 
 TEST(Allocation, WarmHqpSolveDoesNotAllocate) {
@@ -71,7 +53,7 @@ TEST(Allocation, WarmHqpSolveDoesNotAllocate) {
     gen.drift(p);  // outside the armed region: the caller's own work
     Armed a;
     const HqpResult& r = solver.solve(p);
-    total += gAllocations;
+    total += a.count();
     optimal += r.status == SolveStatus::kOptimal;
   }
   EXPECT_EQ(total, 0);
@@ -81,13 +63,13 @@ TEST(Allocation, WarmHqpSolveDoesNotAllocate) {
   {
     Armed a;
     solver.solve(p);
-    EXPECT_EQ(gAllocations.load(), 0);
+    EXPECT_EQ(a.count(), 0);
   }
   p.levels[1].l[0] = NAN;
   {
     Armed a;
     EXPECT_EQ(solver.solve(p).status, SolveStatus::kBadInput);
-    EXPECT_EQ(gAllocations.load(), 0);
+    EXPECT_EQ(a.count(), 0);
   }
 }
 
@@ -102,7 +84,7 @@ TEST(Allocation, WarmQpSolveDoesNotAllocate) {
     p.g[t % 30] += 0.01;
     Armed a;
     solver.solve(p);
-    total += gAllocations;
+    total += a.count();
   }
   EXPECT_EQ(total, 0);
 }

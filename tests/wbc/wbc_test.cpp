@@ -1,9 +1,10 @@
 // The whole-body controller: task rows against physics (the momentum rows agree with A_G through
 // the Newton–Euler rows), viability of the joint-limit bounds, the hierarchy's report, fallbacks,
-// bad descriptions, and no heap allocation in update().
+// bad descriptions, and no heap allocation in update() (operator new and malloc counted).
 
 #include <gtest/gtest.h>
 
+#include "support/alloc_counter.hpp"
 #include "support/temp.hpp"
 
 #include <algorithm>
@@ -17,19 +18,6 @@
 #include "mocca/common/paths.hpp"
 #include "mocca/contact/wrench_cone.hpp"
 #include "mocca/wbc/controller.hpp"
-
-namespace {
-std::atomic<long> g_allocations{0};
-std::atomic<bool> g_counting{false};
-}  // namespace
-
-void* operator new(std::size_t n) {
-  if (g_counting.load(std::memory_order_relaxed)) ++g_allocations;
-  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 namespace {
 
@@ -264,11 +252,13 @@ TEST(Wbc, UpdateDoesNotAllocate) {
   Eigen::VectorXd q = model.nominalConfiguration(), v = Eigen::VectorXd::Zero(model.nv());
   ctrl.update(q, v, refs);  // warm-up
   q[9] += 1e-3;
-  g_allocations = 0;
-  g_counting = true;
-  ctrl.update(q, v, refs);
-  g_counting = false;
-  EXPECT_EQ(g_allocations.load(), 0);
+  long allocations;
+  {
+    mocca::test::AllocationCounter counter;
+    ctrl.update(q, v, refs);
+    allocations = counter.count();
+  }
+  EXPECT_EQ(allocations, 0);
 }
 
 TEST(Wbc, CallersModelDataGivesTheSameTorquesWithoutAllocating) {
@@ -293,11 +283,9 @@ TEST(Wbc, CallersModelDataGivesTheSameTorquesWithoutAllocating) {
     q[9] += 1e-3;
     const Eigen::VectorXd a = own.update(q, v, refs);
     data.update(q, v);
-    g_allocations = 0;
-    g_counting = true;
+    mocca::test::AllocationCounter counter;
     const Eigen::VectorXd& b = shared.update(data, refs);
-    g_counting = false;
-    EXPECT_EQ(g_allocations.load(), 0) << "tick " << k;
+    EXPECT_EQ(counter.count(), 0) << "tick " << k;
     ASSERT_TRUE(own.report().ok && shared.report().ok) << shared.report().reason;
     EXPECT_EQ(a, b) << "tick " << k;
     EXPECT_EQ(&shared.data(), &data);

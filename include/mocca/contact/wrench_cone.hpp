@@ -34,6 +34,11 @@ namespace mocca::contact {
 Eigen::Matrix<double, Eigen::Dynamic, 6> surfaceWrenchCone(const Eigen::Vector2d& half_extents,
                                                            double friction, int facets = 4);
 
+/// The same rows written into A (surfaceWrenchConeRows(facets) x 6, e.g. a block of the
+/// caller's preallocated matrix), without allocating: for the 1 kHz path.
+void surfaceWrenchCone(const Eigen::Vector2d& half_extents, double friction, int facets,
+                       Eigen::Ref<Eigen::MatrixXd> A);
+
 /// Rows of the inscribed friction pyramid of a point contact.
 /// @param friction Coulomb friction coefficient mu [-], > 0
 /// @param facets   faces of the pyramid, >= 3

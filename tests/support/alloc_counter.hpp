@@ -1,0 +1,67 @@
+#pragma once
+// Counts heap allocations for the allocation tests: the global operator new and, through the
+// linker's --wrap (CMakeLists.txt: the test program is linked with --wrap=malloc, calloc and
+// realloc), every malloc, calloc and realloc of the code linked statically into the test
+// program, the library's included (Eigen allocates its temporaries with std::malloc, which
+// replacing operator new alone does not see). Include in exactly one translation unit of a test
+// program linked that way. Counting is armed by an AllocationCounter's lifetime.
+
+#include <atomic>
+#include <cstddef>
+#include <cstdlib>
+#include <new>
+
+namespace mocca::test {
+inline std::atomic<bool> gCountAllocations{false};
+inline std::atomic<long> gAllocations{0};
+
+/// Counts the allocations made during its lifetime (count()).
+struct AllocationCounter {
+  AllocationCounter() {
+    gAllocations = 0;
+    gCountAllocations = true;
+  }
+  ~AllocationCounter() { gCountAllocations = false; }
+  long count() const { return gAllocations.load(); }
+};
+
+inline void countAllocation() {
+  if (gCountAllocations.load(std::memory_order_relaxed)) gAllocations.fetch_add(1);
+}
+}  // namespace mocca::test
+
+extern "C" {
+void* __real_malloc(std::size_t size);
+void* __real_calloc(std::size_t count, std::size_t size);
+void* __real_realloc(void* p, std::size_t size);
+void* __wrap_malloc(std::size_t size) {
+  mocca::test::countAllocation();
+  return __real_malloc(size);
+}
+void* __wrap_calloc(std::size_t count, std::size_t size) {
+  mocca::test::countAllocation();
+  return __real_calloc(count, size);
+}
+void* __wrap_realloc(void* p, std::size_t size) {
+  mocca::test::countAllocation();
+  return __real_realloc(p, size);
+}
+}
+
+void* operator new(std::size_t size) {
+  mocca::test::countAllocation();
+  if (void* p = __real_malloc(size ? size : 1)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t size) { return operator new(size); }
+void* operator new(std::size_t size, const std::nothrow_t&) noexcept {
+  mocca::test::countAllocation();
+  return __real_malloc(size ? size : 1);
+}
+void* operator new[](std::size_t size, const std::nothrow_t& t) noexcept {
+  return operator new(size, t);
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
