@@ -18,7 +18,8 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 // ε of the dual start (solveStage()), relative to the largest diagonal entry of BᵀB: small enough
 // that the strictly convex QP's active set is one of the level's optima (bench hqp), large enough
-// that H's condition number (≤ 1e8) leaves the dual method's factors accurate.
+// that H's condition number, at most 1 + r · 1e8 (BᵀB's largest eigenvalue is at most its trace,
+// r times its largest diagonal entry), leaves the dual method's factors accurate.
 constexpr double kDualRegularisation = 1e-8;
 
 /// One pass over x[0..n): returns the number of non-zero entries (NaN counts as non-zero) and
@@ -818,11 +819,12 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
   // A cold level whose objective is its equality tasks alone, under the higher levels' rows,
   // starts from the active set of the same QP made strictly convex, min ½‖B z − d‖² + ½ε‖z‖²
   // (ε = kDualRegularisation × the largest diagonal entry of BᵀB), solved by the Goldfarb–Idnani
-  // dual method (dual_qp.hpp): it adds the rows the optimum holds about once each, where the
-  // primal iterations from the higher level's active set add and release many more (bench hqp's
-  // momentum level: 77 iterations for 32 active rows). The guess only decides where the primal
-  // iterations below start; they make the point the level's exact optimum (ε does not enter
-  // it). If the dual solve stops short (iteration limit, rounding), the usual start is kept.
+  // dual method (dual_qp.hpp). On bench hqp's momentum level it takes as many iterations as the
+  // primal ones from the higher level's active set (77 for 31 active rows, 1.5–3.3 per row on
+  // seeds 1–5), each about 2.6 µs against 6.7, and leaves the primal iterations one. The guess
+  // only decides where the primal iterations below start; they make the point the level's exact
+  // optimum (ε does not enter it). If the dual solve stops short (its own limit, half of
+  // maxIterations; rounding), the usual start is kept, with the primal iterations' whole limit.
   constexpr unsigned char kBlockMemory = 100;  // solves a blocking row stays in the guess
   int dualIterations = 0;
   if (!warm && options.dualStart && !minNorm && !hasLinear && mEq > 0 && iMid == iEnd && iMid > 0) {
@@ -1148,9 +1150,9 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
       kqValid = ++kqUpdates < kKqUpdates;
     }
   };
-  // The iteration limit bounds the level's additions and drops, the dual start's included (it
-  // may take half of them).
-  for (; presetRank_ < 0 && it + dualIterations < options.maxIterations; ++it) {
+  // maxIterations bounds these iterations; a dual start has its own limit, half as many, so
+  // that one that stops short does not take a solvable level to kMaxIterations.
+  for (; presetRank_ < 0 && it < options.maxIterations; ++it) {
     t = 0;
     nV = 0;
     // Soft rows of this level: ±1 in the objective (V), ±2 held at their bound as hard rows.

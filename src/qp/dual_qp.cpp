@@ -10,6 +10,8 @@ namespace mocca::qp::detail {
 
 namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
+// How far (in tolerances) a row found dependent on the rows taken may stay outside its interval.
+constexpr double kPassedOver = 10.0;
 }  // namespace
 
 DualQp::DualQp(int maxN, int maxRows)
@@ -47,6 +49,21 @@ SolveStatus DualQp::solve(int n, int m, const double* H, int ldH, const double* 
   iterations_ = 0;
   if (n < 0 || m < 0 || n > maxN_ || m > maxRows_) return SolveStatus::kBadInput;
   if (n == 0) return SolveStatus::kOptimal;
+  // Every entry the method reads must be finite (a NaN compares false: a row with one would pass
+  // as met), and every interval non-empty with a finite side where it is bounded.
+  for (int i = 0; i < n; ++i)
+    if (!std::isfinite(g[i])) return SolveStatus::kBadInput;
+  for (int j = 0; j < m; ++j) {
+    if (!std::isfinite(c[j]) || !(tol[j] >= 0.0) || !std::isfinite(tol[j])) {
+      return SolveStatus::kBadInput;
+    }
+    if (std::isnan(lo[j]) || std::isnan(hi[j]) || lo[j] > hi[j] || lo[j] == kInf ||
+        hi[j] == -kInf) {
+      return SolveStatus::kBadInput;
+    }
+    for (int i = 0; i < n; ++i)
+      if (!std::isfinite(N[i + static_cast<long>(j) * ldN])) return SolveStatus::kBadInput;
+  }
   // H = L Lᵀ (L in R_'s lower triangle, which the solve overwrites with R later).
   double diagMax = 0.0;
   for (int i = 0; i < n; ++i) diagMax = std::max(diagMax, H[i + static_cast<long>(i) * ldH]);
@@ -99,14 +116,16 @@ SolveStatus DualQp::solve(int n, int m, const double* H, int ldH, const double* 
     signed char pSide = 0;
     double worst = 0.0;
     for (int j = 0; j < m; ++j) {
-      if (active_[j] != 0) continue;
+      if (active_[j] == 1) continue;
       const double v = value_[j];
+      // A row passed over (below) counts as violated only beyond kPassedOver × its tolerance.
+      const double tj = active_[j] == 2 ? kPassedOver * tol[j] : tol[j];
       double over = 0.0;
       signed char s = 0;
-      if (v < lo[j] - tol[j]) {
+      if (v < lo[j] - tj) {
         over = lo[j] - v;
         s = -1;
-      } else if (v > hi[j] + tol[j]) {
+      } else if (v > hi[j] + tj) {
         over = v - hi[j];
         s = 1;
       } else {
@@ -119,7 +138,7 @@ SolveStatus DualQp::solve(int n, int m, const double* H, int ldH, const double* 
         pSide = s;
       }
     }
-    if (p < 0) return SolveStatus::kOptimal;
+    if (p < 0) return z_.head(n).allFinite() ? SolveStatus::kOptimal : SolveStatus::kBadInput;
     // Row p oriented into its interval: npᵀ z ≥ b, its slack sp = npᵀ z − b < 0.
     const double orient = pSide < 0 ? 1.0 : -1.0;
     np_.head(n) = orient * Nm.col(p);
@@ -147,6 +166,13 @@ SolveStatus DualQp::solve(int n, int m, const double* H, int ldH, const double* 
       // rate ‖d₂‖²; zero (to rounding) when np depends on the active normals.
       const double dd = d_.segment(q, n - q).squaredNorm();
       if (!(dd > 1e-24 * d_.head(n).squaredNorm())) {
+        // Row p depends on the rows taken and no multiplier can give way. Within a few times
+        // its tolerance, that is rounding of z (accurate to about eps · cond(H)): the row is
+        // passed over. Beyond, the rows have no common point.
+        if (l < 0 && -sp <= kPassedOver * tol[p]) {
+          active_[p] = 2;
+          break;
+        }
         if (l < 0) return SolveStatus::kInfeasible;
         u_.head(q) -= t1 * r_.head(q);
         uPlus += t1;

@@ -27,12 +27,18 @@ class DualQp {
  public:
   DualQp(int maxN, int maxRows);
 
-  /// Solves the QP above. H: n × n, leading dimension ldH, lower triangle read. N: n × m,
-  /// leading dimension ldN. tol[j] ≥ 0: how far row j may be outside [lo_j, hi_j] at the
-  /// solution. Returns kOptimal; kInfeasible when a violated row cannot be met with the rows
-  /// taken (the constraints have no common point); kBadInput when H is not positive definite
-  /// (to rounding) or a size exceeds the capacity; kMaxIterations after maxIterations row
-  /// additions and drops. z, the active set and the multipliers describe the last iterate.
+  /// Solves the QP above. H: n × n, leading dimension ldH, lower triangle read, positive
+  /// definite with no Cholesky pivot below 1e-14 of its largest diagonal entry (a condition
+  /// number up to about 1e14). N: n × m, leading dimension ldN. tol[j] ≥ 0: how far row j may be
+  /// outside [lo_j, hi_j] at the solution; a violated row found dependent on the rows taken, with
+  /// no multiplier able to give way, is passed over while it is within 10 tol[j] (rounding of z,
+  /// accurate to about eps · cond(H)), so such a row may end up to 10 tol[j] outside.
+  /// Returns kOptimal; kInfeasible when a violated row cannot be met with the rows taken (the
+  /// constraints have no common point); kBadInput when H is not positive definite in that sense,
+  /// an entry of g, c, N or tol is not finite (or tol < 0), an interval is empty or NaN
+  /// (lo > hi, lo = +inf, hi = −inf), or a size exceeds the capacity; kMaxIterations after
+  /// maxIterations row additions and drops. z, the active set and the multipliers describe the
+  /// last iterate.
   SolveStatus solve(int n, int m, const double* H, int ldH, const double* g, const double* N,
                     int ldN, const double* c, const double* lo, const double* hi, const double* tol,
                     int maxIterations);

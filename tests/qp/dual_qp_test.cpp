@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
+#include <limits>
 #include <random>
 
 #include "../../src/qp/dual_qp.hpp"
@@ -117,11 +118,13 @@ TEST(DualQp, RandomProblemsAgainstIpoptAndTheirKktConditions) {
       p.l[spec.mI - 1] = p.l[0];
       p.u[spec.mI - 1] = p.u[0];
     }
+    // Row values c + Nᵀz with an offset c (the cascade's values at the level's start): the
+    // bounds move with it, so the problem and its solution are those of c = 0.
     Rows r;
     r.N = p.C.transpose();
-    r.c = Eigen::VectorXd::Zero(spec.mI);
-    r.lo = p.l;
-    r.hi = p.u;
+    r.c = 5.0 * randomMatrix(rng, spec.mI, 1);
+    r.lo = p.l + r.c;
+    r.hi = p.u + r.c;
     r.tol = Eigen::VectorXd::Constant(spec.mI, 1e-10);
     DualQp s(spec.n, spec.mI);
     ASSERT_EQ(solveDual(s, p.H, p.g, r), SolveStatus::kOptimal) << trial;
@@ -148,8 +151,75 @@ TEST(DualQp, RandomProblemsAgainstIpoptAndTheirKktConditions) {
   EXPECT_GT(withDrops, 10);
 }
 
+// The cascade's kind of problem: a least-squares objective of rank 12 in 38 variables made
+// strictly convex by ε = 1e-8 of its largest diagonal entry (condition numbers up to about 4e9),
+// 86 rows that z = 0 meets, tolerances relative to the rows' size. The KKT conditions hold to
+// what that conditioning allows.
+TEST(DualQp, IllConditionedLeastSquaresProblemsOfTheCascadesShape) {
+  std::mt19937_64 rng(20261214);
+  const int n = 38, m = 86, mB = 12;
+  int optimal = 0, passedOrDropped = 0;
+  for (int trial = 0; trial < 100; ++trial) {
+    const Eigen::MatrixXd B = randomMatrix(rng, mB, n);
+    Eigen::MatrixXd H = B.transpose() * B;
+    H.diagonal().array() += 1e-8 * H.diagonal().maxCoeff();
+    const Eigen::VectorXd d = 3.0 * randomMatrix(rng, mB, 1);
+    const Eigen::VectorXd g = -(B.transpose() * d);
+    Rows r;
+    r.N = randomMatrix(rng, n, m);
+    r.c = Eigen::VectorXd::Zero(m);
+    r.lo.resize(m);
+    r.hi.resize(m);
+    r.tol.resize(m);
+    for (int j = 0; j < m; ++j) {
+      r.lo[j] = uniform(rng, 0.0, 1.0) < 0.2 ? -kInf : -uniform(rng, 0.0, 1.0);
+      r.hi[j] = uniform(rng, 0.0, 1.0) < 0.2 ? kInf : uniform(rng, 0.0, 1.0);
+      r.tol[j] = 1e-9 * std::max(1.0, r.N.col(j).norm());
+    }
+    DualQp s(n, m);
+    ASSERT_EQ(solveDual(s, H, g, r), SolveStatus::kOptimal) << trial;
+    ++optimal;
+    passedOrDropped += s.iterations() > s.numActive();
+    const KktResidual k = kktOf(s, H, g, r);
+    EXPECT_LE(k.stationarity, 1e-7) << trial;
+    EXPECT_LE(k.primal, 1e-8) << trial;
+    EXPECT_LE(k.dual, 1e-12) << trial;
+    EXPECT_LE(k.active, 1e-8) << trial;
+  }
+  EXPECT_EQ(optimal, 100);
+  EXPECT_GT(passedOrDropped, 50);
+}
+
+TEST(DualQp, NonFiniteEntriesAndEmptyIntervalsAreBadInput) {
+  const int n = 3;
+  const Eigen::MatrixXd H = Eigen::MatrixXd::Identity(n, n);
+  const Eigen::VectorXd g = Eigen::VectorXd::Ones(n);
+  const Rows good = box(n, -1.0, 1.0);
+  DualQp s(n, n);
+  ASSERT_EQ(solveDual(s, H, g, good), SolveStatus::kOptimal);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  Eigen::VectorXd gBad = g;
+  gBad[1] = nan;
+  EXPECT_EQ(solveDual(s, H, gBad, good), SolveStatus::kBadInput) << "NaN in g";
+  auto expectBad = [&](auto edit, const char* what) {
+    Rows r = good;
+    edit(r);
+    EXPECT_EQ(solveDual(s, H, g, r), SolveStatus::kBadInput) << what;
+  };
+  expectBad([&](Rows& r) { r.N(2, 1) = nan; }, "NaN in N");
+  expectBad([&](Rows& r) { r.N(0, 0) = kInf; }, "inf in N");
+  expectBad([&](Rows& r) { r.c[2] = nan; }, "NaN in c");
+  expectBad([&](Rows& r) { r.lo[1] = nan; }, "NaN lower bound");
+  expectBad([&](Rows& r) { r.hi[0] = nan; }, "NaN upper bound");
+  expectBad([&](Rows& r) { r.tol[0] = nan; }, "NaN tolerance");
+  expectBad([&](Rows& r) { r.tol[0] = -1.0; }, "negative tolerance");
+  expectBad([&](Rows& r) { r.lo[2] = 2.0; }, "lo > hi");
+  expectBad([&](Rows& r) { r.lo[2] = kInf, r.hi[2] = kInf; }, "lo = +inf");
+  expectBad([&](Rows& r) { r.lo[2] = -kInf, r.hi[2] = -kInf; }, "hi = -inf");
+}
+
 TEST(DualQp, ContradictoryRowsAreInfeasible) {
-  // z₀ ≥ 1 and z₀ + 0·z₁ ≤ 0 (the same normal): the second cannot be met once the first holds.
+  // z₀ ≥ 1 and 2 z₀ ≤ 0 (parallel normals): the second cannot be met once the first holds.
   const int n = 2;
   Eigen::MatrixXd H = Eigen::MatrixXd::Identity(n, n);
   Eigen::VectorXd g = Eigen::VectorXd::Zero(n);

@@ -703,6 +703,27 @@ TEST(HqpSolver, DualStartReachesThePrimalStartsOptimumFromTheRightActiveSet) {
   }
 }
 
+// A dual start that stops at its own limit (half of maxIterations) leaves the primal iterations
+// their whole limit: with maxIterations = 110, the momentum level's dual solve (75–103
+// iterations on these seeds) stops at 55, and the primal start (70–99 iterations) still reaches
+// the optimum the primal start alone reaches. Counting the dual iterations against the same
+// limit made these solves end at kMaxIterations (helper review, session 10).
+TEST(HqpSolver, ADualStartCutShortLeavesThePrimalIterationsTheirLimit) {
+  for (int seed : {2, 3, 4}) {
+    TalosLikeGenerator gen(seed);
+    HqpProblem p;
+    gen.sample(p);
+    HqpOptions limited, primalOnly;
+    limited.maxIterations = primalOnly.maxIterations = 110;
+    primalOnly.dualStart = false;
+    HqpSolver a = makeSolver(p, limited), b = makeSolver(p, primalOnly);
+    const HqpResult& ra = a.solve(p);
+    EXPECT_EQ(ra.levels[2].dualIterations, 55) << "seed " << seed;
+    expectSameOptimum(p, ra, b.solve(p), "seed " + std::to_string(seed));
+    EXPECT_EQ(ra.status, SolveStatus::kOptimal) << "seed " << seed;
+  }
+}
+
 // Soft rows held at their bound as hard rows (HqpOptions::holdSoftRows) against putting them in
 // the least-squares objective at once: the same lexicographic optimum, on random hierarchies
 // (unsatisfiable rows included: held rows must move into the objective) and TALOS-sized ones

@@ -25,7 +25,9 @@ class Cascade;
 }
 
 struct HqpOptions {
-  int maxIterations = 500;  ///< active-set iterations per level
+  /// Primal active-set iterations per level (a dual start, dualStart, has its own limit of half
+  /// as many).
+  int maxIterations = 500;
   double rankTol = 1e-9;    ///< rank decisions on rows scaled to unit norm (dimensionless)
   /// Rank of a level's least-squares matrix, relative to its largest column (to its largest row
   /// when it has fewer rows than columns).
@@ -47,7 +49,9 @@ struct HqpOptions {
   /// linear term) starts instead from the active set of its QP made strictly convex by a tiny
   /// ε‖z‖² (ε = 1e-8 of the largest diagonal entry of its Hessian), solved by the Goldfarb–Idnani
   /// dual method; the primal iterations then reach the exact optimum from there (ε does not enter
-  /// the solution). Their count includes the dual method's additions and drops. See docs/qp.md.
+  /// the solution). The level's reported iterations include the dual method's additions and
+  /// drops (LevelReport::dualIterations); it stops at half of maxIterations, and the primal
+  /// iterations keep their whole limit. See docs/qp.md.
   bool dualStart = true;
   /// Within a level, update the working set's QR factors by Givens rotations when one row enters
   /// or leaves (O(r²)) instead of refactorising (O(r³)); false: refactorise every iteration.
