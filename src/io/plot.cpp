@@ -439,8 +439,12 @@ void plotCsvPanels(const std::filesystem::path& csv_path, const std::filesystem:
       for (std::size_t k = 0; k < panel.y_columns.size(); ++k) {
         if (k > 0) s += ", \\\n     ";
         const std::string& label = panel.legend.empty() ? panel.y_columns[k] : panel.legend[k];
+        // gnuplot's line types cycle through 8 colours: series 9 … 16 of a panel (the 12 leg
+        // torques) reuse them dashed, 17 … dotted, so that no two legend entries look the same.
+        const std::string style = "lt " + std::to_string(k % 8 + 1) + " dt " +
+                                  std::to_string(std::min<std::size_t>(k / 8, 2) + 1);
         s += (k == 0 ? quote(data.path().string()) : std::string("''")) + " index " +
-             std::to_string(block++) + " using 1:2 with lines title " + quote(label);
+             std::to_string(block++) + " using 1:2 with lines " + style + " title " + quote(label);
       }
       s += "\n";
       // The layout gnuplot used (checked against the decimation's assumptions below).
