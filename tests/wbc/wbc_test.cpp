@@ -261,6 +261,45 @@ TEST(Wbc, UpdateDoesNotAllocate) {
   EXPECT_EQ(allocations, 0);
 }
 
+// Every shipped controller description on the humanoid and (with ../shared) TALOS: no heap
+// allocation in any tick, double support and, after a lift-off, single support with a swing
+// foot (operator new and malloc counted: contact::surfaceWrenchCone once allocated 4 times a
+// tick through malloc, which an operator-new hook alone did not see).
+TEST(Wbc, NoTickAllocatesOnAnyShippedRobotOrController) {
+  std::vector<std::string> robots = {"humanoid"};
+  if (mocca::sharedDir()) robots.push_back("talos");
+  for (const std::string& robot : robots) {
+    for (const char* name : {"default", "paper"}) {
+      const RobotModel model =
+          RobotModel::fromYaml(mocca::sourceDir() / "robots" / (robot + ".yaml"));
+      WholeBodyController ctrl(model, mocca::wbc::loadControllerDescription(
+                                          mocca::sourceDir() / "controllers" /
+                                              (std::string(name) + ".yaml"),
+                                          model));
+      auto refs = ctrl.makeReferences();
+      Eigen::VectorXd q = model.nominalConfiguration(), v = Eigen::VectorXd::Zero(model.nv());
+      ctrl.update(q, v, refs);  // warm-up
+      ASSERT_GE(refs.contacts.size(), 2u);
+      for (int k = 0; k < 20; ++k) {
+        if (k == 10) {  // lift-off: single support with a swing foot from here on
+          refs.contacts[1].active = false;
+          refs.contacts[1].has_swing = true;
+          refs.contacts[1].p_swing = ctrl.data().position(ctrl.contacts()[1].frame);
+        }
+        q[9] += 1e-4;
+        long allocations;
+        {
+          mocca::test::AllocationCounter counter;
+          ctrl.update(q, v, refs);
+          allocations = counter.count();
+        }
+        EXPECT_EQ(allocations, 0) << robot << " " << name << " tick " << k;
+        EXPECT_TRUE(ctrl.report().ok) << robot << " " << name << " tick " << k;
+      }
+    }
+  }
+}
+
 TEST(Wbc, CallersModelDataGivesTheSameTorquesWithoutAllocating) {
   // update(data, refs) with data the caller updated at (q, v) must equal update(q, v, refs)
   // bit for bit, tick after tick (the contacts' landing memory included), and read the caller's
