@@ -968,9 +968,7 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
         tmp2_[nW] = (bnd - cv_[j] - CZt_.col(j).head(r).dot(p_.head(r))) * sc;
         ++nW;
       }
-      for (int c = 0; c < rhoE; ++c)
-        applyReflectorToColumns(Nt_.data() + static_cast<long>(c) * ldN + c, tauN_[c],
-                                Yw_.data() + c, ldG, r - c, nW);
+      applyQtToColumns(Nt_.data(), ldN, r, rhoE, tauN_.data(), Yw_.data(), ldG, nW);
       double* G = Yw_.data() + rhoE;
       const int rw = deferredQr(G, ldG, keep, nW, options.rankTol, permK_.data(), tauK_.data());
       // Guess rows that depend on the others (the rw taken first are independent), e.g. a
@@ -1127,9 +1125,7 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
         Seff_[pos + c] = j;
         Nt_.col(pos + c).head(r) = CZt_.col(j).head(r) * (1.0 / czNorm_[j]);
       }
-      for (int c = 0; c < pos && tail > 0; ++c)
-        applyReflectorToColumns(Nt_.data() + static_cast<long>(c) * ldN + c, tauN_[c], T + c, ldN,
-                                r - c, tail);
+      applyQtToColumns(Nt_.data(), ldN, r, pos, tauN_.data(), T, ldN, tail);
       // The rows after pos stay independent of the others (to rounding): deferredQr() then
       // leaves them in their order. If it finds one dependent, the working set is factorised
       // from scratch at the next iteration instead, which drops it as usual.

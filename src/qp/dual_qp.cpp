@@ -32,6 +32,7 @@ DualQp::DualQp(int maxN, int maxRows)
       active_(maxRows) {}
 
 void DualQp::drop(int l, int n) {
+  active_[row_[l]] = 0;
   for (int c = l; c + 1 < q_; ++c) {
     u_[c] = u_[c + 1];
     row_[c] = row_[c + 1];
@@ -176,7 +177,6 @@ SolveStatus DualQp::solve(int n, int m, const double* H, int ldH, const double* 
         if (l < 0) return SolveStatus::kInfeasible;
         u_.head(q) -= t1 * r_.head(q);
         uPlus += t1;
-        active_[row_[l]] = 0;
         drop(l, n);
         ++iterations_;
         continue;
@@ -203,7 +203,6 @@ SolveStatus DualQp::solve(int n, int m, const double* H, int ldH, const double* 
         ++q_;
         break;
       }
-      active_[row_[l]] = 0;
       drop(l, n);
     }
   }

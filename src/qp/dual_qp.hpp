@@ -57,8 +57,8 @@ class DualQp {
   int iterations() const { return iterations_; }
 
  private:
-  // Removes active constraint l (R's column l) and restores R's triangular form with Givens
-  // rotations, which J's columns follow.
+  // Removes active constraint l (R's column l, its row freed) and restores R's triangular form
+  // with Givens rotations, which J's columns follow.
   void drop(int l, int n);
 
   int maxN_, maxRows_;
@@ -66,7 +66,8 @@ class DualQp {
   Eigen::MatrixXd R_;  // q × q upper triangular
   Eigen::VectorXd z_, d_, step_, r_, u_, value_, norm_, np_;
   std::vector<int> row_;
-  std::vector<signed char> side_, active_;
+  std::vector<signed char> side_;
+  std::vector<signed char> active_;  // per row: 0 free, 1 taken, 2 passed over (dependent)
   int q_ = 0, iterations_ = 0;
 };
 

@@ -426,6 +426,14 @@ inline void applyQt(const double* W, int ld, int m, int k, const double* tau, do
     applyReflector(W + static_cast<long>(j) * ld + j, tau[j], y + j, m - j);
 }
 
+/// X ← Qᵀ X for the first k reflectors of a factorised block, X the m × ncols block at X
+/// (leading dimension ldx): applyQt() on every column, one reflector at a time.
+inline void applyQtToColumns(const double* W, int ld, int m, int k, const double* tau, double* X,
+                             long ldx, int ncols) {
+  for (int j = 0; j < k && ncols > 0; ++j)
+    applyReflectorToColumns(W + static_cast<long>(j) * ld + j, tau[j], X + j, ldx, m - j, ncols);
+}
+
 /// y ← Q y for the first k reflectors of a factorised block (y has length m).
 inline void applyQ(const double* W, int ld, int m, int k, const double* tau, double* y) {
   for (int j = k - 1; j >= 0; --j)

@@ -12,6 +12,7 @@
 
 namespace {
 
+using mocca::qp::detail::applyQtToColumns;
 using mocca::qp::detail::applyQtToRows;
 using mocca::qp::detail::applyReflectorToColumns;
 using mocca::qp::detail::applyReflectorToRows;
@@ -245,6 +246,27 @@ TEST(Householder, QtToRowsIsTheTransposeOfApplyingQtToEachRow) {
     Eigen::VectorXd y = X0.row(i).transpose();
     mocca::qp::detail::applyQt(W.data(), m, m, k, tau.data(), y.data());
     EXPECT_LT((X.row(i).transpose() - y).cwiseAbs().maxCoeff(), 1e-14);
+  }
+}
+
+TEST(Householder, QtToColumnsIsApplyingQtToEachColumn) {
+  // Qᵀ X for a block of columns (odd and even counts: the kernel pairs columns) equals the vector
+  // routine on each column; nothing outside the block moves.
+  const int m = 11, k = 6, ld = 14;
+  Eigen::MatrixXd W = Eigen::MatrixXd::Random(m, k);
+  std::vector<int> perm(k);
+  std::vector<double> tau(k), norm2(2 * k);
+  ASSERT_EQ(pivotedQr(W.data(), m, m, k, 0.0, 0.0, perm.data(), tau.data(), norm2.data()), k);
+  for (const int cols : {1, 4, 7}) {
+    const Eigen::MatrixXd X0 = Eigen::MatrixXd::Random(ld, cols);
+    Eigen::MatrixXd X = X0;
+    applyQtToColumns(W.data(), m, m, k, tau.data(), X.data(), ld, cols);
+    for (int c = 0; c < cols; ++c) {
+      Eigen::VectorXd y = X0.col(c).head(m);
+      applyQt(W.data(), m, m, k, tau.data(), y.data());
+      EXPECT_LT((X.col(c).head(m) - y).cwiseAbs().maxCoeff(), 1e-14) << cols;
+      EXPECT_EQ(X.col(c).tail(ld - m), X0.col(c).tail(ld - m)) << cols;
+    }
   }
 }
 
