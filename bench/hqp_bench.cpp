@@ -25,7 +25,7 @@ HqpSolver makeSolver() {
 
 void BM_HqpTalosCold(benchmark::State& state) {
   HqpSolver solver = makeSolver();
-  TalosLikeGenerator gen(1);
+  TalosLikeGenerator gen(1, TalosLikeGenerator::Regime::kSaturated);
   std::vector<HqpProblem> problems(32);
   for (HqpProblem& p : problems) gen.sample(p);
   size_t i = 0;
@@ -38,7 +38,7 @@ BENCHMARK(BM_HqpTalosCold)->Unit(benchmark::kMicrosecond);
 
 void BM_HqpTalosWarm(benchmark::State& state) {
   HqpSolver solver = makeSolver();
-  TalosLikeGenerator gen(1);
+  TalosLikeGenerator gen(1, TalosLikeGenerator::Regime::kSaturated);
   // A pre-generated drifting sequence, so that only the solve is timed.
   std::vector<HqpProblem> ticks(1000);
   HqpProblem p;

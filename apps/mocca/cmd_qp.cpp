@@ -107,19 +107,24 @@ nlohmann::json stats(std::vector<double> t, double iterations) {
           {"mean_iterations", iterations / static_cast<double>(n)}};
 }
 
-int runBench(const BenchArgs& a) {
-  if (a.cold < 1 || a.ticks < 1 || a.oracleEvery < 1)
-    throw InputError("", "--cold/--ticks/--oracle-every", "must be ≥ 1");
-  int levels, eqRows, ineqRows;
-  qp::TalosLikeGenerator::shape(levels, eqRows, ineqRows);
-  qp::HqpSolver solver(qp::TalosLikeGenerator::kN, levels, eqRows, ineqRows);
-  qp::TalosLikeGenerator gen(a.seed);
-  qp::HqpProblem p;
+// One regime of the generator: `cold` solves from scratch, then a drifting sequence solved warm
+// with `options`, into j["cases"][coldName / warmName] and j[levelsKey] (per level, warm).
+struct BenchRun {
   double lexError = 0.0;
   bool allOptimal = true;
+};
+
+void benchRegime(const BenchArgs& a, qp::TalosLikeGenerator::Regime regime,
+                 const qp::HqpOptions& options, const char* coldName, const char* warmName,
+                 const char* levelsKey, nlohmann::json& j, BenchRun& run) {
+  int levels, eqRows, ineqRows;
+  qp::TalosLikeGenerator::shape(levels, eqRows, ineqRows);
+  qp::HqpSolver solver(qp::TalosLikeGenerator::kN, levels, eqRows, ineqRows, options);
+  qp::TalosLikeGenerator gen(a.seed, regime);
+  qp::HqpProblem p;
   auto check = [&](const qp::HqpResult& r) {
     const qp::ReferenceCascade ref = qp::solveReferenceCascade(p);
-    lexError = std::max(lexError, qp::lexicographicError(p, r.x, ref.objectives));
+    run.lexError = std::max(run.lexError, qp::lexicographicError(p, r.x, ref.objectives));
   };
   std::vector<double> coldT, warmT;
   double coldIt = 0, warmIt = 0;
@@ -132,7 +137,7 @@ int runBench(const BenchArgs& a) {
     const qp::HqpResult& r = solver.solve(p);
     coldT.push_back(r.timeUs);
     coldIt += r.iterations;
-    allOptimal = allOptimal && r.status == qp::SolveStatus::kOptimal;
+    run.allOptimal = run.allOptimal && r.status == qp::SolveStatus::kOptimal;
     if (i % a.oracleEvery == 0) check(r);
   }
   gen.sample(p);
@@ -148,23 +153,40 @@ int runBench(const BenchArgs& a) {
       levelT[k].push_back(L.timeUs);
       levelIt[k] += L.iterations;
     }
-    allOptimal = allOptimal && r.status == qp::SolveStatus::kOptimal;
+    run.allOptimal = run.allOptimal && r.status == qp::SolveStatus::kOptimal;
     if (t % (a.oracleEvery * 5) == 0) check(r);
   }
-  nlohmann::json j;
-  j["benchmark"] = "hqp";
-  j["cases"]["cold"] = stats(coldT, coldIt);
-  j["cases"]["warm"] = stats(warmT, warmIt);
-  j["max_lexicographic_error"] = lexError;
+  if (coldName) j["cases"][coldName] = stats(coldT, coldIt);
+  j["cases"][warmName] = stats(warmT, warmIt);
   nlohmann::json perLevel = nlohmann::json::array();
   for (int k = 0; k <= levels; ++k) {
     nlohmann::json e = stats(levelT[k], levelIt[k]);
     e["level"] = k < levels ? p.levels[k].name : std::string("minimal norm");
     perLevel.push_back(e);
   }
-  j["warm_levels"] = perLevel;
+  j[levelsKey] = perLevel;
+}
+
+int runBench(const BenchArgs& a) {
+  if (a.cold < 1 || a.ticks < 1 || a.oracleEvery < 1)
+    throw InputError("", "--cold/--ticks/--oracle-every", "must be ≥ 1");
+  using Regime = qp::TalosLikeGenerator::Regime;
+  nlohmann::json j;
+  j["benchmark"] = "hqp";
+  BenchRun run;
+  // `cold` / `warm`: the saturated regime, the bench of sessions 1–10 (docs/qp.md, "Benchmark").
+  benchRegime(a, Regime::kSaturated, {}, "cold", "warm", "warm_levels", j, run);
+  // The balancing regime: warm with the default options, and with the controller's
+  // (warmStartFromSolution, src/wbc/controller.cpp).
+  benchRegime(a, Regime::kBalancing, {}, "cold_balancing", "warm_balancing",
+              "warm_balancing_levels", j, run);
+  qp::HqpOptions fromSolution;
+  fromSolution.warmStartFromSolution = true;
+  benchRegime(a, Regime::kBalancing, fromSolution, nullptr, "warm_balancing_from_solution",
+              "warm_balancing_from_solution_levels", j, run);
+  j["max_lexicographic_error"] = run.lexError;
   std::printf("%s\n", io::encodeNonFinite(j).dump(2).c_str());
-  return allOptimal ? 0 : 1;
+  return run.allOptimal ? 0 : 1;
 }
 
 }  // namespace

@@ -1,5 +1,6 @@
 #include "mocca/qp/random_problems.hpp"
 
+#include <Eigen/Geometry>
 #include <cmath>
 #include <limits>
 
@@ -7,11 +8,19 @@ namespace mocca::qp {
 
 namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
-constexpr double kMass = 94.0;  // kg
-constexpr double kG = 9.81;     // m/s²
+constexpr double kMass = TalosLikeGenerator::mass();
+constexpr double kG = 9.81;  // m/s²
+
+// [v]×: skew(v) w = v × w.
+Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
+  Eigen::Matrix3d S;
+  S << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
+  return S;
+}
 }  // namespace
 
-TalosLikeGenerator::TalosLikeGenerator(std::uint64_t seed) : rng_(seed) {}
+TalosLikeGenerator::TalosLikeGenerator(std::uint64_t seed, Regime regime)
+    : regime_(regime), rng_(seed) {}
 
 void TalosLikeGenerator::shape(int& levels, int& eqRows, int& ineqRows) {
   levels = 5;
@@ -29,7 +38,32 @@ void TalosLikeGenerator::perturb(Eigen::VectorXd& v, double scale) {
   for (Eigen::Index i = 0; i < v.size(); ++i) v[i] += scale * (std::abs(v[i]) + 0.01) * gauss();
 }
 
+void TalosLikeGenerator::perturb(Eigen::Vector3d& v, double scale) {
+  for (int i = 0; i < 3; ++i) v[i] += scale * (std::abs(v[i]) + 0.01) * gauss();
+}
+
+void TalosLikeGenerator::setTransport(Eigen::MatrixXd& J, const Eigen::Vector3d& p) {
+  J.leftCols(6).setIdentity();
+  J.block<3, 3>(0, 3) = -skew(p);  // v_p = v_b + ω × p
+}
+
+Eigen::Matrix<double, 6, 6> TalosLikeGenerator::toCom() const {
+  Eigen::Matrix<double, 6, 6> T = Eigen::Matrix<double, 6, 6>::Identity();
+  T.bottomLeftCorner<3, 3>() = -skew(com_);  // k_G = k_B − c × l
+  return T;
+}
+
+Eigen::Matrix<double, 6, 1> TalosLikeGenerator::momentumDrift() const {
+  if (regime_ == Regime::kSaturated) return Eigen::Matrix<double, 6, 1>::Zero();
+  return toCom() * hcor_;
+}
+
 void TalosLikeGenerator::sample(HqpProblem& problem) {
+  if (regime_ == Regime::kBalancing) {
+    sampleBalancing();
+    write(problem);
+    return;
+  }
   const int nv = kNv;
   // Mass matrix: SPD, base block ~ total mass, joints ~ 0.01..2 kg·m².
   Eigen::MatrixXd G(nv, 12);
@@ -81,6 +115,65 @@ void TalosLikeGenerator::sample(HqpProblem& problem) {
   write(problem);
 }
 
+void TalosLikeGenerator::sampleBalancing() {
+  const int nv = kNv;
+  // Geometry in the base (pelvis) frame: the left sole under the hip, the right (swing) sole a
+  // little lifted, the CoM over the left sole within a centimetre or two.
+  pL_ = Eigen::Vector3d(0.01 * gauss(), 0.085 + 0.01 * gauss(), -0.95 + 0.02 * gauss());
+  pR_ = Eigen::Vector3d(0.1 * gauss(), -0.085 + 0.02 * gauss(), -0.88 + 0.03 * gauss());
+  com_ = Eigen::Vector3d(pL_.x() + 0.01 * gauss(), pL_.y() + 0.01 * gauss(), 0.05 + 0.02 * gauss());
+  // Mass matrix: the body's spatial inertia about the base origin on the base block (the mass
+  // at the CoM, a rotational inertia of ≈ diag(10, 9, 3) kg·m² about it), random couplings.
+  Eigen::MatrixXd G(nv, 12);
+  for (int j = 0; j < 12; ++j)
+    for (int i = 0; i < nv; ++i) G(i, j) = 0.4 * gauss();
+  M_ = G * G.transpose();
+  const Eigen::Matrix3d C = skew(com_);
+  const Eigen::Vector3d Ic(10.0 + std::abs(gauss()), 9.0 + std::abs(gauss()),
+                           3.0 + std::abs(gauss()));
+  M_.topLeftCorner<3, 3>().diagonal().array() += kMass;
+  M_.block<3, 3>(0, 3) -= kMass * C;
+  M_.block<3, 3>(3, 0) += kMass * C;
+  M_.block<3, 3>(3, 3) += Eigen::Matrix3d(Ic.asDiagonal()) - kMass * C * C;
+  for (int i = 6; i < nv; ++i) M_(i, i) += 0.05 + 0.5 * std::abs(gauss());
+  // The base rows' velocity terms (small: the robot moves slowly); gravity is added in write().
+  hcor_.resize(6);
+  for (int i = 0; i < 6; ++i) hcor_[i] = gauss();
+  // Static joint torques: what the motors hold in this posture besides the weight on the leg.
+  tauStatic_.resize(kJoints);
+  for (int i = 0; i < kJoints; ++i) tauStatic_[i] = 15.0 * gauss();
+  h_ = Eigen::VectorXd::Zero(nv);  // all of h is written in write()
+  // Foot Jacobians: the rigid transport from the base to the sole centre, random on the leg.
+  auto footJacobian = [&](int legStart, const Eigen::Vector3d& p) {
+    Eigen::MatrixXd J = Eigen::MatrixXd::Zero(6, nv);
+    setTransport(J, p);
+    for (int j = legStart; j < legStart + 6; ++j)
+      for (int i = 0; i < 6; ++i) J(i, j) = (i < 3 ? 0.4 : 1.0) * gauss();
+    return J;
+  };
+  Jl_ = footJacobian(6, pL_);
+  Jr_ = footJacobian(12, pR_);
+  jdvL_.resize(6);
+  ades_.resize(6);
+  hdes_.resize(6);
+  for (int i = 0; i < 6; ++i) {
+    jdvL_[i] = 0.2 * gauss();
+    ades_[i] = 2.0 * gauss();
+    hdes_[i] = (i < 3 ? 30.0 : 5.0) * gauss();
+  }
+  // A posture task's accelerations, Kp (q_ref − q) − Kd v, near a balanced posture.
+  postureRef_.resize(kJoints);
+  for (int i = 0; i < kJoints; ++i) postureRef_[i] = 2.0 * gauss();
+  tauMax_.resize(kJoints);
+  accMax_.resize(kJoints);
+  for (int i = 0; i < kJoints; ++i) {
+    tauMax_[i] = 40.0 + 80.0 * std::abs(gauss());
+    accMax_[i] = 15.0 + 10.0 * std::abs(gauss());
+  }
+  Ag_.resize(0, nv);                       // A_G is T_c M_u, written in write()
+  lambdaRef_ = Eigen::VectorXd::Zero(12);  // the static stance wrench, written in write()
+}
+
 void TalosLikeGenerator::drift(HqpProblem& problem, double rate) {
   perturb(M_, rate);
   M_ = 0.5 * (M_ + M_.transpose()).eval();
@@ -92,11 +185,34 @@ void TalosLikeGenerator::drift(HqpProblem& problem, double rate) {
   perturb(ades_, 10 * rate);
   perturb(hdes_, 10 * rate);
   perturb(postureRef_, 10 * rate);
+  if (regime_ == Regime::kBalancing) {
+    perturb(com_, rate);
+    perturb(pL_, rate);
+    perturb(pR_, rate);
+    perturb(hcor_, 10 * rate);
+    perturb(tauStatic_, rate);
+    setTransport(Jl_, pL_);  // the base block stays the rigid transport to the moved sole
+    setTransport(Jr_, pR_);
+  }
   write(problem);
 }
 
 void TalosLikeGenerator::write(HqpProblem& p) const {
   const int nv = kNv, n = kN, nj = kJoints;
+  // kBalancing: gravity at the CoM on the base rows; on the joints the static torques plus the
+  // stance leg carrying the weight, h_a = J_L,aᵀ λ_static + τ_static, with λ_static the wrench
+  // at the left sole that holds the robot still (f = m g ẑ, no moment about the CoM).
+  Eigen::VectorXd h = h_;
+  Eigen::VectorXd lambdaRef = lambdaRef_;
+  if (regime_ == Regime::kBalancing) {
+    const Eigen::Vector3d weight(0.0, 0.0, kMass * kG);
+    Eigen::Matrix<double, 6, 1> lambdaStatic;
+    lambdaStatic << weight, (com_ - pL_).cross(weight);
+    h.head<3>() = weight + hcor_.head<3>();
+    h.segment<3>(3) = com_.cross(weight) + hcor_.tail<3>();
+    h.tail(nj) = Jl_.rightCols(nj).transpose() * lambdaStatic + tauStatic_;
+    lambdaRef.head<6>() = lambdaStatic;
+  }
   p.n = n;
   p.levels.resize(5);
   const char* names[5] = {"newton_euler", "contact", "momentum_swing", "posture", "force_reg"};
@@ -109,7 +225,7 @@ void TalosLikeGenerator::write(HqpProblem& p) const {
   l1.A.leftCols(nv) = M_.topRows(6);
   l1.A.middleCols(nv, 6) = -Jl_.leftCols(6).transpose();
   l1.A.middleCols(nv + 6, 6) = -Jr_.leftCols(6).transpose();
-  l1.b = -h_.head(6);
+  l1.b = -h.head(6);
   l1.C.resize(0, n);
   l1.l.resize(0);
   l1.u.resize(0);
@@ -148,8 +264,8 @@ void TalosLikeGenerator::write(HqpProblem& p) const {
     l2.C.row(row).head(nv) = M_.row(6 + j);
     l2.C.row(row).segment(nv, 6) = -Jl_.col(6 + j).transpose();
     l2.C.row(row).segment(nv + 6, 6) = -Jr_.col(6 + j).transpose();
-    l2.l[row] = -tauMax_[j] - h_[6 + j];
-    l2.u[row] = tauMax_[j] - h_[6 + j];
+    l2.l[row] = -tauMax_[j] - h[6 + j];
+    l2.u[row] = tauMax_[j] - h[6 + j];
     ++row;
   }
   for (int j = 0; j < nj; ++j) {
@@ -161,10 +277,14 @@ void TalosLikeGenerator::write(HqpProblem& p) const {
   // Level 3: momentum rate and swing foot.
   HqpLevel& l3 = p.levels[2];
   l3.A.setZero(12, n);
-  l3.A.topLeftCorner(6, nv) = Ag_;
+  if (regime_ == Regime::kBalancing) {
+    l3.A.topLeftCorner(6, nv) = toCom() * M_.topRows(6);  // A_G = T_c M_u
+  } else {
+    l3.A.topLeftCorner(6, nv) = Ag_;
+  }
   l3.A.bottomLeftCorner(6, nv) = Jr_;
   l3.b.resize(12);
-  l3.b.head(6) = hdes_;
+  l3.b.head(6) = hdes_ - momentumDrift();
   l3.b.tail(6) = ades_;
   l3.C.resize(0, n);
   l3.l.resize(0);
@@ -181,7 +301,7 @@ void TalosLikeGenerator::write(HqpProblem& p) const {
   HqpLevel& l5 = p.levels[4];
   l5.A.setZero(12, n);
   l5.A.rightCols(12).setIdentity();
-  l5.b = lambdaRef_;
+  l5.b = lambdaRef;
   l5.C.resize(0, n);
   l5.l.resize(0);
   l5.u.resize(0);

@@ -43,7 +43,7 @@ TEST(Allocation, WarmHqpSolveDoesNotAllocate) {
   int L, E, I;
   TalosLikeGenerator::shape(L, E, I);
   HqpSolver solver(TalosLikeGenerator::kN, L, E, I);
-  TalosLikeGenerator gen(3);
+  TalosLikeGenerator gen(3, TalosLikeGenerator::Regime::kSaturated);
   HqpProblem p;
   gen.sample(p);
   solver.solve(p);

@@ -21,7 +21,7 @@ void writeText(const std::filesystem::path& p, const std::string& text) {
 }
 
 TEST(HqpFile, RoundTripIsExact) {
-  qp::TalosLikeGenerator gen(2);
+  qp::TalosLikeGenerator gen(2, qp::TalosLikeGenerator::Regime::kSaturated);
   qp::HqpProblem p;
   gen.sample(p);
   p.levels[2].wA = Eigen::VectorXd::LinSpaced(12, 0.5, 3.0);

@@ -120,11 +120,16 @@ TEST(HqpSolver, RandomHierarchiesAgainstIpoptCascade) {
   EXPECT_LE(oracleFailures, 4);
 }
 
+using Regime = TalosLikeGenerator::Regime;
+constexpr Regime kRegimes[] = {Regime::kSaturated, Regime::kBalancing};
+std::string regimeName(Regime r) { return r == Regime::kSaturated ? "saturated" : "balancing"; }
+
 TEST(HqpSolver, TalosLikeAgainstIpoptCascade) {
-  TalosLikeGenerator gen(5);
+  // Trials 0–3: the saturated regime (session 1's seeds); 4–5: the balancing one.
+  TalosLikeGenerator saturated(5, Regime::kSaturated), balancing(5, Regime::kBalancing);
   HqpProblem p;
-  for (int trial = 0; trial < 4; ++trial) {
-    gen.sample(p);
+  for (int trial = 0; trial < 6; ++trial) {
+    (trial < 4 ? saturated : balancing).sample(p);
     HqpSolver s = makeSolver(p);
     const HqpResult& r = s.solve(p);
     ASSERT_EQ(r.status, SolveStatus::kOptimal);
@@ -134,6 +139,44 @@ TEST(HqpSolver, TalosLikeAgainstIpoptCascade) {
     // (level objective ~1e-12 where mocca's is ~1e-27), which loosens every lower level a little:
     // the oracle itself is only good to a few 1e-7 here, so compare to 1e-6.
     EXPECT_LE(lexicographicError(p, r.x, o.objectives), 1e-6) << "trial " << trial;
+  }
+}
+
+// The balancing regime is the physics of a robot on its left foot: wherever the Newton–Euler rows
+// hold, the momentum rate A_G v̇ + Ȧ_G v equals the contact wrenches about the CoM minus gravity,
+// computed here from the sole and CoM positions alone. Its targets are those of a balancing
+// controller: the momentum and swing rows are met exactly and posture keeps most of its freedom
+// (the saturated regime meets neither: its A_G is an independent random matrix).
+TEST(TalosLikeGenerator, BalancingRegimeObeysMomentumBalance) {
+  for (Regime regime : kRegimes) {
+    SCOPED_TRACE(regimeName(regime));
+    for (int seed = 1; seed <= 5; ++seed) {
+      TalosLikeGenerator gen(seed, regime);
+      HqpProblem p;
+      gen.sample(p);
+      for (int t = 0; t < 10; ++t) gen.drift(p);
+      HqpSolver s = makeSolver(p);
+      const HqpResult& r = s.solve(p);
+      ASSERT_EQ(r.status, SolveStatus::kOptimal);
+      const Eigen::VectorXd& x = r.x;
+      const Eigen::Matrix<double, 6, 1> rate =
+          p.levels[2].A.topRows(6) * x + gen.momentumDrift();  // λ has no column in A_G
+      const double mg = TalosLikeGenerator::mass() * 9.81;
+      Eigen::Vector3d force = -mg * Eigen::Vector3d::UnitZ(), moment = Eigen::Vector3d::Zero();
+      for (int foot = 0; foot < 2; ++foot) {
+        const Eigen::Matrix<double, 6, 1> w = x.segment<6>(TalosLikeGenerator::kNv + 6 * foot);
+        force += w.head<3>();
+        moment += (gen.footPosition(foot) - gen.com()).cross(w.head<3>()) + w.tail<3>();
+      }
+      const double err = (rate.head<3>() - force).norm() + (rate.tail<3>() - moment).norm();
+      if (regime == Regime::kBalancing) {
+        EXPECT_LE(err, 1e-9 * mg) << "seed " << seed;
+        EXPECT_LE(r.levels[2].residualNorm, 1e-9 * p.levels[2].b.norm()) << "seed " << seed;
+        EXPECT_GE(r.levels[3].freedom, 20) << "seed " << seed;
+      } else {
+        EXPECT_GT(err, 1.0) << "seed " << seed;
+      }
+    }
   }
 }
 
@@ -160,29 +203,40 @@ TEST(HqpSolver, LowerLevelsNeverDegradeHigherOnes) {
 }
 
 TEST(HqpSolver, WarmSequenceMatchesColdSolves) {
-  TalosLikeGenerator gen(11);
-  HqpProblem p;
-  gen.sample(p);
-  HqpSolver warm = makeSolver(p);
-  HqpOptions coldOpt;
-  coldOpt.warmStart = false;
-  HqpSolver cold = makeSolver(p, coldOpt);
-  int warmIt = 0, coldIt = 0;
-  for (int t = 0; t < 100; ++t) {
-    gen.drift(p);
-    const HqpResult& rw = warm.solve(p);
-    const HqpResult& rc = cold.solve(p);
-    ASSERT_EQ(rw.status, SolveStatus::kOptimal);
-    ASSERT_EQ(rc.status, SolveStatus::kOptimal);
-    for (int k = 0; k < 5; ++k) {
-      const double fw = levelObjective(p.levels[k], rw.x), fc = levelObjective(p.levels[k], rc.x);
-      // Same exact lexicographic optimum reached from different active sets: rounding only.
-      EXPECT_LE(std::abs(fw - fc), 1e-9 * std::max(1.0, fc)) << "tick " << t << " level " << k;
+  for (Regime regime : kRegimes) {
+    SCOPED_TRACE(regimeName(regime));
+    TalosLikeGenerator gen(11, regime);
+    HqpProblem p;
+    gen.sample(p);
+    HqpSolver warm = makeSolver(p);
+    HqpOptions coldOpt;
+    coldOpt.warmStart = false;
+    HqpSolver cold = makeSolver(p, coldOpt);
+    int warmIt = 0, coldIt = 0;
+    for (int t = 0; t < 100; ++t) {
+      gen.drift(p);
+      const HqpResult& rw = warm.solve(p);
+      const HqpResult& rc = cold.solve(p);
+      ASSERT_EQ(rw.status, SolveStatus::kOptimal);
+      ASSERT_EQ(rc.status, SolveStatus::kOptimal);
+      for (int k = 0; k < 5; ++k) {
+        const double fw = levelObjective(p.levels[k], rw.x), fc = levelObjective(p.levels[k], rc.x);
+        // Same exact lexicographic optimum reached from different active sets: rounding only.
+        EXPECT_LE(std::abs(fw - fc), 1e-9 * std::max(1.0, fc)) << "tick " << t << " level " << k;
+      }
+      warmIt += rw.iterations;
+      coldIt += rc.iterations;
     }
-    warmIt += rw.iterations;
-    coldIt += rc.iterations;
+    // Warm starts must pay off on slow drift. Not so (yet) in the balancing regime with these
+    // default options: 9,588 warm against 7,984 cold iterations over the 100 ticks. The contacts
+    // level starts each tick from the Newton–Euler level's least-norm point (the robot in free
+    // fall, no contact force) and its remembered rows do not get it to its optimum in one step
+    // (docs/qp.md, "Benchmark"). From the solution, as the controller solves, warm starts do pay
+    // off there (WarmStartFromSolutionMatchesColdSolves).
+    if (regime == Regime::kSaturated) {
+      EXPECT_LT(warmIt * 3, coldIt);
+    }
   }
-  EXPECT_LT(warmIt * 3, coldIt);  // warm starts must pay off on slow drift
 }
 
 // A warm level whose remembered rows are not all met yet first steps towards them; that step may
@@ -194,7 +248,7 @@ TEST(HqpSolver, WarmSequenceMatchesColdSolves) {
 TEST(HqpSolver, WarmGuessSurvivesABlockedFirstStep) {
   // Ten seeds: session 4's solver passed seeds 1–3 only.
   for (int seed = 1; seed <= 10; ++seed) {
-    TalosLikeGenerator gen(seed);
+    TalosLikeGenerator gen(seed, TalosLikeGenerator::Regime::kSaturated);
     HqpProblem p;
     gen.sample(p);
     HqpSolver s = makeSolver(p);
@@ -418,8 +472,12 @@ TEST(HqpSolver, AConsistentLevelStepsOntoItsGuessFromAStartItsRowsDoNotMeet) {
 // (six seeds, 300 ticks each, every level's objective), pay off as the level guesses do, and
 // take no level of any tick after the first through more than a few iterations.
 TEST(HqpSolver, WarmStartFromSolutionMatchesColdSolves) {
-  for (int seed = 1; seed <= 6; ++seed) {
-    TalosLikeGenerator gen(seed);
+  for (int run = 0; run < 9; ++run) {
+    // Seeds 1–6 of the saturated regime, 1–3 of the balancing one (the controller's kind).
+    const int seed = run < 6 ? run + 1 : run - 5;
+    const Regime regime = run < 6 ? Regime::kSaturated : Regime::kBalancing;
+    SCOPED_TRACE(regimeName(regime));
+    TalosLikeGenerator gen(seed, regime);
     HqpProblem p;
     gen.sample(p);
     HqpOptions fromSolution;
@@ -640,7 +698,7 @@ TEST(HqpSolver, FactorizationUpdatesMatchRefactorisation) {
     const HqpResult& rf = ref.solve(p);
     expectSameOptimum(p, ru, rf, "random trial " + std::to_string(trial));
   }
-  TalosLikeGenerator gen(5);
+  TalosLikeGenerator gen(5, TalosLikeGenerator::Regime::kSaturated);
   HqpProblem p;
   gen.sample(p);
   HqpSolver upd = makeSolver(p, upOptions), ref = makeSolver(p, noUpd);
@@ -691,7 +749,7 @@ TEST(HqpSolver, DualStartReachesThePrimalStartsOptimumFromTheRightActiveSet) {
   }
   EXPECT_GT(dualStarts, 50);
   for (int seed = 1; seed <= 20; ++seed) {
-    TalosLikeGenerator gen(seed);
+    TalosLikeGenerator gen(seed, TalosLikeGenerator::Regime::kSaturated);
     HqpProblem p;
     gen.sample(p);
     HqpSolver dual = makeSolver(p), ref = makeSolver(p, primal);
@@ -710,7 +768,7 @@ TEST(HqpSolver, DualStartReachesThePrimalStartsOptimumFromTheRightActiveSet) {
 // limit made these solves end at kMaxIterations (helper review, session 10).
 TEST(HqpSolver, ADualStartCutShortLeavesThePrimalIterationsTheirLimit) {
   for (int seed : {2, 3, 4}) {
-    TalosLikeGenerator gen(seed);
+    TalosLikeGenerator gen(seed, TalosLikeGenerator::Regime::kSaturated);
     HqpProblem p;
     gen.sample(p);
     HqpOptions limited, primalOnly;
@@ -745,7 +803,7 @@ TEST(HqpSolver, HeldSoftRowsMatchObjectiveRows) {
       expectSameOptimum(p, sh.solve(p), so.solve(p), "random trial " + std::to_string(trial) + mode);
     }
     EXPECT_GT(unsatisfiable, 50);
-    TalosLikeGenerator gen(6);
+    TalosLikeGenerator gen(6, TalosLikeGenerator::Regime::kSaturated);
     HqpProblem p;
     gen.sample(p);
     HqpSolver sh = makeSolver(p, held), so = makeSolver(p, objective);
@@ -1160,7 +1218,7 @@ namespace {
 TEST(HqpSolver, IterationLimitGivesStatusAndFeasibleX) {
   // The TALOS hierarchy needs many iterations cold; with a limit of 2 per level the status says
   // so and x stays finite.
-  TalosLikeGenerator gen(9);
+  TalosLikeGenerator gen(9, TalosLikeGenerator::Regime::kSaturated);
   HqpProblem p;
   gen.sample(p);
   HqpOptions o;
@@ -1183,7 +1241,7 @@ TEST(HqpSolver, IterationLimitGivesStatusAndFeasibleX) {
 // solve): same x, bit for bit, same iterations. Started from the cut solve's x and active set it
 // would take another path (mutation: iterations and x differ).
 TEST(HqpSolver, WarmStartFromSolutionDoesNotStartFromAFailedSolve) {
-  TalosLikeGenerator gen(9);
+  TalosLikeGenerator gen(9, TalosLikeGenerator::Regime::kSaturated);
   HqpProblem p;
   gen.sample(p);
   HqpOptions cut, fromSolution;

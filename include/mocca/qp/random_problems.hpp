@@ -1,5 +1,5 @@
 #pragma once
-// Random but realistic hierarchies for benchmarks and tests (seeded, reproducible on one machine).
+// Random hierarchies for benchmarks and tests (seeded, reproducible on one machine).
 //
 // TalosLikeGenerator builds the inverse-dynamics hierarchy of a TALOS-sized humanoid in single
 // support: x = [v̇ (38, rad/s² and m/s²); λ (12: two 6-D contact wrenches, N and N·m)], n = 50.
@@ -12,8 +12,22 @@
 //   level 3  momentum (6) + swing foot (6): A_G v̇ = ḣ_des − Ȧ_G v,  J_R v̇ = a_des
 //   level 4  posture (32 rows):             v̇_j = Kp (q_ref − q) − Kd v
 //   level 5  force regularisation (12):     λ = λ_ref
-// The matrices are random with the magnitudes of the real robot (94 kg); drift() moves every
-// quantity by a small random walk, as the 1 kHz loop sees from one tick to the next.
+// drift() moves every quantity by a small random walk, as the 1 kHz loop sees from one tick to
+// the next. Two regimes:
+//   kBalancing (default): the physics of a robot balancing on its left foot. The feet are rigid
+//     bodies below the base (J's base block is the rigid transport to the foot point), the CoM
+//     is over the stance sole, A_G is the base rows of M moved to the CoM (A_G = T_c M_u, Orin
+//     and Goswami) and Ȧ_G v the same move of the base rows' velocity terms, so the momentum
+//     rate A_G v̇ + Ȧ_G v is the contact wrench about the CoM minus gravity whenever the
+//     Newton–Euler rows hold; the stance leg's bias carries the robot's weight (h_a =
+//     J_aᵀ λ_static + τ_static). Momentum, swing and posture targets are those of a balancing
+//     controller. As in the controller's own ticks (`mocca sim` on TALOS: 0 active rows in
+//     balance, up to 12 under pushes and on one foot), few limit rows are active and every
+//     level has freedom left.
+//   kSaturated: session 1's generator, kept as a stress case. A_G, the foot lever arms and the
+//     biases are independent random matrices, so the momentum and swing targets cannot be met
+//     within the limits: ≈ 32 of the 86 rows are active at the momentum level's optimum, which
+//     takes all the freedom (posture and force regularisation are skipped on every solve).
 
 #include <cstdint>
 #include <random>
@@ -28,7 +42,9 @@ class TalosLikeGenerator {
   static constexpr int kJoints = 32;
   static constexpr int kN = kNv + 12;
 
-  explicit TalosLikeGenerator(std::uint64_t seed);
+  enum class Regime { kBalancing, kSaturated };
+
+  explicit TalosLikeGenerator(std::uint64_t seed, Regime regime = Regime::kBalancing);
 
   /// Draws a new random robot state (a "cold" problem) and writes the hierarchy into `problem`
   /// (resized on first use, same shape afterwards).
@@ -40,17 +56,36 @@ class TalosLikeGenerator {
   /// Rows of each level: equality rows and inequality rows.
   static void shape(int& levels, int& eqRows, int& ineqRows);
 
+  Regime regime() const { return regime_; }
+  static constexpr double mass() { return 94.0; }  ///< kg
+  /// kBalancing: the CoM and the left (stance) and right sole centres, in the base frame, m.
+  const Eigen::Vector3d& com() const { return com_; }
+  const Eigen::Vector3d& footPosition(int foot) const { return foot == 0 ? pL_ : pR_; }
+  /// The momentum rows' drift term Ȧ_G v (level 3's b is ḣ_des − Ȧ_G v).
+  Eigen::Matrix<double, 6, 1> momentumDrift() const;
+
  private:
   void write(HqpProblem& problem) const;
+  void sampleBalancing();
+  void perturb(Eigen::Vector3d& v, double scale);
+  /// J's base block ← the rigid transport of the base's twist to the point p (base frame).
+  static void setTransport(Eigen::MatrixXd& J, const Eigen::Vector3d& p);
+  /// kBalancing: T_c, which moves a base-frame momentum or wrench [linear; angular] to the CoM.
+  Eigen::Matrix<double, 6, 6> toCom() const;
   double gauss() { return normal_(rng_); }
   void perturb(Eigen::MatrixXd& m, double scale);
   void perturb(Eigen::VectorXd& v, double scale);
 
+  Regime regime_;
   std::mt19937_64 rng_;
   std::normal_distribution<double> normal_{0.0, 1.0};
   // State: mass matrix, bias, Jacobians, targets.
   Eigen::MatrixXd M_, Jl_, Jr_, Ag_;
   Eigen::VectorXd h_, jdvL_, hdes_, ades_, postureRef_, lambdaRef_, tauMax_, accMax_;
+  // kBalancing: geometry, the base rows' velocity terms and the joints' static torques.
+  Eigen::Vector3d com_ = Eigen::Vector3d::Zero(), pL_ = Eigen::Vector3d::Zero(),
+                  pR_ = Eigen::Vector3d::Zero();
+  Eigen::VectorXd hcor_, tauStatic_;
   double mu_ = 0.7, halfX_ = 0.10, halfY_ = 0.06, fzMax_ = 2500.0;
 };
 
