@@ -163,6 +163,9 @@ Cascade::Cascade(int n, int maxLevels, int maxEqRows, int maxIneqRows, const Hqp
   hid_.setZero(mi);
   tolD_.setZero(mi);
   crashRow_.assign(mi, 0);
+  Hc_.setZero(nn, nn);
+  xc_.setZero(nn);
+  lltC_ = Eigen::LLT<Eigen::MatrixXd>(nn);
   sigEq_.assign(maxLevels_ + 2, -1);
   sigIneq_.assign(maxLevels_ + 2, -1);
 
@@ -452,6 +455,62 @@ void Cascade::relaxByViolation(int begin, int end, const double* values) {
   }
 }
 
+bool Cascade::crashStart(int mE, int mI) {
+  if (mE == 0 || mI == 0) return false;
+  // Σ_j violation / ‖C_j‖ at x = 0: nothing to gain where x = 0 meets every row.
+  double at0 = 0.0;
+  for (int j = 0; j < mI; ++j)
+    if (ciNorm_[j] > 0.0) at0 += std::max({0.0, li[j], -ui[j]}) / ciNorm_[j];
+  if (!(at0 > 0.0)) return false;
+  const int n = n_;
+  // Normal equations Σ w a aᵀ x = Σ w b a (lower triangle), sparse rows from their non-zeros.
+  auto H = Hc_.topLeftCorner(n, n);
+  H.triangularView<Eigen::Lower>().setZero();
+  auto g = xc_.head(n);
+  g.setZero();
+  const size_t stride = sparseCap_ + 1;
+  for (int e = 0; e < mE; ++e) {
+    const double w = sqrtWe[e] * sqrtWe[e];
+    if (w == 0.0) continue;
+    const int nnz = aeNnz_[e];
+    if (nnz >= 0) {
+      const int* idx = &aeIdx_[e * stride];
+      const double* val = &aeVal_[e * stride];
+      for (int s = 0; s < nnz; ++s) {
+        const double ws = w * val[s];
+        g[idx[s]] += ws * be[e];
+        for (int t = 0; t < nnz; ++t)
+          if (idx[t] >= idx[s]) H(idx[t], idx[s]) += ws * val[t];
+      }
+    } else {
+      const double* a = AeT.data() + static_cast<long>(e) * AeT.rows();
+      for (int j = 0; j < n; ++j) {
+        const double wa = w * a[j];
+        if (wa == 0.0) continue;
+        g[j] += wa * be[e];
+        double* col = H.data() + static_cast<long>(j) * Hc_.rows();
+        for (int i = j; i < n; ++i) col[i] += wa * a[i];
+      }
+    }
+  }
+  const double ridge = 1e-10 * std::max(H.diagonal().maxCoeff(), 1e-300);
+  H.diagonal().array() += ridge;
+  lltC_.compute(H.selfadjointView<Eigen::Lower>());
+  if (lltC_.info() != Eigen::Success) return false;
+  lltC_.solveInPlace(g);  // g is now the start point
+  if (!g.allFinite()) return false;
+  // The same sum at the point.
+  ineqValues(0, mI, g.data(), sAll_.data());
+  double atPoint = 0.0;
+  for (int j = 0; j < mI; ++j) {
+    const double c = sAll_[j];
+    if (ciNorm_[j] > 0.0) atPoint += std::max({0.0, li[j] - c, c - ui[j]}) / ciNorm_[j];
+  }
+  if (!(atPoint < at0)) return false;
+  x_.head(n) = g;
+  return true;
+}
+
 void Cascade::resetWarm() {
   std::fill(warmValid_.begin(), warmValid_.end(), 0);
   std::fill(leftFreedom_.begin(), leftFreedom_.end(), 0);
@@ -585,6 +644,12 @@ void Cascade::run(HqpResult& result) {
   // active set of the previous call.
   fromSolution_ = options.warmStart && options.warmStartFromSolution && lastValid_;
   if (!fromSolution_) x_.setZero();
+  result.crashStart = false;
+  if (!fromSolution_ && options.crashStart) {
+    const bool cold = !(options.warmStart && warmValid_[0]);
+    if (cold || crashUsed_) crashUsed_ = crashStart(mE, mI);
+    result.crashStart = crashUsed_;
+  }
   if (mI > 0) lambda_.head(mI).setZero();
   std::fill(state_.begin(), state_.begin() + std::max(mI, 1), 0);
   std::fill(fixed_.begin(), fixed_.begin() + std::max(mI, 1), 0);

@@ -3,6 +3,7 @@
 // levels solved by nullspace elimination and a primal active-set method. The caller stages the
 // rows in the public buffers (sized at construction), then calls run(). See docs/qp.md.
 
+#include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <vector>
 
@@ -61,6 +62,9 @@ class Cascade {
   bool minNormLsq(int mB, int kdim, bool hasLinear, double rayTol);
   void minNormLsqWide(int mB, int kdim);
   void eliminate(int k, LevelReport& report);
+  /// HqpOptions::crashStart: x_ ← the weighted least-squares point of the mE equality rows if
+  /// the mI inequality rows are violated less there than at x_ = 0. Returns whether it did.
+  bool crashStart(int mE, int mI);
   void accumulateQ2(int r, int rho, Eigen::Ref<Eigen::MatrixXd, 0, Eigen::OuterStride<>> W);
   void formQ2Compact(int r, int rho, Eigen::Ref<Eigen::MatrixXd, 0, Eigen::OuterStride<>> W);
 
@@ -123,6 +127,11 @@ class Cascade {
   Eigen::MatrixXd Hd_, Nd_;
   Eigen::VectorXd gd_, cd_, lod_, hid_, tolD_;
   std::vector<int> crashRow_;
+  // The crash start's normal equations (crashStart()) and whether the last solve took it.
+  Eigen::MatrixXd Hc_;
+  Eigen::VectorXd xc_;
+  Eigen::LLT<Eigen::MatrixXd> lltC_;
+  bool crashUsed_ = false;
   std::vector<int> sigEq_, sigIneq_;
   int sigLevels_ = -1, sigLinear_ = -2;
   // Active-set iteration workspace.

@@ -40,36 +40,43 @@ TEST(Allocation, CounterSeesAllocations) {
 }
 
 TEST(Allocation, WarmHqpSolveDoesNotAllocate) {
-  int L, E, I;
-  TalosLikeGenerator::shape(L, E, I);
-  HqpSolver solver(TalosLikeGenerator::kN, L, E, I);
-  TalosLikeGenerator gen(3, TalosLikeGenerator::Regime::kSaturated);
-  HqpProblem p;
-  gen.sample(p);
-  solver.solve(p);
-  long total = 0;
-  int optimal = 0;
-  for (int t = 0; t < 50; ++t) {
-    gen.drift(p);  // outside the armed region: the caller's own work
-    Armed a;
-    const HqpResult& r = solver.solve(p);
-    total += a.count();
-    optimal += r.status == SolveStatus::kOptimal;
-  }
-  EXPECT_EQ(total, 0);
-  EXPECT_EQ(optimal, 50);
-  // A cold solve (reset active sets) and a rejected input do not allocate either.
-  solver.resetWarmStart();
-  {
-    Armed a;
+  // The saturated regime starts at x = 0; the balancing one at the crash start, cold and warm.
+  for (auto regime :
+       {TalosLikeGenerator::Regime::kSaturated, TalosLikeGenerator::Regime::kBalancing}) {
+    const bool balancing = regime == TalosLikeGenerator::Regime::kBalancing;
+    int L, E, I;
+    TalosLikeGenerator::shape(L, E, I);
+    HqpSolver solver(TalosLikeGenerator::kN, L, E, I);
+    TalosLikeGenerator gen(3, regime);
+    HqpProblem p;
+    gen.sample(p);
     solver.solve(p);
-    EXPECT_EQ(a.count(), 0);
-  }
-  p.levels[1].l[0] = NAN;
-  {
-    Armed a;
-    EXPECT_EQ(solver.solve(p).status, SolveStatus::kBadInput);
-    EXPECT_EQ(a.count(), 0);
+    long total = 0;
+    int optimal = 0, crashed = 0;
+    for (int t = 0; t < 50; ++t) {
+      gen.drift(p);  // outside the armed region: the caller's own work
+      Armed a;
+      const HqpResult& r = solver.solve(p);
+      total += a.count();
+      optimal += r.status == SolveStatus::kOptimal;
+      crashed += r.crashStart;
+    }
+    EXPECT_EQ(total, 0) << balancing;
+    EXPECT_EQ(optimal, 50) << balancing;
+    EXPECT_EQ(crashed, balancing ? 50 : 0);
+    // A cold solve (reset active sets) and a rejected input do not allocate either.
+    solver.resetWarmStart();
+    {
+      Armed a;
+      EXPECT_EQ(solver.solve(p).crashStart, balancing);
+      EXPECT_EQ(a.count(), 0) << balancing;
+    }
+    p.levels[1].l[0] = NAN;
+    {
+      Armed a;
+      EXPECT_EQ(solver.solve(p).status, SolveStatus::kBadInput);
+      EXPECT_EQ(a.count(), 0) << balancing;
+    }
   }
 }
 

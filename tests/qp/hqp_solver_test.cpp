@@ -227,15 +227,11 @@ TEST(HqpSolver, WarmSequenceMatchesColdSolves) {
       warmIt += rw.iterations;
       coldIt += rc.iterations;
     }
-    // Warm starts must pay off on slow drift. Not so (yet) in the balancing regime with these
-    // default options: 9,588 warm against 7,984 cold iterations over the 100 ticks. The contacts
-    // level starts each tick from the Newton–Euler level's least-norm point (the robot in free
-    // fall, no contact force) and its remembered rows do not get it to its optimum in one step
-    // (docs/qp.md, "Benchmark"). From the solution, as the controller solves, warm starts do pay
-    // off there (WarmStartFromSolutionMatchesColdSolves).
-    if (regime == Regime::kSaturated) {
-      EXPECT_LT(warmIt * 3, coldIt);
-    }
+    // Warm starts must pay off on slow drift. In the balancing regime that needs the crash start:
+    // from x = 0 (the Newton–Euler level's least-norm point is the robot in free fall, with no
+    // contact force) the contacts level walks back to its rows every tick, 3,196 warm against
+    // 7,984 cold iterations; from the crash start 512 against 1,715.
+    EXPECT_LT(warmIt * 3, coldIt);
   }
 }
 
@@ -434,6 +430,9 @@ TEST(HqpSolver, AConsistentLevelStepsOntoItsGuessFromAStartItsRowsDoNotMeet) {
   const HqpProblem first = p;
   HqpOptions options;
   options.minimalNorm = false;
+  // Without the least-norm stage x is not unique: the points below are those reached from x = 0
+  // (the crash start would begin at the equality rows' least-squares point instead).
+  options.crashStart = false;
   HqpSolver s = makeSolver(p, options), s2 = makeSolver(p, options);
   const HqpResult& r0 = s.solve(p);
   ASSERT_EQ(r0.status, SolveStatus::kOptimal);
@@ -758,6 +757,49 @@ TEST(HqpSolver, DualStartReachesThePrimalStartsOptimumFromTheRightActiveSet) {
     EXPECT_GT(momentum.dualIterations, 20) << "seed " << seed;
     EXPECT_LE(momentum.iterations - momentum.dualIterations, 2) << "seed " << seed;
     expectSameOptimum(p, rd, ref.solve(p), "talos seed " + std::to_string(seed));
+  }
+}
+
+// The crash start (HqpOptions::crashStart) reaches the optimum the start at x = 0 reaches, on
+// random hierarchies (some of which it takes) and on cold TALOS-sized ones. In the balancing
+// regime it is taken, and the contacts level, which from x = 0 starts at the robot in free fall,
+// needs a few iterations instead of dozens; in the saturated regime x = 0 meets the rows better
+// and it is not taken.
+TEST(HqpSolver, CrashStartReachesTheSameOptimumWithFewerIterations) {
+  HqpOptions fromZero;
+  fromZero.crashStart = false;
+  std::mt19937_64 rng(2029);
+  int crashes = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    const int n = 2 + trial % 7;
+    const HqpProblem p = randomHierarchy(rng, n, 2 + trial % 3, trial % 3 == 0, trial % 2 == 0);
+    HqpSolver crash = makeSolver(p), zero = makeSolver(p, fromZero);
+    const HqpResult& rc = crash.solve(p);
+    crashes += rc.crashStart;
+    expectSameOptimum(p, rc, zero.solve(p), "random trial " + std::to_string(trial));
+  }
+  EXPECT_GT(crashes, 20);
+  for (Regime regime : kRegimes) {
+    SCOPED_TRACE(regimeName(regime));
+    long contactsCrash = 0, contactsZero = 0;
+    for (int seed = 1; seed <= 10; ++seed) {
+      TalosLikeGenerator gen(seed, regime);
+      HqpProblem p;
+      gen.sample(p);
+      HqpSolver crash = makeSolver(p), zero = makeSolver(p, fromZero);
+      const HqpResult& rc = crash.solve(p);
+      const HqpResult& rz = zero.solve(p);
+      EXPECT_EQ(rc.crashStart, regime == Regime::kBalancing) << "seed " << seed;
+      EXPECT_FALSE(rz.crashStart);
+      contactsCrash += rc.levels[1].iterations;
+      contactsZero += rz.levels[1].iterations;
+      expectSameOptimum(p, rc, rz, "seed " + std::to_string(seed));
+    }
+    if (regime == Regime::kBalancing) {
+      EXPECT_LT(contactsCrash * 10, contactsZero);
+    } else {
+      EXPECT_EQ(contactsCrash, contactsZero);
+    }
   }
 }
 

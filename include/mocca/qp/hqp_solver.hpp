@@ -43,6 +43,13 @@ struct HqpOptions {
   /// little from tick to tick and is interior where the higher levels leave freedom (the
   /// whole-body controller); see docs/qp.md, "Warm start".
   bool warmStartFromSolution = false;
+  /// A solve that does not start from the previous solution starts at the least-squares point of
+  /// all levels' equality tasks stacked (each row by its weight, with a ridge of 1e-10 of the
+  /// largest diagonal entry) instead of x = 0, when the inequality rows are violated less there
+  /// (Σ violation / ‖C_j‖). The optimum is the same lexicographic one; where it is not unique at a
+  /// level, the point chosen is the one reached from the start. A warm solve (the levels' own
+  /// guesses) tries it only if the previous solve took it. See docs/qp.md, "Crash start".
+  bool crashStart = true;
   /// Cold levels start from the higher level's active set (else from an empty one).
   bool seedFromHigherLevel = true;
   /// A cold level whose objective is its equality tasks alone (no inequality rows of its own, no
@@ -84,6 +91,7 @@ struct HqpResult {
   std::vector<LevelReport> levels;
   LevelReport minimalNorm;  ///< the final least-norm stage (skipped if disabled or no freedom)
   int iterations = 0;       ///< total active-set iterations
+  bool crashStart = false;  ///< the solve started at the equality tasks' least-squares point
   double timeUs = 0.0;      ///< wall time of solve(), µs
   /// Capacity max rows; entries [0, numIneqRows) are used. Per inequality row, all levels stacked:
   /// −1 at its lower bound, +1 at its upper bound, 0 inactive, at the end of the last stage that
