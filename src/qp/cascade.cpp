@@ -644,10 +644,17 @@ void Cascade::run(HqpResult& result) {
   // active set of the previous call.
   fromSolution_ = options.warmStart && options.warmStartFromSolution && lastValid_;
   if (!fromSolution_) x_.setZero();
+  // The crash start: computed on a cold solve; a warm solve after one that took it starts at
+  // the same point again (the levels' guesses were reached from there), computed afresh only
+  // when the last solve needed more than two iterations a level.
   result.crashStart = false;
   if (!fromSolution_ && options.crashStart) {
     const bool cold = !(options.warmStart && warmValid_[0]);
-    if (cold || crashUsed_) crashUsed_ = crashStart(mE, mI);
+    if (cold || (crashUsed_ && crashStale_)) {
+      crashUsed_ = crashStart(mE, mI);
+    } else if (crashUsed_) {
+      x_.head(n_) = xc_.head(n_);
+    }
     result.crashStart = crashUsed_;
   }
   if (mI > 0) lambda_.head(mI).setZero();
@@ -696,6 +703,7 @@ void Cascade::run(HqpResult& result) {
   // Report at the returned x; keep it, and its active set, for a warm start from the solution.
   result.x.head(n_) = x_;
   lastValid_ = result.status == SolveStatus::kOptimal && x_.allFinite();
+  crashStale_ = result.iterations > 2 * L;
   for (int j = 0; j < mI; ++j) lastActive_[j] = static_cast<signed char>(result.active[j]);
   if (mE > 0) e_.head(mE).noalias() = AeT.leftCols(mE).transpose() * x_;
   ineqValues(0, mI, x_.data(), sAll_.data());

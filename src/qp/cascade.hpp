@@ -132,6 +132,7 @@ class Cascade {
   Eigen::VectorXd xc_;
   Eigen::LLT<Eigen::MatrixXd> lltC_;
   bool crashUsed_ = false;
+  bool crashStale_ = false;  // the last solve took more than two iterations a level
   std::vector<int> sigEq_, sigIneq_;
   int sigLevels_ = -1, sigLinear_ = -2;
   // Active-set iteration workspace.

@@ -24,7 +24,7 @@ TalosLikeGenerator::TalosLikeGenerator(std::uint64_t seed, Regime regime)
 
 void TalosLikeGenerator::shape(int& levels, int& eqRows, int& ineqRows) {
   levels = 5;
-  eqRows = 6 + 6 + 12 + kJoints + 12;
+  eqRows = 6 + 12 + 12 + kJoints + 12;  // the balancing regime's contact level has 12 rows
   ineqRows = 86;
 }
 
@@ -230,10 +230,16 @@ void TalosLikeGenerator::write(HqpProblem& p) const {
   l1.l.resize(0);
   l1.u.resize(0);
   // Level 2: stance contact and the inequalities.
+  // kBalancing, as the controller does for an inactive contact: the swing foot's wrench is zero
+  // by 6 equality rows here, and its cone rows are left zero (they would only hold λ_R = 0
+  // again through 11 rows active at the cone's vertex, in every working set below).
   HqpLevel& l2 = p.levels[1];
-  l2.A.setZero(6, n);
-  l2.A.leftCols(nv) = Jl_;
-  l2.b = -jdvL_;
+  const bool swingWrenchFixed = regime_ == Regime::kBalancing;
+  l2.A.setZero(swingWrenchFixed ? 12 : 6, n);
+  l2.A.topLeftCorner(6, nv) = Jl_;
+  l2.b.setZero(l2.A.rows());
+  l2.b.head(6) = -jdvL_;
+  if (swingWrenchFixed) l2.A.block(6, nv + 6, 6, 6).setIdentity();
   l2.C.setZero(86, n);
   l2.l.resize(86);
   l2.u.resize(86);
@@ -242,7 +248,8 @@ void TalosLikeGenerator::write(HqpProblem& p) const {
     const int c = nv + 6 * foot;  // fx fy fz τx τy τz
     const double fmax = foot == 0 ? fzMax_ : 0.0;
     auto add = [&](std::initializer_list<std::pair<int, double>> terms, double lo, double hi) {
-      for (auto [col, v] : terms) l2.C(row, c + col) = v;
+      if (foot == 0 || !swingWrenchFixed)
+        for (auto [col, v] : terms) l2.C(row, c + col) = v;
       l2.l[row] = lo;
       l2.u[row] = hi;
       ++row;

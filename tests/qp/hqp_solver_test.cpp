@@ -227,11 +227,15 @@ TEST(HqpSolver, WarmSequenceMatchesColdSolves) {
       warmIt += rw.iterations;
       coldIt += rc.iterations;
     }
-    // Warm starts must pay off on slow drift. In the balancing regime that needs the crash start:
-    // from x = 0 (the Newton–Euler level's least-norm point is the robot in free fall, with no
-    // contact force) the contacts level walks back to its rows every tick, 3,196 warm against
-    // 7,984 cold iterations; from the crash start 512 against 1,715.
-    EXPECT_LT(warmIt * 3, coldIt);
+    // Warm starts must pay off on slow drift. In the balancing regime the crash start already
+    // takes a cold solve through one iteration a level (400 over the 100 ticks: without it, the
+    // contacts level walked from the Newton–Euler level's free-fall point, 7,984), which no warm
+    // start can beat: there, it must not cost more.
+    if (regime == Regime::kSaturated) {
+      EXPECT_LT(warmIt * 3, coldIt);
+    } else {
+      EXPECT_LE(warmIt, coldIt);
+    }
   }
 }
 
@@ -502,7 +506,12 @@ TEST(HqpSolver, WarmStartFromSolutionMatchesColdSolves) {
       coldIt += rc.iterations;
       for (int k = 0; k < 5 && t > 0; ++k) worst = std::max(worst, rw.levels[k].iterations);
     }
-    EXPECT_LT(warmIt * 3, coldIt) << "seed " << seed;
+    // Balancing: cold solves from the crash start take 1.1–3 iterations a level, warm ones 1.
+    if (regime == Regime::kSaturated) {
+      EXPECT_LT(warmIt * 3, coldIt) << "seed " << seed;
+    } else {
+      EXPECT_LE(warmIt, coldIt) << "seed " << seed;
+    }
     EXPECT_LE(worst, 30) << "seed " << seed;  // after the first (cold) solve; 4–6 here
   }
 }

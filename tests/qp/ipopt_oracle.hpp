@@ -206,7 +206,10 @@ inline CascadeOracle ipoptCascade(const HqpProblem& p) {
       qp.u.tail(mC) = L.u;
     }
     OracleResult r = ipoptSolve(qp);
-    out.ok = out.ok && r.ok;
+    if (!r.ok || r.x.size() != nz) {  // no point to carry down
+      out.ok = false;
+      return out;
+    }
     x = r.x.head(n);
     out.objectives.push_back(levelObjective(L, x));
     // Carry this level down.
@@ -219,6 +222,14 @@ inline CascadeOracle ipoptCascade(const HqpProblem& p) {
     Eigen::VectorXd w = r.x.tail(mC);
     l2 << hardL, L.l + w;
     u2 << hardU, L.u + w;
+    // A zero row is a constant: its violation is what it is, and Ipopt's slack for it (≈ 1e-9,
+    // not 0) would make the relaxed interval exclude that constant below.
+    for (int i = 0; i < mC; ++i) {
+      if (L.C.row(i).squaredNorm() == 0.0) {
+        l2[hardL.size() + i] = -std::numeric_limits<double>::infinity();
+        u2[hardU.size() + i] = std::numeric_limits<double>::infinity();
+      }
+    }
     hardC = c2;
     hardL = l2;
     hardU = u2;

@@ -4,9 +4,10 @@
 // TalosLikeGenerator builds the inverse-dynamics hierarchy of a TALOS-sized humanoid in single
 // support: x = [v̇ (38, rad/s² and m/s²); λ (12: two 6-D contact wrenches, N and N·m)], n = 50.
 //   level 1  Newton–Euler (6 rows):         M_u v̇ − J_uᵀ λ = −h_u
-//   level 2  stance contact (6 rows):       J_L v̇ = −J̇_L v
+//   level 2  stance contact (6 rows):       J_L v̇ = −J̇_L v   (kBalancing: and λ_R = 0, 12 rows)
 //            + 86 inequality rows:          contact wrench cones of both feet (11 rows each; the
-//                                           swing foot's normal force is bounded to 0), joint
+//                                           swing foot's normal force is bounded to 0;
+//                                           kBalancing: its rows are zero), joint
 //                                           torques M_a v̇ + h_a − J_aᵀ λ ∈ [−τmax, τmax] (32),
 //                                           joint accelerations ∈ [−a_max, a_max] (32)
 //   level 3  momentum (6) + swing foot (6): A_G v̇ = ḣ_des − Ȧ_G v,  J_R v̇ = a_des
