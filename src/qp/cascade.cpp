@@ -889,59 +889,12 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
     if (consistentGuess && guessed != 0) guessRow_[nGuessed++] = guessCode(j, guessed);
   }
 
-  // A cold level whose objective is its equality tasks alone, under the higher levels' rows,
-  // starts from the active set of the same QP made strictly convex, min ½‖B z − d‖² + ½ε‖z‖²
-  // (ε = kDualRegularisation × the largest diagonal entry of BᵀB), solved by the Goldfarb–Idnani
-  // dual method (dual_qp.hpp). On bench hqp's momentum level it takes as many iterations as the
-  // primal ones from the higher level's active set (77 for 31 active rows, 1.5–3.3 per row on
-  // seeds 1–5), each about 2.6 µs against 6.7, and leaves the primal iterations one. The guess
-  // only decides where the primal iterations below start; they make the point the level's exact
-  // optimum (ε does not enter it). If the dual solve stops short (its own limit, half of
-  // maxIterations; rounding), the usual start is kept, with the primal iterations' whole limit.
   constexpr unsigned char kBlockMemory = 100;  // solves a blocking row stays in the guess
   int dualIterations = 0;
-  if (!warm && options.dualStart && !minNorm && !hasLinear && mEq > 0 && iMid == iEnd && iMid > 0) {
-    int mc = 0;
-    for (int j = 0; j < iMid; ++j) {
-      if (fixed_[j] != 0 || ciNorm_[j] == 0.0 || (lo_[j] == -kInf && hi_[j] == kInf)) continue;
-      if (!ensure(j)) continue;
-      crashRow_[mc] = j;
-      Nd_.col(mc).head(r) = CZt_.col(j).head(r);
-      cd_[mc] = cv_[j];
-      lod_[mc] = lo_[j];
-      hid_[mc] = hi_[j];
-      tolD_[mc] = rowTol(j, std::max(lo_[j] == -kInf ? 0.0 : std::abs(lo_[j]),
-                                     hi_[j] == kInf ? 0.0 : std::abs(hi_[j])));
-      ++mc;
-    }
-    auto B = B_.topLeftCorner(mEq, r);
-    auto H = Hd_.topLeftCorner(r, r);
-    H.noalias() = B.transpose() * B;
-    const double hMax = H.diagonal().maxCoeff();
-    if (mc > 0 && hMax > 0.0) {
-      H.diagonal().array() += kDualRegularisation * hMax;
-      // −Bᵀd as a product and a sign flip: Eigen evaluates a negated product into a temporary
-      // on the heap, noalias() or not (tests/qp/alloc_test.cpp sees it).
-      gd_.head(r).noalias() = B.transpose() * d_.head(mEq);
-      gd_.head(r) = -gd_.head(r);
-      const SolveStatus ds =
-          dual_.solve(r, mc, Hd_.data(), static_cast<int>(Hd_.rows()), gd_.data(), Nd_.data(),
-                      static_cast<int>(Nd_.rows()), cd_.data(), lod_.data(), hid_.data(),
-                      tolD_.data(), options.maxIterations / 2);
-      dualIterations = dual_.iterations();
-      if (ds == SolveStatus::kOptimal) {
-        for (int c = 0; c < mc; ++c) state_[crashRow_[c]] = 0;
-        // The rows it holds are the ones the level's least-norm preference pushes against, as a
-        // row blocking a primal step is: remembered alike (see the next tick's guess, below).
-        for (int a = 0; a < dual_.numActive(); ++a) {
-          const int j = crashRow_[dual_.activeRow(a)];
-          state_[j] = static_cast<signed char>(dual_.activeSide(a));
-          blockedRecently_[wOff + j] = kBlockMemory;
-        }
-      }
-    }
-  }
-
+  const bool dualEligible = !warm && options.dualStart && !minNorm && !hasLinear && mEq > 0 &&
+                            iMid == iEnd && iMid > 0;
+  bool stepEnded = false;  // the direct step was computed and its end checked on every row
+  int stepViolates = 0;    // rows outside their intervals at its end
   z_.head(r).setZero();
   const int ldN = static_cast<int>(Nt_.rows());
   SolveStatus status = SolveStatus::kMaxIterations;
@@ -1061,6 +1014,14 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
     const double pNorm = full ? p_.head(r).cwiseAbs().maxCoeff() : 0.0;
     if (full && iEnd > 0 && (pNorm > 0.0 || startViolated || nDepGuess > 0)) {
       const double pxNorm = rowMotion(iEnd);
+      if (dualEligible && nGuess == 0) {
+        stepEnded = true;
+        for (int j = 0; j < iEnd; ++j) {
+          if (fixed_[j] != 0 || ciNorm_[j] == 0.0) continue;
+          const double end = cv_[j] + sAll_[j];
+          stepViolates += end > hi_[j] + rowTol(j, hi_[j]) || end < lo_[j] - rowTol(j, lo_[j]);
+        }
+      }
       for (int j = 0; j < iEnd && full; ++j) {
         if (fixed_[j] != 0 || ciNorm_[j] == 0.0 || guessStamp_[j] == stamp_) continue;
         const double sj = sAll_[j];
@@ -1103,6 +1064,68 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
       savedRank_ = rhoE;
     }
   }
+  // The dual start comes after the direct step, and only where many rows are likely to be
+  // active: more than options.dualStartRows ending outside their intervals at the direct step's
+  // end, or, where that step is not tried (a seeded start, or more rows than freedom), more than
+  // that many seeded from the higher level's active set. With fewer, the primal iterations
+  // add them for less than the dual start's set-up (projecting every row, BᵀB, the dual
+  // solver's factorisation: ≈ 25–50 µs a level on bench hqp, whose balancing regime's cold
+  // momentum and posture levels meet 0–4 rows; the saturated regime's momentum level starts
+  // from 11–16 seeded rows and ends on ≈ 31).
+  // A cold level whose objective is its equality tasks alone, under the higher levels' rows,
+  // starts from the active set of the same QP made strictly convex, min ½‖B z − d‖² + ½ε‖z‖²
+  // (ε = kDualRegularisation × the largest diagonal entry of BᵀB), solved by the Goldfarb–Idnani
+  // dual method (dual_qp.hpp). On bench hqp's momentum level it takes as many iterations as the
+  // primal ones from the higher level's active set (77 for 31 active rows, 1.5–3.3 per row on
+  // seeds 1–5), each about 2.6 µs against 6.7, and leaves the primal iterations one. The guess
+  // only decides where the primal iterations below start; they make the point the level's exact
+  // optimum (ε does not enter it). If the dual solve stops short (its own limit, half of
+  // maxIterations; rounding), the usual start is kept, with the primal iterations' whole limit.
+  int seeds = 0;  // rows of the higher level's active set in the working set (cold)
+  if (dualEligible && !stepEnded)
+    for (int j = 0; j < iMid; ++j) seeds += state_[j] != 0;
+  if (dualEligible && (stepEnded ? stepViolates : seeds) > options.dualStartRows) {
+    int mc = 0;
+    for (int j = 0; j < iMid; ++j) {
+      if (fixed_[j] != 0 || ciNorm_[j] == 0.0 || (lo_[j] == -kInf && hi_[j] == kInf)) continue;
+      if (!ensure(j)) continue;
+      crashRow_[mc] = j;
+      Nd_.col(mc).head(r) = CZt_.col(j).head(r);
+      cd_[mc] = cv_[j];
+      lod_[mc] = lo_[j];
+      hid_[mc] = hi_[j];
+      tolD_[mc] = rowTol(j, std::max(lo_[j] == -kInf ? 0.0 : std::abs(lo_[j]),
+                                     hi_[j] == kInf ? 0.0 : std::abs(hi_[j])));
+      ++mc;
+    }
+    auto B = B_.topLeftCorner(mEq, r);
+    auto H = Hd_.topLeftCorner(r, r);
+    H.noalias() = B.transpose() * B;
+    const double hMax = H.diagonal().maxCoeff();
+    if (mc > 0 && hMax > 0.0) {
+      H.diagonal().array() += kDualRegularisation * hMax;
+      // −Bᵀd as a product and a sign flip: Eigen evaluates a negated product into a temporary
+      // on the heap, noalias() or not (tests/qp/alloc_test.cpp sees it).
+      gd_.head(r).noalias() = B.transpose() * d_.head(mEq);
+      gd_.head(r) = -gd_.head(r);
+      const SolveStatus ds =
+          dual_.solve(r, mc, Hd_.data(), static_cast<int>(Hd_.rows()), gd_.data(), Nd_.data(),
+                      static_cast<int>(Nd_.rows()), cd_.data(), lod_.data(), hid_.data(),
+                      tolD_.data(), options.maxIterations / 2);
+      dualIterations = dual_.iterations();
+      if (ds == SolveStatus::kOptimal) {
+        for (int c = 0; c < mc; ++c) state_[crashRow_[c]] = 0;
+        // The rows it holds are the ones the level's least-norm preference pushes against, as a
+        // row blocking a primal step is: remembered alike (see the next tick's guess, below).
+        for (int a = 0; a < dual_.numActive(); ++a) {
+          const int j = crashRow_[dual_.activeRow(a)];
+          state_[j] = static_cast<signed char>(dual_.activeSide(a));
+          blockedRecently_[wOff + j] = kBlockMemory;
+        }
+      }
+    }
+  }
+
   int pendingBlocks = 0;  // blocked steps while warm rows were still pending
   bool lsqStale = false;  // a row joined the working set after the last least-squares solve
   constexpr int kPendingBlocks = 4;

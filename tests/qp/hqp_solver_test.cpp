@@ -735,8 +735,9 @@ TEST(HqpSolver, FactorizationUpdatesMatchRefactorisation) {
 // optimal active set, which the primal iterations confirm in one or two iterations (with every
 // other row of the dual solve's left out of the guess they needed 51 and 100 on seeds 1 and 2).
 TEST(HqpSolver, DualStartReachesThePrimalStartsOptimumFromTheRightActiveSet) {
-  HqpOptions primal;
+  HqpOptions primal, always;
   primal.dualStart = false;
+  always.dualStartRows = 0;  // these small levels meet fewer rows than the default's 8
   std::mt19937_64 rng(2028);
   int dualStarts = 0;
   for (int trial = 0; trial < 200; ++trial) {
@@ -750,7 +751,7 @@ TEST(HqpSolver, DualStartReachesThePrimalStartsOptimumFromTheRightActiveSet) {
       lv.u.resize(0);
       lv.wC.resize(0);
     }
-    HqpSolver dual = makeSolver(p), ref = makeSolver(p, primal);
+    HqpSolver dual = makeSolver(p, always), ref = makeSolver(p, primal);
     const HqpResult& rd = dual.solve(p);
     for (int k = 0; k < rd.numLevels; ++k) dualStarts += rd.levels[k].dualIterations > 0;
     expectSameOptimum(p, rd, ref.solve(p), "random trial " + std::to_string(trial));
@@ -810,6 +811,30 @@ TEST(HqpSolver, CrashStartReachesTheSameOptimumWithFewerIterations) {
       EXPECT_EQ(contactsCrash, contactsZero);
     }
   }
+}
+
+// The dual start is left to levels likely to meet many rows (HqpOptions::dualStartRows): cold
+// balancing-regime solves, whose momentum and posture levels meet 0–4 rows, do not use it and
+// reach the optimum of the solves made to use it; the saturated regime's momentum level (11–16
+// seeded rows, ≈ 31 at its optimum) still does (DualStartReachesThePrimalStartsOptimum...).
+TEST(HqpSolver, DualStartIsLeftToLevelsThatMeetManyRows) {
+  HqpOptions always;
+  always.dualStartRows = 0;
+  int forced = 0;
+  for (int seed = 1; seed <= 10; ++seed) {
+    TalosLikeGenerator gen(seed, Regime::kBalancing);
+    HqpProblem p;
+    gen.sample(p);
+    HqpSolver gated = makeSolver(p), dual = makeSolver(p, always);
+    const HqpResult& rg = gated.solve(p);
+    const HqpResult& rd = dual.solve(p);
+    for (int k = 0; k < rg.numLevels; ++k) {
+      EXPECT_EQ(rg.levels[k].dualIterations, 0) << "seed " << seed << " level " << k;
+      forced += rd.levels[k].dualIterations > 0;
+    }
+    expectSameOptimum(p, rg, rd, "seed " + std::to_string(seed));
+  }
+  EXPECT_GT(forced, 5);
 }
 
 // A dual start that stops at its own limit (half of maxIterations) leaves the primal iterations

@@ -60,6 +60,11 @@ struct HqpOptions {
   /// drops (LevelReport::dualIterations); it stops at half of maxIterations, and the primal
   /// iterations keep their whole limit. See docs/qp.md.
   bool dualStart = true;
+  /// The dual start is used only where more rows than this are likely to be active: rows
+  /// outside their intervals at the end of the level's direct least-squares step or, where that
+  /// step is not tried, rows seeded from the higher level's active set. Below it the primal
+  /// iterations add them for less than the dual start's set-up. 0: whenever it applies.
+  int dualStartRows = 8;
   /// Within a level, update the working set's QR factors by Givens rotations when one row enters
   /// or leaves (O(r²)) instead of refactorising (O(r³)); false: refactorise every iteration.
   bool factorizationUpdates = true;
