@@ -174,16 +174,17 @@ int runBench(const BenchArgs& a) {
   nlohmann::json j;
   j["benchmark"] = "hqp";
   BenchRun run;
-  // `cold` / `warm`: the saturated regime, the bench of sessions 1–10 (docs/qp.md, "Benchmark").
-  benchRegime(a, Regime::kSaturated, {}, "cold", "warm", "warm_levels", j, run);
-  // The balancing regime: warm with the default options, and with the controller's
-  // (warmStartFromSolution, src/wbc/controller.cpp).
-  benchRegime(a, Regime::kBalancing, {}, "cold_balancing", "warm_balancing",
-              "warm_balancing_levels", j, run);
+  // `cold` / `warm`: the balancing regime, a robot on one foot with the controller's physics
+  // (docs/qp.md, "Benchmark"); also warm from the solution, as the whole-body controller solves.
+  benchRegime(a, Regime::kBalancing, {}, "cold", "warm", "warm_levels", j, run);
   qp::HqpOptions fromSolution;
   fromSolution.warmStartFromSolution = true;
-  benchRegime(a, Regime::kBalancing, fromSolution, nullptr, "warm_balancing_from_solution",
-              "warm_balancing_from_solution_levels", j, run);
+  benchRegime(a, Regime::kBalancing, fromSolution, nullptr, "warm_from_solution",
+              "warm_from_solution_levels", j, run);
+  // The saturated regime, the bench of sessions 1–10 (its targets cannot be met within the
+  // limits; about 32 rows active at the momentum level): a stress case.
+  benchRegime(a, Regime::kSaturated, {}, "cold_saturated", "warm_saturated",
+              "warm_saturated_levels", j, run);
   j["max_lexicographic_error"] = run.lexError;
   std::printf("%s\n", io::encodeNonFinite(j).dump(2).c_str());
   return run.allOptimal ? 0 : 1;

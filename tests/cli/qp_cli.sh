@@ -41,10 +41,13 @@ python3 - "$bench" <<'PY' || fail "bad bench JSON: $bench"
 import json, sys
 j = json.loads(sys.argv[1])
 assert j["benchmark"] == "hqp"
-for case, n in (("cold", 5), ("warm", 20)):
+for case, n in (("cold", 5), ("warm", 20), ("warm_from_solution", 20), ("cold_saturated", 5),
+                ("warm_saturated", 20)):
     c = j["cases"][case]
     assert set(c) == {"median_us", "p99_us", "max_us", "n", "mean_iterations"}, c
     assert c["n"] == n and 0 < c["median_us"] <= c["p99_us"] <= c["max_us"]
 assert 0 <= j["max_lexicographic_error"] < 1e-8
+for key in ("warm_levels", "warm_from_solution_levels", "warm_saturated_levels"):
+    assert [lv["level"] for lv in j[key]][-1] == "minimal norm", j[key]
 PY
 echo "qp_cli: ok"
