@@ -94,24 +94,9 @@ void TalosLikeGenerator::sample(HqpProblem& problem) {
   Ag_.block(3, 3, 3, 3) = 12.0 * Eigen::Matrix3d::Identity();
   for (int j = 6; j < nv; ++j)
     for (int i = 0; i < 6; ++i) Ag_(i, j) = 1.5 * gauss();
-  jdvL_.resize(6);
-  ades_.resize(6);
-  hdes_.resize(6);
-  for (int i = 0; i < 6; ++i) {
-    jdvL_[i] = 0.2 * gauss();
-    ades_[i] = 2.0 * gauss();
-    hdes_[i] = (i < 3 ? 30.0 : 5.0) * gauss();
-  }
-  postureRef_.resize(kJoints);
-  for (int i = 0; i < kJoints; ++i) postureRef_[i] = 8.0 * gauss();
   lambdaRef_ = Eigen::VectorXd::Zero(12);
   lambdaRef_[2] = kMass * kG;
-  tauMax_.resize(kJoints);
-  accMax_.resize(kJoints);
-  for (int i = 0; i < kJoints; ++i) {
-    tauMax_[i] = 40.0 + 80.0 * std::abs(gauss());
-    accMax_[i] = 15.0 + 10.0 * std::abs(gauss());
-  }
+  sampleTargetsAndLimits(8.0);
   write(problem);
 }
 
@@ -153,6 +138,13 @@ void TalosLikeGenerator::sampleBalancing() {
   };
   Jl_ = footJacobian(6, pL_);
   Jr_ = footJacobian(12, pR_);
+  // Posture accelerations Kp (q_ref − q) − Kd v of a few rad/s², near a balanced posture.
+  sampleTargetsAndLimits(2.0);
+  Ag_.resize(0, nv);                       // A_G is T_c M_u, written in write()
+  lambdaRef_ = Eigen::VectorXd::Zero(12);  // the static stance wrench, written in write()
+}
+
+void TalosLikeGenerator::sampleTargetsAndLimits(double postureScale) {
   jdvL_.resize(6);
   ades_.resize(6);
   hdes_.resize(6);
@@ -161,17 +153,14 @@ void TalosLikeGenerator::sampleBalancing() {
     ades_[i] = 2.0 * gauss();
     hdes_[i] = (i < 3 ? 30.0 : 5.0) * gauss();
   }
-  // A posture task's accelerations, Kp (q_ref − q) − Kd v, near a balanced posture.
   postureRef_.resize(kJoints);
-  for (int i = 0; i < kJoints; ++i) postureRef_[i] = 2.0 * gauss();
+  for (int i = 0; i < kJoints; ++i) postureRef_[i] = postureScale * gauss();
   tauMax_.resize(kJoints);
   accMax_.resize(kJoints);
   for (int i = 0; i < kJoints; ++i) {
     tauMax_[i] = 40.0 + 80.0 * std::abs(gauss());
     accMax_[i] = 15.0 + 10.0 * std::abs(gauss());
   }
-  Ag_.resize(0, nv);                       // A_G is T_c M_u, written in write()
-  lambdaRef_ = Eigen::VectorXd::Zero(12);  // the static stance wrench, written in write()
 }
 
 void TalosLikeGenerator::drift(HqpProblem& problem, double rate) {

@@ -68,6 +68,8 @@ class TalosLikeGenerator {
  private:
   void write(HqpProblem& problem) const;
   void sampleBalancing();
+  /// J̇_L v, ḣ_des, a_des, the posture targets (× postureScale) and the joint limits.
+  void sampleTargetsAndLimits(double postureScale);
   void perturb(Eigen::Vector3d& v, double scale);
   /// J's base block ← the rigid transport of the base's twist to the point p (base frame).
   static void setTransport(Eigen::MatrixXd& J, const Eigen::Vector3d& p);
