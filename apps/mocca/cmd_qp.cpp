@@ -133,6 +133,7 @@ void benchRegime(const BenchArgs& a, qp::TalosLikeGenerator::Regime regime,
   std::vector<double> levelIt(levels + 1, 0.0);
   for (int i = 0; i < a.cold; ++i) {
     gen.sample(p);
+    if (!coldName) continue;  // the same warm sequence as the regime's other case, unsolved
     solver.resetWarmStart();
     const qp::HqpResult& r = solver.solve(p);
     coldT.push_back(r.timeUs);

@@ -164,6 +164,7 @@ Cascade::Cascade(int n, int maxLevels, int maxEqRows, int maxIneqRows, const Hqp
   tolD_.setZero(mi);
   crashRow_.assign(mi, 0);
   Hc_.setZero(nn, nn);
+  xStart_.setZero(n);
   xc_.setZero(nn);
   lltC_ = Eigen::LLT<Eigen::MatrixXd>(nn);
   sigEq_.assign(maxLevels_ + 2, -1);
@@ -647,16 +648,18 @@ void Cascade::run(HqpResult& result) {
   // The crash start: computed on a cold solve; a warm solve after one that took it starts at
   // the same point again (the levels' guesses were reached from there), computed afresh only
   // when the last solve needed more than two iterations a level.
-  result.crashStart = false;
+  result.start = fromSolution_ ? StartPoint::kPreviousSolution : StartPoint::kZero;
   if (!fromSolution_ && options.crashStart) {
     const bool cold = !(options.warmStart && warmValid_[0]);
     if (cold || (crashUsed_ && crashStale_)) {
       crashUsed_ = crashStart(mE, mI);
+      if (crashUsed_) result.start = StartPoint::kCrash;
     } else if (crashUsed_) {
       x_.head(n_) = xc_.head(n_);
+      result.start = StartPoint::kCrashReused;
     }
-    result.crashStart = crashUsed_;
   }
+  xStart_ = x_.head(n_);
   if (mI > 0) lambda_.head(mI).setZero();
   std::fill(state_.begin(), state_.begin() + std::max(mI, 1), 0);
   std::fill(fixed_.begin(), fixed_.begin() + std::max(mI, 1), 0);
@@ -866,7 +869,9 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
   // guessRow_[g]: row j held at its upper bound as j + 1, at its lower as −(j + 1).
   auto guessCode = [](int j, int side) { return side > 0 ? j + 1 : -(j + 1); };
   auto guessAt = [&](int g) { return std::abs(guessRow_[g]) - 1; };
+  int higherActive = 0;  // rows active at the higher level's optimum (a cold level's seeds)
   for (int j = 0; j < iEnd; ++j) {
+    if (!warm && j < iMid && state_[j] != 0 && fixed_[j] == 0) ++higherActive;
     if (warm) state_[j] = fromSolution_ ? lastActive_[j] : warm_[wOff + j];
     if (!warm && (j >= iMid || !options.seedFromHigherLevel)) state_[j] = 0;
     if (ciNorm_[j] == 0.0 || fixed_[j] != 0) {
@@ -1067,7 +1072,8 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
   // The dual start comes after the direct step, and only where many rows are likely to be
   // active: more than options.dualStartRows ending outside their intervals at the direct step's
   // end, or, where that step is not tried (a seeded start, or more rows than freedom), more than
-  // that many seeded from the higher level's active set. With fewer, the primal iterations
+  // that many active at the higher level's optimum. Never after a direct step that solved the
+  // level. With fewer, the primal iterations
   // add them for less than the dual start's set-up (projecting every row, BᵀB, the dual
   // solver's factorisation: ≈ 25–50 µs a level on bench hqp, whose balancing regime's cold
   // momentum and posture levels meet 0–4 rows; the saturated regime's momentum level starts
@@ -1075,16 +1081,14 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
   // A cold level whose objective is its equality tasks alone, under the higher levels' rows,
   // starts from the active set of the same QP made strictly convex, min ½‖B z − d‖² + ½ε‖z‖²
   // (ε = kDualRegularisation × the largest diagonal entry of BᵀB), solved by the Goldfarb–Idnani
-  // dual method (dual_qp.hpp). On bench hqp's momentum level it takes as many iterations as the
+  // dual method (dual_qp.hpp). On the saturated bench hqp's momentum level it takes as many iterations as the
   // primal ones from the higher level's active set (77 for 31 active rows, 1.5–3.3 per row on
   // seeds 1–5), each about 2.6 µs against 6.7, and leaves the primal iterations one. The guess
   // only decides where the primal iterations below start; they make the point the level's exact
   // optimum (ε does not enter it). If the dual solve stops short (its own limit, half of
   // maxIterations; rounding), the usual start is kept, with the primal iterations' whole limit.
-  int seeds = 0;  // rows of the higher level's active set in the working set (cold)
-  if (dualEligible && !stepEnded)
-    for (int j = 0; j < iMid; ++j) seeds += state_[j] != 0;
-  if (dualEligible && (stepEnded ? stepViolates : seeds) > options.dualStartRows) {
+  if (dualEligible && status != SolveStatus::kOptimal &&
+      (stepEnded ? stepViolates : higherActive) > options.dualStartRows) {
     int mc = 0;
     for (int j = 0; j < iMid; ++j) {
       if (fixed_[j] != 0 || ciNorm_[j] == 0.0 || (lo_[j] == -kInf && hi_[j] == kInf)) continue;

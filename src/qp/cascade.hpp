@@ -53,6 +53,7 @@ class Cascade {
   void resetWarm();
 
   int n() const { return n_; }
+  const Eigen::VectorXd& startPoint() const { return xStart_; }
   int maxLevels() const { return maxLevels_; }
   int maxEqRows() const { return maxEq_; }
   int maxIneqRows() const { return maxIneq_; }
@@ -132,6 +133,7 @@ class Cascade {
   Eigen::VectorXd xc_;
   Eigen::LLT<Eigen::MatrixXd> lltC_;
   bool crashUsed_ = false;
+  Eigen::VectorXd xStart_;  // n: where the last run() started (startPoint())
   bool crashStale_ = false;  // the last solve took more than two iterations a level
   std::vector<int> sigEq_, sigIneq_;
   int sigLevels_ = -1, sigLinear_ = -2;

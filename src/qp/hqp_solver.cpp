@@ -95,6 +95,7 @@ HqpSolver::HqpSolver(HqpSolver&&) noexcept = default;
 HqpSolver& HqpSolver::operator=(HqpSolver&&) noexcept = default;
 
 const HqpOptions& HqpSolver::options() const { return cascade_->options; }
+const Eigen::VectorXd& HqpSolver::startPoint() const { return cascade_->startPoint(); }
 void HqpSolver::setOptions(const HqpOptions& options) { cascade_->options = options; }
 void HqpSolver::resetWarmStart() { cascade_->resetWarm(); }
 

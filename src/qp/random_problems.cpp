@@ -53,6 +53,16 @@ Eigen::Matrix<double, 6, 6> TalosLikeGenerator::toCom() const {
   return T;
 }
 
+Eigen::Matrix<double, 6, 6> TalosLikeGenerator::baseInertia() const {
+  const Eigen::Matrix3d C = skew(com_);
+  Eigen::Matrix<double, 6, 6> I;
+  I.topLeftCorner<3, 3>() = kMass * Eigen::Matrix3d::Identity();
+  I.topRightCorner<3, 3>() = -kMass * C;
+  I.bottomLeftCorner<3, 3>() = kMass * C;
+  I.bottomRightCorner<3, 3>() = Eigen::Matrix3d(Ic_.asDiagonal()) - kMass * C * C;
+  return I;
+}
+
 Eigen::Matrix<double, 6, 1> TalosLikeGenerator::momentumDrift() const {
   if (regime_ == Regime::kSaturated) return Eigen::Matrix<double, 6, 1>::Zero();
   return toCom() * hcor_;
@@ -113,13 +123,9 @@ void TalosLikeGenerator::sampleBalancing() {
   for (int j = 0; j < 12; ++j)
     for (int i = 0; i < nv; ++i) G(i, j) = 0.4 * gauss();
   M_ = G * G.transpose();
-  const Eigen::Matrix3d C = skew(com_);
-  const Eigen::Vector3d Ic(10.0 + std::abs(gauss()), 9.0 + std::abs(gauss()),
-                           3.0 + std::abs(gauss()));
-  M_.topLeftCorner<3, 3>().diagonal().array() += kMass;
-  M_.block<3, 3>(0, 3) -= kMass * C;
-  M_.block<3, 3>(3, 0) += kMass * C;
-  M_.block<3, 3>(3, 3) += Eigen::Matrix3d(Ic.asDiagonal()) - kMass * C * C;
+  Ic_ = Eigen::Vector3d(10.0 + std::abs(gauss()), 9.0 + std::abs(gauss()),
+                        3.0 + std::abs(gauss()));
+  M_.topLeftCorner<6, 6>() += baseInertia();
   for (int i = 6; i < nv; ++i) M_(i, i) += 0.05 + 0.5 * std::abs(gauss());
   // The base rows' velocity terms (small: the robot moves slowly); gravity is added in write().
   hcor_.resize(6);

@@ -59,7 +59,7 @@ TEST(Allocation, WarmHqpSolveDoesNotAllocate) {
       const HqpResult& r = solver.solve(p);
       total += a.count();
       optimal += r.status == SolveStatus::kOptimal;
-      crashed += r.crashStart;
+      crashed += r.start == StartPoint::kCrashReused;
     }
     EXPECT_EQ(total, 0) << balancing;
     EXPECT_EQ(optimal, 50) << balancing;
@@ -68,7 +68,7 @@ TEST(Allocation, WarmHqpSolveDoesNotAllocate) {
     solver.resetWarmStart();
     {
       Armed a;
-      EXPECT_EQ(solver.solve(p).crashStart, balancing);
+      EXPECT_EQ(solver.solve(p).start, balancing ? StartPoint::kCrash : StartPoint::kZero);
       EXPECT_EQ(a.count(), 0) << balancing;
     }
     p.levels[1].l[0] = NAN;

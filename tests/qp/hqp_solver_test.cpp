@@ -154,6 +154,27 @@ TEST(TalosLikeGenerator, BalancingRegimeObeysMomentumBalance) {
       TalosLikeGenerator gen(seed, regime);
       HqpProblem p;
       gen.sample(p);
+      if (regime == Regime::kBalancing) {
+        // M's base block is the body's spatial inertia plus a positive semi-definite share of
+        // the random couplings (a sign error in its m[c]× blocks makes the difference
+        // indefinite).
+        const Eigen::Matrix<double, 6, 6> share =
+            p.levels[0].A.topLeftCorner(6, 6) - gen.baseInertia();
+        const double least = Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>>(
+                                 0.5 * (share + share.transpose()))
+                                 .eigenvalues()
+                                 .minCoeff();
+        EXPECT_GE(least, -1e-9) << "seed " << seed;
+        // Its linear rows, independently of baseInertia(): l = m (v_b + ω × c), i.e.
+        // [m I, −m[c]×], up to the couplings' share (≈ 4 here; a sign error adds ≈ 23).
+        const double m = TalosLikeGenerator::mass();
+        const Eigen::Vector3d c = gen.com();
+        Eigen::Matrix<double, 3, 6> linear = Eigen::Matrix<double, 3, 6>::Zero();
+        linear.leftCols<3>() = m * Eigen::Matrix3d::Identity();
+        linear.rightCols<3>() << 0, m * c.z(), -m * c.y(), -m * c.z(), 0, m * c.x(), m * c.y(),
+            -m * c.x(), 0;
+        EXPECT_LE((p.levels[0].A.topLeftCorner(3, 6) - linear).norm(), 10.0) << "seed " << seed;
+      }
       for (int t = 0; t < 10; ++t) gen.drift(p);
       HqpSolver s = makeSolver(p);
       const HqpResult& r = s.solve(p);
@@ -171,6 +192,14 @@ TEST(TalosLikeGenerator, BalancingRegimeObeysMomentumBalance) {
       const double err = (rate.head<3>() - force).norm() + (rate.tail<3>() - moment).norm();
       if (regime == Regime::kBalancing) {
         EXPECT_LE(err, 1e-9 * mg) << "seed " << seed;
+        // The momentum rows are met, so the rate is the one asked for (b = ḣ_des − Ȧ_G v).
+        EXPECT_LE((rate - gen.momentumRateTarget()).norm(), 1e-9 * mg) << "seed " << seed;
+        // The force reference is the static stance wrench: the weight, no moment about the CoM.
+        const Eigen::Matrix<double, 6, 1> ref = p.levels[4].b.head(6);
+        EXPECT_LE((ref.head<3>() - mg * Eigen::Vector3d::UnitZ()).norm(), 1e-12 * mg);
+        EXPECT_LE(((gen.footPosition(0) - gen.com()).cross(ref.head<3>()) + ref.tail<3>()).norm(),
+                  1e-12 * mg)
+            << "seed " << seed;
         EXPECT_LE(r.levels[2].residualNorm, 1e-9 * p.levels[2].b.norm()) << "seed " << seed;
         EXPECT_GE(r.levels[3].freedom, 20) << "seed " << seed;
       } else {
@@ -785,7 +814,7 @@ TEST(HqpSolver, CrashStartReachesTheSameOptimumWithFewerIterations) {
     const HqpProblem p = randomHierarchy(rng, n, 2 + trial % 3, trial % 3 == 0, trial % 2 == 0);
     HqpSolver crash = makeSolver(p), zero = makeSolver(p, fromZero);
     const HqpResult& rc = crash.solve(p);
-    crashes += rc.crashStart;
+    crashes += rc.start == StartPoint::kCrash;
     expectSameOptimum(p, rc, zero.solve(p), "random trial " + std::to_string(trial));
   }
   EXPECT_GT(crashes, 20);
@@ -799,8 +828,9 @@ TEST(HqpSolver, CrashStartReachesTheSameOptimumWithFewerIterations) {
       HqpSolver crash = makeSolver(p), zero = makeSolver(p, fromZero);
       const HqpResult& rc = crash.solve(p);
       const HqpResult& rz = zero.solve(p);
-      EXPECT_EQ(rc.crashStart, regime == Regime::kBalancing) << "seed " << seed;
-      EXPECT_FALSE(rz.crashStart);
+      EXPECT_EQ(rc.start, regime == Regime::kBalancing ? StartPoint::kCrash : StartPoint::kZero)
+          << "seed " << seed;
+      EXPECT_EQ(rz.start, StartPoint::kZero);
       contactsCrash += rc.levels[1].iterations;
       contactsZero += rz.levels[1].iterations;
       expectSameOptimum(p, rc, rz, "seed " + std::to_string(seed));
@@ -835,6 +865,87 @@ TEST(HqpSolver, DualStartIsLeftToLevelsThatMeetManyRows) {
     expectSameOptimum(p, rg, rd, "seed " + std::to_string(seed));
   }
   EXPECT_GT(forced, 5);
+}
+
+// The crash start's point is the weighted least-squares point of every level's equality rows
+// with the documented ridge (here from Eigen's LDLᵀ of the stacked, weight-scaled rows' normal
+// equations, ridge 1e-10 of their largest diagonal entry), on the balancing regime (dense and
+// sparse rows) and on random hierarchies with weights where it is taken; and the ridge moves it
+// from the plain least-squares point (complete orthogonal decomposition) by little.
+TEST(HqpSolver, CrashStartBeginsAtTheTasksWeightedLeastSquaresPoint) {
+  auto leastSquares = [](const HqpProblem& p) {
+    int m = 0;
+    for (const HqpLevel& L : p.levels) m += static_cast<int>(L.A.rows());
+    Eigen::MatrixXd A(m, p.n);
+    Eigen::VectorXd b(m);
+    int row = 0;
+    for (const HqpLevel& L : p.levels) {
+      for (Eigen::Index i = 0; i < L.A.rows(); ++i, ++row) {
+        const double sw = std::sqrt(L.wA.size() ? L.wA[i] : 1.0);
+        A.row(row) = sw * L.A.row(i);
+        b[row] = sw * L.b[i];
+      }
+    }
+    Eigen::MatrixXd H = A.transpose() * A;
+    H.diagonal().array() += 1e-10 * H.diagonal().maxCoeff();
+    const Eigen::VectorXd g = A.transpose() * b;
+    const Eigen::VectorXd ridged = H.ldlt().solve(g);
+    const Eigen::VectorXd plain = A.completeOrthogonalDecomposition().solve(b);
+    return std::make_tuple(ridged, plain, H, g);
+  };
+  int checked = 0;
+  for (int seed = 1; seed <= 10; ++seed) {
+    TalosLikeGenerator gen(seed, Regime::kBalancing);
+    HqpProblem p;
+    gen.sample(p);
+    HqpSolver s = makeSolver(p);
+    ASSERT_EQ(s.solve(p).start, StartPoint::kCrash) << "seed " << seed;
+    const auto [x0, plain, H, g] = leastSquares(p);
+    EXPECT_LE((s.startPoint() - x0).norm(), 1e-9 * x0.norm()) << "seed " << seed;
+    EXPECT_LE((x0 - plain).norm(), 1e-5 * plain.norm()) << "seed " << seed;
+    ++checked;
+  }
+  std::mt19937_64 rng(2030);
+  for (int trial = 0; trial < 300; ++trial) {
+    const HqpProblem p = randomHierarchy(rng, 2 + trial % 7, 2 + trial % 3, false, true);
+    HqpSolver s = makeSolver(p);
+    if (s.solve(p).start != StartPoint::kCrash) continue;
+    // Some of these normal equations have condition numbers near 1e10 (duplicated and
+    // rank-deficient rows): compare by backward error, ‖(AᵀWA + εI) x − AᵀWb‖.
+    const auto [x0, plain, H, g] = leastSquares(p);
+    const Eigen::VectorXd& xs = s.startPoint();
+    EXPECT_LE((H * xs - g).norm(), 1e-12 * (H.norm() * xs.norm() + g.norm())) << trial;
+    ++checked;
+  }
+  EXPECT_GT(checked, 30);
+}
+
+// A warm solve with the levels' own guesses after a crash-started one starts at the stored point
+// (kCrashReused) and computes it afresh after a solve that needed more than two iterations a
+// level: here a new sample of the same shape, whose first warm solve starts far from its own
+// least-squares point.
+TEST(HqpSolver, ACrashStartedSolverReusesItsPointUntilASolveNeedsManyIterations) {
+  int recomputed = 0;
+  for (int seed = 1; seed <= 5; ++seed) {
+    TalosLikeGenerator gen(seed, Regime::kBalancing);
+    HqpProblem p;
+    gen.sample(p);
+    HqpSolver s = makeSolver(p);
+    ASSERT_EQ(s.solve(p).start, StartPoint::kCrash);
+    gen.drift(p);
+    ASSERT_EQ(s.solve(p).start, StartPoint::kCrashReused);
+    const Eigen::VectorXd kept = s.startPoint();
+    gen.sample(p);  // far away
+    const HqpResult& far = s.solve(p);
+    ASSERT_EQ(far.status, SolveStatus::kOptimal);
+    EXPECT_EQ(far.start, StartPoint::kCrashReused);
+    EXPECT_EQ((s.startPoint() - kept).norm(), 0.0);
+    const bool stale = far.iterations > 2 * far.numLevels;
+    const HqpResult& next = s.solve(p);
+    EXPECT_EQ(next.start, stale ? StartPoint::kCrash : StartPoint::kCrashReused) << seed;
+    recomputed += stale;
+  }
+  EXPECT_GT(recomputed, 0);
 }
 
 // A dual start that stops at its own limit (half of maxIterations) leaves the primal iterations

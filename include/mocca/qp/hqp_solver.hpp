@@ -43,12 +43,15 @@ struct HqpOptions {
   /// little from tick to tick and is interior where the higher levels leave freedom (the
   /// whole-body controller); see docs/qp.md, "Warm start".
   bool warmStartFromSolution = false;
-  /// A solve that does not start from the previous solution starts at the least-squares point of
-  /// all levels' equality tasks stacked (each row by its weight, with a ridge of 1e-10 of the
-  /// largest diagonal entry) instead of x = 0, when the inequality rows are violated less there
-  /// (Σ violation / ‖C_j‖). The optimum is the same lexicographic one; where it is not unique at a
-  /// level, the point chosen is the one reached from the start. A warm solve (the levels' own
-  /// guesses) tries it only if the previous solve took it. See docs/qp.md, "Crash start".
+  /// A cold solve starts at the least-squares point of all levels' equality tasks stacked (each
+  /// row by its weight, with a ridge of 1e-10 of the largest diagonal entry) instead of x = 0,
+  /// when the inequality rows are violated less there (Σ violation / ‖C_j‖). A warm solve with
+  /// the levels' own guesses after one that took it starts at the same point again (they were
+  /// reached from there), computed afresh when the last solve needed more than two iterations a
+  /// level. The optimum is the same lexicographic one; where it is not unique at a level, the
+  /// point chosen is the one reached from the start. Also QpSolver's (its constraint and
+  /// objective rows are the equality rows; the linear term is left out). See docs/qp.md,
+  /// "Crash start".
   bool crashStart = true;
   /// Cold levels start from the higher level's active set (else from an empty one).
   bool seedFromHigherLevel = true;
@@ -62,8 +65,10 @@ struct HqpOptions {
   bool dualStart = true;
   /// The dual start is used only where more rows than this are likely to be active: rows
   /// outside their intervals at the end of the level's direct least-squares step or, where that
-  /// step is not tried, rows seeded from the higher level's active set. Below it the primal
-  /// iterations add them for less than the dual start's set-up. 0: whenever it applies.
+  /// step is not tried, rows active at the higher level's optimum. Up to this many, the primal
+  /// iterations add them for less than the dual start's set-up. 0: wherever that step is
+  /// blocked, or is not tried and the higher level ended with a row active; never after a direct
+  /// step that solved the level.
   int dualStartRows = 8;
   /// Within a level, update the working set's QR factors by Givens rotations when one row enters
   /// or leaves (O(r²)) instead of refactorising (O(r³)); false: refactorise every iteration.
@@ -87,6 +92,14 @@ struct LevelReport {
   bool skipped = false;       ///< no freedom left (or nothing to do): level not optimised
 };
 
+/// Where a solve's cascade started (HqpResult::start).
+enum class StartPoint {
+  kZero,              ///< x = 0
+  kPreviousSolution,  ///< the previous solve's x (HqpOptions::warmStartFromSolution)
+  kCrash,             ///< the equality tasks' least-squares point, computed by this solve
+  kCrashReused,       ///< the least-squares point an earlier solve computed (a warm solve)
+};
+
 struct HqpResult {
   SolveStatus status = SolveStatus::kBadInput;
   Eigen::VectorXd x;    ///< n: the solution (zeros on bad input)
@@ -96,7 +109,7 @@ struct HqpResult {
   std::vector<LevelReport> levels;
   LevelReport minimalNorm;  ///< the final least-norm stage (skipped if disabled or no freedom)
   int iterations = 0;       ///< total active-set iterations
-  bool crashStart = false;  ///< the solve started at the equality tasks' least-squares point
+  StartPoint start = StartPoint::kZero;  ///< where the cascade started (HqpOptions::crashStart)
   double timeUs = 0.0;      ///< wall time of solve(), µs
   /// Capacity max rows; entries [0, numIneqRows) are used. Per inequality row, all levels stacked:
   /// −1 at its lower bound, +1 at its upper bound, 0 inactive, at the end of the last stage that
@@ -130,6 +143,8 @@ class HqpSolver {
   const HqpOptions& options() const;
   void setOptions(const HqpOptions& options);
   const HqpResult& result() const { return result_; }
+  /// The x the last solve's cascade started from (HqpResult::start says which point it is).
+  const Eigen::VectorXd& startPoint() const;
 
  private:
   const HqpResult& fail(const InputCheck& why, std::chrono::steady_clock::time_point t0);

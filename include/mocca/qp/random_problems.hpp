@@ -64,6 +64,13 @@ class TalosLikeGenerator {
   const Eigen::Vector3d& footPosition(int foot) const { return foot == 0 ? pL_ : pR_; }
   /// The momentum rows' drift term Ȧ_G v (level 3's b is ḣ_des − Ȧ_G v).
   Eigen::Matrix<double, 6, 1> momentumDrift() const;
+  /// ḣ_des, the momentum rate level 3 asks for.
+  const Eigen::VectorXd& momentumRateTarget() const { return hdes_; }
+  /// kBalancing: the body's spatial inertia about the base origin, [m I, −m[c]×; m[c]×,
+  /// I_c − m[c]×[c]×] ([linear; angular]). M's base block is this plus the random couplings'
+  /// positive semi-definite share (G Gᵀ, ≈ 2 kg on the diagonal) at sample(); drift() then
+  /// perturbs M as a whole.
+  Eigen::Matrix<double, 6, 6> baseInertia() const;
 
  private:
   void write(HqpProblem& problem) const;
@@ -87,7 +94,7 @@ class TalosLikeGenerator {
   Eigen::VectorXd h_, jdvL_, hdes_, ades_, postureRef_, lambdaRef_, tauMax_, accMax_;
   // kBalancing: geometry, the base rows' velocity terms and the joints' static torques.
   Eigen::Vector3d com_ = Eigen::Vector3d::Zero(), pL_ = Eigen::Vector3d::Zero(),
-                  pR_ = Eigen::Vector3d::Zero();
+                  pR_ = Eigen::Vector3d::Zero(), Ic_ = Eigen::Vector3d::Zero();
   Eigen::VectorXd hcor_, tauStatic_;
   double mu_ = 0.7, halfX_ = 0.10, halfY_ = 0.06, fzMax_ = 2500.0;
 };
