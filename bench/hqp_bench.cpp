@@ -23,9 +23,15 @@ HqpSolver makeSolver() {
   return HqpSolver(TalosLikeGenerator::kN, levels, eq, ineq);
 }
 
+// Argument 0: the balancing regime (`bench hqp`'s cold and warm), 1: the saturated one.
+TalosLikeGenerator::Regime regimeOf(const benchmark::State& state) {
+  return state.range(0) == 0 ? TalosLikeGenerator::Regime::kBalancing
+                             : TalosLikeGenerator::Regime::kSaturated;
+}
+
 void BM_HqpTalosCold(benchmark::State& state) {
   HqpSolver solver = makeSolver();
-  TalosLikeGenerator gen(1, TalosLikeGenerator::Regime::kSaturated);
+  TalosLikeGenerator gen(1, regimeOf(state));
   std::vector<HqpProblem> problems(32);
   for (HqpProblem& p : problems) gen.sample(p);
   size_t i = 0;
@@ -34,11 +40,11 @@ void BM_HqpTalosCold(benchmark::State& state) {
     benchmark::DoNotOptimize(solver.solve(problems[i++ % problems.size()]).x.data());
   }
 }
-BENCHMARK(BM_HqpTalosCold)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_HqpTalosCold)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
 void BM_HqpTalosWarm(benchmark::State& state) {
   HqpSolver solver = makeSolver();
-  TalosLikeGenerator gen(1, TalosLikeGenerator::Regime::kSaturated);
+  TalosLikeGenerator gen(1, regimeOf(state));
   // A pre-generated drifting sequence, so that only the solve is timed.
   std::vector<HqpProblem> ticks(1000);
   HqpProblem p;
@@ -51,9 +57,9 @@ void BM_HqpTalosWarm(benchmark::State& state) {
   size_t i = 0;
   for (auto _ : state) benchmark::DoNotOptimize(solver.solve(ticks[i++ % ticks.size()]).x.data());
 }
-BENCHMARK(BM_HqpTalosWarm)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_HqpTalosWarm)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
-// The dual start's QP at bench hqp's momentum level: 38 free directions, a least-squares
+// The dual start's QP at the saturated bench hqp's momentum level: 38 free directions, a least-squares
 // objective of rank 12 made strictly convex by ε = 1e-8 of its largest diagonal entry, 86 two-sided
 // random rows that z = 0 meets, a target outside them: 35 rows end active after 115 iterations
 // (more than the momentum level's 31 and 77: random normals make more rows matter).
