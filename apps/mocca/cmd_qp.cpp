@@ -107,13 +107,15 @@ nlohmann::json stats(std::vector<double> t, double iterations) {
           {"mean_iterations", iterations / static_cast<double>(n)}};
 }
 
-// One regime of the generator: `cold` solves from scratch, then a drifting sequence solved warm
-// with `options`, into j["cases"][coldName / warmName] and j[levelsKey] (per level, warm).
+// What every regime's run adds to: the largest lexicographic error, and whether all were optimal.
 struct BenchRun {
   double lexError = 0.0;
   bool allOptimal = true;
 };
 
+// One regime of the generator: `cold` solves from scratch, then a drifting sequence solved warm
+// with `options`, into j["cases"][coldName / warmName] and j[levelsKey] (per level, warm).
+// coldName nullptr: the cold problems are drawn (same warm sequence) but not solved.
 void benchRegime(const BenchArgs& a, qp::TalosLikeGenerator::Regime regime,
                  const qp::HqpOptions& options, const char* coldName, const char* warmName,
                  const char* levelsKey, nlohmann::json& j, BenchRun& run) {

@@ -162,7 +162,7 @@ Cascade::Cascade(int n, int maxLevels, int maxEqRows, int maxIneqRows, const Hqp
   lod_.setZero(mi);
   hid_.setZero(mi);
   tolD_.setZero(mi);
-  crashRow_.assign(mi, 0);
+  dualRow_.assign(mi, 0);
   Hc_.setZero(nn, nn);
   xStart_.setZero(n);
   xc_.setZero(nn);
@@ -458,11 +458,17 @@ void Cascade::relaxByViolation(int begin, int end, const double* values) {
 
 bool Cascade::crashStart(int mE, int mI) {
   if (mE == 0 || mI == 0) return false;
-  // Σ_j violation / ‖C_j‖ at x = 0: nothing to gain where x = 0 meets every row.
-  double at0 = 0.0;
-  for (int j = 0; j < mI; ++j)
-    if (ciNorm_[j] > 0.0) at0 += std::max({0.0, li[j], -ui[j]}) / ciNorm_[j];
-  if (!(at0 > 0.0)) return false;
+  // Σ_j violation / ‖C_j‖ with row values c (nullptr: at x = 0); constant rows do not count.
+  auto violation = [&](const double* c) {
+    double sum = 0.0;
+    for (int j = 0; j < mI; ++j) {
+      const double v = c ? c[j] : 0.0;
+      if (ciNorm_[j] > 0.0) sum += std::max({0.0, li[j] - v, v - ui[j]}) / ciNorm_[j];
+    }
+    return sum;
+  };
+  const double at0 = violation(nullptr);
+  if (!(at0 > 0.0)) return false;  // nothing to gain where x = 0 meets every row
   const int n = n_;
   // Normal equations Σ w a aᵀ x = Σ w b a (lower triangle), sparse rows from their non-zeros.
   auto H = Hc_.topLeftCorner(n, n);
@@ -500,14 +506,8 @@ bool Cascade::crashStart(int mE, int mI) {
   if (lltC_.info() != Eigen::Success) return false;
   lltC_.solveInPlace(g);  // g is now the start point
   if (!g.allFinite()) return false;
-  // The same sum at the point.
   ineqValues(0, mI, g.data(), sAll_.data());
-  double atPoint = 0.0;
-  for (int j = 0; j < mI; ++j) {
-    const double c = sAll_[j];
-    if (ciNorm_[j] > 0.0) atPoint += std::max({0.0, li[j] - c, c - ui[j]}) / ciNorm_[j];
-  }
-  if (!(atPoint < at0)) return false;
+  if (!(violation(sAll_.data()) < at0)) return false;
   x_.head(n) = g;
   return true;
 }
@@ -1069,31 +1069,32 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
       savedRank_ = rhoE;
     }
   }
-  // The dual start comes after the direct step, and only where many rows are likely to be
-  // active: more than options.dualStartRows ending outside their intervals at the direct step's
-  // end, or, where that step is not tried (a seeded start, or more rows than freedom), more than
-  // that many active at the higher level's optimum. Never after a direct step that solved the
-  // level. With fewer, the primal iterations
-  // add them for less than the dual start's set-up (projecting every row, BᵀB, the dual
-  // solver's factorisation: ≈ 25–50 µs a level on bench hqp, whose balancing regime's cold
-  // momentum and posture levels meet 0–4 rows; the saturated regime's momentum level starts
-  // from 11–16 seeded rows and ends on ≈ 31).
   // A cold level whose objective is its equality tasks alone, under the higher levels' rows,
   // starts from the active set of the same QP made strictly convex, min ½‖B z − d‖² + ½ε‖z‖²
   // (ε = kDualRegularisation × the largest diagonal entry of BᵀB), solved by the Goldfarb–Idnani
-  // dual method (dual_qp.hpp). On the saturated bench hqp's momentum level it takes as many iterations as the
-  // primal ones from the higher level's active set (77 for 31 active rows, 1.5–3.3 per row on
-  // seeds 1–5), each about 2.6 µs against 6.7, and leaves the primal iterations one. The guess
-  // only decides where the primal iterations below start; they make the point the level's exact
-  // optimum (ε does not enter it). If the dual solve stops short (its own limit, half of
-  // maxIterations; rounding), the usual start is kept, with the primal iterations' whole limit.
+  // dual method (dual_qp.hpp). On the saturated bench hqp's momentum level it takes as many
+  // iterations as the primal ones from the higher level's active set (77 for 31 active rows,
+  // 1.5–3.3 per row on seeds 1–5), each about 2.6 µs against 6.7, and leaves the primal
+  // iterations one. The guess only decides where the primal iterations below start; they make
+  // the point the level's exact optimum (ε does not enter it). If the dual solve stops short (its
+  // own limit, half of maxIterations; rounding), the usual start is kept, with the primal
+  // iterations' whole limit.
+  //
+  // It comes after the direct step, and only where many rows are likely to be active: more than
+  // options.dualStartRows end outside their intervals at the direct step's end or, where that
+  // step is not tried (a seeded start, or more rows than freedom), more than that many were
+  // active at the higher level's optimum; never after a direct step that solved the level. With
+  // fewer, the primal iterations add them for less than its set-up (projecting every row, BᵀB,
+  // the dual solver's factorisation: ≈ 25–50 µs a level on bench hqp, whose balancing regime's
+  // cold momentum and posture levels meet 0–4 rows; the saturated regime's momentum level
+  // starts from 11–16 seeded rows and ends on ≈ 31).
   if (dualEligible && status != SolveStatus::kOptimal &&
       (stepEnded ? stepViolates : higherActive) > options.dualStartRows) {
     int mc = 0;
     for (int j = 0; j < iMid; ++j) {
       if (fixed_[j] != 0 || ciNorm_[j] == 0.0 || (lo_[j] == -kInf && hi_[j] == kInf)) continue;
       if (!ensure(j)) continue;
-      crashRow_[mc] = j;
+      dualRow_[mc] = j;
       Nd_.col(mc).head(r) = CZt_.col(j).head(r);
       cd_[mc] = cv_[j];
       lod_[mc] = lo_[j];
@@ -1118,11 +1119,11 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
                       tolD_.data(), options.maxIterations / 2);
       dualIterations = dual_.iterations();
       if (ds == SolveStatus::kOptimal) {
-        for (int c = 0; c < mc; ++c) state_[crashRow_[c]] = 0;
+        for (int c = 0; c < mc; ++c) state_[dualRow_[c]] = 0;
         // The rows it holds are the ones the level's least-norm preference pushes against, as a
         // row blocking a primal step is: remembered alike (see the next tick's guess, below).
         for (int a = 0; a < dual_.numActive(); ++a) {
-          const int j = crashRow_[dual_.activeRow(a)];
+          const int j = dualRow_[dual_.activeRow(a)];
           state_[j] = static_cast<signed char>(dual_.activeSide(a));
           blockedRecently_[wOff + j] = kBlockMemory;
         }

@@ -127,7 +127,7 @@ class Cascade {
   // projected normals, values, bounds and tolerances, and which rows they are.
   Eigen::MatrixXd Hd_, Nd_;
   Eigen::VectorXd gd_, cd_, lod_, hid_, tolD_;
-  std::vector<int> crashRow_;
+  std::vector<int> dualRow_;
   // The crash start's normal equations (crashStart()) and whether the last solve took it.
   Eigen::MatrixXd Hc_;
   Eigen::VectorXd xc_;
