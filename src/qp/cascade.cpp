@@ -128,6 +128,10 @@ Cascade::Cascade(int n, int maxLevels, int maxEqRows, int maxIneqRows, const Hqp
 
   const int mi = std::max(maxIneq_, 1);
   Z_.setZero(nn, nn);
+  Vb_.setZero(nn, nn);
+  tauB_.setZero(nn);
+  yb_.setZero(nn);
+  zx_.setZero(nn);
   x_.setZero(nn);
   CZt_.setZero(nn, mi);
   Qd_.setZero(nn, nn);
@@ -181,9 +185,7 @@ Cascade::Cascade(int n, int maxLevels, int maxEqRows, int maxIneqRows, const Hqp
   K_.setZero(maxB_, nn);
   Ksort_.setZero(maxB_, nn);
   Kq_.setZero(maxB_, nn);
-  Tw_.setZero(nn, nn);
   Yw_.setZero(nn, nn);
-  gw_.setZero(nn);
   rowNorm_.setZero(maxB_);
   rowOrder_.assign(maxB_, 0);
   d_.setZero(maxB_);
@@ -369,7 +371,7 @@ void Cascade::analyseIneq(int at, int m) {
 
 void Cascade::projectSparse(const int* idx, const double* val, int nnz, double* out,
                             int stride) const {
-  const int r = r_;
+  const int r = rBase_;
   const long ldZ = Z_.rows();
   // Four columns per pass: four independent sums (each in the order of one column alone), so
   // the additions' latency overlaps instead of chaining through one accumulator.
@@ -400,6 +402,98 @@ void Cascade::projectSparse(const int* idx, const double* val, int nnz, double* 
     for (int t = 0; t < nnz; ++t) acc += val[t] * zc[idx[t]];
     out[static_cast<long>(c) * stride] = acc;
   }
+}
+
+void Cascade::projectRow(const double* dense, int nnz, const int* idx, const double* val,
+                         double* out) const {
+  const int R0 = rBase_;
+  if (zIdentity_) {
+    std::copy(dense, dense + n_, out);
+  } else if (nnz >= 0) {
+    projectSparse(idx, val, nnz, out, 1);
+  } else {
+    Eigen::Map<Eigen::VectorXd>(out, R0).noalias() =
+        Z_.middleCols(zOff_, R0).transpose() * Eigen::Map<const Eigen::VectorXd>(dense, n_);
+  }
+  if (nPend_ > 0) {
+    applyQt(Vb_.data(), static_cast<int>(Vb_.rows()), R0, nPend_, tauB_.data(), out);
+    std::copy(out + nPend_, out + R0, out);
+  }
+}
+
+void Cascade::finishRows(double* X, long ldX, int m) const {
+  if (nPend_ == 0 || m == 0) return;
+  applyQtToRows(Vb_.data(), static_cast<int>(Vb_.rows()), rBase_, nPend_, tauB_.data(), X,
+                static_cast<int>(ldX), m);
+  for (int c = 0; c < r_; ++c) {
+    const double* src = X + (nPend_ + c) * ldX;
+    std::copy(src, src + m, X + c * ldX);
+  }
+}
+
+void Cascade::applyZ(const double* z, double* out) {
+  const int R0 = rBase_;
+  const double* y = z;
+  if (nPend_ > 0) {
+    // y = Q [0; z] in base coordinates.
+    std::fill(yb_.data(), yb_.data() + nPend_, 0.0);
+    std::copy(z, z + r_, yb_.data() + nPend_);
+    applyQ(Vb_.data(), static_cast<int>(Vb_.rows()), R0, nPend_, tauB_.data(), yb_.data());
+    y = yb_.data();
+  }
+  Eigen::Map<Eigen::VectorXd> o(out, n_);
+  if (zIdentity_)
+    o = Eigen::Map<const Eigen::VectorXd>(y, n_);
+  else
+    o.noalias() = Z_.middleCols(zOff_, R0) * Eigen::Map<const Eigen::VectorXd>(y, R0);
+}
+
+bool Cascade::materialiseFirst(int mEq, int iEnd, const signed char* guess) const {
+  // Flops: a row through the pending reflectors costs 4 Σᵢ (R₀ − i), besides its product with
+  // the base; forming Z costs that for each of its r columns (backward accumulation), plus the
+  // product with an explicit base, after which a row costs its product with Z alone.
+  const double R0 = rBase_, S = nPend_, r = r_, n = n_;
+  const double reflect = 4.0 * (S * R0 - S * (S - 1.0) / 2.0);
+  double implicit = 0.0, formed = reflect * r + (zIdentity_ ? 0.0 : 2.0 * n * R0 * r);
+  auto add = [&](int nnz) {
+    const double len = nnz >= 0 ? nnz : n;
+    implicit += reflect + (zIdentity_ ? 0.0 : 2.0 * len * R0);
+    formed += 2.0 * len * r;
+  };
+  for (int i = 0; i < mEq; ++i) add(aeNnz_[eqRow_[i]]);
+  if (guess != nullptr)
+    for (int j = 0; j < iEnd; ++j)
+      if (guess[j] != 0 && fixed_[j] == 0) add(ciNnz_[j]);
+  return formed < implicit;
+}
+
+void Cascade::materialise() {
+  const int R0 = rBase_, S = nPend_, r = r_;
+  if (S == 0) return;
+  if (r > 0) {
+    // W = Q[:, S:] = H_0 ⋯ H_{S−1} [0; I] (R₀ × r), by backward accumulation; with the identity
+    // base it is Z, formed in Z_'s columns [S, S + r).
+    double* W = zIdentity_ ? Z_.data() + static_cast<long>(S) * Z_.rows() : Qd_.data();
+    const long ldW = zIdentity_ ? Z_.rows() : Qd_.rows();
+    for (int c = 0; c < r; ++c) {
+      double* w = W + c * ldW;
+      std::fill(w, w + R0, 0.0);
+      w[S + c] = 1.0;
+    }
+    const long ldV = Vb_.rows();
+    for (int i = S - 1; i >= 0; --i)
+      applyReflectorToColumns(Vb_.data() + i * ldV + i, tauB_[i], W + i, ldW, R0 - i, r);
+    if (zIdentity_) {
+      zOff_ = S;
+    } else {
+      Ksort_.topLeftCorner(n_, r).noalias() = Z_.middleCols(zOff_, R0) * Qd_.topLeftCorner(R0, r);
+      Z_.middleCols(zOff_ + S, r) = Ksort_.topLeftCorner(n_, r);
+      zOff_ += S;
+    }
+  }
+  zIdentity_ = false;
+  rBase_ = r;
+  nPend_ = 0;
 }
 
 void Cascade::ineqValues(int begin, int end, const double* x, double* out) const {
@@ -435,10 +529,7 @@ void Cascade::ineqValues(int begin, int end, const double* x, double* out) const
 }
 
 double Cascade::rowMotion(int end) {
-  if (zIdentity_)
-    px_ = p_.head(r_);
-  else
-    px_.noalias() = Z_.middleCols(zOff_, r_) * p_.head(r_);
+  applyZ(p_.data(), px_.data());
   ineqValues(0, end, px_.data(), sAll_.data());
   return px_.norm();
 }
@@ -640,6 +731,8 @@ void Cascade::run(HqpResult& result) {
   zOff_ = 0;
   cvRows_ = 0;
   r_ = n_;
+  rBase_ = n_;
+  nPend_ = 0;
   // From the previous solution (options.warmStartFromSolution): the cascade starts at its x, and
   // every level's guess is its active set (lastActive_), instead of x = 0 and the level's own
   // active set of the previous call.
@@ -777,34 +870,46 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
     return SolveStatus::kOptimal;
   }
 
-  auto Zr = Z_.middleCols(zOff_, r);
-  // Projected least-squares rows of this stage.
+  const long wOff = static_cast<long>(k) * std::max(maxIneq_, 1);
+  const bool warm = options.warmStart && !minNorm && (fromSolution_ || warmValid_[k]);
+  // Deferred eliminations: Z is formed before a stage whose rows would cost more through the
+  // pending reflectors (always before the least-norm stage, whose rows are Z itself).
+  if (nPend_ > 0) {
+    const signed char* guess = warm ? (fromSolution_ ? lastActive_.data() : &warm_[wOff])
+                                    : (options.seedFromHigherLevel ? state_.data() : nullptr);
+    if (minNorm || materialiseFirst(mEq, iEnd, guess)) materialise();
+  }
+  // The base (Z itself when nothing is pending): rBase_ columns.
+  const int R0 = rBase_;
+  auto Zb = Z_.middleCols(zOff_, R0);
+  // Projected least-squares rows of this stage: rows × Zb, then through the pending reflectors.
   if (minNorm) {
     if (zIdentity_)
       B_.topLeftCorner(n_, r).setIdentity();
     else
-      B_.topLeftCorner(n_, r) = Zr;
+      B_.topLeftCorner(n_, r) = Zb;
     d_.head(n_) = -x_;
   } else if (mEq > 0) {
     bool anySparse = false;
     for (int i = 0; i < mEq && !anySparse; ++i) anySparse = aeNnz_[eqRow_[i]] >= 0;
+    const int ldB = static_cast<int>(B_.rows());
     if (zIdentity_ && eqContiguous) {
-      B_.topLeftCorner(mEq, r) = AeT.middleCols(eqRow_[0], mEq).transpose();
+      B_.topLeftCorner(mEq, R0) = AeT.middleCols(eqRow_[0], mEq).transpose();
     } else if (zIdentity_) {
-      for (int i = 0; i < mEq; ++i) B_.row(i).head(r) = AeT.col(eqRow_[i]).transpose();
+      for (int i = 0; i < mEq; ++i) B_.row(i).head(R0) = AeT.col(eqRow_[i]).transpose();
     } else if (!anySparse && eqContiguous) {
-      B_.topLeftCorner(mEq, r).noalias() = AeT.middleCols(eqRow_[0], mEq).transpose() * Zr;
+      B_.topLeftCorner(mEq, R0).noalias() = AeT.middleCols(eqRow_[0], mEq).transpose() * Zb;
     } else {
       const size_t stride = sparseCap_ + 1;
-      const int ldB = static_cast<int>(B_.rows());
       for (int i = 0; i < mEq; ++i) {
         const int e = eqRow_[i];
         if (aeNnz_[e] >= 0)
           projectSparse(&aeIdx_[e * stride], &aeVal_[e * stride], aeNnz_[e], B_.data() + i, ldB);
         else
-          B_.row(i).head(r).noalias() = AeT.col(e).transpose() * Zr;
+          B_.row(i).head(R0).noalias() = AeT.col(e).transpose() * Zb;
       }
     }
+    finishRows(B_.data(), ldB, mEq);
     // Row norms column by column (B_ is column-major: a row's entries are strided).
     rowNorm_.head(mEq).setZero();
     for (int c = 0; c < r; ++c) rowNorm_.head(mEq) += B_.col(c).head(mEq).cwiseAbs2();
@@ -828,14 +933,8 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
   auto ensure = [&](int j) {
     if (czStamp_[j] != stamp_) {
       czStamp_[j] = stamp_;
-      if (zIdentity_) {
-        CZt_.col(j).head(r) = CiT.col(j);
-      } else if (ciNnz_[j] >= 0) {
-        const size_t at = static_cast<size_t>(j) * (sparseCap_ + 1);
-        projectSparse(&ciIdx_[at], &ciVal_[at], ciNnz_[j], CZt_.col(j).data(), 1);
-      } else {
-        CZt_.col(j).head(r).noalias() = Zr.transpose() * CiT.col(j);
-      }
+      const size_t at = static_cast<size_t>(j) * (sparseCap_ + 1);
+      projectRow(CiT.col(j).data(), ciNnz_[j], &ciIdx_[at], &ciVal_[at], CZt_.col(j).data());
       const double nz = CZt_.col(j).head(r).norm();
       czNorm_[j] = nz <= options.rankTol * ciNorm_[j] ? 0.0 : nz;
     }
@@ -850,17 +949,12 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
   }
   double linScale = 0.0;
   if (hasLinear) {
-    if (zIdentity_)
-      cLin_.head(r) = linear;
-    else
-      cLin_.head(r).noalias() = Zr.transpose() * linear;
+    projectRow(linear.data(), -1, nullptr, nullptr, cLin_.data());
     linScale = cLin_.head(r).cwiseAbs().maxCoeff();
   }
 
   // Initial active sets: the warm guess (or the higher level's active set), then the rows that the
   // start point violates must be soft-active.
-  const long wOff = static_cast<long>(k) * std::max(maxIneq_, 1);
-  const bool warm = options.warmStart && !minNorm && (fromSolution_ || warmValid_[k]);
   bool startViolated = false;  // a row of this level is outside its interval at the start
   // The guess of a consistent level (see the direct step below): its rows and sides, before the
   // rows the start violates are put in the objective.
@@ -1679,10 +1773,8 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
   for (int j = 0; j < iEnd; ++j) active += state_[j] != 0;
   rep.activeConstraints = active;
 
-  if (zIdentity_)
-    x_ += z_.head(r);
-  else
-    x_.noalias() += Zr * z_.head(r);
+  applyZ(z_.data(), zx_.data());
+  x_ += zx_.head(n_);
   // C x at the new x: vz_ = C Z z accumulated step by step (one pass over the rows fewer per
   // stage than recomputing them).
   for (int j = 0; j < iEnd; ++j) cv_[j] += vz_[j];
@@ -1720,113 +1812,6 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
   return status;
 }
 
-// W ← Q₂ = (H₀ ⋯ H_{ρ−1})[:, ρ:r] (r × (r − ρ)) for the ρ reflectors of Nt_/tauN_, from their
-// compact-WY form H₀ ⋯ H_{ρ−1} = I − V T Vᵀ (LAPACK's xLARFT, forward and column-wise): V (r × ρ,
-// unit lower trapezoidal, read from Nt_), T (ρ × ρ, upper triangular) in Tw_, then
-// Q₂ = [0; I] − (V T) V₂ᵀ, V₂ = V's rows ρ..r: one product. Written out: Eigen's products at
-// these sizes (ρ ≈ 6, r ≈ 48) spent more time on set-up than on flops.
-void Cascade::formQ2Compact(int r, int rho,
-                            Eigen::Ref<Eigen::MatrixXd, 0, Eigen::OuterStride<>> W) {
-  // V is read from Nt_ in place: V(i, c) = 0 above the diagonal, 1 on it, Nt_(i, c) below.
-  const double* N = Nt_.data();
-  const long ldN = Nt_.rows();
-  auto T = Tw_.topLeftCorner(rho, rho);
-  T.setZero();
-  double* g = gw_.data();
-  for (int i = 0; i < rho; ++i) {
-    const double t = tauN_[i];
-    T(i, i) = t;
-    if (i == 0 || t == 0.0) continue;
-    // T(0:i, i) = −τᵢ T(0:i, 0:i) V(:, 0:i)ᵀ vᵢ, vᵢ = [0 (i); 1; Nt_(i+1.., i)].
-    const double* vi = N + i * ldN;
-    for (int c = 0; c < i; ++c) {
-      const double* vc = N + c * ldN;
-      double acc = vc[i];
-      for (int row = i + 1; row < r; ++row) acc += vc[row] * vi[row];
-      g[c] = -t * acc;
-    }
-    for (int c = 0; c < i; ++c) {
-      double acc = 0.0;
-      for (int q = c; q < i; ++q) acc += T(c, q) * g[q];
-      T(c, i) = acc;
-    }
-  }
-  // Y = V T (r × ρ): column j is Σ_{c ≤ j} T(c, j) V(:, c).
-  double* Y = Yw_.data();
-  const long ldY = Yw_.rows();
-  for (int j = 0; j < rho; ++j) {
-    double* y = Y + j * ldY;
-    std::fill(y, y + r, 0.0);
-    for (int c = 0; c <= j; ++c) {
-      const double tc = T(c, j);
-      if (tc == 0.0) continue;
-      const double* vc = N + c * ldN;
-      y[c] += tc;
-      for (int row = c + 1; row < r; ++row) y[row] += tc * vc[row];
-    }
-  }
-  // W = [0; I] − Y V₂ᵀ, V₂ = V's rows ρ.. (entries of Nt_ below the diagonal): two columns of W
-  // per pass, eight rows at a time, sharing the loads of Y.
-  const int keep = r - rho;
-  const long ldW = W.outerStride();
-  double* Wd = W.data();
-  int c = 0;
-#if defined(__SSE2__)
-  for (; c + 2 <= keep; c += 2) {
-    double* w0 = Wd + c * ldW;
-    double* w1 = w0 + ldW;
-    int i = 0;
-    for (; i + 8 <= r; i += 8) {
-      __m128d a0 = _mm_setzero_pd(), a1 = a0, a2 = a0, a3 = a0, b0 = a0, b1 = a0, b2 = a0, b3 = a0;
-      for (int q = 0; q < rho; ++q) {
-        const double* yq = Y + q * ldY + i;
-        const __m128d s0 = _mm_set1_pd(N[rho + c + q * ldN]);
-        const __m128d s1 = _mm_set1_pd(N[rho + c + 1 + q * ldN]);
-        const __m128d y0 = _mm_loadu_pd(yq), y1 = _mm_loadu_pd(yq + 2), y2 = _mm_loadu_pd(yq + 4),
-                      y3 = _mm_loadu_pd(yq + 6);
-        a0 = _mm_add_pd(a0, _mm_mul_pd(y0, s0));
-        a1 = _mm_add_pd(a1, _mm_mul_pd(y1, s0));
-        a2 = _mm_add_pd(a2, _mm_mul_pd(y2, s0));
-        a3 = _mm_add_pd(a3, _mm_mul_pd(y3, s0));
-        b0 = _mm_add_pd(b0, _mm_mul_pd(y0, s1));
-        b1 = _mm_add_pd(b1, _mm_mul_pd(y1, s1));
-        b2 = _mm_add_pd(b2, _mm_mul_pd(y2, s1));
-        b3 = _mm_add_pd(b3, _mm_mul_pd(y3, s1));
-      }
-      const __m128d zero = _mm_setzero_pd();
-      _mm_storeu_pd(w0 + i, _mm_sub_pd(zero, a0));
-      _mm_storeu_pd(w0 + i + 2, _mm_sub_pd(zero, a1));
-      _mm_storeu_pd(w0 + i + 4, _mm_sub_pd(zero, a2));
-      _mm_storeu_pd(w0 + i + 6, _mm_sub_pd(zero, a3));
-      _mm_storeu_pd(w1 + i, _mm_sub_pd(zero, b0));
-      _mm_storeu_pd(w1 + i + 2, _mm_sub_pd(zero, b1));
-      _mm_storeu_pd(w1 + i + 4, _mm_sub_pd(zero, b2));
-      _mm_storeu_pd(w1 + i + 6, _mm_sub_pd(zero, b3));
-    }
-    for (; i < r; ++i) {
-      double s0 = 0.0, s1 = 0.0;
-      for (int q = 0; q < rho; ++q) {
-        s0 += Y[i + q * ldY] * N[rho + c + q * ldN];
-        s1 += Y[i + q * ldY] * N[rho + c + 1 + q * ldN];
-      }
-      w0[i] = -s0;
-      w1[i] = -s1;
-    }
-    w0[rho + c] += 1.0;
-    w1[rho + c + 1] += 1.0;
-  }
-#endif
-  for (; c < keep; ++c) {
-    double* w = Wd + c * ldW;
-    for (int i = 0; i < r; ++i) {
-      double acc = 0.0;
-      for (int q = 0; q < rho; ++q) acc += Y[i + q * ldY] * N[rho + c + q * ldN];
-      w[i] = -acc;
-    }
-    w[rho + c] += 1.0;
-  }
-}
-
 // W ← H₀ ⋯ H_{ρ−1} W for W = [0; I] (r × (r − ρ)), the reflectors of Nt_/tauN_: Q₂ by
 // backward accumulation (W must hold [0; I] on entry).
 void Cascade::accumulateQ2(int r, int rho, Eigen::Ref<Eigen::MatrixXd, 0, Eigen::OuterStride<>> W) {
@@ -1848,13 +1833,12 @@ void Cascade::eliminate(int k, LevelReport& rep) {
     fixLambda_[j] = lambda_[j];
   }
   if (fixesAll_ && k != linearLevel) {
-    zOff_ += r;
-    r_ = 0;
+    r_ = rBase_ = nPend_ = 0;  // no freedom left: Z is not needed any more
+    zIdentity_ = false;
     rep.rank = r;
     return;
   }
   const int ldN = static_cast<int>(Nt_.rows());
-  auto Zr = Z_.middleCols(zOff_, r);
   int rho = 0;
   if (presetRank_ >= 0) {
     rho = presetRank_;  // the stage's direct step factorised exactly these rows (nothing fixed)
@@ -1876,10 +1860,7 @@ void Cascade::eliminate(int k, LevelReport& rep) {
     if (k == linearLevel) {
       const double cn = linear.norm();
       if (cn > 0.0) {
-        if (zIdentity_)
-          Nt_.col(cols).head(r) = linear;
-        else
-          Nt_.col(cols).head(r).noalias() = Zr.transpose() * linear;
+        projectRow(linear.data(), -1, nullptr, nullptr, Nt_.col(cols).data());
         Nt_.col(cols).head(r) /= cn;
         ++cols;
       }
@@ -1894,29 +1875,25 @@ void Cascade::eliminate(int k, LevelReport& rep) {
                                tauN_.data(), norm2_.data())
                    : 0;
   }
-  // Z ← Z Q₂ (n × (r − ρ)). Two ways, whichever needs fewer flops: the ρ reflectors applied to
-  // Z's columns (4nrρ), or Q₂ formed by backward accumulation (4ρr(r − ρ)) and one product
-  // (2nr(r − ρ)), cheaper when little freedom is left. No freedom left: Z is not needed any more.
+  // Z ← Z Q₂ (n × (r − ρ)), deferred: the ρ reflectors join the pending ones (acting on base
+  // coordinates [S, R₀), S = nPend_), applied to the rows later levels project, and to Z when
+  // a stage forms it (materialise()). No freedom left: Z is not needed any more.
   const int keep = r - rho;
-  const bool reflect = 4.0 * n_ * rho <= keep * (4.0 * rho + 2.0 * n_);
-  if (rho > 0 && keep > 0 && zIdentity_) {
-    // Z = I: Z Q₂ = Q₂, formed in place from the compact-WY form (one rank-ρ product).
-    formQ2Compact(r, rho, Z_.middleCols(rho, keep));
-  } else if (rho > 0 && keep > 0 && reflect) {
-    applyQtToRows(Nt_.data(), ldN, r, rho, tauN_.data(), Zr.data(), static_cast<int>(Z_.rows()),
-                  n_);
-  } else if (rho > 0 && keep > 0) {
-    auto W = Qd_.topLeftCorner(r, keep);
-    W.setZero();
-    W.bottomRows(keep).setIdentity();
-    accumulateQ2(r, rho, W);
-    Ksort_.topLeftCorner(n_, keep).noalias() = Zr * W;
-    Z_.middleCols(zOff_ + rho, keep) = Ksort_.topLeftCorner(n_, keep);
+  if (rho > 0 && keep > 0) {
+    const int S = nPend_;
+    const long ldV = Vb_.rows();
+    for (int c = 0; c < rho; ++c) {
+      const double* src = Nt_.data() + static_cast<long>(c) * ldN;
+      std::copy(src + c + 1, src + r, Vb_.data() + (S + c) * ldV + S + c + 1);
+      tauB_[S + c] = tauN_[c];
+    }
+    nPend_ += rho;
+    r_ -= rho;
+  } else if (rho > 0) {
+    r_ = rBase_ = nPend_ = 0;
+    zIdentity_ = false;
   }
-  zOff_ += rho;
-  r_ -= rho;
   rep.rank = rho;
-  if (rho > 0) zIdentity_ = false;
 }
 
 }  // namespace mocca::qp::detail

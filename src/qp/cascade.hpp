@@ -67,14 +67,19 @@ class Cascade {
   /// the mI inequality rows are violated less there than at x_ = 0. Returns whether it did.
   bool crashStart(int mE, int mI);
   void accumulateQ2(int r, int rho, Eigen::Ref<Eigen::MatrixXd, 0, Eigen::OuterStride<>> W);
-  void formQ2Compact(int r, int rho, Eigen::Ref<Eigen::MatrixXd, 0, Eigen::OuterStride<>> W);
 
   int n_, maxLevels_, maxEq_, maxIneq_, maxB_;
   DualQp dual_;  // a cold level's starting active set (solveStage())
-  // Nullspace basis: columns [zOff_, zOff_ + r_) of Z_ (orthonormal, n × r).
+  // Nullspace basis Z (orthonormal, n × r_), kept as Z = Zb Q[:, S:] (docs/qp.md, "Deferred
+  // eliminations"): the base Zb is columns [zOff_, zOff_ + rBase_) of Z_, or I_n while
+  // zIdentity_; Q = H_0 ⋯ H_{S−1} are the S = nPend_ reflectors the levels' eliminations left
+  // since Z was last formed, H_i acting on base coordinates [i, rBase_) (its vector in column i
+  // of Vb_ from row i, as a factorisation stores it; its τ in tauB_). r_ = rBase_ − nPend_.
   Eigen::MatrixXd Z_;
-  int zOff_ = 0, r_ = 0;
-  bool zIdentity_ = true;  // Z is still the identity (no level has eliminated anything yet)
+  int zOff_ = 0, r_ = 0, rBase_ = 0, nPend_ = 0;
+  bool zIdentity_ = true;  // the base is the identity (Z_ is not read)
+  Eigen::MatrixXd Vb_;
+  Eigen::VectorXd tauB_, yb_, zx_;
   Eigen::VectorXd x_;
   // Inequality rows, projected.
   Eigen::MatrixXd CZt_;  // column j: (C_j Z)ᵀ, valid when czStamp_[j] == stamp_
@@ -141,9 +146,7 @@ class Cascade {
   Eigen::MatrixXd Nt_, B_, K_, Ksort_;
   Eigen::MatrixXd Kq_;    // B Q₂ kept across the iterations of a level (see solveStage())
   std::vector<int> kqV_;  // the soft rows whose B rows Kq_ was formed with
-  // Compact-WY form of the reflectors in Nt_ (formQ2Compact()): T and Y = V T.
-  Eigen::MatrixXd Tw_, Yw_;
-  Eigen::VectorXd gw_;
+  Eigen::MatrixXd Yw_;  // scratch columns (the direct step's guess rows)
   Eigen::MatrixXd Qd_, Rd_;  // explicit Q (r × r) and R (ρ × ρ) of the working set, updated
   Eigen::VectorXd rowv_;
   Eigen::VectorXd rowNorm_;
@@ -181,8 +184,24 @@ class Cascade {
   /// their values): the rows hold for the levels below with their optimal slack.
   /// `values`: C x of the rows at x_ (nullptr: computed here).
   void relaxByViolation(int begin, int end, const double* values = nullptr);
-  /// out ← (row Z)ᵀ for a sparse row (nnz entries idx/val), Z = the r columns from zOff_.
+  /// out ← (row Zb)ᵀ for a sparse row (nnz entries idx/val), Zb = the rBase_ columns of the
+  /// base from zOff_ (Z itself when no elimination is pending).
   void projectSparse(const int* idx, const double* val, int nnz, double* out, int stride) const;
+  /// out[0..r_) ← (a Z)ᵀ for the x-space row a (dense, or sparse: nnz ≥ 0 entries idx/val);
+  /// out must hold rBase_ entries (the base coordinates are formed in place).
+  void projectRow(const double* dense, int nnz, const int* idx, const double* val,
+                  double* out) const;
+  /// The m rows of X (column-major, leading dimension ldX) hold rows × Zb: applies the pending
+  /// reflectors, leaving rows × Z in columns [0, r_).
+  void finishRows(double* X, long ldX, int m) const;
+  /// out (n) ← Z z.
+  void applyZ(const double* z, double* out);
+  /// Forms Z = Zb Q[:, S:] explicitly (the new base; nothing pending after).
+  void materialise();
+  /// Whether forming Z now costs fewer flops than projecting the stage's rows through the
+  /// pending reflectors: its mEq equality rows (eqRow_) and the inequality rows of its initial
+  /// guess (`guess`: warm_ or lastActive_ from row 0, or nullptr).
+  bool materialiseFirst(int mEq, int iEnd, const signed char* guess) const;
 };
 
 }  // namespace mocca::qp::detail
