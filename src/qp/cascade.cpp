@@ -129,6 +129,8 @@ Cascade::Cascade(int n, int maxLevels, int maxEqRows, int maxIneqRows, const Hqp
   const int mi = std::max(maxIneq_, 1);
   Z_.setZero(nn, nn);
   Vb_.setZero(nn, nn);
+  Wm_.setZero(nn, nn);
+  Pm_.setZero(nn, nn);
   tauB_.setZero(nn);
   yb_.setZero(nn);
   zx_.setZero(nn);
@@ -448,23 +450,29 @@ void Cascade::applyZ(const double* z, double* out) {
     o.noalias() = Z_.middleCols(zOff_, R0) * Eigen::Map<const Eigen::VectorXd>(y, R0);
 }
 
-bool Cascade::materialiseFirst(int mEq, int iEnd, const signed char* guess) const {
-  // Flops: a row through the pending reflectors costs 4 Σᵢ (R₀ − i), besides its product with
-  // the base; forming Z costs that for each of its r columns (backward accumulation), plus the
-  // product with an explicit base, after which a row costs its product with Z alone.
-  const double R0 = rBase_, S = nPend_, r = r_, n = n_;
-  const double reflect = 4.0 * (S * R0 - S * (S - 1.0) / 2.0);
-  double implicit = 0.0, formed = reflect * r + (zIdentity_ ? 0.0 : 2.0 * n * R0 * r);
-  auto add = [&](int nnz) {
-    const double len = nnz >= 0 ? nnz : n;
-    implicit += reflect + (zIdentity_ ? 0.0 : 2.0 * len * R0);
-    formed += 2.0 * len * r;
-  };
-  for (int i = 0; i < mEq; ++i) add(aeNnz_[eqRow_[i]]);
+double Cascade::pendingExtra(int nnz) const {
+  // Flops: through the pending reflectors a row costs 4 Σᵢ (R₀ − i) besides its product with the
+  // base; with Z formed, its product with Z alone.
+  if (nPend_ == 0) return 0.0;
+  const double R0 = rBase_, S = nPend_, len = nnz >= 0 ? nnz : n_;
+  return 4.0 * (S * R0 - S * (S - 1.0) / 2.0) + (zIdentity_ ? 0.0 : 2.0 * len * R0) -
+         2.0 * len * r_;
+}
+
+double Cascade::materialiseCost() const {
+  // Backward accumulation: one pass of the reflectors per column of Z, then the product with an
+  // explicit base.
+  const double R0 = rBase_, S = nPend_, r = r_;
+  return 4.0 * (S * R0 - S * (S - 1.0) / 2.0) * r + (zIdentity_ ? 0.0 : 2.0 * n_ * R0 * r);
+}
+
+double Cascade::startExtra(int mEq, int iEnd, const signed char* guess) const {
+  double extra = 0.0;
+  for (int i = 0; i < mEq; ++i) extra += pendingExtra(aeNnz_[eqRow_[i]]);
   if (guess != nullptr)
     for (int j = 0; j < iEnd; ++j)
-      if (guess[j] != 0 && fixed_[j] == 0) add(ciNnz_[j]);
-  return formed < implicit;
+      if (guess[j] != 0 && fixed_[j] == 0) extra += pendingExtra(ciNnz_[j]);
+  return extra;
 }
 
 void Cascade::materialise() {
@@ -473,8 +481,8 @@ void Cascade::materialise() {
   if (r > 0) {
     // W = Q[:, S:] = H_0 ⋯ H_{S−1} [0; I] (R₀ × r), by backward accumulation; with the identity
     // base it is Z, formed in Z_'s columns [S, S + r).
-    double* W = zIdentity_ ? Z_.data() + static_cast<long>(S) * Z_.rows() : Qd_.data();
-    const long ldW = zIdentity_ ? Z_.rows() : Qd_.rows();
+    double* W = zIdentity_ ? Z_.data() + static_cast<long>(S) * Z_.rows() : Wm_.data();
+    const long ldW = zIdentity_ ? Z_.rows() : Wm_.rows();
     for (int c = 0; c < r; ++c) {
       double* w = W + c * ldW;
       std::fill(w, w + R0, 0.0);
@@ -486,8 +494,8 @@ void Cascade::materialise() {
     if (zIdentity_) {
       zOff_ = S;
     } else {
-      Ksort_.topLeftCorner(n_, r).noalias() = Z_.middleCols(zOff_, R0) * Qd_.topLeftCorner(R0, r);
-      Z_.middleCols(zOff_ + S, r) = Ksort_.topLeftCorner(n_, r);
+      Pm_.topLeftCorner(n_, r).noalias() = Z_.middleCols(zOff_, R0) * Wm_.topLeftCorner(R0, r);
+      Z_.middleCols(zOff_ + S, r) = Pm_.topLeftCorner(n_, r);
       zOff_ += S;
     }
   }
@@ -874,10 +882,17 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
   const bool warm = options.warmStart && !minNorm && (fromSolution_ || warmValid_[k]);
   // Deferred eliminations: Z is formed before a stage whose rows would cost more through the
   // pending reflectors (always before the least-norm stage, whose rows are Z itself).
+  // Rows that come later (the iterations' entering rows) count against the same cost: once the
+  // projections through the pending reflectors have cost more than forming Z, Z is formed (at
+  // most twice the flops of the better choice made in hindsight).
+  double pendSpent = 0.0;
   if (nPend_ > 0) {
     const signed char* guess = warm ? (fromSolution_ ? lastActive_.data() : &warm_[wOff])
                                     : (options.seedFromHigherLevel ? state_.data() : nullptr);
-    if (minNorm || materialiseFirst(mEq, iEnd, guess)) materialise();
+    if (minNorm || startExtra(mEq, iEnd, guess) > materialiseCost())
+      materialise();
+    else
+      pendSpent = startExtra(mEq, 0, nullptr);  // the equality rows' share, spent below
   }
   // The base (Z itself when nothing is pending): rBase_ columns.
   const int R0 = rBase_;
@@ -933,6 +948,10 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
   auto ensure = [&](int j) {
     if (czStamp_[j] != stamp_) {
       czStamp_[j] = stamp_;
+      if (nPend_ > 0) {
+        pendSpent += pendingExtra(ciNnz_[j]);
+        if (pendSpent > materialiseCost()) materialise();
+      }
       const size_t at = static_cast<size_t>(j) * (sparseCap_ + 1);
       projectRow(CiT.col(j).data(), ciNnz_[j], &ciIdx_[at], &ciVal_[at], CZt_.col(j).data());
       const double nz = CZt_.col(j).head(r).norm();

@@ -79,6 +79,7 @@ class Cascade {
   int zOff_ = 0, r_ = 0, rBase_ = 0, nPend_ = 0;
   bool zIdentity_ = true;  // the base is the identity (Z_ is not read)
   Eigen::MatrixXd Vb_;
+  Eigen::MatrixXd Wm_, Pm_;  // materialise()'s scratch (any time within a stage)
   Eigen::VectorXd tauB_, yb_, zx_;
   Eigen::VectorXd x_;
   // Inequality rows, projected.
@@ -198,10 +199,13 @@ class Cascade {
   void applyZ(const double* z, double* out);
   /// Forms Z = Zb Q[:, S:] explicitly (the new base; nothing pending after).
   void materialise();
-  /// Whether forming Z now costs fewer flops than projecting the stage's rows through the
-  /// pending reflectors: its mEq equality rows (eqRow_) and the inequality rows of its initial
-  /// guess (`guess`: warm_ or lastActive_ from row 0, or nullptr).
-  bool materialiseFirst(int mEq, int iEnd, const signed char* guess) const;
+  /// Flops a row with nnz non-zeros (−1: dense) costs more through the pending reflectors
+  /// than through an explicit Z; and the flops of forming Z (materialise()).
+  double pendingExtra(int nnz) const;
+  double materialiseCost() const;
+  /// pendingExtra() summed over a stage's mEq equality rows (eqRow_) and the inequality rows
+  /// of its initial guess (`guess`: warm_ or lastActive_ from row 0, or nullptr).
+  double startExtra(int mEq, int iEnd, const signed char* guess) const;
 };
 
 }  // namespace mocca::qp::detail
