@@ -1,7 +1,12 @@
 // `mocca qp solve FILE`: solve a saved hierarchy and print the solution, status and per-level
-// report. `mocca bench hqp`: cold and warm solve times on the TALOS-sized hierarchy (bench JSON).
+// report. `mocca qp fuzz`: warm against cold solves and the reference cascade on random
+// degenerate hierarchies. `mocca bench hqp`: cold and warm solve times on the TALOS-sized
+// hierarchy (bench JSON).
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -193,6 +198,122 @@ int runBench(const BenchArgs& a) {
   return run.allOptimal ? 0 : 1;
 }
 
+struct FuzzArgs {
+  unsigned long seed = 1;
+  int trials = 200;
+  int ticks = 100;
+  int oracleEvery = 25;
+  std::string failDir;
+};
+
+// Differential fuzzing of the hierarchical solver (docs/qp.md, "Proof"): `trials` random
+// degenerate hierarchies (qp::degenerateHierarchy, 3–20 variables, 2–5 levels, sparse rows on
+// every other one), each drifting for `ticks` ticks and solved warm and cold under one of five
+// option combinations. A tick is wrong when a solve is not optimal, x is not finite, a level's
+// objective differs between the warm and the cold solve by more than 1e-8 (relative, at least
+// absolute), or, every `oracleEvery` ticks, the cold x is off the reference cascade's
+// lexicographic optimum by more than 1e-7 (or the reference's dense QPs fail: it is solved with
+// the same engine, in the full space with explicit optimality constraints instead of a
+// nullspace; tests/qp compares with Ipopt). The first wrong ticks' problems are written to
+// failDir as hierarchy files, to replay with `mocca qp solve`.
+int runFuzz(const FuzzArgs& a) {
+  if (a.trials < 1 || a.ticks < 1 || a.oracleEvery < 1)
+    throw InputError("", "--trials/--ticks/--oracle-every", "must be ≥ 1");
+  if (!a.failDir.empty()) {
+    std::error_code ec;
+    std::filesystem::create_directories(a.failDir, ec);
+    if (ec) throw InputError(a.failDir, "--fail-dir", "cannot create it: " + ec.message());
+  }
+  constexpr double kObjTol = 1e-8, kLexTol = 1e-7;
+  constexpr int kMaxSaved = 10;
+  std::mt19937_64 rng(a.seed);
+  long ticks = 0, wrong = 0, compared = 0, oracleFailures = 0;
+  double maxLex = 0.0, maxDiff = 0.0;
+  nlohmann::json saved = nlohmann::json::array();
+  for (int trial = 0; trial < a.trials; ++trial) {
+    const int n = 3 + trial % 18, L = 2 + trial % 4;
+    qp::HqpProblem p = qp::degenerateHierarchy(rng, n, L, trial % 2 == 1);
+    const qp::HqpProblem p0 = p;
+    qp::HqpOptions o;
+    o.holdSoftRows = trial % 5 != 0;
+    o.factorizationUpdates = trial % 7 != 0;
+    o.minimalNorm = trial % 3 != 0;
+    o.warmStartFromSolution = trial % 2 != 0;
+    o.dualStart = trial % 4 != 1;
+    int mE = 0, mI = 0;
+    for (const qp::HqpLevel& lv : p.levels) {
+      mE += static_cast<int>(lv.A.rows());
+      mI += static_cast<int>(lv.C.rows());
+    }
+    qp::HqpSolver warm(n, L, mE, mI, o);
+    qp::HqpOptions co = o;
+    co.warmStart = false;
+    qp::HqpSolver cold(n, L, mE, mI, co);
+    const double speed = std::uniform_real_distribution<double>(0.02, 0.12)(rng);
+    for (int t = 0; t < a.ticks; ++t) {
+      for (int k = 0; k < L; ++k) {
+        qp::HqpLevel& lv = p.levels[k];
+        for (Eigen::Index i = 0; i < lv.C.rows(); ++i) {
+          const double sh = 0.5 * std::sin(speed * t + static_cast<double>(i + k));
+          lv.u[i] = p0.levels[k].u[i] + sh;
+          lv.l[i] = std::min(p0.levels[k].l[i] + sh, lv.u[i]);
+        }
+        for (Eigen::Index i = 0; i < lv.A.rows(); ++i)
+          lv.b[i] = p0.levels[k].b[i] * std::cos(speed * t + 3.0 * static_cast<double>(i));
+      }
+      ++ticks;
+      const qp::HqpResult& rw = warm.solve(p);
+      const Eigen::VectorXd xw = rw.x;
+      const bool warmOk = rw.status == qp::SolveStatus::kOptimal;
+      const qp::HqpResult& rc = cold.solve(p);
+      std::string why;
+      if (!warmOk || rc.status != qp::SolveStatus::kOptimal) why = "not optimal";
+      if (why.empty() && (!xw.allFinite() || !rc.x.allFinite())) why = "x not finite";
+      for (int k = 0; k < L && why.empty(); ++k) {
+        const double fw = qp::levelObjective(p.levels[k], xw);
+        const double fc = qp::levelObjective(p.levels[k], rc.x);
+        const double d = std::abs(fw - fc) / std::max(1.0, std::abs(fc));
+        maxDiff = std::max(maxDiff, d);
+        if (d > kObjTol) why = "warm and cold differ at level " + std::to_string(k + 1);
+      }
+      if (why.empty() && t % a.oracleEvery == a.oracleEvery - 1) {
+        const qp::ReferenceCascade ref = qp::solveReferenceCascade(p);
+        if (ref.status != qp::SolveStatus::kOptimal) {
+          ++oracleFailures;  // the reference's own dense QPs failed: a finding too
+          why = std::string("reference cascade ") + qp::toString(ref.status);
+        } else {
+          ++compared;
+          const double e = qp::lexicographicError(p, rc.x, ref.objectives);
+          maxLex = std::max(maxLex, e);
+          if (e > kLexTol) why = "off the reference cascade";
+        }
+      }
+      if (why.empty()) continue;
+      ++wrong;
+      nlohmann::json w = {{"trial", trial}, {"tick", t}, {"why", why}};
+      if (!a.failDir.empty() && static_cast<int>(saved.size()) < kMaxSaved) {
+        const std::string f = a.failDir + "/fuzz-" + std::to_string(trial) + "-" +
+                              std::to_string(t) + ".json";
+        io::writeHqpFile(f, p);
+        w["file"] = f;
+      }
+      if (static_cast<int>(saved.size()) < kMaxSaved) saved.push_back(w);
+    }
+  }
+  nlohmann::json j = {{"fuzz", "hqp"},
+                      {"seed", a.seed},
+                      {"trials", a.trials},
+                      {"ticks", ticks},
+                      {"wrong_ticks", wrong},
+                      {"max_warm_cold_difference", maxDiff},
+                      {"oracle_compared", compared},
+                      {"oracle_failures", oracleFailures},
+                      {"max_lexicographic_error", maxLex},
+                      {"first_wrong", saved}};
+  std::printf("%s\n", io::encodeNonFinite(j).dump(2).c_str());
+  return wrong == 0 ? 0 : 1;
+}
+
 }  // namespace
 
 void registerQp(CLI::App& app, Action& selected) {
@@ -207,6 +328,22 @@ void registerQp(CLI::App& app, Action& selected) {
   solve->add_flag("--reference", args->reference,
                   "also solve the slow reference cascade and print the lexicographic error");
   solve->callback([&selected, args] { selected = [args] { return runSolve(*args); }; });
+
+  auto fargs = std::make_shared<FuzzArgs>();
+  CLI::App* fuzz = qpCmd->add_subcommand(
+      "fuzz",
+      "Warm against cold solves and the reference cascade on random degenerate hierarchies; "
+      "exit code 1 if any tick is wrong");
+  fuzz->add_option("--seed", fargs->seed, "random seed")->capture_default_str();
+  fuzz->add_option("--trials", fargs->trials, "number of random hierarchies")
+      ->capture_default_str();
+  fuzz->add_option("--ticks", fargs->ticks, "drifting ticks per hierarchy")->capture_default_str();
+  fuzz->add_option("--oracle-every", fargs->oracleEvery,
+                   "compare every k-th tick's cold solve with the reference cascade")
+      ->capture_default_str();
+  fuzz->add_option("--fail-dir", fargs->failDir,
+                   "write the first wrong ticks' problems here (hierarchy files)");
+  fuzz->callback([&selected, fargs] { selected = [fargs] { return runFuzz(*fargs); }; });
 }
 
 void registerBenchHqp(CLI::App& bench, Action& selected) {

@@ -1,6 +1,7 @@
 #include "mocca/qp/random_problems.hpp"
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -311,6 +312,58 @@ void TalosLikeGenerator::write(HqpProblem& p) const {
     L.wA.resize(0);
     L.wC.resize(0);
   }
+}
+
+HqpProblem degenerateHierarchy(std::mt19937_64& rng, int n, int levels, bool sparseRows) {
+  std::normal_distribution<double> g(0.0, 1.0);
+  auto uniform = [&rng](double a, double b) {
+    return std::uniform_real_distribution<double>(a, b)(rng);
+  };
+  HqpProblem p;
+  p.n = n;
+  for (int k = 0; k < levels; ++k) {
+    HqpLevel lv;
+    const int mi = k < levels - 1 ? 2 + static_cast<int>(uniform(0, 2 * n)) : 0;
+    const int base = std::max(1, mi / 2);
+    lv.C.resize(mi, n);
+    for (int i = 0; i < mi; ++i) {
+      if (i < base) {
+        if (sparseRows && uniform(0, 1) < 0.3) {
+          lv.C.row(i).setZero();
+          lv.C(i, static_cast<int>(uniform(0, n))) = 1.0 + uniform(0, 1);
+        } else {
+          for (int j = 0; j < n; ++j) lv.C(i, j) = g(rng);
+        }
+        continue;
+      }
+      const int a = static_cast<int>(uniform(0, base)), c = static_cast<int>(uniform(0, base));
+      lv.C.row(i) = lv.C.row(a) + (uniform(0, 1) < 0.5 ? 1.0 : -1.0) * lv.C.row(c);
+      if (lv.C.row(i).norm() < 1e-6) lv.C.row(i) = -lv.C.row(a);  // opposite rows
+    }
+    lv.l.resize(mi);
+    lv.u.resize(mi);
+    for (int i = 0; i < mi; ++i) {
+      const double c = uniform(0, 1) < 0.2 ? 2 * g(rng) : 0.0;
+      lv.l[i] = uniform(0, 1) < 0.2 ? -kInf : c - uniform(0.2, 1.2);
+      lv.u[i] = c + uniform(0.2, 1.2);
+    }
+    const int me = k == 0 ? static_cast<int>(uniform(0, 2)) : 1 + static_cast<int>(uniform(0, n));
+    lv.A.resize(me, n);
+    for (int i = 0; i < me; ++i) {
+      if (sparseRows && uniform(0, 1) < 0.4) {
+        lv.A.row(i).setZero();
+        lv.A(i, static_cast<int>(uniform(0, n))) = g(rng);
+        if (uniform(0, 1) < 0.5) lv.A(i, static_cast<int>(uniform(0, n))) += g(rng);
+      } else {
+        for (int j = 0; j < n; ++j) lv.A(i, j) = g(rng);
+      }
+    }
+    if (me >= 2 && uniform(0, 1) < 0.5) lv.A.row(me - 1) = 2.0 * lv.A.row(0);  // redundant
+    lv.b.resize(me);
+    for (int i = 0; i < me; ++i) lv.b[i] = 3 * g(rng);
+    p.levels.push_back(lv);
+  }
+  return p;
 }
 
 }  // namespace mocca::qp

@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# End-to-end test of `mocca qp solve` and `mocca bench hqp`: exit codes and outputs.
+# End-to-end test of `mocca qp solve`, `mocca qp fuzz` and `mocca bench hqp`: exit codes and
+# outputs.
 # Usage: bash qp_cli.sh <path-to-mocca> <source-dir>
 set -u
 MOCCA="$1"
@@ -50,4 +51,17 @@ assert 0 <= j["max_lexicographic_error"] < 1e-8
 for key in ("warm_levels", "warm_from_solution_levels", "warm_saturated_levels"):
     assert [lv["level"] for lv in j[key]][-1] == "minimal norm", j[key]
 PY
+# The fuzzer: its default run (200 degenerate hierarchies × 100 ticks, warm against cold and
+# the reference cascade) finds nothing wrong and says what it compared; bad counts exit 2.
+fuzz="$("$MOCCA" qp fuzz --fail-dir "$TMP/fuzz")" || fail "qp fuzz exited $?: $fuzz"
+python3 - "$fuzz" <<'PY' || fail "bad fuzz JSON: $fuzz"
+import json, sys
+j = json.loads(sys.argv[1])
+assert j["fuzz"] == "hqp" and j["trials"] == 200 and j["ticks"] == 20000, j
+assert j["wrong_ticks"] == 0 and j["first_wrong"] == [], j
+assert j["oracle_compared"] == 800 and j["oracle_failures"] == 0, j
+assert 0 <= j["max_warm_cold_difference"] < 1e-8 and 0 <= j["max_lexicographic_error"] < 1e-7, j
+PY
+[ -z "$(ls -A "$TMP/fuzz")" ] || fail "qp fuzz wrote problem files without a wrong tick"
+"$MOCCA" qp fuzz --trials 0 2>/dev/null; [ $? -eq 2 ] || fail "qp fuzz --trials 0: exit code not 2"
 echo "qp_cli: ok"

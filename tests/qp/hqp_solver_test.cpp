@@ -602,52 +602,15 @@ TEST(HqpSolver, WarmEqualsColdWithDependentRows) {
 }
 
 // Random hierarchies full of degeneracy: inequality rows that are sums or differences of others,
-// duplicates with other bounds, rows opposite to others with disjoint ranges (unsatisfiable,
-// least violation), repeated equality rows; 2–4 levels on 3–8 variables, bounds and targets
-// drifting. Warm and cold solves must agree at every tick and match the Ipopt cascade. Before
-// this test a soft row that the working set's nullspace annihilated kept its rounding remainder
-// in the least squares (steps of 1e16, cold answers 1e9 off, iteration limits), and rows found
-// dependent were skipped by the ratio test even when the step moved pending warm rows: 4,909 of
-// 90,000 ticks of this generator differed from the reference, 1,151 hit the iteration limit;
+// duplicates with other bounds, rows opposite to others with disjoint ranges (unsatisfiable, least
+// violation), repeated equality rows (qp::degenerateHierarchy); 2–4 levels on 3–8 variables, bounds
+// and targets drifting. Warm and cold solves must agree at every tick and match the Ipopt cascade.
+// Before this test a soft row that the working set's nullspace annihilated kept its rounding
+// remainder in the least squares (steps of 1e16, cold answers 1e9 off, iteration limits), and rows
+// found dependent were skipped by the ratio test even when the step moved pending warm rows: 4,909
+// of 90,000 ticks of this generator differed from the reference, 1,151 hit the iteration limit;
 // without factorisation updates, warm solves cycled on dependent rows that blocked the pending
 // rows' motion (3,512 of 90,000 at the iteration limit).
-HqpProblem degenerateHierarchy(std::mt19937_64& rng, int n, int L) {
-  std::normal_distribution<double> g(0.0, 1.0);
-  HqpProblem p;
-  p.n = n;
-  for (int k = 0; k < L; ++k) {
-    HqpLevel lv;
-    const int mi = k < L - 1 ? 2 + static_cast<int>(uniform(rng, 0, 2 * n)) : 0;
-    const int base = std::max(1, mi / 2);
-    lv.C.resize(mi, n);
-    for (int i = 0; i < mi; ++i) {
-      if (i < base) {
-        for (int j = 0; j < n; ++j) lv.C(i, j) = g(rng);
-        continue;
-      }
-      const int a = static_cast<int>(uniform(rng, 0, base)), c = static_cast<int>(uniform(rng, 0, base));
-      lv.C.row(i) = lv.C.row(a) + (uniform(rng, 0, 1) < 0.5 ? 1.0 : -1.0) * lv.C.row(c);
-      if (lv.C.row(i).norm() < 1e-6) lv.C.row(i) = -lv.C.row(a);  // opposite rows
-    }
-    lv.l.resize(mi);
-    lv.u.resize(mi);
-    for (int i = 0; i < mi; ++i) {
-      const double c = uniform(rng, 0, 1) < 0.2 ? 2 * g(rng) : 0.0;
-      lv.l[i] = uniform(rng, 0, 1) < 0.2 ? -kInf : c - uniform(rng, 0.2, 1.2);
-      lv.u[i] = c + uniform(rng, 0.2, 1.2);
-    }
-    const int me = k == 0 ? static_cast<int>(uniform(rng, 0, 2)) : 1 + static_cast<int>(uniform(rng, 0, n));
-    lv.A.resize(me, n);
-    for (int i = 0; i < me; ++i)
-      for (int j = 0; j < n; ++j) lv.A(i, j) = g(rng);
-    if (me >= 2 && uniform(rng, 0, 1) < 0.5) lv.A.row(me - 1) = 2.0 * lv.A.row(0);  // redundant
-    lv.b.resize(me);
-    for (int i = 0; i < me; ++i) lv.b[i] = 3 * g(rng);
-    p.levels.push_back(lv);
-  }
-  return p;
-}
-
 TEST(HqpSolver, DegenerateHierarchiesWarmAndColdAgainstIpopt) {
   std::mt19937_64 rng(2026);
   int oracleFailures = 0, compared = 0;

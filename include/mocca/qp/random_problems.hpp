@@ -99,4 +99,13 @@ class TalosLikeGenerator {
   double mu_ = 0.7, halfX_ = 0.10, halfY_ = 0.06, fzMax_ = 2500.0;
 };
 
+/// A random hierarchy full of degeneracy, for tests and `mocca qp fuzz`: `levels` levels on n
+/// variables; every level but the last has 2 … 2n + 1 inequality rows, half of them drawn and
+/// the rest sums or differences of those (duplicates, opposite rows with disjoint ranges:
+/// unsatisfiable, least violation); 20 % of the rows one-sided, 20 % off-centre; every level
+/// has equality rows (the first 0 or 1, the others 1 … n), the last a multiple of the first
+/// half the time (redundant). `sparseRows`: 30 % of the drawn inequality rows are unit rows and
+/// 40 % of the equality rows have one or two non-zeros (the solver's sparse paths).
+HqpProblem degenerateHierarchy(std::mt19937_64& rng, int n, int levels, bool sparseRows = false);
+
 }  // namespace mocca::qp
