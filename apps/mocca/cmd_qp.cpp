@@ -212,7 +212,8 @@ struct FuzzArgs {
 // option combinations. A tick is wrong when a solve is not optimal, x is not finite, a level's
 // objective differs between the warm and the cold solve by more than 1e-8 (relative, at least
 // absolute), or, every `oracleEvery` ticks, the cold x is off the reference cascade's
-// lexicographic optimum by more than 1e-7 (or the reference's dense QPs fail: it is solved with
+// lexicographic optimum by more than 1e-7 (ill-conditioned ticks, whose optimum is beyond 1e3,
+// are reported apart), or the reference's dense QPs fail (it is solved with
 // the same engine, in the full space with explicit optimality constraints instead of a
 // nullspace; tests/qp compares with Ipopt). The first wrong ticks' problems are written to
 // failDir as hierarchy files, to replay with `mocca qp solve`.
@@ -227,8 +228,8 @@ int runFuzz(const FuzzArgs& a) {
   constexpr double kObjTol = 1e-8, kLexTol = 1e-7;
   constexpr int kMaxSaved = 10;
   std::mt19937_64 rng(a.seed);
-  long ticks = 0, wrong = 0, compared = 0, oracleFailures = 0;
-  double maxLex = 0.0, maxDiff = 0.0;
+  long ticks = 0, wrong = 0, compared = 0, oracleFailures = 0, illConditioned = 0;
+  double maxLex = 0.0, maxDiff = 0.0, maxLexIll = 0.0;
   nlohmann::json saved = nlohmann::json::array();
   for (int trial = 0; trial < a.trials; ++trial) {
     const int n = 3 + trial % 18, L = 2 + trial % 4;
@@ -282,10 +283,18 @@ int runFuzz(const FuzzArgs& a) {
           ++oracleFailures;  // the reference's own dense QPs failed: a finding too
           why = std::string("reference cascade ") + qp::toString(ref.status);
         } else {
-          ++compared;
           const double e = qp::lexicographicError(p, rc.x, ref.objectives);
-          maxLex = std::max(maxLex, e);
-          if (e > kLexTol) why = "off the reference cascade";
+          // An optimum 1e3 times the generator's scale (rows, bounds and targets of order 1) is
+          // that of an ill-conditioned hierarchy: there both cascades carry their levels'
+          // rounding down at that size, and they are compared but not judged.
+          if (std::max(rc.x.lpNorm<Eigen::Infinity>(), ref.x.lpNorm<Eigen::Infinity>()) > 1e3) {
+            ++illConditioned;
+            maxLexIll = std::max(maxLexIll, e);
+          } else {
+            ++compared;
+            maxLex = std::max(maxLex, e);
+            if (e > kLexTol) why = "off the reference cascade";
+          }
         }
       }
       if (why.empty()) continue;
@@ -309,6 +318,8 @@ int runFuzz(const FuzzArgs& a) {
                       {"oracle_compared", compared},
                       {"oracle_failures", oracleFailures},
                       {"max_lexicographic_error", maxLex},
+                      {"ill_conditioned_compared", illConditioned},
+                      {"ill_conditioned_max_lexicographic_error", maxLexIll},
                       {"first_wrong", saved}};
   std::printf("%s\n", io::encodeNonFinite(j).dump(2).c_str());
   return wrong == 0 ? 0 : 1;

@@ -1671,8 +1671,13 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
     // inconsistent one whose residual the remaining freedom cannot reduce: there Bᵀd cancels,
     // and a floor from it let multipliers of rounding size (1e-13 against |d| = 361 N in a
     // 1 kHz TALOS tick) release and re-add the same row until the iteration limit).
+    // The terms include B z's: far from the origin (a step along a nearly flat direction of an
+    // ill-conditioned level) e = B z − d is a difference of large numbers, and so is the
+    // gradient (without them, rounding-size multipliers there were taken as strong and rows fixed
+    // that other optima leave inactive: `mocca qp fuzz --trials 5000`, trial 3767).
     double termScale = 0.0;
     tmp2_.head(mB) = d_.head(mB).cwiseAbs();
+    tmp2_.head(mB).noalias() += B.cwiseAbs() * z_.head(r).cwiseAbs();
     for (int c = 0; c < r; ++c)
       termScale = std::max(termScale, B.col(c).cwiseAbs().dot(tmp2_.head(mB)));
     const double tolD = options.dualTol * std::max(grad_.head(r).cwiseAbs().maxCoeff(), linScale) +
@@ -1712,7 +1717,7 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
       // A soft row's multiplier is its violation: its sign is judged in the row's own units
       // (scale-invariant), its size against the others in gradient units.
       const double wrong = state_[j] > 0 ? -w : w;
-      if (wrong > rowTol(j, bnd)) {
+      if (wrong > rowTol(j, bnd) || we * wrong * czNorm_[j] > tolD) {
         const double viol = std::max(we * wrong * czNorm_[j], worstViol * (1.0 + 1e-12));
         if (worst < 0 || viol > worstViol) {
           worstViol = viol;

@@ -224,8 +224,18 @@ const QpResult& QpSolver::solve(const QpProblem& p) {
   } else {
     c.linear.head(n) = p.g;
   }
-  const double gNorm = p.g.size() ? p.g.cwiseAbs().maxCoeff() : 0.0;
-  if (c.linear.head(n).cwiseAbs().maxCoeff() > 1e-13 * gNorm && gNorm > 0.0) c.linearLevel = 1;
+  // g⊥ is a linear term only where it is more than the rounding of g − Rᵀd: relative to the
+  // larger of g and the terms |R|ᵀ|d|, and to n as H's rank decision is (a g = Hy of a
+  // least-squares objective left 3e-13·|g| in g⊥ on 19 variables, which the cascade then
+  // followed along a zero-curvature ray and called unbounded: `mocca qp fuzz`, seed 3).
+  double gScale = p.g.size() ? p.g.cwiseAbs().maxCoeff() : 0.0;
+  for (int i = 0; i < n && rank > 0; ++i) {
+    double t = 0.0;
+    for (int j = 0; j < rank; ++j) t += std::abs(c.AeT(i, mE + j) * w.sol[j]);
+    gScale = std::max(gScale, t);
+  }
+  if (c.linear.head(n).cwiseAbs().maxCoeff() > 1e-13 * n * gScale && gScale > 0.0)
+    c.linearLevel = 1;
   c.multiplierStage = 1;
   c.run(w.res);
   const HqpResult& r = w.res;

@@ -8,6 +8,7 @@
 #include <random>
 
 #include "ipopt_oracle.hpp"
+#include "mocca/io/hqp_file.hpp"
 #include "mocca/qp/hqp_solver.hpp"
 #include "mocca/qp/random_problems.hpp"
 #include "random_qp.hpp"
@@ -662,6 +663,41 @@ TEST(HqpSolver, DegenerateHierarchiesWarmAndColdAgainstIpopt) {
   }
   EXPECT_GE(compared, 30);
   EXPECT_LE(oracleFailures, 4);
+}
+
+// Hierarchies `mocca qp fuzz --trials 5000` found wrong (tests/qp/data; trial and tick of the
+// seed's run), against the Ipopt cascade, for the solver and for the reference cascade (whose
+// dense QPs are the library's QpSolver):
+// - ill-conditioned-step-a/b (seed 1, trial 3767, ticks 12 and 14): a level's least-squares
+//   step of 8.5e4 leaves z far out; the multiplier test's rounding floor did not count B z's
+//   terms, so rounding-size multipliers there were taken as strong and rows fixed that other
+//   optima leave inactive (lexicographic error 4e8);
+// - rounding-linear-term (seed 3, trial 340, tick 49): g⊥ = g − Rᵀd of a least-squares
+//   objective, 3e-13·|g| of rounding, was taken as a linear term and the dense QP followed a
+//   zero-curvature ray (unbounded);
+// - soft-row-at-bound (seed 3, trial 3783, tick 74): a soft row on its bound (3e-10 inside)
+//   stayed in the feasibility stage's objective, where it made nearly dependent equality rows
+//   inconsistent by 1.8e-5 (infeasible);
+// - lsq-rank (seed 4, trial 3183, tick 24): a least-squares matrix with a rounding-size pivot
+//   above lsqRankTol = 1e-13 gave a step of 2e12 (infeasible by 479).
+// To 1e-6: Ipopt's cascade carries its own ≈ 1e-7 (soft-row-at-bound: both cascades of the
+// library agree to 1e-10 and are 1.03e-7 from it); the errors were 1e-5 … 4e8.
+TEST(HqpSolver, HierarchiesTheFuzzerFoundAgainstIpopt) {
+  for (const char* name : {"ill-conditioned-step-a", "ill-conditioned-step-b",
+                           "rounding-linear-term", "soft-row-at-bound", "lsq-rank"}) {
+    const HqpProblem p =
+        io::readHqpFile(std::string(MOCCA_SOURCE_DIR "/tests/qp/data/") + name + ".json");
+    const CascadeOracle o = ipoptCascade(p);
+    ASSERT_TRUE(o.ok) << name;
+    HqpSolver solver = makeSolver(p);
+    const HqpResult& r = solver.solve(p);
+    ASSERT_EQ(r.status, SolveStatus::kOptimal) << name;
+    EXPECT_LE(lexicographicError(p, r.x, o.objectives), 1e-6) << name;
+    const ReferenceCascade ref = solveReferenceCascade(p);
+    EXPECT_EQ(ref.status, SolveStatus::kOptimal) << name;
+    EXPECT_LE(lexicographicError(p, ref.x, o.objectives), 1e-6) << name;
+    EXPECT_LE(lexicographicError(p, r.x, ref.objectives), 1e-9) << name;
+  }
 }
 
 // Two solves of the same hierarchy reach the same optimum: the same status, per-level objectives

@@ -31,7 +31,7 @@ struct HqpOptions {
   double rankTol = 1e-9;    ///< rank decisions on rows scaled to unit norm (dimensionless)
   /// Rank of a level's least-squares matrix, relative to its largest column (to its largest row
   /// when it has fewer rows than columns).
-  double lsqRankTol = 1e-13;
+  double lsqRankTol = 1e-12;
   double primalTol = 1e-9;  ///< feasibility of row j, relative to max(|bound|, ‖C_j‖·max(1, ‖x‖∞))
   double dualTol = 1e-10;   ///< multiplier signs, relative to the level's gradient scale
   bool minimalNorm = true;  ///< after the last level, take the least-norm x among the optima
