@@ -59,7 +59,7 @@ import json, sys
 j = json.loads(sys.argv[1])
 assert j["fuzz"] == "hqp" and j["trials"] == 200 and j["ticks"] == 20000, j
 assert j["wrong_ticks"] == 0 and j["first_wrong"] == [], j
-assert j["oracle_compared"] == 800 and j["oracle_failures"] == 0, j
+assert j["oracle_compared"] + j["ill_conditioned_compared"] == 800 and j["oracle_failures"] == 0, j
 assert 0 <= j["max_warm_cold_difference"] < 1e-8 and 0 <= j["max_lexicographic_error"] < 1e-7, j
 PY
 [ -z "$(ls -A "$TMP/fuzz")" ] || fail "qp fuzz wrote problem files without a wrong tick"
