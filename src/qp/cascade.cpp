@@ -139,6 +139,7 @@ Cascade::Cascade(int n, int maxLevels, int maxEqRows, int maxIneqRows, const Hqp
   Qd_.setZero(nn, nn);
   Rd_.setZero(nn, nn);
   czStamp_.assign(mi, -1);
+  sticky_.assign(mi, -1);
   px_.setZero(nn);
   czNorm_.setZero(mi);
   ciNorm_.setZero(mi);
@@ -1017,6 +1018,7 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
   const int ldN = static_cast<int>(Nt_.rows());
   SolveStatus status = SolveStatus::kMaxIterations;
   int it = 0;
+  int lastReleased = -1;  // the row the last multiplier check released (see the ratio test)
   // A level whose equality rows are independent, with no linear term and an empty initial working
   // set (no guess, no row violated at the start), e.g. Newton–Euler first: its least-squares
   // optimum meets the rows exactly, and its least-norm step is z = Q [R⁻ᵀ Πᵀ d̂; 0] from the QR of
@@ -1586,6 +1588,12 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
       side = endSide;
       ++guessAdds;
     }
+    // A row released at the last check that blocks the very next step where it stands: its
+    // multiplier's sign was rounding (the step leaves its interval at once), and releasing it
+    // again would cycle (`mocca qp fuzz --trials 5000 --seed 8`, trial 2667: 500 iterations).
+    // For the rest of the stage it leaves only on a multiplier 1e3 times the dual tolerance.
+    if (block >= 0 && block == lastReleased && alpha <= 1e-12) sticky_[block] = stamp_;
+    if (alpha > 1e-12) lastReleased = -1;
     if (ray && block < 0) {
       status = SolveStatus::kUnbounded;
       ++it;
@@ -1698,6 +1706,7 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
       const double lamHat = tmp_[i];
       lambda_[j] = lamHat / czNorm_[j];
       const double viol = state_[j] < 0 ? -lamHat : lamHat;
+      if (sticky_[j] == stamp_ && std::abs(viol) <= 1e3 * tolD) continue;
       if (viol > worstViol) {
         worstViol = viol;
         worst = j;
@@ -1717,7 +1726,10 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
       // A soft row's multiplier is its violation: its sign is judged in the row's own units
       // (scale-invariant), its size against the others in gradient units.
       const double wrong = state_[j] > 0 ? -w : w;
-      if (wrong > rowTol(j, bnd) || we * wrong * czNorm_[j] > tolD) {
+      const bool release = sticky_[j] == stamp_
+                               ? we * wrong * czNorm_[j] > 1e3 * tolD
+                               : wrong > rowTol(j, bnd) || we * wrong * czNorm_[j] > tolD;
+      if (release) {
         const double viol = std::max(we * wrong * czNorm_[j], worstViol * (1.0 + 1e-12));
         if (worst < 0 || viol > worstViol) {
           worstViol = viol;
@@ -1786,6 +1798,7 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
       }
     }
     lambda_[worst] = 0.0;
+    lastReleased = worst;
   }
   // Rows not in a working set carry no multiplier.
   for (int j = 0; j < iEnd; ++j)

@@ -88,6 +88,7 @@ class Cascade {
   // (tens of thousands a second at 1 kHz): 64-bit, so they do not wrap (a 32-bit int would
   // overflow, undefined behaviour, after about two days).
   std::vector<long long> czStamp_;
+  std::vector<long long> sticky_;  // == stamp_: released and re-blocked at once in this stage
   long long stamp_ = 0;
   Eigen::VectorXd px_;
   Eigen::VectorXd czNorm_, ciNorm_, aeNorm_, cv_, vz_, sAll_, lo_, hi_, lambda_;

@@ -700,6 +700,21 @@ TEST(HqpSolver, HierarchiesTheFuzzerFoundAgainstIpopt) {
   }
 }
 
+// A row released on a multiplier of rounding size that blocks the very next step where it stands
+// was released again at every check: the reference cascade's dense QP on this hierarchy
+// (`mocca qp fuzz --trials 5000 --seed 8`, trial 2667, tick 74; Ipopt fails on its last level)
+// cycled to its iteration limit. Now it reaches the hierarchical solver's optimum.
+TEST(HqpSolver, ARowReleasedAndReblockedAtOnceDoesNotCycle) {
+  const HqpProblem p =
+      io::readHqpFile(MOCCA_SOURCE_DIR "/tests/qp/data/release-reblock-cycle.json");
+  HqpSolver solver = makeSolver(p);
+  const HqpResult& r = solver.solve(p);
+  ASSERT_EQ(r.status, SolveStatus::kOptimal);
+  const ReferenceCascade ref = solveReferenceCascade(p);
+  EXPECT_EQ(ref.status, SolveStatus::kOptimal);
+  EXPECT_LE(lexicographicError(p, r.x, ref.objectives), 1e-9);
+}
+
 // Two solves of the same hierarchy reach the same optimum: the same status, per-level objectives
 // to rounding (1e-9 relative) and, x being unique after the least-norm stage, the same x (1e-7
 // of its size).
