@@ -203,23 +203,27 @@ struct FuzzArgs {
   int trials = 200;
   int ticks = 100;
   int oracleEvery = 25;
+  int maxVariables = 20;
+  int maxLevels = 5;
   std::string failDir;
 };
 
-// Differential fuzzing of the hierarchical solver (docs/qp.md, "Proof"): `trials` random
-// degenerate hierarchies (qp::degenerateHierarchy, 3–20 variables, 2–5 levels, sparse rows on
-// every other one), each drifting for `ticks` ticks and solved warm and cold under one of five
-// option combinations. A tick is wrong when a solve is not optimal, x is not finite, a level's
+// Differential fuzzing of the hierarchical solver (docs/qp.md, "Proof"): `trials` random degenerate
+// hierarchies (qp::degenerateHierarchy, 3 … maxVariables variables, 2 … maxLevels levels, sparse
+// rows on every other one), each drifting for `ticks` ticks and solved warm and cold under one of
+// five option combinations. A tick is wrong when a solve is not optimal, x is not finite, a level's
 // objective differs between the warm and the cold solve by more than 1e-8 (relative, at least
-// absolute), or, every `oracleEvery` ticks, the cold x is off the reference cascade's
-// lexicographic optimum by more than 1e-7 (ill-conditioned ticks, whose optimum is beyond 1e3,
-// are reported apart), or the reference's dense QPs fail (it is solved with
-// the same engine, in the full space with explicit optimality constraints instead of a
-// nullspace; tests/qp compares with Ipopt). The first wrong ticks' problems are written to
-// failDir as hierarchy files, to replay with `mocca qp solve`.
+// absolute), or, every `oracleEvery` ticks, the cold x is off the reference cascade's lexicographic
+// optimum by more than 1e-7 (ill-conditioned ticks, whose optimum is beyond 1e3, are reported
+// apart), or the reference's dense QPs fail (it is solved with the same engine, in the full space
+// with explicit optimality constraints instead of a nullspace; tests/qp compares with Ipopt). The
+// first wrong ticks' problems are written to failDir as hierarchy files, to replay with `mocca qp
+// solve`.
 int runFuzz(const FuzzArgs& a) {
   if (a.trials < 1 || a.ticks < 1 || a.oracleEvery < 1)
     throw InputError("", "--trials/--ticks/--oracle-every", "must be ≥ 1");
+  if (a.maxVariables < 3 || a.maxLevels < 2)
+    throw InputError("", "--max-variables/--max-levels", "must be ≥ 3 and ≥ 2");
   if (!a.failDir.empty()) {
     std::error_code ec;
     std::filesystem::create_directories(a.failDir, ec);
@@ -232,7 +236,7 @@ int runFuzz(const FuzzArgs& a) {
   double maxLex = 0.0, maxDiff = 0.0, maxLexIll = 0.0;
   nlohmann::json saved = nlohmann::json::array();
   for (int trial = 0; trial < a.trials; ++trial) {
-    const int n = 3 + trial % 18, L = 2 + trial % 4;
+    const int n = 3 + trial % (a.maxVariables - 2), L = 2 + trial % (a.maxLevels - 1);
     qp::HqpProblem p = qp::degenerateHierarchy(rng, n, L, trial % 2 == 1);
     const qp::HqpProblem p0 = p;
     qp::HqpOptions o;
@@ -351,6 +355,10 @@ void registerQp(CLI::App& app, Action& selected) {
   fuzz->add_option("--ticks", fargs->ticks, "drifting ticks per hierarchy")->capture_default_str();
   fuzz->add_option("--oracle-every", fargs->oracleEvery,
                    "compare every k-th tick's cold solve with the reference cascade")
+      ->capture_default_str();
+  fuzz->add_option("--max-variables", fargs->maxVariables, "hierarchies of 3 … N variables")
+      ->capture_default_str();
+  fuzz->add_option("--max-levels", fargs->maxLevels, "hierarchies of 2 … L levels")
       ->capture_default_str();
   fuzz->add_option("--fail-dir", fargs->failDir,
                    "write the first wrong ticks' problems here (hierarchy files)");

@@ -69,7 +69,12 @@ ReferenceCascade solveReferenceCascade(const HqpProblem& p, const HqpOptions& op
       q.l.tail(mC) = L.l;
       q.u.tail(mC) = L.u;
     }
-    QpSolver solver(nz, static_cast<int>(q.A.rows()), static_cast<int>(q.C.rows()), options);
+    // Its dense QPs are large (the level's slacks, every higher row) and degenerate: a cold
+    // one of 124 variables and 195 rows took 859 iterations, beyond the solver's default limit
+    // of 500 a level. The reference is not for the 1 kHz loop: 5 (n + m) iterations a stage.
+    HqpOptions o = options;
+    o.maxIterations = std::max(options.maxIterations, 5 * (nz + mH + mC));
+    QpSolver solver(nz, static_cast<int>(q.A.rows()), static_cast<int>(q.C.rows()), o);
     const QpResult& r = solver.solve(q);
     if (r.status != SolveStatus::kOptimal && out.status == SolveStatus::kOptimal)
       out.status = r.status;

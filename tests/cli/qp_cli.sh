@@ -64,4 +64,8 @@ assert 0 <= j["max_warm_cold_difference"] < 1e-8 and 0 <= j["max_lexicographic_e
 PY
 [ -z "$(ls -A "$TMP/fuzz")" ] || fail "qp fuzz wrote problem files without a wrong tick"
 "$MOCCA" qp fuzz --trials 0 2>/dev/null; [ $? -eq 2 ] || fail "qp fuzz --trials 0: exit code not 2"
+"$MOCCA" qp fuzz --max-variables 2 2>/dev/null; [ $? -eq 2 ] || fail "qp fuzz --max-variables 2: exit code not 2"
+# Larger hierarchies, a short run: up to 40 variables and 6 levels.
+big="$("$MOCCA" qp fuzz --trials 40 --ticks 30 --max-variables 40 --max-levels 6)" || fail "qp fuzz (40 variables) exited $?: $big"
+grep -q '"wrong_ticks": 0' <<<"$big" || fail "qp fuzz (40 variables): $big"
 echo "qp_cli: ok"

@@ -4,7 +4,8 @@
 // levels' optimality written as explicit linear constraints: every higher equality row keeps its
 // value (A_j x = A_j x_j*) and every higher inequality row is a hard constraint relaxed by its
 // optimal slack. No nullspace elimination, no soft rows, no warm start. For benchmarks' error
-// figures and for replaying files; it allocates.
+// figures, `mocca qp fuzz` and replaying files; it allocates, and its dense QPs may take up to
+// 5 (n + m) iterations a stage (options.maxIterations if larger).
 
 #include <Eigen/Core>
 #include <vector>
