@@ -209,16 +209,17 @@ struct FuzzArgs {
 };
 
 // Differential fuzzing of the hierarchical solver (docs/qp.md, "Proof"): `trials` random degenerate
-// hierarchies (qp::degenerateHierarchy, 3 … maxVariables variables, 2 … maxLevels levels, sparse
-// rows on every other one), each drifting for `ticks` ticks and solved warm and cold under one of
-// five option combinations. A tick is wrong when a solve is not optimal, x is not finite, a level's
+// hierarchies (qp::degenerateHierarchy; 3 … maxVariables variables, 2 … maxLevels levels, sparse
+// rows or not, and the solver's options, each drawn at random), each drifting for `ticks` ticks and
+// solved warm and cold. A tick is wrong when a solve is not optimal, x is not finite, a level's
 // objective differs between the warm and the cold solve by more than 1e-8 (relative, at least
-// absolute), or, every `oracleEvery` ticks, the cold x is off the reference cascade's lexicographic
-// optimum by more than 1e-7 (ill-conditioned ticks, whose optimum is beyond 1e3, are reported
-// apart), or the reference's dense QPs fail (it is solved with the same engine, in the full space
-// with explicit optimality constraints instead of a nullspace; tests/qp compares with Ipopt). The
-// first wrong ticks' problems are written to failDir as hierarchy files, to replay with `mocca qp
-// solve`.
+// absolute), the least-norm x differs between them by more than 1e-7 of its size, or, every
+// `oracleEvery` ticks, the cold x is not of the reference cascade's size (within 10×, with minimalNorm) or is off its
+// lexicographic optimum by more than 1e-7, or the reference's dense QPs fail. The reference is
+// solved with the same engine, in the full space with explicit optimality constraints instead of a
+// nullspace (tests/qp compares with Ipopt); ticks whose reference optimum is beyond 1e3
+// (ill-conditioned) are compared but reported apart. The first wrong ticks' problems are written to
+// failDir as hierarchy files, to replay with `mocca qp solve`.
 int runFuzz(const FuzzArgs& a) {
   if (a.trials < 1 || a.ticks < 1 || a.oracleEvery < 1)
     throw InputError("", "--trials/--ticks/--oracle-every", "must be ≥ 1");
@@ -229,22 +230,25 @@ int runFuzz(const FuzzArgs& a) {
     std::filesystem::create_directories(a.failDir, ec);
     if (ec) throw InputError(a.failDir, "--fail-dir", "cannot create it: " + ec.message());
   }
-  constexpr double kObjTol = 1e-8, kLexTol = 1e-7;
+  constexpr double kObjTol = 1e-8, kLexTol = 1e-7, kXTol = 1e-7;
   constexpr int kMaxSaved = 10;
   std::mt19937_64 rng(a.seed);
   long ticks = 0, wrong = 0, compared = 0, oracleFailures = 0, illConditioned = 0;
-  double maxLex = 0.0, maxDiff = 0.0, maxLexIll = 0.0;
+  double maxLex = 0.0, maxDiff = 0.0, maxLexIll = 0.0, maxDx = 0.0;
   nlohmann::json saved = nlohmann::json::array();
+  // Shape, sparsity and options are drawn independently for each hierarchy.
+  auto coin = [&rng](double p) { return std::bernoulli_distribution(p)(rng); };
   for (int trial = 0; trial < a.trials; ++trial) {
-    const int n = 3 + trial % (a.maxVariables - 2), L = 2 + trial % (a.maxLevels - 1);
-    qp::HqpProblem p = qp::degenerateHierarchy(rng, n, L, trial % 2 == 1);
-    const qp::HqpProblem p0 = p;
+    const int n = std::uniform_int_distribution<int>(3, a.maxVariables)(rng);
+    const int L = std::uniform_int_distribution<int>(2, a.maxLevels)(rng);
     qp::HqpOptions o;
-    o.holdSoftRows = trial % 5 != 0;
-    o.factorizationUpdates = trial % 7 != 0;
-    o.minimalNorm = trial % 3 != 0;
-    o.warmStartFromSolution = trial % 2 != 0;
-    o.dualStart = trial % 4 != 1;
+    o.holdSoftRows = coin(0.8);
+    o.factorizationUpdates = coin(0.85);
+    o.minimalNorm = coin(0.67);
+    o.warmStartFromSolution = coin(0.5);
+    o.dualStart = coin(0.75);
+    qp::HqpProblem p = qp::degenerateHierarchy(rng, n, L, coin(0.5));
+    const qp::HqpProblem p0 = p;
     int mE = 0, mI = 0;
     for (const qp::HqpLevel& lv : p.levels) {
       mE += static_cast<int>(lv.A.rows());
@@ -274,12 +278,20 @@ int runFuzz(const FuzzArgs& a) {
       std::string why;
       if (!warmOk || rc.status != qp::SolveStatus::kOptimal) why = "not optimal";
       if (why.empty() && (!xw.allFinite() || !rc.x.allFinite())) why = "x not finite";
+      // Comparisons are written !(e <= tol): a NaN fails them.
       for (int k = 0; k < L && why.empty(); ++k) {
         const double fw = qp::levelObjective(p.levels[k], xw);
         const double fc = qp::levelObjective(p.levels[k], rc.x);
         const double d = std::abs(fw - fc) / std::max(1.0, std::abs(fc));
         maxDiff = std::max(maxDiff, d);
-        if (d > kObjTol) why = "warm and cold differ at level " + std::to_string(k + 1);
+        if (!(d <= kObjTol)) why = "warm and cold differ at level " + std::to_string(k + 1);
+      }
+      // After the least-norm stage x itself is unique.
+      const double xScale = std::max(1.0, rc.x.lpNorm<Eigen::Infinity>());
+      if (why.empty() && o.minimalNorm) {
+        const double dx = (xw - rc.x).lpNorm<Eigen::Infinity>() / xScale;
+        maxDx = std::max(maxDx, dx);
+        if (!(dx <= kXTol)) why = "warm and cold least-norm x differ";
       }
       if (why.empty() && t % a.oracleEvery == a.oracleEvery - 1) {
         const qp::ReferenceCascade ref = qp::solveReferenceCascade(p);
@@ -288,16 +300,21 @@ int runFuzz(const FuzzArgs& a) {
           why = std::string("reference cascade ") + qp::toString(ref.status);
         } else {
           const double e = qp::lexicographicError(p, rc.x, ref.objectives);
-          // An optimum 1e3 times the generator's scale (rows, bounds and targets of order 1) is
-          // that of an ill-conditioned hierarchy: there both cascades carry their levels'
-          // rounding down at that size, and they are compared but not judged.
-          if (std::max(rc.x.lpNorm<Eigen::Infinity>(), ref.x.lpNorm<Eigen::Infinity>()) > 1e3) {
+          // A reference optimum 1e3 times the generator's scale (rows, bounds and targets of
+          // order 1) is that of an ill-conditioned hierarchy: there both cascades carry their
+          // levels' rounding down at that size, and they are compared but not judged, unless
+          // the solver's x is not of the reference's size (a step blown up by rounding; both
+          // are least-norm points only with minimalNorm).
+          const double refScale = std::max(1.0, ref.x.lpNorm<Eigen::Infinity>());
+          if (o.minimalNorm && !(xScale <= 10.0 * refScale && refScale <= 10.0 * xScale)) {
+            why = "x not of the reference cascade's size";
+          } else if (refScale > 1e3) {
             ++illConditioned;
             maxLexIll = std::max(maxLexIll, e);
           } else {
             ++compared;
             maxLex = std::max(maxLex, e);
-            if (e > kLexTol) why = "off the reference cascade";
+            if (!(e <= kLexTol)) why = "off the reference cascade";
           }
         }
       }
@@ -319,6 +336,7 @@ int runFuzz(const FuzzArgs& a) {
                       {"ticks", ticks},
                       {"wrong_ticks", wrong},
                       {"max_warm_cold_difference", maxDiff},
+                      {"max_warm_cold_x_difference", maxDx},
                       {"oracle_compared", compared},
                       {"oracle_failures", oracleFailures},
                       {"max_lexicographic_error", maxLex},

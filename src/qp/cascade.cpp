@@ -735,7 +735,8 @@ void Cascade::run(HqpResult& result) {
     }
   }
 
-  // Z = I is implicit until a level eliminates something (zIdentity_: Z_ is not read).
+  // The base of Z is I until a stage forms Z (zIdentity_: Z_ is not read; the eliminations'
+  // reflectors may be pending on it, see "Deferred eliminations").
   zIdentity_ = true;
   zOff_ = 0;
   cvRows_ = 0;
@@ -1102,8 +1103,8 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
     if (nGuess > r - rhoE) full = false;
     if (full && nGuess > 0) {
       const int keep = r - rhoE;
-      // Qᵀ (W Z)ᵀ with W's rows unit-scaled, all columns at once (Yw_ is free until the
-      // elimination); its rows ρ.. are G = (W Q₂)ᵀ.
+      // Qᵀ (W Z)ᵀ with W's rows unit-scaled, all columns at once (Yw_ is scratch here); its
+      // rows ρ.. are G = (W Q₂)ᵀ.
       const int ldG = static_cast<int>(Yw_.rows());
       int nW = 0;
       for (int g = 0; g < nGuess; ++g) {
@@ -1576,6 +1577,15 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
         }
       }
     }
+    // A row released at the last check that blocks the very next step where it stands: its
+    // multiplier's sign was rounding (the step leaves its interval at once), and releasing it
+    // again would cycle (`mocca qp fuzz --trials 5000 --seed 8`, trial 2667: 500 iterations).
+    // For the rest of the stage it leaves only on a multiplier 1e3 times the dual tolerance.
+    // (Judged on this ratio test's own block, before a warm guess's completion below.)
+    if (lastReleased >= 0) {
+      if (block == lastReleased && alpha <= 1e-12) sticky_[block] = stamp_;
+      lastReleased = -1;
+    }
     // A step towards a warm guess that is blocked: the guess is completed with the row that the
     // end of the step violates most, and the point does not move (that row, not at its bound
     // yet, becomes one more pending row). The first row crossed on the way is usually not one
@@ -1588,12 +1598,6 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
       side = endSide;
       ++guessAdds;
     }
-    // A row released at the last check that blocks the very next step where it stands: its
-    // multiplier's sign was rounding (the step leaves its interval at once), and releasing it
-    // again would cycle (`mocca qp fuzz --trials 5000 --seed 8`, trial 2667: 500 iterations).
-    // For the rest of the stage it leaves only on a multiplier 1e3 times the dual tolerance.
-    if (block >= 0 && block == lastReleased && alpha <= 1e-12) sticky_[block] = stamp_;
-    if (alpha > 1e-12) lastReleased = -1;
     if (ray && block < 0) {
       status = SolveStatus::kUnbounded;
       ++it;
@@ -1726,9 +1730,8 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
       // A soft row's multiplier is its violation: its sign is judged in the row's own units
       // (scale-invariant), its size against the others in gradient units.
       const double wrong = state_[j] > 0 ? -w : w;
-      const bool release = sticky_[j] == stamp_
-                               ? we * wrong * czNorm_[j] > 1e3 * tolD
-                               : wrong > rowTol(j, bnd) || we * wrong * czNorm_[j] > tolD;
+      const double gradTol = sticky_[j] == stamp_ ? 1e3 * tolD : tolD;
+      const bool release = wrong > rowTol(j, bnd) || we * wrong * czNorm_[j] > gradTol;
       if (release) {
         const double viol = std::max(we * wrong * czNorm_[j], worstViol * (1.0 + 1e-12));
         if (worst < 0 || viol > worstViol) {
