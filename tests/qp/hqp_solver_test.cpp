@@ -666,8 +666,9 @@ TEST(HqpSolver, DegenerateHierarchiesWarmAndColdAgainstIpopt) {
 }
 
 // Hierarchies `mocca qp fuzz --trials 5000` found wrong (tests/qp/data; trial and tick of the
-// seed's run), against the Ipopt cascade, for the solver and for the reference cascade (whose
-// dense QPs are the library's QpSolver):
+// seed's run in session 13, before the fuzzer drew its options at random: the numbers no
+// longer reproduce, the files do), against the Ipopt cascade, for the solver and for the
+// reference cascade (whose dense QPs are the library's QpSolver):
 // - ill-conditioned-step-a/b (seed 1, trial 3767, ticks 12 and 14): a level's least-squares
 //   step of 8.5e4 leaves z far out; the multiplier test's rounding floor did not count B z's
 //   terms, so rounding-size multipliers there were taken as strong and rows fixed that other
@@ -702,7 +703,8 @@ TEST(HqpSolver, HierarchiesTheFuzzerFoundAgainstIpopt) {
 
 // A row released on a multiplier of rounding size that blocks the very next step where it stands
 // was released again at every check: the reference cascade's dense QP on this hierarchy
-// (`mocca qp fuzz --trials 5000 --seed 8`, trial 2667, tick 74; Ipopt fails on its last level)
+// (`mocca qp fuzz --trials 5000 --seed 8` in session 13, trial 2667, tick 74; Ipopt fails on
+// its last level)
 // cycled to its iteration limit. Now it reaches the hierarchical solver's optimum.
 TEST(HqpSolver, ARowReleasedAndReblockedAtOnceDoesNotCycle) {
   const HqpProblem p =
