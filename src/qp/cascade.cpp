@@ -489,9 +489,7 @@ void Cascade::materialise() {
       std::fill(w, w + R0, 0.0);
       w[S + c] = 1.0;
     }
-    const long ldV = Vb_.rows();
-    for (int i = S - 1; i >= 0; --i)
-      applyReflectorToColumns(Vb_.data() + i * ldV + i, tauB_[i], W + i, ldW, R0 - i, r);
+    applyQToColumns(Vb_.data(), static_cast<int>(Vb_.rows()), R0, S, tauB_.data(), W, ldW, r);
     if (zIdentity_) {
       zOff_ = S;
     } else {
@@ -1853,11 +1851,11 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
 }
 
 // W ← H₀ ⋯ H_{ρ−1} W for W = [0; I] (r × (r − ρ)), the reflectors of Nt_/tauN_: Q₂ by
-// backward accumulation (W must hold [0; I] on entry).
+// backward accumulation (W must hold [0; I] on entry). Out of line: inlined into solveStage(),
+// the kernel cost a warm bench hqp solve 2 µs (25.8 → 27.8 µs, three alternated runs).
 void Cascade::accumulateQ2(int r, int rho, Eigen::Ref<Eigen::MatrixXd, 0, Eigen::OuterStride<>> W) {
-  const int keep = r - rho;
-  for (int j = rho - 1; j >= 0; --j)
-    applyReflectorToColumns(&Nt_(j, j), tauN_[j], W.data() + j, W.outerStride(), r - j, keep);
+  applyQToColumns(Nt_.data(), static_cast<int>(Nt_.rows()), r, rho, tauN_.data(), W.data(),
+                  W.outerStride(), r - rho);
 }
 
 // Shrinks the nullspace basis by this level's equality rows and the inequality rows it fixes:

@@ -434,6 +434,15 @@ inline void applyQtToColumns(const double* W, int ld, int m, int k, const double
     applyReflectorToColumns(W + static_cast<long>(j) * ld + j, tau[j], X + j, ldx, m - j, ncols);
 }
 
+/// X ← Q X for the first k reflectors of a factorised block (backward: reflector k−1 first), X
+/// the m × ncols block at X (leading dimension ldx). With X = [0; I] on entry, backward
+/// accumulation of Q's trailing columns: reflector j touches rows j.. only.
+inline void applyQToColumns(const double* W, int ld, int m, int k, const double* tau, double* X,
+                            long ldx, int ncols) {
+  for (int j = k - 1; j >= 0 && ncols > 0; --j)
+    applyReflectorToColumns(W + static_cast<long>(j) * ld + j, tau[j], X + j, ldx, m - j, ncols);
+}
+
 /// y ← Q y for the first k reflectors of a factorised block (y has length m).
 inline void applyQ(const double* W, int ld, int m, int k, const double* tau, double* y) {
   for (int j = k - 1; j >= 0; --j)
