@@ -30,14 +30,19 @@ struct SolveArgs {
   bool reference = false;
 };
 
-int runSolve(const SolveArgs& a) {
-  const qp::HqpProblem p = io::readHqpFile(a.file);
+// A solver sized for the problem's levels and rows.
+qp::HqpSolver solverFor(const qp::HqpProblem& p, const qp::HqpOptions& options = {}) {
   int mE = 0, mI = 0;
   for (const qp::HqpLevel& L : p.levels) {
     mE += static_cast<int>(L.A.rows());
     mI += static_cast<int>(L.C.rows());
   }
-  qp::HqpSolver solver(p.n, std::max<int>(1, static_cast<int>(p.levels.size())), mE, mI);
+  return qp::HqpSolver(p.n, std::max<int>(1, static_cast<int>(p.levels.size())), mE, mI, options);
+}
+
+int runSolve(const SolveArgs& a) {
+  const qp::HqpProblem p = io::readHqpFile(a.file);
+  qp::HqpSolver solver = solverFor(p);
   const qp::HqpResult& r = solver.solve(p);
   if (r.status == qp::SolveStatus::kBadInput) {
     const std::string where = r.input.level >= 0
@@ -249,15 +254,10 @@ int runFuzz(const FuzzArgs& a) {
     o.dualStart = coin(0.75);
     qp::HqpProblem p = qp::degenerateHierarchy(rng, n, L, coin(0.5));
     const qp::HqpProblem p0 = p;
-    int mE = 0, mI = 0;
-    for (const qp::HqpLevel& lv : p.levels) {
-      mE += static_cast<int>(lv.A.rows());
-      mI += static_cast<int>(lv.C.rows());
-    }
-    qp::HqpSolver warm(n, L, mE, mI, o);
+    qp::HqpSolver warm = solverFor(p, o);
     qp::HqpOptions co = o;
     co.warmStart = false;
-    qp::HqpSolver cold(n, L, mE, mI, co);
+    qp::HqpSolver cold = solverFor(p, co);
     const double speed = std::uniform_real_distribution<double>(0.02, 0.12)(rng);
     for (int t = 0; t < a.ticks; ++t) {
       for (int k = 0; k < L; ++k) {

@@ -889,10 +889,11 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
   if (nPend_ > 0) {
     const signed char* guess = warm ? (fromSolution_ ? lastActive_.data() : &warm_[wOff])
                                     : (options.seedFromHigherLevel ? state_.data() : nullptr);
-    if (minNorm || startExtra(mEq, iEnd, guess) > materialiseCost())
+    const double eqExtra = minNorm ? 0.0 : startExtra(mEq, 0, nullptr);
+    if (minNorm || eqExtra + startExtra(0, iEnd, guess) > materialiseCost())
       materialise();
     else
-      pendSpent = startExtra(mEq, 0, nullptr);  // the equality rows' share, spent below
+      pendSpent = eqExtra;  // the equality rows' share, spent below
   }
   // The base (Z itself when nothing is pending): rBase_ columns.
   const int R0 = rBase_;
