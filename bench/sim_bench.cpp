@@ -1,6 +1,8 @@
 // Cost of the world's physics on TALOS standing on the ground (nominal posture): MuJoCo's
 // collision detection alone and a whole physics step, with the collision prefilter off (/0) and
 // on (/1). The same contacts either way (tests/sim: TalosCollisionPrefilterKeepsEveryContact).
+// And World::step (physics plus sensing: contact wrenches, state, the sensor snapshot) for the
+// humanoid (/0) and TALOS (/1).
 //   ./build/sim_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
@@ -72,6 +74,32 @@ void BM_PhysicsStep_Talos(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_PhysicsStep_Talos)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+
+// World::step with zero torques from standing, reset every 100 steps (0.1 s: the robot sags on
+// its soles, the contacts stay those of standing): MuJoCo's step plus the world's sensing.
+void BM_WorldStep(benchmark::State& state) {
+  const bool talos = state.range(0) != 0;
+  if (talos && !mocca::sharedDir()) {
+    state.SkipWithError("../shared (TALOS) is absent");
+    return;
+  }
+  const auto model = mocca::robot::RobotModel::fromYaml(
+      mocca::sourceDir() / (talos ? "robots/talos.yaml" : "robots/humanoid.yaml"));
+  mocca::sim::World world(model, TalosWorld::spec(true));
+  const Eigen::VectorXd q0 = world.q(), v0 = world.v();
+  const Eigen::VectorXd tau = Eigen::VectorXd::Zero(model.na());
+  int k = 0;
+  for (auto _ : state) {
+    if (++k % 100 == 0) {
+      state.PauseTiming();
+      world.reset(q0, v0);
+      state.ResumeTiming();
+    }
+    world.step(tau);
+    benchmark::DoNotOptimize(world.q().data());
+  }
+}
+BENCHMARK(BM_WorldStep)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 
