@@ -66,11 +66,12 @@ sim::WorldSpec readWorld(const YamlNode& w) {
   }
   if (const auto stones = w.optional("stones")) {
     for (const auto& s : stones->elements()) {
-      s.allowOnly({"top_center_m", "half_extents_m", "rpy_rad"});
+      s.allowOnly({"top_center_m", "half_extents_m", "rpy_rad", "friction"});
       sim::StoneSpec stone;
       stone.top_center = s.required("top_center_m").asVector(3);
       stone.half_extents = positiveVector(s.required("half_extents_m"));
       if (const auto r = s.optional("rpy_rad")) stone.rpy = r->asVector(3);
+      if (const auto f = s.optional("friction")) stone.friction = f->asPositive();
       spec.stones.push_back(stone);
     }
   }

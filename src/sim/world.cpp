@@ -123,6 +123,10 @@ void checkSpec(const WorldSpec& spec) {
       throw InputError("", "world.stones[" + std::to_string(i) + "].half_extents",
                        "must be positive");
     }
+    if (spec.stones[i].friction && !(*spec.stones[i].friction > 0.0)) {
+      throw InputError("", "world.stones[" + std::to_string(i) + "].friction",
+                       "must be positive, got " + std::to_string(*spec.stones[i].friction));
+    }
   }
 }
 
@@ -203,8 +207,14 @@ std::shared_ptr<mjModel> World::compileModel(const robot::RobotDescription& robo
     << "  </asset>\n  <worldbody>\n"
     << "    <light name=\"mocca_sun\" directional=\"true\" pos=\"0 0 6\" dir=\"0.2 0.3 -1\" "
        "castshadow=\"false\"/>\n";
-  const std::string contact = "contype=\"1\" conaffinity=\"255\" condim=\"3\" friction=\"" +
-                              std::to_string(spec.friction) + " 0.005 0.0001\"";
+  auto contactWith = [](double friction) {
+    std::ostringstream c;
+    c.precision(12);
+    c << "contype=\"1\" conaffinity=\"255\" condim=\"3\" friction=\"" << friction
+      << " 0.005 0.0001\"";
+    return c.str();
+  };
+  const std::string contact = contactWith(spec.friction);
   if (spec.ground) {
     x << "    <geom name=\"mocca_ground\" type=\"plane\" size=\"0 0 0.1\" pos=\"0 0 "
       << spec.ground_height << "\" material=\"mocca_ground\" " << contact << "/>\n";
@@ -215,7 +225,9 @@ std::shared_ptr<mjModel> World::compileModel(const robot::RobotDescription& robo
     const Eigen::Vector3d centre = s.top_center - R * Eigen::Vector3d(0, 0, s.half_extents.z());
     x << "    <geom name=\"mocca_stone_" << i << "\" type=\"box\" size=\"" << vec(s.half_extents)
       << "\" pos=\"" << vec(centre) << "\" quat=\"" << quat(R) << "\" rgba=\"0.55 0.5 0.45 1\" "
-      << contact << "/>\n";
+      // A stone's own friction must be the one that acts: MuJoCo combines two geoms' friction by
+      // the maximum (the soles' may be higher) unless one has the higher priority.
+      << (s.friction ? contactWith(*s.friction) + " priority=\"1\"" : contact) << "/>\n";
   }
   if (spec.platform) {
     const auto& p = *spec.platform;
@@ -323,8 +335,9 @@ World::World(const robot::RobotModel& robot, const WorldSpec& spec,
   for (std::size_t i = 0; i < robot.feet().size(); ++i) {
     foot_of_body_[robot.frames()[robot.feet()[i]].body] = static_cast<int>(i);
   }
-  q_.resize(r->nq);
-  v_.resize(r->nv);
+  sensors_.resize(robot);
+  base_dof_ = robot.baseDof();
+  base_qpos_ = m->jnt_qposadr[m->dof_jntid[base_dof_]];
   reset(robot.nominalConfiguration(), Eigen::VectorXd::Zero(r->nv));
 }
 
@@ -505,8 +518,11 @@ void World::senseFootPoses() {
 
 void World::senseState() {
   const mjData* d = data_.get();
-  q_ = Eigen::Map<const Eigen::VectorXd>(d->qpos, robot_->nq());
-  v_ = Eigen::Map<const Eigen::VectorXd>(d->qvel, robot_->nv());
+  sensors_.time = d->time;
+  sensors_.q = Eigen::Map<const Eigen::VectorXd>(d->qpos, robot_->nq());
+  sensors_.v = Eigen::Map<const Eigen::VectorXd>(d->qvel, robot_->nv());
+  sensors_.imu.quat_WB = sensors_.q.segment<4>(base_qpos_ + 3);
+  sensors_.imu.w_B = sensors_.v.segment<3>(base_dof_ + 3);
   senseFootPoses();
 }
 
@@ -531,7 +547,17 @@ void World::senseContacts() {
     const int body = robot_->frames()[robot_->feet()[i]].body;
     feet_[i].contacts =
         contactWrench(m, d, body, robot_nbody_, feet_[i].p_WS, feet_[i].R_WS, &feet_[i].wrench);
+    sensors_.feet[i].wrench_S = feet_[i].wrench;
+    sensors_.feet[i].contacts = feet_[i].contacts;
   }
+  // The accelerometer, from the same constraint solve as the wrenches: a free joint's qvel[0:3] is
+  // its body origin's velocity in the world, so qacc[0:3] is that origin's acceleration a_WB.
+  // Expressed in the base frame of these kinematics (the step's start), as the wrenches are.
+  const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> R_WB(
+      d->xmat + 9 * robot_->baseBody());
+  const Eigen::Map<const Eigen::Vector3d> a_WB(d->qacc + base_dof_);
+  const Eigen::Map<const Eigen::Vector3d> g_W(m->opt.gravity);
+  sensors_.imu.specific_force_B.noalias() = R_WB.transpose() * (a_WB - g_W);
 }
 
 int contactWrench(const mjModel* m, const mjData* d, int body, int robot_nbody,

@@ -3,7 +3,8 @@
 // stepping stones), an optional moving platform (rolling: a board on a driven slide joint;
 // tilting: a board on a driven hinge), and external force pulses. It steps at a fixed control
 // rate with a physics step of that or finer, and senses ground truth: q, v and each foot's contact
-// wrench in its sole frame, for the current state. The controller keeps its own robot model.
+// wrench in its sole frame, for the current state, plus a sensor snapshot (robot/sensors.hpp:
+// joints, base IMU, sole force/torque sensors). The controller keeps its own robot model.
 
 #include <mujoco/mujoco.h>
 
@@ -16,6 +17,7 @@
 #include <vector>
 
 #include "mocca/robot/robot_model.hpp"
+#include "mocca/robot/sensors.hpp"
 
 namespace mocca::sim {
 
@@ -29,6 +31,8 @@ struct StoneSpec {
   Eigen::Vector3d top_center = Eigen::Vector3d::Zero();  ///< [m]
   Eigen::Vector3d half_extents{0.2, 0.2, 0.1};           ///< [m]
   Eigen::Vector3d rpy = Eigen::Vector3d::Zero();         ///< roll, pitch, yaw [rad]
+  /// Its sliding friction coefficient [-]; unset: the world's (WorldSpec::friction).
+  std::optional<double> friction;
 };
 
 /// A smooth periodic motion: x(t) = amplitude · s(t) · sin(2π f (t − start)), s ramping from 0 to
@@ -132,8 +136,16 @@ class World {
 
   double time() const { return data_->time; }
   /// Ground-truth robot configuration (nq) and velocity (nv) in the robot model's layout.
-  const Eigen::VectorXd& q() const { return q_; }
-  const Eigen::VectorXd& v() const { return v_; }
+  const Eigen::VectorXd& q() const { return sensors_.q; }
+  const Eigen::VectorXd& v() const { return sensors_.v; }
+  /// What the robot senses, filled by reset() and every step() (no allocation): time, q and v
+  /// (the base's entries ground truth), the base IMU and the soles' force/torque sensors (foot(i)'s
+  /// wrench and contacts). Orientation and angular velocity are those of the current state; the
+  /// accelerometer's specific force, like the sole wrenches, is of the constraint solve of the
+  /// physics step just taken (after reset(): of the reset state): R_WBᵀ (a_WB − g) with a_WB the
+  /// base origin's acceleration MuJoCo computed there (qacc[0:3] of the free joint) and R_WB the
+  /// base's orientation at that step's start (where the sole wrenches are expressed too).
+  const robot::SensorSnapshot& sensors() const { return sensors_; }
   /// Sensed contact of foot i (the robot model's feet() order), for the current state.
   const FootContact& foot(int i) const { return feet_[i]; }
   /// Contacts between the robot's non-foot bodies and anything (a fall or a stumble).
@@ -192,7 +204,8 @@ class World {
   std::vector<int> push_bodies_;
   int platform_joint_ = -1, platform_actuator_ = -1;
   double platform_kp_ = 0.0, platform_kv_ = 0.0;
-  Eigen::VectorXd q_, v_;
+  robot::SensorSnapshot sensors_;  ///< q, v live here (q(), v())
+  int base_qpos_ = 0, base_dof_ = 0;  ///< the base free joint's first qpos and dof
   std::vector<FootContact> feet_;
   std::vector<int> foot_of_body_;  ///< world body id → foot index or -1
   std::unique_ptr<detail::CollisionPrefilter> prefilter_;  ///< spec.collision_prefilter
