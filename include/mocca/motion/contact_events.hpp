@@ -1,0 +1,152 @@
+#pragma once
+// Contact events and the normal-force schedule of one foot (docs/motion.md): a fixed-size state
+// machine fed each tick with the sole's measured wrench (sole frame, [f; τ]) and pose, and with
+// the plan's numbers for the contact it is on or heading to. It reports touchdown, lift-off and
+// stumble events (at most one per tick), whether the contact is active and the bound on its
+// normal force. PlanClock holds the plan's time while a late touchdown is awaited.
+//
+// States:  kSwing ──f_z > 3 % mg──► kTouchingDown ──3 ticks, on target──► kLoaded ──t_p ≥ t_end − 0.1 s──►
+//          kUnloading ──t_p ≥ t_end, f_z < 1 % mg for 3 ticks──► kLifted ──0.1 s──► kSwing.
+//          kTouchingDown ──3 ticks, off target──► kStumbled (terminal); f_z back below → kSwing.
+// Touchdown and lift-off use different thresholds (3 % / 1 % of mg), each for several
+// consecutive ticks, lift-off is armed only from the plan's contact end and touchdown only
+// `rearm_s` after a lift-off: one touchdown and one lift-off per planned contact.
+
+#include <Eigen/Core>
+#include <limits>
+
+namespace mocca::motion {
+
+using Vector6 = Eigen::Matrix<double, 6, 1>;
+
+struct ContactEventParams {
+  double weight = 0.0;                ///< m g of the robot [N] (required, > 0)
+  double touchdown_fraction = 0.03;   ///< touchdown when f_z > this · weight ...
+  int touchdown_ticks = 3;            ///< ... for this many consecutive ticks
+  double liftoff_fraction = 0.01;     ///< lift-off when f_z < this · weight ...
+  int liftoff_ticks = 3;              ///< ... for this many consecutive ticks
+  double position_tolerance = 0.03;   ///< touchdown on target: |n·(p − p_C)| ≤ this [m]
+  double tangential_tolerance = 0.05; ///< ... and the offset in the surface plane ≤ this [m]
+  double angle_tolerance = 0.15;      ///< ... and the angle of R_Cᵀ R ≤ this [rad]
+  double ramp_s = 0.05;               ///< bound ramp after the detected touchdown [s]
+  double margin = 0.0;                ///< bound above the plan's f_z* in support [N] (0: weight)
+  double fade_s = 0.1;                ///< the margin fades over the last fade_s of the contact [s]
+  double rearm_s = 0.1;               ///< touchdown detection off this long after lift-off [s]
+};
+
+enum class ContactPhaseState { kSwing, kTouchingDown, kLoaded, kUnloading, kLifted, kStumbled };
+enum class ContactEvent { kNone, kTouchdown, kLiftoff, kStumble };
+
+/// The plan's numbers for the contact the tracker is on (kLoaded, kUnloading) or heading to
+/// (the others): ContactTracker::contact() says which. Times are plan times.
+struct PlannedContact {
+  bool exists = true;           ///< false: no further contact planned (the foot stays in swing)
+  double t_start = 0.0;         ///< [s]
+  double t_end = 0.0;           ///< [s]
+  Eigen::Vector3d p_WC = Eigen::Vector3d::Zero();      ///< contact frame (target surface) [m]
+  Eigen::Matrix3d R_WC = Eigen::Matrix3d::Identity();  ///< its z axis: the surface normal
+  double fz = 0.0;              ///< the plan's normal force f_z*(t_plan) of this contact [N]
+};
+
+/// What one tick reports.
+struct ContactStatus {
+  ContactEvent event = ContactEvent::kNone;  ///< at most one per tick
+  ContactPhaseState state = ContactPhaseState::kSwing;  ///< after this tick
+  bool active = false;            ///< the controller's ContactReference::active
+  double max_normal_force = 0.0;  ///< its bound on f_z [N]: continuous, 0 when inactive
+  /// The controller should wait for this foot: no touchdown yet and t_plan ≥ t_start.
+  bool awaiting = false;
+  /// At a kTouchdown, kLiftoff or kStumble event: the measured sole pose and the time [s]. At a
+  /// touchdown, the contact is made there (wbc ContactState::p_land, R_land); at a lift-off, the
+  /// swing trajectory starts there.
+  Eigen::Vector3d p_event = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d R_event = Eigen::Matrix3d::Identity();
+  double t_event = 0.0;
+  /// At a touchdown: t_plan − t_start [s] (negative: early; ≈ 0 on time or after a held clock).
+  double touchdown_offset = 0.0;
+};
+
+class ContactTracker {
+ public:
+  /// @throws mocca::InputError (field "contact_events.<name>") on a parameter out of range.
+  explicit ContactTracker(const ContactEventParams& params);
+
+  /// Starts in `state` on (or heading to) plan contact index `contact`. Starting kLoaded (the
+  /// robot stands on it at t = 0) gives the full bound at once, without the touchdown ramp.
+  void reset(ContactPhaseState state, int contact);
+
+  /// One tick. t: the controller's time [s] (ramps, tick counting); t_plan: the plan clock's time
+  /// (PlanClock) [s]; wrench_S: measured sole wrench [f; τ] in the sole frame [N, N·m]; p_WS, R_WS:
+  /// measured sole pose; planned: the plan's numbers for contact() (read before this call).
+  /// Allocation-free, no exceptions, finite output for finite input (a NaN force counts as none).
+  ContactStatus update(double t, double t_plan, const Vector6& wrench_S,
+                       const Eigen::Vector3d& p_WS, const Eigen::Matrix3d& R_WS,
+                       const PlannedContact& planned);
+
+  ContactPhaseState state() const { return state_; }
+  /// The plan contact index (of this effector) the tracker is on or heading to; it advances by
+  /// one at each lift-off.
+  int contact() const { return contact_; }
+  /// true in kSwing, kTouchingDown and kLifted: PlanClock's hold applies at this contact's start.
+  bool awaitingTouchdown() const {
+    return state_ == ContactPhaseState::kSwing || state_ == ContactPhaseState::kTouchingDown ||
+           state_ == ContactPhaseState::kLifted;
+  }
+  double lastBound() const { return bound_; }  ///< [N]
+  const ContactEventParams& params() const { return params_; }
+
+ private:
+  double supportBound(double t, double t_plan, const PlannedContact& c) const;
+
+  ContactEventParams params_;
+  ContactPhaseState state_ = ContactPhaseState::kSwing;
+  int contact_ = 0;
+  int count_ = 0;                   // consecutive ticks beyond the active threshold
+  double t_touchdown_ = 0.0;        // detected touchdown [s]
+  double t_liftoff_ = 0.0;          // detected lift-off [s]
+  bool ramped_ = false;             // kLoaded from reset(): no touchdown ramp, no rise
+  double bound_ = 0.0;
+};
+
+/// The plan's clock: t_plan = t − (time held so far). While a foot awaits a late touchdown the
+/// caller passes that contact's t_start as `hold_at` and t_plan stops there; once the hold lasts
+/// longer than max_hold_s, replanRequested() latches true (the clock stays held: re-plan).
+class PlanClock {
+ public:
+  explicit PlanClock(double max_hold_s = 0.2) : max_hold_(max_hold_s) {}
+  void reset(double t_plan0 = 0.0, double t0 = 0.0) {
+    offset_ = t0 - t_plan0;
+    held_ = replan_ = false;
+    hold_ = 0.0;
+  }
+  /// The plan time at controller time t [s], never beyond hold_at [s] (+inf: no hold).
+  double update(double t, double hold_at = std::numeric_limits<double>::infinity()) {
+    double tp = t - offset_;
+    if (tp > hold_at) {
+      const double extra = tp - hold_at;
+      if (!held_) hold_ = 0.0;
+      // Only the time beyond the previous tick's hold counts (tp − hold_at grows with t).
+      hold_ += extra;
+      offset_ += extra;
+      tp = hold_at;
+      held_ = true;
+      if (hold_ > max_hold_) replan_ = true;
+    } else {
+      held_ = false;
+    }
+    return tp;
+  }
+  bool held() const { return held_; }             ///< held at the last update
+  double holdDuration() const { return hold_; }   ///< of the current (or last) hold [s]
+  bool replanRequested() const { return replan_; }
+  double offset() const { return offset_; }       ///< t − t_plan [s]
+
+ private:
+  double max_hold_;
+  double offset_ = 0.0;
+  double hold_ = 0.0;
+  bool held_ = false;
+  bool replan_ = false;
+};
+
+}  // namespace mocca::motion

@@ -1,0 +1,75 @@
+// The motion layer's per-tick calls allocate nothing: SwingTrajectory::plan() and evaluate(),
+// ContactTracker::update() and PlanClock::update() (malloc, calloc, realloc and operator new
+// counted: support/alloc_counter.hpp).
+
+#include <gtest/gtest.h>
+
+#include "mocca/contact/contact_plan.hpp"
+#include "mocca/motion/contact_events.hpp"
+#include "mocca/motion/swing_trajectory.hpp"
+#include "support/alloc_counter.hpp"
+
+namespace mocca::motion {
+namespace {
+
+using Eigen::Matrix3d;
+using Eigen::Vector3d;
+
+TEST(MotionAllocation, SwingPlanAndEvaluateAllocateNothing) {
+  const Vector3d p0(0, 0, 0.1), p1(0.5, 0.05, 0.2);
+  const Matrix3d R0 = Matrix3d::Identity(), R1 = contact::rotationFromRpy(0.2, -0.3, 0.1);
+  std::vector<ObstacleBox> boxes{groundBox(), boxFromTop(p0, Vector3d(0.15, 0.1, 0.1)),
+                                 boxFromTop(p1, Vector3d(0.15, 0.1, 0.15), R1),
+                                 boxFromTop(Vector3d(0.25, 0, 0.25), Vector3d(0.05, 0.2, 0.1))};
+  SwingTrajectory traj({}, boxes);
+  SwingSample s;
+  double sum = 0.0;
+  long count = 0;
+  {
+    test::AllocationCounter counter;
+    traj.plan(0.0, p0, R0, 0.7, p1, R1);
+    for (double t = 0.0; t < 1.0; t += 0.001) {
+      traj.evaluate(t, s);
+      sum += s.p_W.sum() + s.V_W.sum() + s.A_W.sum() + s.R_W.sum() + traj.depthBelowSurface(t);
+    }
+    count = counter.count();
+  }
+  EXPECT_EQ(traj.status(), SwingTrajectory::Status::kOk);
+  EXPECT_TRUE(std::isfinite(sum));
+  EXPECT_EQ(count, 0);
+}
+
+TEST(MotionAllocation, ContactTrackerAndClockAllocateNothing) {
+  ContactEventParams params;
+  params.weight = 700.0;
+  ContactTracker tracker(params);
+  tracker.reset(ContactPhaseState::kLoaded, 0);
+  PlanClock clock;
+  PlannedContact c;
+  c.t_start = 0.0;
+  c.t_end = 0.5;
+  Vector6 w = Vector6::Zero();
+  double sum = 0.0;
+  long count = 0;
+  {
+    test::AllocationCounter counter;
+    for (int k = 0; k < 1500; ++k) {
+      const double t = 0.001 * k;
+      const double tp = clock.update(t, tracker.awaitingTouchdown() ? 1.0 : 1e9);
+      if (tracker.contact() == 1) {
+        c.t_start = 1.0;
+        c.t_end = 2.0;
+      }
+      w(2) = (t < 0.5 || t > 1.1) ? 350.0 : 0.0;
+      const auto st = tracker.update(t, tp, w, Vector3d::Zero(), Matrix3d::Identity(), c);
+      sum += st.max_normal_force;
+    }
+    count = counter.count();
+  }
+  EXPECT_TRUE(std::isfinite(sum));
+  EXPECT_EQ(tracker.state(), ContactPhaseState::kLoaded);
+  EXPECT_EQ(count, 0);
+}
+
+}  // namespace
+}  // namespace mocca::motion
