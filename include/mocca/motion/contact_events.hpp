@@ -54,7 +54,7 @@ struct ContactStatus {
   ContactPhaseState state = ContactPhaseState::kSwing;  ///< after this tick
   bool active = false;            ///< the controller's ContactReference::active
   double max_normal_force = 0.0;  ///< its bound on f_z [N]: continuous, 0 when inactive
-  /// The controller should wait for this foot: no touchdown yet and t_plan ≥ t_start.
+  /// The plan should wait for this foot: awaitingTouchdown() and t_plan ≥ t_start.
   bool awaiting = false;
   /// At a kTouchdown, kLiftoff or kStumble event: the measured sole pose and the time [s]. At a
   /// touchdown, the contact is made there (wbc ContactState::p_land, R_land); at a lift-off, the
@@ -87,10 +87,11 @@ class ContactTracker {
   /// The plan contact index (of this effector) the tracker is on or heading to; it advances by
   /// one at each lift-off.
   int contact() const { return contact_; }
-  /// true in kSwing, kTouchingDown and kLifted: PlanClock's hold applies at this contact's start.
+  /// true in kSwing and kLifted (no contact force yet): PlanClock's hold applies at the start of
+  /// contact(). Not in kTouchingDown: while a touchdown is being confirmed the plan goes on, so
+  /// the detection latency (touchdown_ticks) does not add to the hold.
   bool awaitingTouchdown() const {
-    return state_ == ContactPhaseState::kSwing || state_ == ContactPhaseState::kTouchingDown ||
-           state_ == ContactPhaseState::kLifted;
+    return state_ == ContactPhaseState::kSwing || state_ == ContactPhaseState::kLifted;
   }
   double lastBound() const { return bound_; }  ///< [N]
   const ContactEventParams& params() const { return params_; }
@@ -130,7 +131,7 @@ class PlanClock {
       offset_ += extra;
       tp = hold_at;
       held_ = true;
-      if (hold_ > max_hold_) replan_ = true;
+      if (hold_ > max_hold_ + 1e-9) replan_ = true;  // (1 ns: summed ticks' rounding)
     } else {
       held_ = false;
     }
