@@ -121,7 +121,7 @@ if(MOCCA_BUILD_BENCH)
   foreach(b ${bench_srcs})
     get_filename_component(bname ${b} NAME_WE)
     add_executable(${bname} ${b})
-    target_link_libraries(${bname} PRIVATE mocca_centroidal mocca_contact mocca_scenario mocca_sim mocca_io mocca_robot mocca_qp
+    target_link_libraries(${bname} PRIVATE mocca_motion mocca_centroidal mocca_contact mocca_scenario mocca_sim mocca_io mocca_robot mocca_qp
                           benchmark::benchmark)
     target_compile_definitions(${bname} PRIVATE MOCCA_SOURCE_DIR="${MOCCA_SOURCE_DIR}")
   endforeach()
