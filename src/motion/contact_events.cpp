@@ -44,6 +44,7 @@ void ContactTracker::reset(ContactPhaseState state, int contact) {
   ramped_ = state == ContactPhaseState::kLoaded || state == ContactPhaseState::kUnloading;
   t_touchdown_ = t_liftoff_ = -std::numeric_limits<double>::infinity();
   bound_ = 0.0;
+  active_ = false;
 }
 
 double ContactTracker::supportBound(double t, double t_plan, const PlannedContact& c) const {
@@ -61,6 +62,13 @@ ContactStatus ContactTracker::update(double t, double t_plan, const Vector6& wre
                                      const PlannedContact& planned) {
   using S = ContactPhaseState;
   ContactStatus out;
+  if (!std::isfinite(t) || !std::isfinite(t_plan)) {
+    // No clock, no decision: the state and bound of the last tick.
+    out.state = state_;
+    out.active = active_;
+    out.max_normal_force = bound_;
+    return out;
+  }
   const double fz = std::isfinite(wrench_S(2)) ? wrench_S(2) : 0.0;
   const double touch = params_.touchdown_fraction * params_.weight;
   const double lift = params_.liftoff_fraction * params_.weight;
@@ -128,7 +136,7 @@ ContactStatus ContactTracker::update(double t, double t_plan, const Vector6& wre
 
   const bool support = state_ == S::kLoaded || state_ == S::kUnloading;
   out.state = state_;
-  out.active = support && t_plan < planned.t_end;
+  out.active = active_ = support && t_plan < planned.t_end;
   bound_ = out.active ? supportBound(t, t_plan, planned) : 0.0;
   out.max_normal_force = bound_;
   // On the lift-off tick `planned` still describes the contact just left.

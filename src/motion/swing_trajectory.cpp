@@ -130,6 +130,7 @@ void SwingTrajectory::descend(double t, double& w, double& dw, double& ddw) cons
 }
 
 void SwingTrajectory::evaluate(double t, SwingSample& out) const {
+  if (!std::isfinite(t)) t = t0_;  // never a NaN reference
   if (status_ == Status::kInvalid) {
     out.p_W = p0_;
     out.R_W = R0_;

@@ -398,6 +398,36 @@ TEST(ContactTracker, UnloadingBoundIsThePlansForcePlusAFadingMargin) {
   EXPECT_LT(r.largestStep(), kMaxStep);
 }
 
+TEST(ContactTracker, ForceWithNoContactPlannedIsAStumble) {
+  ContactTracker tr(defaults());
+  tr.reset(S::kSwing, 3);
+  PlannedContact none;
+  none.exists = false;
+  Vector6 w = Vector6::Zero();
+  w(2) = 100.0;
+  ContactStatus st;
+  for (int k = 0; k < 3; ++k) {
+    st = tr.update(6.0 + k * kDt, 6.0 + k * kDt, w, Vector3d::Zero(), Matrix3d::Identity(), none);
+    EXPECT_FALSE(st.awaiting);
+  }
+  EXPECT_EQ(st.event, ContactEvent::kStumble);
+}
+
+TEST(ContactTracker, NonFiniteTimeKeepsTheLastBound) {
+  ContactTracker tr(defaults());
+  tr.reset(S::kLoaded, 0);
+  const Plan plan;
+  Vector6 w = Vector6::Zero();
+  w(2) = 300.0;
+  const auto a = tr.update(0.5, 0.5, w, Vector3d::Zero(), Matrix3d::Identity(), plan.at(0, 0.5));
+  const auto b = tr.update(std::nan(""), 0.501, w, Vector3d::Zero(), Matrix3d::Identity(),
+                           plan.at(0, 0.501));
+  EXPECT_EQ(b.max_normal_force, a.max_normal_force);
+  EXPECT_TRUE(b.active);
+  EXPECT_EQ(b.event, ContactEvent::kNone);
+  EXPECT_EQ(tr.state(), S::kLoaded);
+}
+
 TEST(ContactTracker, NonFiniteForceIsNoForce) {
   ContactTracker tr(defaults());
   tr.reset(S::kSwing, 1);

@@ -326,6 +326,25 @@ TEST(SwingTrajectory, ShortSwingIsRetimedAndBadInputHolds) {
             SwingTrajectory::Status::kInvalid);
 }
 
+// A measured lift-off pose is not exactly the planned surface: 4 mm up and rolled by 0.05 rad
+// (a corner 3 mm in the stone). Still planned, C², from exactly that pose, clear in the window.
+TEST(SwingTrajectory, StartsFromAMeasuredPoseOffTheSurface) {
+  Swing s = swingsOf("stepping-stones.yaml")[2];
+  s.p0 += 0.004 * s.R0.col(2);
+  s.R0 = s.R0 * expSO3(Vector3d(0.05, 0.0, 0.0));
+  const auto traj = planned(s);
+  EXPECT_LT((traj.evaluate(s.t0).p_W - s.p0).norm(), 1e-12);
+  EXPECT_LT(angleBetween(traj.evaluate(s.t0).R_W, s.R0), 1e-12);
+  EXPECT_GE(traj.minClearance(), 0.03);
+  // The lift is along the measured sole's normal.
+  const auto x = traj.evaluate(0.5 * (s.t0 + traj.clearanceWindowStart()));
+  const Vector3d e = x.p_W - s.p0;
+  EXPECT_LT((e - e.dot(s.R0.col(2)) * s.R0.col(2)).norm(), 1e-12);
+  EXPECT_GT(e.norm(), 1e-3);
+  EXPECT_LT((traj.evaluate(s.t1).p_W - s.p1).norm(), 1e-9);
+  EXPECT_TRUE(traj.evaluate(std::nan("")).p_W.allFinite());
+}
+
 TEST(SwingTrajectory, RejectsBadParameters) {
   SwingParams p;
   p.descent_speed = 0.0;

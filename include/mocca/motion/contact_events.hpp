@@ -78,7 +78,8 @@ class ContactTracker {
   /// One tick. t: the controller's time [s] (ramps, tick counting); t_plan: the plan clock's time
   /// (PlanClock) [s]; wrench_S: measured sole wrench [f; τ] in the sole frame [N, N·m]; p_WS, R_WS:
   /// measured sole pose; planned: the plan's numbers for contact() (read before this call).
-  /// Allocation-free, no exceptions, finite output for finite input (a NaN force counts as none).
+  /// Allocation-free, no exceptions, finite output (a non-finite f_z or f_z* counts as 0; a
+  /// non-finite t or t_plan changes nothing and returns the last tick's bound).
   ContactStatus update(double t, double t_plan, const Vector6& wrench_S,
                        const Eigen::Vector3d& p_WS, const Eigen::Matrix3d& R_WS,
                        const PlannedContact& planned);
@@ -107,6 +108,7 @@ class ContactTracker {
   double t_liftoff_ = 0.0;          // detected lift-off [s]
   bool ramped_ = false;             // kLoaded from reset(): no touchdown ramp, no rise
   double bound_ = 0.0;
+  bool active_ = false;
 };
 
 /// The plan's clock: t_plan = t − (time held so far). While a foot awaits a late touchdown the

@@ -93,7 +93,8 @@ class SwingTrajectory {
   Status plan(double t0, const Eigen::Vector3d& p0, const Eigen::Matrix3d& R0, double t1,
               const Eigen::Vector3d& p1, const Eigen::Matrix3d& R1);
 
-  /// The references at t [s] (clamped before t0; holding after holdTime()). Allocation-free.
+  /// The references at t [s] (clamped before t0; holding after holdTime(); a non-finite t reads
+  /// as t0). Allocation-free.
   void evaluate(double t, SwingSample& out) const;
   SwingSample evaluate(double t) const {
     SwingSample s;
