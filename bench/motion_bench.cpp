@@ -16,7 +16,8 @@ namespace {
 using namespace mocca;
 
 struct Stones {
-  contact::ContactPlan plan = contact::loadContactPlan(sourceDir() / "plans" / "stepping-stones.yaml");
+  contact::ContactPlan plan =
+      contact::loadContactPlan(sourceDir() / "plans" / "stepping-stones.yaml");
   std::vector<motion::ObstacleBox> boxes{motion::groundBox(0.0)};
   Stones() {
     for (const auto& e : plan.effectors) {
@@ -77,7 +78,8 @@ void BM_ContactTrackerUpdate(benchmark::State& state) {
   w(2) = 300.0;
   double t = 0.0;
   for (auto _ : state) {
-    const auto st = tracker.update(t, t, w, Eigen::Vector3d::Zero(), Eigen::Matrix3d::Identity(), c);
+    const auto st =
+        tracker.update(t, t, w, Eigen::Vector3d::Zero(), Eigen::Matrix3d::Identity(), c);
     benchmark::DoNotOptimize(st.max_normal_force);
     t += 0.001;
   }

@@ -26,8 +26,7 @@ ContactTracker::ContactTracker(const ContactEventParams& p) : params_(p) {
   check(p.liftoff_fraction > 0.0, "liftoff_fraction", p.liftoff_fraction, "must be positive");
   check(p.touchdown_ticks >= 1, "touchdown_ticks", p.touchdown_ticks, "must be >= 1");
   check(p.liftoff_ticks >= 1, "liftoff_ticks", p.liftoff_ticks, "must be >= 1");
-  check(p.position_tolerance > 0.0, "position_tolerance", p.position_tolerance,
-        "must be positive");
+  check(p.position_tolerance > 0.0, "position_tolerance", p.position_tolerance, "must be positive");
   check(p.tangential_tolerance > 0.0, "tangential_tolerance", p.tangential_tolerance,
         "must be positive");
   check(p.angle_tolerance > 0.0, "angle_tolerance", p.angle_tolerance, "must be positive");
@@ -50,8 +49,7 @@ void ContactTracker::reset(ContactPhaseState state, int contact) {
 double ContactTracker::supportBound(double t, double t_plan, const PlannedContact& c) const {
   const double fz = std::isfinite(c.fz) ? std::max(0.0, c.fz) : 0.0;
   const double margin = params_.margin > 0.0 ? params_.margin : params_.weight;
-  const double rise =
-      ramped_ ? 1.0 : smoothRamp(t_plan, c.t_start, c.t_start + params_.ramp_s).x;
+  const double rise = ramped_ ? 1.0 : smoothRamp(t_plan, c.t_start, c.t_start + params_.ramp_s).x;
   const double fade = 1.0 - smoothRamp(t_plan, c.t_end - params_.fade_s, c.t_end).x;
   const double ramp = ramped_ ? 1.0 : smoothRamp(t, t_touchdown_, t_touchdown_ + params_.ramp_s).x;
   return ramp * (fz + margin * std::min(rise, fade));

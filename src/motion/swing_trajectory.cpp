@@ -57,8 +57,7 @@ ObstacleBox groundBox(double height) {
 }
 
 double signedDistance(const ObstacleBox& box, const Eigen::Vector3d& p_W) {
-  const Eigen::Vector3d q =
-      box.X_WB.linear().transpose() * (p_W - box.X_WB.translation());
+  const Eigen::Vector3d q = box.X_WB.linear().transpose() * (p_W - box.X_WB.translation());
   const Eigen::Vector3d d = q.cwiseAbs() - box.half_extents;
   const double outside = d.cwiseMax(0.0).norm();
   return outside > 0.0 ? outside : d.maxCoeff();
@@ -72,13 +71,13 @@ SwingTrajectory::SwingTrajectory(const SwingParams& p, std::vector<ObstacleBox> 
   check(p.min_lift > p.clearance + kWindowExtra, "min_lift", p.min_lift,
         "must exceed clearance + 0.005 m");
   check(p.descent_speed > 0.0, "descent_speed", p.descent_speed, "must be positive");
-  check(p.descent_length >= 0.0 && p.descent_length < p.clearance + kWindowExtra,
-        "descent_length", p.descent_length, "must be in [0, clearance + 0.005 m)");
-  check(p.brake_length > 0.0 && p.brake_length <= p.max_overshoot, "brake_length",
-        p.brake_length, "must be in (0, max_overshoot]");
+  check(p.descent_length >= 0.0 && p.descent_length < p.clearance + kWindowExtra, "descent_length",
+        p.descent_length, "must be in [0, clearance + 0.005 m)");
+  check(p.brake_length > 0.0 && p.brake_length <= p.max_overshoot, "brake_length", p.brake_length,
+        "must be in (0, max_overshoot]");
   check(p.orientation_lead >= 0.0, "orientation_lead", p.orientation_lead, "must be >= 0");
-  check(p.min_duration > p.descent_length / p.descent_speed + 0.1, "min_duration",
-        p.min_duration, "must exceed descent_length/descent_speed + 0.1 s");
+  check(p.min_duration > p.descent_length / p.descent_speed + 0.1, "min_duration", p.min_duration,
+        "must exceed descent_length/descent_speed + 0.1 s");
   check(p.lift_fraction > 0.0 && p.lift_fraction <= 0.5, "lift_fraction", p.lift_fraction,
         "must be in (0, 0.5]");
   check(p.descent_fraction > 0.0 && p.descent_fraction <= 0.5, "descent_fraction",
@@ -115,7 +114,8 @@ void SwingTrajectory::descend(double t, double& w, double& dw, double& ddw) cons
     dw = -vd;
     ddw = 0.0;
   } else if (t < t_hold_) {
-    // Velocity −v_d (1 − S), S the quintic smoothstep over [t_b, t_hold]: ∫S = T (2.5x⁴ − 3x⁵ + x⁶).
+    // Velocity −v_d (1 − S), S the quintic smoothstep over [t_b, t_hold]: ∫S = T (2.5x⁴ − 3x⁵ +
+    // x⁶).
     const double T = t_hold_ - t_b_;
     const double x = (t - t_b_) / T;
     const Scalar3 r = smoothRamp(t, t_b_, t_hold_);
@@ -148,8 +148,8 @@ void SwingTrajectory::evaluate(double t, SwingSample& out) const {
   const Eigen::Vector3d gap = q1 - q0;
   out.p_W = q0 + sg.x * gap;
   out.V_W.head<3>() = (1.0 - sg.x) * dq0 + sg.x * dq1 + sg.dx * gap;
-  out.A_W.head<3>() = (1.0 - sg.x) * n0_ * ddu + sg.x * n1_ * ddw +
-                      2.0 * sg.dx * (dq1 - dq0) + sg.ddx * gap;
+  out.A_W.head<3>() =
+      (1.0 - sg.x) * n0_ * ddu + sg.x * n1_ * ddw + 2.0 * sg.dx * (dq1 - dq0) + sg.ddx * gap;
   const Scalar3 s = smoothRamp(t, t_s0_, t_s1_);
   out.R_W = R0_ * expSO3(s.x * phi_);
   const Eigen::Vector3d axis_W = R0_ * phi_;
@@ -241,8 +241,8 @@ SwingTrajectory::Status SwingTrajectory::plan(double t0, const Eigen::Vector3d& 
   t0_ = t0;
   t_hold_ = std::numeric_limits<double>::infinity();
   status_ = Status::kInvalid;
-  const bool finite = std::isfinite(t0) && std::isfinite(t1) && p0.allFinite() &&
-                      R0.allFinite() && p1.allFinite() && R1.allFinite();
+  const bool finite = std::isfinite(t0) && std::isfinite(t1) && p0.allFinite() && R0.allFinite() &&
+                      p1.allFinite() && R1.allFinite();
   if (!finite || !(t1 > t0)) return status_;
   n0_ = R0.col(2).normalized();
   n1_ = R1.col(2).normalized();

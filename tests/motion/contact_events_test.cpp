@@ -258,7 +258,8 @@ TEST(ContactTracker, TouchdownRampFromZeroWithoutTheClockHold) {
     largest = std::max(largest, std::abs(st.max_normal_force - previous));
     previous = st.max_normal_force;
     if (t_detect > 0.0) {
-      const double expected = smoothRamp(t, t_detect, t_detect + 0.05).x * (0.5 * kWeight + kWeight);
+      const double expected =
+          smoothRamp(t, t_detect, t_detect + 0.05).x * (0.5 * kWeight + kWeight);
       EXPECT_NEAR(st.max_normal_force, expected, 1e-9) << t;
     }
   }
@@ -308,8 +309,8 @@ TEST(ContactTracker, PoseToleranceDecidesTouchdownOrStumble) {
     w(2) = 100.0;
     const Matrix3d R = target.R_WC * expSO3(c.rotvec);
     ContactStatus st;
-    for (int k = 0; k < 3; ++k) st = tr.update(1.5 + k * kDt, 1.5 + k * kDt, w,
-                                               target.p_WC + c.offset, R, target);
+    for (int k = 0; k < 3; ++k)
+      st = tr.update(1.5 + k * kDt, 1.5 + k * kDt, w, target.p_WC + c.offset, R, target);
     EXPECT_EQ(st.event, c.on_target ? ContactEvent::kTouchdown : ContactEvent::kStumble)
         << c.offset.transpose() << " / " << c.rotvec.transpose();
   }
@@ -420,8 +421,8 @@ TEST(ContactTracker, NonFiniteTimeKeepsTheLastBound) {
   Vector6 w = Vector6::Zero();
   w(2) = 300.0;
   const auto a = tr.update(0.5, 0.5, w, Vector3d::Zero(), Matrix3d::Identity(), plan.at(0, 0.5));
-  const auto b = tr.update(std::nan(""), 0.501, w, Vector3d::Zero(), Matrix3d::Identity(),
-                           plan.at(0, 0.501));
+  const auto b =
+      tr.update(std::nan(""), 0.501, w, Vector3d::Zero(), Matrix3d::Identity(), plan.at(0, 0.501));
   EXPECT_EQ(b.max_normal_force, a.max_normal_force);
   EXPECT_TRUE(b.active);
   EXPECT_EQ(b.event, ContactEvent::kNone);
@@ -434,8 +435,8 @@ TEST(ContactTracker, NonFiniteForceIsNoForce) {
   const Plan plan;
   Vector6 w = Vector6::Constant(std::nan(""));
   for (int k = 0; k < 10; ++k) {
-    const auto st = tr.update(1.5 + k * kDt, 1.5, w, plan.contacts[1].p_WC,
-                              plan.contacts[1].R_WC, plan.at(1, 1.5));
+    const auto st = tr.update(1.5 + k * kDt, 1.5, w, plan.contacts[1].p_WC, plan.contacts[1].R_WC,
+                              plan.at(1, 1.5));
     EXPECT_EQ(st.event, ContactEvent::kNone);
     EXPECT_EQ(st.max_normal_force, 0.0);
     EXPECT_TRUE(st.awaiting);

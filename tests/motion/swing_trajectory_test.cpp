@@ -39,8 +39,8 @@ std::vector<ObstacleBox> stonesOf(const contact::ContactPlan& plan) {
     for (const auto& c : e.contacts) {
       if (c.surface.p_WC.z() < 1e-6) continue;
       const double half_height = 0.5 * c.surface.p_WC.z() + 0.1;
-      boxes.push_back(boxFromTop(c.surface.p_WC, Vector3d(0.15, 0.10, half_height),
-                                 c.surface.R_WC));
+      boxes.push_back(
+          boxFromTop(c.surface.p_WC, Vector3d(0.15, 0.10, half_height), c.surface.R_WC));
     }
   }
   return boxes;
@@ -56,9 +56,8 @@ std::vector<Swing> swingsOf(const std::string& file) {
     for (std::size_t k = 0; k + 1 < e.contacts.size(); ++k) {
       const auto& a = e.contacts[k].surface;
       const auto& b = e.contacts[k + 1].surface;
-      swings.push_back({file + ":" + e.name + "[" + std::to_string(k) + "]",
-                        e.contacts[k].t_end, e.contacts[k + 1].t_start, a.p_WC, b.p_WC, a.R_WC,
-                        b.R_WC, boxes});
+      swings.push_back({file + ":" + e.name + "[" + std::to_string(k) + "]", e.contacts[k].t_end,
+                        e.contacts[k + 1].t_start, a.p_WC, b.p_WC, a.R_WC, b.R_WC, boxes});
     }
   }
   return swings;
@@ -70,22 +69,33 @@ std::vector<Swing> hardSwings() {
   std::vector<Swing> out;
   const Matrix3d I = Matrix3d::Identity();
   {
-    Swing s{"higher_tilted_next", 1.0, 1.7, Vector3d(0, 0, 0.1), Vector3d(0.4, 0, 0.25), I,
-            contact::rotationFromRpy(0.0, 0.349, 0.0), {groundBox(0.0)}};
+    Swing s{"higher_tilted_next",
+            1.0,
+            1.7,
+            Vector3d(0, 0, 0.1),
+            Vector3d(0.4, 0, 0.25),
+            I,
+            contact::rotationFromRpy(0.0, 0.349, 0.0),
+            {groundBox(0.0)}};
     s.boxes.push_back(boxFromTop(s.p0, Vector3d(0.15, 0.1, 0.1)));
     s.boxes.push_back(boxFromTop(s.p1, Vector3d(0.15, 0.1, 0.2), s.R1));
     out.push_back(s);
   }
   {
-    Swing s{"box_between", 0.0, 0.8, Vector3d(0, 0, 0), Vector3d(0.6, 0.05, 0.06), I, I,
+    Swing s{"box_between",   0.0, 0.8, Vector3d(0, 0, 0), Vector3d(0.6, 0.05, 0.06), I, I,
             {groundBox(0.0)}};
     s.boxes.push_back(boxFromTop(s.p1, Vector3d(0.15, 0.1, 0.05)));
     s.boxes.push_back(boxFromTop(Vector3d(0.3, 0.0, 0.2), Vector3d(0.05, 0.3, 0.1)));
     out.push_back(s);
   }
   {
-    Swing s{"opposite_tilts", 2.0, 2.7, Vector3d(0, 0.12, 0.12), Vector3d(0.6, 0.12, 0.24),
-            contact::rotationFromRpy(-0.349, 0.349, 0.0), contact::rotationFromRpy(0.349, -0.349, 0.2),
+    Swing s{"opposite_tilts",
+            2.0,
+            2.7,
+            Vector3d(0, 0.12, 0.12),
+            Vector3d(0.6, 0.12, 0.24),
+            contact::rotationFromRpy(-0.349, 0.349, 0.0),
+            contact::rotationFromRpy(0.349, -0.349, 0.2),
             {groundBox(0.0)}};
     s.boxes.push_back(boxFromTop(s.p0, Vector3d(0.15, 0.1, 0.1), s.R0));
     s.boxes.push_back(boxFromTop(s.p1, Vector3d(0.15, 0.1, 0.15), s.R1));
@@ -94,7 +104,7 @@ std::vector<Swing> hardSwings() {
     out.push_back(s);
   }
   {
-    Swing s{"step_down", 0.0, 0.7, Vector3d(0, 0, 0.2), Vector3d(0.35, 0, 0.0), I, I,
+    Swing s{"step_down",     0.0, 0.7, Vector3d(0, 0, 0.2), Vector3d(0.35, 0, 0.0), I, I,
             {groundBox(0.0)}};
     s.boxes.push_back(boxFromTop(s.p0, Vector3d(0.15, 0.1, 0.1)));
     out.push_back(s);
@@ -148,10 +158,10 @@ TEST(SwingTrajectory, StartsAtLiftOffAndLandsOnTheSurfaceAtTouchdown) {
 TEST(SwingTrajectory, ContinuousInPositionVelocityAndAccelerationAcrossPieces) {
   for (const auto& s : allSwings()) {
     const auto traj = planned(s);
-    const double knots[] = {traj.startTime(),         traj.clearanceWindowStart(),
-                            traj.clearanceWindowEnd(), traj.descentStartTime(),
-                            traj.touchdownTime(),      traj.orientationReachedTime(),
-                            traj.holdTime()};
+    const double knots[] = {
+        traj.startTime(),        traj.clearanceWindowStart(), traj.clearanceWindowEnd(),
+        traj.descentStartTime(), traj.touchdownTime(),        traj.orientationReachedTime(),
+        traj.holdTime()};
     for (double tk : knots) {
       const double e = 1e-7;
       const auto a = traj.evaluate(tk - e);

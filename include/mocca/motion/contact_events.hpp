@@ -5,9 +5,11 @@
 // stumble events (at most one per tick), whether the contact is active and the bound on its
 // normal force. PlanClock holds the plan's time while a late touchdown is awaited.
 //
-// States:  kSwing ──f_z > 3 % mg──► kTouchingDown ──3 ticks, on target──► kLoaded ──t_p ≥ t_end − 0.1 s──►
-//          kUnloading ──t_p ≥ t_end, f_z < 1 % mg for 3 ticks──► kLifted ──0.1 s──► kSwing.
-//          kTouchingDown ──3 ticks, off target──► kStumbled (terminal); f_z back below → kSwing.
+// States (t_p: plan time; mg: the robot's weight):
+//   kSwing ──f_z > 3 % mg──► kTouchingDown ──3rd tick, on target──► kLoaded
+//   kLoaded ──t_p ≥ t_end − fade_s──► kUnloading
+//   kUnloading ──t_p ≥ t_end and f_z < 1 % mg for 3 ticks──► kLifted ──rearm_s──► kSwing
+//   kTouchingDown ──3rd tick, off target──► kStumbled (terminal); f_z back below → kSwing.
 // Touchdown and lift-off use different thresholds (3 % / 1 % of mg), each for several
 // consecutive ticks, lift-off is armed only from the plan's contact end and touchdown only
 // `rearm_s` after a lift-off: one touchdown and one lift-off per planned contact.
@@ -20,18 +22,18 @@ namespace mocca::motion {
 using Vector6 = Eigen::Matrix<double, 6, 1>;
 
 struct ContactEventParams {
-  double weight = 0.0;                ///< m g of the robot [N] (required, > 0)
-  double touchdown_fraction = 0.03;   ///< touchdown when f_z > this · weight ...
-  int touchdown_ticks = 3;            ///< ... for this many consecutive ticks
-  double liftoff_fraction = 0.01;     ///< lift-off when f_z < this · weight ...
-  int liftoff_ticks = 3;              ///< ... for this many consecutive ticks
-  double position_tolerance = 0.03;   ///< touchdown on target: |n·(p − p_C)| ≤ this [m]
-  double tangential_tolerance = 0.05; ///< ... and the offset in the surface plane ≤ this [m]
-  double angle_tolerance = 0.15;      ///< ... and the angle of R_Cᵀ R ≤ this [rad]
-  double ramp_s = 0.05;               ///< bound ramp after the detected touchdown [s]
-  double margin = 0.0;                ///< bound above the plan's f_z* in support [N] (0: weight)
-  double fade_s = 0.1;                ///< the margin fades over the last fade_s of the contact [s]
-  double rearm_s = 0.1;               ///< touchdown detection off this long after lift-off [s]
+  double weight = 0.0;                 ///< m g of the robot [N] (required, > 0)
+  double touchdown_fraction = 0.03;    ///< touchdown when f_z > this · weight ...
+  int touchdown_ticks = 3;             ///< ... for this many consecutive ticks
+  double liftoff_fraction = 0.01;      ///< lift-off when f_z < this · weight ...
+  int liftoff_ticks = 3;               ///< ... for this many consecutive ticks
+  double position_tolerance = 0.03;    ///< touchdown on target: |n·(p − p_C)| ≤ this [m]
+  double tangential_tolerance = 0.05;  ///< ... and the offset in the surface plane ≤ this [m]
+  double angle_tolerance = 0.15;       ///< ... and the angle of R_Cᵀ R ≤ this [rad]
+  double ramp_s = 0.05;                ///< bound ramp after the detected touchdown [s]
+  double margin = 0.0;                 ///< bound above the plan's f_z* in support [N] (0: weight)
+  double fade_s = 0.1;                 ///< the margin fades over the last fade_s of the contact [s]
+  double rearm_s = 0.1;                ///< touchdown detection off this long after lift-off [s]
 };
 
 enum class ContactPhaseState { kSwing, kTouchingDown, kLoaded, kUnloading, kLifted, kStumbled };
@@ -40,17 +42,17 @@ enum class ContactEvent { kNone, kTouchdown, kLiftoff, kStumble };
 /// The plan's numbers for the contact the tracker is on (kLoaded, kUnloading) or heading to
 /// (the others): ContactTracker::contact() says which. Times are plan times.
 struct PlannedContact {
-  bool exists = true;           ///< false: no further contact planned (the foot stays in swing)
-  double t_start = 0.0;         ///< [s]
-  double t_end = 0.0;           ///< [s]
+  bool exists = true;    ///< false: no further contact planned (the foot stays in swing)
+  double t_start = 0.0;  ///< [s]
+  double t_end = 0.0;    ///< [s]
   Eigen::Vector3d p_WC = Eigen::Vector3d::Zero();      ///< contact frame (target surface) [m]
   Eigen::Matrix3d R_WC = Eigen::Matrix3d::Identity();  ///< its z axis: the surface normal
-  double fz = 0.0;              ///< the plan's normal force f_z*(t_plan) of this contact [N]
+  double fz = 0.0;  ///< the plan's normal force f_z*(t_plan) of this contact [N]
 };
 
 /// What one tick reports.
 struct ContactStatus {
-  ContactEvent event = ContactEvent::kNone;  ///< at most one per tick
+  ContactEvent event = ContactEvent::kNone;             ///< at most one per tick
   ContactPhaseState state = ContactPhaseState::kSwing;  ///< after this tick
   bool active = false;            ///< the controller's ContactReference::active
   double max_normal_force = 0.0;  ///< its bound on f_z [N]: continuous, 0 when inactive
@@ -103,10 +105,10 @@ class ContactTracker {
   ContactEventParams params_;
   ContactPhaseState state_ = ContactPhaseState::kSwing;
   int contact_ = 0;
-  int count_ = 0;                   // consecutive ticks beyond the active threshold
-  double t_touchdown_ = 0.0;        // detected touchdown [s]
-  double t_liftoff_ = 0.0;          // detected lift-off [s]
-  bool ramped_ = false;             // kLoaded from reset(): no touchdown ramp, no rise
+  int count_ = 0;             // consecutive ticks beyond the active threshold
+  double t_touchdown_ = 0.0;  // detected touchdown [s]
+  double t_liftoff_ = 0.0;    // detected lift-off [s]
+  bool ramped_ = false;       // kLoaded from reset(): no touchdown ramp, no rise
   double bound_ = 0.0;
   bool active_ = false;
 };
@@ -139,10 +141,10 @@ class PlanClock {
     }
     return tp;
   }
-  bool held() const { return held_; }             ///< held at the last update
-  double holdDuration() const { return hold_; }   ///< of the current (or last) hold [s]
+  bool held() const { return held_; }            ///< held at the last update
+  double holdDuration() const { return hold_; }  ///< of the current (or last) hold [s]
   bool replanRequested() const { return replan_; }
-  double offset() const { return offset_; }       ///< t − t_plan [s]
+  double offset() const { return offset_; }  ///< t − t_plan [s]
 
  private:
   double max_hold_;

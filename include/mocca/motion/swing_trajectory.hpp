@@ -44,22 +44,22 @@ double signedDistance(const ObstacleBox& box, const Eigen::Vector3d& p_W);
 
 struct SwingParams {
   Eigen::Vector2d sole_half_extents{0.11, 0.06};  ///< sole half-length, half-width [m]
-  double clearance = 0.03;          ///< least corner-to-box distance in the window [m]
-  double min_lift = 0.05;           ///< apex at least this high above both surfaces (normal) [m]
-  double descent_speed = 0.15;      ///< v_d: approach speed along −n1 [m/s], in [0.1, 0.2]
-  double descent_length = 0.02;     ///< d_c: the last d_c before t1 are at constant speed [m]
-  double max_overshoot = 0.03;      ///< depth below the landing surface where it holds [m]
-  double brake_length = 0.01;       ///< the last part of max_overshoot, used to stop (C²) [m]
-  double orientation_lead = 0.1;    ///< orientation reached at least this long before t1 [s]
-  double min_duration = 0.4;        ///< t1 − t0 shorter than this: touchdown retimed [s]
+  double clearance = 0.03;        ///< least corner-to-box distance in the window [m]
+  double min_lift = 0.05;         ///< apex at least this high above both surfaces (normal) [m]
+  double descent_speed = 0.15;    ///< v_d: approach speed along −n1 [m/s], in [0.1, 0.2]
+  double descent_length = 0.02;   ///< d_c: the last d_c before t1 are at constant speed [m]
+  double max_overshoot = 0.03;    ///< depth below the landing surface where it holds [m]
+  double brake_length = 0.01;     ///< the last part of max_overshoot, used to stop (C²) [m]
+  double orientation_lead = 0.1;  ///< orientation reached at least this long before t1 [s]
+  double min_duration = 0.4;      ///< t1 − t0 shorter than this: touchdown retimed [s]
   /// Fractions of the free time [t0, t1 − d_c/v_d] taken by the lift ramp u (from t0) and by the
   /// descent quintic w (up to the constant-speed part): shorter is a faster, harder lift/descent
   /// and a longer clearance window (so a gentler horizontal motion). Each in (0, 0.5].
   double lift_fraction = 0.4;
   double descent_fraction = 0.45;
-  double check_dt = 0.002;          ///< sampling step of plan()'s clearance check [s]
-  double max_apex = 0.5;            ///< z_top at most this far above the higher surface [m]
-  int max_iterations = 30;          ///< apex raises tried by plan()
+  double check_dt = 0.002;  ///< sampling step of plan()'s clearance check [s]
+  double max_apex = 0.5;    ///< z_top at most this far above the higher surface [m]
+  int max_iterations = 30;  ///< apex raises tried by plan()
 };
 
 /// Pose, twist and acceleration of the sole frame (world-aligned, linear first).
@@ -76,7 +76,7 @@ class SwingTrajectory {
     kOk,
     kRetimed,          ///< t1 − t0 < min_duration: touchdown moved to t0 + min_duration
     kClearanceNotMet,  ///< no apex up to max_apex gave the clearance (the highest one is kept)
-    kInvalid,          ///< non-finite input, t1 ≤ t0 or a surface steeper than 70°: holds (p0, R0)
+    kInvalid,  ///< non-finite input, t1 ≤ t0 or a surface steeper than 70°: holds (p0, R0)
   };
 
   /// @throws mocca::InputError (field "swing.<name>") on a parameter out of range.
@@ -112,14 +112,14 @@ class SwingTrajectory {
   bool missed(double t) const { return status_ != Status::kInvalid && t >= t_hold_; }
 
   Status status() const { return status_; }
-  double startTime() const { return t0_; }            ///< t0 [s]
-  double touchdownTime() const { return t1_; }        ///< planned touchdown (retimed) [s]
-  double holdTime() const { return t_hold_; }         ///< reference at rest from here [s]
+  double startTime() const { return t0_; }                 ///< t0 [s]
+  double touchdownTime() const { return t1_; }             ///< planned touchdown (retimed) [s]
+  double holdTime() const { return t_hold_; }              ///< reference at rest from here [s]
   double orientationReachedTime() const { return t_s1_; }  ///< R = R1 from here [s]
-  double descentStartTime() const { return t_D_; }    ///< constant speed along −n1 from here [s]
+  double descentStartTime() const { return t_D_; }  ///< constant speed along −n1 from here [s]
   double clearanceWindowStart() const { return t_c0_; }  ///< [s]
   double clearanceWindowEnd() const { return t_c1_; }    ///< [s]
-  double apexHeight() const { return z_top_; }        ///< z_top (world z) [m]
+  double apexHeight() const { return z_top_; }           ///< z_top (world z) [m]
   /// Least corner-to-box distance over plan()'s samples of the clearance window [m].
   double minClearance() const { return min_clearance_; }
   const Eigen::Vector3d& landingNormal() const { return n1_; }
