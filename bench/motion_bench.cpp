@@ -49,6 +49,25 @@ void BM_SwingPlan(benchmark::State& state) {
 }
 BENCHMARK(BM_SwingPlan)->Unit(benchmark::kMicrosecond);
 
+// The worst case: a wall no apex clears, so plan() tries all max_iterations (30) apexes.
+void BM_SwingPlanUnreachable(benchmark::State& state) {
+  const Stones s;
+  std::vector<motion::ObstacleBox> boxes = s.boxes;
+  boxes.push_back(
+      motion::boxFromTop(Eigen::Vector3d(0.3, 0.12, 2.0), Eigen::Vector3d(0.05, 1.0, 1.0)));
+  motion::SwingTrajectory traj({}, boxes);
+  const auto& e = s.plan.effectors[0];
+  const auto& a = e.contacts[0];
+  const auto& b = e.contacts[1];
+  for (auto _ : state) {
+    const auto status = traj.plan(a.t_end, a.surface.p_WC, a.surface.R_WC, b.t_start,
+                                  b.surface.p_WC, b.surface.R_WC);
+    if (status != motion::SwingTrajectory::Status::kClearanceNotMet) state.SkipWithError("cleared");
+    benchmark::DoNotOptimize(status);
+  }
+}
+BENCHMARK(BM_SwingPlanUnreachable)->Unit(benchmark::kMicrosecond);
+
 void BM_SwingEvaluate(benchmark::State& state) {
   const Stones s;
   motion::SwingTrajectory traj({}, s.boxes);
