@@ -1,7 +1,9 @@
 #pragma once
 // Scenarios: a YAML file that names a robot, a world (terrain, platform, pushes), a controller and
 // a duration; running one writes a run directory (CSV log, PNG plots, optional MP4, metrics.json).
-// Schema: docs/scenario.md.
+// Schema: docs/scenario.md. Sources: scenario_file.cpp (loading), run.cpp (the run loop),
+// metrics.{hpp,cpp} (typed metrics), log_schema.{hpp,cpp} (log.csv), capture_point.{hpp,cpp},
+// push_sweep.cpp, wbc_runner.{hpp,cpp} (the controller and its scenario references; internal).
 
 #include <nlohmann/json.hpp>
 
@@ -13,6 +15,8 @@
 #include <vector>
 
 #include "mocca/robot/robot_data.hpp"
+#include "mocca/scenario/capture_point.hpp"
+#include "mocca/scenario/metrics.hpp"
 #include "mocca/sim/world.hpp"
 
 namespace mocca::scenario {
@@ -91,21 +95,17 @@ struct RunOptions {
   std::function<void(double t, const robot::RobotData& data)> on_tick = nullptr;
 };
 
+/// A finished run: its figures, typed, and the metrics.json document written from them.
+struct RunResult {
+  RunFigures metrics;
+  nlohmann::json json;
+};
+
 /// Runs a scenario, writes the run directory and returns the metrics (also in metrics.json,
 /// written last: a directory without metrics.json is an incomplete run).
+RunResult run(const ScenarioSpec& spec, const RunOptions& options);
+/// run(spec, options).json.
 nlohmann::json runScenario(const ScenarioSpec& spec, const RunOptions& options);
-
-}  // namespace mocca::scenario
-
-namespace mocca::scenario {
-
-/// The no-stepping capture-point bound on an impulse along the horizontal direction `angle_rad`:
-/// the largest J for which the instantaneous capture point r + ṙ / ω + J / (m ω),
-/// ω = sqrt(g / z), z the CoM's height above the support soles, stays inside the support polygon
-/// (the convex hull of the corners of the soles `support_feet`, robot frames; empty: every foot
-/// of the model) [N·s]. 0 if the capture point is outside already.
-double capturePointBound(const robot::RobotModel& model, const robot::RobotData& data,
-                         double angle_rad, const std::vector<int>& support_feet = {});
 
 struct SweepOptions {
   std::filesystem::path out_dir;
@@ -127,5 +127,10 @@ struct SweepOptions {
 /// at the push's start; that run must survive too. Writes sweep.csv, sweep.png and metrics.json
 /// into out_dir; returns the metrics. @throws InputError for a scenario that cannot be swept.
 nlohmann::json pushSweep(const ScenarioSpec& spec, const SweepOptions& options);
+
+/// A sweep trial survived: success (no fall), the soles in contact kept flat from the (first)
+/// push on (its max_foot_rotation_rad below `max_foot_rotation_rad`), and in a single_leg
+/// scenario no swing-foot contact once lifted.
+bool sweepTrialSurvived(const RunFigures& figures, bool single_leg, double max_foot_rotation_rad);
 
 }  // namespace mocca::scenario

@@ -1,0 +1,184 @@
+// The push sweep: the largest impulse survived per direction, against the capture-point bound.
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+
+#include "mocca/common/error.hpp"
+#include "mocca/io/csv.hpp"
+#include "mocca/io/json.hpp"
+#include "mocca/io/plot.hpp"
+#include "mocca/robot/robot_data.hpp"
+#include "mocca/scenario/capture_point.hpp"
+#include "mocca/scenario/scenario.hpp"
+
+namespace mocca::scenario {
+
+namespace fs = std::filesystem;
+
+bool sweepTrialSurvived(const RunFigures& f, bool single_leg, double max_foot_rotation_rad) {
+  return f.success() && !f.pushes.empty() &&
+         f.pushes.front().max_foot_rotation_rad < max_foot_rotation_rad &&
+         (!single_leg || f.swing_foot_contact_ticks == 0);
+}
+
+nlohmann::json pushSweep(const ScenarioSpec& spec, const SweepOptions& options) {
+  if (spec.world.pushes.empty()) {
+    throw InputError(spec.file.string(), "world.pushes", "a push sweep needs a push to vary");
+  }
+  const robot::RobotModel model = robot::RobotModel::fromYaml(spec.robot_file);
+  const sim::PushSpec base_push = spec.world.pushes.front();
+  const double push_end = base_push.start_s + base_push.duration_s;
+  const double duration = options.duration_s > 0.0 ? options.duration_s : spec.duration_s;
+  if (!(duration > push_end)) {
+    throw InputError("", "--duration",
+                     "a trial of " + std::to_string(duration) + " s ends before the push (" +
+                         std::to_string(push_end) + " s)");
+  }
+  // The soles that support the robot when the push hits.
+  std::vector<int> support;
+  std::string stance;
+  if (spec.single_leg) {
+    stance = spec.single_leg->support;
+    support = {model.frameIndex(stance)};
+    if (support[0] < 0 || model.frames()[support[0]].role != robot::Frame::Role::kFoot) {
+      throw InputError(
+          spec.file.string(), "single_leg.support",
+          "'" + stance + "' is not a foot of robot '" + model.description().name + "'");
+    }
+    if (base_push.start_s < spec.single_leg->liftedTime()) {
+      throw InputError(spec.file.string(), "world.pushes[0].start_s",
+                       "a single-support sweep pushes on one foot: the push must start once the "
+                       "swing foot has lifted (t >= " +
+                           std::to_string(spec.single_leg->liftedTime()) + " s), got " +
+                           std::to_string(base_push.start_s));
+    }
+  } else {
+    support = model.feet();
+  }
+  fs::create_directories(options.out_dir);
+  std::error_code ec;
+  fs::remove(options.out_dir / "metrics.json", ec);
+  const fs::path trial_dir = options.out_dir / "trial";
+  int trials = 0;
+  // "Survived": no fall (base height, non-sole contacts), the soles in contact kept flat from the
+  // push on, and on one foot the swing foot touching nothing once lifted.
+  auto survived = [&](const RunResult& r) {
+    return sweepTrialSurvived(r.metrics, spec.single_leg.has_value(),
+                              options.max_foot_rotation_rad);
+  };
+
+  // The unpushed run (the push with zero force): it must survive, and its state at the push's
+  // start gives the bound.
+  robot::RobotData data(model);
+  bool have_state = false;
+  ScenarioSpec unpushed = spec;
+  unpushed.duration_s = duration;
+  unpushed.world.pushes = {base_push};
+  unpushed.world.pushes[0].peak_n = 0.0;
+  const auto r0 = run(unpushed, {.out_dir = trial_dir,
+                                 .video = false,
+                                 .progress = false,
+                                 .plots = false,
+                                 .on_tick = [&](double t, const robot::RobotData& d) {
+                                   if (have_state || t < base_push.start_s - 1e-9) return;
+                                   data.update(d.q(), d.v());
+                                   have_state = true;
+                                 }});
+  ++trials;
+  const bool unpushed_ok = survived(r0) && have_state;
+  if (options.progress) {
+    std::fprintf(stderr, "sweep %s: unpushed run %s\n", spec.name.c_str(),
+                 unpushed_ok ? "survived" : "failed");
+  }
+
+  std::vector<std::string> cols = {"t_s", "direction_rad"};
+  for (const auto& b : options.bodies) {
+    cols.push_back(b + "_survived_ns");
+    cols.push_back(b + "_bound_ns");
+  }
+  // The CSV's first column is t_s by convention; here it is the trial index.
+  io::CsvWriter csv(options.out_dir / "sweep.csv", cols);
+  nlohmann::json m;
+  m["directions"] = nlohmann::json::array();
+  double worst_ratio = 1e9;
+  for (int i = 0; i < options.directions; ++i) {
+    const double angle = 2.0 * std::numbers::pi * i / options.directions;
+    csv.add(static_cast<double>(i));
+    csv.add(angle);
+    for (const auto& body : options.bodies) {
+      const double bound = have_state ? capturePointBound(model, data, angle, support) : 0.0;
+      double lo = 0.0, hi = 2.0 * bound;
+      auto survives = [&](double impulse) {
+        ScenarioSpec trial = spec;
+        trial.duration_s = duration;
+        sim::PushSpec p = base_push;
+        p.body = body;
+        p.direction = Eigen::Vector3d(std::cos(angle), std::sin(angle), 0.0);
+        p.peak_n = 1.0;
+        p.peak_n = impulse / p.impulse();  // the scenario's pulse shape and duration
+        trial.world.pushes = {p};
+        const auto r =
+            run(trial, {.out_dir = trial_dir, .video = false, .progress = false, .plots = false});
+        ++trials;
+        const bool ok = survived(r);
+        if (options.progress) {
+          std::fprintf(stderr, "sweep %s: %s %.0f°: %.2f N·s %s\n", spec.name.c_str(), body.c_str(),
+                       angle * 180 / std::numbers::pi, impulse, ok ? "survived" : "failed");
+        }
+        return ok;
+      };
+      for (int k = 0; unpushed_ok && k < options.bisections; ++k) {
+        const double mid = 0.5 * (lo + hi);
+        (survives(mid) ? lo : hi) = mid;
+      }
+      if (!unpushed_ok) hi = 0.0;
+      const double ratio = bound > 0.0 ? lo / bound : 0.0;
+      csv.add(lo);
+      csv.add(bound);
+      worst_ratio = std::min(worst_ratio, ratio);
+      m["directions"].push_back({{"body", body},
+                                 {"direction_rad", angle},
+                                 {"survived_ns", lo},
+                                 {"failed_ns", hi},
+                                 {"capture_point_bound_ns", bound},
+                                 {"ratio", ratio}});
+    }
+    csv.endRow();
+  }
+  csv.close();
+  fs::remove_all(trial_dir, ec);
+  std::vector<std::string> ys;
+  for (const auto& b : options.bodies) {
+    ys.push_back(b + "_survived_ns");
+    ys.push_back(b + "_bound_ns");
+  }
+  io::plotCsv(options.out_dir / "sweep.csv", options.out_dir / "sweep.png",
+              {.title = spec.name + ": largest impulse survived vs capture-point bound",
+               .x_column = "direction_rad",
+               .x_label = "push direction [rad]",
+               .y_columns = ys});
+  const bool ok = unpushed_ok && worst_ratio >= 0.5;
+  m["success"] = ok;
+  m["status"] = !unpushed_ok ? "fails without a push"
+                : ok         ? "ok"
+                             : "below half the capture-point bound";
+  m["scenario"] = spec.name;
+  m["robot"] = model.description().name;
+  m["support"] = spec.single_leg ? "single" : "double";
+  std::vector<std::string> soles;
+  for (int f : support) soles.push_back(model.frames()[f].name);
+  m["support_soles"] = soles;
+  m["push_start_s"] = base_push.start_s;
+  m["push_duration_s"] = base_push.duration_s;
+  m["push_shape"] =
+      base_push.shape == sim::PushSpec::Shape::kRectangular ? "rectangular" : "half_sine";
+  m["trial_duration_s"] = duration;
+  m["bisections"] = options.bisections;
+  m["unpushed_survived"] = unpushed_ok;
+  m["min_ratio_to_bound"] = worst_ratio;
+  m["trials"] = trials;
+  io::writeJsonFile(options.out_dir / "metrics.json", io::encodeNonFinite(m));
+  return m;
+}
+
+}  // namespace mocca::scenario

@@ -1,0 +1,203 @@
+// Reading and validating a scenario file (schema: docs/scenario.md).
+#include "mocca/scenario/scenario.hpp"
+
+#include <regex>
+
+#include "mocca/common/error.hpp"
+#include "mocca/common/yaml.hpp"
+
+namespace mocca::scenario {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+Eigen::Vector3d unitVector(const YamlNode& n) {
+  const Eigen::Vector3d v = n.asVector(3);
+  if (!(v.norm() > 1e-9)) n.fail("must be a non-zero vector");
+  return v.normalized();
+}
+
+Eigen::Vector3d positiveVector(const YamlNode& n) {
+  const Eigen::Vector3d v = n.asVector(3);
+  if (!(v.minCoeff() > 0.0)) n.fail("sizes must be positive");
+  return v;
+}
+
+sim::WorldSpec readWorld(const YamlNode& w) {
+  w.allowOnly({"ground", "ground_height_m", "friction", "physics_dt_s", "control_dt_s",
+               "integrator", "self_collision", "collision_prefilter", "stones", "platform",
+               "pushes"});
+  sim::WorldSpec spec;
+  if (const auto g = w.optional("ground")) spec.ground = g->asBool();
+  if (const auto g = w.optional("ground_height_m")) spec.ground_height = g->asDouble();
+  if (const auto f = w.optional("friction")) spec.friction = f->asPositive();
+  if (const auto d = w.optional("physics_dt_s")) spec.physics_dt = d->asPositive();
+  if (const auto d = w.optional("control_dt_s")) spec.control_dt = d->asPositive();
+  if (const auto c = w.optional("self_collision")) spec.self_collision = c->asBool();
+  if (const auto c = w.optional("collision_prefilter")) spec.collision_prefilter = c->asBool();
+  if (const auto i = w.optional("integrator")) {
+    const std::string name = i->asString();
+    using Integrator = sim::WorldSpec::Integrator;
+    bool known = false;
+    for (const auto k :
+         {Integrator::kModel, Integrator::kEuler, Integrator::kImplicit, Integrator::kRk4}) {
+      if (name == sim::integratorName(k)) {
+        spec.integrator = k;
+        known = true;
+      }
+    }
+    if (!known) {
+      i->fail("must be 'model' (the robot model's own), 'euler', 'implicit' or 'rk4', got '" +
+              name + "'");
+    }
+  }
+  if (const auto stones = w.optional("stones")) {
+    for (const auto& s : stones->elements()) {
+      s.allowOnly({"top_center_m", "half_extents_m", "rpy_rad"});
+      sim::StoneSpec stone;
+      stone.top_center = s.required("top_center_m").asVector(3);
+      stone.half_extents = positiveVector(s.required("half_extents_m"));
+      if (const auto r = s.optional("rpy_rad")) stone.rpy = r->asVector(3);
+      spec.stones.push_back(stone);
+    }
+  }
+  if (const auto p = w.optional("platform")) {
+    p->allowOnly({"type", "top_center_m", "half_extents_m", "axis", "mass_kg", "amplitude",
+                  "frequency_hz", "start_s", "ramp_s"});
+    sim::PlatformSpec platform;
+    const auto type = p->required("type");
+    const std::string t = type.asString();
+    if (t == "rolling") {
+      platform.kind = sim::PlatformSpec::Kind::kRolling;
+    } else if (t == "tilting") {
+      platform.kind = sim::PlatformSpec::Kind::kTilting;
+      platform.axis = Eigen::Vector3d::UnitY();
+    } else {
+      type.fail("must be 'rolling' or 'tilting', got '" + t + "'");
+    }
+    if (const auto c = p->optional("top_center_m")) platform.top_center = c->asVector(3);
+    if (const auto h = p->optional("half_extents_m")) platform.half_extents = positiveVector(*h);
+    if (const auto a = p->optional("axis")) platform.axis = unitVector(*a);
+    if (const auto m = p->optional("mass_kg")) platform.mass = m->asPositive();
+    platform.profile.amplitude = p->required("amplitude").asDouble();
+    if (const auto f = p->optional("frequency_hz")) platform.profile.frequency_hz = f->asPositive();
+    if (const auto s = p->optional("start_s")) platform.profile.start_s = s->asDouble();
+    if (const auto r = p->optional("ramp_s")) platform.profile.ramp_s = r->asDouble();
+    spec.platform = platform;
+  }
+  if (const auto pushes = w.optional("pushes")) {
+    for (const auto& p : pushes->elements()) {
+      p.allowOnly({"body", "point_m", "direction", "shape", "peak_n", "start_s", "duration_s"});
+      sim::PushSpec push;
+      push.body = p.required("body").asString();
+      if (const auto pt = p.optional("point_m")) push.point_B = pt->asVector(3);
+      push.direction = unitVector(p.required("direction"));
+      if (const auto s = p.optional("shape")) {
+        const std::string shape = s->asString();
+        if (shape == "rectangular") {
+          push.shape = sim::PushSpec::Shape::kRectangular;
+        } else if (shape == "half_sine") {
+          push.shape = sim::PushSpec::Shape::kHalfSine;
+        } else {
+          s->fail("must be 'rectangular' or 'half_sine', got '" + shape + "'");
+        }
+      }
+      push.peak_n = p.required("peak_n").asPositive();
+      push.start_s = p.required("start_s").asDouble();
+      push.duration_s = p.required("duration_s").asPositive();
+      spec.pushes.push_back(push);
+    }
+  }
+  return spec;
+}
+
+}  // namespace
+
+ScenarioSpec loadScenario(const fs::path& file) {
+  const auto root = YamlNode::loadFile(file);
+  root.allowOnly({"name", "robot", "duration_s", "world", "controller", "video",
+                  "fall_height_fraction", "single_leg"});
+  ScenarioSpec spec;
+  spec.file = fs::absolute(file).lexically_normal();
+  spec.name = root.required("name").asString();
+  const auto robot = root.required("robot");
+  spec.robot_file = robot.asString();
+  if (spec.robot_file.is_relative()) spec.robot_file = spec.file.parent_path() / spec.robot_file;
+  spec.robot_file = spec.robot_file.lexically_normal();
+  std::error_code ec;
+  if (!fs::is_regular_file(spec.robot_file, ec)) {
+    robot.fail("robot description not found: " + spec.robot_file.string());
+  }
+  spec.duration_s = root.required("duration_s").asPositive();
+  if (const auto w = root.optional("world")) spec.world = readWorld(*w);
+  const auto c = root.required("controller");
+  c.allowOnly({"type", "static_feedforward", "gains", "description"});
+  const auto type = c.required("type");
+  spec.controller_type = type.asString();
+  if (spec.controller_type == "wbc") {
+    const auto d = c.required("description");
+    spec.wbc_description = d.asString();
+    if (spec.wbc_description.is_relative()) {
+      spec.wbc_description = spec.file.parent_path() / spec.wbc_description;
+    }
+    spec.wbc_description = spec.wbc_description.lexically_normal();
+    if (!fs::is_regular_file(spec.wbc_description, ec)) {
+      d.fail("controller description not found: " + spec.wbc_description.string());
+    }
+  } else if (spec.controller_type == "joint_pd") {
+    if (const auto ff = c.optional("static_feedforward")) {
+      spec.controller.static_feedforward = ff->asBool();
+    }
+    for (const auto& g : c.required("gains").elements()) {
+      g.allowOnly({"joints", "kp", "kd"});
+      GainRule rule;
+      const auto pattern = g.required("joints");
+      rule.pattern = pattern.asString();
+      try {
+        (void)std::regex(rule.pattern);
+      } catch (const std::regex_error&) {
+        pattern.fail("not a valid regular expression: '" + rule.pattern + "'");
+      }
+      rule.kp = g.required("kp").asDouble();
+      rule.kd = g.required("kd").asDouble();
+      if (rule.kp < 0 || rule.kd < 0) g.fail("gains must be non-negative");
+      spec.controller.gains.push_back(rule);
+    }
+  } else {
+    type.fail("unknown controller type '" + spec.controller_type + "' (available: joint_pd, wbc)");
+  }
+  if (const auto sl = root.optional("single_leg")) {
+    sl->allowOnly({"support", "shift_start_s", "shift_duration_s", "unload_duration_s",
+                   "lift_height_m", "lift_duration_s", "swing_amplitude_m", "swing_frequency_hz"});
+    SingleLegSpec leg;
+    leg.support = sl->required("support").asString();
+    if (const auto x = sl->optional("shift_start_s")) leg.shift_start_s = x->asDouble();
+    if (const auto x = sl->optional("shift_duration_s")) leg.shift_duration_s = x->asPositive();
+    if (const auto x = sl->optional("unload_duration_s")) leg.unload_duration_s = x->asPositive();
+    if (const auto x = sl->optional("lift_height_m")) leg.lift_height_m = x->asDouble();
+    if (const auto x = sl->optional("lift_duration_s")) leg.lift_duration_s = x->asPositive();
+    if (const auto x = sl->optional("swing_amplitude_m")) leg.swing_amplitude_m = x->asDouble();
+    if (const auto x = sl->optional("swing_frequency_hz")) leg.swing_frequency_hz = x->asPositive();
+    if (spec.controller_type != "wbc") sl->fail("single_leg needs controller type wbc");
+    spec.single_leg = leg;
+  }
+  if (const auto v = root.optional("video")) {
+    v->allowOnly({"fps", "width", "height", "distance_m", "azimuth_rad", "elevation_rad"});
+    if (const auto x = v->optional("fps")) spec.video.fps = x->asPositive();
+    if (const auto x = v->optional("width")) spec.video.width = x->asInt();
+    if (const auto x = v->optional("height")) spec.video.height = x->asInt();
+    if (const auto x = v->optional("distance_m")) spec.video.distance_m = x->asPositive();
+    if (const auto x = v->optional("azimuth_rad")) spec.video.azimuth_rad = x->asDouble();
+    if (const auto x = v->optional("elevation_rad")) spec.video.elevation_rad = x->asDouble();
+    if (spec.video.width <= 0 || spec.video.height <= 0 || spec.video.width % 2 != 0 ||
+        spec.video.height % 2 != 0) {
+      v->fail("width and height must be positive and even");
+    }
+  }
+  if (const auto f = root.optional("fall_height_fraction"))
+    spec.fall_height_fraction = f->asPositive();
+  return spec;
+}
+
+}  // namespace mocca::scenario
