@@ -21,6 +21,97 @@ bool sweepTrialSurvived(const RunFigures& f, bool single_leg, double max_foot_ro
          (!single_leg || f.swing_foot_contact_ticks == 0);
 }
 
+namespace {
+
+// The soles that support the robot when the push hits: the stance sole of a single_leg scenario
+// (the push must then come once the swing foot has lifted), else every foot.
+std::vector<int> supportSoles(const ScenarioSpec& spec, const robot::RobotModel& model,
+                              const sim::PushSpec& base_push) {
+  if (!spec.single_leg) return model.feet();
+  const std::string& stance = spec.single_leg->support;
+  const int sole = model.frameIndex(stance);
+  if (sole < 0 || model.frames()[sole].role != robot::Frame::Role::kFoot) {
+    throw InputError(spec.file.string(), "single_leg.support",
+                     "'" + stance + "' is not a foot of robot '" + model.description().name + "'");
+  }
+  if (base_push.start_s < spec.single_leg->liftedTime()) {
+    throw InputError(spec.file.string(), "world.pushes[0].start_s",
+                     "a single-support sweep pushes on one foot: the push must start once the "
+                     "swing foot has lifted (t >= " +
+                         std::to_string(spec.single_leg->liftedTime()) + " s), got " +
+                         std::to_string(base_push.start_s));
+  }
+  return {sole};
+}
+
+// One sweep: its trials run into out_dir/trial.
+struct Sweep {
+  const ScenarioSpec& spec;
+  const SweepOptions& options;
+  const robot::RobotModel& model;
+  sim::PushSpec base_push;
+  double duration = 0.0;  ///< of each trial [s]
+  fs::path trial_dir;
+  int trials = 0;
+
+  // "Survived": no fall (base height, non-sole contacts), the soles in contact kept flat from the
+  // push on, and on one foot the swing foot touching nothing once lifted.
+  bool survived(const RunResult& r) const {
+    return sweepTrialSurvived(r.metrics, spec.single_leg.has_value(),
+                              options.max_foot_rotation_rad);
+  }
+
+  // The unpushed run (the push with zero force): whether it survives (and got to the push's
+  // start), and into `data` its state there, which gives the bound (*have_state: it got there).
+  bool unpushedRun(robot::RobotData* data, bool* have_state_out) {
+    bool& have_state = *have_state_out;
+    have_state = false;
+    ScenarioSpec unpushed = spec;
+    unpushed.duration_s = duration;
+    unpushed.world.pushes = {base_push};
+    unpushed.world.pushes[0].peak_n = 0.0;
+    const auto r0 = run(unpushed, {.out_dir = trial_dir,
+                                   .video = false,
+                                   .progress = false,
+                                   .plots = false,
+                                   .on_tick = [&](double t, const robot::RobotData& d) {
+                                     if (have_state || t < base_push.start_s - 1e-9) return;
+                                     data->update(d.q(), d.v());
+                                     have_state = true;
+                                   }});
+    ++trials;
+    const bool ok = survived(r0) && have_state;
+    if (options.progress) {
+      std::fprintf(stderr, "sweep %s: unpushed run %s\n", spec.name.c_str(),
+                   ok ? "survived" : "failed");
+    }
+    return ok;
+  }
+
+  // A trial: the scenario's pulse (shape and duration) on `body` along `angle` with `impulse`.
+  bool survives(const std::string& body, double angle, double impulse) {
+    ScenarioSpec trial = spec;
+    trial.duration_s = duration;
+    sim::PushSpec p = base_push;
+    p.body = body;
+    p.direction = Eigen::Vector3d(std::cos(angle), std::sin(angle), 0.0);
+    p.peak_n = 1.0;
+    p.peak_n = impulse / p.impulse();  // the scenario's pulse shape and duration
+    trial.world.pushes = {p};
+    const auto r =
+        run(trial, {.out_dir = trial_dir, .video = false, .progress = false, .plots = false});
+    ++trials;
+    const bool ok = survived(r);
+    if (options.progress) {
+      std::fprintf(stderr, "sweep %s: %s %.0f°: %.2f N·s %s\n", spec.name.c_str(), body.c_str(),
+                   angle * 180 / std::numbers::pi, impulse, ok ? "survived" : "failed");
+    }
+    return ok;
+  }
+};
+
+}  // namespace
+
 nlohmann::json pushSweep(const ScenarioSpec& spec, const SweepOptions& options) {
   if (spec.world.pushes.empty()) {
     throw InputError(spec.file.string(), "world.pushes", "a push sweep needs a push to vary");
@@ -34,62 +125,21 @@ nlohmann::json pushSweep(const ScenarioSpec& spec, const SweepOptions& options) 
                      "a trial of " + std::to_string(duration) + " s ends before the push (" +
                          std::to_string(push_end) + " s)");
   }
-  // The soles that support the robot when the push hits.
-  std::vector<int> support;
-  std::string stance;
-  if (spec.single_leg) {
-    stance = spec.single_leg->support;
-    support = {model.frameIndex(stance)};
-    if (support[0] < 0 || model.frames()[support[0]].role != robot::Frame::Role::kFoot) {
-      throw InputError(
-          spec.file.string(), "single_leg.support",
-          "'" + stance + "' is not a foot of robot '" + model.description().name + "'");
-    }
-    if (base_push.start_s < spec.single_leg->liftedTime()) {
-      throw InputError(spec.file.string(), "world.pushes[0].start_s",
-                       "a single-support sweep pushes on one foot: the push must start once the "
-                       "swing foot has lifted (t >= " +
-                           std::to_string(spec.single_leg->liftedTime()) + " s), got " +
-                           std::to_string(base_push.start_s));
-    }
-  } else {
-    support = model.feet();
-  }
+  const std::vector<int> support = supportSoles(spec, model, base_push);
   fs::create_directories(options.out_dir);
   std::error_code ec;
   fs::remove(options.out_dir / "metrics.json", ec);
-  const fs::path trial_dir = options.out_dir / "trial";
-  int trials = 0;
-  // "Survived": no fall (base height, non-sole contacts), the soles in contact kept flat from the
-  // push on, and on one foot the swing foot touching nothing once lifted.
-  auto survived = [&](const RunResult& r) {
-    return sweepTrialSurvived(r.metrics, spec.single_leg.has_value(),
-                              options.max_foot_rotation_rad);
-  };
+  Sweep sweep{.spec = spec,
+              .options = options,
+              .model = model,
+              .base_push = base_push,
+              .duration = duration,
+              .trial_dir = options.out_dir / "trial",
+              .trials = 0};
 
-  // The unpushed run (the push with zero force): it must survive, and its state at the push's
-  // start gives the bound.
   robot::RobotData data(model);
   bool have_state = false;
-  ScenarioSpec unpushed = spec;
-  unpushed.duration_s = duration;
-  unpushed.world.pushes = {base_push};
-  unpushed.world.pushes[0].peak_n = 0.0;
-  const auto r0 = run(unpushed, {.out_dir = trial_dir,
-                                 .video = false,
-                                 .progress = false,
-                                 .plots = false,
-                                 .on_tick = [&](double t, const robot::RobotData& d) {
-                                   if (have_state || t < base_push.start_s - 1e-9) return;
-                                   data.update(d.q(), d.v());
-                                   have_state = true;
-                                 }});
-  ++trials;
-  const bool unpushed_ok = survived(r0) && have_state;
-  if (options.progress) {
-    std::fprintf(stderr, "sweep %s: unpushed run %s\n", spec.name.c_str(),
-                 unpushed_ok ? "survived" : "failed");
-  }
+  const bool unpushed_ok = sweep.unpushedRun(&data, &have_state);
 
   std::vector<std::string> cols = {"t_s", "direction_rad"};
   for (const auto& b : options.bodies) {
@@ -108,28 +158,9 @@ nlohmann::json pushSweep(const ScenarioSpec& spec, const SweepOptions& options) 
     for (const auto& body : options.bodies) {
       const double bound = have_state ? capturePointBound(model, data, angle, support) : 0.0;
       double lo = 0.0, hi = 2.0 * bound;
-      auto survives = [&](double impulse) {
-        ScenarioSpec trial = spec;
-        trial.duration_s = duration;
-        sim::PushSpec p = base_push;
-        p.body = body;
-        p.direction = Eigen::Vector3d(std::cos(angle), std::sin(angle), 0.0);
-        p.peak_n = 1.0;
-        p.peak_n = impulse / p.impulse();  // the scenario's pulse shape and duration
-        trial.world.pushes = {p};
-        const auto r =
-            run(trial, {.out_dir = trial_dir, .video = false, .progress = false, .plots = false});
-        ++trials;
-        const bool ok = survived(r);
-        if (options.progress) {
-          std::fprintf(stderr, "sweep %s: %s %.0f°: %.2f N·s %s\n", spec.name.c_str(), body.c_str(),
-                       angle * 180 / std::numbers::pi, impulse, ok ? "survived" : "failed");
-        }
-        return ok;
-      };
       for (int k = 0; unpushed_ok && k < options.bisections; ++k) {
         const double mid = 0.5 * (lo + hi);
-        (survives(mid) ? lo : hi) = mid;
+        (sweep.survives(body, angle, mid) ? lo : hi) = mid;
       }
       if (!unpushed_ok) hi = 0.0;
       const double ratio = bound > 0.0 ? lo / bound : 0.0;
@@ -146,17 +177,12 @@ nlohmann::json pushSweep(const ScenarioSpec& spec, const SweepOptions& options) 
     csv.endRow();
   }
   csv.close();
-  fs::remove_all(trial_dir, ec);
-  std::vector<std::string> ys;
-  for (const auto& b : options.bodies) {
-    ys.push_back(b + "_survived_ns");
-    ys.push_back(b + "_bound_ns");
-  }
+  fs::remove_all(sweep.trial_dir, ec);
   io::plotCsv(options.out_dir / "sweep.csv", options.out_dir / "sweep.png",
               {.title = spec.name + ": largest impulse survived vs capture-point bound",
                .x_column = "direction_rad",
                .x_label = "push direction [rad]",
-               .y_columns = ys});
+               .y_columns = std::vector<std::string>(cols.begin() + 2, cols.end())});
   const bool ok = unpushed_ok && worst_ratio >= 0.5;
   m["success"] = ok;
   m["status"] = !unpushed_ok ? "fails without a push"
@@ -176,7 +202,7 @@ nlohmann::json pushSweep(const ScenarioSpec& spec, const SweepOptions& options) 
   m["bisections"] = options.bisections;
   m["unpushed_survived"] = unpushed_ok;
   m["min_ratio_to_bound"] = worst_ratio;
-  m["trials"] = trials;
+  m["trials"] = sweep.trials;
   io::writeJsonFile(options.out_dir / "metrics.json", io::encodeNonFinite(m));
   return m;
 }

@@ -205,93 +205,135 @@ nlohmann::json levelsAtEnd(const WbcRunner& runner) {
   return levels;
 }
 
+// A run in progress: the world and its controller, the log, the video and the metrics. The
+// constructor sets up (in this order: the world, the controller, the cleared run directory, the
+// log, the video); tick(k) runs control tick k; finish() writes the plots and metrics.json.
+class ScenarioRun {
+ public:
+  ScenarioRun(const ScenarioSpec& spec, const RunOptions& options,
+              std::chrono::steady_clock::time_point wall_start)
+      : spec_(spec),
+        options_(options),
+        wall_start_(wall_start),
+        mw_(buildWorld(spec)),
+        model_(*mw_.model),
+        world_(*mw_.world),
+        data_(model_),
+        split_(wall_start) {
+    data_.update(world_.q(), world_.v());
+    if (spec.controller_type == "wbc") {
+      wbc_ = std::make_unique<WbcRunner>(model_, spec, data_);
+    } else {
+      joint_pd_ = std::make_unique<JointPdController>(model_, spec.controller, spec.file.string());
+    }
+    clearRunDirectory(options.out_dir);
+    std::vector<std::string> foot_names;
+    for (int f : model_.feet()) foot_names.push_back(model_.frames()[f].name);
+    schema_ = std::make_unique<LogSchema>(foot_names, model_.actuatedJointNames());
+    log_ = std::make_unique<io::CsvWriter>(csvPath(), schema_->columns());
+    video_ = openVideo(spec, options, model_, world_);
+    steps_ = static_cast<int>(std::lround(spec.duration_s / spec.world.control_dt));
+    progress_every_ = static_cast<int>(std::lround(1.0 / spec.world.control_dt));
+    metrics_ =
+        std::make_unique<RunMetrics>(metricsSetup(spec, model_, world_, data_, wbc_.get(), steps_));
+    rec_ = TickRecord::sized(static_cast<int>(model_.feet().size()), model_.na());
+    rec_.com_ref_m = metrics_->setup().com0_m;  // the joint PD's "reference"
+    tau_ = Eigen::VectorXd::Zero(model_.na());
+    split_.lap(WallSplit::kSetup);
+  }
+
+  int steps() const { return steps_; }
+
+  // Control tick k (k > 0: after a step with the last torques): sense, call back, control,
+  // observe, log.
+  void tick(int k) {
+    if (k > 0) world_.step(tau_);
+    split_.lap(WallSplit::kPhysics);
+    data_.update(world_.q(), world_.v());
+    split_.lap(WallSplit::kModel);
+    senseTick(world_, data_, model_, metrics_->setup(), wbc_.get(), &rec_);
+    if (options_.on_tick) options_.on_tick(rec_.t_s, data_);
+    if (wbc_) {
+      split_.lap(WallSplit::kLogging);
+      tau_ = wbc_->tick(rec_.t_s, world_, data_);
+      reportTick(*wbc_, 1e6 * split_.lap(WallSplit::kController), &rec_);
+    } else {
+      tau_ = (*joint_pd_)(world_.q(), world_.v());
+    }
+    rec_.tau_nm = tau_;
+    metrics_->observe(rec_);
+    schema_->writeRow(*log_, rec_);
+    if (video_) video_->addFrameIfDue(world_.mjData_());
+    if (options_.progress && k > 0 && k % progress_every_ == 0) {
+      std::fprintf(stderr, "sim %s: t = %.1f / %.1f s\n", spec_.name.c_str(), rec_.t_s,
+                   spec_.duration_s);
+    }
+    split_.lap(WallSplit::kLogging);
+  }
+
+  // Closes the log and the video, draws the plots and writes metrics.json (last).
+  RunResult finish() {
+    log_->close();
+    if (video_) video_->close();
+    split_.lap(WallSplit::kLogging);
+    if (options_.plots) {
+      schema_->drawPlots(csvPath(), options_.out_dir, spec_.name,
+                         {.controller = wbc_ != nullptr,
+                          .platform = spec_.world.platform.has_value(),
+                          .single_leg = spec_.single_leg.has_value()});
+    }
+    split_.lap(WallSplit::kPlots);
+    RunResult result{.metrics = metrics_->figures(), .json = {}};
+    result.json = metricsJson(result.metrics, info());
+    io::writeJsonFile(options_.out_dir / "metrics.json", io::encodeNonFinite(result.json));
+    return result;
+  }
+
+ private:
+  fs::path csvPath() const { return options_.out_dir / "log.csv"; }
+
+  RunInfo info() const {
+    RunInfo info;
+    info.scenario = spec_.name;
+    info.robot = model_.description().name;
+    info.controller = wbc_ ? "wbc:" + wbc_->description().name : "joint_pd";
+    info.duration_s = spec_.duration_s;
+    for (const auto& p : spec_.world.pushes) info.push_impulse_ns += p.impulse();
+    info.applied_impulse_ns = world_.appliedImpulse();
+    if (wbc_) info.levels_at_end = levelsAtEnd(*wbc_);
+    info.physics_integrator = sim::mujocoIntegratorName(world_.mj()->opt.integrator);
+    info.video = video_ ? "written" : "off";
+    info.wall_time_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start_).count();
+    info.wall_time_split = split_.toJson();
+    return info;
+  }
+
+  const ScenarioSpec& spec_;
+  const RunOptions& options_;
+  std::chrono::steady_clock::time_point wall_start_;
+  ModelAndWorld mw_;
+  const robot::RobotModel& model_;
+  sim::World& world_;
+  robot::RobotData data_;
+  std::unique_ptr<JointPdController> joint_pd_;
+  std::unique_ptr<WbcRunner> wbc_;
+  std::unique_ptr<LogSchema> schema_;
+  std::unique_ptr<io::CsvWriter> log_;
+  std::unique_ptr<io::VideoRecorder> video_;
+  int steps_ = 0, progress_every_ = 1;
+  std::unique_ptr<RunMetrics> metrics_;
+  TickRecord rec_;
+  Eigen::VectorXd tau_;
+  WallSplit split_;
+};
+
 }  // namespace
 
 RunResult run(const ScenarioSpec& spec, const RunOptions& options) {
-  const auto wall_start = std::chrono::steady_clock::now();
-  const ModelAndWorld mw = buildWorld(spec);
-  const robot::RobotModel& model = *mw.model;
-  sim::World& world = *mw.world;
-  robot::RobotData data(model);
-  data.update(world.q(), world.v());
-
-  std::unique_ptr<JointPdController> joint_pd;
-  std::unique_ptr<WbcRunner> wbc;
-  if (spec.controller_type == "wbc") {
-    wbc = std::make_unique<WbcRunner>(model, spec, data);
-  } else {
-    joint_pd = std::make_unique<JointPdController>(model, spec.controller, spec.file.string());
-  }
-
-  clearRunDirectory(options.out_dir);
-  std::vector<std::string> foot_names;
-  for (int f : model.feet()) foot_names.push_back(model.frames()[f].name);
-  const LogSchema schema(foot_names, model.actuatedJointNames());
-  const fs::path csv_path = options.out_dir / "log.csv";
-  io::CsvWriter log(csv_path, schema.columns());
-  std::unique_ptr<io::VideoRecorder> video = openVideo(spec, options, model, world);
-
-  const int steps = static_cast<int>(std::lround(spec.duration_s / spec.world.control_dt));
-  const int progress_every = static_cast<int>(std::lround(1.0 / spec.world.control_dt));
-  RunMetrics metrics(metricsSetup(spec, model, world, data, wbc.get(), steps));
-  TickRecord rec = TickRecord::sized(static_cast<int>(model.feet().size()), model.na());
-  rec.com_ref_m = metrics.setup().com0_m;  // the joint PD's "reference"
-  Eigen::VectorXd tau = Eigen::VectorXd::Zero(model.na());
-  WallSplit split(wall_start);
-  split.lap(WallSplit::kSetup);
-  for (int k = 0; k <= steps; ++k) {
-    if (k > 0) world.step(tau);
-    split.lap(WallSplit::kPhysics);
-    data.update(world.q(), world.v());
-    split.lap(WallSplit::kModel);
-    senseTick(world, data, model, metrics.setup(), wbc.get(), &rec);
-    if (options.on_tick) options.on_tick(rec.t_s, data);
-    if (wbc) {
-      split.lap(WallSplit::kLogging);
-      tau = wbc->tick(rec.t_s, world, data);
-      reportTick(*wbc, 1e6 * split.lap(WallSplit::kController), &rec);
-    } else {
-      tau = (*joint_pd)(world.q(), world.v());
-    }
-    rec.tau_nm = tau;
-    metrics.observe(rec);
-    schema.writeRow(log, rec);
-    if (video) video->addFrameIfDue(world.mjData_());
-    if (options.progress && k > 0 && k % progress_every == 0) {
-      std::fprintf(stderr, "sim %s: t = %.1f / %.1f s\n", spec.name.c_str(), rec.t_s,
-                   spec.duration_s);
-    }
-    split.lap(WallSplit::kLogging);
-  }
-  log.close();
-  if (video) video->close();
-  split.lap(WallSplit::kLogging);
-
-  if (options.plots) {
-    schema.drawPlots(csv_path, options.out_dir, spec.name,
-                     {.controller = wbc != nullptr,
-                      .platform = spec.world.platform.has_value(),
-                      .single_leg = spec.single_leg.has_value()});
-  }
-  split.lap(WallSplit::kPlots);
-
-  RunInfo info;
-  info.scenario = spec.name;
-  info.robot = model.description().name;
-  info.controller = wbc ? "wbc:" + wbc->description().name : "joint_pd";
-  info.duration_s = spec.duration_s;
-  for (const auto& p : spec.world.pushes) info.push_impulse_ns += p.impulse();
-  info.applied_impulse_ns = world.appliedImpulse();
-  if (wbc) info.levels_at_end = levelsAtEnd(*wbc);
-  info.physics_integrator = sim::mujocoIntegratorName(world.mj()->opt.integrator);
-  info.video = video ? "written" : "off";
-  info.wall_time_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-  info.wall_time_split = split.toJson();
-  RunResult result{.metrics = metrics.figures(), .json = {}};
-  result.json = metricsJson(result.metrics, info);
-  io::writeJsonFile(options.out_dir / "metrics.json", io::encodeNonFinite(result.json));
-  return result;
+  ScenarioRun r(spec, options, std::chrono::steady_clock::now());
+  for (int k = 0; k <= r.steps(); ++k) r.tick(k);
+  return r.finish();
 }
 
 nlohmann::json runScenario(const ScenarioSpec& spec, const RunOptions& options) {

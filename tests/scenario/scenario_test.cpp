@@ -278,3 +278,44 @@ TEST(Scenario, SingleLegCountsSwingFootContactsOnceLifted) {
 }
 
 }  // namespace
+namespace {
+
+// One index space for feet: a controller that lists its contacts in the reverse order of the
+// robot's feet must give the run the same metrics (up to the solver's rounding in another
+// variable order). The old loop compared a foot's index with the swing contact's: with the
+// reverse order it judged the lifted swing foot's slip (centimetres) and skipped the stance's.
+TEST(Scenario, ControllerContactOrderDoesNotChangeTheMetrics) {
+  const fs::path dir = mocca::test::tempDir();
+  std::ifstream in(mocca::sourceDir() / "controllers/default.yaml");
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string normal = "contacts: [left_foot, right_foot]";
+  ASSERT_NE(text.find(normal), std::string::npos);
+  text.replace(text.find(normal), normal.size(), "contacts: [right_foot, left_foot]");
+  std::ofstream(dir / "reversed.yaml") << text;
+  auto scenario = [&](const fs::path& controller) {
+    return "name: t\nrobot: " + (mocca::sourceDir() / "robots/humanoid.yaml").string() +
+           "\nduration_s: 2.0\ncontroller:\n  type: wbc\n  description: " + controller.string() +
+           "\nsingle_leg:\n  support: left_foot\n  shift_start_s: 0.1\n"
+           "  shift_duration_s: 0.5\n  unload_duration_s: 0.1\n"
+           "  lift_height_m: 0.05\n  lift_duration_s: 0.2\n"
+           "  swing_amplitude_m: 0.05\n  swing_frequency_hz: 1.0\n";
+  };
+  const auto a =
+      runQuietly(mocca::scenario::loadScenario(writeScenario(
+                     "order_normal", scenario(mocca::sourceDir() / "controllers/default.yaml"))),
+                 dir / "normal");
+  const auto b = runQuietly(mocca::scenario::loadScenario(
+                                writeScenario("order_reversed", scenario(dir / "reversed.yaml"))),
+                            dir / "reversed");
+  expectCleanRun(a);
+  expectCleanRun(b);
+  EXPECT_EQ(a["swing_foot_contact_ticks"], b["swing_foot_contact_ticks"]);
+  // The swing foot lifts 5 cm and swings ±5 cm: judged as slip it would show centimetres.
+  EXPECT_LT(a["max_foot_slip_m"].get<double>(), 0.005);
+  for (const char* key : {"max_foot_slip_m", "max_foot_rotation_rad", "max_swing_error_m",
+                          "max_com_deviation_m", "max_friction_ratio", "max_torque_ratio"}) {
+    EXPECT_NEAR(a[key].get<double>(), b[key].get<double>(), 1e-6) << key;
+  }
+}
+
+}  // namespace
