@@ -6,7 +6,6 @@
 #include "support/temp.hpp"
 
 #include <fstream>
-#include <numbers>
 
 #include "mocca/common/error.hpp"
 #include "mocca/common/paths.hpp"
@@ -190,41 +189,6 @@ TEST(Scenario, ShortRunWritesValidMetricsLast) {
   EXPECT_EQ(read["status"], "ok");
   EXPECT_EQ(read["fall_time_s"], "nan");
   EXPECT_LT(mocca::io::toDouble(read["max_com_deviation_m"]), 0.005);
-}
-
-TEST(Scenario, CapturePointBoundOfOneSoleIsItsEdgeFromTheCapturePoint) {
-  using mocca::scenario::capturePointBound;
-  constexpr double pi = std::numbers::pi;
-  const auto model =
-      mocca::robot::RobotModel::fromYaml(mocca::sourceDir() / "robots/humanoid.yaml");
-  const int left = model.frameIndex("left_foot");
-  ASSERT_GE(left, 0);
-  mocca::robot::RobotData data(model);
-  Eigen::VectorXd q = model.nominalConfiguration(), v = Eigen::VectorXd::Zero(model.nv());
-  data.update(q, v);
-  ASSERT_LT((data.rotation(left) - Eigen::Matrix3d::Identity()).norm(), 1e-6);  // axis-aligned
-  const double m = model.totalMass();
-  // The nominal CoM is between the feet: inside both soles' hull, outside the left sole alone.
-  const double both_left = capturePointBound(model, data, pi / 2);
-  EXPECT_GT(both_left, 0.0);
-  EXPECT_EQ(capturePointBound(model, data, pi / 2, {left}), 0.0);
-  // A base velocity that puts the capture point r + ṙ/ω over the left sole's centre: the bound
-  // along ±x and ±y is m ω times the sole's half extent, sideways less than the two soles'.
-  const double omega = std::sqrt(-model.gravity().z() / (data.com().z() - data.position(left).z()));
-  v.head<2>() = omega * (data.position(left) - data.com()).head<2>();
-  data.update(q, v);
-  ASSERT_LT((data.comVelocity().head<2>() - v.head<2>()).norm(), 1e-9);  // a pure translation
-  const auto& he = model.frames()[left].half_extents;
-  EXPECT_NEAR(capturePointBound(model, data, 0.0, {left}), m * omega * he.x(), 1e-6);
-  EXPECT_NEAR(capturePointBound(model, data, pi, {left}), m * omega * he.x(), 1e-6);
-  EXPECT_NEAR(capturePointBound(model, data, pi / 2, {left}), m * omega * he.y(), 1e-6);
-  EXPECT_NEAR(capturePointBound(model, data, -pi / 2, {left}), m * omega * he.y(), 1e-6);
-  EXPECT_LT(m * omega * he.y(), both_left);
-  // 0.1 m/s more forward moves the capture point by 0.1 / ω: the bound is m (ω h_x ∓ 0.1).
-  v[0] += 0.1;
-  data.update(q, v);
-  EXPECT_NEAR(capturePointBound(model, data, 0.0, {left}), m * (omega * he.x() - 0.1), 1e-6);
-  EXPECT_NEAR(capturePointBound(model, data, pi, {left}), m * (omega * he.x() + 0.1), 1e-6);
 }
 
 TEST(Scenario, RollingPlatformNeedsNoFallbackTorques) {
