@@ -6,7 +6,6 @@
 #include "support/temp.hpp"
 
 #include <fstream>
-#include <numbers>
 
 #include "mocca/common/error.hpp"
 #include "mocca/common/paths.hpp"
@@ -192,41 +191,6 @@ TEST(Scenario, ShortRunWritesValidMetricsLast) {
   EXPECT_LT(mocca::io::toDouble(read["max_com_deviation_m"]), 0.005);
 }
 
-TEST(Scenario, CapturePointBoundOfOneSoleIsItsEdgeFromTheCapturePoint) {
-  using mocca::scenario::capturePointBound;
-  constexpr double pi = std::numbers::pi;
-  const auto model =
-      mocca::robot::RobotModel::fromYaml(mocca::sourceDir() / "robots/humanoid.yaml");
-  const int left = model.frameIndex("left_foot");
-  ASSERT_GE(left, 0);
-  mocca::robot::RobotData data(model);
-  Eigen::VectorXd q = model.nominalConfiguration(), v = Eigen::VectorXd::Zero(model.nv());
-  data.update(q, v);
-  ASSERT_LT((data.rotation(left) - Eigen::Matrix3d::Identity()).norm(), 1e-6);  // axis-aligned
-  const double m = model.totalMass();
-  // The nominal CoM is between the feet: inside both soles' hull, outside the left sole alone.
-  const double both_left = capturePointBound(model, data, pi / 2);
-  EXPECT_GT(both_left, 0.0);
-  EXPECT_EQ(capturePointBound(model, data, pi / 2, {left}), 0.0);
-  // A base velocity that puts the capture point r + ṙ/ω over the left sole's centre: the bound
-  // along ±x and ±y is m ω times the sole's half extent, sideways less than the two soles'.
-  const double omega = std::sqrt(-model.gravity().z() / (data.com().z() - data.position(left).z()));
-  v.head<2>() = omega * (data.position(left) - data.com()).head<2>();
-  data.update(q, v);
-  ASSERT_LT((data.comVelocity().head<2>() - v.head<2>()).norm(), 1e-9);  // a pure translation
-  const auto& he = model.frames()[left].half_extents;
-  EXPECT_NEAR(capturePointBound(model, data, 0.0, {left}), m * omega * he.x(), 1e-6);
-  EXPECT_NEAR(capturePointBound(model, data, pi, {left}), m * omega * he.x(), 1e-6);
-  EXPECT_NEAR(capturePointBound(model, data, pi / 2, {left}), m * omega * he.y(), 1e-6);
-  EXPECT_NEAR(capturePointBound(model, data, -pi / 2, {left}), m * omega * he.y(), 1e-6);
-  EXPECT_LT(m * omega * he.y(), both_left);
-  // 0.1 m/s more forward moves the capture point by 0.1 / ω: the bound is m (ω h_x ∓ 0.1).
-  v[0] += 0.1;
-  data.update(q, v);
-  EXPECT_NEAR(capturePointBound(model, data, 0.0, {left}), m * (omega * he.x() - 0.1), 1e-6);
-  EXPECT_NEAR(capturePointBound(model, data, pi, {left}), m * (omega * he.x() + 0.1), 1e-6);
-}
-
 TEST(Scenario, RollingPlatformNeedsNoFallbackTorques) {
   // The shipped humanoid on the rolling platform, first second: the hierarchical solve must
   // succeed at every tick. (With an experimental force regularisation that weighted the soles'
@@ -275,6 +239,47 @@ TEST(Scenario, SingleLegCountsSwingFootContactsOnceLifted) {
   // Ticks from 0.95 to 1.1 s: 151 at most (counted from the release at 0.75 s: up to 351).
   EXPECT_GT(contact_ticks, 100);
   EXPECT_LE(contact_ticks, 151);
+}
+
+}  // namespace
+namespace {
+
+// One index space for feet: a controller that lists its contacts in the reverse order of the
+// robot's feet must give the run the same metrics (up to the solver's rounding in another
+// variable order). The old loop compared a foot's index with the swing contact's: with the
+// reverse order it judged the lifted swing foot's slip (centimetres) and skipped the stance's.
+TEST(Scenario, ControllerContactOrderDoesNotChangeTheMetrics) {
+  const fs::path dir = mocca::test::tempDir();
+  std::ifstream in(mocca::sourceDir() / "controllers/default.yaml");
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string normal = "contacts: [left_foot, right_foot]";
+  ASSERT_NE(text.find(normal), std::string::npos);
+  text.replace(text.find(normal), normal.size(), "contacts: [right_foot, left_foot]");
+  std::ofstream(dir / "reversed.yaml") << text;
+  auto scenario = [&](const fs::path& controller) {
+    return "name: t\nrobot: " + (mocca::sourceDir() / "robots/humanoid.yaml").string() +
+           "\nduration_s: 2.0\ncontroller:\n  type: wbc\n  description: " + controller.string() +
+           "\nsingle_leg:\n  support: left_foot\n  shift_start_s: 0.1\n"
+           "  shift_duration_s: 0.5\n  unload_duration_s: 0.1\n"
+           "  lift_height_m: 0.05\n  lift_duration_s: 0.2\n"
+           "  swing_amplitude_m: 0.05\n  swing_frequency_hz: 1.0\n";
+  };
+  const auto a =
+      runQuietly(mocca::scenario::loadScenario(writeScenario(
+                     "order_normal", scenario(mocca::sourceDir() / "controllers/default.yaml"))),
+                 dir / "normal");
+  const auto b = runQuietly(mocca::scenario::loadScenario(
+                                writeScenario("order_reversed", scenario(dir / "reversed.yaml"))),
+                            dir / "reversed");
+  expectCleanRun(a);
+  expectCleanRun(b);
+  EXPECT_EQ(a["swing_foot_contact_ticks"], b["swing_foot_contact_ticks"]);
+  // The swing foot lifts 5 cm and swings ±5 cm: judged as slip it would show centimetres.
+  EXPECT_LT(a["max_foot_slip_m"].get<double>(), 0.005);
+  for (const char* key : {"max_foot_slip_m", "max_foot_rotation_rad", "max_swing_error_m",
+                          "max_com_deviation_m", "max_friction_ratio", "max_torque_ratio"}) {
+    EXPECT_NEAR(a[key].get<double>(), b[key].get<double>(), 1e-6) << key;
+  }
 }
 
 }  // namespace

@@ -1,0 +1,343 @@
+// Running a scenario: the world and controller set-up, the control loop, and the run directory's
+// outputs (log.csv through LogSchema, plots, video, metrics.json through RunMetrics).
+//
+// One index space for feet: the robot model's feet() order (the world's, the log's, the
+// metrics'). The whole-body controller's contacts have their own order; WbcRunner maps them.
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+
+#include "mocca/common/error.hpp"
+#include "mocca/io/json.hpp"
+#include "mocca/io/video.hpp"
+#include "mocca/robot/robot_data.hpp"
+#include "mocca/scenario/joint_pd.hpp"
+#include "mocca/scenario/log_schema.hpp"
+#include "mocca/scenario/metrics.hpp"
+#include "mocca/scenario/scenario.hpp"
+#include "wbc_runner.hpp"
+
+namespace mocca::scenario {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+using detail::WbcRunner;
+
+// The wall time of a run by part: lap(p) adds the time since the previous lap to part p.
+struct WallSplit {
+  enum Part { kSetup, kPhysics, kModel, kController, kLogging, kPlots, kParts };
+  explicit WallSplit(std::chrono::steady_clock::time_point start) : last(start) {}
+  /// @return the lap's duration [s]
+  double lap(Part p) {
+    const auto now = std::chrono::steady_clock::now();
+    const double dt = std::chrono::duration<double>(now - last).count();
+    s[p] += dt;
+    last = now;
+    return dt;
+  }
+  nlohmann::json toJson() const {
+    return {{"setup_s", s[kSetup]},        {"physics_s", s[kPhysics]},
+            {"model_update_s", s[kModel]}, {"controller_s", s[kController]},
+            {"logging_s", s[kLogging]},    {"plots_s", s[kPlots]}};
+  }
+  std::chrono::steady_clock::time_point last;
+  double s[kParts] = {};
+};
+
+struct ModelAndWorld {
+  std::unique_ptr<robot::RobotModel> model;
+  std::unique_ptr<sim::World> world;
+};
+
+// The robot's model is compiled once: a world without a platform adds only geoms and lights to
+// the robot, so the controller's model is a copy of the world's (the same bodies, joints and
+// actuators as a compile of the robot alone; the meshes are not processed twice). A platform
+// adds a joint: then the robot is compiled alone first (the drive's gains need its mass).
+ModelAndWorld buildWorld(const ScenarioSpec& spec) {
+  ModelAndWorld mw;
+  // The world checks names against the model; its errors belong to this scenario file.
+  try {
+    if (spec.world.platform) {
+      mw.model = std::make_unique<robot::RobotModel>(robot::loadRobotDescription(spec.robot_file));
+      mw.world = std::make_unique<sim::World>(*mw.model, spec.world);
+    } else {
+      const robot::RobotDescription desc = robot::loadRobotDescription(spec.robot_file);
+      std::shared_ptr<mjModel> world_mj;
+      try {
+        world_mj = sim::World::compileModel(desc, spec.world, 0.0);
+      } catch (const std::runtime_error&) {
+        // A robot model that does not compile is the robot description's input error: let the
+        // robot's own compile report it (file, field, MuJoCo's message), else rethrow.
+        const robot::RobotModel robot_alone(desc);
+        throw;
+      }
+      mw.model = std::make_unique<robot::RobotModel>(
+          desc, std::shared_ptr<mjModel>(mj_copyModel(nullptr, world_mj.get()), mj_deleteModel));
+      mw.world = std::make_unique<sim::World>(*mw.model, spec.world, std::move(world_mj));
+    }
+  } catch (const InputError& e) {
+    if (!e.file().empty()) throw;
+    throw InputError(spec.file.string(), e.field(), e.message());
+  }
+  return mw;
+}
+
+// Removes metrics.json first (a directory without it is an incomplete run), then every output
+// of an earlier run, so that nothing of it passes as this one's.
+void clearRunDirectory(const fs::path& out) {
+  fs::create_directories(out);
+  std::error_code ec;
+  fs::remove(out / "metrics.json", ec);
+  fs::remove(out / "video.mp4", ec);
+  fs::remove(out / "log.csv", ec);
+  for (const auto& png : LogSchema::plotFiles()) fs::remove(out / png, ec);
+}
+
+std::unique_ptr<io::VideoRecorder> openVideo(const ScenarioSpec& spec, const RunOptions& options,
+                                             const robot::RobotModel& model,
+                                             const sim::World& world) {
+  if (!options.video) return nullptr;
+  io::VideoOptions vo;
+  vo.path = options.out_dir / "video.mp4";
+  vo.width = spec.video.width;
+  vo.height = spec.video.height;
+  vo.fps = spec.video.fps;
+  vo.track_body = model.description().base_body;
+  vo.distance_m = spec.video.distance_m;
+  vo.azimuth_rad = spec.video.azimuth_rad;
+  vo.elevation_rad = spec.video.elevation_rad;
+  return std::make_unique<io::VideoRecorder>(world.mj(), vo);
+}
+
+MetricsSetup metricsSetup(const ScenarioSpec& spec, const robot::RobotModel& model,
+                          const sim::World& world, const robot::RobotData& data,
+                          const WbcRunner* runner, int steps) {
+  MetricsSetup s;
+  s.weight_n = model.totalMass() * -model.gravity().z();
+  s.duration_s = spec.duration_s;
+  s.fall_height_fraction = spec.fall_height_fraction;
+  s.com0_m = data.com();
+  s.base_z0_m = world.q()[2];
+  for (std::size_t i = 0; i < model.feet().size(); ++i) {
+    const auto& frame = model.frames()[model.feet()[i]];
+    s.feet.push_back({.half_extents_m = frame.half_extents,
+                      .friction = frame.friction,
+                      .p0_WS = world.foot(i).p_WS,
+                      .R0_WS = world.foot(i).R_WS});
+  }
+  s.torque_limits_nm = model.torqueLimits();
+  for (const auto& p : spec.world.pushes) {
+    s.pushes.push_back({.body = p.body,
+                        .direction = p.direction,
+                        .start_s = p.start_s,
+                        .duration_s = p.duration_s,
+                        .impulse_ns = p.impulse()});
+  }
+  s.controller_report = runner != nullptr;
+  s.single_leg = spec.single_leg.has_value();
+  if (runner && spec.single_leg) {
+    s.swing_foot = runner->swingFoot();
+    s.swing_lifted_s = spec.single_leg->liftedTime();
+  }
+  s.expected_ticks = steps + 1;
+  return s;
+}
+
+// The sensed part of tick record r (everything but the command and the controller's report).
+// The feet's `released` flags are the runner's before this tick's update: those of the command
+// that acted over the last step.
+void senseTick(const sim::World& world, const robot::RobotData& data,
+               const robot::RobotModel& model, const MetricsSetup& setup, const WbcRunner* runner,
+               TickRecord* r) {
+  r->t_s = world.time();
+  r->com_m = data.com();
+  r->momentum = data.centroidalMomentum();
+  r->base_z_m = world.q()[2];
+  const Eigen::Vector4d qb = world.q().segment<4>(3);
+  const Eigen::Matrix3d R = Eigen::Quaterniond(qb[0], qb[1], qb[2], qb[3]).toRotationMatrix();
+  r->base_tilt_rad = std::acos(std::clamp(R(2, 2), -1.0, 1.0));
+  for (std::size_t i = 0; i < r->feet.size(); ++i) {
+    const sim::FootContact& fc = world.foot(i);
+    FootTick& ft = r->feet[i];
+    ft.wrench = fc.wrench;
+    ft.contacts = fc.contacts;
+    ft.p_WS = fc.p_WS;
+    ft.R_WS = fc.R_WS;
+    Eigen::Matrix<double, 6, 1> V, A;
+    world.surfaceMotion(setup.feet[i].p0_WS, &ft.X_surface, &V, &A);
+    ft.released = runner != nullptr && runner->footReleased(static_cast<int>(i));
+  }
+  r->other_contacts = world.otherContacts();
+  r->self_contacts = world.selfContacts();
+  r->push_force_n = world.pushForce();
+  for (int i = 0; i < model.na(); ++i)
+    r->q_actuated_rad[i] = world.q()[model.actuatedQposIndices()[i]];
+  r->platform_position = world.platformPosition();
+}
+
+// The controller's part of tick record r, after its update.
+void reportTick(const WbcRunner& runner, double tick_us, TickRecord* r) {
+  const auto& rep = runner.report();
+  r->solve_us = rep.solve_us;
+  r->tick_us = tick_us;
+  r->controller_ok = rep.ok;
+  r->hard_slack = rep.hard_slack;
+  r->com_ref_m = runner.comReference();
+  r->swing_error_m = runner.swingError();
+  r->swing_tracked = runner.swingTracked();
+}
+
+nlohmann::json levelsAtEnd(const WbcRunner& runner) {
+  std::vector<nlohmann::json> levels;
+  const auto& desc = runner.description();
+  const auto* res = runner.report().result;
+  for (std::size_t k = 0; res != nullptr && k < desc.levels.size(); ++k) {
+    levels.push_back({{"name", desc.levels[k].name},
+                      {"freedom", res->levels[k].freedom},
+                      {"rank", res->levels[k].rank},
+                      {"residual_norm", res->levels[k].residualNorm},
+                      {"slack_norm", res->levels[k].slackNorm},
+                      {"active_constraints", res->levels[k].activeConstraints},
+                      {"skipped", res->levels[k].skipped}});
+  }
+  return levels;
+}
+
+// A run in progress: the world and its controller, the log, the video and the metrics. The
+// constructor sets up (in this order: the world, the controller, the cleared run directory, the
+// log, the video); tick(k) runs control tick k; finish() writes the plots and metrics.json.
+class ScenarioRun {
+ public:
+  ScenarioRun(const ScenarioSpec& spec, const RunOptions& options,
+              std::chrono::steady_clock::time_point wall_start)
+      : spec_(spec),
+        options_(options),
+        wall_start_(wall_start),
+        mw_(buildWorld(spec)),
+        model_(*mw_.model),
+        world_(*mw_.world),
+        data_(model_),
+        split_(wall_start) {
+    data_.update(world_.q(), world_.v());
+    if (spec.controller_type == "wbc") {
+      wbc_ = std::make_unique<WbcRunner>(model_, spec, data_);
+    } else {
+      joint_pd_ = std::make_unique<JointPdController>(model_, spec.controller, spec.file.string());
+    }
+    clearRunDirectory(options.out_dir);
+    std::vector<std::string> foot_names;
+    for (int f : model_.feet()) foot_names.push_back(model_.frames()[f].name);
+    schema_ = std::make_unique<LogSchema>(foot_names, model_.actuatedJointNames());
+    log_ = std::make_unique<io::CsvWriter>(csvPath(), schema_->columns());
+    video_ = openVideo(spec, options, model_, world_);
+    steps_ = static_cast<int>(std::lround(spec.duration_s / spec.world.control_dt));
+    progress_every_ = static_cast<int>(std::lround(1.0 / spec.world.control_dt));
+    metrics_ =
+        std::make_unique<RunMetrics>(metricsSetup(spec, model_, world_, data_, wbc_.get(), steps_));
+    rec_ = TickRecord::sized(static_cast<int>(model_.feet().size()), model_.na());
+    rec_.com_ref_m = metrics_->setup().com0_m;  // the joint PD's "reference"
+    tau_ = Eigen::VectorXd::Zero(model_.na());
+    split_.lap(WallSplit::kSetup);
+  }
+
+  int steps() const { return steps_; }
+
+  // Control tick k (k > 0: after a step with the last torques): sense, call back, control,
+  // observe, log.
+  void tick(int k) {
+    if (k > 0) world_.step(tau_);
+    split_.lap(WallSplit::kPhysics);
+    data_.update(world_.q(), world_.v());
+    split_.lap(WallSplit::kModel);
+    senseTick(world_, data_, model_, metrics_->setup(), wbc_.get(), &rec_);
+    if (options_.on_tick) options_.on_tick(rec_.t_s, data_);
+    if (wbc_) {
+      split_.lap(WallSplit::kLogging);
+      tau_ = wbc_->tick(rec_.t_s, world_, data_);
+      reportTick(*wbc_, 1e6 * split_.lap(WallSplit::kController), &rec_);
+    } else {
+      tau_ = (*joint_pd_)(world_.q(), world_.v());
+    }
+    rec_.tau_nm = tau_;
+    metrics_->observe(rec_);
+    schema_->writeRow(*log_, rec_);
+    if (video_) video_->addFrameIfDue(world_.mjData_());
+    if (options_.progress && k > 0 && k % progress_every_ == 0) {
+      std::fprintf(stderr, "sim %s: t = %.1f / %.1f s\n", spec_.name.c_str(), rec_.t_s,
+                   spec_.duration_s);
+    }
+    split_.lap(WallSplit::kLogging);
+  }
+
+  // Closes the log and the video, draws the plots and writes metrics.json (last).
+  RunResult finish() {
+    log_->close();
+    if (video_) video_->close();
+    split_.lap(WallSplit::kLogging);
+    if (options_.plots) {
+      schema_->drawPlots(csvPath(), options_.out_dir, spec_.name,
+                         {.controller = wbc_ != nullptr,
+                          .platform = spec_.world.platform.has_value(),
+                          .single_leg = spec_.single_leg.has_value()});
+    }
+    split_.lap(WallSplit::kPlots);
+    RunResult result{.metrics = metrics_->figures(), .json = {}};
+    result.json = metricsJson(result.metrics, info());
+    io::writeJsonFile(options_.out_dir / "metrics.json", io::encodeNonFinite(result.json));
+    return result;
+  }
+
+ private:
+  fs::path csvPath() const { return options_.out_dir / "log.csv"; }
+
+  RunInfo info() const {
+    RunInfo info;
+    info.scenario = spec_.name;
+    info.robot = model_.description().name;
+    info.controller = wbc_ ? "wbc:" + wbc_->description().name : "joint_pd";
+    info.duration_s = spec_.duration_s;
+    for (const auto& p : spec_.world.pushes) info.push_impulse_ns += p.impulse();
+    info.applied_impulse_ns = world_.appliedImpulse();
+    if (wbc_) info.levels_at_end = levelsAtEnd(*wbc_);
+    info.physics_integrator = sim::mujocoIntegratorName(world_.mj()->opt.integrator);
+    info.video = video_ ? "written" : "off";
+    info.wall_time_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start_).count();
+    info.wall_time_split = split_.toJson();
+    return info;
+  }
+
+  const ScenarioSpec& spec_;
+  const RunOptions& options_;
+  std::chrono::steady_clock::time_point wall_start_;
+  ModelAndWorld mw_;
+  const robot::RobotModel& model_;
+  sim::World& world_;
+  robot::RobotData data_;
+  std::unique_ptr<JointPdController> joint_pd_;
+  std::unique_ptr<WbcRunner> wbc_;
+  std::unique_ptr<LogSchema> schema_;
+  std::unique_ptr<io::CsvWriter> log_;
+  std::unique_ptr<io::VideoRecorder> video_;
+  int steps_ = 0, progress_every_ = 1;
+  std::unique_ptr<RunMetrics> metrics_;
+  TickRecord rec_;
+  Eigen::VectorXd tau_;
+  WallSplit split_;
+};
+
+}  // namespace
+
+RunResult run(const ScenarioSpec& spec, const RunOptions& options) {
+  ScenarioRun r(spec, options, std::chrono::steady_clock::now());
+  for (int k = 0; k <= r.steps(); ++k) r.tick(k);
+  return r.finish();
+}
+
+nlohmann::json runScenario(const ScenarioSpec& spec, const RunOptions& options) {
+  return run(spec, options).json;
+}
+
+}  // namespace mocca::scenario
