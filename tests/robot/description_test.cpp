@@ -34,6 +34,28 @@ TEST(RobotDescription, ShippedHumanoidFigures) {
   }
 }
 
+// The light robot (issue 21), a loading check only: it is a benchmark that fails on purpose, so
+// no closed-loop test runs it.
+TEST(RobotDescription, ShippedLightRobotLoads) {
+  const auto model = RobotModel::fromYaml(mocca::test::robotYaml("light"));
+  EXPECT_EQ(model.nv(), 30);
+  EXPECT_EQ(model.na(), 24);
+  EXPECT_NEAR(model.totalMass(), 30.0, 1e-9);
+  ASSERT_EQ(model.feet().size(), 2u);
+  for (int f : model.feet()) {
+    EXPECT_DOUBLE_EQ(model.frames()[f].half_extents.x(), 0.08);
+    EXPECT_DOUBLE_EQ(model.frames()[f].half_extents.y(), 0.045);
+  }
+  // Keyframe `stand`: both soles on z = 0, the CoM over the feet midpoint.
+  mocca::robot::RobotData data(model);
+  data.update(model.nominalConfiguration(), Eigen::VectorXd::Zero(model.nv()));
+  for (int f : model.feet()) EXPECT_NEAR(data.position(f).z(), 0.0, 1e-5);
+  const Eigen::Vector3d mid =
+      0.5 * (data.position(model.feet()[0]) + data.position(model.feet()[1]));
+  EXPECT_NEAR(data.com().x(), mid.x(), 1e-5);
+  EXPECT_NEAR(data.com().y(), mid.y(), 1e-5);
+}
+
 TEST(RobotDescription, TalosReducedAndFullFigures) {
   if (!mocca::sharedDir()) GTEST_SKIP() << "../shared (TALOS) is absent";
   const auto reduced = RobotModel::fromYaml(mocca::test::robotYaml("talos"));
