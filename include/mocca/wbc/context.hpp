@@ -8,40 +8,17 @@
 #include <Eigen/Geometry>
 #include <vector>
 
+#include "mocca/motion/references.hpp"
 #include "mocca/robot/robot_data.hpp"
 
 namespace mocca::wbc {
 
 using Vector6 = Eigen::Matrix<double, 6, 1>;
 
-/// The references of one declared contact.
-struct ContactReference {
-  bool active = true;             ///< in contact (its wrench may be non-zero)
-  double max_normal_force = 1e9;  ///< upper bound on f_z [N]: ramped to 0 before lift-off
-  /// Motion of the supporting surface since the contact was made: the target pose is
-  /// X_surface · (pose at landing); twist and acceleration of the surface point under the foot,
-  /// world-aligned [linear; angular] [m/s, rad/s; m/s², rad/s²]. Identity and zero: static ground.
-  Eigen::Isometry3d X_surface = Eigen::Isometry3d::Identity();
-  Vector6 V_surface = Vector6::Zero();
-  Vector6 A_surface = Vector6::Zero();
-  /// Swing references when inactive: pose, twist and acceleration of the sole frame (world).
-  Eigen::Vector3d p_swing = Eigen::Vector3d::Zero();
-  Eigen::Matrix3d R_swing = Eigen::Matrix3d::Identity();
-  Vector6 V_swing = Vector6::Zero();
-  Vector6 A_swing = Vector6::Zero();
-  bool has_swing = false;
-  /// Preferred wrench for the force regularisation (sole frame); used when `has_preferred`.
-  Vector6 preferred = Vector6::Zero();
-  bool has_preferred = false;
-};
-
-struct References {
-  Vector6 momentum_rate = Vector6::Zero();               ///< desired ḣ_G = [l̇; κ̇] [N, N·m]
-  Eigen::Matrix3d R_base = Eigen::Matrix3d::Identity();  ///< base orientation reference
-  Eigen::Vector3d w_base = Eigen::Vector3d::Zero();      ///< its angular velocity [rad/s]
-  Eigen::VectorXd q_posture;               ///< actuated-joint posture reference (na) [rad]
-  std::vector<ContactReference> contacts;  ///< one per declared contact
-};
+// The references the controller tracks are the motion layer's output type (the motion module sits
+// below wbc in the data flow: DESIGN.md).
+using ContactReference = motion::ContactReference;
+using References = motion::References;
 
 /// One declared contact and the controller's memory of it.
 struct ContactState {
