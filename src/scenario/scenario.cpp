@@ -402,11 +402,11 @@ struct WbcRunner {
 
   const Eigen::VectorXd& operator()(double t, const sim::World& world, const robot::RobotData& d) {
     scheduleContacts(t, world);
-    feedback::CentroidalState x;
+    centroidal::MomentumState x;
     x.r = d.com();
     x.l = d.centroidalMomentum().head<3>();
     x.kappa = d.centroidalMomentum().tail<3>();
-    feedback::CentroidalReference ref;
+    feedback::MomentumReference ref;
     Eigen::Vector3d rd, rdd;
     comReference(t, &ref.state.r, &rd, &rdd);
     ref.state.l = model.totalMass() * rd;
@@ -425,7 +425,8 @@ struct WbcRunner {
     ref.state.r += shift;
     ref.state.l += model.totalMass() * v_s;
     ref.rate.head<3>() += model.totalMass() * a_s;
-    refs.momentum_rate = pd.desiredRate(t, x, ref);
+    pd.evaluate(t, x, ref, {}, &feedback_out);
+    refs.momentum_rate = feedback_out.momentum_rate;
     com_ref = ref.state.r;
     // `d` is at the world's sensed state already: the controller reuses it.
     return controller.update(d, refs);
@@ -436,6 +437,7 @@ struct WbcRunner {
   wbc::ControllerDescription desc;
   wbc::WholeBodyController controller;
   feedback::MomentumPd pd;
+  feedback::FeedbackOutput feedback_out;
   wbc::References refs;
   Eigen::Vector3d com0, com_target, com_ref, swing_p0, feet_mid0;
   Eigen::Matrix3d swing_R0;

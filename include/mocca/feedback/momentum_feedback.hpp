@@ -1,55 +1,109 @@
 #pragma once
-// Momentum feedback laws: map the centroidal state error to a desired momentum rate ḣ_G (and,
-// optionally, preferred contact wrenches). The PD law is the paper's baseline; the time-varying
-// LQR of the next issue implements the same interface.
+// Momentum feedback laws (paper Eq. 3): map the measured centroidal state, its reference and the
+// active contacts to a desired momentum rate ḣ_des = [l̇; κ̇] and a preferred wrench per contact
+// (sole frame [f; τ] at the sole centre, what the whole-body controller's force regularisation
+// reads: wbc::ContactReference::preferred). The PD law is the paper's baseline; the LQRs
+// (mocca/feedback/lqr.hpp) implement the same interface. Everything here is fixed-capacity:
+// evaluate() allocates nothing, throws nothing (the 1 kHz path, DESIGN.md).
 
 #include <Eigen/Core>
+#include <array>
+#include <span>
+
+#include "mocca/centroidal/momentum_dynamics.hpp"
+#include "mocca/contact/contact_surface.hpp"
 
 namespace mocca::feedback {
 
 using Vector6 = Eigen::Matrix<double, 6, 1>;
+using Vector9 = Eigen::Matrix<double, 9, 1>;
+using centroidal::MomentumState;
 
-/// Centroidal state: CoM r [m], linear momentum l [N·s], angular momentum about the CoM κ [N·m·s].
-struct CentroidalState {
-  Eigen::Vector3d r = Eigen::Vector3d::Zero();
-  Eigen::Vector3d l = Eigen::Vector3d::Zero();
-  Eigen::Vector3d kappa = Eigen::Vector3d::Zero();
+/// The largest number of contact slots a feedback call handles (feet and hands).
+inline constexpr int kMaxContacts = 8;
+
+/// What a feedback law tracks at one time: the planned state x* = (r*, l*, κ*), its rate
+/// ḣ* = [l̇*; κ̇*] [N, N·m] and the planned wrench u*_i of each contact slot (sole frame, at the
+/// sole centre, [f (N); τ (N·m)], τ zero for point contacts, zero for slots without a planned
+/// contact). Not centroidal::CentroidalReference, which is the planner's naive kinematic reference.
+struct MomentumReference {
+  MomentumState state;
+  Vector6 rate = Vector6::Zero();
+  std::array<Vector6, kMaxContacts> wrench_C{};  ///< u*_i per slot (value-initialised: zero)
 };
 
-/// A reference: the state and the feed-forward momentum rate [N, N·m].
-struct CentroidalReference {
-  CentroidalState state;
-  Vector6 rate = Vector6::Zero();
+/// One contact slot as measured: active or not, and where its contact frame C is (sole centre or
+/// contact point, z the surface normal into the robot), its sole half-extents and type.
+struct ContactMeasurement {
+  bool active = false;
+  contact::ContactSurface surface;
+};
+
+/// The output of one evaluation, sized at compile time.
+struct FeedbackOutput {
+  Vector6 momentum_rate = Vector6::Zero();  ///< ḣ_des = [l̇; κ̇] about the measured CoM [N, N·m]
+  std::array<Vector6, kMaxContacts> preferred{};  ///< per slot, sole frame [f (N); τ (N·m)]
+  std::array<bool, kMaxContacts> has_preferred{};  ///< false: the law prefers no wrench there
 };
 
 class MomentumFeedback {
  public:
   virtual ~MomentumFeedback() = default;
-  /// Desired ḣ_G = [l̇; κ̇] at time t [s] for the measured state.
-  virtual Vector6 desiredRate(double t, const CentroidalState& x,
-                              const CentroidalReference& ref) const = 0;
+  /// Evaluates the law at time t [s] for the measured state x.
+  /// @param contacts the contact slots, at most kMaxContacts (slot i ↔ ref.wrench_C[i] ↔
+  ///        out->preferred[i]); inactive slots are ignored
+  /// @param out written in full (slots beyond contacts.size() get has_preferred = false)
+  virtual void evaluate(double t, const MomentumState& x, const MomentumReference& ref,
+                        std::span<const ContactMeasurement> contacts,
+                        FeedbackOutput* out) const = 0;
 };
 
-/// Diagonal PD: l̇ = l̇_ref + m Kp (r_ref − r) + Kd (l_ref − l)/1, κ̇ = κ̇_ref + Kκ (κ_ref − κ).
-/// Kp [1/s²] and Kd [1/s] per axis act on the CoM (so the gains are mass-independent).
+/// Diagonal PD: l̇ = l̇* + m Kp (r* − r) + Kd (l* − l), κ̇ = κ̇* + Kκ (κ* − κ). Kp [1/s²] and
+/// Kd [1/s] per axis act on the CoM (so the gains are mass-independent). It prefers no wrench.
 class MomentumPd : public MomentumFeedback {
  public:
   MomentumPd(double mass, const Eigen::Vector3d& kp_com, const Eigen::Vector3d& kd_com,
              const Eigen::Vector3d& kd_kappa)
       : mass_(mass), kp_(kp_com), kd_(kd_com), kk_(kd_kappa) {}
-  Vector6 desiredRate(double t, const CentroidalState& x,
-                      const CentroidalReference& ref) const override {
+  void evaluate(double t, const MomentumState& x, const MomentumReference& ref,
+                std::span<const ContactMeasurement> contacts, FeedbackOutput* out) const override {
     (void)t;
-    Vector6 out = ref.rate;
-    out.head<3>() +=
+    (void)contacts;
+    Vector6 rate = ref.rate;
+    rate.head<3>() +=
         mass_ * kp_.cwiseProduct(ref.state.r - x.r) + kd_.cwiseProduct(ref.state.l - x.l);
-    out.tail<3>() += kk_.cwiseProduct(ref.state.kappa - x.kappa);
-    return out;
+    rate.tail<3>() += kk_.cwiseProduct(ref.state.kappa - x.kappa);
+    out->momentum_rate = rate;
+    out->has_preferred.fill(false);
   }
 
  private:
   double mass_;
   Eigen::Vector3d kp_, kd_, kk_;
 };
+
+/// The gains of an LQR at one time, as the law needs them (no allocation).
+/// δũ_i = diag(w_inv_i) G*_iᵀ y with y = Y δx: the per-unit-mass wrench correction of contact i
+/// (sole frame); G*_i = [R_i 0; [p_i − r*]× R_i  R_i] the map of its wrench to the total wrench
+/// about the planned CoM r*; Y = [0 I₆] P̃ S_x (6 × 9) with P̃ the Riccati solution in the scaled
+/// state z = S_x x = (r, l/m, κ/m).
+struct LawGains {
+  struct Contact {
+    bool active = false;  ///< the gains have this slot (else it gets no feedback term)
+    Eigen::Vector3d p_WC = Eigen::Vector3d::Zero();      ///< pose the gains were computed at [m]
+    Eigen::Matrix3d R_WC = Eigen::Matrix3d::Identity();  ///< its orientation
+    Vector6 w_inv = Vector6::Zero();  ///< load_i / diag(R̃_i) (torque entries zero for points)
+  };
+  Eigen::Matrix<double, 6, 9> Y = Eigen::Matrix<double, 6, 9>::Zero();
+  std::array<Contact, kMaxContacts> contacts{};
+};
+
+/// Eq. 3 evaluated (a pure function): per active measured slot i the preferred wrench
+/// u_i = u*_i − m δũ_i (δũ_i = 0 for slots the gains lack), and
+/// ḣ_des = [m g; 0] + Σ_i G(r_meas, p_meas,i) u_i, G the map of a sole-frame wrench at the
+/// *measured* contact pose to the momentum rate about the *measured* CoM x.r.
+void evaluateLaw(double mass, const Eigen::Vector3d& gravity_W, const MomentumState& x,
+                 const MomentumReference& ref, std::span<const ContactMeasurement> contacts,
+                 const LawGains& gains, FeedbackOutput* out);
 
 }  // namespace mocca::feedback

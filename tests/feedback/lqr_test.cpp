@@ -1,0 +1,316 @@
+// The LQRs: the finite-horizon gains converge to the stationary ones far from the horizon's
+// end; the RK4 integration is converged at 10 ms steps and restarts at every switch; the
+// closed-loop poles of every stance set of the shipped plans have Re ≤ −2 s⁻¹ with the default
+// cost; the CoM → angular-momentum coupling has the sign derived from the linearisation; Eq. 1
+// under the LQR wrenches returns from a perturbation along the stepping-stones plan; the law is
+// consistent with Eq. 1 and allocates nothing; the stationary table follows an unloading foot.
+
+#include <gtest/gtest.h>
+
+#include "fixtures.hpp"
+#include "support/alloc_counter.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <cmath>
+#include <vector>
+
+#include "mocca/feedback/lqr.hpp"
+
+namespace {
+
+using namespace mocca;
+using namespace mocca::feedback;
+
+double spectralAbscissa(const Matrix9& M) {
+  return Eigen::EigenSolver<Matrix9>(M, false).eigenvalues().real().maxCoeff();
+}
+
+// The reference of `traj` at t, slot = effector; and the plan's contacts as "measured".
+void referenceAt(const centroidal::MomentumTrajectory& traj, double t, MomentumReference* ref,
+                 std::vector<ContactMeasurement>* contacts) {
+  ref->state = traj.state(t);
+  const auto d = traj.rate(t);
+  ref->rate << d.l_dot, d.kappa_dot;
+  const OperatingPoint op = operatingPoint(traj, t);
+  for (auto& w : ref->wrench_C) w.setZero();
+  for (auto& c : *contacts) c.active = false;
+  for (const LinearContact& c : op.contacts) {
+    ref->wrench_C[c.slot] = c.wrench_C;
+    (*contacts)[c.slot].active = true;
+    (*contacts)[c.slot].surface = c.surface;
+  }
+}
+
+int numEffectors(const centroidal::MomentumTrajectory& traj) {
+  int n = 0;
+  for (const auto& ph : traj.phases()) n = std::max(n, ph.effector + 1);
+  return n;
+}
+
+TEST(TimeVaryingLqr, FiniteHorizonGainsConvergeToTheStationaryOnes) {
+  const auto traj = fixtures::staticTrajectory(6.0);
+  const LqrCost cost;
+  const TimeVaryingLqr tv(traj, cost, {.max_step = 0.01, .stationary_terminal = false});
+  const ScaledModel m = scaledModel(operatingPoint(traj, 0.0), cost);
+  const CareResult st = solveStationary(m, cost);
+  ASSERT_TRUE(st.converged);
+  const Matrix9 Pst = st.P;
+  // At the horizon's end P = 0; 5 s before it (many closed-loop time constants) P = P_stationary.
+  EXPECT_EQ(tv.riccati(traj.duration()).norm(), 0.0);
+  EXPECT_GT((tv.riccati(traj.duration() - 0.05) - Pst).norm(), 0.1 * Pst.norm());
+  EXPECT_LT((tv.riccati(0.5) - Pst).norm(), 1e-6 * Pst.norm());
+  EXPECT_LT((tv.riccati(0.0) - Pst).norm(), 1e-6 * Pst.norm());
+}
+
+TEST(TimeVaryingLqr, RestartsAtEverySwitchAndIsConvergedAtTenMillisecondSteps) {
+  const auto& traj = fixtures::plannedTrajectory("stepping-stones");
+  const LqrCost cost;
+  const TimeVaryingLqr tv(traj, cost);
+  const std::vector<double> sw = tv.switchTimes();
+  for (const auto& ph : traj.phases()) {
+    for (double t : {ph.t_start, ph.t_end}) {
+      if (t <= 0.0 || t >= traj.duration()) continue;
+      bool found = false;
+      for (double s : sw) found = found || std::abs(s - t) < 1e-9;
+      EXPECT_TRUE(found) << ph.name << " switch at " << t;
+    }
+  }
+  EXPECT_GE(tv.numNodes(), traj.duration() / 0.01 + tv.numSegments());
+  ASSERT_TRUE(tv.terminal().converged);
+  // Against a 1 ms integration: the 10 ms RK4 is converged.
+  const TimeVaryingLqr fine(traj, cost, {.max_step = 0.001});
+  double worst = 0.0;
+  for (double t = 0.0; t <= traj.duration(); t += 0.05) {
+    const Matrix9 P = fine.riccati(t);
+    worst = std::max(worst, (tv.riccati(t) - P).norm() / P.norm());
+  }
+  EXPECT_LT(worst, 1e-4);
+}
+
+TEST(Lqr, ClosedLoopPolesOfEveryStanceSetOfTheShippedPlans) {
+  const LqrCost cost;
+  for (const char* name : fixtures::kShippedPlans) {
+    SCOPED_TRACE(name);
+    const auto& traj = fixtures::plannedTrajectory(name);
+    const TimeVaryingLqr tv(traj, cost);
+    const std::vector<double> sw = tv.switchTimes();
+    int stances = 0;
+    for (std::size_t k = 0; k < sw.size(); ++k) {
+      const double t1 = k + 1 < sw.size() ? sw[k + 1] : traj.duration();
+      const double t = 0.5 * (sw[k] + t1);
+      const OperatingPoint op = operatingPoint(traj, t);
+      if (op.contacts.empty()) continue;  // flight: uncontrollable, K = 0
+      ++stances;
+      const ScaledModel m = scaledModel(op, cost);
+      const CareResult st = solveStationary(m, cost);
+      ASSERT_TRUE(st.converged) << "t = " << t;
+      const Matrix9 Pst = st.P;
+      EXPECT_LE(spectralAbscissa(m.A - m.S * Pst), -2.0) << "stationary, t = " << t;
+      EXPECT_LE(spectralAbscissa(m.A - m.S * tv.riccati(t)), -2.0) << "time-varying, t = " << t;
+    }
+    EXPECT_GT(stances, 0);
+  }
+}
+
+TEST(Lqr, CoMToAngularMomentumCouplingHasTheDerivedSign) {
+  // From the linearisation: ∂κ̇/∂r = [F*]×, F* = m|g| ẑ, so a forward CoM error δr_x > 0 gives
+  // κ̇_y = +m|g| δr_x (Ã(κ_y, r_x) = +|g|), and δr_y > 0 gives κ̇_x = −m|g| δr_y. Pushing the CoM
+  // back takes a backward force δF_x < 0 at the soles, h below the CoM, whose moment about it,
+  // −h ẑ × δF_x x̂ = −h δF_x ŷ, has the same sign. Both add up: the law asks for κ̇_y > 0 in
+  // response to δr_x > 0 (the hip strategy: pitch the body forward to push the CoM back), and
+  // κ̇_x < 0 in response to δr_y > 0. The optimal total torque does not cancel this, because
+  // cancelling it with ankle torques would cost the push-back force.
+  const auto traj = fixtures::staticTrajectory(3.0);
+  const LqrCost cost;
+  const ScaledModel m = scaledModel(operatingPoint(traj, 0.0), cost);
+  EXPECT_NEAR(m.A(7, 0), 9.81, 1e-6);
+  EXPECT_NEAR(m.A(6, 1), -9.81, 1e-6);
+  const CareResult st = solveStationary(m, cost);
+  ASSERT_TRUE(st.converged);
+  const Matrix9 P = st.P;
+  const Eigen::Matrix<double, 6, 9> K = totalWrenchGain(traj.mass(), P, m);
+  EXPECT_GT(K(0, 0), 0.0);  // δF_x = −K δr_x < 0: push back
+  EXPECT_GT(K(1, 1), 0.0);
+  const Matrix9 Acl = m.A - m.S * P;
+  EXPECT_GT(Acl(7, 0), 0.0);
+  EXPECT_LT(Acl(6, 1), 0.0);
+  // The same through the law's interface.
+  std::vector<ContactMeasurement> contacts(2);
+  MomentumReference ref;
+  referenceAt(traj, 1.0, &ref, &contacts);
+  const StationaryLqr lqr(traj.mass(), ref.state.r,
+                          std::vector<contact::ContactSurface>{contacts[0].surface,
+                                                               contacts[1].surface},
+                          cost);
+  FeedbackOutput base, out;
+  lqr.evaluate(1.0, ref.state, ref, contacts, &base);
+  MomentumState x = ref.state;
+  x.r.x() += 0.01;
+  lqr.evaluate(1.0, x, ref, contacts, &out);
+  EXPECT_LT(out.momentum_rate(0) - base.momentum_rate(0), 0.0);  // l̇_x: back
+  EXPECT_GT(out.momentum_rate(4) - base.momentum_rate(4), 0.0);  // κ̇_y: forward pitch
+  x = ref.state;
+  x.r.y() += 0.01;
+  lqr.evaluate(1.0, x, ref, contacts, &out);
+  EXPECT_LT(out.momentum_rate(1) - base.momentum_rate(1), 0.0);
+  EXPECT_LT(out.momentum_rate(3) - base.momentum_rate(3), 0.0);
+}
+
+// Eq. 1 under the law's preferred wrenches (zero-order hold per 1 ms tick, RK4 inside), from
+// x*(t0) + δ; returns the error at t0 + 1.5 s. Also checks ḣ_des against Eq. 1 every tick.
+centroidal::MomentumState simulate(const centroidal::MomentumTrajectory& traj,
+                                   const MomentumFeedback& fb, double t0,
+                                   const centroidal::MomentumState& delta) {
+  const double m = traj.mass(), dt = 1e-3;
+  std::vector<ContactMeasurement> contacts(numEffectors(traj));
+  MomentumReference ref;
+  FeedbackOutput out;
+  centroidal::MomentumState x = traj.state(t0);
+  x.r += delta.r;
+  x.l += delta.l;
+  x.kappa += delta.kappa;
+  const int ticks = 1500;
+  for (int k = 0; k < ticks; ++k) {
+    const double t = t0 + k * dt;
+    referenceAt(traj, t, &ref, &contacts);
+    fb.evaluate(t, x, ref, contacts, &out);
+    std::vector<centroidal::WorldWrench> ws;
+    for (std::size_t i = 0; i < contacts.size(); ++i) {
+      if (!contacts[i].active) continue;
+      EXPECT_TRUE(out.has_preferred[i]);
+      const auto& s = contacts[i].surface;
+      ws.push_back({s.p_WC, s.R_WC * out.preferred[i].head<3>(),
+                    s.R_WC * out.preferred[i].tail<3>()});
+    }
+    auto f = [&](const centroidal::MomentumState& s) {
+      return centroidal::momentumRate(m, s, ws, traj.gravity());
+    };
+    const auto d0 = f(x);
+    Vector6 h_dot;
+    h_dot << d0.l_dot, d0.kappa_dot;
+    EXPECT_LT((h_dot - out.momentum_rate).norm(), 1e-9 * m * 9.81);
+    auto add = [](centroidal::MomentumState s, const centroidal::MomentumRate& d, double h) {
+      s.r += h * d.r_dot;
+      s.l += h * d.l_dot;
+      s.kappa += h * d.kappa_dot;
+      return s;
+    };
+    const auto d1 = f(add(x, d0, dt / 2)), d2 = f(add(x, d1, dt / 2)), d3 = f(add(x, d2, dt));
+    centroidal::MomentumRate d;
+    d.r_dot = (d0.r_dot + 2 * d1.r_dot + 2 * d2.r_dot + d3.r_dot) / 6;
+    d.l_dot = (d0.l_dot + 2 * d1.l_dot + 2 * d2.l_dot + d3.l_dot) / 6;
+    d.kappa_dot = (d0.kappa_dot + 2 * d1.kappa_dot + 2 * d2.kappa_dot + d3.kappa_dot) / 6;
+    x = add(x, d, dt);
+  }
+  const auto xr = traj.state(t0 + ticks * dt);
+  centroidal::MomentumState e;
+  e.r = x.r - xr.r;
+  e.l = x.l - xr.l;
+  e.kappa = x.kappa - xr.kappa;
+  return e;
+}
+
+TEST(TimeVaryingLqr, SteppingStonesRecoversFromAPerturbationWithinOneAndAHalfSeconds) {
+  const auto& traj = fixtures::plannedTrajectory("stepping-stones");
+  const TimeVaryingLqr tv(traj, LqrCost{});
+  struct Push {
+    Eigen::Vector3d dr, dl;
+  };
+  const Push pushes[] = {{{0.02, 0, 0}, {10, 0, 0}},   {{0, 0.02, 0}, {0, 10, 0}},
+                         {{-0.02, 0, 0}, {0, -10, 0}}, {{0, 0, 0.02}, {0, 0, -10}},
+                         {{0.0141, -0.0141, 0}, {-7.07, 7.07, 0}}};
+  for (double t0 : {0.0, 2.0, 4.2, 7.0, traj.duration() - 1.6}) {
+    for (const Push& p : pushes) {
+      SCOPED_TRACE(::testing::Message() << "t0 = " << t0 << ", dr = " << p.dr.transpose()
+                                        << ", dl = " << p.dl.transpose());
+      centroidal::MomentumState delta;
+      delta.r = p.dr;
+      delta.l = p.dl;
+      const auto e = simulate(traj, tv, t0, delta);
+      EXPECT_LE(e.r.norm(), 0.1 * p.dr.norm());
+      EXPECT_LE(e.l.norm(), 0.1 * p.dl.norm());
+      EXPECT_LE(e.kappa.norm(), 1.0);  // [N·m·s], the push put none in
+    }
+  }
+}
+
+TEST(Lqr, LawIsExactAtTheReferenceAndAllocatesNothing) {
+  const auto& traj = fixtures::plannedTrajectory("stepping-stones");
+  const TimeVaryingLqr tv(traj, LqrCost{});
+  std::vector<ContactMeasurement> contacts(numEffectors(traj));
+  MomentumReference ref;
+  FeedbackOutput out;
+  for (double t = 0.0; t < traj.duration(); t += 0.37) {
+    referenceAt(traj, t, &ref, &contacts);
+    tv.evaluate(t, ref.state, ref, contacts, &out);
+    // δx = 0: the planned wrenches and the planned rate.
+    EXPECT_LT((out.momentum_rate - ref.rate).norm(), 1e-6 * traj.mass() * 9.81) << t;
+    for (std::size_t i = 0; i < contacts.size(); ++i) {
+      if (contacts[i].active) {
+        EXPECT_LT((out.preferred[i] - ref.wrench_C[i]).norm(), 1e-9);
+      }
+    }
+  }
+  referenceAt(traj, 3.0, &ref, &contacts);
+  MomentumState x = ref.state;
+  x.r.x() += 0.01;
+  long allocations = 0;
+  {
+    mocca::test::AllocationCounter counter;
+    for (int k = 0; k < 100; ++k) tv.evaluate(3.0 + 1e-3 * k, x, ref, contacts, &out);
+    allocations = counter.count();
+  }
+  EXPECT_EQ(allocations, 0);
+  EXPECT_TRUE(out.momentum_rate.allFinite());
+}
+
+TEST(StationaryLqr, TableFollowsAnUnloadingFootAndAllocatesNothing) {
+  contact::ContactSurface left, right;
+  left.p_WC = {0.0, 0.1, 0.0};
+  left.half_extents = {0.11, 0.06};
+  right = left;
+  right.p_WC = {0.0, -0.1, 0.0};
+  const std::vector<contact::ContactSurface> feet{left, right};
+  const double m = fixtures::kMass, mg = m * 9.81;
+  const StationaryLqr lqr(m, {0.0, 0.0, 0.8}, feet, LqrCost{});
+  // 3 sets, and per foot of the double stance the 4 unloading samples.
+  EXPECT_EQ(lqr.table().size(), 3u + 8u);
+  for (const auto& e : lqr.table()) EXPECT_TRUE(e.care.converged);
+  std::array<double, kMaxContacts> load{};
+  load[0] = 0.03;
+  load[1] = 0.97;
+  const auto* e = lqr.select(0b11, load);
+  ASSERT_NE(e, nullptr);
+  EXPECT_EQ(e->unloading, 0);
+  EXPECT_NEAR(std::exp(e->log_load[0]), 0.02, 1e-9);
+  load[0] = load[1] = 0.5;
+  EXPECT_EQ(lqr.select(0b11, load)->unloading, -1);
+  EXPECT_EQ(lqr.select(0b01, load)->mask, 0b01u);
+
+  // The unloading foot takes a much smaller share of the feedback.
+  MomentumReference ref;
+  ref.state.r = {0.0, 0.0, 0.8};
+  ref.wrench_C[0] << 0, 0, 0.03 * mg, 0, 0, 0;
+  ref.wrench_C[1] << 0, 0, 0.97 * mg, 0, 0, 0;
+  std::vector<ContactMeasurement> contacts(2);
+  contacts[0] = {true, left};
+  contacts[1] = {true, right};
+  MomentumState x = ref.state;
+  x.r.x() += 0.02;
+  FeedbackOutput out;
+  long allocations = 0;
+  {
+    mocca::test::AllocationCounter counter;
+    lqr.evaluate(0.0, x, ref, contacts, &out);
+    allocations = counter.count();
+  }
+  EXPECT_EQ(allocations, 0);
+  const double d0 = (out.preferred[0] - ref.wrench_C[0]).head<3>().norm();
+  const double d1 = (out.preferred[1] - ref.wrench_C[1]).head<3>().norm();
+  EXPECT_GT(d1, 0.0);
+  EXPECT_LT(d0, 0.1 * d1);
+  // A forward CoM error: the law pushes back.
+  EXPECT_LT(out.momentum_rate(0), 0.0);
+}
+
+}  // namespace
