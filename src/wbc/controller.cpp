@@ -60,6 +60,33 @@ std::unique_ptr<Task> makeTask(const TaskSpec& s) {
   return t;
 }
 
+// Positive finite weights, exactly `size` of them.
+Eigen::VectorXd positiveWeights(const YamlNode& n, int size) {
+  const Eigen::VectorXd w = n.asVector(size);
+  const auto items = n.elements();
+  for (int i = 0; i < w.size(); ++i) {
+    if (!(w[i] > 0.0) || !std::isfinite(w[i])) {
+      items[i].fail("weights must be positive, got " + items[i].asString());
+    }
+  }
+  return w;
+}
+
+feedback::LqrCost loadLqrCost(const YamlNode& n) {
+  n.allowOnly({"q_com", "q_com_velocity", "q_angular", "r_force", "r_torque", "min_load"});
+  feedback::LqrCost c;
+  if (const auto q = n.optional("q_com")) c.q_com = positiveWeights(*q, 3);
+  if (const auto q = n.optional("q_com_velocity")) c.q_com_velocity = positiveWeights(*q, 3);
+  if (const auto q = n.optional("q_angular")) c.q_angular = positiveWeights(*q, 3);
+  if (const auto r = n.optional("r_force")) c.r_force = positiveWeights(*r, 2);
+  if (const auto r = n.optional("r_torque")) c.r_torque = positiveWeights(*r, 2);
+  if (const auto l = n.optional("min_load")) {
+    c.min_load = l->asPositive();
+    if (c.min_load > 1.0) l->fail("min_load is a load fraction in (0, 1], got " + l->asString());
+  }
+  return c;
+}
+
 }  // namespace
 
 ControllerDescription loadControllerDescription(const std::filesystem::path& file,
@@ -81,7 +108,21 @@ ControllerDescription loadControllerDescription(const std::filesystem::path& fil
     d.contacts.push_back(name);
   }
   if (const auto mf = root.optional("momentum_feedback")) {
-    mf->allowOnly({"kp_com", "kd_com", "kd_kappa"});
+    mf->allowOnly({"type", "kp_com", "kd_com", "kd_kappa", "lqr"});
+    if (const auto t = mf->optional("type")) {
+      const std::string type = t->asString();
+      if (type == "lqr") {
+        d.feedback_type = MomentumFeedbackType::kLqr;
+      } else if (type != "pd") {
+        t->fail("unknown momentum feedback '" + type + "' (types: pd, lqr)");
+      }
+    }
+    if (const auto lqr = mf->optional("lqr")) {
+      if (d.feedback_type != MomentumFeedbackType::kLqr) {
+        lqr->fail("an lqr block needs momentum_feedback.type: lqr");
+      }
+      d.lqr = loadLqrCost(*lqr);
+    }
     auto gain3 = [](const YamlNode& n) {
       const Eigen::Vector3d g = n.asVector(3);
       if (!(g.minCoeff() >= 0.0)) n.fail("gains must be non-negative");

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "mocca/feedback/lqr.hpp"
 #include "mocca/qp/hqp_solver.hpp"
 #include "mocca/wbc/tasks.hpp"
 
@@ -27,6 +28,9 @@ struct LevelSpec {
   std::vector<TaskSpec> tasks;
 };
 
+/// Which momentum feedback law the description asks for (docs/controller.md "Momentum feedback").
+enum class MomentumFeedbackType { kPd, kLqr };
+
 struct ControllerDescription {
   std::filesystem::path file;
   std::string name;
@@ -34,10 +38,14 @@ struct ControllerDescription {
   std::vector<LevelSpec> levels;
   /// Momentum PD gains (per axis): CoM stiffness [1/s²], damping [1/s], κ damping [1/s].
   Eigen::Vector3d kp_com{20.0, 20.0, 20.0}, kd_com{10.0, 10.0, 10.0}, kd_kappa{5.0, 5.0, 5.0};
+  /// `momentum_feedback.type` (default pd) and the LQR's cost (`momentum_feedback.lqr`).
+  MomentumFeedbackType feedback_type = MomentumFeedbackType::kPd;
+  feedback::LqrCost lqr;
 };
 
 /// Reads and validates a description against the robot. @throws InputError (file, field, value)
-/// for unknown tasks or contacts, empty levels, negative gains or weights.
+/// for unknown tasks or contacts, empty levels, negative gains or weights, an unknown feedback
+/// type, non-positive LQR weights or wrongly sized ones.
 ControllerDescription loadControllerDescription(const std::filesystem::path& file,
                                                 const robot::RobotModel& model);
 
