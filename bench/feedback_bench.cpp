@@ -1,0 +1,122 @@
+// The LQR momentum feedback: time-varying gains over the shipped plans (backward Riccati, RK4 at
+// ≤ 10 ms), the per-tick evaluation of the law (the 1 kHz path), and one stationary solve (CARE
+// by the matrix sign function) per contact set.
+
+#include <benchmark/benchmark.h>
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include "mocca/centroidal/planner.hpp"
+#include "mocca/common/paths.hpp"
+#include "mocca/contact/contact_plan.hpp"
+#include "mocca/feedback/lqr.hpp"
+
+namespace {
+
+using namespace mocca;
+
+// The plan with the mocca humanoid's numbers (robots/humanoid.yaml) unless it overrides them,
+// planned once.
+const centroidal::MomentumTrajectory& trajectory(const std::string& name) {
+  static std::map<std::string, centroidal::MomentumTrajectory> cache;
+  if (auto it = cache.find(name); it != cache.end()) return it->second;
+  const auto plan = contact::loadContactPlan(sourceDir() / "plans" / (name + ".yaml"));
+  const auto params = centroidal::plannerParameters(plan, plan.mass.value_or(73.6),
+                                                    plan.max_contact_distance.value_or(1.0),
+                                                    plan.nominal_com_height.value_or(0.80));
+  return cache.emplace(name, centroidal::planMomentum(plan, params).trajectory).first->second;
+}
+
+void BM_TimeVaryingGains(benchmark::State& state, const std::string& name) {
+  const auto& traj = trajectory(name);
+  const feedback::LqrCost cost;
+  int nodes = 0;
+  for (auto _ : state) {
+    const feedback::TimeVaryingLqr lqr(traj, cost);
+    nodes = lqr.numNodes();
+    benchmark::DoNotOptimize(lqr.riccati(0.0)(0, 0));
+  }
+  state.counters["nodes"] = nodes;
+  state.counters["duration_s"] = traj.duration();
+}
+BENCHMARK_CAPTURE(BM_TimeVaryingGains, stepping_stones, "stepping-stones")
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_TimeVaryingGains, walk, "walk")->Unit(benchmark::kMillisecond);
+
+// One tick: P̃(t) interpolated, the gains at the reference's loads, the law (ḣ_des and the
+// preferred wrenches). The references are prepared outside the timed loop, 1 ms apart.
+void BM_EvaluateTimeVarying(benchmark::State& state) {
+  const auto& traj = trajectory("stepping-stones");
+  const feedback::TimeVaryingLqr lqr(traj, feedback::LqrCost{});
+  const int n = 2000;
+  std::vector<feedback::MomentumReference> refs(n);
+  std::vector<std::vector<feedback::ContactMeasurement>> contacts(
+      n, std::vector<feedback::ContactMeasurement>(2));
+  std::vector<double> ts(n);
+  for (int k = 0; k < n; ++k) {
+    ts[k] = 1.0 + 1e-3 * k;
+    refs[k].state = traj.state(ts[k]);
+    for (const auto& c : feedback::operatingPoint(traj, ts[k]).contacts) {
+      refs[k].wrench_C[c.slot] = c.wrench_C;
+      contacts[k][c.slot] = {true, c.surface};
+    }
+  }
+  feedback::FeedbackOutput out;
+  int k = 0;
+  for (auto _ : state) {
+    centroidal::MomentumState x = refs[k].state;
+    x.r.x() += 0.01;
+    lqr.evaluate(ts[k], x, refs[k], contacts[k], &out);
+    benchmark::DoNotOptimize(out.momentum_rate.data());
+    k = (k + 1) % n;
+  }
+}
+BENCHMARK(BM_EvaluateTimeVarying)->Unit(benchmark::kMicrosecond);
+
+void BM_EvaluateStationary(benchmark::State& state) {
+  contact::ContactSurface left, right;
+  left.p_WC = {0.0, 0.1, 0.0};
+  right.p_WC = {0.0, -0.1, 0.0};
+  const std::vector<contact::ContactSurface> feet{left, right};
+  const feedback::StationaryLqr lqr(73.6, {0.0, 0.0, 0.8}, feet, feedback::LqrCost{});
+  feedback::MomentumReference ref;
+  ref.state.r = {0.0, 0.0, 0.8};
+  ref.wrench_C[0] << 0, 0, 0.3 * 722.0, 0, 0, 0;
+  ref.wrench_C[1] << 0, 0, 0.7 * 722.0, 0, 0, 0;
+  const std::vector<feedback::ContactMeasurement> contacts{{true, left}, {true, right}};
+  centroidal::MomentumState x = ref.state;
+  x.r.x() += 0.01;
+  feedback::FeedbackOutput out;
+  for (auto _ : state) {
+    lqr.evaluate(0.0, x, ref, contacts, &out);
+    benchmark::DoNotOptimize(out.momentum_rate.data());
+  }
+}
+BENCHMARK(BM_EvaluateStationary)->Unit(benchmark::kMicrosecond);
+
+// One contact set's stationary solution: static equilibrium, scaled model, CARE.
+void BM_StationarySolve(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  std::vector<feedback::LinearContact> set(n);
+  for (int i = 0; i < n; ++i) {
+    set[i].slot = i;
+    set[i].surface.p_WC = {0.05 * i, i == 0 ? 0.1 : -0.1, 0.0};
+  }
+  const feedback::LqrCost cost;
+  int iterations = 0;
+  for (auto _ : state) {
+    const auto op = feedback::staticEquilibrium(73.6, {0.0, 0.0, 0.8}, set);
+    const auto care = feedback::solveStationary(feedback::scaledModel(op, cost), cost);
+    if (!care.converged) state.SkipWithError("not converged");
+    iterations = care.iterations;
+    benchmark::DoNotOptimize(care.P.data());
+  }
+  state.counters["sign_iterations"] = iterations;
+}
+BENCHMARK(BM_StationarySolve)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
