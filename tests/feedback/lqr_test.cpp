@@ -314,3 +314,48 @@ TEST(StationaryLqr, TableFollowsAnUnloadingFootAndAllocatesNothing) {
 }
 
 }  // namespace
+
+namespace {
+
+using namespace mocca;
+using namespace mocca::feedback;
+
+TEST(TimeVaryingLqr, FlightHasNoGainAndPropagatesTheFreeDynamics) {
+  const auto& traj = fixtures::plannedTrajectory("jump");
+  const LqrCost cost;
+  const TimeVaryingLqr tv(traj, cost);
+  const std::vector<double> sw = tv.switchTimes();
+  int flights = 0;
+  for (std::size_t k = 0; k < sw.size(); ++k) {
+    const double t0 = sw[k], t1 = k + 1 < sw.size() ? sw[k + 1] : traj.duration();
+    if (!operatingPoint(traj, 0.5 * (t0 + t1)).contacts.empty()) continue;
+    ++flights;
+    // Free dynamics: Ã = [0 I 0; 0 0 0; 0 0 0] is nilpotent (Ã² = 0), so backwards from P₁ at t1,
+    // P(t1 − τ) = (I + Ãᵀτ) P₁ (I + Ãτ) + Qτ + (ÃᵀQ + QÃ) τ²/2 + ÃᵀQÃ τ³/3 (RK4 is exact on it).
+    Matrix9 A = Matrix9::Zero();
+    A.block<3, 3>(0, 3).setIdentity();
+    const Matrix9 Q = cost.Q(), P1 = tv.riccati(t1 - 1e-12);
+    const double tau = t1 - t0;
+    const Matrix9 E = Matrix9::Identity() + A * tau;
+    const Matrix9 P0 = E.transpose() * P1 * E + Q * tau +
+                       (A.transpose() * Q + Q * A) * tau * tau / 2 +
+                       A.transpose() * Q * A * tau * tau * tau / 3;
+    EXPECT_LT((tv.riccati(t0) - P0).norm(), 1e-9 * P0.norm());
+    // K = 0: no preferred wrench without contacts, and ḣ_des = [m g; 0] whatever the error.
+    const double t = 0.5 * (t0 + t1);
+    MomentumReference ref;
+    ref.state = traj.state(t);
+    const LawGains g = tv.gains(t, ref);
+    EXPECT_EQ(g.Y.norm(), 0.0);
+    MomentumState x = ref.state;
+    x.r.x() += 0.05;
+    FeedbackOutput out;
+    std::vector<ContactMeasurement> none(2);
+    tv.evaluate(t, x, ref, none, &out);
+    EXPECT_LT((out.momentum_rate.head<3>() - traj.mass() * traj.gravity()).norm(), 1e-12);
+    EXPECT_EQ(out.momentum_rate.tail<3>().norm(), 0.0);
+  }
+  EXPECT_GT(flights, 0);
+}
+
+}  // namespace
