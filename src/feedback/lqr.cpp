@@ -26,7 +26,9 @@ void addContact(const Eigen::Vector3d& p, const Eigen::Matrix3d& R, const Eigen:
 }
 
 double loadFraction(const Vector6& wrench_C, double mass, double g, double min_load) {
-  return std::max(min_load, wrench_C(2) / (mass * g));
+  if (!(g > 0.0)) return 1.0;  // no gravity: no load to weight by
+  const double load = wrench_C(2) / (mass * g);
+  return std::isfinite(load) ? std::max(min_load, load) : 1.0;
 }
 
 }  // namespace
@@ -293,10 +295,15 @@ const StationaryLqr::Entry* StationaryLqr::select(
   for (int i = 0; i < kMaxContacts; ++i) {
     if (mask & (1u << i)) log_load[i] = std::log(std::max(cost_.min_load, load[i]));
   }
+  const bool balanced = load[0] < 0.0;  // no load shares given
   const Entry* best = nullptr;
   double best_d = kInf;
   for (const Entry& e : table_) {
     if (e.mask != mask || !e.care.converged) continue;
+    if (balanced) {
+      if (e.unloading < 0) return &e;
+      continue;
+    }
     double d = 0.0;
     for (int i = 0; i < kMaxContacts; ++i) {
       if (mask & (1u << i)) d += std::abs(e.log_load[i] - log_load[i]);
@@ -315,13 +322,17 @@ void StationaryLqr::evaluate(double t, const MomentumState& x, const MomentumRef
   (void)t;
   std::uint32_t mask = 0;
   std::array<double, kMaxContacts> load{};
-  const double g = gravity_.norm();
+  double total = 0.0;
   const int n = std::min(static_cast<int>(contacts.size()), slots_);
   for (int i = 0; i < n; ++i) {
     if (!contacts[i].active) continue;
     mask |= 1u << i;
-    load[i] = ref.wrench_C[i](2) / (mass_ * g);
+    load[i] = std::max(0.0, ref.wrench_C[i](2));
+    total += load[i];
   }
+  // Shares of the planned normal force; none planned (or not finite): the equilibrium's entry.
+  const bool shares = total > 1e-9 * mass_ * gravity_.norm() && std::isfinite(total);
+  for (int i = 0; i < n; ++i) load[i] = shares ? load[i] / total : -1.0;
   const Entry* e = mask != 0 ? select(mask, load) : nullptr;
   const LawGains gains = e != nullptr ? lawGains(mass_, e->P, e->model) : LawGains{};
   evaluateLaw(mass_, gravity_, x, ref, contacts, gains, out);

@@ -9,13 +9,15 @@ void evaluateLaw(double mass, const Eigen::Vector3d& gravity_W, const MomentumSt
                  const LawGains& gains, FeedbackOutput* out) {
   Vector9 dx;
   dx << x.r - ref.state.r, x.l - ref.state.l, x.kappa - ref.state.kappa;
-  const Vector6 y = gains.Y * dx;  // [0 I] P̃ S_x δx
+  // A non-finite error (a bad measurement) gets no feedback: the output stays finite.
+  const Vector6 y = dx.allFinite() ? Vector6(gains.Y * dx) : Vector6::Zero();  // [0 I] P̃ S_x δx
   out->momentum_rate.head<3>() = mass * gravity_W;
   out->momentum_rate.tail<3>().setZero();
   for (int i = 0; i < kMaxContacts; ++i) {
     out->preferred[i].setZero();
     out->has_preferred[i] = false;
   }
+  const Eigen::Vector3d r_meas = x.r.allFinite() ? x.r : ref.state.r;
   const int n = std::min(static_cast<int>(contacts.size()), kMaxContacts);
   for (int i = 0; i < n; ++i) {
     const ContactMeasurement& c = contacts[i];
@@ -36,7 +38,7 @@ void evaluateLaw(double mass, const Eigen::Vector3d& gravity_W, const MomentumSt
     const Eigen::Vector3d f_W = c.surface.R_WC * u.head<3>();
     const Eigen::Vector3d tau_W = c.surface.R_WC * u.tail<3>();
     out->momentum_rate.head<3>() += f_W;
-    out->momentum_rate.tail<3>() += tau_W + (c.surface.p_WC - x.r).cross(f_W);
+    out->momentum_rate.tail<3>() += tau_W + (c.surface.p_WC - r_meas).cross(f_W);
   }
 }
 

@@ -12,6 +12,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <cmath>
+#include <limits>
 #include <vector>
 
 #include "mocca/feedback/lqr.hpp"
@@ -262,6 +263,17 @@ TEST(Lqr, LawIsExactAtTheReferenceAndAllocatesNothing) {
   }
   EXPECT_EQ(allocations, 0);
   EXPECT_TRUE(out.momentum_rate.allFinite());
+  // A bad measurement: no NaN out, the feed-forward wrenches.
+  x.r.x() = std::numeric_limits<double>::quiet_NaN();
+  x.l.y() = std::numeric_limits<double>::infinity();
+  tv.evaluate(3.0, x, ref, contacts, &out);
+  EXPECT_TRUE(out.momentum_rate.allFinite());
+  EXPECT_LT((out.momentum_rate - ref.rate).norm(), 1e-6 * traj.mass() * 9.81);
+  for (std::size_t i = 0; i < contacts.size(); ++i) {
+    if (contacts[i].active) {
+      EXPECT_EQ(out.preferred[i], ref.wrench_C[i]);
+    }
+  }
 }
 
 TEST(StationaryLqr, TableFollowsAnUnloadingFootAndAllocatesNothing) {
@@ -286,6 +298,8 @@ TEST(StationaryLqr, TableFollowsAnUnloadingFootAndAllocatesNothing) {
   load[0] = load[1] = 0.5;
   EXPECT_EQ(lqr.select(0b11, load)->unloading, -1);
   EXPECT_EQ(lqr.select(0b01, load)->mask, 0b01u);
+  load[0] = -1.0;  // no planned loads: the equilibrium's entry
+  EXPECT_EQ(lqr.select(0b11, load)->unloading, -1);
 
   // The unloading foot takes a much smaller share of the feedback.
   MomentumReference ref;

@@ -115,7 +115,8 @@ class TimeVaryingLqr : public MomentumFeedback {
 /// Stationary LQR for fixed contacts: one CARE per non-empty subset of the declared contacts
 /// (static equilibrium at the given CoM), and for subsets of two or more, per contact unloading
 /// at each sample of `unload_samples` (its load fraction; the others share the rest). evaluate()
-/// selects by the measured active set and the reference's load fractions (nearest in log).
+/// selects by the measured active set and the shares of the reference's planned normal forces
+/// f*_z,i / Σ f*_z (nearest in log; the equilibrium's entry when none is planned).
 /// Sets whose CARE fails (not stabilisable) get K = 0. Slot i is contacts[i].
 class StationaryLqr : public MomentumFeedback {
  public:
@@ -136,7 +137,8 @@ class StationaryLqr : public MomentumFeedback {
     Matrix9 P = Matrix9::Zero();  ///< care.P when converged
   };
   const std::vector<Entry>& table() const { return table_; }
-  /// The entry used for an active set and load fractions (nullptr: none converged).
+  /// The entry used for an active set and load fractions (load[0] < 0: the equilibrium's entry;
+  /// nullptr: none converged).
   const Entry* select(std::uint32_t mask, const std::array<double, kMaxContacts>& load) const;
 
  private:

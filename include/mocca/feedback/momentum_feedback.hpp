@@ -101,7 +101,8 @@ struct LawGains {
 /// Eq. 3 evaluated (a pure function): per active measured slot i the preferred wrench
 /// u_i = u*_i − m δũ_i (δũ_i = 0 for slots the gains lack), and
 /// ḣ_des = [m g; 0] + Σ_i G(r_meas, p_meas,i) u_i, G the map of a sole-frame wrench at the
-/// *measured* contact pose to the momentum rate about the *measured* CoM x.r.
+/// *measured* contact pose to the momentum rate about the *measured* CoM x.r. A non-finite state
+/// gets no feedback term (and moments about r* if x.r is not finite): the output stays finite.
 void evaluateLaw(double mass, const Eigen::Vector3d& gravity_W, const MomentumState& x,
                  const MomentumReference& ref, std::span<const ContactMeasurement> contacts,
                  const LawGains& gains, FeedbackOutput* out);
