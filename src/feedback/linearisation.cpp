@@ -40,8 +40,7 @@ OperatingPoint operatingPoint(const centroidal::MomentumTrajectory& trajectory, 
   // Slot order: by effector, then phase (an effector has one phase active at a time).
   for (std::size_t j = 0; j < phases.size(); ++j) {
     const auto& ph = phases[j];
-    const bool active =
-        t >= ph.t_start && (t < ph.t_end || (ph.t_end >= T && t >= ph.t_end));
+    const bool active = t >= ph.t_start && (t < ph.t_end || (ph.t_end >= T && t >= ph.t_end));
     if (!active) continue;
     LinearContact c;
     c.slot = ph.effector;

@@ -88,7 +88,8 @@ CareResult solveStationary(const ScaledModel& model, const LqrCost& cost) {
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>> es(M, Eigen::EigenvaluesOnly);
   const double top = es.eigenvalues().maxCoeff();
   if (es.eigenvalues().minCoeff() < 1e-9 * top) {
-    S.bottomRightCorner<6, 6>() += 1e-8 * (M.trace() / 6.0) * Eigen::Matrix<double, 6, 6>::Identity();
+    S.bottomRightCorner<6, 6>() +=
+        1e-8 * (M.trace() / 6.0) * Eigen::Matrix<double, 6, 6>::Identity();
   }
   return solveCare(model.A, S, cost.Q());
 }
@@ -115,7 +116,8 @@ TimeVaryingLqr::TimeVaryingLqr(const centroidal::MomentumTrajectory& trajectory,
     surfaces_.push_back(ph.surface);
   }
   if (slots_ > kMaxContacts) throw std::length_error("more effectors than feedback::kMaxContacts");
-  for (const auto& ph : phases) r_inv_[ph.effector] = cost.inputWeights(ph.surface.type).cwiseInverse();
+  for (const auto& ph : phases)
+    r_inv_[ph.effector] = cost.inputWeights(ph.surface.type).cwiseInverse();
   // The switch times: every knot where the active contact set changes.
   std::vector<double> sw{0.0, T};
   for (const auto& ph : phases) {
@@ -131,8 +133,7 @@ TimeVaryingLqr::TimeVaryingLqr(const centroidal::MomentumTrajectory& trajectory,
     Segment s;
     s.t0 = sw[k];
     s.t1 = sw[k + 1];
-    s.steps =
-        std::max(1, static_cast<int>(std::ceil((s.t1 - s.t0) / options.max_step - 1e-9)));
+    s.steps = std::max(1, static_cast<int>(std::ceil((s.t1 - s.t0) / options.max_step - 1e-9)));
     s.h = (s.t1 - s.t0) / s.steps;
     s.first = first;
     first += s.steps + 1;
@@ -175,8 +176,8 @@ TimeVaryingLqr::TimeVaryingLqr(const centroidal::MomentumTrajectory& trajectory,
 
   // Terminal cost: the final contact set's stationary solution.
   terminal_ = solveStationary(scaledModel(operatingPoint(trajectory, T), cost), cost);
-  Matrix9 P = terminal_.converged && options.stationary_terminal ? Matrix9(terminal_.P)
-                                                                  : Matrix9::Zero();
+  Matrix9 P =
+      terminal_.converged && options.stationary_terminal ? Matrix9(terminal_.P) : Matrix9::Zero();
   for (int k = static_cast<int>(segments_.size()) - 1; k >= 0; --k) {
     const Segment& s = segments_[k];
     P_[s.first + s.steps] = P;
@@ -248,9 +249,8 @@ std::vector<double> TimeVaryingLqr::switchTimes() const {
 // Stationary LQR
 
 StationaryLqr::StationaryLqr(double mass, const Eigen::Vector3d& com_W,
-                             std::span<const contact::ContactSurface> contacts,
-                             const LqrCost& cost, std::vector<double> unload_samples,
-                             const Eigen::Vector3d& gravity_W)
+                             std::span<const contact::ContactSurface> contacts, const LqrCost& cost,
+                             std::vector<double> unload_samples, const Eigen::Vector3d& gravity_W)
     : mass_(mass), gravity_(gravity_W), cost_(cost), slots_(static_cast<int>(contacts.size())) {
   const int n = slots_;
   if (n > kMaxContacts) throw std::length_error("more contacts than feedback::kMaxContacts");

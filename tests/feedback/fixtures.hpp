@@ -36,17 +36,19 @@ inline const char* const kShippedPlans[] = {"stepping-stones", "walk", "hands", 
 /// Two flat feet 0.2 m apart, the CoM 0.8 m above their midpoint, a static plan of `duration`.
 inline contact::ContactPlan staticPlan(double duration) {
   const std::string d = std::to_string(duration);
-  return contact::parseContactPlan(
-      "duration_s: " + d +
-          "\n"
-          "effectors:\n"
-          "  - name: left_foot\n"
-          "    half_extents_m: [0.11, 0.06]\n"
-          "    contacts: [{start_s: 0, end_s: " + d + ", position_m: [0, 0.1, 0]}]\n"
-          "  - name: right_foot\n"
-          "    half_extents_m: [0.11, 0.06]\n"
-          "    contacts: [{start_s: 0, end_s: " + d + ", position_m: [0, -0.1, 0]}]\n",
-      "static.yaml");
+  return contact::parseContactPlan("duration_s: " + d +
+                                       "\n"
+                                       "effectors:\n"
+                                       "  - name: left_foot\n"
+                                       "    half_extents_m: [0.11, 0.06]\n"
+                                       "    contacts: [{start_s: 0, end_s: " +
+                                       d +
+                                       ", position_m: [0, 0.1, 0]}]\n"
+                                       "  - name: right_foot\n"
+                                       "    half_extents_m: [0.11, 0.06]\n"
+                                       "    contacts: [{start_s: 0, end_s: " +
+                                       d + ", position_m: [0, -0.1, 0]}]\n",
+                                   "static.yaml");
 }
 
 inline centroidal::MomentumTrajectory staticTrajectory(double duration) {

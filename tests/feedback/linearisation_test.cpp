@@ -63,7 +63,8 @@ void expectMatchesFiniteDifferences(const OperatingPoint& op) {
     e[j] = h;
     const Eigen::Matrix<double, 9, 1> fd = (rate(op, x0 + e, u0) - rate(op, x0 - e, u0)) / (2 * h);
     for (int i = 0; i < 9; ++i) {
-      EXPECT_NEAR(lin.A(i, j), fd[i], 1e-6 * (1.0 + std::abs(fd[i]))) << "A(" << i << "," << j << ")";
+      EXPECT_NEAR(lin.A(i, j), fd[i], 1e-6 * (1.0 + std::abs(fd[i])))
+          << "A(" << i << "," << j << ")";
     }
   }
   for (int j = 0; j < u0.size(); ++j) {
@@ -71,7 +72,8 @@ void expectMatchesFiniteDifferences(const OperatingPoint& op) {
     e[j] = h;
     const Eigen::Matrix<double, 9, 1> fd = (rate(op, x0, u0 + e) - rate(op, x0, u0 - e)) / (2 * h);
     for (int i = 0; i < 9; ++i) {
-      EXPECT_NEAR(lin.B(i, j), fd[i], 1e-6 * (1.0 + std::abs(fd[i]))) << "B(" << i << "," << j << ")";
+      EXPECT_NEAR(lin.B(i, j), fd[i], 1e-6 * (1.0 + std::abs(fd[i])))
+          << "B(" << i << "," << j << ")";
     }
   }
   // B = [0; G]: the total wrench about r* of u.

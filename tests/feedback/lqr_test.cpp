@@ -139,10 +139,9 @@ TEST(Lqr, CoMToAngularMomentumCouplingHasTheDerivedSign) {
   std::vector<ContactMeasurement> contacts(2);
   MomentumReference ref;
   referenceAt(traj, 1.0, &ref, &contacts);
-  const StationaryLqr lqr(traj.mass(), ref.state.r,
-                          std::vector<contact::ContactSurface>{contacts[0].surface,
-                                                               contacts[1].surface},
-                          cost);
+  const StationaryLqr lqr(
+      traj.mass(), ref.state.r,
+      std::vector<contact::ContactSurface>{contacts[0].surface, contacts[1].surface}, cost);
   FeedbackOutput base, out;
   lqr.evaluate(1.0, ref.state, ref, contacts, &base);
   MomentumState x = ref.state;
@@ -180,8 +179,8 @@ centroidal::MomentumState simulate(const centroidal::MomentumTrajectory& traj,
       if (!contacts[i].active) continue;
       EXPECT_TRUE(out.has_preferred[i]);
       const auto& s = contacts[i].surface;
-      ws.push_back({s.p_WC, s.R_WC * out.preferred[i].head<3>(),
-                    s.R_WC * out.preferred[i].tail<3>()});
+      ws.push_back(
+          {s.p_WC, s.R_WC * out.preferred[i].head<3>(), s.R_WC * out.preferred[i].tail<3>()});
     }
     auto f = [&](const centroidal::MomentumState& s) {
       return centroidal::momentumRate(m, s, ws, traj.gravity());
@@ -217,8 +216,10 @@ TEST(TimeVaryingLqr, SteppingStonesRecoversFromAPerturbationWithinOneAndAHalfSec
   struct Push {
     Eigen::Vector3d dr, dl;
   };
-  const Push pushes[] = {{{0.02, 0, 0}, {10, 0, 0}},   {{0, 0.02, 0}, {0, 10, 0}},
-                         {{-0.02, 0, 0}, {0, -10, 0}}, {{0, 0, 0.02}, {0, 0, -10}},
+  const Push pushes[] = {{{0.02, 0, 0}, {10, 0, 0}},
+                         {{0, 0.02, 0}, {0, 10, 0}},
+                         {{-0.02, 0, 0}, {0, -10, 0}},
+                         {{0, 0, 0.02}, {0, 0, -10}},
                          {{0.0141, -0.0141, 0}, {-7.07, 7.07, 0}}};
   for (double t0 : {0.0, 2.0, 4.2, 7.0, traj.duration() - 1.6}) {
     for (const Push& p : pushes) {

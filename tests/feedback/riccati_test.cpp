@@ -17,9 +17,9 @@ TEST(Riccati, ScalarClosedForm) {
   // ẋ = a x + b u, cost q x² + r u²: P = r (a + √(a² + b² q / r)) / b².
   for (double a : {-2.0, 0.0, 0.5, 3.0}) {
     const double b = 1.5, q = 4.0, r = 0.3;
-    const CareResult c = solveCare(Eigen::MatrixXd::Constant(1, 1, a),
-                                   Eigen::MatrixXd::Constant(1, 1, b * b / r),
-                                   Eigen::MatrixXd::Constant(1, 1, q));
+    const CareResult c =
+        solveCare(Eigen::MatrixXd::Constant(1, 1, a), Eigen::MatrixXd::Constant(1, 1, b * b / r),
+                  Eigen::MatrixXd::Constant(1, 1, q));
     ASSERT_TRUE(c.converged) << a;
     const double P = r * (a + std::sqrt(a * a + b * b * q / r)) / (b * b);
     EXPECT_NEAR(c.P(0, 0), P, 1e-12 * P) << a;
@@ -71,9 +71,8 @@ TEST(Riccati, StanceSolutionSatisfiesItsEquation) {
 
 TEST(Riccati, UnstabilisableSystemIsReportedNotSolved) {
   // ẋ = x with no input: no stabilising solution.
-  const CareResult c =
-      solveCare(Eigen::MatrixXd::Identity(1, 1), Eigen::MatrixXd::Zero(1, 1),
-                Eigen::MatrixXd::Identity(1, 1));
+  const CareResult c = solveCare(Eigen::MatrixXd::Identity(1, 1), Eigen::MatrixXd::Zero(1, 1),
+                                 Eigen::MatrixXd::Identity(1, 1));
   EXPECT_FALSE(c.converged);
   // ẋ = 0 with no input: the Hamiltonian has a double eigenvalue at 0.
   EXPECT_FALSE(solveCare(Eigen::MatrixXd::Zero(1, 1), Eigen::MatrixXd::Zero(1, 1),

@@ -51,7 +51,8 @@ TEST(MomentumFeedbackDescription, PdKeysStayValidAndTheTypeDefaultsToPd) {
   EXPECT_EQ(d.kp_com, Eigen::Vector3d(40, 41, 42));
   EXPECT_EQ(d.kd_kappa, Eigen::Vector3d(4, 4, 4));
   EXPECT_EQ(load("none", "").feedback_type, MomentumFeedbackType::kPd);
-  EXPECT_EQ(load("pd2", "momentum_feedback: {type: pd}\n").feedback_type, MomentumFeedbackType::kPd);
+  EXPECT_EQ(load("pd2", "momentum_feedback: {type: pd}\n").feedback_type,
+            MomentumFeedbackType::kPd);
 }
 
 TEST(MomentumFeedbackDescription, LqrBlockIsParsed) {
@@ -76,8 +77,7 @@ TEST(MomentumFeedbackDescription, BadLqrKeysFailAtLoad) {
   const std::string lqr = "momentum_feedback:\n  type: lqr\n  lqr:\n";
   expectBad("type", "momentum_feedback: {type: mpc}\n", "momentum_feedback.type",
             "unknown momentum feedback 'mpc'");
-  expectBad("zero", lqr + "    q_com: [100, 0, 100]\n", "momentum_feedback.lqr.q_com[1]",
-            "got 0");
+  expectBad("zero", lqr + "    q_com: [100, 0, 100]\n", "momentum_feedback.lqr.q_com[1]", "got 0");
   expectBad("negative", lqr + "    r_force: [-1, 1]\n", "momentum_feedback.lqr.r_force[0]",
             "got -1");
   expectBad("size", lqr + "    q_angular: [1, 2]\n", "momentum_feedback.lqr.q_angular",

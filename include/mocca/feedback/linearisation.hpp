@@ -31,7 +31,7 @@ struct LinearContact {
 struct OperatingPoint {
   double mass = 1.0;  ///< [kg]
   Eigen::Vector3d gravity_W = centroidal::kGravity_W;
-  MomentumState state;                 ///< x*
+  MomentumState state;                  ///< x*
   std::vector<LinearContact> contacts;  ///< active contacts, slot order
   /// F* = Σ R_i f*_i [N].
   Eigen::Vector3d totalForce() const;

@@ -31,12 +31,12 @@ namespace mocca::feedback {
 
 /// The LQR's cost, per unit mass (so that one set of numbers suits any robot).
 struct LqrCost {
-  Eigen::Vector3d q_com{400.0, 400.0, 400.0};          ///< on r, W axes [1/m²]
-  Eigen::Vector3d q_com_velocity{10.0, 10.0, 10.0};    ///< on l/m [s²/m²]
-  Eigen::Vector3d q_angular{100.0, 100.0, 100.0};      ///< on κ/m [s²/m⁴]
-  Eigen::Vector2d r_force{1.0, 1.0};    ///< on f/m, sole axes: tangential (x, y), normal (z) [s⁴/m²]
-  Eigen::Vector2d r_torque{1.0, 1.0};   ///< on τ/m: tangential (x, y), normal (z) [s⁴/m⁴]
-  double min_load = 0.02;               ///< floor of the load fraction f_z/(m|g|) [-]
+  Eigen::Vector3d q_com{400.0, 400.0, 400.0};        ///< on r, W axes [1/m²]
+  Eigen::Vector3d q_com_velocity{10.0, 10.0, 10.0};  ///< on l/m [s²/m²]
+  Eigen::Vector3d q_angular{100.0, 100.0, 100.0};    ///< on κ/m [s²/m⁴]
+  Eigen::Vector2d r_force{1.0, 1.0};  ///< on f/m, sole axes: tangential (x, y), normal (z) [s⁴/m²]
+  Eigen::Vector2d r_torque{1.0, 1.0};  ///< on τ/m: tangential (x, y), normal (z) [s⁴/m⁴]
+  double min_load = 0.02;              ///< floor of the load fraction f_z/(m|g|) [-]
   Matrix9 Q() const;
   /// diag(R̃_i) for a contact (torque entries +∞ for points: they take no torque).
   Vector6 inputWeights(contact::ContactType type) const;
@@ -108,7 +108,7 @@ class TimeVaryingLqr : public MomentumFeedback {
   std::vector<Segment> segments_;
   std::vector<Matrix9> P_;
   std::vector<contact::ContactSurface> surfaces_;  ///< per plan phase
-  std::array<Vector6, kMaxContacts> r_inv_{};  ///< 1 / diag(R̃) per slot (type of its phases)
+  std::array<Vector6, kMaxContacts> r_inv_{};      ///< 1 / diag(R̃) per slot (type of its phases)
   CareResult terminal_;
 };
 

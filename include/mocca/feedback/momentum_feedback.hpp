@@ -42,7 +42,7 @@ struct ContactMeasurement {
 /// The output of one evaluation, sized at compile time.
 struct FeedbackOutput {
   Vector6 momentum_rate = Vector6::Zero();  ///< ḣ_des = [l̇; κ̇] about the measured CoM [N, N·m]
-  std::array<Vector6, kMaxContacts> preferred{};  ///< per slot, sole frame [f (N); τ (N·m)]
+  std::array<Vector6, kMaxContacts> preferred{};   ///< per slot, sole frame [f (N); τ (N·m)]
   std::array<bool, kMaxContacts> has_preferred{};  ///< false: the law prefers no wrench there
 };
 

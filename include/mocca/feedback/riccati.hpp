@@ -12,10 +12,10 @@
 namespace mocca::feedback {
 
 struct CareResult {
-  Eigen::MatrixXd P;        ///< the stabilising solution (symmetric), valid when converged
-  bool converged = false;   ///< false: H has eigenvalues on (or too near) the imaginary axis
-  int iterations = 0;       ///< sign iterations
-  double residual = 0.0;    ///< ‖AᵀP + PA − PSP + Q‖_F / (‖Q‖_F + ‖P‖_F)
+  Eigen::MatrixXd P;       ///< the stabilising solution (symmetric), valid when converged
+  bool converged = false;  ///< false: H has eigenvalues on (or too near) the imaginary axis
+  int iterations = 0;      ///< sign iterations
+  double residual = 0.0;   ///< ‖AᵀP + PA − PSP + Q‖_F / (‖Q‖_F + ‖P‖_F)
 };
 
 /// @param tol relative change of the sign iterate at which the iteration stops
