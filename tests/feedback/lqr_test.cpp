@@ -105,6 +105,9 @@ TEST(Lqr, ClosedLoopPolesOfEveryStanceSetOfTheShippedPlans) {
       const ScaledModel m = scaledModel(op, cost);
       const CareResult st = solveStationary(m, cost);
       ASSERT_TRUE(st.converged) << "t = " << t;
+      EXPECT_LT(riccatiResidual(m.A, m.S, cost.Q(), st.P).norm(),
+                1e-9 * (cost.Q().norm() + st.P.norm()))
+          << "t = " << t;
       const Matrix9 Pst = st.P;
       EXPECT_LE(spectralAbscissa(m.A - m.S * Pst), -2.0) << "stationary, t = " << t;
       EXPECT_LE(spectralAbscissa(m.A - m.S * tv.riccati(t)), -2.0) << "time-varying, t = " << t;
