@@ -178,11 +178,11 @@ void WbcRunner::scheduleContacts(double t, const sim::World& world) {
 const Eigen::VectorXd& WbcRunner::tick(double t, const sim::World& world,
                                        const robot::RobotData& d) {
   scheduleContacts(t, world);
-  feedback::CentroidalState x;
+  centroidal::MomentumState x;
   x.r = d.com();
   x.l = d.centroidalMomentum().head<3>();
   x.kappa = d.centroidalMomentum().tail<3>();
-  feedback::CentroidalReference ref;
+  feedback::MomentumReference ref;
   Eigen::Vector3d rd, rdd;
   comReference(t, &ref.state.r, &rd, &rdd);
   ref.state.l = model_.totalMass() * rd;
@@ -201,7 +201,8 @@ const Eigen::VectorXd& WbcRunner::tick(double t, const sim::World& world,
   ref.state.r += shift;
   ref.state.l += model_.totalMass() * v_s;
   ref.rate.head<3>() += model_.totalMass() * a_s;
-  refs_.momentum_rate = pd_.desiredRate(t, x, ref);
+  pd_.evaluate(t, x, ref, {}, &feedback_out_);
+  refs_.momentum_rate = feedback_out_.momentum_rate;
   com_ref_ = ref.state.r;
   // `d` is at the world's sensed state already: the controller reuses it.
   return controller_.update(d, refs_);

@@ -60,6 +60,7 @@ class WbcRunner {
   wbc::ControllerDescription desc_;
   wbc::WholeBodyController controller_;
   feedback::MomentumPd pd_;
+  feedback::FeedbackOutput feedback_out_;
   wbc::References refs_;
   Eigen::Vector3d com0_, com_target_, com_ref_, swing_p0_, feet_mid0_;
   Eigen::Matrix3d swing_R0_;
