@@ -1,7 +1,9 @@
 // `mocca plan PLAN.yaml --out DIR` and `mocca bench plan`: the momentum planner from the command
-// line. The robot's mass, reach and nominal CoM height come from the robot description the plan
-// names (`robot:`), unless the plan overrides them (mass_kg, max_contact_distance_m,
-// nominal_com_height_m; see docs/contact-plan.md).
+// line. When the plan names a robot (`robot:`), the plan is set up for it
+// (centroidal::planForRobot): effectors checked against its feet, the plan aligned with its soles
+// at the nominal posture, the initial CoM its nominal CoM, leg limits from its model; mass, reach
+// and nominal CoM height from the description unless the plan overrides them (mass_kg,
+// max_contact_distance_m, nominal_com_height_m; see docs/contact-plan.md).
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -13,6 +15,7 @@
 
 #include "commands.hpp"
 #include "mocca/centroidal/planner.hpp"
+#include "mocca/centroidal/robot_plan.hpp"
 #include "mocca/common/error.hpp"
 #include "mocca/common/paths.hpp"
 #include "mocca/contact/contact_plan.hpp"
@@ -39,21 +42,19 @@ PlanSetup setup(const fs::path& file) {
   PlanSetup s;
   s.plan = contact::loadContactPlan(file);
   const contact::ContactPlan& p = s.plan;
-  std::optional<robot::RobotDescription> desc;
-  double mass = p.mass.value_or(0.0);
   if (p.robot) {
-    desc = robot::loadRobotDescription(*p.robot);
-    if (!p.mass) mass = robot::RobotModel(*desc).totalMass();
+    const robot::RobotModel model(robot::loadRobotDescription(*p.robot));
+    centroidal::RobotPlan rp = centroidal::planForRobot(p, model);
+    s.plan = std::move(rp.plan);
+    s.params = std::move(rp.params);
+    return s;
   }
-  if (!p.mass && !desc) {
+  if (!p.mass) {
     throw InputError(file.string(), "robot",
                      "the plan names no robot description and gives no mass_kg");
   }
-  const double reach =
-      p.max_contact_distance ? *p.max_contact_distance : (desc ? desc->max_contact_distance : 1.0);
-  const double height =
-      p.nominal_com_height ? *p.nominal_com_height : (desc ? desc->nominal_com_height : 0.85);
-  s.params = centroidal::plannerParameters(p, mass, reach, height);
+  s.params = centroidal::plannerParameters(p, *p.mass, p.max_contact_distance.value_or(1.0),
+                                           p.nominal_com_height.value_or(0.85));
   return s;
 }
 
@@ -78,9 +79,11 @@ void writeCsv(const fs::path& path, const contact::ContactPlan& plan, const Plan
   }
   io::CsvWriter csv(path, cols);
   const auto& traj = r.trajectory;
+  // Rows every 1 ms on [0, T]; the last one clamped to T (never past the horizon, where every
+  // contact is inactive), so T need not be a multiple of 1 ms.
   const int n = static_cast<int>(std::floor(traj.duration() * 1000.0 + 1e-6)) + 1;
   for (int i = 0; i < n; ++i) {
-    const double t = i * 1e-3;
+    const double t = std::min(i * 1e-3, traj.duration());
     const centroidal::MomentumState x = traj.state(t);
     const centroidal::MomentumRate d = traj.rate(t);
     csv.add(t);
@@ -166,6 +169,12 @@ nlohmann::json metrics(const PlanSetup& s, const PlanResult& r) {
   j["max_normal_torque_violation_nm"] = io::toJson(r.check.max_normal_torque_violation);
   j["max_reach_violation_m"] = io::toJson(r.check.max_reach_violation);
   j["max_inactive_wrench_n"] = io::toJson(r.check.max_inactive_wrench);
+  j["max_hip_distance_below_m"] = io::toJson(r.check.max_hip_distance_below);
+  j["max_hip_distance_above_m"] = io::toJson(r.check.max_hip_distance_above);
+  j["max_vertical_acceleration_m_s2"] = io::toJson(r.check.max_vertical_acceleration);
+  j["max_vertical_acceleration_violation_m_s2"] =
+      io::toJson(r.check.max_vertical_acceleration_violation);
+  j["vertical_acceleration_bound_m_s2"] = io::toJson(s.params.max_vertical_acceleration);
   j["check_samples"] = r.check.samples;
   nlohmann::json worst = nlohmann::json::array();
   for (const auto& w : r.worst_constraints) {

@@ -17,6 +17,23 @@ detail::UnitState unitState(const Eigen::Matrix<double, 9, 1>& v) {
 }
 }  // namespace
 
+bool carriesLoadAt(const ContactPhase& ph, const std::vector<double>& knots, int k) {
+  constexpr double kTimeEps = 1e-7;  // [s]
+  const double t = knots[k];
+  const int N = static_cast<int>(knots.size()) - 1;
+  const bool inside = t > ph.t_start + kTimeEps && t < ph.t_end - kTimeEps;
+  const bool at_start = k == 0 && ph.t_start <= kTimeEps;
+  const bool at_end = k == N && ph.t_end >= knots.back() - kTimeEps;
+  return inside || at_start || at_end;
+}
+
+bool MomentumTrajectory::knotCarriesLoad(int k) const {
+  for (const ContactPhase& ph : phases_) {
+    if (carriesLoadAt(ph, knots_, k)) return true;
+  }
+  return false;
+}
+
 MomentumTrajectory::MomentumTrajectory(double mass, const Eigen::Vector3d& gravity_W,
                                        std::vector<double> knots_s,
                                        std::vector<ContactPhase> phases,

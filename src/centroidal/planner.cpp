@@ -1,5 +1,6 @@
 #include "mocca/centroidal/planner.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 
@@ -101,10 +102,37 @@ TrajectoryCheck checkTrajectory(const MomentumTrajectory& traj, const PlannerPar
   for (const ContactPhase& ph : phases) {
     cones.push_back(contact::contactWrenchCone(ph.surface, p.friction_facets));
   }
+  std::vector<int> leg_of(phases.size(), -1);
+  for (std::size_t j = 0; j < phases.size(); ++j) {
+    for (std::size_t l = 0; l < p.legs.size(); ++l) {
+      if (phases[j].surface.type == contact::ContactType::kSurface &&
+          p.legs[l].effector == phases[j].effector_name) {
+        leg_of[j] = static_cast<int>(l);
+      }
+    }
+  }
+  const auto& knots = traj.knots();
+  std::vector<bool> loaded(knots.size());
+  for (std::size_t k = 0; k < knots.size(); ++k) loaded[k] = traj.knotCarriesLoad(static_cast<int>(k));
   const int n = static_cast<int>(std::floor(traj.duration() / dt + 1e-9)) + 1;
   for (int i = 0; i < n; ++i) {
     const double t = std::min(i * dt, traj.duration());
     const Eigen::Vector3d r = traj.state(t).r;
+    // Vertical acceleration, outside the segments touching a knot without load.
+    {
+      const auto it = std::upper_bound(knots.begin(), knots.end(), t);
+      const int k = std::clamp(static_cast<int>(it - knots.begin()) - 1, 0,
+                               static_cast<int>(knots.size()) - 2);
+      if (loaded[k] && loaded[k + 1]) {
+        const double az = std::abs(traj.rate(t).l_dot.z() / traj.mass());
+        chk.max_vertical_acceleration = std::max(chk.max_vertical_acceleration, az);
+        if (p.max_vertical_acceleration > 0.0) {
+          chk.max_vertical_acceleration_violation = std::max(
+              chk.max_vertical_acceleration_violation, az - p.max_vertical_acceleration);
+        }
+      }
+    }
+    const double yaw = p.legs.empty() ? 0.0 : supportYaw(phases, t);
     for (std::size_t j = 0; j < phases.size(); ++j) {
       const ContactPhase& ph = phases[j];
       const Eigen::Matrix<double, 6, 1> w = traj.wrench(static_cast<int>(j), t);
@@ -112,8 +140,19 @@ TrajectoryCheck checkTrajectory(const MomentumTrajectory& traj, const PlannerPar
         chk.max_inactive_wrench = std::max(chk.max_inactive_wrench, w.cwiseAbs().maxCoeff());
         continue;
       }
-      const double reach = (ph.surface.p_WC - r).norm() - p.max_contact_distance;
-      chk.max_reach_violation = std::max(chk.max_reach_violation, reach);
+      if (leg_of[j] >= 0) {
+        const LegLimits& leg = p.legs[leg_of[j]];
+        const Eigen::Vector3d h =
+            r + Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) * leg.hip_offset;
+        const double dist = (ph.surface.p_WC - h).norm();
+        chk.max_hip_distance_below =
+            std::max(chk.max_hip_distance_below, p.min_leg_fraction * leg.length - dist);
+        chk.max_hip_distance_above =
+            std::max(chk.max_hip_distance_above, dist - p.max_leg_fraction * leg.length);
+      } else {
+        const double reach = (ph.surface.p_WC - r).norm() - p.max_contact_distance;
+        chk.max_reach_violation = std::max(chk.max_reach_violation, reach);
+      }
       const int dim = ph.dim();
       const Eigen::VectorXd a = cones[j] * w.head(dim);
       const int facets = p.friction_facets;
@@ -140,6 +179,29 @@ TrajectoryCheck checkTrajectory(const MomentumTrajectory& traj, const PlannerPar
     ++chk.samples;
   }
   return chk;
+}
+
+contact::ContactPlan cutPlan(const contact::ContactPlan& plan, double t_cut) {
+  if (!(t_cut >= 0.0 && t_cut < plan.duration)) {
+    throw InputError(plan.file.string(), "t_cut",
+                     "must be in [0, " + std::to_string(plan.duration) + "), got " +
+                         std::to_string(t_cut));
+  }
+  constexpr double kEps = 1e-9;  // [s]
+  contact::ContactPlan out = plan;
+  out.duration = plan.duration - t_cut;
+  out.initial_com.reset();
+  for (auto& e : out.effectors) {
+    std::vector<contact::Contact> kept;
+    for (contact::Contact c : e.contacts) {
+      if (c.t_end <= t_cut + kEps) continue;
+      c.t_start = std::max(0.0, c.t_start - t_cut);
+      c.t_end = std::min(out.duration, c.t_end - t_cut);
+      kept.push_back(c);
+    }
+    e.contacts = std::move(kept);
+  }
+  return out;
 }
 
 PlanResult planMomentum(const contact::ContactPlan& plan, const PlannerParameters& params,
@@ -169,7 +231,8 @@ PlanResult planMomentum(const contact::ContactPlan& plan, const PlannerParameter
   // Residual of the exact segment integral of Eq. 1 at the solver's knots, in SI units.
   Eigen::VectorXd c;
   problem.equalities(res.z, c);
-  for (int i = 9; i + 9 <= 9 * problem.numKnots(); i += 9) {
+  for (int k = 0; k + 1 < problem.numKnots(); ++k) {
+    const int i = problem.segmentRow(k);
     out.max_com_residual =
         std::max(out.max_com_residual, c.segment<3>(i).lpNorm<Eigen::Infinity>());
     out.max_linear_momentum_residual =
@@ -184,6 +247,9 @@ PlanResult planMomentum(const contact::ContactPlan& plan, const PlannerParameter
                          out.check.max_cop_violation <= 1e-5 &&
                          out.check.max_normal_torque_violation <= 1e-3 &&
                          out.check.max_reach_violation <= kReachToleranceBetweenKnots &&
+                         out.check.max_hip_distance_below <= kReachToleranceBetweenKnots &&
+                         out.check.max_hip_distance_above <= kReachToleranceBetweenKnots &&
+                         out.check.max_vertical_acceleration_violation <= 1e-3 &&
                          out.check.max_inactive_wrench == 0.0;
   out.success = res.status == SolveStatus::kSolved && checks_ok;
   if (!out.success) out.worst_constraints = problem.worstConstraints(res.z, 5);

@@ -31,6 +31,16 @@ PlannerParameters checked(const contact::ContactPlan& plan, const PlannerParamet
   positive(p.max_contact_distance, "max_contact_distance_m");
   positive(p.nominal_com_height, "nominal_com_height_m");
   positive(p.knot_dt, "planner.knot_dt_s");
+  if (!(p.max_vertical_acceleration >= 0.0)) {
+    throw InputError(file, "max_vertical_acceleration",
+                     "must be >= 0, got " + std::to_string(p.max_vertical_acceleration));
+  }
+  if (!p.legs.empty() && !(p.min_leg_fraction >= 0.0 && p.min_leg_fraction < p.max_leg_fraction)) {
+    throw InputError(file, "leg fractions",
+                     "need 0 <= min < max, got " + std::to_string(p.min_leg_fraction) + ", " +
+                         std::to_string(p.max_leg_fraction));
+  }
+  for (const LegLimits& leg : p.legs) positive(leg.length, ("legs (" + leg.effector + ").length").c_str());
   if (p.friction_facets < 3 || p.friction_facets > 64) {
     throw InputError(file, "planner.friction_facets",
                      "must be in [3, 64], got " + std::to_string(p.friction_facets));
@@ -39,6 +49,17 @@ PlannerParameters checked(const contact::ContactPlan& plan, const PlannerParamet
 }
 }  // namespace
 
+double supportYaw(const std::vector<ContactPhase>& phases, double t) {
+  Eigen::Vector2d x = Eigen::Vector2d::Zero();
+  for (const ContactPhase& ph : phases) {
+    if (ph.surface.type != contact::ContactType::kSurface) continue;
+    if (t < ph.t_start - kTimeEps || t > ph.t_end + kTimeEps) continue;
+    const Eigen::Vector2d h = ph.surface.R_WC.col(0).head<2>();
+    if (h.norm() > 1e-9) x += h.normalized();
+  }
+  return x.norm() > 1e-9 ? std::atan2(x.y(), x.x()) : 0.0;
+}
+
 CentroidalProblem::CentroidalProblem(const contact::ContactPlan& plan,
                                      const PlannerParameters& params)
     : params_(checked(plan, params)),
@@ -46,7 +67,12 @@ CentroidalProblem::CentroidalProblem(const contact::ContactPlan& plan,
       reference_(plan, params.mass, params.nominal_com_height, params.reference_smoothing) {
   contact::validate(plan);
   buildGrid(plan);
-  x_init_.r = plan.initial_com ? *plan.initial_com : reference_.com(0.0);
+  if (params_.initial.state) {
+    x_init_ = *params_.initial.state;
+  } else {
+    x_init_.r = plan.initial_com ? *plan.initial_com : reference_.com(0.0);
+  }
+  seg_row0_ = params_.initial.soft ? 0 : 9;
   buildLayout();
   buildCost();
 }
@@ -64,6 +90,7 @@ void CentroidalProblem::buildGrid(const contact::ContactPlan& plan) {
       ph.effector = static_cast<int>(e);
       ph.contact = static_cast<int>(c);
       ph.name = eff.name + "[" + std::to_string(c) + "]";
+      ph.effector_name = eff.name;
       ph.surface = ct.surface;
       ph.t_start = ct.t_start;
       ph.t_end = std::min(ct.t_end, T);
@@ -87,7 +114,6 @@ void CentroidalProblem::buildGrid(const contact::ContactPlan& plan) {
 
 void CentroidalProblem::buildLayout() {
   const int N = numKnots() - 1;
-  const double T = knots_.back();
   x_col_.resize(N + 1);
   knot_blocks_.assign(N + 1, {});
   phase_blocks_.assign(phases_.size(), std::vector<int>(N + 1, -1));
@@ -95,13 +121,9 @@ void CentroidalProblem::buildLayout() {
   for (int k = 0; k <= N; ++k) {
     x_col_[k] = col;
     col += 9;
-    const double t = knots_[k];
     for (std::size_t j = 0; j < phases_.size(); ++j) {
       const ContactPhase& ph = phases_[j];
-      const bool inside = t > ph.t_start + kTimeEps && t < ph.t_end - kTimeEps;
-      const bool at_start = k == 0 && ph.t_start <= kTimeEps;
-      const bool at_end = k == N && ph.t_end >= T - kTimeEps;
-      if (!(inside || at_start || at_end)) continue;
+      if (!carriesLoadAt(ph, knots_, k)) continue;
       const int b = static_cast<int>(ublocks_.size());
       ublocks_.push_back({static_cast<int>(j), k, col, ph.dim()});
       knot_blocks_[k].push_back(b);
@@ -110,20 +132,14 @@ void CentroidalProblem::buildLayout() {
     }
   }
   n_ = col;
-  for (std::size_t j = 0; j < phases_.size(); ++j) {
-    for (int k = 0; k <= N; ++k) {
-      if (knots_[k] >= phases_[j].t_start - kTimeEps && knots_[k] <= phases_[j].t_end + kTimeEps) {
-        reach_.push_back({static_cast<int>(j), k});
-      }
-    }
-  }
+  buildBounds();
   // Equality rows and Jacobian blocks.
   int offset = 0;
   auto addEq = [&](int row, int c, int rows, int cols) {
     eq_blocks_.push_back({row, c, rows, cols, offset});
     offset += rows * cols;
   };
-  addEq(0, x_col_[0], 9, 9);
+  if (!params_.initial.soft) addEq(0, x_col_[0], 9, 9);
   seg_block0_.resize(N);
   for (int k = 0; k < N; ++k) {
     const int row = seg_row0_ + 9 * k;
@@ -152,10 +168,18 @@ void CentroidalProblem::buildLayout() {
     row += rows;
   }
   reach_row0_ = row;
-  for (const Reach& r : reach_) {
-    in_blocks_.push_back({row, x_col_[r.knot], 1, 3, offset});
+  for (std::size_t i = 0; i < reach_.size() + hip_low_.size(); ++i) {
+    const int knot = i < reach_.size() ? reach_[i].knot : hip_low_[i - reach_.size()].knot;
+    in_blocks_.push_back({row, x_col_[knot], 1, 3, offset});
     offset += 3;
     ++row;
+  }
+  low_row0_ = reach_row0_ + static_cast<int>(reach_.size());
+  accel_row0_ = row;
+  for (const Accel& a : accel_) {
+    in_blocks_.push_back({row, a.col, 2, a.cols, offset});
+    offset += 2 * a.cols;
+    row += 2;
   }
   mi_ = row;
   in_nnz_ = offset;
@@ -181,6 +205,43 @@ void CentroidalProblem::buildLayout() {
   reach_hess_offset_ = static_cast<int>(hess_pattern_.size());
   for (const Reach& r : reach_) {
     for (int i = 0; i < 3; ++i) hess_pattern_.emplace_back(x_col_[r.knot] + i, x_col_[r.knot] + i);
+  }
+}
+
+void CentroidalProblem::buildBounds() {
+  const int N = numKnots() - 1;
+  std::vector<int> leg_of(phases_.size(), -1);
+  for (std::size_t j = 0; j < phases_.size(); ++j) {
+    if (phases_[j].surface.type != contact::ContactType::kSurface) continue;
+    for (std::size_t l = 0; l < params_.legs.size(); ++l) {
+      if (params_.legs[l].effector == phases_[j].effector_name) leg_of[j] = static_cast<int>(l);
+    }
+  }
+  for (std::size_t j = 0; j < phases_.size(); ++j) {
+    const ContactPhase& ph = phases_[j];
+    for (int k = 0; k <= N; ++k) {
+      if (knots_[k] < ph.t_start - kTimeEps || knots_[k] > ph.t_end + kTimeEps) continue;
+      const int jj = static_cast<int>(j);
+      if (leg_of[j] < 0) {
+        reach_.push_back({jj, k, ph.surface.p_WC, params_.max_contact_distance, false});
+        continue;
+      }
+      const LegLimits& leg = params_.legs[leg_of[j]];
+      const Eigen::Vector3d o =
+          Eigen::AngleAxisd(supportYaw(phases_, knots_[k]), Eigen::Vector3d::UnitZ()) *
+          leg.hip_offset;
+      // |r + o - p| <= f_max L and r_z + o_z - p_z >= f_min L.
+      reach_.push_back({jj, k, ph.surface.p_WC - o, params_.max_leg_fraction * leg.length, true});
+      hip_low_.push_back(
+          {jj, k, ph.surface.p_WC.z() - o.z() + params_.min_leg_fraction * leg.length});
+    }
+  }
+  if (params_.max_vertical_acceleration > 0.0) {
+    for (int k = 0; k <= N; ++k) {
+      if (knot_blocks_[k].empty()) continue;
+      const int c0 = ublocks_[knot_blocks_[k].front()].col;
+      accel_.push_back({k, c0, knotColumn(k + 1) - c0});
+    }
   }
 }
 
@@ -210,6 +271,14 @@ void CentroidalProblem::buildCost() {
       for (int i = 0; i < ublocks_[b].dim; ++i) {
         quad(ublocks_[b].col + i, wk * (i < 3 ? w.force : w.torque), 0.0);
       }
+    }
+  }
+  if (params_.initial.soft) {
+    const InitialStateOptions& in = params_.initial;
+    for (int i = 0; i < 3; ++i) {
+      quad(x_col_[0] + i, in.com_weight, x_init_.r(i));
+      quad(x_col_[0] + 3 + i, in.linear_momentum_weight, x_init_.l(i) / params_.mass);
+      quad(x_col_[0] + 6 + i, in.angular_momentum_weight, x_init_.kappa(i) / params_.mass);
     }
   }
   // Rates: (u_{k+1} - u_k)^2 / h per phase and segment (an absent knot value is zero).
@@ -258,9 +327,11 @@ Eigen::Matrix<double, 9, 1> CentroidalProblem::knotTerms(const Eigen::VectorXd& 
 void CentroidalProblem::equalities(const Eigen::VectorXd& z, Eigen::VectorXd& c) const {
   const int N = numKnots() - 1;
   c.resize(me_);
-  c.segment<3>(0) = z.segment<3>(x_col_[0]) - x_init_.r;
-  c.segment<3>(3) = z.segment<3>(x_col_[0] + 3) - x_init_.l / params_.mass;
-  c.segment<3>(6) = z.segment<3>(x_col_[0] + 6) - x_init_.kappa / params_.mass;
+  if (!params_.initial.soft) {
+    c.segment<3>(0) = z.segment<3>(x_col_[0]) - x_init_.r;
+    c.segment<3>(3) = z.segment<3>(x_col_[0] + 3) - x_init_.l / params_.mass;
+    c.segment<3>(6) = z.segment<3>(x_col_[0] + 6) - x_init_.kappa / params_.mass;
+  }
   Eigen::Matrix<double, 9, 1> t0 = knotTerms(z, 0);
   for (int k = 0; k < N; ++k) {
     const Eigen::Matrix<double, 9, 1> t1 = knotTerms(z, k + 1);
@@ -288,7 +359,7 @@ void CentroidalProblem::equalityJacobian(const Eigen::VectorXd& z,
     return Eigen::Map<Eigen::MatrixXd>(values.data() + b.offset, b.rows, b.cols);
   };
   const Eigen::Matrix3d I3 = Eigen::Matrix3d::Identity();
-  block(0).setIdentity();
+  if (!params_.initial.soft) block(0).setIdentity();
   Eigen::Matrix<double, 9, 1> t0 = knotTerms(z, 0);
   for (int k = 0; k < N; ++k) {
     const Eigen::Matrix<double, 9, 1> t1 = knotTerms(z, k + 1);
@@ -331,11 +402,19 @@ void CentroidalProblem::inequalities(const Eigen::VectorXd& z, Eigen::VectorXd& 
     const Eigen::MatrixXd& A = cones_[ub.phase];
     g.segment(cone_row_[b], A.rows()) = A * z.segment(ub.col, ub.dim);
   }
-  const double d2 = params_.max_contact_distance * params_.max_contact_distance;
   for (std::size_t i = 0; i < reach_.size(); ++i) {
-    const Eigen::Vector3d e =
-        z.segment<3>(x_col_[reach_[i].knot]) - phases_[reach_[i].phase].surface.p_WC;
-    g(reach_row0_ + static_cast<int>(i)) = e.squaredNorm() - d2;
+    const Reach& r = reach_[i];
+    const Eigen::Vector3d e = z.segment<3>(x_col_[r.knot]) - r.center;
+    g(reach_row0_ + static_cast<int>(i)) = e.squaredNorm() - r.radius * r.radius;
+  }
+  for (std::size_t i = 0; i < hip_low_.size(); ++i) {
+    g(low_row0_ + static_cast<int>(i)) = hip_low_[i].bound - z(x_col_[hip_low_[i].knot] + 2);
+  }
+  const double a = params_.max_vertical_acceleration;
+  for (std::size_t i = 0; i < accel_.size(); ++i) {
+    const double az = knotTerms(z, accel_[i].knot)(2) + params_.gravity.z();
+    g(accel_row0_ + 2 * static_cast<int>(i)) = az - a;
+    g(accel_row0_ + 2 * static_cast<int>(i) + 1) = -az - a;
   }
 }
 
@@ -349,9 +428,22 @@ void CentroidalProblem::inequalityJacobian(const Eigen::VectorXd& z,
   }
   for (std::size_t i = 0; i < reach_.size(); ++i) {
     const SparseBlock& sb = in_blocks_[ublocks_.size() + i];
-    const Eigen::Vector3d e =
-        z.segment<3>(x_col_[reach_[i].knot]) - phases_[reach_[i].phase].surface.p_WC;
+    const Eigen::Vector3d e = z.segment<3>(x_col_[reach_[i].knot]) - reach_[i].center;
     for (int c = 0; c < 3; ++c) values[sb.offset + c] = 2.0 * e(c);
+  }
+  for (std::size_t i = 0; i < hip_low_.size(); ++i) {
+    values[in_blocks_[ublocks_.size() + reach_.size() + i].offset + 2] = -1.0;
+  }
+  const std::size_t a0 = ublocks_.size() + reach_.size() + hip_low_.size();
+  for (std::size_t i = 0; i < accel_.size(); ++i) {
+    const SparseBlock& sb = in_blocks_[a0 + i];
+    Eigen::Map<Eigen::MatrixXd> B(values.data() + sb.offset, 2, sb.cols);
+    for (int b : knot_blocks_[accel_[i].knot]) {
+      const UBlock& ub = ublocks_[b];
+      const Eigen::RowVector3d rz = phases_[ub.phase].surface.R_WC.row(2);
+      B.block<1, 3>(0, ub.col - sb.col) = rz;
+      B.block<1, 3>(1, ub.col - sb.col) = -rz;
+    }
   }
 }
 
@@ -418,11 +510,15 @@ Eigen::VectorXd CentroidalProblem::initialGuess(const MomentumTrajectory& previo
     z.segment<3>(x_col_[k] + 3) = x.l / params_.mass;
     z.segment<3>(x_col_[k] + 6) = x.kappa / params_.mass;
   }
+  // A contact takes the wrench of the previous plan's contact of the same effector that is active
+  // at the shifted time (so a plan cut at t_k, whose contact indices differ, still matches).
   for (const UBlock& ub : ublocks_) {
+    const double tp = knots_[ub.knot] + time_offset;
     for (std::size_t jp = 0; jp < previous.phases().size(); ++jp) {
-      if (previous.phases()[jp].name != phases_[ub.phase].name) continue;
-      const Eigen::Matrix<double, 6, 1> w =
-          previous.wrench(static_cast<int>(jp), knots_[ub.knot] + time_offset);
+      const ContactPhase& pp = previous.phases()[jp];
+      if (pp.effector_name != phases_[ub.phase].effector_name || pp.dim() != ub.dim) continue;
+      if (tp < pp.t_start || tp > pp.t_end) continue;
+      const Eigen::Matrix<double, 6, 1> w = previous.wrench(static_cast<int>(jp), tp);
       if (w(2) > 0.0) z.segment(ub.col, ub.dim) = w.head(ub.dim) / params_.mass;
     }
   }
@@ -434,7 +530,13 @@ MomentumTrajectory CentroidalProblem::trajectory(const Eigen::VectorXd& z) const
   for (const UBlock& ub : ublocks_) {
     W[ub.phase].col(ub.knot).head(ub.dim) = params_.mass * z.segment(ub.col, ub.dim);
   }
-  return MomentumTrajectory(params_.mass, params_.gravity, knots_, phases_, std::move(W), x_init_);
+  MomentumState x0 = x_init_;
+  if (params_.initial.soft) {  // x_0 is a variable
+    x0.r = z.segment<3>(x_col_[0]);
+    x0.l = params_.mass * z.segment<3>(x_col_[0] + 3);
+    x0.kappa = params_.mass * z.segment<3>(x_col_[0] + 6);
+  }
+  return MomentumTrajectory(params_.mass, params_.gravity, knots_, phases_, std::move(W), x0);
 }
 
 std::string CentroidalProblem::describeEquality(int row) const {
@@ -450,10 +552,22 @@ std::string CentroidalProblem::describeEquality(int row) const {
 }
 
 std::string CentroidalProblem::describeInequality(int row) const {
+  if (row >= accel_row0_) {
+    const Accel& a = accel_[(row - accel_row0_) / 2];
+    return std::string("vertical CoM acceleration ") + ((row - accel_row0_) % 2 ? "below -" : "above +") +
+           std::to_string(params_.max_vertical_acceleration) + " m/s^2 at t = " +
+           timeText(knots_[a.knot]);
+  }
+  if (row >= low_row0_) {
+    const HipLow& h = hip_low_[row - low_row0_];
+    return "hip height above " + phases_[h.phase].name + " (>= " +
+           std::to_string(params_.min_leg_fraction) + " of the leg) at t = " +
+           timeText(knots_[h.knot]);
+  }
   if (row >= reach_row0_) {
     const Reach& r = reach_[row - reach_row0_];
-    return "reach (CoM within " + std::to_string(params_.max_contact_distance) + " m) of " +
-           phases_[r.phase].name + " at t = " + timeText(knots_[r.knot]);
+    return (r.hip ? "hip distance (<= " : "reach (CoM within ") + std::to_string(r.radius) +
+           " m) of " + phases_[r.phase].name + " at t = " + timeText(knots_[r.knot]);
   }
   const auto it = std::upper_bound(cone_row_.begin(), cone_row_.end(), row);
   const int b = static_cast<int>(it - cone_row_.begin()) - 1;
@@ -492,12 +606,22 @@ std::vector<ConstraintResidual> CentroidalProblem::worstConstraints(const Eigen:
     ConstraintResidual r;
     if (it.eq) {
       r.description = describeEquality(it.row);
-      const int comp = it.row < final_row0_ ? (it.row % 9) : 3 + (it.row - final_row0_);
+      const int comp = it.row < seg_row0_     ? it.row
+                       : it.row < final_row0_ ? (it.row - seg_row0_) % 9
+                                              : 3 + (it.row - final_row0_);
       r.value = comp < 3 ? it.scaled : m * it.scaled;
       r.unit = comp < 3 ? "m" : (comp < 6 ? "N·s" : "N·m·s");
+    } else if (it.row >= accel_row0_) {
+      r.description = describeInequality(it.row);
+      r.value = it.scaled;
+      r.unit = "m/s^2";
+    } else if (it.row >= low_row0_) {
+      r.description = describeInequality(it.row);
+      r.value = it.scaled;
+      r.unit = "m";
     } else if (it.row >= reach_row0_) {
       r.description = describeInequality(it.row);
-      const double d = params_.max_contact_distance;
+      const double d = reach_[it.row - reach_row0_].radius;
       r.value = std::sqrt(it.scaled + d * d) - d;
       r.unit = "m";
     } else {

@@ -1,12 +1,15 @@
 #pragma once
-// Shared inputs of the centroidal tests: the shipped plans with the mocca humanoid's numbers
-// (robots/humanoid.yaml: 73.6 kg, reach 1.0 m, CoM 0.80 m above the support; given here because
-// the centroidal module does not depend on the robot module), a static plan and an infeasible one.
+// Shared inputs of the centroidal tests: the shipped plans set up for the robot they name
+// (planForRobot: aligned with its soles, its CoM, mass and leg limits), plans written here with the
+// mocca humanoid's numbers (robots/humanoid.yaml: 73.6 kg, reach 1.0 m, CoM 0.80 m above the
+// support), a static plan and an infeasible one.
 
 #include <filesystem>
 #include <string>
 
 #include "mocca/centroidal/planner.hpp"
+#include "mocca/centroidal/robot_plan.hpp"
+#include "mocca/robot/robot_model.hpp"
 #include "mocca/contact/contact_plan.hpp"
 
 namespace mocca::centroidal::testing {
@@ -27,6 +30,13 @@ struct Case {
 inline Case shippedCase(const std::string& name) {
   Case c;
   c.plan = contact::loadContactPlan(planPath(name));
+  if (c.plan.robot) {
+    const robot::RobotModel model = robot::RobotModel::fromYaml(*c.plan.robot);
+    RobotPlan rp = planForRobot(c.plan, model);
+    c.plan = std::move(rp.plan);
+    c.params = std::move(rp.params);
+    return c;
+  }
   c.params = plannerParameters(c.plan, c.plan.mass.value_or(kHumanoidMass),
                                c.plan.max_contact_distance.value_or(kHumanoidReach),
                                c.plan.nominal_com_height.value_or(kHumanoidComHeight));

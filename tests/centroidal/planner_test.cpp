@@ -236,7 +236,10 @@ TEST(Reference, PutsTheComOverTheSupport) {
   const Case c = testing::shippedCase("walk");
   const CentroidalReference ref(c.plan, c.params.mass, 0.8, c.params.reference_smoothing);
   // At rest in double support at the start: midway between the feet, 0.8 m up, not moving.
-  EXPECT_LT((ref.com(0.0) - Eigen::Vector3d(0.0, 0.0, 0.8)).norm(), 1e-9);
+  const Eigen::Vector3d mid = 0.5 * (c.plan.effectors[0].contacts[0].surface.p_WC +
+                                     c.plan.effectors[1].contacts[0].surface.p_WC);
+  EXPECT_LT((mid - Eigen::Vector3d(0.0, 0.0, 0.0)).norm(), 1e-3);  // the robot's soles at rest
+  EXPECT_LT((ref.com(0.0) - (mid + Eigen::Vector3d(0.0, 0.0, 0.8))).norm(), 1e-9);
   EXPECT_LT(ref.linearMomentum(0.0).norm(), 1e-9);
   // In the middle of the first single support (right foot swinging): over the left foot.
   const auto& left = c.plan.effectors[0].contacts[0];

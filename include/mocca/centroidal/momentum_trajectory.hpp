@@ -19,11 +19,17 @@ struct ContactPhase {
   int effector = 0;  ///< index into the plan's effectors
   int contact = 0;   ///< index into that effector's contacts
   std::string name;  ///< "<effector>[<contact>]"
+  std::string effector_name;
   contact::ContactSurface surface;
   double t_start = 0.0;  ///< [s]
   double t_end = 0.0;    ///< [s]
   int dim() const { return surface.type == contact::ContactType::kSurface ? 6 : 3; }
 };
+
+/// Whether a phase has a wrench variable at knot k of `knots_s` (its wrench may be nonzero there):
+/// strictly inside its interval, or at t = 0 if it starts there, or at T if it ends there. At its
+/// other start and end knots the wrench is zero (loading and unloading ramps).
+bool carriesLoadAt(const ContactPhase& phase, const std::vector<double>& knots_s, int k);
 
 class MomentumTrajectory {
  public:
@@ -58,6 +64,9 @@ class MomentumTrajectory {
   Eigen::Vector2d cop(int phase, double t) const;
   /// The phase of an effector active at t, or -1.
   int activePhase(int effector, double t) const;
+  /// Whether some contact may carry load at knot k (carriesLoadAt); a knot without is in flight
+  /// or at the end of a ramp into or out of it.
+  bool knotCarriesLoad(int k) const;
   /// The knot wrench values given at construction (6 x knots per phase).
   const std::vector<Eigen::MatrixXd>& knotWrenches() const { return wrenches_; }
 

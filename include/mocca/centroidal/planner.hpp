@@ -31,6 +31,15 @@ struct TrajectoryCheck {
   double max_normal_torque_violation = 0.0;  ///< normal-torque rows [N·m]
   double max_reach_violation = 0.0;          ///< |p - r| - d beyond the bound [m]
   double max_inactive_wrench = 0.0;          ///< largest |w| of an inactive contact [N or N·m]
+  /// Feet with leg limits (PlannerParameters::legs), hip point h = r + R_yaw(t) o_hip with
+  /// R_yaw(t) = supportYaw(phases, t): max(f_min L - |p - h|, 0) and max(|p - h| - f_max L, 0) [m].
+  double max_hip_distance_below = 0.0;
+  double max_hip_distance_above = 0.0;
+  /// Largest |z''| [m/s^2] and its excess over max_vertical_acceleration, over the samples outside
+  /// the exempt segments (those touching a knot without load: flight and the ramps into and out
+  /// of it).
+  double max_vertical_acceleration = 0.0;
+  double max_vertical_acceleration_violation = 0.0;
   int samples = 0;
 };
 
@@ -64,6 +73,14 @@ PlannerParameters plannerParameters(const contact::ContactPlan& plan, double mas
 /// Samples the constraints of `trajectory` every dt [s].
 TrajectoryCheck checkTrajectory(const MomentumTrajectory& trajectory, const PlannerParameters& p,
                                 double dt = 1e-3);
+
+/// The remainder of `plan` from t_cut [s] on, re-timed to start at 0 (re-planning): contacts that
+/// end at or before t_cut are dropped, those in progress start at 0 (so, as for any contact active
+/// at t = 0, their wrench may be nonzero at t = 0), later ones are shifted by -t_cut; the duration
+/// becomes T - t_cut. initial_com is cleared (give the state at t_cut through
+/// PlannerParameters::initial). Effectors are kept, even without contacts left.
+/// @throws mocca::InputError if t_cut is not in [0, T)
+contact::ContactPlan cutPlan(const contact::ContactPlan& plan, double t_cut);
 
 /// Builds and solves the problem.
 PlanResult planMomentum(const contact::ContactPlan& plan, const PlannerParameters& params,

@@ -15,12 +15,18 @@
 // Equalities: x_0 fixed; x_{k+1} = Phi(x_k, u_k, u_{k+1}), the exact integral of Eq. 1 over the
 // segment (so Eq. 1 holds for every t, not only at knots); optionally v_N = 0, k_N = 0 (at rest).
 // Inequalities: the contact wrench cone rows A u <= 0 at every knot (which, with linear wrenches,
-// holds at every t); the reach bound |p_WC - r_k|^2 <= d^2 at every knot where the contact is
-// active (knots only). Cost (1/2 z'Qz + q'z + c0): trapezoidal integral of the tracking errors of
+// holds at every t); at every knot where a contact is active, for a foot with leg limits the hip
+// bounds |p_WC - h_k|^2 <= (f_max L)^2 and (h_k - p_WC)_z >= f_min L with the hip point
+// h_k = r_k + R_yaw,k o_hip (R_yaw,k: supportYaw() at t_k), for any other contact the reach bound
+// |p_WC - r_k|^2 <= d^2 (knots only); the vertical CoM acceleration |F_z + g_z| <= a_max at every
+// knot that carries load (wrenches are linear, so it holds on every segment between two such
+// knots; segments touching a knot without load, i.e. flight or a ramp into or out of it, are
+// exempt). Cost (1/2 z'Qz + q'z + c0): trapezoidal integral of the tracking errors of
 // r, v, k to the reference, of the wrench magnitudes and of the wrench rates.
 
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -41,6 +47,28 @@ struct PlannerWeights {
   double torque_rate = 1e-3;        ///< on |d(tau/m)/dt|^2 [s^5/m^4]
 };
 
+/// A foot's leg, for the hip-distance bounds (from the robot model: robot::legGeometry()).
+struct LegLimits {
+  std::string effector;  ///< name of the plan's effector (a foot)
+  /// Hip point minus CoM in the yaw frame (W rotated by R_yaw about z) [m].
+  Eigen::Vector3d hip_offset = Eigen::Vector3d::Zero();
+  double length = 0.0;  ///< leg length at full extension L [m]
+};
+
+/// The initial state of the problem (re-planning).
+struct InitialStateOptions {
+  /// The state at t = 0 (r, l, kappa) [m, N·s, N·m·s]; absent: the plan's initial_com_m (or the
+  /// reference's CoM at t = 0) with zero momentum.
+  std::optional<MomentumState> state;
+  /// false: x_0 = that state exactly (9 equality rows). true: x_0 is free and the cost gains
+  /// w_r |r_0 - r^|^2 + w_v |l_0/m - l^/m|^2 + w_k |kappa_0/m - kappa^/m|^2, so that a pushed
+  /// state the plan cannot start from exactly still gives a feasible problem.
+  bool soft = false;
+  double com_weight = 1e4;              ///< w_r [1/m^2]
+  double linear_momentum_weight = 1e3;  ///< w_v [s^2/m^2]
+  double angular_momentum_weight = 1e3; ///< w_k [s^2/m^4]
+};
+
 struct PlannerParameters {
   double mass = 0.0;                     ///< robot's total mass [kg]
   double max_contact_distance = 1.0;     ///< largest CoM-to-contact distance [m]
@@ -51,7 +79,19 @@ struct PlannerParameters {
   double reference_smoothing = 0.6;      ///< reference moving-average window [s]
   Eigen::Vector3d gravity = kGravity_W;  ///< [m/s^2]
   PlannerWeights weights;
+  /// Feet with hip-distance bounds (by effector name); the other contacts keep the CoM reach
+  /// bound max_contact_distance.
+  std::vector<LegLimits> legs;
+  double min_leg_fraction = 0.6;   ///< f_min: (h - p)_z >= f_min L (implies |p - h| >= f_min L)
+  double max_leg_fraction = 0.95;  ///< f_max: |p - h| <= f_max L
+  /// Bound on the vertical CoM acceleration |z''| [m/s^2] (0: none).
+  double max_vertical_acceleration = 0.5 * 9.81;
+  InitialStateOptions initial;
 };
+
+/// The yaw R_yaw of the hip points at t [rad]: the heading of the mean x axis (projected on the
+/// horizontal plane) of the surface contacts active at t (closed intervals); 0 if none.
+double supportYaw(const std::vector<ContactPhase>& phases, double t);
 
 /// A dense block of a sparse matrix: rows x cols values (column-major) at `offset` of a value
 /// array, placed at (row, col).
@@ -87,8 +127,10 @@ class CentroidalProblem {
 
   /// Naive start: the reference states, and gravity shared evenly by the contacts as normal force.
   Eigen::VectorXd initialGuess() const;
-  /// Warm start from a previous plan: states and wrenches sampled at t + time_offset [s], matching
-  /// contacts by effector name and contact index; contacts absent there start as initialGuess().
+  /// Warm start from a previous plan: states (knots k >= 1) and wrenches sampled at
+  /// t + time_offset [s]; a contact takes the wrench of the previous plan's contact of the same
+  /// effector active at that time (so a plan cut at t_k with time_offset = t_k matches); contacts
+  /// without one start as initialGuess().
   Eigen::VectorXd initialGuess(const MomentumTrajectory& previous, double time_offset = 0.0) const;
   /// The trajectory of the wrenches in z, integrated exactly from the initial state.
   MomentumTrajectory trajectory(const Eigen::VectorXd& z) const;
@@ -129,11 +171,22 @@ class CentroidalProblem {
   struct UBlock {
     int phase, knot, col, dim;
   };
-  struct Reach {
+  struct Reach {  // |r_k - center|^2 <= radius^2
     int phase, knot;
+    Eigen::Vector3d center;
+    double radius;
+    bool hip;
+  };
+  struct HipLow {  // bound - r_k,z <= 0
+    int phase, knot;
+    double bound;
+  };
+  struct Accel {  // +-(F_z + g_z) - a_max <= 0 on the knot's wrench columns [col, col + cols)
+    int knot, col, cols;
   };
   void buildGrid(const contact::ContactPlan& plan);
   void buildLayout();
+  void buildBounds();
   void buildCost();
   Eigen::Matrix<double, 9, 1> knotTerms(const Eigen::VectorXd& z, int k) const;
 
@@ -149,8 +202,10 @@ class CentroidalProblem {
   std::vector<std::vector<int>> knot_blocks_;   // per knot: indices into ublocks_
   std::vector<std::vector<int>> phase_blocks_;  // per phase, per knot: index into ublocks_ or -1
   std::vector<Reach> reach_;
+  std::vector<HipLow> hip_low_;
+  std::vector<Accel> accel_;
   int n_ = 0, me_ = 0, mi_ = 0;
-  int seg_row0_ = 9, final_row0_ = 0, reach_row0_ = 0;
+  int seg_row0_ = 9, final_row0_ = 0, reach_row0_ = 0, low_row0_ = 0, accel_row0_ = 0;
   std::vector<int> cone_row_;  // per ublock: first inequality row
   std::vector<SparseBlock> eq_blocks_, in_blocks_;
   std::vector<int> seg_block0_;  // per segment: first index into eq_blocks_
