@@ -1,5 +1,7 @@
 // The problem's analytic derivatives against central finite differences, at a random point near
-// the naive start, on a plan with tilted surfaces, a point contact and a contact switch.
+// the naive start, on a plan with tilted surfaces, a point contact and a contact switch, set up for
+// the humanoid (so with its hip-distance and vertical-acceleration rows), and on the same plan
+// turned by a yaw (so that R_yaw of the hip points is not the identity).
 #include <gtest/gtest.h>
 
 #include <random>
@@ -20,10 +22,18 @@ Eigen::MatrixXd dense(const std::vector<SparseBlock>& blocks, const std::vector<
   return J;
 }
 
-class Derivatives : public ::testing::Test {
+class Derivatives : public ::testing::TestWithParam<double> {
  protected:
   void SetUp() override {
     c_ = testing::shippedCase("hands");
+    const Eigen::Matrix3d R = Eigen::AngleAxisd(GetParam(), Eigen::Vector3d::UnitZ()).matrix();
+    for (auto& e : c_.plan.effectors) {
+      for (auto& ct : e.contacts) {
+        ct.surface.p_WC = R * ct.surface.p_WC;
+        ct.surface.R_WC = R * ct.surface.R_WC;
+      }
+    }
+    if (c_.plan.initial_com) c_.plan.initial_com = R * *c_.plan.initial_com;
     c_.plan.duration = 2.5;  // keep it small: the hand contact starts at 1.0 s
     for (auto& e : c_.plan.effectors) {
       for (auto& ct : e.contacts) ct.t_end = std::min(ct.t_end, 2.5);
@@ -40,7 +50,7 @@ class Derivatives : public ::testing::Test {
   Eigen::VectorXd z_;
 };
 
-TEST_F(Derivatives, CostGradientMatchesFiniteDifferences) {
+TEST_P(Derivatives, CostGradientMatchesFiniteDifferences) {
   const CentroidalProblem& p = *problem_;
   Eigen::VectorXd grad;
   p.costGradient(z_, grad);
@@ -56,7 +66,7 @@ TEST_F(Derivatives, CostGradientMatchesFiniteDifferences) {
   EXPECT_LT(worst, 1e-6);
 }
 
-TEST_F(Derivatives, ConstraintJacobiansMatchFiniteDifferences) {
+TEST_P(Derivatives, ConstraintJacobiansMatchFiniteDifferences) {
   const CentroidalProblem& p = *problem_;
   ASSERT_GT(p.numEqualities(), 0);
   ASSERT_GT(p.numInequalities(), 0);
@@ -85,6 +95,20 @@ TEST_F(Derivatives, ConstraintJacobiansMatchFiniteDifferences) {
   }
   EXPECT_LT(worst_c, 1e-6);
   EXPECT_LT(worst_g, 1e-6);
+  // Every kind of inequality row is there (and so was checked above).
+  int hip = 0, low = 0, acc = 0, reach = 0;
+  for (int i = 0; i < p.numInequalities(); ++i) {
+    const std::string d = p.describeInequality(i);
+    hip += d.rfind("hip distance", 0) == 0;
+    low += d.rfind("hip height", 0) == 0;
+    acc += d.rfind("vertical CoM acceleration", 0) == 0;
+    reach += d.rfind("reach", 0) == 0;  // the hand keeps the CoM reach bound
+  }
+  EXPECT_GT(hip, 0);
+  EXPECT_EQ(low, hip);
+  EXPECT_GT(acc, 0);
+  EXPECT_GT(reach, 0);
+  EXPECT_NEAR(supportYaw(p.phases(), 0.0), GetParam(), 1e-9);
   // The bilinear terms are really there (the test would pass trivially on linear dynamics).
   Eigen::VectorXd z2 = z_;
   z2.head(3).array() += 0.5;
@@ -96,7 +120,7 @@ TEST_F(Derivatives, ConstraintJacobiansMatchFiniteDifferences) {
             1e-3);
 }
 
-TEST_F(Derivatives, ConstraintHessianMatchesFiniteDifferences) {
+TEST_P(Derivatives, ConstraintHessianMatchesFiniteDifferences) {
   const CentroidalProblem& p = *problem_;
   const int n = p.numVariables();
   std::mt19937 rng(5);
@@ -140,6 +164,8 @@ TEST_F(Derivatives, ConstraintHessianMatchesFiniteDifferences) {
   p.constraintHessian(y, lambda, false, hr);
   for (int k = 0; k < p.reachHessianBegin(); ++k) EXPECT_EQ(hr[k], 0.0);
 }
+
+INSTANTIATE_TEST_SUITE_P(Yaw, Derivatives, ::testing::Values(0.0, 0.7));
 
 }  // namespace
 }  // namespace mocca::centroidal

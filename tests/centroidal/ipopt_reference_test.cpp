@@ -1,5 +1,7 @@
 // The fast interior-point solver against Ipopt (exact Hessian, MUMPS) on the same problem from the
-// same start: same optimum (cost, trajectory), and the same verdict on an infeasible plan.
+// same start: same optimum (cost, trajectory), and the same verdict on an infeasible plan. The
+// shipped plans are set up for their robot, so the hip-distance and vertical-acceleration rows are
+// in the problem; on the jump both bind at the optimum.
 #include <gtest/gtest.h>
 
 #include "fixtures.hpp"
@@ -8,9 +10,21 @@
 namespace mocca::centroidal {
 namespace {
 
-void expectSameOptimum(const std::string& name) {
+// Rows of a kind (describeInequality prefix) active at z (within tol, problem units).
+int activeRows(const CentroidalProblem& p, const Eigen::VectorXd& z, const std::string& kind,
+               double tol = 1e-6) {
+  Eigen::VectorXd g;
+  p.inequalities(z, g);
+  int n = 0;
+  for (int i = 0; i < p.numInequalities(); ++i) {
+    n += p.describeInequality(i).rfind(kind, 0) == 0 && g(i) > -tol;
+  }
+  return n;
+}
+
+void expectSameOptimum(const std::string& name, const testing::Case* given = nullptr) {
   SCOPED_TRACE(name);
-  const testing::Case c = testing::shippedCase(name);
+  const testing::Case c = given ? *given : testing::shippedCase(name);
   const CentroidalProblem p(c.plan, c.params);
   const Eigen::VectorXd z0 = p.initialGuess();
   const SolverResult fast = solveInteriorPoint(p, z0);
@@ -33,11 +47,28 @@ void expectSameOptimum(const std::string& name) {
   }
   // The fast solver is also faster, in iterations (a conservative check of the point of it).
   EXPECT_LT(fast.iterations, ipopt.iterations);
+  if (name == "jump") {
+    for (const SolverResult* r : {&fast, &ipopt}) {
+      EXPECT_GT(activeRows(p, r->z, "hip distance"), 0);
+      EXPECT_GT(activeRows(p, r->z, "vertical CoM acceleration"), 0);
+    }
+  }
 }
 
 TEST(IpoptReference, SameOptimumOnJump) { expectSameOptimum("jump"); }
 TEST(IpoptReference, SameOptimumOnHands) { expectSameOptimum("hands"); }
 TEST(IpoptReference, SameOptimumOnSteppingStones) { expectSameOptimum("stepping-stones"); }
+
+// Re-planning from a pushed state held by a penalty (x_0 free, no initial-state rows).
+TEST(IpoptReference, SameOptimumFromAPenalisedPushedState) {
+  testing::Case c = testing::shippedCase("stepping-stones");
+  MomentumState x;
+  x.r = *c.plan.initial_com + Eigen::Vector3d(0.02, -0.01, 0.0);
+  x.l = c.params.mass * Eigen::Vector3d(0.1, 0.3, -0.1);
+  c.params.initial.state = x;
+  c.params.initial.soft = true;
+  expectSameOptimum("stepping-stones, pushed", &c);
+}
 
 TEST(IpoptReference, BothReportTheInfeasiblePlan) {
   const testing::Case c = testing::yamlCase(testing::kInfeasiblePlan);

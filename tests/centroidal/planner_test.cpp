@@ -29,6 +29,14 @@ TEST_P(ShippedPlan, SolvesAndHoldsConstraintsAtEverySample) {
   EXPECT_LE(r.check.max_normal_torque_violation, 1e-8 * mg);
   EXPECT_LE(r.check.max_reach_violation, 1e-4);  // enforced at knots; sampled here at 1 kHz
   EXPECT_EQ(r.check.max_inactive_wrench, 0.0);
+  // Plans the robot can follow: every foot within [0.6, 0.95] of its leg from its hip, |z''| within
+  // 0.5 g outside the segments touching flight.
+  ASSERT_EQ(c.params.legs.size(), 2u);
+  EXPECT_LE(r.check.max_hip_distance_below, 1e-4);
+  EXPECT_LE(r.check.max_hip_distance_above, 1e-4);
+  EXPECT_LE(r.check.max_vertical_acceleration, 0.5 * 9.81 + 1e-6);
+  EXPECT_LE(r.check.max_vertical_acceleration_violation, 1e-6);
+  EXPECT_GT(r.check.max_vertical_acceleration, 0.0);
   EXPECT_TRUE(r.worst_constraints.empty());
   // Inactive means exactly zero, at any time, not only on the 1 kHz grid.
   std::mt19937 rng(3);
