@@ -79,11 +79,12 @@ void writeCsv(const fs::path& path, const contact::ContactPlan& plan, const Plan
   }
   io::CsvWriter csv(path, cols);
   const auto& traj = r.trajectory;
-  // Rows every 1 ms on [0, T]; the last one clamped to T (never past the horizon, where every
-  // contact is inactive), so T need not be a multiple of 1 ms.
-  const int n = static_cast<int>(std::floor(traj.duration() * 1000.0 + 1e-6)) + 1;
+  // Rows every 1 ms before T, then one at T exactly: never past the horizon (where every contact
+  // is inactive), whether or not T is a multiple of 1 ms.
+  const double T = traj.duration();
+  const int n = static_cast<int>(std::floor((T - 1e-9) * 1000.0)) + 2;
   for (int i = 0; i < n; ++i) {
-    const double t = std::min(i * 1e-3, traj.duration());
+    const double t = i + 1 < n ? std::min(i * 1e-3, T) : T;
     const centroidal::MomentumState x = traj.state(t);
     const centroidal::MomentumRate d = traj.rate(t);
     csv.add(t);

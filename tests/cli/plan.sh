@@ -18,6 +18,32 @@ head -1 "$out/jump/trajectory.csv" | grep -q '^t_s,com_x_m,' || fail "bad CSV he
 rows=$(($(wc -l < "$out/jump/trajectory.csv") - 1))
 [[ "$rows" -eq 4001 ]] || fail "expected 4001 rows at 1 kHz over 4 s, got $rows"
 
+# The CSV's last row is at T, never past it (where every foot would show inactive), also when T is
+# not a multiple of 1 ms: 2.9999999995 s (1 ms steps would overshoot it) and 2.0005 s.
+for T in 2.9999999995 2.0005; do
+  cat > "$out/t.yaml" <<YAML
+mass_kg: 70
+duration_s: $T
+effectors:
+  - name: left_foot
+    half_extents_m: [0.11, 0.06]
+    contacts: [{start_s: 0, end_s: $T, position_m: [0, 0.1, 0]}]
+  - name: right_foot
+    half_extents_m: [0.11, 0.06]
+    contacts: [{start_s: 0, end_s: $T, position_m: [0, -0.1, 0]}]
+YAML
+  "$mocca" plan "$out/t.yaml" --out "$out/t" 2> /dev/null || fail "T = $T did not solve"
+  csv="$out/t/trajectory.csv"
+  rows=$(($(wc -l < "$csv") - 1))
+  want=$([[ "$T" == 2.0005 ]] && echo 2002 || echo 3001)
+  [[ "$rows" -eq "$want" ]] || fail "T = $T: $rows rows, expected $want"
+  awk -F, -v T="$T" 'NR == 1 { for (i = 1; i <= NF; ++i) if ($i ~ /_active$/) a[i] = 1; next }
+    { last = $0; t = $1 } END { split(last, f, ",");
+      if (t + 0 > T + 0 || (T - t) > 1e-9) { print "last t_s " t " vs T " T; exit 1 }
+      for (i in a) if (f[i] != 1) { print "column " i " inactive in the last row"; exit 1 } }' \
+    "$csv" || fail "T = $T: bad last row"
+done
+
 # Bad input: exit code 2 and a message naming the field.
 cat > "$out/bad.yaml" <<'YAML'
 mass_kg: 70
