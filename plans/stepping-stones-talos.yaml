@@ -1,10 +1,7 @@
-# The stepping-stone climb of stepping-stones.yaml for TALOS (94 kg, soles 0.20 x 0.12 m).
-# The TALOS model lives in ../shared (not in the project), so the numbers the planner needs are
-# given here as documented overrides of robots/talos.yaml.
+# The stepping-stone climb of stepping-stones.yaml for TALOS (94 kg, soles 0.20 x 0.12 m). The
+# planner reads the TALOS model (in ../shared, not in the project) through robots/talos.yaml: its
+# mass, soles, legs and nominal CoM.
 robot: ../robots/talos.yaml
-mass_kg: 94.0
-max_contact_distance_m: 1.1
-nominal_com_height_m: 0.87
 duration_s: 11.1
 effectors:
   - name: left_foot

@@ -36,6 +36,7 @@ using centroidal::PlanResult;
 struct PlanSetup {
   contact::ContactPlan plan;
   PlannerParameters params;
+  std::optional<centroidal::RobotPlan> robot;  ///< the set-up for the robot, if the plan names one
 };
 
 PlanSetup setup(const fs::path& file) {
@@ -44,9 +45,9 @@ PlanSetup setup(const fs::path& file) {
   const contact::ContactPlan& p = s.plan;
   if (p.robot) {
     const robot::RobotModel model(robot::loadRobotDescription(*p.robot));
-    centroidal::RobotPlan rp = centroidal::planForRobot(p, model);
-    s.plan = std::move(rp.plan);
-    s.params = std::move(rp.params);
+    s.robot = centroidal::planForRobot(p, model);
+    s.plan = s.robot->plan;
+    s.params = s.robot->params;
     return s;
   }
   if (!p.mass) {
@@ -176,6 +177,23 @@ nlohmann::json metrics(const PlanSetup& s, const PlanResult& r) {
   j["max_vertical_acceleration_violation_m_s2"] =
       io::toJson(r.check.max_vertical_acceleration_violation);
   j["vertical_acceleration_bound_m_s2"] = io::toJson(s.params.max_vertical_acceleration);
+  if (s.robot) {
+    j["plan_alignment"] = {{"yaw_rad", io::toJson(s.robot->yaw)},
+                           {"translation_m", {io::toJson(s.robot->translation.x()),
+                                              io::toJson(s.robot->translation.y()),
+                                              io::toJson(s.robot->translation.z())}},
+                           {"max_first_contact_offset_m",
+                            io::toJson(s.robot->max_first_contact_offset)}};
+    nlohmann::json legs = nlohmann::json::array();
+    for (const auto& l : s.params.legs) {
+      legs.push_back({{"effector", l.effector},
+                      {"length_m", io::toJson(l.length)},
+                      {"hip_offset_m",
+                       {io::toJson(l.hip_offset.x()), io::toJson(l.hip_offset.y()),
+                        io::toJson(l.hip_offset.z())}}});
+    }
+    j["legs"] = legs;
+  }
   j["check_samples"] = r.check.samples;
   nlohmann::json worst = nlohmann::json::array();
   for (const auto& w : r.worst_constraints) {

@@ -1,5 +1,6 @@
 #include "mocca/centroidal/robot_plan.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -151,6 +152,7 @@ RobotPlan planForRobot(const contact::ContactPlan& plan, const robot::RobotModel
                            " rad from the measured sole's after aligning the plan (tolerance " +
                            std::to_string(options.angle_tolerance) + " rad)");
     }
+    out.max_first_contact_offset = std::max(out.max_first_contact_offset, dist);
     s.p_WC = p_meas;
     s.R_WC = R_meas;
   }

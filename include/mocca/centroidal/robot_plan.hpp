@@ -32,6 +32,8 @@ struct RobotPlan {
   /// The alignment applied: p_W = Rz(yaw) p_plan + translation.
   double yaw = 0.0;                                         ///< [rad]
   Eigen::Vector3d translation = Eigen::Vector3d::Zero();  ///< [m]
+  /// Largest distance a t = 0 foot contact moved, after the alignment, onto its measured sole [m].
+  double max_first_contact_offset = 0.0;
 };
 
 /// Checks that the plan's effectors are the robot's: every effector a foot (type surface, every
