@@ -258,7 +258,10 @@ SolverResult solveInteriorPoint(const CentroidalProblem& problem, const Eigen::V
       ok = kkt.factor(hess, jc, jg, sigma, dz, dy);
     }
     if (!ok) {
-      res.status = SolveStatus::kNumericalError;
+      // With the primal residual stalled, the factorisation fails because the multipliers have
+      // blown up: the signature of an infeasible problem, reported as such.
+      const bool stalled = stagnant >= 10 && primal > 1e3 * options.primal_tolerance;
+      res.status = stalled ? SolveStatus::kInfeasible : SolveStatus::kNumericalError;
       break;
     }
     // Newton step for a complementarity target t (vector): returns dz, dy, ds, dl.

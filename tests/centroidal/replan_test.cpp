@@ -122,6 +122,24 @@ TEST(Bounds, VerticalAccelerationBoundShapesTheJump) {
   EXPECT_GT(free.check.max_vertical_acceleration, 0.5 * 9.81 + 0.5);
 }
 
+// The jump as it was before these bounds (0.3 s of flight) cannot be done at 0.5 g within the
+// leg's stroke: it is reported infeasible, with the violated constraints named.
+TEST(Bounds, TheJumpWithAFlightOf0_3sIsInfeasibleForTheHumanoid) {
+  Case c = testing::shippedCase("jump");
+  for (auto& e : c.plan.effectors) e.contacts[1].t_start = 1.8;
+  const PlanResult r = planMomentum(c.plan, c.params);
+  EXPECT_FALSE(r.success);
+  EXPECT_EQ(r.status, SolveStatus::kInfeasible) << toString(r.status);
+  EXPECT_FALSE(r.worst_constraints.empty());
+  // Either bound alone admits it; the two together rule it out.
+  const std::vector<LegLimits> legs = c.params.legs;
+  c.params.legs.clear();
+  EXPECT_TRUE(planMomentum(c.plan, c.params).success);
+  c.params.legs = legs;
+  c.params.max_vertical_acceleration = 0.0;
+  EXPECT_TRUE(planMomentum(c.plan, c.params).success);
+}
+
 // The upper hip bound binds on the jump's take-off and landing: with the CoM reach bound alone
 // (no legs), the plan puts the feet beyond 0.95 L from the hips.
 TEST(Bounds, UpperHipBoundBindsOnTheJump) {
