@@ -60,6 +60,28 @@ set -e
 [[ "$code" -eq 2 ]] || fail "bad plan: exit code $code, expected 2"
 echo "$msg" | grep -q 'effectors\[0\] (left_foot).contacts\[0\].end_s' || fail "bad plan message: $msg"
 
+# A plan for the humanoid whose sole differs from the robot's: exit code 2, the field named.
+cat > "$out/sole.yaml" <<YAML
+robot: $src/robots/humanoid.yaml
+duration_s: 1.0
+effectors:
+  - name: left_foot
+    half_extents_m: [0.11, 0.06]
+    contacts: [{start_s: 0, end_s: 1, position_m: [0, 0.1, 0]}]
+  - name: right_foot
+    half_extents_m: [0.13, 0.06]
+    contacts: [{start_s: 0, end_s: 1, position_m: [0, -0.1, 0]}]
+YAML
+set +e
+msg=$("$mocca" plan "$out/sole.yaml" --out "$out/sole" 2>&1)
+code=$?
+set -e
+[[ "$code" -eq 2 ]] || fail "sole mismatch: exit code $code, expected 2"
+echo "$msg" | grep -q 'effectors\[1\] (right_foot).contacts\[0\].half_extents_m' ||
+  fail "sole mismatch message: $msg"
+grep -q '"plan_alignment"' "$out/jump/metrics.json" || fail "jump: no plan_alignment"
+grep -q '"max_hip_distance_above_m"' "$out/jump/metrics.json" || fail "jump: no hip check"
+
 # Infeasible: exit code 1, success false, worst constraints named, no trajectory.
 cat > "$out/infeasible.yaml" <<'YAML'
 mass_kg: 70
