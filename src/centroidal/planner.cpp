@@ -170,9 +170,11 @@ TrajectoryCheck checkTrajectory(const MomentumTrajectory& traj, const PlannerPar
           const double out = std::max(std::abs(cop.x()) - half.x(), std::abs(cop.y()) - half.y());
           chk.max_cop_violation = std::max(chk.max_cop_violation, out);
         } else {
-          // No pressure: any torque is a violation of the CoP rows.
+          // No pressure (the CoP is undefined): a torque is a violation of the CoP rows beyond
+          // what the solver's tolerance on them admits (1e-8 per unit mass, 1e-6 N·m for 100 kg).
+          const double tol = 1e-8 * traj.mass();
           chk.max_cop_violation = std::max(
-              chk.max_cop_violation, w.segment<2>(3).cwiseAbs().maxCoeff() > 1e-9 ? INFINITY : 0.0);
+              chk.max_cop_violation, w.segment<2>(3).cwiseAbs().maxCoeff() > tol ? INFINITY : 0.0);
         }
       }
     }

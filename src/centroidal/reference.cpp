@@ -6,6 +6,10 @@
 namespace mocca::centroidal {
 
 namespace {
+// Contacts count as active on their closed interval, widened by rounding: a sample on a contact
+// boundary is then active whether the plan was cut and re-timed (cutPlan) or not.
+constexpr double kTimeEps = 1e-9;  // [s]
+
 std::vector<Eigen::Vector3d> movingAverage(const std::vector<Eigen::Vector3d>& x, int half) {
   if (half <= 0) return x;
   const int n = static_cast<int>(x.size());
@@ -32,7 +36,7 @@ CentroidalReference::CentroidalReference(const contact::ContactPlan& plan, doubl
     int ns = 0, np = 0;
     for (const auto& e : plan.effectors) {
       for (const auto& c : e.contacts) {
-        if (t < c.t_start || t > c.t_end) continue;
+        if (t < c.t_start - kTimeEps || t > c.t_end + kTimeEps) continue;
         if (c.surface.type == contact::ContactType::kSurface) {
           surf += c.surface.p_WC;
           ++ns;

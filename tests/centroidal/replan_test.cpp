@@ -60,8 +60,8 @@ void expectCutReproducesTheRemainder(const std::string& name, double t_cut) {
     dr = std::max(dr, (a.r - b.r).norm());
     dl = std::max(dl, (a.l - b.l).norm());
   }
-  EXPECT_LT(dr, 5e-3);        // [m]
-  EXPECT_LT(dl, 0.02 * mg);   // [N·s]
+  EXPECT_LT(dr, 2e-3);        // [m]
+  EXPECT_LT(dl, 2e-3 * mg);   // [N·s]
   EXPECT_LT((warm.trajectory.state(0.0).r - full.trajectory.state(t_cut).r).norm(), 1e-12);
 }
 
@@ -70,8 +70,9 @@ TEST(Replan, CutPlanReproducesTheRemainderOfTheSteppingStones) {
   expectCutReproducesTheRemainder("stepping-stones", 6.3 + 0.8);  // double support [6.7, 7.4]
 }
 
-// A push: the state at t_k gets 0.5 m/s sideways and 0.4 m/s down. As a penalty the problem stays
-// solvable, starts near the pushed state and recovers; the penalty weight decides how near.
+// A push: the state at t_k gets 1 m/s sideways and 0.4 m/s down. As a hard initial state the
+// problem cannot be solved; as a penalty it is, starts near the pushed state and recovers; the
+// penalty weight decides how near.
 TEST(Replan, PushedInitialStateWithThePenaltySolves) {
   const Case c = testing::shippedCase("walk");
   const PlanResult full = planMomentum(c.plan, c.params);
@@ -79,13 +80,14 @@ TEST(Replan, PushedInitialStateWithThePenaltySolves) {
   const double t_cut = 6.4;
   const contact::ContactPlan cut = cutPlan(c.plan, t_cut);
   MomentumState pushed = full.trajectory.state(t_cut);
-  pushed.l += c.params.mass * Eigen::Vector3d(0.0, 0.5, -0.4);
+  pushed.l += c.params.mass * Eigen::Vector3d(0.0, 1.0, -0.4);
   PlannerParameters p = c.params;
   p.initial.state = pushed;
-  p.initial.soft = true;
   PlanOptions opt;
   opt.warm_start = &full.trajectory;
   opt.warm_start_offset = t_cut;
+  EXPECT_FALSE(planMomentum(cut, p, opt).success);
+  p.initial.soft = true;
   const PlanResult soft = planMomentum(cut, p, opt);
   ASSERT_TRUE(soft.success) << toString(soft.status);
   EXPECT_EQ(soft.num_equalities, 9 * (soft.num_knots - 1) + 6);  // no rows fix x_0
