@@ -58,8 +58,7 @@ void BM_Replan(benchmark::State& state, const std::string& name, double t_cut, b
   int iterations = 0, knots = 0;
   for (auto _ : state) {
     const centroidal::CentroidalProblem pr(cut, p);
-    const Eigen::VectorXd z0 =
-        warm ? pr.initialGuess(full.trajectory, t_cut) : pr.initialGuess();
+    const Eigen::VectorXd z0 = warm ? pr.initialGuess(full.trajectory, t_cut) : pr.initialGuess();
     const centroidal::SolverResult r = centroidal::solveInteriorPoint(pr, z0);
     if (r.status != centroidal::SolveStatus::kSolved) state.SkipWithError("not solved");
     iterations = r.iterations;

@@ -178,12 +178,12 @@ nlohmann::json metrics(const PlanSetup& s, const PlanResult& r) {
       io::toJson(r.check.max_vertical_acceleration_violation);
   j["vertical_acceleration_bound_m_s2"] = io::toJson(s.params.max_vertical_acceleration);
   if (s.robot) {
-    j["plan_alignment"] = {{"yaw_rad", io::toJson(s.robot->yaw)},
-                           {"translation_m", {io::toJson(s.robot->translation.x()),
-                                              io::toJson(s.robot->translation.y()),
-                                              io::toJson(s.robot->translation.z())}},
-                           {"max_first_contact_offset_m",
-                            io::toJson(s.robot->max_first_contact_offset)}};
+    j["plan_alignment"] = {
+        {"yaw_rad", io::toJson(s.robot->yaw)},
+        {"translation_m",
+         {io::toJson(s.robot->translation.x()), io::toJson(s.robot->translation.y()),
+          io::toJson(s.robot->translation.z())}},
+        {"max_first_contact_offset_m", io::toJson(s.robot->max_first_contact_offset)}};
     nlohmann::json legs = nlohmann::json::array();
     for (const auto& l : s.params.legs) {
       legs.push_back({{"effector", l.effector},

@@ -113,7 +113,8 @@ TrajectoryCheck checkTrajectory(const MomentumTrajectory& traj, const PlannerPar
   }
   const auto& knots = traj.knots();
   std::vector<bool> loaded(knots.size());
-  for (std::size_t k = 0; k < knots.size(); ++k) loaded[k] = traj.knotCarriesLoad(static_cast<int>(k));
+  for (std::size_t k = 0; k < knots.size(); ++k)
+    loaded[k] = traj.knotCarriesLoad(static_cast<int>(k));
   const int n = static_cast<int>(std::floor(traj.duration() / dt + 1e-9)) + 1;
   for (int i = 0; i < n; ++i) {
     const double t = std::min(i * dt, traj.duration());
@@ -127,8 +128,8 @@ TrajectoryCheck checkTrajectory(const MomentumTrajectory& traj, const PlannerPar
         const double az = std::abs(traj.rate(t).l_dot.z() / traj.mass());
         chk.max_vertical_acceleration = std::max(chk.max_vertical_acceleration, az);
         if (p.max_vertical_acceleration > 0.0) {
-          chk.max_vertical_acceleration_violation = std::max(
-              chk.max_vertical_acceleration_violation, az - p.max_vertical_acceleration);
+          chk.max_vertical_acceleration_violation =
+              std::max(chk.max_vertical_acceleration_violation, az - p.max_vertical_acceleration);
         }
       }
     }
@@ -185,9 +186,9 @@ TrajectoryCheck checkTrajectory(const MomentumTrajectory& traj, const PlannerPar
 
 contact::ContactPlan cutPlan(const contact::ContactPlan& plan, double t_cut) {
   if (!(t_cut >= 0.0 && t_cut < plan.duration)) {
-    throw InputError(plan.file.string(), "t_cut",
-                     "must be in [0, " + std::to_string(plan.duration) + "), got " +
-                         std::to_string(t_cut));
+    throw InputError(
+        plan.file.string(), "t_cut",
+        "must be in [0, " + std::to_string(plan.duration) + "), got " + std::to_string(t_cut));
   }
   constexpr double kEps = 1e-9;  // [s]
   contact::ContactPlan out = plan;
@@ -245,14 +246,13 @@ PlanResult planMomentum(const contact::ContactPlan& plan, const PlannerParameter
                  params.mass * c.segment<3>(i + 6).lpNorm<Eigen::Infinity>());
   }
   out.check = checkTrajectory(out.trajectory, params);
-  const bool checks_ok = out.check.max_friction_violation <= 1e-3 &&
-                         out.check.max_cop_violation <= 1e-5 &&
-                         out.check.max_normal_torque_violation <= 1e-3 &&
-                         out.check.max_reach_violation <= kReachToleranceBetweenKnots &&
-                         out.check.max_hip_distance_below <= kReachToleranceBetweenKnots &&
-                         out.check.max_hip_distance_above <= kReachToleranceBetweenKnots &&
-                         out.check.max_vertical_acceleration_violation <= 1e-3 &&
-                         out.check.max_inactive_wrench == 0.0;
+  const bool checks_ok =
+      out.check.max_friction_violation <= 1e-3 && out.check.max_cop_violation <= 1e-5 &&
+      out.check.max_normal_torque_violation <= 1e-3 &&
+      out.check.max_reach_violation <= kReachToleranceBetweenKnots &&
+      out.check.max_hip_distance_below <= kReachToleranceBetweenKnots &&
+      out.check.max_hip_distance_above <= kReachToleranceBetweenKnots &&
+      out.check.max_vertical_acceleration_violation <= 1e-3 && out.check.max_inactive_wrench == 0.0;
   out.success = res.status == SolveStatus::kSolved && checks_ok;
   if (!out.success) out.worst_constraints = problem.worstConstraints(res.z, 5);
   return out;

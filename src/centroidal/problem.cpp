@@ -40,7 +40,8 @@ PlannerParameters checked(const contact::ContactPlan& plan, const PlannerParamet
                      "need 0 <= min < max, got " + std::to_string(p.min_leg_fraction) + ", " +
                          std::to_string(p.max_leg_fraction));
   }
-  for (const LegLimits& leg : p.legs) positive(leg.length, ("legs (" + leg.effector + ").length").c_str());
+  for (const LegLimits& leg : p.legs)
+    positive(leg.length, ("legs (" + leg.effector + ").length").c_str());
   if (p.friction_facets < 3 || p.friction_facets > 64) {
     throw InputError(file, "planner.friction_facets",
                      "must be in [3, 64], got " + std::to_string(p.friction_facets));
@@ -554,15 +555,16 @@ std::string CentroidalProblem::describeEquality(int row) const {
 std::string CentroidalProblem::describeInequality(int row) const {
   if (row >= accel_row0_) {
     const Accel& a = accel_[(row - accel_row0_) / 2];
-    return std::string("vertical CoM acceleration ") + ((row - accel_row0_) % 2 ? "below -" : "above +") +
-           std::to_string(params_.max_vertical_acceleration) + " m/s^2 at t = " +
-           timeText(knots_[a.knot]);
+    return std::string("vertical CoM acceleration ") +
+           ((row - accel_row0_) % 2 ? "below -" : "above +") +
+           std::to_string(params_.max_vertical_acceleration) +
+           " m/s^2 at t = " + timeText(knots_[a.knot]);
   }
   if (row >= low_row0_) {
     const HipLow& h = hip_low_[row - low_row0_];
-    return "hip height above " + phases_[h.phase].name + " (>= " +
-           std::to_string(params_.min_leg_fraction) + " of the leg) at t = " +
-           timeText(knots_[h.knot]);
+    return "hip height above " + phases_[h.phase].name +
+           " (>= " + std::to_string(params_.min_leg_fraction) +
+           " of the leg) at t = " + timeText(knots_[h.knot]);
   }
   if (row >= reach_row0_) {
     const Reach& r = reach_[row - reach_row0_];

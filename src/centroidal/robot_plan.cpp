@@ -116,8 +116,7 @@ RobotPlan planForRobot(const contact::ContactPlan& plan, const robot::RobotModel
     Eigen::Vector3d mp = Eigen::Vector3d::Zero(), mm = Eigen::Vector3d::Zero();
     for (const Pair& q : pairs) {
       const auto& s = p.effectors[q.e].contacts[q.c].surface;
-      const double d =
-          robot::yawOf(measured->rotation(q.frame)) - robot::yawOf(s.R_WC);
+      const double d = robot::yawOf(measured->rotation(q.frame)) - robot::yawOf(s.R_WC);
       sn += std::sin(d);
       cs += std::cos(d);
       mp += s.p_WC;

@@ -9,8 +9,8 @@
 
 #include "mocca/centroidal/planner.hpp"
 #include "mocca/centroidal/robot_plan.hpp"
-#include "mocca/robot/robot_model.hpp"
 #include "mocca/contact/contact_plan.hpp"
+#include "mocca/robot/robot_model.hpp"
 
 namespace mocca::centroidal::testing {
 

@@ -24,7 +24,8 @@ TEST(CutPlan, DropsClipsAndShiftsTheContacts) {
   EXPECT_DOUBLE_EQ(cut.effectors[0].contacts[0].t_start, 0.0);
   EXPECT_NEAR(cut.effectors[0].contacts[0].t_end, 9.8 - 6.4, 1e-12);
   EXPECT_NEAR(cut.effectors[0].contacts[1].t_start, 10.8 - 6.4, 1e-12);
-  EXPECT_EQ(cut.effectors[0].contacts[0].surface.p_WC, c.plan.effectors[0].contacts[1].surface.p_WC);
+  EXPECT_EQ(cut.effectors[0].contacts[0].surface.p_WC,
+            c.plan.effectors[0].contacts[1].surface.p_WC);
   // right: [0, 2] dropped, [3, 7.2] -> [0, 0.8].
   ASSERT_EQ(cut.effectors[1].contacts.size(), 5u);
   EXPECT_NEAR(cut.effectors[1].contacts[0].t_end, 0.8, 1e-12);
@@ -60,12 +61,14 @@ void expectCutReproducesTheRemainder(const std::string& name, double t_cut) {
     dr = std::max(dr, (a.r - b.r).norm());
     dl = std::max(dl, (a.l - b.l).norm());
   }
-  EXPECT_LT(dr, 2e-3);        // [m]
-  EXPECT_LT(dl, 2e-3 * mg);   // [N·s]
+  EXPECT_LT(dr, 2e-3);       // [m]
+  EXPECT_LT(dl, 2e-3 * mg);  // [N·s]
   EXPECT_LT((warm.trajectory.state(0.0).r - full.trajectory.state(t_cut).r).norm(), 1e-12);
 }
 
-TEST(Replan, CutPlanReproducesTheRemainderOfTheWalk) { expectCutReproducesTheRemainder("walk", 6.4); }
+TEST(Replan, CutPlanReproducesTheRemainderOfTheWalk) {
+  expectCutReproducesTheRemainder("walk", 6.4);
+}
 TEST(Replan, CutPlanReproducesTheRemainderOfTheSteppingStones) {
   expectCutReproducesTheRemainder("stepping-stones", 6.3 + 0.8);  // double support [6.7, 7.4]
 }

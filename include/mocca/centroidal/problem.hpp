@@ -64,9 +64,9 @@ struct InitialStateOptions {
   /// w_r |r_0 - r^|^2 + w_v |l_0/m - l^/m|^2 + w_k |kappa_0/m - kappa^/m|^2, so that a pushed
   /// state the plan cannot start from exactly still gives a feasible problem.
   bool soft = false;
-  double com_weight = 1e4;              ///< w_r [1/m^2]
-  double linear_momentum_weight = 1e3;  ///< w_v [s^2/m^2]
-  double angular_momentum_weight = 1e3; ///< w_k [s^2/m^4]
+  double com_weight = 1e4;               ///< w_r [1/m^2]
+  double linear_momentum_weight = 1e3;   ///< w_v [s^2/m^2]
+  double angular_momentum_weight = 1e3;  ///< w_k [s^2/m^4]
 };
 
 struct PlannerParameters {

@@ -30,7 +30,7 @@ struct RobotPlan {
   contact::ContactPlan plan;  ///< in the robot's world frame; t = 0 feet at the measured soles
   PlannerParameters params;   ///< robot numbers, leg limits; the plan's planner: section
   /// The alignment applied: p_W = Rz(yaw) p_plan + translation.
-  double yaw = 0.0;                                         ///< [rad]
+  double yaw = 0.0;                                       ///< [rad]
   Eigen::Vector3d translation = Eigen::Vector3d::Zero();  ///< [m]
   /// Largest distance a t = 0 foot contact moved, after the alignment, onto its measured sole [m].
   double max_first_contact_offset = 0.0;

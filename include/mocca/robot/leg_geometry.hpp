@@ -1,8 +1,8 @@
 #pragma once
 // Leg geometry for planners, read generically from a RobotModel (no robot-specific code): for each
-// foot, the chain of joints from the base down to the sole, the hip point (the anchor of the chain's
-// first joint below the base), its offset from the CoM in the base's yaw frame, and the leg length
-// at full extension.
+// foot, the chain of joints from the base down to the sole, the hip point (the anchor of the
+// chain's first joint below the base), its offset from the CoM in the base's yaw frame, and the leg
+// length at full extension.
 
 #include <Eigen/Core>
 #include <string>
@@ -14,9 +14,9 @@
 namespace mocca::robot {
 
 struct LegGeometry {
-  std::string foot;          ///< the foot's name (description)
-  int frame = -1;            ///< frame index of the sole
-  std::vector<int> joints;   ///< MuJoCo joint ids of the chain, from the hip down to the foot
+  std::string foot;         ///< the foot's name (description)
+  int frame = -1;           ///< frame index of the sole
+  std::vector<int> joints;  ///< MuJoCo joint ids of the chain, from the hip down to the foot
   Eigen::Vector3d p_hip_W = Eigen::Vector3d::Zero();  ///< hip point (first joint's anchor) in W [m]
   /// Hip point minus the CoM, in the base's yaw frame (W rotated by the base's yaw about z) [m].
   Eigen::Vector3d hip_offset_Y = Eigen::Vector3d::Zero();
