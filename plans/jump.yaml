@@ -1,7 +1,8 @@
 # A forward jump of 0.3 m with both feet: 1.5 s of double support, 0.25 s of flight, landing and
 # coming to rest. Mocca humanoid. (The flight was 0.3 s before the planner bounded the vertical CoM
-# acceleration to 0.5 g and the hip-to-sole distance to [0.6, 0.95] of the leg: the take-off
-# speed a 0.3 s flight needs cannot be built up within the leg's stroke at 0.5 g.)
+# acceleration to 0.5 g and the hip-to-sole distance to [0.6, 0.95] of the leg: with both bounds
+# the take-off speed a 0.3 s flight needs is not built up within the leg's stroke; the planner
+# reports that plan infeasible.)
 robot: ../robots/humanoid.yaml
 duration_s: 4.0
 effectors:

@@ -257,10 +257,11 @@ SolverResult solveInteriorPoint(const CentroidalProblem& problem, const Eigen::V
       dy *= 100.0;
       ok = kkt.factor(hess, jc, jg, sigma, dz, dy);
     }
+    // With the primal residual stalled, a failing factorisation or a non-finite step means the
+    // multipliers have blown up: the signature of an infeasible problem, reported as such. Either
+    // way the iterate stays the last finite one (so the worst constraints can be named).
+    const bool stalled = stagnant >= 10 && primal > 1e3 * options.primal_tolerance;
     if (!ok) {
-      // With the primal residual stalled, the factorisation fails because the multipliers have
-      // blown up: the signature of an infeasible problem, reported as such.
-      const bool stalled = stagnant >= 10 && primal > 1e3 * options.primal_tolerance;
       res.status = stalled ? SolveStatus::kInfeasible : SolveStatus::kNumericalError;
       break;
     }
@@ -288,6 +289,10 @@ SolverResult solveInteriorPoint(const CentroidalProblem& problem, const Eigen::V
     const double sig = std::clamp(std::pow(mu_aff / std::max(mu, 1e-300), 3.0), 0.0, 1.0);
     const Eigen::VectorXd corr = ds.cwiseProduct(dl);
     step(Eigen::VectorXd::Constant(mi, sig * mu) - corr);
+    if (!dzv.allFinite() || !ds.allFinite() || !dyv.allFinite() || !dl.allFinite()) {
+      res.status = stalled ? SolveStatus::kInfeasible : SolveStatus::kNumericalError;
+      break;
+    }
     const double tau = std::max(0.99, 1.0 - mu);
     const double ap = maxStep(s, ds, tau), ad = maxStep(lambda, dl, tau);
     z += ap * dzv;

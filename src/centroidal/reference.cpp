@@ -71,6 +71,22 @@ CentroidalReference::CentroidalReference(const contact::ContactPlan& plan, doubl
   } else {
     for (int j = last + 1; j < n; ++j) raw[j] = raw[last];
   }
+  // A given initial CoM: the reference starts there and reaches the support-based one linearly
+  // at the first contact event (a contact starting or ending after t = 0), so that a robot whose
+  // posture's CoM is not at the nominal height moves there over the first phase, not at once.
+  if (plan.initial_com) {
+    double t_first = plan.duration;
+    for (const auto& e : plan.effectors) {
+      for (const auto& c : e.contacts) {
+        if (c.t_start > kTimeEps) t_first = std::min(t_first, c.t_start);
+        if (c.t_end > kTimeEps) t_first = std::min(t_first, c.t_end);
+      }
+    }
+    for (int i = 0; i < n && i * dt_ < t_first; ++i) {
+      const double a = i * dt_ / t_first;
+      raw[i] = (1.0 - a) * *plan.initial_com + a * raw[i];
+    }
+  }
   const int half = static_cast<int>(std::round(0.5 * smoothing_s / dt_));
   r_ = movingAverage(movingAverage(raw, half), half);
   v_.assign(n, Eigen::Vector3d::Zero());

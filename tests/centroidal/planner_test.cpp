@@ -241,7 +241,8 @@ TEST(Planner, ReadsAndChecksThePlannerSection) {
 }
 
 TEST(Reference, PutsTheComOverTheSupport) {
-  const Case c = testing::shippedCase("walk");
+  Case c = testing::shippedCase("walk");
+  c.plan.initial_com.reset();  // the reference from the contacts alone
   const CentroidalReference ref(c.plan, c.params.mass, 0.8, c.params.reference_smoothing);
   // At rest in double support at the start: midway between the feet, 0.8 m up, not moving.
   const Eigen::Vector3d mid = 0.5 * (c.plan.effectors[0].contacts[0].surface.p_WC +
@@ -255,6 +256,22 @@ TEST(Reference, PutsTheComOverTheSupport) {
   ASSERT_GT(left.t_end, t);
   EXPECT_NEAR(ref.com(t).y(), left.surface.p_WC.y(), 0.03);
   EXPECT_EQ(ref.angularMomentum(t), Eigen::Vector3d::Zero());
+}
+
+// From a given initial CoM (the robot's, 0.93 m above its soles) the reference moves to the
+// support-based one over the first phase (the walk's first 2 s of double support), not at once.
+TEST(Reference, StartsAtTheInitialComAndBlendsIntoTheSupport) {
+  const Case c = testing::shippedCase("walk");
+  ASSERT_TRUE(c.plan.initial_com.has_value());
+  const Eigen::Vector3d r0 = *c.plan.initial_com;
+  const CentroidalReference blended(c.plan, c.params.mass, 0.8, 0.0);  // no smoothing
+  Case plain = c;
+  plain.plan.initial_com.reset();
+  const CentroidalReference support(plain.plan, c.params.mass, 0.8, 0.0);
+  EXPECT_GT(r0.z() - support.com(0.0).z(), 0.1);  // the robot stands higher than the reference
+  EXPECT_LT((blended.com(0.0) - r0).norm(), 1e-9);
+  EXPECT_LT((blended.com(1.0) - 0.5 * (r0 + support.com(1.0))).norm(), 1e-9);
+  for (double t : {2.0, 2.5, 10.0}) EXPECT_LT((blended.com(t) - support.com(t)).norm(), 1e-9) << t;
 }
 
 }  // namespace

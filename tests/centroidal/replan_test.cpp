@@ -184,11 +184,13 @@ TEST(Bounds, LowerHipBoundStopsADeepCrouch) {
   EXPECT_NEAR(lowest_knot, 0.6 * leg.length, 1e-6);
   EXPECT_GT(lowest, 0.6 * leg.length - 5e-3);
   EXPECT_LE(r.check.max_hip_distance_below, 5e-3);
-  // Without legs the CoM goes down to the reference.
+  // Without legs the CoM goes down towards the reference (which starts at the initial CoM and
+  // reaches 0.45 m at the end, there being no contact event before).
   c.params.legs.clear();
   const PlanResult free = planMomentum(c.plan, c.params);
   ASSERT_TRUE(free.success);
-  EXPECT_LT(free.trajectory.state(1.5).r.z(), 0.6 * leg.length - leg.hip_offset.z() - 0.05);
+  EXPECT_LT(free.trajectory.state(c.plan.duration).r.z(),
+            0.6 * leg.length - leg.hip_offset.z() - 0.05);
 }
 
 }  // namespace
