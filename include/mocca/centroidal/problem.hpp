@@ -122,7 +122,8 @@ class CentroidalProblem {
   const MomentumState& initialState() const { return x_init_; }
   /// First variable of knot k (its state; its wrenches follow, up to knotColumn(k + 1)).
   int knotColumn(int k) const { return k < numKnots() ? x_col_[k] : n_; }
-  /// First equality row of segment k (9 rows: r, v, k); rows before segment 0 fix x_0.
+  /// First equality row of segment k (9 rows: r, v, k); the rows before segment 0 fix x_0 (9 of
+  /// them, none with InitialStateOptions::soft).
   int segmentRow(int k) const { return seg_row0_ + 9 * k; }
 
   /// Naive start: the reference states, and gravity shared evenly by the contacts as normal force.
