@@ -6,6 +6,10 @@
 namespace mocca::centroidal {
 
 namespace {
+// Contacts count as active on their closed interval, widened by rounding: a sample on a contact
+// boundary is then active whether the plan was cut and re-timed (cutPlan) or not.
+constexpr double kTimeEps = 1e-9;  // [s]
+
 std::vector<Eigen::Vector3d> movingAverage(const std::vector<Eigen::Vector3d>& x, int half) {
   if (half <= 0) return x;
   const int n = static_cast<int>(x.size());
@@ -32,7 +36,7 @@ CentroidalReference::CentroidalReference(const contact::ContactPlan& plan, doubl
     int ns = 0, np = 0;
     for (const auto& e : plan.effectors) {
       for (const auto& c : e.contacts) {
-        if (t < c.t_start || t > c.t_end) continue;
+        if (t < c.t_start - kTimeEps || t > c.t_end + kTimeEps) continue;
         if (c.surface.type == contact::ContactType::kSurface) {
           surf += c.surface.p_WC;
           ++ns;
@@ -66,6 +70,22 @@ CentroidalReference::CentroidalReference(const contact::ContactPlan& plan, doubl
     for (auto& x : raw) x = Eigen::Vector3d(0.0, 0.0, nominal_com_height);
   } else {
     for (int j = last + 1; j < n; ++j) raw[j] = raw[last];
+  }
+  // A given initial CoM: the reference starts there and reaches the support-based one linearly
+  // at the first contact event (a contact starting or ending after t = 0), so that a robot whose
+  // posture's CoM is not at the nominal height moves there over the first phase, not at once.
+  if (plan.initial_com) {
+    double t_first = plan.duration;
+    for (const auto& e : plan.effectors) {
+      for (const auto& c : e.contacts) {
+        if (c.t_start > kTimeEps) t_first = std::min(t_first, c.t_start);
+        if (c.t_end > kTimeEps) t_first = std::min(t_first, c.t_end);
+      }
+    }
+    for (int i = 0; i < n && i * dt_ < t_first; ++i) {
+      const double a = i * dt_ / t_first;
+      raw[i] = (1.0 - a) * *plan.initial_com + a * raw[i];
+    }
   }
   const int half = static_cast<int>(std::round(0.5 * smoothing_s / dt_));
   r_ = movingAverage(movingAverage(raw, half), half);

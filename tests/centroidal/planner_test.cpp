@@ -29,6 +29,14 @@ TEST_P(ShippedPlan, SolvesAndHoldsConstraintsAtEverySample) {
   EXPECT_LE(r.check.max_normal_torque_violation, 1e-8 * mg);
   EXPECT_LE(r.check.max_reach_violation, 1e-4);  // enforced at knots; sampled here at 1 kHz
   EXPECT_EQ(r.check.max_inactive_wrench, 0.0);
+  // Plans the robot can follow: every foot within [0.6, 0.95] of its leg from its hip, |z''| within
+  // 0.5 g outside the segments touching flight.
+  ASSERT_EQ(c.params.legs.size(), 2u);
+  EXPECT_LE(r.check.max_hip_distance_below, 1e-4);
+  EXPECT_LE(r.check.max_hip_distance_above, 1e-4);
+  EXPECT_LE(r.check.max_vertical_acceleration, 0.5 * 9.81 + 1e-6);
+  EXPECT_LE(r.check.max_vertical_acceleration_violation, 1e-6);
+  EXPECT_GT(r.check.max_vertical_acceleration, 0.0);
   EXPECT_TRUE(r.worst_constraints.empty());
   // Inactive means exactly zero, at any time, not only on the 1 kHz grid.
   std::mt19937 rng(3);
@@ -233,10 +241,14 @@ TEST(Planner, ReadsAndChecksThePlannerSection) {
 }
 
 TEST(Reference, PutsTheComOverTheSupport) {
-  const Case c = testing::shippedCase("walk");
+  Case c = testing::shippedCase("walk");
+  c.plan.initial_com.reset();  // the reference from the contacts alone
   const CentroidalReference ref(c.plan, c.params.mass, 0.8, c.params.reference_smoothing);
   // At rest in double support at the start: midway between the feet, 0.8 m up, not moving.
-  EXPECT_LT((ref.com(0.0) - Eigen::Vector3d(0.0, 0.0, 0.8)).norm(), 1e-9);
+  const Eigen::Vector3d mid = 0.5 * (c.plan.effectors[0].contacts[0].surface.p_WC +
+                                     c.plan.effectors[1].contacts[0].surface.p_WC);
+  EXPECT_LT((mid - Eigen::Vector3d(0.0, 0.0, 0.0)).norm(), 1e-3);  // the robot's soles at rest
+  EXPECT_LT((ref.com(0.0) - (mid + Eigen::Vector3d(0.0, 0.0, 0.8))).norm(), 1e-9);
   EXPECT_LT(ref.linearMomentum(0.0).norm(), 1e-9);
   // In the middle of the first single support (right foot swinging): over the left foot.
   const auto& left = c.plan.effectors[0].contacts[0];
@@ -244,6 +256,22 @@ TEST(Reference, PutsTheComOverTheSupport) {
   ASSERT_GT(left.t_end, t);
   EXPECT_NEAR(ref.com(t).y(), left.surface.p_WC.y(), 0.03);
   EXPECT_EQ(ref.angularMomentum(t), Eigen::Vector3d::Zero());
+}
+
+// From a given initial CoM (the robot's, 0.93 m above its soles) the reference moves to the
+// support-based one over the first phase (the walk's first 2 s of double support), not at once.
+TEST(Reference, StartsAtTheInitialComAndBlendsIntoTheSupport) {
+  const Case c = testing::shippedCase("walk");
+  ASSERT_TRUE(c.plan.initial_com.has_value());
+  const Eigen::Vector3d r0 = *c.plan.initial_com;
+  const CentroidalReference blended(c.plan, c.params.mass, 0.8, 0.0);  // no smoothing
+  Case plain = c;
+  plain.plan.initial_com.reset();
+  const CentroidalReference support(plain.plan, c.params.mass, 0.8, 0.0);
+  EXPECT_GT(r0.z() - support.com(0.0).z(), 0.1);  // the robot stands higher than the reference
+  EXPECT_LT((blended.com(0.0) - r0).norm(), 1e-9);
+  EXPECT_LT((blended.com(1.0) - 0.5 * (r0 + support.com(1.0))).norm(), 1e-9);
+  for (double t : {2.0, 2.5, 10.0}) EXPECT_LT((blended.com(t) - support.com(t)).norm(), 1e-9) << t;
 }
 
 }  // namespace
