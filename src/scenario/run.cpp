@@ -2,28 +2,34 @@
 // outputs (log.csv through LogSchema, plots, video, metrics.json through RunMetrics).
 //
 // One index space for feet: the robot model's feet() order (the world's, the log's, the
-// metrics'). The whole-body controller's contacts have their own order; WbcRunner maps them.
+// metrics'). The whole-body controller's contacts (the motion generator's slots) have their own
+// order; motion::ContactSlots maps them.
+//
+// A whole-body-controlled tick (docs/motion.md "Motion generators"): the sensor snapshot and the
+// controller's model data at its state → the motion generator (Standing, or SingleLeg for a
+// single_leg scenario) → the momentum feedback law (applyFeedback) → the controller.
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 
 #include "mocca/common/error.hpp"
+#include "mocca/feedback/lqr.hpp"
 #include "mocca/io/json.hpp"
 #include "mocca/io/video.hpp"
+#include "mocca/motion/single_leg.hpp"
+#include "mocca/motion/standing.hpp"
 #include "mocca/robot/robot_data.hpp"
 #include "mocca/scenario/joint_pd.hpp"
 #include "mocca/scenario/log_schema.hpp"
 #include "mocca/scenario/metrics.hpp"
 #include "mocca/scenario/scenario.hpp"
-#include "wbc_runner.hpp"
+#include "mocca/wbc/controller.hpp"
 
 namespace mocca::scenario {
 
 namespace fs = std::filesystem;
 
 namespace {
-
-using detail::WbcRunner;
 
 // The wall time of a run by part: lap(p) adds the time since the previous lap to part p.
 struct WallSplit {
@@ -111,9 +117,128 @@ std::unique_ptr<io::VideoRecorder> openVideo(const ScenarioSpec& spec, const Run
   return std::make_unique<io::VideoRecorder>(world.mj(), vo);
 }
 
+// The whole-body control stack of a "wbc" scenario: the controller, the momentum feedback law of
+// its description, the motion generator, and the buffers of one tick (sized here, reused).
+struct WbcStack {
+  wbc::ControllerDescription desc;
+  std::unique_ptr<wbc::WholeBodyController> controller;
+  motion::ContactSlots slots;
+  std::unique_ptr<feedback::MomentumFeedback> law;
+  std::unique_ptr<motion::MotionGenerator> generator;
+  const motion::SingleLeg* single_leg = nullptr;  ///< the generator, for a single_leg scenario
+  motion::MotionOutput out;
+  feedback::FeedbackOutput feedback;
+  std::vector<motion::SupportMotion> support;  ///< per slot
+
+  /// The swing foot's feet() index (single leg), else −1.
+  int swingFoot() const { return single_leg ? slots.foot[single_leg->swingSlot()] : -1; }
+  /// The controller's contact for robot foot `foot` (feet() index) is released in the current
+  /// references (those of the last tick).
+  bool footReleased(int foot) const {
+    const int s = slots.slot_of_foot[foot];
+    return s >= 0 && !out.refs.contacts[s].active;
+  }
+};
+
+motion::SingleLegParams singleLegParams(const SingleLegSpec& leg) {
+  motion::SingleLegParams p;
+  p.shift_start_s = leg.shift_start_s;
+  p.shift_duration_s = leg.shift_duration_s;
+  p.unload_duration_s = leg.unload_duration_s;
+  p.lift_height_m = leg.lift_height_m;
+  p.lift_duration_s = leg.lift_duration_s;
+  p.swing_amplitude_m = leg.swing_amplitude_m;
+  p.swing_frequency_hz = leg.swing_frequency_hz;
+  return p;
+}
+
+// The description's feedback law: the momentum PD with its gains, or the stationary LQR about the
+// initial CoM and soles (every non-empty subset of the slots; evaluate() picks by the measured
+// contact set and the planned load shares).
+std::unique_ptr<feedback::MomentumFeedback> makeFeedbackLaw(const robot::RobotModel& model,
+                                                            const WbcStack& w,
+                                                            const robot::RobotData& d0) {
+  if (w.desc.feedback_type == wbc::MomentumFeedbackType::kPd) {
+    return std::make_unique<feedback::MomentumPd>(model.totalMass(), w.desc.kp_com,
+                                                  w.desc.kd_com, w.desc.kd_kappa);
+  }
+  std::vector<contact::ContactSurface> soles;
+  for (int s = 0; s < w.slots.size(); ++s) {
+    const robot::Frame& f = model.frames()[w.slots.frame[s]];
+    contact::ContactSurface c;
+    c.p_WC = d0.position(w.slots.frame[s]);
+    c.R_WC = d0.rotation(w.slots.frame[s]);
+    c.half_extents = f.half_extents;
+    c.friction = f.friction;
+    c.type = f.half_extents.minCoeff() > 0.0 ? contact::ContactType::kSurface
+                                             : contact::ContactType::kPoint;
+    soles.push_back(c);
+  }
+  return std::make_unique<feedback::StationaryLqr>(model.totalMass(), d0.com(), soles,
+                                                   w.desc.lqr, std::vector<double>{0.25, 0.1,
+                                                   0.05, 0.02}, model.gravity());
+}
+
+// @param d0 the model data at the initial state. @throws InputError (the scenario's file) for a
+//        controller contact that is not a robot foot or a single-leg support that is not a
+//        controller contact.
+std::unique_ptr<WbcStack> makeWbcStack(const robot::RobotModel& model, const ScenarioSpec& spec,
+                                       const robot::RobotData& d0) {
+  auto w = std::make_unique<WbcStack>();
+  w->desc = wbc::loadControllerDescription(spec.wbc_description, model);
+  w->controller =
+      std::make_unique<wbc::WholeBodyController>(model, w->desc, spec.world.control_dt);
+  std::vector<int> frames;
+  for (const auto& c : w->controller->contacts()) frames.push_back(c.frame);
+  try {
+    w->slots = motion::ContactSlots::of(model, frames);
+  } catch (const InputError& e) {
+    throw InputError(spec.file.string(), "controller.contacts", e.message());
+  }
+  if (spec.single_leg) {
+    const int support = w->controller->contactIndex(spec.single_leg->support);
+    if (support < 0) {
+      throw InputError(spec.file.string(), "single_leg.support",
+                       "'" + spec.single_leg->support + "' is not a contact of controller '" +
+                           w->desc.name + "'");
+    }
+    if (w->slots.size() != 2) {
+      throw InputError(spec.file.string(), "single_leg",
+                       "needs a controller with two contacts, '" + w->desc.name + "' has " +
+                           std::to_string(w->slots.size()));
+    }
+    auto leg = std::make_unique<motion::SingleLeg>(model, w->slots,
+                                                   singleLegParams(*spec.single_leg), support, d0);
+    w->single_leg = leg.get();
+    w->generator = std::move(leg);
+  } else {
+    w->generator = std::make_unique<motion::Standing>(model, w->slots, d0);
+  }
+  w->law = makeFeedbackLaw(model, *w, d0);
+  w->out = w->generator->makeOutput();
+  w->support.resize(w->slots.size());
+  return w;
+}
+
+// One whole-body-controlled tick at the world's sensed state (`data` already updated there):
+// the torques (na) [N·m]. The support motion is the world's (privileged: the platform's known
+// motion at each sole), to be replaced by an estimate from the stance sole's twist (issue 21).
+const Eigen::VectorXd& wbcTick(const sim::World& world, const robot::RobotData& data,
+                               WbcStack* w) {
+  for (int s = 0; s < w->slots.size(); ++s) {
+    auto& sm = w->support[s];
+    world.surfaceMotion(world.foot(w->slots.foot[s]).p_WS, &sm.X, &sm.V, &sm.A);
+  }
+  const robot::SensorSnapshot& sensors = world.sensors();
+  w->generator->update(sensors, data, w->support, &w->out);
+  motion::applyFeedback(*w->law, sensors.time, data, &w->feedback, &w->out);
+  // `data` is at the world's sensed state already: the controller reuses it.
+  return w->controller->update(data, w->out.refs);
+}
+
 MetricsSetup metricsSetup(const ScenarioSpec& spec, const robot::RobotModel& model,
                           const sim::World& world, const robot::RobotData& data,
-                          const WbcRunner* runner, int steps) {
+                          const WbcStack* runner, int steps) {
   MetricsSetup s;
   s.weight_n = model.totalMass() * -model.gravity().z();
   s.duration_s = spec.duration_s;
@@ -149,7 +274,7 @@ MetricsSetup metricsSetup(const ScenarioSpec& spec, const robot::RobotModel& mod
 // The feet's `released` flags are the runner's before this tick's update: those of the command
 // that acted over the last step.
 void senseTick(const sim::World& world, const robot::RobotData& data,
-               const robot::RobotModel& model, const MetricsSetup& setup, const WbcRunner* runner,
+               const robot::RobotModel& model, const MetricsSetup& setup, const WbcStack* runner,
                TickRecord* r) {
   r->t_s = world.time();
   r->com_m = data.com();
@@ -178,21 +303,21 @@ void senseTick(const sim::World& world, const robot::RobotData& data,
 }
 
 // The controller's part of tick record r, after its update.
-void reportTick(const WbcRunner& runner, double tick_us, TickRecord* r) {
-  const auto& rep = runner.report();
+void reportTick(const WbcStack& runner, double tick_us, TickRecord* r) {
+  const auto& rep = runner.controller->report();
   r->solve_us = rep.solve_us;
   r->tick_us = tick_us;
   r->controller_ok = rep.ok;
   r->hard_slack = rep.hard_slack;
-  r->com_ref_m = runner.comReference();
-  r->swing_error_m = runner.swingError();
-  r->swing_tracked = runner.swingTracked();
+  r->com_ref_m = runner.out.momentum.state.r;
+  r->swing_error_m = runner.out.swing_error_m;
+  r->swing_tracked = runner.out.swing_tracked;
 }
 
-nlohmann::json levelsAtEnd(const WbcRunner& runner) {
+nlohmann::json levelsAtEnd(const WbcStack& runner) {
   std::vector<nlohmann::json> levels;
-  const auto& desc = runner.description();
-  const auto* res = runner.report().result;
+  const auto& desc = runner.desc;
+  const auto* res = runner.controller->report().result;
   for (std::size_t k = 0; res != nullptr && k < desc.levels.size(); ++k) {
     levels.push_back({{"name", desc.levels[k].name},
                       {"freedom", res->levels[k].freedom},
@@ -222,7 +347,7 @@ class ScenarioRun {
         split_(wall_start) {
     data_.update(world_.q(), world_.v());
     if (spec.controller_type == "wbc") {
-      wbc_ = std::make_unique<WbcRunner>(model_, spec, data_);
+      wbc_ = makeWbcStack(model_, spec, data_);
     } else {
       joint_pd_ = std::make_unique<JointPdController>(model_, spec.controller, spec.file.string());
     }
@@ -255,7 +380,7 @@ class ScenarioRun {
     if (options_.on_tick) options_.on_tick(rec_.t_s, data_);
     if (wbc_) {
       split_.lap(WallSplit::kLogging);
-      tau_ = wbc_->tick(rec_.t_s, world_, data_);
+      tau_ = wbcTick(world_, data_, wbc_.get());
       reportTick(*wbc_, 1e6 * split_.lap(WallSplit::kController), &rec_);
     } else {
       tau_ = (*joint_pd_)(world_.q(), world_.v());
@@ -296,7 +421,7 @@ class ScenarioRun {
     RunInfo info;
     info.scenario = spec_.name;
     info.robot = model_.description().name;
-    info.controller = wbc_ ? "wbc:" + wbc_->description().name : "joint_pd";
+    info.controller = wbc_ ? "wbc:" + wbc_->desc.name : "joint_pd";
     info.duration_s = spec_.duration_s;
     for (const auto& p : spec_.world.pushes) info.push_impulse_ns += p.impulse();
     info.applied_impulse_ns = world_.appliedImpulse();
@@ -317,7 +442,7 @@ class ScenarioRun {
   sim::World& world_;
   robot::RobotData data_;
   std::unique_ptr<JointPdController> joint_pd_;
-  std::unique_ptr<WbcRunner> wbc_;
+  std::unique_ptr<WbcStack> wbc_;
   std::unique_ptr<LogSchema> schema_;
   std::unique_ptr<io::CsvWriter> log_;
   std::unique_ptr<io::VideoRecorder> video_;

@@ -1,0 +1,193 @@
+#include "mocca/motion/single_leg.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+#include <utility>
+
+#include "generator_common.hpp"
+#include "mocca/motion/standing.hpp"
+
+namespace mocca::motion {
+
+namespace {
+
+double smooth(double x) {
+  x = std::clamp(x, 0.0, 1.0);
+  return x * x * (3.0 - 2.0 * x);
+}
+double smoothRate(double x) { return (x <= 0.0 || x >= 1.0) ? 0.0 : 6.0 * x * (1.0 - x); }
+double smoothAcc(double x) { return (x <= 0.0 || x >= 1.0) ? 0.0 : 6.0 - 12.0 * x; }
+
+}  // namespace
+
+SingleLeg::SingleLeg(const robot::RobotModel& model, ContactSlots slots,
+                     const SingleLegParams& params, int support_slot, const robot::RobotData& d0)
+    : model_(model), slots_(std::move(slots)), params_(params) {
+  if (slots_.size() != 2) throw std::invalid_argument("SingleLeg: needs exactly two slots");
+  if (support_slot < 0 || support_slot > 1) {
+    throw std::invalid_argument("SingleLeg: the support slot must be 0 or 1");
+  }
+  support_ = support_slot;
+  swing_ = support_ == 0 ? 1 : 0;
+  com0_ = d0.com();
+  R_base0_ = d0.rotation(model.baseFrame());
+  q_posture_ = nominalPosture(model);
+  feet_mid0_.setZero();
+  for (int s = 0; s < slots_.size(); ++s) {
+    feet_mid0_ += d0.position(slots_.frame[s]) / static_cast<double>(slots_.size());
+  }
+  com_target_ = d0.position(slots_.frame[support_]);
+  com_target_.z() = com0_.z();
+  swing_p0_ = d0.position(slots_.frame[swing_]);
+  swing_R0_ = d0.rotation(slots_.frame[swing_]);
+}
+
+MotionOutput SingleLeg::makeOutput() const {
+  return makeMotionOutput(model_, slots_.size(), R_base0_);
+}
+
+void SingleLeg::comReference(double t, Eigen::Vector3d* r, Eigen::Vector3d* rd,
+                             Eigen::Vector3d* rdd) const {
+  const double x = (t - params_.shift_start_s) / params_.shift_duration_s;
+  const Eigen::Vector3d delta = com_target_ - com0_;
+  *r = com0_ + smooth(x) * delta;
+  *rd = smoothRate(x) / params_.shift_duration_s * delta;
+  *rdd = smoothAcc(x) / (params_.shift_duration_s * params_.shift_duration_s) * delta;
+}
+
+// While both feet carry weight during the shift: the preferred wrenches split the weight by
+// where the CoM reference lies between the two soles (then the regularisation shifts weight
+// from foot to foot instead of driving each centre of pressure to its sole's edge), the swing
+// foot's share capped by its normal-force bound.
+void SingleLeg::preferDistribution(double t, const robot::RobotData& data, double swing_max,
+                                   References* refs) const {
+  Eigen::Vector3d r, rd, rdd;
+  comReference(t, &r, &rd, &rdd);
+  const Eigen::Vector3d ps = data.position(slots_.frame[support_]);
+  const Eigen::Vector3d pw = data.position(slots_.frame[swing_]);
+  const Eigen::Vector2d d = (ps - pw).head<2>();
+  const double share = d.squaredNorm() > 0.0
+                           ? std::clamp((r - pw).head<2>().dot(d) / d.squaredNorm(), 0.0, 1.0)
+                           : 0.5;
+  const double weight = model_.totalMass() * -model_.gravity().z();
+  const double fw = std::min((1.0 - share) * weight, swing_max);
+  const double fs = weight - fw;
+  // The horizontal force that accelerates the CoM reference, split in the same proportion
+  // (an even split would leave the unloading foot near its friction limit as it lightens).
+  const Eigen::Vector2d fh = model_.totalMass() * rdd.head<2>();
+  for (int c : {support_, swing_}) {
+    auto& cr = refs->contacts[c];
+    const double fz = c == support_ ? fs : fw;
+    const Eigen::Vector2d ft = fz / weight * fh;
+    cr.has_preferred = true;
+    cr.preferred.setZero();
+    cr.preferred.head<3>() =
+        data.rotation(slots_.frame[c]).transpose() * Eigen::Vector3d(ft.x(), ft.y(), fz);
+  }
+}
+
+void SingleLeg::scheduleContacts(double t, const robot::SensorSnapshot& sensors,
+                                 const robot::RobotData& data, MotionOutput* out) {
+  References& refs = out->refs;
+  auto& cr = refs.contacts[swing_];
+  auto& cs = refs.contacts[support_];
+  cs.active = true;
+  cs.max_normal_force = 1e9;
+  cs.has_swing = false;
+  const double unload_start = params_.shift_start_s + params_.shift_duration_s;
+  // A short hold with the bound at zero before the contact is released, so the measured force
+  // has vanished when the swing begins.
+  const double lift_start = params_.liftOffTime();
+  if (t < unload_start) {
+    cr.active = true;
+    cr.max_normal_force = 1e9;
+    preferDistribution(t, data, 1e9, &refs);
+    return;
+  }
+  if (t < lift_start) {
+    // Unload: the normal-force bound ramps to zero from the force the foot carries now.
+    if (unload_from_ < 0.0) {
+      unload_from_ = std::max(0.0, sensors.feet[slots_.foot[swing_]].wrench_S[2]);
+    }
+    cr.active = true;
+    cr.max_normal_force =
+        unload_from_ * std::max(0.0, 1.0 - (t - unload_start) / params_.unload_duration_s);
+    preferDistribution(t, data, cr.max_normal_force, &refs);
+    return;
+  }
+  for (auto& c : refs.contacts) c.has_preferred = false;
+  if (cr.active) {
+    // Lift-off: swing from where the sole is now, so the swing task pulls it nowhere sideways
+    // while it still touches.
+    swing_p0_ = data.position(slots_.frame[swing_]);
+    swing_R0_ = data.rotation(slots_.frame[swing_]);
+  }
+  cr.active = false;
+  cr.has_swing = true;
+  cr.R_swing = swing_R0_;
+  const double xl = (t - lift_start) / params_.lift_duration_s;
+  Eigen::Vector3d p = swing_p0_, v = Eigen::Vector3d::Zero(), a = Eigen::Vector3d::Zero();
+  p.z() += params_.lift_height_m * smooth(xl);
+  v.z() = params_.lift_height_m * smoothRate(xl) / params_.lift_duration_s;
+  a.z() = params_.lift_height_m * smoothAcc(xl) / (params_.lift_duration_s * params_.lift_duration_s);
+  const double ts = t - lift_start - params_.lift_duration_s;
+  if (ts > 0.0) {
+    // x = A sin²(π f τ): starts and turns with zero velocity.
+    const double w = std::numbers::pi * params_.swing_frequency_hz;
+    const double A = params_.swing_amplitude_m;
+    p.x() += A * std::sin(w * ts) * std::sin(w * ts);
+    v.x() = A * w * std::sin(2 * w * ts);
+    a.x() = 2 * A * w * w * std::cos(2 * w * ts);
+  }
+  cr.p_swing = p;
+  cr.V_swing.head<3>() = v;
+  cr.A_swing.head<3>() = a;
+  swing_error_ = (data.position(slots_.frame[swing_]) - p).norm();
+}
+
+void SingleLeg::update(const robot::SensorSnapshot& sensors, const robot::RobotData& data,
+                       std::span<const SupportMotion> support, MotionOutput* out) {
+  const double t = sensors.time;
+  References& refs = out->refs;
+  detail::copySupport(support, &refs);
+  refs.R_base = R_base0_;
+  refs.w_base.setZero();
+  refs.q_posture = q_posture_;
+  scheduleContacts(t, sensors, data, out);
+  const double m = model_.totalMass();
+  auto& ref = out->momentum;
+  Eigen::Vector3d rd, rdd;
+  comReference(t, &ref.state.r, &rd, &rdd);
+  ref.state.l = m * rd;
+  ref.state.kappa.setZero();
+  ref.rate.setZero();
+  ref.rate.head<3>() = m * rdd;
+  // On a moving platform the CoM reference rides along with the support (the feet's midpoint
+  // as the surface carries it).
+  Eigen::Vector3d shift, v_s, a_s;
+  detail::carryAlong(refs, feet_mid0_, &shift, &v_s, &a_s);
+  ref.state.r += shift;
+  ref.state.l += m * v_s;
+  ref.rate.head<3>() += m * a_s;
+  detail::measureContacts(model_, slots_, data, out);
+  // The planned wrenches: the preferred normal forces' shares while both feet carry weight,
+  // the support alone once the swing foot is released.
+  std::array<double, feedback::kMaxContacts> share{};
+  if (refs.contacts[swing_].active) {
+    const double fs = refs.contacts[support_].preferred[2];
+    const double fw = refs.contacts[swing_].preferred[2];
+    share[support_] = fs + fw > 0.0 ? fs / (fs + fw) : 1.0;
+    share[swing_] = 1.0 - share[support_];
+  } else {
+    share[support_] = 1.0;
+  }
+  detail::plannedWrenches(m, model_.gravity(), std::span<const double>(share.data(), 2), out);
+  out->swing_error_m = swing_error_;
+  out->swing_tracked = !refs.contacts[swing_].active;
+  out->failure = nullptr;
+}
+
+}  // namespace mocca::motion
