@@ -24,6 +24,7 @@
 #include "mocca/scenario/metrics.hpp"
 #include "mocca/scenario/scenario.hpp"
 #include "mocca/wbc/controller.hpp"
+#include "plan_run.hpp"
 
 namespace mocca::scenario {
 
@@ -129,6 +130,10 @@ struct WbcStack {
   motion::MotionOutput out;
   feedback::FeedbackOutput feedback;
   std::vector<motion::SupportMotion> support;  ///< per slot
+  /// A scenario with a plan: its planner output, feedback law and metrics (the generator is
+  /// its PlanFollower, the law its law).
+  std::unique_ptr<detail::PlanStack> plan;
+  PlanTick plan_tick;  ///< the plan metrics' tick buffer
 
   /// The swing foot's feet() index (single leg), else −1.
   int swingFoot() const { return single_leg ? slots.foot[single_leg->swingSlot()] : -1; }
@@ -195,7 +200,10 @@ std::unique_ptr<WbcStack> makeWbcStack(const robot::RobotModel& model, const Sce
   } catch (const InputError& e) {
     throw InputError(spec.file.string(), "controller.contacts", e.message());
   }
-  if (spec.single_leg) {
+  if (spec.plan_file) {
+    w->plan = std::make_unique<detail::PlanStack>();
+    w->generator = detail::makePlanStack(model, w->slots, spec, w->desc, d0, w->plan.get());
+  } else if (spec.single_leg) {
     const int support = w->controller->contactIndex(spec.single_leg->support);
     if (support < 0) {
       throw InputError(spec.file.string(), "single_leg.support",
@@ -214,7 +222,7 @@ std::unique_ptr<WbcStack> makeWbcStack(const robot::RobotModel& model, const Sce
   } else {
     w->generator = std::make_unique<motion::Standing>(model, w->slots, d0);
   }
-  w->law = makeFeedbackLaw(model, *w, d0);
+  w->law = w->plan ? std::move(w->plan->law) : makeFeedbackLaw(model, *w, d0);
   w->out = w->generator->makeOutput();
   w->support.resize(w->slots.size());
   return w;
@@ -231,7 +239,9 @@ const Eigen::VectorXd& wbcTick(const sim::World& world, const robot::RobotData& 
   }
   const robot::SensorSnapshot& sensors = world.sensors();
   w->generator->update(sensors, data, w->support, &w->out);
-  motion::applyFeedback(*w->law, sensors.time, data, &w->feedback, &w->out);
+  // A plan's feedback law runs on the plan's clock (held while a late touchdown is awaited).
+  const double t_law = w->plan ? w->plan->follower->planTime() : sensors.time;
+  motion::applyFeedback(*w->law, t_law, data, &w->feedback, &w->out);
   // `data` is at the world's sensed state already: the controller reuses it.
   return w->controller->update(data, w->out.refs);
 }
@@ -337,17 +347,17 @@ class ScenarioRun {
  public:
   ScenarioRun(const ScenarioSpec& spec, const RunOptions& options,
               std::chrono::steady_clock::time_point wall_start)
-      : spec_(spec),
+      : spec_(detail::withPlanTerrain(spec)),
         options_(options),
         wall_start_(wall_start),
-        mw_(buildWorld(spec)),
+        mw_(buildWorld(spec_)),
         model_(*mw_.model),
         world_(*mw_.world),
         data_(model_),
         split_(wall_start) {
     data_.update(world_.q(), world_.v());
-    if (spec.controller_type == "wbc") {
-      wbc_ = makeWbcStack(model_, spec, data_);
+    if (spec_.controller_type == "wbc") {
+      wbc_ = makeWbcStack(model_, spec_, data_);
     } else {
       joint_pd_ = std::make_unique<JointPdController>(model_, spec.controller, spec.file.string());
     }
@@ -370,8 +380,8 @@ class ScenarioRun {
   int steps() const { return steps_; }
 
   // Control tick k (k > 0: after a step with the last torques): sense, call back, control,
-  // observe, log.
-  void tick(int k) {
+  // observe, log. false: the motion layer failed (a stumble, a missed step): the run ends.
+  bool tick(int k) {
     if (k > 0) world_.step(tau_);
     split_.lap(WallSplit::kPhysics);
     data_.update(world_.q(), world_.v());
@@ -382,6 +392,11 @@ class ScenarioRun {
       split_.lap(WallSplit::kLogging);
       tau_ = wbcTick(world_, data_, wbc_.get());
       reportTick(*wbc_, 1e6 * split_.lap(WallSplit::kController), &rec_);
+      if (wbc_->plan) {
+        detail::observePlanTick(*wbc_->plan->follower, wbc_->out, model_, data_, world_.sensors(),
+                                wbc_->controller->report().ok, rec_.other_contacts,
+                                &wbc_->plan_tick, wbc_->plan->metrics.get());
+      }
     } else {
       tau_ = (*joint_pd_)(world_.q(), world_.v());
     }
@@ -394,6 +409,7 @@ class ScenarioRun {
                    spec_.duration_s);
     }
     split_.lap(WallSplit::kLogging);
+    return !(wbc_ && wbc_->out.failure != nullptr);
   }
 
   // Closes the log and the video, draws the plots and writes metrics.json (last).
@@ -410,6 +426,13 @@ class ScenarioRun {
     split_.lap(WallSplit::kPlots);
     RunResult result{.metrics = metrics_->figures(), .json = {}};
     result.json = metricsJson(result.metrics, info());
+    if (wbc_ && wbc_->plan) {
+      const auto& p = *wbc_->plan;
+      result.json["plan"] = p.metrics->toJson(p.follower->outcomes(), p.slot_names);
+      result.json["plan"]["planner"] = p.summary();
+      result.json["plan"]["retimed_swings"] = p.follower->retimedSwings();
+      result.json["plan"]["swings_short_of_clearance"] = p.follower->clearanceShortfalls();
+    }
     io::writeJsonFile(options_.out_dir / "metrics.json", io::encodeNonFinite(result.json));
     return result;
   }
@@ -434,7 +457,7 @@ class ScenarioRun {
     return info;
   }
 
-  const ScenarioSpec& spec_;
+  const ScenarioSpec spec_;  ///< the scenario, with the stones of its plan
   const RunOptions& options_;
   std::chrono::steady_clock::time_point wall_start_;
   ModelAndWorld mw_;
@@ -457,7 +480,9 @@ class ScenarioRun {
 
 RunResult run(const ScenarioSpec& spec, const RunOptions& options) {
   ScenarioRun r(spec, options, std::chrono::steady_clock::now());
-  for (int k = 0; k <= r.steps(); ++k) r.tick(k);
+  for (int k = 0; k <= r.steps(); ++k) {
+    if (!r.tick(k)) break;
+  }
   return r.finish();
 }
 

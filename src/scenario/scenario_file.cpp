@@ -5,6 +5,7 @@
 
 #include "mocca/common/error.hpp"
 #include "mocca/common/yaml.hpp"
+#include "mocca/contact/contact_plan.hpp"
 
 namespace mocca::scenario {
 
@@ -118,7 +119,7 @@ sim::WorldSpec readWorld(const YamlNode& w) {
 ScenarioSpec loadScenario(const fs::path& file) {
   const auto root = YamlNode::loadFile(file);
   root.allowOnly({"name", "robot", "duration_s", "world", "controller", "video",
-                  "fall_height_fraction", "single_leg"});
+                  "fall_height_fraction", "single_leg", "plan"});
   ScenarioSpec spec;
   spec.file = fs::absolute(file).lexically_normal();
   spec.name = root.required("name").asString();
@@ -130,7 +131,24 @@ ScenarioSpec loadScenario(const fs::path& file) {
   if (!fs::is_regular_file(spec.robot_file, ec)) {
     robot.fail("robot description not found: " + spec.robot_file.string());
   }
-  spec.duration_s = root.required("duration_s").asPositive();
+  if (const auto p = root.optional("plan")) {
+    fs::path f = p->asString();
+    if (f.is_relative()) f = spec.file.parent_path() / f;
+    f = f.lexically_normal();
+    if (!fs::is_regular_file(f, ec)) p->fail("contact plan not found: " + f.string());
+    const contact::ContactPlan plan = contact::loadContactPlan(f);
+    if (plan.robot && fs::weakly_canonical(*plan.robot) != fs::weakly_canonical(spec.robot_file)) {
+      p->fail("the plan is for robot " + plan.robot->string() + ", the scenario's is " +
+              spec.robot_file.string());
+    }
+    spec.plan_file = f;
+    spec.duration_s = plan.duration;
+  }
+  if (const auto d = root.optional("duration_s")) {
+    spec.duration_s = d->asPositive();
+  } else if (!spec.plan_file) {
+    (void)root.required("duration_s");
+  }
   if (const auto w = root.optional("world")) spec.world = readWorld(*w);
   const auto c = root.required("controller");
   c.allowOnly({"type", "static_feedforward", "gains", "description"});
@@ -183,6 +201,10 @@ ScenarioSpec loadScenario(const fs::path& file) {
     if (spec.controller_type != "wbc") sl->fail("single_leg needs controller type wbc");
     spec.single_leg = leg;
   }
+  if (spec.plan_file && spec.controller_type != "wbc")
+    root.required("plan").fail("a plan needs controller type wbc");
+  if (spec.plan_file && spec.single_leg)
+    root.required("plan").fail("plan and single_leg exclude each other");
   if (const auto v = root.optional("video")) {
     v->allowOnly({"fps", "width", "height", "distance_m", "azimuth_rad", "elevation_rad"});
     if (const auto x = v->optional("fps")) spec.video.fps = x->asPositive();

@@ -78,6 +78,10 @@ struct ScenarioSpec {
   JointPdSpec controller;                    ///< for joint_pd
   std::filesystem::path wbc_description;     ///< for wbc: a controller description YAML
   std::optional<SingleLegSpec> single_leg;
+  /// A contact plan to follow (absolute; docs/scenario.md `plan:`): planned from the robot's
+  /// initial state and executed by motion::PlanFollower. Its robot must be the scenario's; the
+  /// duration defaults to the plan's; without `world.stones` the stones come from the plan.
+  std::optional<std::filesystem::path> plan_file;
   VideoSpec video;
   /// A fall: the base below this fraction of its initial height, or a non-foot contact.
   double fall_height_fraction = 0.75;

@@ -1,0 +1,120 @@
+#pragma once
+// motion::PlanFollower: follows a momentum plan (docs/motion.md "Plan following"). Built from the
+// robot model, the controller's contact slots, a contact plan set up for the robot
+// (centroidal::planForRobot: in the robot's world frame, the t = 0 feet at the measured soles),
+// the momentum trajectory planned on it (centroidal::planMomentum) and the obstacle boxes the
+// swing feet must clear. Each tick:
+//   - a PlanClock gives the plan time t_p (held while a late touchdown is awaited, at most
+//     max_hold_s: beyond, the run fails: re-planning is not part of this generator);
+//   - per slot a ContactTracker turns the sole's measured wrench and pose into the contact's
+//     schedule (active, normal-force bound) and its events; at each lift-off a SwingTrajectory is
+//     planned from the measured lift-off pose to the next contact's frame, touchdown at its
+//     planned start, and evaluated every tick into the slot's swing references; a stumble or a
+//     missed step sets MotionOutput::failure;
+//   - the momentum reference is the trajectory's state and rate at t_p, and per active slot the
+//     planned wrench u* (the plan's contact-frame wrench rotated into the measured sole frame,
+//     R_WSᵀ R_WC), which is also the slot's preferred wrench;
+//   - the base orientation reference is the initial base orientation turned by the change of the
+//     plan's support yaw (centroidal::supportYaw; level when the initial base is level), the
+//     posture the nominal one.
+// update() allocates nothing and throws nothing once constructed.
+
+#include <array>
+#include <vector>
+
+#include "mocca/centroidal/momentum_trajectory.hpp"
+#include "mocca/contact/contact_plan.hpp"
+#include "mocca/motion/contact_events.hpp"
+#include "mocca/motion/motion_generator.hpp"
+#include "mocca/motion/swing_trajectory.hpp"
+
+namespace mocca::motion {
+
+struct PlanFollowerParams {
+  /// Swing parameters; sole_half_extents is replaced per slot by the foot's (robot description).
+  SwingParams swing;
+  /// Contact-event parameters; weight 0 means m g of the model.
+  ContactEventParams events;
+  double max_hold_s = 0.2;  ///< longest hold of the plan clock for a late touchdown [s]
+};
+
+/// One planned contact reached (or not) by a slot: what the tracker measured at its touchdown.
+struct ContactOutcome {
+  bool reached = false;           ///< a touchdown was detected on it (t = 0 contacts: true)
+  double t_touchdown = 0.0;       ///< controller time of the detected touchdown [s]
+  double offset_s = 0.0;          ///< t_plan − t_start at touchdown [s] (negative: early)
+  double position_error_m = 0.0;  ///< |p_touchdown − p_WC| [m]
+  double angle_error_rad = 0.0;   ///< angle of R_WCᵀ R_touchdown [rad]
+};
+
+class PlanFollower : public MotionGenerator {
+ public:
+  /// @param plan the robot-aligned contact plan (its effector names are the slots' frame names)
+  /// @param trajectory the momentum plan on `plan` (same effectors and contacts)
+  /// @param obstacles boxes the swing soles must clear (stones and the ground)
+  /// @param d0 the controller's model data at the initial state (base orientation)
+  /// @throws InputError (the plan's file, "effectors", the name) when a slot has no effector of
+  ///         its frame's name or an effector names no slot, or when the trajectory's phases are
+  ///         not the plan's contacts
+  PlanFollower(const robot::RobotModel& model, ContactSlots slots, const contact::ContactPlan& plan,
+               const centroidal::MomentumTrajectory& trajectory, std::vector<ObstacleBox> obstacles,
+               const robot::RobotData& d0, const PlanFollowerParams& params = {});
+
+  MotionOutput makeOutput() const override;
+  void update(const robot::SensorSnapshot& sensors, const robot::RobotData& data,
+              std::span<const SupportMotion> support, MotionOutput* out) override;
+
+  /// The plan time of the last update [s] (the time at which to evaluate a plan's feedback law).
+  double planTime() const { return t_plan_; }
+  /// The plan's duration [s].
+  double duration() const { return trajectory_.duration(); }
+  const ContactSlots& slots() const { return slots_; }
+  /// Per slot, per planned contact of its effector: the outcome so far.
+  const std::vector<std::vector<ContactOutcome>>& outcomes() const { return outcomes_; }
+  /// The tracker of a slot (its state, for diagnostics and metrics).
+  const ContactTracker& tracker(int slot) const { return trackers_[slot]; }
+  /// The swing trajectory of a slot (the last one planned).
+  const SwingTrajectory& swing(int slot) const { return swings_[slot]; }
+  /// How many swings were retimed or planned without the full clearance, over the run.
+  int retimedSwings() const { return retimed_; }
+  int clearanceShortfalls() const { return clearance_short_; }
+  /// The robot-aligned plan being followed.
+  const contact::ContactPlan& plan() const { return plan_; }
+  /// The effector of the plan for a slot.
+  int effectorOf(int slot) const { return effector_[slot]; }
+
+ private:
+  struct SlotState {
+    bool swing_planned = false;  ///< swings_[s] is the swing to contact() of the tracker
+    bool holding = false;        ///< inactive, no swing yet: hold at p_hold, R_hold
+    Eigen::Vector3d p_hold = Eigen::Vector3d::Zero();
+    Eigen::Matrix3d R_hold = Eigen::Matrix3d::Identity();
+  };
+  PlannedContact planned(int slot, int contact, double tp) const;
+  /// The phase index in trajectory_.phases() of the slot's contact k, or −1.
+  int phaseOf(int slot, int k) const;
+  void momentumReference(double tp, MotionOutput* out) const;
+  void handleEvent(int slot, const ContactStatus& st, double t, double tp, MotionOutput* out);
+  void swingReference(int slot, const ContactStatus& st, const robot::RobotData& data, double t,
+                      MotionOutput* out);
+
+  const robot::RobotModel& model_;
+  ContactSlots slots_;
+  contact::ContactPlan plan_;
+  centroidal::MomentumTrajectory trajectory_;
+  PlanFollowerParams params_;
+  std::vector<int> effector_;               ///< per slot: plan effector
+  std::vector<std::vector<int>> phase_of_;  ///< per slot, per contact: trajectory phase
+  std::vector<ContactTracker> trackers_;
+  std::vector<SwingTrajectory> swings_;
+  std::vector<SlotState> state_;
+  std::vector<std::vector<ContactOutcome>> outcomes_;
+  PlanClock clock_;
+  Eigen::Matrix3d R_base0_;
+  double yaw0_ = 0.0;
+  Eigen::VectorXd q_posture_;
+  double t_plan_ = 0.0;
+  int retimed_ = 0, clearance_short_ = 0;
+};
+
+}  // namespace mocca::motion

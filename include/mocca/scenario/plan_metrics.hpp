@@ -1,0 +1,82 @@
+#pragma once
+// The figures of a plan-following run (docs/outputs.md "plan"): PlanMetrics observes every
+// control tick through a plain-data PlanTick (no MuJoCo, no controller: a test feeds synthetic
+// ticks) and, with the follower's per-contact outcomes, writes metrics.json's "plan" object:
+// each criterion with its value, threshold and verdict.
+
+#include <nlohmann/json.hpp>
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "mocca/motion/plan_follower.hpp"
+
+namespace mocca::scenario {
+
+/// The thresholds of a plan-following run (issue 19, item 8).
+struct PlanCriteria {
+  double max_position_error_m = 0.01;  ///< placement error per contact
+  double max_angle_error_rad = 0.03;
+  double max_com_error_m = 0.03;       ///< |r − r*(t_p)|
+  double max_friction_fraction = 0.9;  ///< |f_t| / f_z ≤ this · μ
+  double min_cop_margin_m = 0.005;     ///< stance CoP margin, except while unloading
+  /// Force below which a sole's friction ratio and CoP are not judged (fraction of m g): the
+  /// touchdown detection's threshold.
+  double min_judged_force_fraction = 0.03;
+};
+
+/// One slot at one tick.
+struct PlanSlotTick {
+  motion::ContactPhaseState state = motion::ContactPhaseState::kLoaded;
+  Eigen::Matrix<double, 6, 1> wrench_S = Eigen::Matrix<double, 6, 1>::Zero();  ///< measured
+  Eigen::Vector2d half_extents = Eigen::Vector2d::Zero();                      ///< sole [m]
+  double friction = 0.7;
+};
+
+/// One tick.
+struct PlanTick {
+  double t_s = 0.0;       ///< controller time [s]
+  double t_plan_s = 0.0;  ///< plan time [s]
+  Eigen::Vector3d com_m = Eigen::Vector3d::Zero(), com_ref_m = Eigen::Vector3d::Zero();
+  Eigen::Matrix<double, 6, 1> h = Eigen::Matrix<double, 6, 1>::Zero();      ///< [l; κ] measured
+  Eigen::Matrix<double, 6, 1> h_ref = Eigen::Matrix<double, 6, 1>::Zero();  ///< [l*; κ*]
+  std::vector<PlanSlotTick> slots;
+  bool controller_ok = true;  ///< false: a fallback tick
+  int other_contacts = 0;     ///< contacts of non-foot bodies with the world
+};
+
+class PlanMetrics {
+ public:
+  PlanMetrics(double weight_n, const PlanCriteria& criteria = {})
+      : weight_(weight_n), criteria_(criteria) {}
+  void observe(const PlanTick& tick);
+  /// A failure reported by the motion layer (the first one is kept).
+  void fail(const std::string& reason) {
+    if (failure_.empty()) failure_ = reason;
+  }
+  /// The "plan" object: per-contact outcomes from the follower, the tick figures, the criteria.
+  nlohmann::json toJson(const std::vector<std::vector<motion::ContactOutcome>>& outcomes,
+                        const std::vector<std::string>& slot_names) const;
+  /// Whether every criterion passed (same figures as toJson).
+  bool passed(const std::vector<std::vector<motion::ContactOutcome>>& outcomes) const;
+
+  double maxComError() const { return max_com_error_; }
+  double maxFrictionFraction() const { return max_friction_; }
+  double minCopMargin() const { return min_cop_margin_; }
+  int fallbackTicks() const { return fallback_ticks_; }
+  int nonFootContactTicks() const { return other_ticks_; }
+  double rmsLinearMomentumError() const;
+  double rmsAngularMomentumError() const;
+
+ private:
+  double weight_;
+  PlanCriteria criteria_;
+  int ticks_ = 0, fallback_ticks_ = 0, other_ticks_ = 0;
+  double max_com_error_ = 0.0, max_friction_ = 0.0, min_cop_margin_ = 1e9;
+  double sum_l2_ = 0.0, sum_k2_ = 0.0;
+  double max_hold_s_ = 0.0;
+  std::string failure_;
+};
+
+}  // namespace mocca::scenario

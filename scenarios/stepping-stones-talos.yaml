@@ -1,0 +1,14 @@
+# Climb the stepping stones of plans/stepping-stones-talos.yaml (8 stones rising 0.48 m, tilted up to 20 deg); the stones come from the plan on the talos:
+# planner (from the robot's initial state) → momentum feedback → whole-body controller.
+name: stepping-stones-talos
+robot: ../robots/talos.yaml
+plan: ../plans/stepping-stones-talos.yaml
+world:
+  integrator: euler
+controller:
+  type: wbc
+  description: ../controllers/default.yaml
+video:
+  distance_m: 3.5
+  azimuth_rad: 2.0
+  elevation_rad: -0.3

@@ -1,0 +1,290 @@
+#include "mocca/motion/plan_follower.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "generator_common.hpp"
+#include "mocca/centroidal/problem.hpp"
+#include "mocca/common/error.hpp"
+#include "mocca/motion/standing.hpp"
+
+namespace mocca::motion {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+double angleOf(const Eigen::Matrix3d& R) {
+  return std::acos(std::clamp((R.trace() - 1.0) / 2.0, -1.0, 1.0));
+}
+
+}  // namespace
+
+PlanFollower::PlanFollower(const robot::RobotModel& model, ContactSlots slots,
+                           const contact::ContactPlan& plan,
+                           const centroidal::MomentumTrajectory& trajectory,
+                           std::vector<ObstacleBox> obstacles, const robot::RobotData& d0,
+                           const PlanFollowerParams& params)
+    : model_(model),
+      slots_(std::move(slots)),
+      plan_(plan),
+      trajectory_(trajectory),
+      params_(params),
+      clock_(params.max_hold_s),
+      R_base0_(d0.rotation(model.baseFrame())),
+      q_posture_(nominalPosture(model)) {
+  const std::string file = plan.file.string();
+  if (params_.events.weight <= 0.0)
+    params_.events.weight = model.totalMass() * -model.gravity().z();
+  const int n = slots_.size();
+  // Slots ↔ effectors by name: every slot needs an effector and every effector a slot.
+  effector_.assign(n, -1);
+  for (int s = 0; s < n; ++s) {
+    const std::string& name = model.frames()[slots_.frame[s]].name;
+    for (std::size_t e = 0; e < plan.effectors.size(); ++e)
+      if (plan.effectors[e].name == name) effector_[s] = static_cast<int>(e);
+    if (effector_[s] < 0) {
+      throw InputError(file, "effectors",
+                       "no effector for the controller's contact '" + name + "'");
+    }
+  }
+  for (std::size_t e = 0; e < plan.effectors.size(); ++e) {
+    if (std::find(effector_.begin(), effector_.end(), static_cast<int>(e)) == effector_.end()) {
+      throw InputError(file, "effectors[" + std::to_string(e) + "]",
+                       "'" + plan.effectors[e].name + "' is not a contact of the controller");
+    }
+  }
+  phase_of_.resize(n);
+  outcomes_.resize(n);
+  const auto& phases = trajectory_.phases();
+  for (int s = 0; s < n; ++s) {
+    const auto& eff = plan.effectors[effector_[s]];
+    phase_of_[s].assign(eff.contacts.size(), -1);
+    outcomes_[s].assign(eff.contacts.size(), ContactOutcome{});
+    for (std::size_t j = 0; j < phases.size(); ++j) {
+      if (phases[j].effector != effector_[s]) continue;
+      if (phases[j].contact < 0 || phases[j].contact >= static_cast<int>(eff.contacts.size())) {
+        throw InputError(
+            file, "effectors",
+            "the trajectory's phase " + phases[j].name + " is not a contact of the plan");
+      }
+      phase_of_[s][phases[j].contact] = static_cast<int>(j);
+    }
+    for (std::size_t k = 0; k < eff.contacts.size(); ++k) {
+      if (phase_of_[s][k] < 0) {
+        throw InputError(file, "effectors",
+                         eff.name + "[" + std::to_string(k) + "] has no phase in the trajectory");
+      }
+    }
+  }
+  for (int s = 0; s < n; ++s) {
+    trackers_.emplace_back(params_.events);
+    SwingParams sp = params_.swing;
+    sp.sole_half_extents = model.frames()[slots_.frame[s]].half_extents;
+    swings_.emplace_back(sp, obstacles);
+    state_.push_back(SlotState{});
+    const auto& eff = plan.effectors[effector_[s]];
+    const bool standing = !eff.contacts.empty() && eff.contacts[0].t_start <= 0.0;
+    trackers_[s].reset(standing ? ContactPhaseState::kLoaded : ContactPhaseState::kSwing, 0);
+    if (standing) {
+      ContactOutcome& o = outcomes_[s][0];
+      o.reached = true;
+      o.position_error_m = (d0.position(slots_.frame[s]) - eff.contacts[0].surface.p_WC).norm();
+      o.angle_error_rad =
+          angleOf(eff.contacts[0].surface.R_WC.transpose() * d0.rotation(slots_.frame[s]));
+    }
+  }
+  clock_.reset(0.0, 0.0);
+  yaw0_ = centroidal::supportYaw(phases, 0.0);
+}
+
+MotionOutput PlanFollower::makeOutput() const {
+  return makeMotionOutput(model_, slots_.size(), R_base0_);
+}
+
+int PlanFollower::phaseOf(int slot, int k) const {
+  if (k < 0 || k >= static_cast<int>(phase_of_[slot].size())) return -1;
+  return phase_of_[slot][k];
+}
+
+// The plan's numbers for contact k of a slot at plan time tp. A contact that lasts to the plan's
+// end never ends (the robot stays on it after the plan).
+PlannedContact PlanFollower::planned(int slot, int k, double tp) const {
+  PlannedContact pc;
+  const auto& eff = plan_.effectors[effector_[slot]];
+  if (k < 0 || k >= static_cast<int>(eff.contacts.size())) {
+    pc.exists = false;
+    return pc;
+  }
+  const contact::Contact& c = eff.contacts[k];
+  const double T = trajectory_.duration();
+  pc.t_start = c.t_start;
+  pc.t_end = c.t_end >= T - 1e-9 ? kInf : c.t_end;
+  pc.p_WC = c.surface.p_WC;
+  pc.R_WC = c.surface.R_WC;
+  pc.fz = trajectory_.wrench(phaseOf(slot, k), std::clamp(tp, 0.0, T))(2);
+  return pc;
+}
+
+// x* and ḣ* at tp (clamped to the plan), and u* per measured-active slot: the plan's wrench of
+// the slot's active phase, rotated from its contact frame into the measured sole frame; it is
+// also the slot's preferred wrench.
+void PlanFollower::momentumReference(double tp, MotionOutput* out) const {
+  const double tq = std::clamp(tp, 0.0, trajectory_.duration());
+  auto& ref = out->momentum;
+  ref.state = trajectory_.state(tq);
+  const double m = trajectory_.mass();
+  Eigen::Vector3d l_dot = m * trajectory_.gravity(), k_dot = Eigen::Vector3d::Zero();
+  const auto& phases = trajectory_.phases();
+  for (std::size_t j = 0; j < phases.size(); ++j) {
+    if (tq < phases[j].t_start || tq > phases[j].t_end) continue;
+    const centroidal::WorldWrench w = trajectory_.worldWrench(static_cast<int>(j), tq);
+    l_dot += w.f_W;
+    k_dot += (w.p_W - ref.state.r).cross(w.f_W) + w.tau_W;
+  }
+  ref.rate << l_dot, k_dot;
+  for (auto& u : ref.wrench_C) u.setZero();
+  for (int s = 0; s < slots_.size(); ++s) {
+    auto& cr = out->refs.contacts[s];
+    cr.has_preferred = false;
+    cr.preferred.setZero();
+    if (!out->contacts[s].active) continue;
+    const int j = trajectory_.activePhase(effector_[s], tq);
+    if (j < 0) continue;
+    const Eigen::Matrix3d R_SC = out->contacts[s].surface.R_WC.transpose() * phases[j].surface.R_WC;
+    const Vector6 w = trajectory_.wrench(j, tq);
+    ref.wrench_C[s].head<3>() = R_SC * w.head<3>();
+    ref.wrench_C[s].tail<3>() = R_SC * w.tail<3>();
+    cr.preferred = ref.wrench_C[s];
+    cr.has_preferred = true;
+  }
+}
+
+void PlanFollower::handleEvent(int slot, const ContactStatus& st, double t, double tp,
+                               MotionOutput* out) {
+  SlotState& ss = state_[slot];
+  switch (st.event) {
+    case ContactEvent::kLiftoff: {
+      const PlannedContact next = planned(slot, trackers_[slot].contact(), tp);
+      ss.holding = false;
+      ss.swing_planned = next.exists;
+      if (!next.exists) {
+        ss.holding = true;
+        ss.p_hold = st.p_event;
+        ss.R_hold = st.R_event;
+        break;
+      }
+      const auto status = swings_[slot].plan(t, st.p_event, st.R_event, t + (next.t_start - tp),
+                                             next.p_WC, next.R_WC);
+      if (status == SwingTrajectory::Status::kRetimed) ++retimed_;
+      if (status == SwingTrajectory::Status::kClearanceNotMet) ++clearance_short_;
+      if (status == SwingTrajectory::Status::kInvalid) out->failure = "swing could not be planned";
+      break;
+    }
+    case ContactEvent::kTouchdown: {
+      const int k = trackers_[slot].contact();
+      if (k >= 0 && k < static_cast<int>(outcomes_[slot].size())) {
+        const contact::Contact& c = plan_.effectors[effector_[slot]].contacts[k];
+        ContactOutcome& o = outcomes_[slot][k];
+        o.reached = true;
+        o.t_touchdown = st.t_event;
+        o.offset_s = st.touchdown_offset;
+        o.position_error_m = (st.p_event - c.surface.p_WC).norm();
+        o.angle_error_rad = angleOf(c.surface.R_WC.transpose() * st.R_event);
+      }
+      ss.swing_planned = false;
+      ss.holding = false;
+      break;
+    }
+    case ContactEvent::kStumble:
+      out->failure = "stumble: a foot touched down off its target surface";
+      break;
+    case ContactEvent::kNone:
+      break;
+  }
+}
+
+// The slot's swing references: none while active; the planned swing after a lift-off (a missed
+// step fails the run); between the plan's contact end and the detected lift-off the sole's pose
+// when it became inactive, at rest.
+void PlanFollower::swingReference(int slot, const ContactStatus& st, const robot::RobotData& data,
+                                  double t, MotionOutput* out) {
+  SlotState& ss = state_[slot];
+  auto& cr = out->refs.contacts[slot];
+  cr.V_swing.setZero();
+  cr.A_swing.setZero();
+  if (st.active) {
+    cr.has_swing = false;
+    ss.holding = false;
+    return;
+  }
+  cr.has_swing = true;
+  if (ss.swing_planned) {
+    SwingSample s;
+    swings_[slot].evaluate(t, s);
+    cr.p_swing = s.p_W;
+    cr.R_swing = s.R_W;
+    cr.V_swing = s.V_W;
+    cr.A_swing = s.A_W;
+    out->swing_tracked = true;
+    out->swing_error_m =
+        std::max(out->swing_error_m, (data.position(slots_.frame[slot]) - s.p_W).norm());
+    if (trackers_[slot].awaitingTouchdown() && swings_[slot].missed(t)) {
+      out->failure = "missed step: no touchdown by the swing's hold time";
+    }
+    return;
+  }
+  if (!ss.holding) {
+    ss.holding = true;
+    ss.p_hold = data.position(slots_.frame[slot]);
+    ss.R_hold = data.rotation(slots_.frame[slot]);
+  }
+  cr.p_swing = ss.p_hold;
+  cr.R_swing = ss.R_hold;
+}
+
+void PlanFollower::update(const robot::SensorSnapshot& sensors, const robot::RobotData& data,
+                          std::span<const SupportMotion> support, MotionOutput* out) {
+  const double t = sensors.time;
+  out->failure = nullptr;
+  out->swing_error_m = 0.0;
+  out->swing_tracked = false;
+  detail::copySupport(support, &out->refs);
+  const int n = slots_.size();
+  double hold_at = kInf;
+  for (int s = 0; s < n; ++s) {
+    const int k = trackers_[s].contact();
+    if (trackers_[s].awaitingTouchdown() && k < static_cast<int>(phase_of_[s].size())) {
+      hold_at = std::min(hold_at, plan_.effectors[effector_[s]].contacts[k].t_start);
+    }
+  }
+  const double tp = clock_.update(t, hold_at);
+  t_plan_ = tp;
+  if (clock_.replanRequested()) out->failure = "late touchdown: the plan held beyond max_hold_s";
+  for (int s = 0; s < n; ++s) {
+    const PlannedContact pc = planned(s, trackers_[s].contact(), tp);
+    const int foot = slots_.foot[s];
+    const Vector6 wrench = foot < static_cast<int>(sensors.feet.size())
+                               ? sensors.feet[foot].wrench_S
+                               : Vector6::Zero();
+    const ContactStatus st = trackers_[s].update(t, tp, wrench, data.position(slots_.frame[s]),
+                                                 data.rotation(slots_.frame[s]), pc);
+    handleEvent(s, st, t, tp, out);
+    auto& cr = out->refs.contacts[s];
+    cr.active = st.active;
+    cr.max_normal_force = st.max_normal_force;
+    swingReference(s, st, data, t, out);
+  }
+  detail::measureContacts(model_, slots_, data, out);
+  momentumReference(tp, out);
+  const double yaw =
+      centroidal::supportYaw(trajectory_.phases(), std::clamp(tp, 0.0, trajectory_.duration()));
+  out->refs.R_base =
+      Eigen::AngleAxisd(yaw - yaw0_, Eigen::Vector3d::UnitZ()).toRotationMatrix() * R_base0_;
+  out->refs.w_base.setZero();
+  out->refs.q_posture = q_posture_;
+}
+
+}  // namespace mocca::motion

@@ -1,0 +1,123 @@
+#include "mocca/scenario/plan_metrics.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace mocca::scenario {
+
+namespace {
+
+nlohmann::json criterion(double value, double threshold, bool pass) {
+  return {{"value", value}, {"threshold", threshold}, {"verdict", pass ? "pass" : "fail"}};
+}
+
+struct Placement {
+  int planned = 0, reached = 0;
+  double max_position = 0.0, max_angle = 0.0;
+};
+
+Placement placement(const std::vector<std::vector<motion::ContactOutcome>>& outcomes) {
+  Placement p;
+  for (const auto& slot : outcomes) {
+    for (const auto& o : slot) {
+      ++p.planned;
+      if (!o.reached) continue;
+      ++p.reached;
+      p.max_position = std::max(p.max_position, o.position_error_m);
+      p.max_angle = std::max(p.max_angle, o.angle_error_rad);
+    }
+  }
+  return p;
+}
+
+}  // namespace
+
+void PlanMetrics::observe(const PlanTick& tick) {
+  ++ticks_;
+  if (!tick.controller_ok) ++fallback_ticks_;
+  if (tick.other_contacts > 0) ++other_ticks_;
+  max_com_error_ = std::max(max_com_error_, (tick.com_m - tick.com_ref_m).norm());
+  sum_l2_ += (tick.h - tick.h_ref).head<3>().squaredNorm();
+  sum_k2_ += (tick.h - tick.h_ref).tail<3>().squaredNorm();
+  max_hold_s_ = std::max(max_hold_s_, tick.t_s - tick.t_plan_s);
+  const double f_min = criteria_.min_judged_force_fraction * weight_;
+  for (const auto& s : tick.slots) {
+    using S = motion::ContactPhaseState;
+    if (s.state != S::kLoaded && s.state != S::kUnloading) continue;
+    const double fz = s.wrench_S[2];
+    if (!(fz > f_min)) continue;
+    const double ratio = std::hypot(s.wrench_S[0], s.wrench_S[1]) / fz / s.friction;
+    max_friction_ = std::max(max_friction_, ratio);
+    if (s.state == S::kUnloading) continue;  // the CoP leaves the sole's centre as it unloads
+    // CoP p_x = −τ_y/f_z, p_y = τ_x/f_z (DESIGN.md).
+    const double px = -s.wrench_S[4] / fz, py = s.wrench_S[3] / fz;
+    const double margin =
+        std::min(s.half_extents.x() - std::abs(px), s.half_extents.y() - std::abs(py));
+    min_cop_margin_ = std::min(min_cop_margin_, margin);
+  }
+}
+
+double PlanMetrics::rmsLinearMomentumError() const {
+  return ticks_ > 0 ? std::sqrt(sum_l2_ / ticks_) : 0.0;
+}
+double PlanMetrics::rmsAngularMomentumError() const {
+  return ticks_ > 0 ? std::sqrt(sum_k2_ / ticks_) : 0.0;
+}
+
+bool PlanMetrics::passed(const std::vector<std::vector<motion::ContactOutcome>>& outcomes) const {
+  const nlohmann::json j = toJson(outcomes, {});
+  return j.at("passed").get<bool>();
+}
+
+nlohmann::json PlanMetrics::toJson(const std::vector<std::vector<motion::ContactOutcome>>& outcomes,
+                                   const std::vector<std::string>& slot_names) const {
+  const Placement p = placement(outcomes);
+  nlohmann::json contacts = nlohmann::json::array();
+  for (std::size_t s = 0; s < outcomes.size(); ++s) {
+    for (std::size_t k = 0; k < outcomes[s].size(); ++k) {
+      const auto& o = outcomes[s][k];
+      const std::string name = (s < slot_names.size() ? slot_names[s] : std::to_string(s)) + "[" +
+                               std::to_string(k) + "]";
+      contacts.push_back({{"name", name},
+                          {"reached", o.reached},
+                          {"t_touchdown_s", o.t_touchdown},
+                          {"touchdown_offset_s", o.offset_s},
+                          {"position_error_m", o.position_error_m},
+                          {"angle_error_rad", o.angle_error_rad}});
+    }
+  }
+  const double cop = ticks_ > 0 && min_cop_margin_ < 1e8 ? min_cop_margin_ : 0.0;
+  nlohmann::json c;
+  c["all_contacts_reached"] = {{"value", p.reached},
+                               {"threshold", p.planned},
+                               {"verdict", p.reached == p.planned ? "pass" : "fail"}};
+  c["max_placement_error_m"] = criterion(p.max_position, criteria_.max_position_error_m,
+                                         p.max_position <= criteria_.max_position_error_m);
+  c["max_placement_angle_error_rad"] = criterion(p.max_angle, criteria_.max_angle_error_rad,
+                                                 p.max_angle <= criteria_.max_angle_error_rad);
+  c["max_com_error_m"] = criterion(max_com_error_, criteria_.max_com_error_m,
+                                   max_com_error_ <= criteria_.max_com_error_m);
+  c["max_friction_ratio_fraction_of_mu"] =
+      criterion(max_friction_, criteria_.max_friction_fraction,
+                max_friction_ <= criteria_.max_friction_fraction);
+  c["min_stance_cop_margin_m"] =
+      criterion(cop, criteria_.min_cop_margin_m, cop >= criteria_.min_cop_margin_m);
+  c["fallback_ticks"] = criterion(fallback_ticks_, 0, fallback_ticks_ == 0);
+  c["non_foot_contact_ticks"] = criterion(other_ticks_, 0, other_ticks_ == 0);
+  c["motion_failure"] = {{"value", failure_.empty() ? "none" : failure_},
+                         {"threshold", "none"},
+                         {"verdict", failure_.empty() ? "pass" : "fail"}};
+  bool pass = true;
+  for (const auto& [key, v] : c.items()) pass = pass && v.at("verdict") == "pass";
+  return {{"criteria", c},
+          {"passed", pass},
+          {"linear_momentum_rms_error_ns", rmsLinearMomentumError()},
+          {"angular_momentum_rms_error_nms", rmsAngularMomentumError()},
+          {"max_plan_clock_lag_s", max_hold_s_},
+          {"contacts_planned", p.planned},
+          {"contacts_reached", p.reached},
+          {"contacts", contacts},
+          {"ticks", ticks_}};
+}
+
+}  // namespace mocca::scenario
