@@ -9,20 +9,20 @@ effectors:
     half_extents_m: [0.1, 0.06]
     friction: 0.7
     contacts:
-      - {start_s: 0, end_s: 4.6, position_m: [0, 0.1, 0]}
-      - {start_s: 5.6, end_s: 9.8, position_m: [0.5, 0.1, 0]}
-      - {start_s: 10.8, end_s: 15, position_m: [1, 0.1, 0]}
-      - {start_s: 16, end_s: 20.2, position_m: [1.5, 0.1, 0]}
-      - {start_s: 21.2, end_s: 25.4, position_m: [2, 0.1, 0]}
-      - {start_s: 26.4, end_s: 30, position_m: [2.5, 0.1, 0]}
+      - {start_s: 0, end_s: 4.6, position_m: [0, 0.085, 0]}
+      - {start_s: 5.6, end_s: 9.8, position_m: [0.5, 0.085, 0]}
+      - {start_s: 10.8, end_s: 15, position_m: [1, 0.085, 0]}
+      - {start_s: 16, end_s: 20.2, position_m: [1.5, 0.085, 0]}
+      - {start_s: 21.2, end_s: 25.4, position_m: [2, 0.085, 0]}
+      - {start_s: 26.4, end_s: 30, position_m: [2.5, 0.085, 0]}
   - name: right_foot
     type: surface
     half_extents_m: [0.1, 0.06]
     friction: 0.7
     contacts:
-      - {start_s: 0, end_s: 2, position_m: [0, -0.1, 0]}
-      - {start_s: 3, end_s: 7.2, position_m: [0.25, -0.1, 0]}
-      - {start_s: 8.2, end_s: 12.4, position_m: [0.75, -0.1, 0]}
-      - {start_s: 13.4, end_s: 17.6, position_m: [1.25, -0.1, 0]}
-      - {start_s: 18.6, end_s: 22.8, position_m: [1.75, -0.1, 0]}
-      - {start_s: 23.8, end_s: 30, position_m: [2.25, -0.1, 0]}
+      - {start_s: 0, end_s: 2, position_m: [0, -0.085, 0]}
+      - {start_s: 3, end_s: 7.2, position_m: [0.25, -0.085, 0]}
+      - {start_s: 8.2, end_s: 12.4, position_m: [0.75, -0.085, 0]}
+      - {start_s: 13.4, end_s: 17.6, position_m: [1.25, -0.085, 0]}
+      - {start_s: 18.6, end_s: 22.8, position_m: [1.75, -0.085, 0]}
+      - {start_s: 23.8, end_s: 30, position_m: [2.25, -0.085, 0]}

@@ -36,10 +36,22 @@ ScenarioSpec withPlanTerrain(const ScenarioSpec& spec) {
   const contact::ContactPlan plan = loadPlan(spec);
   const robot::RobotModel model(robot::loadRobotDescription(spec.robot_file));
   const centroidal::RobotPlan rp = centroidal::planForRobot(plan, model);
+  // The plan moved rigidly onto the robot (planForRobot's yaw and translation) but without its
+  // t = 0 contacts set onto the measured soles: a sole a fraction of a degree off level at the
+  // nominal posture (TALOS) would otherwise get a stone under it.
+  contact::ContactPlan moved = plan;
+  const Eigen::Matrix3d Rz =
+      Eigen::AngleAxisd(rp.yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  for (auto& e : moved.effectors) {
+    for (auto& c : e.contacts) {
+      c.surface.p_WC = Rz * c.surface.p_WC + rp.translation;
+      c.surface.R_WC = Rz * c.surface.R_WC;
+    }
+  }
   sim::TerrainOptions opt;
   opt.ground_height = spec.world.ground_height;
   ScenarioSpec out = spec;
-  out.world.stones = sim::stonesFromPlan(rp.plan, opt);
+  out.world.stones = sim::stonesFromPlan(moved, opt);
   return out;
 }
 
