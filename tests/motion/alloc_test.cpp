@@ -4,9 +4,14 @@
 
 #include <gtest/gtest.h>
 
+#include "mocca/centroidal/planner.hpp"
+#include "mocca/centroidal/robot_plan.hpp"
+#include "mocca/common/paths.hpp"
 #include "mocca/contact/contact_plan.hpp"
 #include "mocca/motion/contact_events.hpp"
+#include "mocca/motion/plan_follower.hpp"
 #include "mocca/motion/swing_trajectory.hpp"
+#include "mocca/robot/robot_data.hpp"
 #include "support/alloc_counter.hpp"
 
 namespace mocca::motion {
@@ -68,6 +73,48 @@ TEST(MotionAllocation, ContactTrackerAndClockAllocateNothing) {
   }
   EXPECT_TRUE(std::isfinite(sum));
   EXPECT_EQ(tracker.state(), ContactPhaseState::kLoaded);
+  EXPECT_EQ(count, 0);
+}
+
+// PlanFollower::update() over plans/walk.yaml's first right step, synthetic wrenches: double
+// support, lift-off (the swing is planned inside update()), swing, touchdown.
+TEST(MotionAllocation, PlanFollowerUpdateAllocatesNothing) {
+  const auto model = robot::RobotModel::fromYaml(mocca::sourceDir() / "robots/humanoid.yaml");
+  robot::RobotData data(model);
+  data.update(model.nominalConfiguration(), Eigen::VectorXd::Zero(model.nv()));
+  const auto rp = centroidal::planForRobot(
+      contact::loadContactPlan(mocca::sourceDir() / "plans/walk.yaml"), model, &data);
+  const auto result = centroidal::planMomentum(rp.plan, rp.params);
+  ASSERT_TRUE(result.success);
+  const ContactSlots slots = ContactSlots::of(model, model.feet());
+  PlanFollower f(model, slots, rp.plan, result.trajectory, {groundBox()}, data);
+  MotionOutput out = f.makeOutput();
+  robot::SensorSnapshot snap(model);
+  const std::vector<SupportMotion> support(2);
+  const double weight = model.totalMass() * -model.gravity().z();
+  const int right = model.frames()[slots.frame[0]].name == "right_foot" ? 0 : 1;
+  long count = 0;
+  int events = 0;
+  for (int k = 0; k <= 3100; ++k) {
+    const double t = 1e-3 * k;
+    const double fz = t < 2.0 ? 0.4 * weight : (t >= 2.99 ? 0.2 * weight : 0.0);
+    snap.time = t;
+    snap.q = model.nominalConfiguration();
+    if (t >= 2.99) snap.q[0] += 0.25;  // the right sole on its next contact
+    data.update(snap.q, snap.v);
+    snap.feet[slots.foot[right]].wrench_S[2] = fz;
+    snap.feet[slots.foot[1 - right]].wrench_S[2] = weight - fz;
+    const bool was_active = out.refs.contacts[right].active;
+    {
+      test::AllocationCounter counter;
+      f.update(snap, data, support, &out);
+      count += counter.count();
+    }
+    if (was_active != out.refs.contacts[right].active) ++events;
+    ASSERT_EQ(out.failure, nullptr);
+  }
+  EXPECT_EQ(events, 2);  // released at the contact end, active again at the touchdown
+  EXPECT_TRUE(f.outcomes()[right][1].reached);
   EXPECT_EQ(count, 0);
 }
 

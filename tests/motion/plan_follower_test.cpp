@@ -1,0 +1,224 @@
+// motion::PlanFollower on synthetic sensor snapshots (no simulation): plans/walk.yaml planned for
+// the shipped humanoid at its nominal posture; the feet's measured wrenches are set by hand and
+// a touchdown on target is made by moving the floating base so that the swing sole lies on its
+// next contact. Checks: the momentum reference against the trajectory (its rate computed
+// independently of MomentumTrajectory::rate), the planned wrenches against Eq. 1 (Σ G u* + m g
+// = ḣ*), the contact schedule through a lift-off, swing and touchdown (events, bounds, swing
+// references, outcomes), the failures (stumble, late touchdown) and name mismatches (no allocation
+// per tick: alloc_test.cpp).
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+
+#include "mocca/centroidal/planner.hpp"
+#include "mocca/centroidal/robot_plan.hpp"
+#include "mocca/common/error.hpp"
+#include "mocca/common/paths.hpp"
+#include "mocca/contact/contact_plan.hpp"
+#include "mocca/motion/plan_follower.hpp"
+#include "mocca/robot/robot_data.hpp"
+#include "mocca/robot/robot_model.hpp"
+
+namespace mocca::motion {
+namespace {
+
+using Eigen::Vector3d;
+
+const robot::RobotModel& humanoid() {
+  static const robot::RobotModel m =
+      robot::RobotModel::fromYaml(mocca::sourceDir() / "robots/humanoid.yaml");
+  return m;
+}
+
+// The walk planned for the humanoid at rest in its nominal posture.
+struct Walk {
+  const robot::RobotModel& model = humanoid();
+  robot::RobotData data{model};
+  centroidal::RobotPlan rp;
+  centroidal::PlanResult result;
+  ContactSlots slots;
+  robot::SensorSnapshot snap{model};
+  double weight = 0.0;
+  int left = -1, right = -1;  // slots
+
+  Walk() {
+    data.update(model.nominalConfiguration(), Eigen::VectorXd::Zero(model.nv()));
+    rp = centroidal::planForRobot(contact::loadContactPlan(mocca::sourceDir() / "plans/walk.yaml"),
+                                  model, &data);
+    result = centroidal::planMomentum(rp.plan, rp.params);
+    slots = ContactSlots::of(model, model.feet());
+    for (int s = 0; s < slots.size(); ++s) {
+      const std::string& n = model.frames()[slots.frame[s]].name;
+      (n == "left_foot" ? left : right) = s;
+    }
+    snap.q = model.nominalConfiguration();
+    weight = model.totalMass() * -model.gravity().z();
+  }
+  PlanFollower follower() const {
+    return PlanFollower(model, slots, rp.plan, result.trajectory, {groundBox()}, data);
+  }
+  void setForce(int slot, double fz) {
+    snap.feet[slots.foot[slot]].wrench_S.setZero();
+    snap.feet[slots.foot[slot]].wrench_S[2] = fz;
+  }
+  // One tick at time t with the base shifted by dx along x.
+  void tick(PlanFollower& f, MotionOutput& out, double t, double dx = 0.0) {
+    snap.time = t;
+    snap.q = model.nominalConfiguration();
+    snap.q[0] += dx;
+    data.update(snap.q, snap.v);
+    f.update(snap, data, support, &out);
+  }
+  std::vector<SupportMotion> support = std::vector<SupportMotion>(2);
+};
+
+TEST(PlanFollower, MomentumReferenceIsThePlansStateRateAndWrenches) {
+  Walk w;
+  ASSERT_TRUE(w.result.success);
+  PlanFollower f = w.follower();
+  MotionOutput out = f.makeOutput();
+  const auto& traj = w.result.trajectory;
+  const double m = traj.mass();
+  for (double t : {0.0, 0.5, 1.7, 1.95}) {
+    w.setForce(w.left, 0.5 * w.weight);
+    w.setForce(w.right, 0.5 * w.weight);
+    w.tick(f, out, t);
+    ASSERT_EQ(out.failure, nullptr);
+    EXPECT_NEAR(f.planTime(), t, 1e-12);
+    const auto x = traj.state(t);
+    EXPECT_LT((out.momentum.state.r - x.r).norm(), 1e-12);
+    EXPECT_LT((out.momentum.state.l - x.l).norm(), 1e-12);
+    const auto rate = traj.rate(t);  // allocating reference
+    EXPECT_LT((out.momentum.rate.head<3>() - rate.l_dot).norm(), 1e-9) << t;
+    EXPECT_LT((out.momentum.rate.tail<3>() - rate.kappa_dot).norm(), 1e-9) << t;
+    // Eq. 1 through the planned wrenches at the measured soles: Σ G u* + m g = ḣ*.
+    Eigen::Matrix<double, 6, 1> h = Eigen::Matrix<double, 6, 1>::Zero();
+    h.head<3>() = m * traj.gravity();
+    for (int s = 0; s < 2; ++s) {
+      EXPECT_TRUE(out.refs.contacts[s].active);
+      EXPECT_FALSE(out.refs.contacts[s].has_swing);
+      ASSERT_TRUE(out.refs.contacts[s].has_preferred);
+      EXPECT_EQ(out.refs.contacts[s].preferred, out.momentum.wrench_C[s]);
+      const auto& c = out.contacts[s].surface;
+      const Vector3d f_W = c.R_WC * out.momentum.wrench_C[s].head<3>();
+      h.head<3>() += f_W;
+      h.tail<3>() += (c.p_WC - x.r).cross(f_W) + c.R_WC * out.momentum.wrench_C[s].tail<3>();
+    }
+    EXPECT_LT((h - out.momentum.rate).norm(), 1e-6 * w.weight) << t;
+    // The normal-force bound follows the plan's f_z* plus the margin (one weight).
+    const double fz_left = out.momentum.wrench_C[w.left][2];
+    EXPECT_GE(out.refs.contacts[w.left].max_normal_force, fz_left - 1e-9);
+    // Level base (yaw 0 throughout), nominal posture.
+    EXPECT_LT((out.refs.R_base - w.data.rotation(w.model.baseFrame())).norm(), 1e-12);
+    ASSERT_EQ(out.refs.q_posture.size(), w.model.na());
+  }
+}
+
+// Right foot: contact 0 on [0, 2], lift-off, swing, contact 1 from t = 3 at x + 0.25 m.
+TEST(PlanFollower, LiftOffSwingAndTouchdownOnTarget) {
+  Walk w;
+  PlanFollower f = w.follower();
+  MotionOutput out = f.makeOutput();
+  bool lifted = false, landed = false;
+  double t_lift = 0.0, t_land = 0.0, last_bound = 0.0, max_bound_step = 0.0;
+  double apex = 0.0;
+  for (int k = 0; k <= 3200; ++k) {
+    const double t = 1e-3 * k;
+    const bool on_target = t >= 2.99;
+    // The right foot carries weight until the plan's contact end, none in the swing, and
+    // touches its next contact from 2.99 s (the base moved by the step: the sole is on target).
+    const double fz_right = t < 2.0 ? 0.4 * w.weight : (on_target ? 0.2 * w.weight : 0.0);
+    w.setForce(w.right, fz_right);
+    w.setForce(w.left, w.weight - fz_right);
+    w.tick(f, out, t, on_target ? 0.25 : 0.0);
+    ASSERT_EQ(out.failure, nullptr) << t;
+    const auto& cr = out.refs.contacts[w.right];
+    if (!lifted && f.tracker(w.right).contact() == 1) {
+      lifted = true;
+      t_lift = t;
+      EXPECT_NEAR(f.swing(w.right).touchdownTime(), 3.0, 2e-3);
+    }
+    if (lifted && !landed && cr.active) {
+      landed = true;
+      t_land = t;
+      last_bound = cr.max_normal_force;
+    }
+    if (lifted && !landed) {  // until the touchdown tick
+      EXPECT_FALSE(cr.active);
+      EXPECT_TRUE(cr.has_swing);
+      apex = std::max(apex, cr.p_swing.z());
+    }
+    if (landed) {
+      max_bound_step = std::max(max_bound_step, std::abs(cr.max_normal_force - last_bound));
+      last_bound = cr.max_normal_force;
+    }
+  }
+  ASSERT_TRUE(lifted);
+  ASSERT_TRUE(landed);
+  EXPECT_NEAR(t_lift, 2.002, 1.5e-3);  // the third tick below 1 % m g from the contact end
+  EXPECT_NEAR(t_land, 2.992, 1.5e-3);  // the third tick above 3 % m g
+  EXPECT_GT(apex, 0.05);               // min_lift above the ground at least
+  // The bound ramps from 0 over 50 ms: no jump (at most 1.875 (f* + margin)/ramp per ms).
+  EXPECT_LT(max_bound_step, 1.875 * 2.0 * w.weight / 0.05 * 1e-3 + 1.0);
+  const auto& o = f.outcomes()[w.right][1];
+  EXPECT_TRUE(o.reached);
+  EXPECT_LT(o.position_error_m, 1e-6);
+  EXPECT_LT(o.angle_error_rad, 1e-6);
+  EXPECT_NEAR(o.offset_s, 2.992 - 3.0, 1.5e-3);  // early
+  EXPECT_FALSE(f.outcomes()[w.right][2].reached);
+}
+
+TEST(PlanFollower, ForceOffTargetIsAStumble) {
+  Walk w;
+  PlanFollower f = w.follower();
+  MotionOutput out = f.makeOutput();
+  const char* failure = nullptr;
+  for (int k = 0; k <= 2600 && failure == nullptr; ++k) {
+    const double t = 1e-3 * k;
+    // The swing foot feels a force at 2.5 s while 0.25 m short of its next contact.
+    w.setForce(w.right, t < 2.0 || t >= 2.5 ? 0.2 * w.weight : 0.0);
+    w.setForce(w.left, 0.8 * w.weight);
+    w.tick(f, out, t);
+    failure = out.failure;
+  }
+  ASSERT_NE(failure, nullptr);
+  EXPECT_NE(std::strstr(failure, "stumble"), nullptr) << failure;
+}
+
+TEST(PlanFollower, NoTouchdownHoldsThePlanThenFails) {
+  Walk w;
+  PlanFollower f = w.follower();
+  MotionOutput out = f.makeOutput();
+  const char* failure = nullptr;
+  double t_fail = 0.0, tp_max = 0.0;
+  for (int k = 0; k <= 4000 && failure == nullptr; ++k) {
+    const double t = 1e-3 * k;
+    w.setForce(w.right, t < 2.0 ? 0.4 * w.weight : 0.0);
+    w.setForce(w.left, 0.6 * w.weight);
+    w.tick(f, out, t);
+    tp_max = std::max(tp_max, f.planTime());
+    failure = out.failure;
+    t_fail = t;
+  }
+  ASSERT_NE(failure, nullptr);
+  EXPECT_NE(std::strstr(failure, "late touchdown"), nullptr) << failure;
+  EXPECT_NEAR(tp_max, 3.0, 1e-9);  // held at the awaited contact's start
+  EXPECT_NEAR(t_fail, 3.2, 2e-3);  // after max_hold_s
+}
+
+TEST(PlanFollower, EffectorsMustBeTheControllersContacts) {
+  Walk w;
+  contact::ContactPlan renamed = w.rp.plan;
+  renamed.effectors[0].name = "left_hand";
+  EXPECT_THROW(PlanFollower(w.model, w.slots, renamed, w.result.trajectory, {}, w.data),
+               InputError);
+  // One slot only (the controller manages the left foot): the right effector names no slot.
+  const int left_frame = w.slots.frame[w.left];
+  const ContactSlots one = ContactSlots::of(w.model, std::span<const int>(&left_frame, 1));
+  EXPECT_THROW(PlanFollower(w.model, one, w.rp.plan, w.result.trajectory, {}, w.data), InputError);
+}
+
+}  // namespace
+}  // namespace mocca::motion
