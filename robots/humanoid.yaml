@@ -21,4 +21,4 @@ nominal_posture:
   keyframe: stand
 planning:
   max_contact_distance_m: 1.0
-  nominal_com_height_m: 0.92
+  nominal_com_height_m: 0.80

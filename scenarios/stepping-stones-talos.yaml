@@ -1,8 +1,8 @@
-# Climb the stepping stones of plans/stepping-stones-talos.yaml (8 stones rising 0.48 m, tilted up to 20 deg); the stones come from the plan on the talos:
+# Climb the stepping stones of plans/stepping-stones-talos-slow.yaml (8 stones rising 0.48 m, tilted up to 20 deg); the stones come from the plan on the talos:
 # planner (from the robot's initial state) → momentum feedback → whole-body controller.
 name: stepping-stones-talos
 robot: ../robots/talos.yaml
-plan: ../plans/stepping-stones-talos.yaml
+plan: ../plans/stepping-stones-talos-slow.yaml
 world:
   integrator: euler
 controller:

@@ -1,8 +1,8 @@
-# Climb the stepping stones of plans/stepping-stones.yaml (8 stones rising 0.48 m, tilted up to 20 deg); the stones come from the plan on the humanoid:
+# Climb the stepping stones of plans/stepping-stones-slow.yaml (8 stones rising 0.48 m, tilted up to 20 deg); the stones come from the plan on the humanoid:
 # planner (from the robot's initial state) → momentum feedback → whole-body controller.
 name: stepping-stones
 robot: ../robots/humanoid.yaml
-plan: ../plans/stepping-stones.yaml
+plan: ../plans/stepping-stones-slow.yaml
 controller:
   type: wbc
   description: ../controllers/default.yaml

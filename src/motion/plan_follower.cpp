@@ -8,6 +8,7 @@
 #include "generator_common.hpp"
 #include "mocca/centroidal/problem.hpp"
 #include "mocca/common/error.hpp"
+#include "mocca/motion/ramp.hpp"
 #include "mocca/motion/standing.hpp"
 
 namespace mocca::motion {
@@ -183,24 +184,29 @@ void PlanFollower::handleEvent(int slot, const ContactStatus& st, double t, doub
       if (status == SwingTrajectory::Status::kInvalid) out->failure = "swing could not be planned";
       break;
     }
-    case ContactEvent::kTouchdown: {
+    case ContactEvent::kTouchdown:
+    case ContactEvent::kStumble: {
       const int k = trackers_[slot].contact();
       if (k >= 0 && k < static_cast<int>(outcomes_[slot].size())) {
         const contact::Contact& c = plan_.effectors[effector_[slot]].contacts[k];
         ContactOutcome& o = outcomes_[slot][k];
-        o.reached = true;
+        o.stumbled = st.event == ContactEvent::kStumble;
+        o.reached = !o.stumbled;
+        o.p_C = c.surface.R_WC.transpose() * (st.p_event - c.surface.p_WC);
+        o.rotation_C = logSO3(c.surface.R_WC.transpose() * st.R_event);
         o.t_touchdown = st.t_event;
         o.offset_s = st.touchdown_offset;
         o.position_error_m = (st.p_event - c.surface.p_WC).norm();
         o.angle_error_rad = angleOf(c.surface.R_WC.transpose() * st.R_event);
       }
+      if (st.event == ContactEvent::kStumble) {
+        out->failure = "stumble: a foot touched down off its target surface";
+        break;
+      }
       ss.swing_planned = false;
       ss.holding = false;
       break;
     }
-    case ContactEvent::kStumble:
-      out->failure = "stumble: a foot touched down off its target surface";
-      break;
     case ContactEvent::kNone:
       break;
   }

@@ -83,7 +83,11 @@ nlohmann::json PlanMetrics::toJson(const std::vector<std::vector<motion::Contact
                           {"t_touchdown_s", o.t_touchdown},
                           {"touchdown_offset_s", o.offset_s},
                           {"position_error_m", o.position_error_m},
-                          {"angle_error_rad", o.angle_error_rad}});
+                          {"angle_error_rad", o.angle_error_rad},
+                          {"stumbled", o.stumbled},
+                          {"sole_in_contact_frame_m", {o.p_C.x(), o.p_C.y(), o.p_C.z()}},
+                          {"sole_rotation_in_contact_frame_rad",
+                           {o.rotation_C.x(), o.rotation_C.y(), o.rotation_C.z()}}});
     }
   }
   const double cop = ticks_ > 0 && min_cop_margin_ < 1e8 ? min_cop_margin_ : 0.0;

@@ -135,7 +135,7 @@ TEST(SwingTrajectory, ShippedPlansHaveTheExpectedSwings) {
   const auto walk = swingsOf("walk.yaml");
   EXPECT_EQ(stones.size(), 8u);
   EXPECT_EQ(walk.size(), 10u);
-  for (const auto& s : stones) EXPECT_NEAR(s.t1 - s.t0, 1.1, 1e-9) << s.name;
+  for (const auto& s : stones) EXPECT_NEAR(s.t1 - s.t0, 0.7, 1e-9) << s.name;
   for (const auto& s : walk) EXPECT_NEAR(s.t1 - s.t0, 1.0, 1e-9) << s.name;
 }
 

@@ -45,6 +45,11 @@ struct ContactOutcome {
   double offset_s = 0.0;          ///< t_plan − t_start at touchdown [s] (negative: early)
   double position_error_m = 0.0;  ///< |p_touchdown − p_WC| [m]
   double angle_error_rad = 0.0;   ///< angle of R_WCᵀ R_touchdown [rad]
+  bool stumbled = false;          ///< the force came off target (the run failed)
+  /// The measured sole at the touchdown (or stumble) in the contact frame C: position [m] and
+  /// rotation vector log(R_WCᵀ R) [rad].
+  Eigen::Vector3d p_C = Eigen::Vector3d::Zero();
+  Eigen::Vector3d rotation_C = Eigen::Vector3d::Zero();
 };
 
 class PlanFollower : public MotionGenerator {
