@@ -281,6 +281,11 @@ void PlanFollower::update(const robot::SensorSnapshot& sensors, const robot::Rob
     auto& cr = out->refs.contacts[s];
     cr.active = st.active;
     cr.max_normal_force = st.max_normal_force;
+    // The surface the sole is on or heading to (the tracker's contact).
+    const int kc = std::min(trackers_[s].contact(), static_cast<int>(phase_of_[s].size()) - 1);
+    cr.friction = kc >= 0 ? params_.friction_fraction *
+                                plan_.effectors[effector_[s]].contacts[kc].surface.friction
+                          : 0.0;
     swingReference(s, st, data, t, out);
   }
   detail::measureContacts(model_, slots_, data, out);

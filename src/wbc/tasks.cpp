@@ -85,7 +85,9 @@ void WrenchConeTask::inequalities(const Context& ctx, RowBlock C, VecBlock, VecB
     // λ_c = 0 already (the contact task's equalities): the cone would only add its rows, all
     // active at its vertex, to every working set below. They stay zero (the solver drops them).
     if (!ref.active && inactive_wrench_fixed) continue;
-    contact::surfaceWrenchCone(st.half_extents, st.friction, facets, C.block(r0, col, rows, 6));
+    // The friction of the surface when the motion layer knows it, else the sole's.
+    const double mu = ref.friction > 0.0 ? ref.friction : st.friction;
+    contact::surfaceWrenchCone(st.half_extents, mu, facets, C.block(r0, col, rows, 6));
     u.segment(r0, rows).setZero();
     // The normal force bound: 0 for an inactive contact (the cone then forces λ_c = 0).
     C(r0 + rows, col + 2) = 1.0;

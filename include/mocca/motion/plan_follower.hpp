@@ -36,6 +36,10 @@ struct PlanFollowerParams {
   /// Contact-event parameters; weight 0 means m g of the model.
   ContactEventParams events;
   double max_hold_s = 0.2;  ///< longest hold of the plan clock for a late touchdown [s]
+  /// The controller's wrench cone on a contact uses this fraction of the planned surface's μ
+  /// (ContactReference::friction): the measured ratio must stay ≤ 0.9 μ, and the sole's own μ
+  /// (the robot description's) may be higher than the surface's.
+  double friction_fraction = 0.8;
 };
 
 /// One planned contact reached (or not) by a slot: what the tracker measured at its touchdown.

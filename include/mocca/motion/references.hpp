@@ -32,6 +32,9 @@ struct ContactReference {
   /// Preferred wrench for the force regularisation (sole frame); used when `has_preferred`.
   Vector6 preferred = Vector6::Zero();
   bool has_preferred = false;
+  /// Friction coefficient the controller's wrench cone uses for this contact; 0: the sole's own
+  /// (the robot description's). A plan follower gives the planned surface's, with a margin.
+  double friction = 0.0;
 };
 
 struct References {
