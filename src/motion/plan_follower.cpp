@@ -286,6 +286,7 @@ void PlanFollower::update(const robot::SensorSnapshot& sensors, const robot::Rob
     cr.friction = kc >= 0 ? params_.friction_fraction *
                                 plan_.effectors[effector_[s]].contacts[kc].surface.friction
                           : 0.0;
+    cr.cop_margin = params_.cop_margin;
     swingReference(s, st, data, t, out);
   }
   detail::measureContacts(model_, slots_, data, out);

@@ -36,7 +36,11 @@ void PlanMetrics::observe(const PlanTick& tick) {
   ++ticks_;
   if (!tick.controller_ok) ++fallback_ticks_;
   if (tick.other_contacts > 0) ++other_ticks_;
-  max_com_error_ = std::max(max_com_error_, (tick.com_m - tick.com_ref_m).norm());
+  const double com_error = (tick.com_m - tick.com_ref_m).norm();
+  if (com_error > max_com_error_) {
+    max_com_error_ = com_error;
+    t_com_ = tick.t_s;
+  }
   sum_l2_ += (tick.h - tick.h_ref).head<3>().squaredNorm();
   sum_k2_ += (tick.h - tick.h_ref).tail<3>().squaredNorm();
   max_hold_s_ = std::max(max_hold_s_, tick.t_s - tick.t_plan_s);
@@ -47,13 +51,19 @@ void PlanMetrics::observe(const PlanTick& tick) {
     const double fz = s.wrench_S[2];
     if (!(fz > f_min)) continue;
     const double ratio = std::hypot(s.wrench_S[0], s.wrench_S[1]) / fz / s.friction;
-    max_friction_ = std::max(max_friction_, ratio);
+    if (ratio > max_friction_) {
+      max_friction_ = ratio;
+      t_friction_ = tick.t_s;
+    }
     if (s.state == S::kUnloading) continue;  // the CoP leaves the sole's centre as it unloads
     // CoP p_x = −τ_y/f_z, p_y = τ_x/f_z (DESIGN.md).
     const double px = -s.wrench_S[4] / fz, py = s.wrench_S[3] / fz;
     const double margin =
         std::min(s.half_extents.x() - std::abs(px), s.half_extents.y() - std::abs(py));
-    min_cop_margin_ = std::min(min_cop_margin_, margin);
+    if (margin < min_cop_margin_) {
+      min_cop_margin_ = margin;
+      t_cop_ = tick.t_s;
+    }
   }
 }
 
@@ -118,6 +128,9 @@ nlohmann::json PlanMetrics::toJson(const std::vector<std::vector<motion::Contact
           {"linear_momentum_rms_error_ns", rmsLinearMomentumError()},
           {"angular_momentum_rms_error_nms", rmsAngularMomentumError()},
           {"max_plan_clock_lag_s", max_hold_s_},
+          {"max_com_error_t_s", t_com_},
+          {"max_friction_ratio_t_s", t_friction_},
+          {"min_stance_cop_margin_t_s", t_cop_},
           {"contacts_planned", p.planned},
           {"contacts_reached", p.reached},
           {"contacts", contacts},

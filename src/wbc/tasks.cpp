@@ -87,7 +87,11 @@ void WrenchConeTask::inequalities(const Context& ctx, RowBlock C, VecBlock, VecB
     if (!ref.active && inactive_wrench_fixed) continue;
     // The friction of the surface when the motion layer knows it, else the sole's.
     const double mu = ref.friction > 0.0 ? ref.friction : st.friction;
-    contact::surfaceWrenchCone(st.half_extents, mu, facets, C.block(r0, col, rows, 6));
+    // The CoP kept ref.cop_margin inside the sole's edges (at most half the sole given away).
+    const Eigen::Vector2d half = (st.half_extents.array() - std::max(0.0, ref.cop_margin))
+                                     .max(0.5 * st.half_extents.array())
+                                     .matrix();
+    contact::surfaceWrenchCone(half, mu, facets, C.block(r0, col, rows, 6));
     u.segment(r0, rows).setZero();
     // The normal force bound: 0 for an inactive contact (the cone then forces λ_c = 0).
     C(r0 + rows, col + 2) = 1.0;

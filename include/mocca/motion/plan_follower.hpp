@@ -40,6 +40,9 @@ struct PlanFollowerParams {
   /// (ContactReference::friction): the measured ratio must stay ≤ 0.9 μ, and the sole's own μ
   /// (the robot description's) may be higher than the surface's.
   double friction_fraction = 0.8;
+  /// The controller keeps each sole's CoP this far inside its edges
+  /// (ContactReference::cop_margin) [m]: the stance margin must stay ≥ 5 mm.
+  double cop_margin = 0.01;
 };
 
 /// One planned contact reached (or not) by a slot: what the tracker measured at its touchdown.

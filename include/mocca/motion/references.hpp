@@ -35,6 +35,9 @@ struct ContactReference {
   /// Friction coefficient the controller's wrench cone uses for this contact; 0: the sole's own
   /// (the robot description's). A plan follower gives the planned surface's, with a margin.
   double friction = 0.0;
+  /// How far inside the sole's edges the controller keeps the centre of pressure [m] (0: up to
+  /// the edges).
+  double cop_margin = 0.0;
 };
 
 struct References {

@@ -76,6 +76,7 @@ class PlanMetrics {
   double max_com_error_ = 0.0, max_friction_ = 0.0, min_cop_margin_ = 1e9;
   double sum_l2_ = 0.0, sum_k2_ = 0.0;
   double max_hold_s_ = 0.0;
+  double t_friction_ = 0.0, t_cop_ = 0.0, t_com_ = 0.0;  // when the extremes occurred [s]
   std::string failure_;
 };
 
