@@ -2,11 +2,13 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "bench_timing.hpp"
 #include "commands.hpp"
+#include "mocca/common/error.hpp"
 #include "mocca/io/json.hpp"
 #include "mocca/robot/robot_data.hpp"
 #include "mocca/scenario/scenario.hpp"
@@ -93,8 +95,22 @@ int modelInfo(const std::string& file, bool json) {
   return 0;
 }
 
-int runSim(const std::string& file, const std::string& out, bool video) {
-  const auto spec = scenario::loadScenario(file);
+// The scenario with its whole-body controller description replaced by `controller` (relative
+// to the working directory), if given. @throws InputError for a scenario that has no wbc.
+scenario::ScenarioSpec loadScenarioWith(const std::string& file, const std::string& controller) {
+  auto spec = scenario::loadScenario(file);
+  if (controller.empty()) return spec;
+  if (spec.controller_type != "wbc") {
+    throw InputError(file, "controller.type",
+                     "'" + spec.controller_type + "': --controller needs a wbc scenario");
+  }
+  spec.wbc_description = std::filesystem::absolute(controller);
+  return spec;
+}
+
+int runSim(const std::string& file, const std::string& controller, const std::string& out,
+           bool video) {
+  const auto spec = loadScenarioWith(file, controller);
   const auto metrics = scenario::runScenario(spec, {.out_dir = out, .video = video});
   std::printf("%s\n", io::encodeNonFinite(metrics).dump(2).c_str());
   std::fprintf(stderr, "sim: wrote %s (metrics.json, log.csv, *.png%s)\n", out.c_str(),
@@ -136,18 +152,20 @@ void registerModel(CLI::App& app, Action& selected) {
 
 void registerSim(CLI::App& app, Action& selected) {
   auto* sim = app.add_subcommand("sim", "Run a scenario in the simulated world");
-  static std::string file, out;
+  static std::string file, out, controller;
   static bool video = false;
   sim->add_option("SCENARIO", file, "scenario YAML")->required();
   sim->add_option("--out", out, "run directory (metrics.json, log.csv, plots)")->required();
   sim->add_flag("--video", video, "also render video.mp4 offscreen");
-  sim->callback([&selected] { selected = [] { return runSim(file, out, video); }; });
+  sim->add_option("--controller", controller,
+                  "controller description YAML replacing the scenario's (wbc scenarios)");
+  sim->callback([&selected] { selected = [] { return runSim(file, controller, out, video); }; });
 }
 
 void registerPushSweep(CLI::App& app, Action& selected) {
   auto* sw = app.add_subcommand(
       "push-sweep", "Bisect the largest push survived per direction, vs the capture-point bound");
-  static std::string file, out, bodies = "base";
+  static std::string file, out, bodies = "base", controller;
   static int directions = 8, bisections = 6;
   static double duration = 0.0;
   sw->add_option("SCENARIO", file,
@@ -158,13 +176,15 @@ void registerPushSweep(CLI::App& app, Action& selected) {
       ->check(CLI::PositiveNumber);
   sw->add_option("--bisections", bisections, "bisection steps per direction")
       ->check(CLI::NonNegativeNumber);
+  sw->add_option("--controller", controller,
+                 "controller description YAML replacing the scenario's (wbc scenarios)");
   sw->add_option("--bodies", bodies, "comma-separated bodies to push ('base' = floating base)");
   sw->add_option("--duration", duration,
                  "simulated time of each trial [s] (default: the scenario's)")
       ->check(CLI::PositiveNumber);
   sw->callback([&selected] {
     selected = [] {
-      const auto spec = scenario::loadScenario(file);
+      const auto spec = loadScenarioWith(file, controller);
       scenario::SweepOptions o;
       o.out_dir = out;
       o.directions = directions;
