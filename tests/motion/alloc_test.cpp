@@ -1,11 +1,16 @@
 // The motion layer's per-tick calls allocate nothing: SwingTrajectory::plan() and evaluate(),
-// ContactTracker::update() and PlanClock::update() (malloc, calloc, realloc and operator new
+// ContactTracker::update() and PlanClock::update(), Standing::update() and SingleLeg::update()
+// with applyFeedback() (PD and stationary LQR) (malloc, calloc, realloc and operator new
 // counted: support/alloc_counter.hpp).
 
 #include <gtest/gtest.h>
 
+#include "generator_fixture.hpp"
 #include "mocca/contact/contact_plan.hpp"
+#include "mocca/feedback/lqr.hpp"
 #include "mocca/motion/contact_events.hpp"
+#include "mocca/motion/single_leg.hpp"
+#include "mocca/motion/standing.hpp"
 #include "mocca/motion/swing_trajectory.hpp"
 #include "support/alloc_counter.hpp"
 
@@ -68,6 +73,48 @@ TEST(MotionAllocation, ContactTrackerAndClockAllocateNothing) {
   }
   EXPECT_TRUE(std::isfinite(sum));
   EXPECT_EQ(tracker.state(), ContactPhaseState::kLoaded);
+  EXPECT_EQ(count, 0);
+}
+
+// Every phase of SingleLeg (shift, unload, hold, lift-off, lift, swing) and Standing on a moving
+// support, each followed by applyFeedback with the PD and the stationary LQR.
+TEST(MotionAllocation, GeneratorUpdateAndFeedbackAllocateNothing) {
+  const auto& m = fixture::humanoid();
+  fixture::StandingState st(300.0);
+  const ContactSlots slots = ContactSlots::of(m, fixture::footFrames({0, 1}));
+  Standing standing(m, slots, st.data);
+  SingleLeg leg(m, slots, SingleLegParams{}, 0, st.data);
+  MotionOutput out_s = standing.makeOutput(), out_l = leg.makeOutput();
+  std::vector<SupportMotion> support(2);
+  for (auto& s : support) s.V[0] = 0.1;
+  const feedback::MomentumPd pd(m.totalMass(), Vector3d(40, 40, 40), Vector3d(12, 12, 12),
+                                Vector3d(4, 4, 4));
+  std::vector<contact::ContactSurface> soles(2);
+  standing.update(st.sensors, st.data, support, &out_s);
+  for (int c = 0; c < 2; ++c) soles[c] = out_s.contacts[c].surface;
+  const feedback::StationaryLqr lqr(m.totalMass(), st.data.com(), soles, feedback::LqrCost{},
+                                    {0.25, 0.1}, m.gravity());
+  feedback::FeedbackOutput scratch;
+  double sum = 0.0;
+  long count = 0;
+  {
+    test::AllocationCounter counter;
+    for (int k = 0; k < 5000; ++k) {
+      st.sensors.time = 0.001 * k;
+      for (auto& s : support) s.X.translation().x() = 0.1 * st.sensors.time;
+      standing.update(st.sensors, st.data, support, &out_s);
+      applyFeedback(k % 2 ? static_cast<const feedback::MomentumFeedback&>(pd) : lqr,
+                    st.sensors.time, st.data, &scratch, &out_s);
+      leg.update(st.sensors, st.data, support, &out_l);
+      applyFeedback(k % 2 ? static_cast<const feedback::MomentumFeedback&>(lqr) : pd,
+                    st.sensors.time, st.data, &scratch, &out_l);
+      sum += out_s.refs.momentum_rate.sum() + out_l.refs.momentum_rate.sum() +
+             out_l.refs.contacts[1].p_swing.sum() + out_l.swing_error_m;
+    }
+    count = counter.count();
+  }
+  EXPECT_TRUE(out_l.swing_tracked);  // the swing was reached
+  EXPECT_TRUE(std::isfinite(sum));
   EXPECT_EQ(count, 0);
 }
 
