@@ -27,6 +27,14 @@ if command -v ffprobe >/dev/null; then
   check "video has 31 frames at 30 fps over 1 s (got $frames)" "[ \"$frames\" -ge 30 ] && [ \"$frames\" -le 31 ]"
 fi
 
+# --controller replaces the scenario's controller description (here: the LQR momentum feedback).
+"$mocca" sim "$tmp/short.yaml" --controller "$src/controllers/default-lqr.yaml" --out "$tmp/lqr" \
+  >/dev/null 2>&1; code=$?
+check "--controller default-lqr: exits 0" "[ $code -eq 0 ]"
+check "--controller reaches the run" "grep -q '\"controller\": \"wbc:default-lqr\"' \"$tmp/lqr/metrics.json\""
+err=$("$mocca" sim "$tmp/short.yaml" --controller "$tmp/none.yaml" --out "$tmp/nolqr" 2>&1 >/dev/null); code=$?
+check "--controller missing file: exit 2 naming it" "[ $code -eq 2 ] && grep -q \"$tmp/none.yaml\" <<<\"\$err\""
+
 sed 's/peak_n: 120.0/peak_n: -5/' "$tmp/short.yaml" >"$tmp/bad.yaml"
 err=$("$mocca" sim "$tmp/bad.yaml" --out "$tmp/badrun" 2>&1 >/dev/null); code=$?
 check "negative push: exit 2" "[ $code -eq 2 ]"
