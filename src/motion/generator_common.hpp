@@ -28,8 +28,8 @@ void carryAlong(const References& refs, const Eigen::Vector3d& p0_W, Eigen::Vect
 /// same share of the moment about r* that the forces leave (as a sole torque), so that
 /// Σ G(r*, p_i) u*_i = ḣ* − [m g; 0] exactly. Inactive slots get zero. `share` sums to 1 over the
 /// active slots.
-void plannedWrenches(double mass, const Eigen::Vector3d& gravity_W,
-                     std::span<const double> share, MotionOutput* out);
+void plannedWrenches(double mass, const Eigen::Vector3d& gravity_W, std::span<const double> share,
+                     MotionOutput* out);
 
 /// Shares of the weight between the active slots: with two active slots, by where r_W lies
 /// between their soles (projected on the line through them, clamped); otherwise even.

@@ -96,8 +96,8 @@ void carryAlong(const References& refs, const Eigen::Vector3d& p0_W, Eigen::Vect
   }
 }
 
-void plannedWrenches(double mass, const Eigen::Vector3d& gravity_W,
-                     std::span<const double> share, MotionOutput* out) {
+void plannedWrenches(double mass, const Eigen::Vector3d& gravity_W, std::span<const double> share,
+                     MotionOutput* out) {
   auto& ref = out->momentum;
   const Eigen::Vector3d f_total = ref.rate.head<3>() - mass * gravity_W;
   const int n = static_cast<int>(out->contacts.size());
@@ -132,9 +132,9 @@ void weightShares(const MotionOutput& out, const Eigen::Vector3d& r_W, std::span
     const Eigen::Vector3d& pa = out.contacts[a].surface.p_WC;
     const Eigen::Vector3d& pb = out.contacts[b].surface.p_WC;
     const Eigen::Vector2d d = (pa - pb).head<2>();
-    const double sa =
-        d.squaredNorm() > 0.0 ? std::clamp((r_W - pb).head<2>().dot(d) / d.squaredNorm(), 0.0, 1.0)
-                              : 0.5;
+    const double sa = d.squaredNorm() > 0.0
+                          ? std::clamp((r_W - pb).head<2>().dot(d) / d.squaredNorm(), 0.0, 1.0)
+                          : 0.5;
     share[a] = sa;
     share[b] = 1.0 - sa;
     return;

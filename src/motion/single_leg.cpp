@@ -132,7 +132,8 @@ void SingleLeg::scheduleContacts(double t, const robot::SensorSnapshot& sensors,
   Eigen::Vector3d p = swing_p0_, v = Eigen::Vector3d::Zero(), a = Eigen::Vector3d::Zero();
   p.z() += params_.lift_height_m * smooth(xl);
   v.z() = params_.lift_height_m * smoothRate(xl) / params_.lift_duration_s;
-  a.z() = params_.lift_height_m * smoothAcc(xl) / (params_.lift_duration_s * params_.lift_duration_s);
+  a.z() =
+      params_.lift_height_m * smoothAcc(xl) / (params_.lift_duration_s * params_.lift_duration_s);
   const double ts = t - lift_start - params_.lift_duration_s;
   if (ts > 0.0) {
     // x = A sin²(π f τ): starts and turns with zero velocity.

@@ -159,8 +159,8 @@ std::unique_ptr<feedback::MomentumFeedback> makeFeedbackLaw(const robot::RobotMo
                                                             const WbcStack& w,
                                                             const robot::RobotData& d0) {
   if (w.desc.feedback_type == wbc::MomentumFeedbackType::kPd) {
-    return std::make_unique<feedback::MomentumPd>(model.totalMass(), w.desc.kp_com,
-                                                  w.desc.kd_com, w.desc.kd_kappa);
+    return std::make_unique<feedback::MomentumPd>(model.totalMass(), w.desc.kp_com, w.desc.kd_com,
+                                                  w.desc.kd_kappa);
   }
   std::vector<contact::ContactSurface> soles;
   for (int s = 0; s < w.slots.size(); ++s) {
@@ -174,9 +174,9 @@ std::unique_ptr<feedback::MomentumFeedback> makeFeedbackLaw(const robot::RobotMo
                                              : contact::ContactType::kPoint;
     soles.push_back(c);
   }
-  return std::make_unique<feedback::StationaryLqr>(model.totalMass(), d0.com(), soles,
-                                                   w.desc.lqr, std::vector<double>{0.25, 0.1,
-                                                   0.05, 0.02}, model.gravity());
+  return std::make_unique<feedback::StationaryLqr>(model.totalMass(), d0.com(), soles, w.desc.lqr,
+                                                   std::vector<double>{0.25, 0.1, 0.05, 0.02},
+                                                   model.gravity());
 }
 
 // @param d0 the model data at the initial state. @throws InputError (the scenario's file) for a
@@ -186,8 +186,7 @@ std::unique_ptr<WbcStack> makeWbcStack(const robot::RobotModel& model, const Sce
                                        const robot::RobotData& d0) {
   auto w = std::make_unique<WbcStack>();
   w->desc = wbc::loadControllerDescription(spec.wbc_description, model);
-  w->controller =
-      std::make_unique<wbc::WholeBodyController>(model, w->desc, spec.world.control_dt);
+  w->controller = std::make_unique<wbc::WholeBodyController>(model, w->desc, spec.world.control_dt);
   std::vector<int> frames;
   for (const auto& c : w->controller->contacts()) frames.push_back(c.frame);
   try {
@@ -223,8 +222,7 @@ std::unique_ptr<WbcStack> makeWbcStack(const robot::RobotModel& model, const Sce
 // One whole-body-controlled tick at the world's sensed state (`data` already updated there):
 // the torques (na) [N·m]. The support motion is the world's (privileged: the platform's known
 // motion at each sole), to be replaced by an estimate from the stance sole's twist (issue 21).
-const Eigen::VectorXd& wbcTick(const sim::World& world, const robot::RobotData& data,
-                               WbcStack* w) {
+const Eigen::VectorXd& wbcTick(const sim::World& world, const robot::RobotData& data, WbcStack* w) {
   for (int s = 0; s < w->slots.size(); ++s) {
     auto& sm = w->support[s];
     world.surfaceMotion(world.foot(w->slots.foot[s]).p_WS, &sm.X, &sm.V, &sm.A);

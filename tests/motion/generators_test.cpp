@@ -225,8 +225,7 @@ TEST(SingleLeg, FollowsTheShiftUnloadLiftSwingSchedule) {
   const double unload = p.shift_start_s + p.shift_duration_s;  // 1.5
   const double lift = p.liftOffTime();                         // 1.75
   const double lifted = p.liftedTime();                        // 2.15
-  const std::vector<double> times{0.0,  1.0,  1.5,           1.6,  lift - 1e-3,
-                                   lift, 1.95, lifted + 1.0, 4.0};
+  const std::vector<double> times{0.0, 1.0, 1.5, 1.6, lift - 1e-3, lift, 1.95, lifted + 1.0, 4.0};
   // Support: the left foot (feet()[0]); the right one swings.
   const auto s = runLeg({0, 1}, 0, times);
   const Vector3d com0 = st.data.com();
