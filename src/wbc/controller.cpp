@@ -89,6 +89,24 @@ feedback::LqrCost loadLqrCost(const YamlNode& n) {
 
 }  // namespace
 
+std::string_view toString(FallbackReason r) {
+  switch (r) {
+    case FallbackReason::kNone:
+      return "";
+    case FallbackReason::kBadState:
+      return "bad state";
+    case FallbackReason::kOtherModel:
+      return "bad state: data of another model";
+    case FallbackReason::kSolverFailed:
+      return "solver failed";
+    case FallbackReason::kHardViolated:
+      return "hard constraints violated";
+    case FallbackReason::kInactiveWrench:
+      return "an inactive contact carries a wrench";
+  }
+  return "unknown";
+}
+
 ControllerDescription loadControllerDescription(const std::filesystem::path& file,
                                                 const robot::RobotModel& model) {
   const auto root = YamlNode::loadFile(file);
@@ -272,12 +290,18 @@ int WholeBodyController::contactIndex(const std::string& name) const {
   return -1;
 }
 
-void WholeBodyController::fallback(const char* reason) {
+void WholeBodyController::fallback(FallbackReason reason) {
   report_.ok = false;
-  report_.reason = reason;
+  report_.fallback = reason;
+  report_.reason = toString(reason);
+  report_.max_torque_ratio = 0.0;
+  report_.torque_rows_at_limit = 0;
   for (int a = 0; a < model_.na(); ++a) {
     const double lim = model_.torqueLimits()[a];
     tau_[a] = std::isfinite(tau_good_[a]) ? std::clamp(tau_good_[a], -lim, lim) : 0.0;
+    const double ratio = std::abs(tau_[a]) / lim;
+    report_.max_torque_ratio = std::max(report_.max_torque_ratio, ratio);
+    if (ratio >= 0.99) ++report_.torque_rows_at_limit;
   }
 }
 
@@ -286,9 +310,10 @@ const Eigen::VectorXd& WholeBodyController::update(const Eigen::VectorXd& q,
                                                    const References& refs) {
   const auto t0 = std::chrono::steady_clock::now();
   report_.ok = true;
-  report_.reason.clear();
+  report_.fallback = FallbackReason::kNone;
+  report_.reason = toString(FallbackReason::kNone);
   if (!q.allFinite() || !v.allFinite() || refs.contacts.size() != contacts_.size()) {
-    fallback("bad state");
+    fallback(FallbackReason::kBadState);
     return tau_;
   }
   data_.update(q, v);
@@ -302,13 +327,14 @@ const Eigen::VectorXd& WholeBodyController::update(const robot::RobotData& data,
                                                    const References& refs) {
   const auto t0 = std::chrono::steady_clock::now();
   report_.ok = true;
-  report_.reason.clear();
+  report_.fallback = FallbackReason::kNone;
+  report_.reason = toString(FallbackReason::kNone);
   if (&data.model() != &model_) {
-    fallback("bad state: data of another model");
+    fallback(FallbackReason::kOtherModel);
     return tau_;
   }
   if (!data.q().allFinite() || !data.v().allFinite() || refs.contacts.size() != contacts_.size()) {
-    fallback("bad state");
+    fallback(FallbackReason::kBadState);
     return tau_;
   }
   compute(data, refs);
@@ -373,19 +399,24 @@ void WholeBodyController::compute(const robot::RobotData& data, const References
   report_.hard_slack = hard_level_ >= 0 ? result.levels[hard_level_].slackNorm : 0.0;
   x_ = result.x;
   if (result.status != qp::SolveStatus::kOptimal || !x_.allFinite()) {
-    fallback("solver failed");
+    fallback(FallbackReason::kSolverFailed);
   } else if (report_.hard_slack > 1e-6 * model_.totalMass() * 9.81) {
-    fallback("hard constraints violated");
+    fallback(FallbackReason::kHardViolated);
   } else if (inactiveWrench(refs) > 1e-6 * model_.totalMass() * 9.81) {
-    fallback("an inactive contact carries a wrench");
+    fallback(FallbackReason::kInactiveWrench);
   } else {
     const auto& M = data.massMatrix();
     const auto& h = data.nonlinearEffects();
+    report_.max_torque_ratio = 0.0;
+    report_.torque_rows_at_limit = 0;
     for (int a = 0; a < model_.na(); ++a) {
       const int i = model_.actuatedDofs()[a];
       const double t =
           M.row(i).dot(x_.head(ctx_.nv)) + h[i] - J_lambda_.row(i).dot(x_.tail(ctx_.nlambda));
       const double lim = model_.torqueLimits()[a];
+      const double ratio = std::abs(t) / lim;  // before clamping: saturation is visible
+      report_.max_torque_ratio = std::max(report_.max_torque_ratio, ratio);
+      if (ratio >= 0.99) ++report_.torque_rows_at_limit;
       tau_[a] = std::clamp(t, -lim, lim);
     }
     tau_good_ = tau_;

@@ -261,6 +261,60 @@ TEST(Wbc, UpdateDoesNotAllocate) {
   EXPECT_EQ(allocations, 0);
 }
 
+TEST(Wbc, FallbackTicksDoNotAllocate) {
+  // The first fallback of each kind (a bad state, an inactive contact carrying a wrench) in a
+  // fresh controller: the reason is a static string and the fallback torques are set in place
+  // (a std::string reason allocated on the first fallback).
+  const auto& model = humanoid();
+  auto desc = description("default");
+  auto& tasks = desc.levels[1].tasks;
+  tasks.erase(
+      std::remove_if(tasks.begin(), tasks.end(),
+                     [](const auto& t) { return t.type == "contact" || t.type == "wrench_cone"; }),
+      tasks.end());
+  for (const auto reason : {mocca::wbc::FallbackReason::kBadState,
+                            mocca::wbc::FallbackReason::kInactiveWrench}) {
+    WholeBodyController ctrl(model, desc);
+    auto refs = ctrl.makeReferences();
+    Eigen::VectorXd q = model.nominalConfiguration(), v = Eigen::VectorXd::Zero(model.nv());
+    if (reason == mocca::wbc::FallbackReason::kBadState) {
+      ctrl.update(q, v, refs);  // warm-up (a good tick)
+      q[9] = std::nan("");
+    } else {
+      refs.contacts[1].active = false;
+      ctrl.update(q, v, refs);  // warm-up: the solver's first solve may size its work space
+      ctrl.update(model.nominalConfiguration(), v, ctrl.makeReferences());  // a good tick
+      q[9] += 1e-4;
+    }
+    long allocations;
+    {
+      mocca::test::AllocationCounter counter;
+      ctrl.update(q, v, refs);
+      allocations = counter.count();
+    }
+    EXPECT_FALSE(ctrl.report().ok);
+    EXPECT_EQ(ctrl.report().fallback, reason);
+    EXPECT_EQ(ctrl.report().reason, mocca::wbc::toString(reason));
+    EXPECT_EQ(allocations, 0) << ctrl.report().reason;
+  }
+}
+
+TEST(Wbc, ReportsTheTorqueRatioBeforeClamping) {
+  // Standing: the report's ratio is max |τ_i| / τ_i,max of the torques returned (not clamped
+  // here), and no joint is at its limit.
+  const auto& model = humanoid();
+  WholeBodyController free_ctrl(model, description("default"));
+  auto refs = free_ctrl.makeReferences();
+  const Eigen::VectorXd q = model.nominalConfiguration(), v = Eigen::VectorXd::Zero(model.nv());
+  const Eigen::VectorXd tau = free_ctrl.update(q, v, refs);
+  ASSERT_TRUE(free_ctrl.report().ok);
+  Eigen::Index worst = 0;
+  const double ratio = (tau.cwiseAbs().array() / model.torqueLimits().array()).maxCoeff(&worst);
+  EXPECT_NEAR(free_ctrl.report().max_torque_ratio, ratio, 1e-12);
+  EXPECT_LT(ratio, 0.99);
+  EXPECT_EQ(free_ctrl.report().torque_rows_at_limit, 0);
+}
+
 // Every shipped controller description on the humanoid and (with ../shared) TALOS: no heap
 // allocation in any tick, double support and, after a lift-off, single support with a swing
 // foot (operator new and malloc counted: contact::surfaceWrenchCone once allocated 4 times a

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <memory>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "mocca/feedback/lqr.hpp"
@@ -49,11 +50,29 @@ struct ControllerDescription {
 ControllerDescription loadControllerDescription(const std::filesystem::path& file,
                                                 const robot::RobotModel& model);
 
+/// Why a tick returned fallback torques (kNone: it did not).
+enum class FallbackReason {
+  kNone,
+  kBadState,         ///< non-finite state or references of the wrong size
+  kOtherModel,       ///< model data of another model
+  kSolverFailed,     ///< the HQP did not reach an optimum, or x is not finite
+  kHardViolated,     ///< the hard level (cones, torque limits) needs slack
+  kInactiveWrench,   ///< a released contact carries a wrench
+};
+/// A static string for `r` ("" for kNone): "bad state", "bad state: data of another model",
+/// "solver failed", "hard constraints violated", "an inactive contact carries a wrench".
+std::string_view toString(FallbackReason r);
+
 struct ControllerReport {
   bool ok = true;  ///< false: fallback torques were returned
-  /// Why not ok: "", "bad state", "solver failed", "hard constraints violated", "an inactive
-  /// contact carries a wrench".
-  std::string reason;
+  FallbackReason fallback = FallbackReason::kNone;
+  /// toString(fallback): a view of a static string (assigning it allocates nothing).
+  std::string_view reason;
+  /// The torques of the solution before clamping to the limits (the fallback torques on a
+  /// fallback tick): max_i |τ_i| / τ_i,max, and the number of joints with |τ_i| ≥ 0.99 τ_i,max
+  /// (their torque-limit rows are active).
+  double max_torque_ratio = 0.0;
+  int torque_rows_at_limit = 0;
   double time_us = 0.0;  ///< whole update() [µs]
   double solve_us = 0.0;
   qp::SolveStatus status = qp::SolveStatus::kOptimal;
@@ -92,7 +111,7 @@ class WholeBodyController {
   const qp::HqpProblem& problem() const { return problem_; }
 
  private:
-  void fallback(const char* reason);
+  void fallback(FallbackReason reason);
   /// Tasks, solve and τ for the state of `data` (already updated).
   void compute(const robot::RobotData& data, const References& refs);
   /// Largest |λ| entry of the inactive contacts in the solution (0 when all are active).
