@@ -1,7 +1,6 @@
 #include "mocca/scenario/log_schema.hpp"
 
 #include <future>
-#include <regex>
 
 #include "mocca/io/plot.hpp"
 
@@ -9,8 +8,9 @@ namespace mocca::scenario {
 
 namespace fs = std::filesystem;
 
-LogSchema::LogSchema(std::vector<std::string> feet, std::vector<std::string> joints)
-    : feet_(std::move(feet)), joints_(std::move(joints)) {
+LogSchema::LogSchema(std::vector<std::string> feet, std::vector<std::string> joints,
+                     std::vector<std::string> leg_joints)
+    : feet_(std::move(feet)), joints_(std::move(joints)), leg_joints_(std::move(leg_joints)) {
   // Keep in step with writeRow() below.
   auto& cols = columns_;
   cols = {"t_s"};
@@ -94,11 +94,10 @@ void LogSchema::drawPlots(const fs::path& csv_path, const fs::path& dir, const s
   wrench_panels.push_back({.title = "push", .y_columns = {"push_x_n", "push_y_n", "push_z_n"}});
   draw(dir / "contacts.png",
        {.title = name + ": measured contact wrenches", .panels = wrench_panels});
+  // The leg joints (between the floating base and the feet, from the model); all joints when
+  // none were given.
   std::vector<std::string> leg_taus;
-  for (const auto& j : joints_) {
-    if (std::regex_search(j, std::regex("leg|hip|knee|ankle")))
-      leg_taus.push_back("tau_" + j + "_nm");
-  }
+  for (const auto& j : leg_joints_) leg_taus.push_back("tau_" + j + "_nm");
   if (leg_taus.empty()) {
     for (const auto& j : joints_) leg_taus.push_back("tau_" + j + "_nm");
   }

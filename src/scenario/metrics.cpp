@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "mocca/wbc/context.hpp"
 
@@ -18,6 +19,7 @@ TickRecord TickRecord::sized(int feet, int na) {
   r.feet.resize(feet);
   r.tau_nm = Eigen::VectorXd::Zero(na);
   r.q_actuated_rad = Eigen::VectorXd::Zero(na);
+  r.v_actuated_rad_s = Eigen::VectorXd::Zero(na);
   return r;
 }
 
@@ -44,60 +46,99 @@ RunMetrics::RunMetrics(MetricsSetup setup) : setup_(std::move(setup)) {
   }
   const std::size_t n = static_cast<std::size_t>(std::max(0, setup_.expected_ticks));
   times_.reserve(n);
-  momentum_norms_.reserve(n);
+  linear_norms_.reserve(n);
+  angular_norms_.reserve(n);
   swing_errors_.reserve(n);
   foot_rotations_.reserve(n);
   if (setup_.controller_report) {
     solve_times_.reserve(n);
     tick_times_.reserve(n);
   }
+  f_.feet.resize(setup_.feet.size());
+  for (std::size_t i = 0; i < setup_.feet.size(); ++i) f_.feet[i].name = setup_.feet[i].name;
+  tracks_.resize(setup_.feet.size());
+}
+
+// Per-foot contact quality: slip, rotation and CoP margin while planned in contact, touchdowns,
+// lift-offs and gaps. @return the sole's rotation (0 when released).
+double RunMetrics::observeFoot(std::size_t i, const FootTick& fc, double t, double dt) {
+  const FootSetup& foot = setup_.feet[i];
+  FootFigures& ff = f_.feet[i];
+  FootTrack& tr = tracks_[i];
+  const bool planned = !fc.released, touching = fc.contacts > 0;
+  double rotation = 0.0;
+  if (planned) {
+    if (first_tick_ || !tr.planned) ++ff.planned_contacts;
+    if (!first_tick_) {
+      if (touching && !tr.touching) ++ff.touchdowns;
+      if (!touching && tr.touching) ++ff.liftoffs;
+    }
+    if (!touching) {
+      if (tr.gap_start < 0.0) tr.gap_start = t;
+      const double gap = t - tr.gap_start + dt;
+      if (gap > setup_.max_contact_gap_s && ff.max_contact_gap_s <= setup_.max_contact_gap_s)
+        ++ff.long_gaps;
+      ff.max_contact_gap_s = std::max(ff.max_contact_gap_s, gap);
+    } else {
+      tr.gap_start = -1.0;
+    }
+    // Slip and rotation relative to the supporting surface (it moves on a platform).
+    // Tangential only, in the sole's frame on the surface: sinking into MuJoCo's soft contact
+    // is not slip.
+    const Eigen::Isometry3d& X = fc.X_surface;
+    const Eigen::Vector3d slip =
+        (X.linear() * foot.R0_WS).transpose() * (fc.p_WS - X * foot.p0_WS);
+    ff.max_slip_m = std::max(ff.max_slip_m, slip.head<2>().norm());
+    rotation = wbc::rotationLog(fc.R_WS * (X.linear() * foot.R0_WS).transpose()).norm();
+    ff.max_rotation_rad = std::max(ff.max_rotation_rad, rotation);
+    if (fc.wrench[2] >= setup_.loaded_fraction * setup_.weight_n) {
+      const Eigen::Vector2d cop = fc.cop();
+      const double margin = std::min(foot.half_extents_m.x() - std::abs(cop.x()),
+                                     foot.half_extents_m.y() - std::abs(cop.y()));
+      if (std::isnan(ff.min_cop_margin_m) || margin < ff.min_cop_margin_m)
+        ff.min_cop_margin_m = margin;
+    }
+  } else {
+    tr.gap_start = -1.0;
+  }
+  tr.planned = planned;
+  tr.touching = touching;
+  // The friction ratio is judged on feet that carry at least 0.5 % of the weight: below that it
+  // divides by MuJoCo's contact-softness residue (a released sole still rests with ~1 N while it
+  // lifts off).
+  if (fc.wrench[2] > 0.005 * setup_.weight_n) {
+    const double ratio = fc.wrench.head<2>().norm() / fc.wrench[2];
+    f_.max_friction_ratio = std::max(f_.max_friction_ratio, ratio);
+    if (ratio > foot.friction) ++f_.friction_violations;
+  }
+  return rotation;
 }
 
 void RunMetrics::observe(const TickRecord& r) {
   const double t = r.t_s;
+  const double dt = first_tick_ ? 0.0 : t - prev_t_;
   const double dev = (r.com_m - setup_.com0_m).norm();
+  const double err = (r.com_m - r.com_ref_m).norm();
   f_.max_com_deviation_m = std::max(f_.max_com_deviation_m, dev);
   f_.final_com_deviation_m = dev;
-  if (t > last_push_end_ && last_push_end_ > 0.0 && dev > 0.005) {
+  f_.max_com_error_m = std::max(f_.max_com_error_m, err);
+  if (t > last_push_end_ && last_push_end_ > 0.0 && err > 0.005) {
     f_.recovery_time_s = t - last_push_end_;
   }
   f_.max_base_tilt_rad = std::max(f_.max_base_tilt_rad, r.base_tilt_rad);
   f_.min_base_height_m = std::min(f_.min_base_height_m, r.base_z_m);
-  const double h_norm = r.momentum.norm();
-  f_.max_momentum_norm = std::max(f_.max_momentum_norm, h_norm);
+  const double l_norm = r.momentum.head<3>().norm(), k_norm = r.momentum.tail<3>().norm();
+  f_.max_linear_momentum_ns = std::max(f_.max_linear_momentum_ns, l_norm);
+  f_.max_angular_momentum_nms = std::max(f_.max_angular_momentum_nms, k_norm);
   times_.push_back(t);
-  momentum_norms_.push_back(h_norm);
+  linear_norms_.push_back(l_norm);
+  angular_norms_.push_back(k_norm);
   swing_errors_.push_back(prev_swing_tracked_ ? prev_swing_error_ : std::nan(""));
 
-  // Measured contact quality of the feet that carry load.
   double foot_rot = 0.0;
   for (std::size_t i = 0; i < setup_.feet.size(); ++i) {
-    const FootTick& fc = r.feet[i];
-    const FootSetup& foot = setup_.feet[i];
-    // CoP and friction ratio are judged on feet that carry at least 0.5 % of the weight: below
-    // that they divide by MuJoCo's contact-softness residue (a sole released by the controller
-    // still rests with ~1 N while it lifts off).
-    const bool loaded = fc.wrench[2] > 0.005 * setup_.weight_n;
-    if (!fc.released) {
-      // Slip and rotation relative to the supporting surface (it moves on a platform).
-      // Tangential only, in the sole's frame on the surface: sinking into MuJoCo's soft contact
-      // is not slip.
-      const Eigen::Isometry3d& X = fc.X_surface;
-      const Eigen::Vector3d slip =
-          (X.linear() * foot.R0_WS).transpose() * (fc.p_WS - X * foot.p0_WS);
-      f_.max_foot_slip_m = std::max(f_.max_foot_slip_m, slip.head<2>().norm());
-      foot_rot = std::max(foot_rot,
-                          wbc::rotationLog(fc.R_WS * (X.linear() * foot.R0_WS).transpose()).norm());
-    }
-    if (!loaded) continue;
-    const Eigen::Vector2d cop = fc.cop();
-    const double excess = std::max(std::abs(cop.x()) - foot.half_extents_m.x(),
-                                   std::abs(cop.y()) - foot.half_extents_m.y());
-    f_.max_cop_excess_m = std::max(f_.max_cop_excess_m, excess);
-    if (excess > 1e-3) ++f_.cop_violations;
-    const double ratio = fc.wrench.head<2>().norm() / fc.wrench[2];
-    f_.max_friction_ratio = std::max(f_.max_friction_ratio, ratio);
-    if (ratio > foot.friction) ++f_.friction_violations;
+    foot_rot = std::max(foot_rot, observeFoot(i, r.feet[i], t, dt));
+    f_.max_foot_slip_m = std::max(f_.max_foot_slip_m, f_.feet[i].max_slip_m);
   }
   f_.max_foot_rotation_rad = std::max(f_.max_foot_rotation_rad, foot_rot);
   foot_rotations_.push_back(foot_rot);
@@ -113,22 +154,46 @@ void RunMetrics::observe(const TickRecord& r) {
     f_.fall_time_s = t;
   }
 
+  // At rest: |l|/m, |κ|/m and the judged joint speeds below their bounds.
+  bool rest = setup_.mass_kg > 0.0 && l_norm / setup_.mass_kg < setup_.rest_linear_m_s &&
+              k_norm / setup_.mass_kg < setup_.rest_angular_m2_s;
+  for (Eigen::Index i = 0; rest && i < r.v_actuated_rad_s.size(); ++i) {
+    const bool judged = setup_.rest_judged.empty() || setup_.rest_judged[i];
+    if (judged && !(std::abs(r.v_actuated_rad_s[i]) < setup_.rest_joint_rad_s)) rest = false;
+  }
+  if (!rest) {
+    rest_since_ = -1.0;
+  } else if (rest_since_ < 0.0) {
+    rest_since_ = t;
+  }
+
   if (setup_.controller_report) {
     tick_times_.push_back(r.tick_us);
     solve_times_.push_back(r.solve_us);
     f_.max_hard_slack = std::max(f_.max_hard_slack, r.hard_slack);
-    if (!r.controller_ok) ++f_.fallback_ticks;
-    f_.max_com_error_m = std::max(f_.max_com_error_m, (r.com_m - r.com_ref_m).norm());
+    if (!r.controller_ok) {
+      if (f_.fallback_ticks == 0) f_.first_fallback_reason = wbc::toString(r.fallback_reason);
+      ++f_.fallback_ticks;
+    }
     if (setup_.single_leg && r.swing_tracked) {
       f_.max_swing_error_m = std::max(f_.max_swing_error_m, r.swing_error_m);
     }
+    f_.max_torque_ratio = std::max(f_.max_torque_ratio, r.torque_ratio_unclamped);
+    if (r.torque_rows_at_limit > 0) ++f_.torque_saturation_ticks;
+  } else {
+    bool saturated = false;
+    for (Eigen::Index i = 0; i < r.tau_nm.size(); ++i) {
+      const double ratio = std::abs(r.tau_nm[i]) / setup_.torque_limits_nm[i];
+      f_.max_torque_ratio = std::max(f_.max_torque_ratio, ratio);
+      saturated = saturated || ratio >= 0.99;
+    }
+    if (saturated) ++f_.torque_saturation_ticks;
   }
-  for (Eigen::Index i = 0; i < r.tau_nm.size(); ++i) {
-    f_.max_torque_ratio =
-        std::max(f_.max_torque_ratio, std::abs(r.tau_nm[i]) / setup_.torque_limits_nm[i]);
-  }
+  last_q_ = r.q_actuated_rad;
   prev_swing_tracked_ = r.swing_tracked;
   prev_swing_error_ = r.swing_error_m;
+  prev_t_ = t;
+  first_tick_ = false;
 }
 
 PushFigures RunMetrics::pushFigures(const PushWindow& p) const {
@@ -142,11 +207,14 @@ PushFigures RunMetrics::pushFigures(const PushWindow& p) const {
   for (const auto& o : setup_.pushes) {
     if (o.start_s > p.start_s) next = std::min(next, o.start_s);
   }
-  double peak = 0.0, before = 0.0, after = 0.0, rotation = 0.0;
+  double peak_l = 0.0, peak_k = 0.0, before = 0.0, after = 0.0, rotation = 0.0;
   for (std::size_t i = 0; i < times_.size(); ++i) {
     if (times_[i] >= p.start_s && times_[i] < next)
       rotation = std::max(rotation, foot_rotations_[i]);
-    if (times_[i] >= p.start_s && times_[i] < end + 1.5) peak = std::max(peak, momentum_norms_[i]);
+    if (times_[i] >= p.start_s && times_[i] < end + 1.5) {
+      peak_l = std::max(peak_l, linear_norms_[i]);
+      peak_k = std::max(peak_k, angular_norms_[i]);
+    }
     if (!std::isnan(swing_errors_[i])) {
       if (times_[i] >= p.start_s - 0.5 && times_[i] < p.start_s)
         before = std::max(before, swing_errors_[i]);
@@ -158,12 +226,13 @@ PushFigures RunMetrics::pushFigures(const PushWindow& p) const {
   for (std::size_t i = times_.size(); i-- > 0;) {
     if (times_[i] >= next) continue;
     if (times_[i] < end) break;
-    if (momentum_norms_[i] > 0.1 * peak) {
+    if (linear_norms_[i] > 0.1 * peak_l || angular_norms_[i] > 0.1 * peak_k) {
       settled = i + 1 < times_.size() ? times_[i + 1] - end : std::nan("");
       break;
     }
   }
-  pf.peak_momentum_norm = peak;
+  pf.peak_linear_momentum_ns = peak_l;
+  pf.peak_angular_momentum_nms = peak_k;
   pf.settling_time_s = settled;
   pf.max_foot_rotation_rad = rotation;
   pf.swing_error_before_m = before;
@@ -178,7 +247,62 @@ RunFigures RunMetrics::figures() const {
     f.controller_tick = TimingSummary::of(tick_times_);
   }
   for (const auto& p : setup_.pushes) f.pushes.push_back(pushFigures(p));
+  for (const auto& ff : f.feet) {
+    if (!std::isnan(ff.min_cop_margin_m) &&
+        (std::isnan(f.min_cop_margin_m) || ff.min_cop_margin_m < f.min_cop_margin_m))
+      f.min_cop_margin_m = ff.min_cop_margin_m;
+    f.chatter_events += std::max(0, ff.touchdowns - ff.planned_contacts) +
+                        std::max(0, ff.liftoffs - ff.planned_contacts) + ff.long_gaps;
+  }
+  if (!setup_.pushes.empty() && rest_since_ >= 0.0 && !times_.empty()) {
+    f.rest_time_s = std::max(0.0, rest_since_ - last_push_end_);
+  }
+  for (const auto& pf : f.pushes) {
+    f.swing_error_increase_m =
+        std::max(f.swing_error_increase_m, pf.swing_error_after_m - pf.swing_error_before_m);
+  }
+  if (setup_.q_posture_rad.size() > 0 && last_q_.size() == setup_.q_posture_rad.size()) {
+    for (Eigen::Index i = 0; i < last_q_.size(); ++i) {
+      if (!setup_.posture_judged.empty() && !setup_.posture_judged[i]) continue;
+      const double e = std::abs(last_q_[i] - setup_.q_posture_rad[i]);
+      if (e > f.posture_error_rad || !std::isfinite(e)) {
+        f.posture_error_rad = e;
+        f.posture_worst_joint =
+            static_cast<std::size_t>(i) < setup_.joint_names.size() ? setup_.joint_names[i] : "";
+      }
+    }
+  }
+  f.criteria = evaluate(setup_.criteria, f);
   return f;
+}
+
+bool RunFigures::success() const {
+  if (fell) return false;
+  for (const auto& c : criteria)
+    if (!c.pass) return false;
+  return true;
+}
+
+std::string RunFigures::status() const {
+  std::string s;
+  auto add = [&](const std::string& what) { s += (s.empty() ? "failed: " : "; ") + what; };
+  char buf[160];
+  if (fell) {
+    std::snprintf(buf, sizeof buf, "fell at %.3f s", fall_time_s);
+    add(buf);
+  }
+  for (const auto& c : criteria) {
+    if (c.pass || (c.criterion.name == "fell" && fell)) continue;
+    std::snprintf(buf, sizeof buf, "%s = %.6g (needs %s %.6g)", c.criterion.name.c_str(), c.value,
+                  std::string(toString(c.criterion.comparison)).c_str(), c.criterion.threshold);
+    std::string what = buf;
+    if (c.criterion.name == "fallback_ticks" && !first_fallback_reason.empty())
+      what += ", first: " + std::string(first_fallback_reason);
+    if (c.criterion.name == "posture_error_rad" && !posture_worst_joint.empty())
+      what += ", worst: " + posture_worst_joint;
+    add(what);
+  }
+  return s.empty() ? "ok" : s;
 }
 
 nlohmann::json RunMetrics::toJson(const RunInfo& info) const {
@@ -197,6 +321,14 @@ nlohmann::json metricsJson(const RunFigures& f, const RunInfo& info) {
   nlohmann::json m;
   m["success"] = f.success();
   m["status"] = f.status();
+  m["criteria"] = nlohmann::json::array();
+  for (const auto& c : f.criteria) {
+    m["criteria"].push_back({{"name", c.criterion.name},
+                             {"value", c.value},
+                             {"threshold", c.criterion.threshold},
+                             {"comparison", std::string(toString(c.criterion.comparison))},
+                             {"pass", c.pass}});
+  }
   m["scenario"] = info.scenario;
   m["robot"] = info.robot;
   m["controller"] = info.controller;
@@ -214,20 +346,39 @@ nlohmann::json metricsJson(const RunFigures& f, const RunInfo& info) {
   m["max_torque_ratio"] = f.max_torque_ratio;
   m["max_other_contacts"] = f.max_other_contacts;
   m["max_self_contacts"] = f.max_self_contacts;
-  m["max_momentum_norm"] = f.max_momentum_norm;
-  m["measured_cop_violations"] = f.cop_violations;
-  m["max_cop_excess_m"] = f.max_cop_excess_m;
+  m["torque_saturation_ticks"] = f.torque_saturation_ticks;
+  m["max_linear_momentum_ns"] = f.max_linear_momentum_ns;
+  m["max_angular_momentum_nms"] = f.max_angular_momentum_nms;
+  m["com_drift_m"] = f.max_com_error_m;
+  m["cop_margin_m"] = f.min_cop_margin_m;
+  m["chatter_events"] = f.chatter_events;
+  m["rest_time_s"] = f.rest_time_s;
+  m["posture_error_rad"] = f.posture_error_rad;
+  m["posture_worst_joint"] = f.posture_worst_joint;
+  m["feet"] = nlohmann::json::array();
+  for (const auto& ff : f.feet) {
+    m["feet"].push_back({{"name", ff.name},
+                         {"min_cop_margin_m", ff.min_cop_margin_m},
+                         {"max_rotation_rad", ff.max_rotation_rad},
+                         {"max_slip_m", ff.max_slip_m},
+                         {"planned_contacts", ff.planned_contacts},
+                         {"touchdowns", ff.touchdowns},
+                         {"liftoffs", ff.liftoffs},
+                         {"max_contact_gap_s", ff.max_contact_gap_s}});
+  }
   m["measured_friction_violations"] = f.friction_violations;
   m["max_friction_ratio"] = f.max_friction_ratio;
   if (f.controller_report) {
     m["max_com_error_m"] = f.max_com_error_m;
     m["fallback_ticks"] = f.fallback_ticks;
+    m["first_fallback_reason"] = std::string(f.first_fallback_reason);
     m["max_hard_slack"] = f.max_hard_slack;
     m["solve_time"] = timingJson(f.solve_time);
     m["controller_tick"] = timingJson(f.controller_tick);
     if (f.single_leg) {
       m["max_swing_error_m"] = f.max_swing_error_m;
       m["swing_foot_contact_ticks"] = f.swing_foot_contact_ticks;
+      m["swing_error_increase_m"] = f.swing_error_increase_m;
     }
     m["levels_at_end"] = info.levels_at_end.value_or(nlohmann::json::array());
   }
@@ -237,7 +388,8 @@ nlohmann::json metricsJson(const RunFigures& f, const RunInfo& info) {
                          {"direction", {p.direction.x(), p.direction.y(), p.direction.z()}},
                          {"start_s", p.start_s},
                          {"impulse_ns", p.impulse_ns},
-                         {"peak_momentum_norm", pf.peak_momentum_norm},
+                         {"peak_linear_momentum_ns", pf.peak_linear_momentum_ns},
+                         {"peak_angular_momentum_nms", pf.peak_angular_momentum_nms},
                          {"settling_time_s", pf.settling_time_s},
                          {"max_foot_rotation_rad", pf.max_foot_rotation_rad}};
     if (f.single_leg) {

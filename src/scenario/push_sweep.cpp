@@ -15,11 +15,7 @@ namespace mocca::scenario {
 
 namespace fs = std::filesystem;
 
-bool sweepTrialSurvived(const RunFigures& f, bool single_leg, double max_foot_rotation_rad) {
-  return f.success() && !f.pushes.empty() &&
-         f.pushes.front().max_foot_rotation_rad < max_foot_rotation_rad &&
-         (!single_leg || f.swing_foot_contact_ticks == 0);
-}
+bool sweepTrialSurvived(const RunFigures& f) { return !f.pushes.empty() && f.success(); }
 
 namespace {
 
@@ -54,12 +50,8 @@ struct Sweep {
   fs::path trial_dir;
   int trials = 0;
 
-  // "Survived": no fall (base height, non-sole contacts), the soles in contact kept flat from the
-  // push on, and on one foot the swing foot touching nothing once lifted.
-  bool survived(const RunResult& r) const {
-    return sweepTrialSurvived(r.metrics, spec.single_leg.has_value(),
-                              options.max_foot_rotation_rad);
-  }
+  // "Survived": the trial's run passed the scenario's criteria.
+  bool survived(const RunResult& r) const { return sweepTrialSurvived(r.metrics); }
 
   // The unpushed run (the push with zero force): whether it survives (and got to the push's
   // start), and into `data` its state there, which gives the bound (*have_state: it got there).

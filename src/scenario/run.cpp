@@ -122,7 +122,8 @@ MetricsSetup metricsSetup(const ScenarioSpec& spec, const robot::RobotModel& mod
   s.base_z0_m = world.q()[2];
   for (std::size_t i = 0; i < model.feet().size(); ++i) {
     const auto& frame = model.frames()[model.feet()[i]];
-    s.feet.push_back({.half_extents_m = frame.half_extents,
+    s.feet.push_back({.name = frame.name,
+                      .half_extents_m = frame.half_extents,
                       .friction = frame.friction,
                       .p0_WS = world.foot(i).p_WS,
                       .R0_WS = world.foot(i).R_WS});
@@ -142,6 +143,7 @@ MetricsSetup metricsSetup(const ScenarioSpec& spec, const robot::RobotModel& mod
     s.swing_lifted_s = spec.single_leg->liftedTime();
   }
   s.expected_ticks = steps + 1;
+  setupCriteria(spec, model, &s);
   return s;
 }
 
@@ -172,8 +174,10 @@ void senseTick(const sim::World& world, const robot::RobotData& data,
   r->other_contacts = world.otherContacts();
   r->self_contacts = world.selfContacts();
   r->push_force_n = world.pushForce();
-  for (int i = 0; i < model.na(); ++i)
+  for (int i = 0; i < model.na(); ++i) {
     r->q_actuated_rad[i] = world.q()[model.actuatedQposIndices()[i]];
+    r->v_actuated_rad_s[i] = world.v()[model.actuatedDofs()[i]];
+  }
   r->platform_position = world.platformPosition();
 }
 
@@ -183,6 +187,9 @@ void reportTick(const WbcRunner& runner, double tick_us, TickRecord* r) {
   r->solve_us = rep.solve_us;
   r->tick_us = tick_us;
   r->controller_ok = rep.ok;
+  r->fallback_reason = rep.fallback;
+  r->torque_ratio_unclamped = rep.max_torque_ratio;
+  r->torque_rows_at_limit = rep.torque_rows_at_limit;
   r->hard_slack = rep.hard_slack;
   r->com_ref_m = runner.comReference();
   r->swing_error_m = runner.swingError();
@@ -229,7 +236,11 @@ class ScenarioRun {
     clearRunDirectory(options.out_dir);
     std::vector<std::string> foot_names;
     for (int f : model_.feet()) foot_names.push_back(model_.frames()[f].name);
-    schema_ = std::make_unique<LogSchema>(foot_names, model_.actuatedJointNames());
+    std::vector<std::string> leg_joints;
+    const std::vector<int> leg = legOfActuatedJoints(model_);
+    for (int a = 0; a < model_.na(); ++a)
+      if (leg[a] >= 0) leg_joints.push_back(model_.actuatedJointNames()[a]);
+    schema_ = std::make_unique<LogSchema>(foot_names, model_.actuatedJointNames(), leg_joints);
     log_ = std::make_unique<io::CsvWriter>(csvPath(), schema_->columns());
     video_ = openVideo(spec, options, model_, world_);
     steps_ = static_cast<int>(std::lround(spec.duration_s / spec.world.control_dt));

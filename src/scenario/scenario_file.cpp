@@ -1,6 +1,8 @@
 // Reading and validating a scenario file (schema: docs/scenario.md).
 #include "mocca/scenario/scenario.hpp"
 
+#include <cmath>
+#include <cstdio>
 #include <regex>
 
 #include "mocca/common/error.hpp"
@@ -113,12 +115,43 @@ sim::WorldSpec readWorld(const YamlNode& w) {
   return spec;
 }
 
+// The kind's default criteria, tightened by the file's `criteria:` block (name: threshold).
+// A looser threshold or a name the kind does not declare is an input error.
+std::vector<Criterion> readCriteria(ScenarioKind kind, const std::optional<YamlNode>& block) {
+  std::vector<Criterion> criteria = defaultCriteria(kind);
+  if (!block) return criteria;
+  if (!block->isMap()) block->fail("must be a map of criterion names to thresholds");
+  for (const std::string& key : block->keys()) {
+    const YamlNode n = block->required(key);
+    Criterion* c = nullptr;
+    std::string names;
+    for (auto& d : criteria) {
+      if (d.name == key) c = &d;
+      names += (names.empty() ? "" : ", ") + d.name;
+    }
+    if (c == nullptr) {
+      n.fail("'" + key + "' is not a criterion of a " + std::string(toString(kind)) +
+             " scenario (its criteria: " + names + ")");
+    }
+    const double v = n.asDouble();
+    if (!std::isfinite(v) || !atLeastAsStrict(c->comparison, v, c->threshold)) {
+      char buf[64];
+      std::snprintf(buf, sizeof buf, "%.6g", c->threshold);
+      n.fail(n.asString() + " is looser than the " + std::string(toString(kind)) +
+             " kind's default " + std::string(toString(c->comparison)) + " " + buf +
+             " (a scenario may only tighten a criterion)");
+    }
+    c->threshold = v;
+  }
+  return criteria;
+}
+
 }  // namespace
 
 ScenarioSpec loadScenario(const fs::path& file) {
   const auto root = YamlNode::loadFile(file);
   root.allowOnly({"name", "robot", "duration_s", "world", "controller", "video",
-                  "fall_height_fraction", "single_leg"});
+                  "fall_height_fraction", "single_leg", "criteria"});
   ScenarioSpec spec;
   spec.file = fs::absolute(file).lexically_normal();
   spec.name = root.required("name").asString();
@@ -198,6 +231,8 @@ ScenarioSpec loadScenario(const fs::path& file) {
   }
   if (const auto f = root.optional("fall_height_fraction"))
     spec.fall_height_fraction = f->asPositive();
+  spec.kind = scenarioKind(spec);
+  spec.criteria = readCriteria(spec.kind, root.optional("criteria"));
   return spec;
 }
 

@@ -308,7 +308,9 @@ World::World(const robot::RobotModel& robot, const WorldSpec& spec,
     const int b = mj_name2id(m, mjOBJ_BODY, name.c_str());
     if (b <= 0 || b >= robot_nbody_) {
       std::string names;
-      for (const auto& n : robot.bodyNames()) names += (names.empty() ? "" : ", ") + n;
+      const auto bodies = robot.bodyNames();  // body 0 is MuJoCo's world, not a robot body
+      for (std::size_t k = 1; k < bodies.size(); ++k)
+        names += (names.empty() ? "" : ", ") + bodies[k];
       throw InputError(
           "", "world.pushes[" + std::to_string(i) + "].body",
           "'" + spec.pushes[i].body + "' is not a robot body (they are: " + names + ")");

@@ -16,7 +16,10 @@ class LogSchema {
  public:
   /// @param feet the feet's frame names (robot model feet() order)
   /// @param joints the actuated joints' names (actuator order)
-  LogSchema(std::vector<std::string> feet, std::vector<std::string> joints);
+  /// @param leg_joints the joints the torque plot shows: those between the floating base and
+  ///        the feet (legOfActuatedJoints()); empty: every joint
+  LogSchema(std::vector<std::string> feet, std::vector<std::string> joints,
+            std::vector<std::string> leg_joints = {});
 
   /// The header, in file order (first t_s).
   const std::vector<std::string>& columns() const { return columns_; }
@@ -38,7 +41,7 @@ class LogSchema {
   static const std::vector<std::string>& plotFiles();
 
  private:
-  std::vector<std::string> feet_, joints_;
+  std::vector<std::string> feet_, joints_, leg_joints_;
   std::vector<std::string> columns_;
 };
 

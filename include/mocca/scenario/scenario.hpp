@@ -3,7 +3,8 @@
 // a duration; running one writes a run directory (CSV log, PNG plots, optional MP4, metrics.json).
 // Schema: docs/scenario.md. Sources: scenario_file.cpp (loading), run.cpp (the run loop),
 // metrics.{hpp,cpp} (typed metrics), log_schema.{hpp,cpp} (log.csv), capture_point.{hpp,cpp},
-// push_sweep.cpp, wbc_runner.{hpp,cpp} (the controller and its scenario references; internal).
+// push_sweep.cpp, criteria.{hpp,cpp} (scenario kinds and their pass/fail criteria),
+// wbc_runner.{hpp,cpp} (the controller and its scenario references; internal).
 
 #include <nlohmann/json.hpp>
 
@@ -16,6 +17,7 @@
 
 #include "mocca/robot/robot_data.hpp"
 #include "mocca/scenario/capture_point.hpp"
+#include "mocca/scenario/criteria.hpp"
 #include "mocca/scenario/metrics.hpp"
 #include "mocca/sim/world.hpp"
 
@@ -80,6 +82,10 @@ struct ScenarioSpec {
   VideoSpec video;
   /// A fall: the base below this fraction of its initial height, or a non-foot contact.
   double fall_height_fraction = 0.75;
+  /// What the scenario is an experiment of (scenarioKind(), set on load).
+  ScenarioKind kind = ScenarioKind::kBalance;
+  /// The kind's criteria, as the file's `criteria:` block tightened them (docs/scenario.md).
+  std::vector<Criterion> criteria;
 };
 
 /// Reads and validates a scenario. @throws InputError naming file, field and value.
@@ -111,26 +117,22 @@ struct SweepOptions {
   std::filesystem::path out_dir;
   int directions = 8;
   std::vector<std::string> bodies = {"base"};
-  int bisections = 6;                   ///< bisection steps per direction
-  double max_foot_rotation_rad = 0.05;  ///< "soles kept flat" (from the push on) [rad]
-  double duration_s = 0.0;              ///< simulated time of each trial [s]; 0: the scenario's
+  int bisections = 6;       ///< bisection steps per direction
+  double duration_s = 0.0;  ///< simulated time of each trial [s]; 0: the scenario's
   bool progress = true;
 };
 
 /// Runs the scenario's first push (its start, duration and shape; the scenario's other pushes
 /// are dropped) from `directions` horizontal directions on each body and bisects on [0, 2 × the
-/// capture-point bound] the largest impulse survived: no fall (base height, non-sole contacts),
-/// the soles in contact kept flat from the push on, and in a single_leg scenario the swing foot
-/// touching nothing once lifted.
+/// capture-point bound] the largest impulse survived: a trial survives iff its run passes the
+/// scenario's criteria (the push kind's, or the single-leg kind's; sweepTrialSurvived()).
 /// A single_leg sweep pushes on one foot: the push must start after the swing foot has lifted,
 /// and the bound uses the stance sole alone. The bound is taken at the state of an unpushed run
 /// at the push's start; that run must survive too. Writes sweep.csv, sweep.png and metrics.json
 /// into out_dir; returns the metrics. @throws InputError for a scenario that cannot be swept.
 nlohmann::json pushSweep(const ScenarioSpec& spec, const SweepOptions& options);
 
-/// A sweep trial survived: success (no fall), the soles in contact kept flat from the (first)
-/// push on (its max_foot_rotation_rad below `max_foot_rotation_rad`), and in a single_leg
-/// scenario no swing-foot contact once lifted.
-bool sweepTrialSurvived(const RunFigures& figures, bool single_leg, double max_foot_rotation_rad);
+/// A sweep trial survived: it had a push and its run passed every criterion (success()).
+bool sweepTrialSurvived(const RunFigures& figures);
 
 }  // namespace mocca::scenario
