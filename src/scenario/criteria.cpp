@@ -145,6 +145,10 @@ void setupCriteria(const ScenarioSpec& spec, const robot::RobotModel& model, Met
   s->q_posture_rad.resize(model.na());
   for (int a = 0; a < model.na(); ++a)
     s->q_posture_rad[a] = model.nominalConfiguration()[model.actuatedQposIndices()[a]];
+  if (spec.single_leg) {
+    s->posture_reference_at_s =
+        spec.world.pushes.empty() ? spec.single_leg->liftedTime() : spec.world.pushes[0].start_s;
+  }
   const std::vector<int> leg = legOfActuatedJoints(model);
   const bool platform = spec.world.platform.has_value();
   s->posture_judged.assign(model.na(), true);

@@ -68,12 +68,16 @@ double RunMetrics::observeFoot(std::size_t i, const FootTick& fc, double t, doub
   const bool planned = !fc.released, touching = fc.contacts > 0;
   double rotation = 0.0;
   if (planned) {
-    if (first_tick_ || !tr.planned) ++ff.planned_contacts;
+    if (first_tick_ || !tr.planned) {
+      ++ff.planned_contacts;
+      tr.touched = false;
+    }
     if (!first_tick_) {
       if (touching && !tr.touching) ++ff.touchdowns;
       if (!touching && tr.touching) ++ff.liftoffs;
     }
-    if (!touching) {
+    if (touching) tr.touched = true;
+    if (!touching && tr.touched) {  // a gap once the sole has touched in this phase
       if (tr.gap_start < 0.0) tr.gap_start = t;
       const double gap = t - tr.gap_start + dt;
       if (gap > setup_.max_contact_gap_s && ff.max_contact_gap_s <= setup_.max_contact_gap_s)
@@ -190,6 +194,9 @@ void RunMetrics::observe(const TickRecord& r) {
     if (saturated) ++f_.torque_saturation_ticks;
   }
   last_q_ = r.q_actuated_rad;
+  if (setup_.posture_reference_at_s >= 0.0 && q_posture_.size() == 0 &&
+      t >= setup_.posture_reference_at_s - 1e-9)
+    q_posture_ = r.q_actuated_rad;
   prev_swing_tracked_ = r.swing_tracked;
   prev_swing_error_ = r.swing_error_m;
   prev_t_ = t;
@@ -254,17 +261,21 @@ RunFigures RunMetrics::figures() const {
     f.chatter_events += std::max(0, ff.touchdowns - ff.planned_contacts) +
                         std::max(0, ff.liftoffs - ff.planned_contacts) + ff.long_gaps;
   }
-  if (!setup_.pushes.empty() && rest_since_ >= 0.0 && !times_.empty()) {
+  // At rest after the last pulse (NaN while it still acts at the last tick).
+  if (!setup_.pushes.empty() && rest_since_ >= 0.0 && !times_.empty() &&
+      times_.back() >= last_push_end_) {
     f.rest_time_s = std::max(0.0, rest_since_ - last_push_end_);
   }
   for (const auto& pf : f.pushes) {
     f.swing_error_increase_m =
         std::max(f.swing_error_increase_m, pf.swing_error_after_m - pf.swing_error_before_m);
   }
-  if (setup_.q_posture_rad.size() > 0 && last_q_.size() == setup_.q_posture_rad.size()) {
+  const Eigen::VectorXd& q_ref =
+      setup_.posture_reference_at_s >= 0.0 ? q_posture_ : setup_.q_posture_rad;
+  if (q_ref.size() > 0 && last_q_.size() == q_ref.size()) {
     for (Eigen::Index i = 0; i < last_q_.size(); ++i) {
       if (!setup_.posture_judged.empty() && !setup_.posture_judged[i]) continue;
-      const double e = std::abs(last_q_[i] - setup_.q_posture_rad[i]);
+      const double e = std::abs(last_q_[i] - q_ref[i]);
       if (e > f.posture_error_rad || !std::isfinite(e)) {
         f.posture_error_rad = e;
         f.posture_worst_joint =

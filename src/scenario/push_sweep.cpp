@@ -118,6 +118,23 @@ nlohmann::json pushSweep(const ScenarioSpec& spec, const SweepOptions& options) 
                          std::to_string(push_end) + " s)");
   }
   const std::vector<int> support = supportSoles(spec, model, base_push);
+  // The bodies come from the command line (--bodies), not the scenario file: check them here so
+  // that the error names the option (body 0, MuJoCo's world, is no robot body).
+  const std::vector<std::string> names = model.bodyNames();
+  for (const auto& body : options.bodies) {
+    if (body == "base") continue;
+    bool known = false;
+    std::string list;
+    for (std::size_t k = 1; k < names.size(); ++k) {
+      known = known || names[k] == body;
+      list += (list.empty() ? "" : ", ") + names[k];
+    }
+    if (!known) {
+      throw InputError("", "--bodies",
+                       "'" + body + "' is not a body of robot '" + model.description().name +
+                           "' (its bodies: base, " + list + ")");
+    }
+  }
   fs::create_directories(options.out_dir);
   std::error_code ec;
   fs::remove(options.out_dir / "metrics.json", ec);
@@ -133,19 +150,19 @@ nlohmann::json pushSweep(const ScenarioSpec& spec, const SweepOptions& options) 
   bool have_state = false;
   const bool unpushed_ok = sweep.unpushedRun(&data, &have_state);
 
-  std::vector<std::string> cols = {"t_s", "direction_rad"};
+  // A table over directions, not a time series: its first column is its abscissa (DESIGN.md's
+  // t_s-first rule is for time series; docs/outputs.md).
+  std::vector<std::string> cols = {"direction_rad"};
   for (const auto& b : options.bodies) {
     cols.push_back(b + "_survived_ns");
     cols.push_back(b + "_bound_ns");
   }
-  // The CSV's first column is t_s by convention; here it is the trial index.
   io::CsvWriter csv(options.out_dir / "sweep.csv", cols);
   nlohmann::json m;
   m["directions"] = nlohmann::json::array();
   double worst_ratio = 1e9;
   for (int i = 0; i < options.directions; ++i) {
     const double angle = 2.0 * std::numbers::pi * i / options.directions;
-    csv.add(static_cast<double>(i));
     csv.add(angle);
     for (const auto& body : options.bodies) {
       const double bound = have_state ? capturePointBound(model, data, angle, support) : 0.0;
@@ -174,7 +191,7 @@ nlohmann::json pushSweep(const ScenarioSpec& spec, const SweepOptions& options) 
               {.title = spec.name + ": largest impulse survived vs capture-point bound",
                .x_column = "direction_rad",
                .x_label = "push direction [rad]",
-               .y_columns = std::vector<std::string>(cols.begin() + 2, cols.end())});
+               .y_columns = std::vector<std::string>(cols.begin() + 1, cols.end())});
   const bool ok = unpushed_ok && worst_ratio >= 0.5;
   m["success"] = ok;
   m["status"] = !unpushed_ok ? "fails without a push"

@@ -115,6 +115,10 @@ struct MetricsSetup {
   std::vector<std::string> joint_names;  ///< actuator order
   /// The posture reference (actuator order) [rad]; empty: no posture figure.
   Eigen::VectorXd q_posture_rad;
+  /// ≥ 0: the posture reference is instead the posture measured at the first tick at or after
+  /// this time [s] (single leg: the stance leg holds the CoM over its sole, away from the
+  /// nominal posture; the criterion asks that the robot return to its posture before the push).
+  double posture_reference_at_s = -1.0;
   /// Per actuated joint: judged by the posture criterion / by the rest criterion's joint speed.
   std::vector<bool> posture_judged, rest_judged;
   /// At rest: |l|/m [m/s], |κ|/m [m²/s] and every judged joint speed [rad/s] below these.
@@ -165,7 +169,8 @@ struct FootFigures {
   double max_slip_m = 0.0;        ///< tangential, relative to the surface, planned in contact
   int planned_contacts = 0;       ///< contact phases planned (a phase begins when not released)
   int touchdowns = 0, liftoffs = 0;  ///< contact-point changes 0 ↔ > 0 while planned in contact
-  double max_contact_gap_s = 0.0;    ///< longest time without contact points, planned in contact
+  /// Longest time without contact points while planned in contact, once touched in the phase [s].
+  double max_contact_gap_s = 0.0;
   int long_gaps = 0;                 ///< gaps longer than setup max_contact_gap_s
 };
 
@@ -270,14 +275,14 @@ class RunMetrics {
   std::vector<double> times_, linear_norms_, angular_norms_, swing_errors_, foot_rotations_;
   // Per foot: the previous tick's contact and plan, the current gap's start.
   struct FootTrack {
-    bool touching = false, planned = false;
+    bool touching = false, planned = false, touched = false;
     double gap_start = -1.0;
   };
   std::vector<FootTrack> tracks_;
   double rest_since_ = -1.0;  ///< start of the current at-rest streak (< 0: not at rest)
   double prev_t_ = 0.0;
   bool first_tick_ = true;
-  Eigen::VectorXd last_q_;
+  Eigen::VectorXd last_q_, q_posture_;
 };
 
 /// metrics.json's document for `figures` and `info` (non-finite values as numbers).
