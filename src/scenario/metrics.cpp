@@ -80,8 +80,8 @@ double RunMetrics::observeFoot(std::size_t i, const FootTick& fc, double t, doub
     if (!touching && tr.touched) {  // a gap once the sole has touched in this phase
       if (tr.gap_start < 0.0) tr.gap_start = t;
       const double gap = t - tr.gap_start + dt;
-      if (gap > setup_.max_contact_gap_s && ff.max_contact_gap_s <= setup_.max_contact_gap_s)
-        ++ff.long_gaps;
+      if (gap > setup_.max_contact_gap_s && gap - dt <= setup_.max_contact_gap_s)
+        ++ff.long_gaps;  // once per gap, when it grows past the bound
       ff.max_contact_gap_s = std::max(ff.max_contact_gap_s, gap);
     } else {
       tr.gap_start = -1.0;

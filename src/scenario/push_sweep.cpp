@@ -1,10 +1,11 @@
 // The push sweep: the largest impulse survived per direction, against the capture-point bound.
 #include <cmath>
 #include <cstdio>
+#include <fstream>
+#include <stdexcept>
 #include <numbers>
 
 #include "mocca/common/error.hpp"
-#include "mocca/io/csv.hpp"
 #include "mocca/io/json.hpp"
 #include "mocca/io/plot.hpp"
 #include "mocca/robot/robot_data.hpp"
@@ -150,20 +151,28 @@ nlohmann::json pushSweep(const ScenarioSpec& spec, const SweepOptions& options) 
   bool have_state = false;
   const bool unpushed_ok = sweep.unpushedRun(&data, &have_state);
 
-  // A table over directions, not a time series: its first column is its abscissa (DESIGN.md's
-  // t_s-first rule is for time series; docs/outputs.md).
+  // sweep.csv is a table over directions, not a time series: its first column is its abscissa,
+  // direction_rad (DESIGN.md's t_s-first rule, which io::CsvWriter enforces, is for time
+  // series; docs/outputs.md). Written here, row by row.
   std::vector<std::string> cols = {"direction_rad"};
   for (const auto& b : options.bodies) {
     cols.push_back(b + "_survived_ns");
     cols.push_back(b + "_bound_ns");
   }
-  io::CsvWriter csv(options.out_dir / "sweep.csv", cols);
+  std::ofstream csv(options.out_dir / "sweep.csv");
+  for (std::size_t c = 0; c < cols.size(); ++c) csv << (c ? "," : "") << cols[c];
+  csv << "\n";
+  auto cell = [&csv](double v, bool first = false) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.17g", v);
+    csv << (first ? "" : ",") << buf;
+  };
   nlohmann::json m;
   m["directions"] = nlohmann::json::array();
   double worst_ratio = 1e9;
   for (int i = 0; i < options.directions; ++i) {
     const double angle = 2.0 * std::numbers::pi * i / options.directions;
-    csv.add(angle);
+    cell(angle, true);
     for (const auto& body : options.bodies) {
       const double bound = have_state ? capturePointBound(model, data, angle, support) : 0.0;
       double lo = 0.0, hi = 2.0 * bound;
@@ -173,8 +182,8 @@ nlohmann::json pushSweep(const ScenarioSpec& spec, const SweepOptions& options) 
       }
       if (!unpushed_ok) hi = 0.0;
       const double ratio = bound > 0.0 ? lo / bound : 0.0;
-      csv.add(lo);
-      csv.add(bound);
+      cell(lo);
+      cell(bound);
       worst_ratio = std::min(worst_ratio, ratio);
       m["directions"].push_back({{"body", body},
                                  {"direction_rad", angle},
@@ -183,9 +192,12 @@ nlohmann::json pushSweep(const ScenarioSpec& spec, const SweepOptions& options) 
                                  {"capture_point_bound_ns", bound},
                                  {"ratio", ratio}});
     }
-    csv.endRow();
+    csv << "\n";
   }
   csv.close();
+  if (!csv) {
+    throw std::runtime_error("cannot write " + (options.out_dir / "sweep.csv").string());
+  }
   fs::remove_all(sweep.trial_dir, ec);
   io::plotCsv(options.out_dir / "sweep.csv", options.out_dir / "sweep.png",
               {.title = spec.name + ": largest impulse survived vs capture-point bound",

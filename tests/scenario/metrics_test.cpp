@@ -36,7 +36,8 @@ MetricsSetup setup(bool controller = true, bool single_leg = false) {
   s.com0_m = Eigen::Vector3d(0.0, 0.0, 0.9);
   s.base_z0_m = kBaseZ;
   for (double y : {0.1, -0.1}) {
-    s.feet.push_back({.half_extents_m = Eigen::Vector2d(0.1, 0.05),
+    s.feet.push_back({.name = y > 0 ? "left" : "right",
+                      .half_extents_m = Eigen::Vector2d(0.1, 0.05),
                       .friction = 0.8,
                       .p0_WS = Eigen::Vector3d(0.0, y, 0.0),
                       .R0_WS = Eigen::Matrix3d::Identity()});
@@ -97,12 +98,14 @@ TEST(RunMetrics, QuietRunHasNothingToReport) {
   EXPECT_EQ(f.max_foot_slip_m, 0.0);
   EXPECT_EQ(f.max_foot_rotation_rad, 0.0);
   EXPECT_EQ(f.max_friction_ratio, 0.0);
-  EXPECT_EQ(f.cop_violations, 0);
+  EXPECT_EQ(f.min_cop_margin_m, 0.05);  // the CoP at the centre of a 0.1 × 0.05 sole
+  EXPECT_EQ(f.chatter_events, 0);
   EXPECT_EQ(f.fallback_ticks, 0);
   EXPECT_EQ(f.min_base_height_m, kBaseZ);
   EXPECT_EQ(f.solve_time.n, 301u);
   ASSERT_EQ(f.pushes.size(), 1u);
-  EXPECT_EQ(f.pushes[0].peak_momentum_norm, 0.0);
+  EXPECT_EQ(f.pushes[0].peak_linear_momentum_ns, 0.0);
+  EXPECT_EQ(f.pushes[0].peak_angular_momentum_nms, 0.0);
   // No tick above 10 % of a zero peak: no settling time.
   EXPECT_TRUE(std::isnan(f.pushes[0].settling_time_s));
 }
@@ -203,7 +206,8 @@ TEST(RunMetrics, FrictionRatioAndCopOnLoadedFeetOnly) {
     // Foot 1: the CoP 2 cm beyond the sole's front edge (x = 0.12 > 0.1) for 4 ticks:
     // p_x = −τ_y / f_z.
     if (k >= 40 && k < 44) r.feet[1].wrench[4] = -0.12 * r.feet[1].wrench[2];
-    // Foot 1 unloaded (1 N < 0.5 % of 500 N) with a huge ratio and CoP: not judged.
+    // Foot 1 unloaded (1 N < 0.5 % of 500 N) with a huge ratio and CoP: not judged (nor its
+    // CoP margin: below 10 % of the weight).
     if (k >= 50 && k < 60) {
       r.feet[1].wrench.head<3>() = Eigen::Vector3d(1.0, 0.0, 1.0);
       r.feet[1].wrench[4] = -1.0;
@@ -211,8 +215,11 @@ TEST(RunMetrics, FrictionRatioAndCopOnLoadedFeetOnly) {
   });
   EXPECT_NEAR(f.max_friction_ratio, 0.9, 1e-12);
   EXPECT_EQ(f.friction_violations, 3);
-  EXPECT_NEAR(f.max_cop_excess_m, 0.02, 1e-12);
-  EXPECT_EQ(f.cop_violations, 4);
+  // The CoP margin: 2 cm outside the sole is a margin of −2 cm (foot 1); foot 0's CoP stays at
+  // the centre, 5 cm from the side edges.
+  EXPECT_NEAR(f.min_cop_margin_m, -0.02, 1e-12);
+  EXPECT_NEAR(f.feet[1].min_cop_margin_m, -0.02, 1e-12);
+  EXPECT_NEAR(f.feet[0].min_cop_margin_m, 0.05, 1e-12);
 }
 
 TEST(RunMetrics, PerPushPeakAndSettlingTime) {
@@ -226,8 +233,9 @@ TEST(RunMetrics, PerPushPeakAndSettlingTime) {
   });
   ASSERT_EQ(f.pushes.size(), 1u);
   const auto& p = f.pushes[0];
-  EXPECT_NEAR(p.peak_momentum_norm, 20.0, 1e-9);
-  EXPECT_NEAR(f.max_momentum_norm, 20.0, 1e-9);
+  EXPECT_NEAR(p.peak_linear_momentum_ns, 20.0, 1e-9);
+  EXPECT_NEAR(f.max_linear_momentum_ns, 20.0, 1e-9);
+  EXPECT_EQ(p.peak_angular_momentum_nms, 0.0);  // linear and angular in their own units
   // The first tick below 2: t ≥ 1.1 + 0.1 ln 10 = 1.3303 → 1.34 s.
   EXPECT_NEAR(p.settling_time_s, 1.34 - 1.1, 1e-9);
   EXPECT_EQ(p.push.body, "base");
@@ -239,7 +247,9 @@ TEST(RunMetrics, SettlingTimeIsNanWhenTheMomentumNeverSettles) {
   const RunFigures f = feed(m, [](int k, TickRecord& r) {
     if (k >= 100) r.momentum[3] = 5.0;  // κ_x stays at the peak
   });
-  EXPECT_NEAR(f.pushes[0].peak_momentum_norm, 5.0, 1e-12);
+  EXPECT_NEAR(f.pushes[0].peak_angular_momentum_nms, 5.0, 1e-12);
+  EXPECT_NEAR(f.max_angular_momentum_nms, 5.0, 1e-12);
+  EXPECT_EQ(f.max_linear_momentum_ns, 0.0);
   EXPECT_TRUE(std::isnan(f.pushes[0].settling_time_s));
 }
 
@@ -249,12 +259,16 @@ TEST(RunMetrics, ControllerFallbacksSlackTorquesAndTimings) {
     if (k == 7 || k == 8 || k == 200) r.controller_ok = false;
     if (k == 9) r.hard_slack = 0.25;
     r.tau_nm = Eigen::Vector2d(k == 50 ? -80.0 : 10.0, k == 60 ? 45.0 : 5.0);
+    // The controller's ratio before clamping (τ itself stays inside the limits).
+    r.torque_ratio_unclamped = k == 60 ? 1.3 : 0.2;
+    r.torque_rows_at_limit = (k == 60 || k == 61) ? 1 : 0;
     r.solve_us = k;  // 0 … 300 µs
     r.tick_us = 2.0 * k;
   });
   EXPECT_EQ(f.fallback_ticks, 3);
   EXPECT_EQ(f.max_hard_slack, 0.25);
-  EXPECT_NEAR(f.max_torque_ratio, 0.9, 1e-15);  // 45 / 50 beats 80 / 100
+  EXPECT_NEAR(f.max_torque_ratio, 1.3, 1e-15);  // the report's, before clamping
+  EXPECT_EQ(f.torque_saturation_ticks, 2);
   EXPECT_EQ(f.solve_time.n, 301u);
   EXPECT_EQ(f.solve_time.median_us, 150.0);
   EXPECT_EQ(f.solve_time.p99_us, 297.0);  // the entry at ⌊0.99 · 301⌋
@@ -269,7 +283,7 @@ TEST(RunMetrics, FallByHeightOrByAnotherContact) {
       if (k >= 150) r.base_z_m = 0.7;  // below 0.75 × 1.0
     });
     EXPECT_FALSE(f.success());
-    EXPECT_EQ(f.status(), "fell");
+    EXPECT_EQ(f.status(), "failed: fell at 1.500 s");
     EXPECT_NEAR(f.fall_time_s, 1.5, 1e-12);
     EXPECT_EQ(f.min_base_height_m, 0.7);
   }
@@ -358,19 +372,163 @@ TEST(RunMetrics, JsonKeysFollowTheRunsKind) {
   }
 }
 
-TEST(RunMetrics, SweepTrialSurvivalReadsTheTypedFigures) {
+TEST(RunMetrics, JointPdTorqueRatioFromTheCommand) {
+  RunMetrics m(setup(false));
+  const RunFigures f = feed(m, [](int k, TickRecord& r) {
+    r.tau_nm = Eigen::Vector2d(k == 50 ? -80.0 : 10.0, k == 60 ? 49.6 : 5.0);
+  });
+  EXPECT_NEAR(f.max_torque_ratio, 49.6 / 50.0, 1e-15);  // 0.992 beats 80 / 100
+  EXPECT_EQ(f.torque_saturation_ticks, 1);              // ≥ 0.99 of the limit
+}
+
+using mocca::scenario::Comparison;
+using mocca::scenario::Criterion;
+
+TEST(RunMetrics, SuccessIsTheConjunctionOfTheCriteriaAndStatusNamesTheFailures) {
+  MetricsSetup s = setup();
+  s.criteria = {{"fell", Comparison::kLessEqual, 0.0},
+                {"fallback_ticks", Comparison::kLessEqual, 0.0},
+                {"foot_rotation_rad", Comparison::kLess, 0.05}};
+  {
+    RunMetrics m(s);
+    const RunFigures f = feed(m, [](int, TickRecord&) {});
+    EXPECT_TRUE(f.success());
+    EXPECT_EQ(f.status(), "ok");
+    ASSERT_EQ(f.criteria.size(), 3u);
+    for (const auto& c : f.criteria) EXPECT_TRUE(c.pass) << c.criterion.name;
+  }
+  {
+    RunMetrics m(s);
+    const RunFigures f = feed(m, [](int k, TickRecord& r) {
+      if (k == 7 || k == 8) {
+        r.controller_ok = false;
+        r.fallback_reason = k == 7 ? mocca::wbc::FallbackReason::kSolverFailed
+                                   : mocca::wbc::FallbackReason::kHardViolated;
+      }
+    });
+    EXPECT_FALSE(f.success());  // did not fall, but fell back
+    EXPECT_EQ(f.status(), "failed: fallback_ticks = 2 (needs <= 0), first: solver failed");
+    EXPECT_FALSE(f.criteria[1].pass);
+    EXPECT_EQ(f.criteria[1].value, 2.0);
+    mocca::scenario::RunInfo info;
+    const auto j = mocca::scenario::metricsJson(f, info);
+    EXPECT_EQ(j["criteria"][1]["name"], "fallback_ticks");
+    EXPECT_EQ(j["criteria"][1]["comparison"], "<=");
+    EXPECT_EQ(j["criteria"][1]["pass"], false);
+    EXPECT_EQ(j["criteria"][2]["pass"], true);
+    EXPECT_EQ(j["first_fallback_reason"], "solver failed");
+    EXPECT_EQ(j["success"], false);
+  }
+  {
+    // A sole rotated 0.05 rad fails "< 0.05" (strict).
+    RunMetrics m(s);
+    const RunFigures f = feed(m, [](int k, TickRecord& r) {
+      if (k == 150) r.feet[0].R_WS = rotX(0.05);
+    });
+    EXPECT_FALSE(f.success());
+    EXPECT_NE(f.status().find("foot_rotation_rad = 0.05 (needs < 0.05)"), std::string::npos)
+        << f.status();
+  }
+}
+
+TEST(RunMetrics, NanFailsEveryComparison) {
+  for (const auto c : {Comparison::kLess, Comparison::kLessEqual, Comparison::kGreaterEqual})
+    EXPECT_FALSE(mocca::scenario::passes(c, std::nan(""), 1.0));
+}
+
+TEST(RunMetrics, RestTimeAfterThePushInItsOwnUnits) {
+  // m = 50 kg. At rest: |l|/m < 5 mm/s, |κ|/m < 0.005 m²/s, judged joint speeds < 0.05 rad/s.
+  auto rest = [](auto edit) {
+    MetricsSetup s = setup();
+    s.mass_kg = 50.0;
+    s.rest_judged = {true, false};  // joint 1 (say, a swing leg's) is not judged
+    RunMetrics m(s);
+    return feed(m, edit).rest_time_s;
+  };
+  // |l|/m = 6 mm/s until 2.0 s: at rest from 2.0 s, 0.9 s after the pulse's end (1.1 s).
+  EXPECT_NEAR(rest([](int k, TickRecord& r) { r.momentum[0] = k < 200 ? 0.3 : 0.2; }), 0.9,
+              1e-9);
+  // |κ|/m = 0.006 m²/s until 2.5 s.
+  EXPECT_NEAR(rest([](int k, TickRecord& r) { r.momentum[5] = k < 250 ? 0.3 : 0.0; }), 1.4,
+              1e-9);
+  // Joint 0 at 0.06 rad/s until 1.5 s; joint 1 (not judged) moves throughout.
+  EXPECT_NEAR(rest([](int k, TickRecord& r) {
+                r.v_actuated_rad_s = Eigen::Vector2d(k < 150 ? 0.06 : 0.0, 1.0);
+              }),
+              0.4, 1e-9);
+  // Still moving at the end: NaN (fails rest_time_s <= 3).
+  EXPECT_TRUE(std::isnan(rest([](int k, TickRecord& r) { r.momentum[0] = k < 300 ? 0.0 : 1.0; })));
+  // At rest throughout: 0.
+  EXPECT_EQ(rest([](int, TickRecord&) {}), 0.0);
+}
+
+TEST(RunMetrics, ChatterGapsAndTransitionsPerPlannedContact) {
+  MetricsSetup s = setup();
+  s.max_contact_gap_s = 0.025;  // 2.5 ticks of 10 ms
+  RunMetrics m(s);
+  const RunFigures f = feed(m, [](int k, TickRecord& r) {
+    // Foot 0: a 2-tick gap (one lift-off and one touchdown: allowed once) and a 5-tick gap
+    // (50 ms > 25 ms: a long gap, and one lift-off and one touchdown too many).
+    if ((k >= 50 && k < 52) || (k >= 150 && k < 155)) r.feet[0].contacts = 0;
+    // Foot 1 released from 2.5 s on: its contacts come and go unjudged.
+    if (k >= 250) {
+      r.feet[1].released = true;
+      r.feet[1].contacts = k % 2;
+    }
+  });
+  EXPECT_EQ(f.feet[0].planned_contacts, 1);
+  EXPECT_EQ(f.feet[0].liftoffs, 2);
+  EXPECT_EQ(f.feet[0].touchdowns, 2);
+  EXPECT_EQ(f.feet[0].long_gaps, 1);
+  EXPECT_NEAR(f.feet[0].max_contact_gap_s, 0.05, 1e-9);
+  EXPECT_EQ(f.feet[1].liftoffs + f.feet[1].touchdowns, 0);
+  EXPECT_EQ(f.chatter_events, 3);
+}
+
+TEST(RunMetrics, PostureErrorAtTheEndOverTheJudgedJoints) {
+  MetricsSetup s = setup();
+  s.joint_names = {"j0", "j1"};
+  s.q_posture_rad = Eigen::Vector2d(0.1, -0.2);
+  s.posture_judged = {true, false};
+  {
+    RunMetrics m(s);
+    const RunFigures f = feed(m, [](int k, TickRecord& r) {
+      // Joint 0 far off mid-run but back 0.03 rad off at the end; joint 1 (unjudged) 0.5 off.
+      r.q_actuated_rad = Eigen::Vector2d(k == 100 ? 1.0 : 0.13, 0.3);
+    });
+    EXPECT_NEAR(f.posture_error_rad, 0.03, 1e-12);
+    EXPECT_EQ(f.posture_worst_joint, "j0");
+  }
+  {
+    // The reference measured at 1.0 s instead (single leg: the posture before the push).
+    s.posture_reference_at_s = 1.0;
+    RunMetrics m(s);
+    const RunFigures f = feed(m, [](int k, TickRecord& r) {
+      r.q_actuated_rad = Eigen::Vector2d(k < 100 ? 0.0 : k == 100 ? 0.4 : 0.42, 0.0);
+    });
+    EXPECT_NEAR(f.posture_error_rad, 0.02, 1e-12);
+  }
+}
+
+TEST(RunMetrics, SweepTrialSurvivalIsTheRunsCriteria) {
   using mocca::scenario::sweepTrialSurvived;
-  RunFigures f;
-  f.pushes.resize(1);
-  f.pushes[0].max_foot_rotation_rad = 0.01;
-  EXPECT_TRUE(sweepTrialSurvived(f, false, 0.05));
-  EXPECT_FALSE(sweepTrialSurvived(f, false, 0.01));  // strictly below
-  f.swing_foot_contact_ticks = 1;
-  EXPECT_TRUE(sweepTrialSurvived(f, false, 0.05));
-  EXPECT_FALSE(sweepTrialSurvived(f, true, 0.05));
-  f.swing_foot_contact_ticks = 0;
-  f.fell = true;
-  EXPECT_FALSE(sweepTrialSurvived(f, true, 0.05));
+  MetricsSetup s = setup();
+  s.criteria = {{"fell", Comparison::kLessEqual, 0.0},
+                {"foot_rotation_rad", Comparison::kLess, 0.05},
+                {"swing_foot_contact_ticks", Comparison::kLessEqual, 0.0}};
+  auto trial = [&](auto edit) {
+    RunMetrics m(s);
+    return sweepTrialSurvived(feed(m, edit));
+  };
+  EXPECT_TRUE(trial([](int, TickRecord&) {}));
+  EXPECT_FALSE(trial([](int k, TickRecord& r) {
+    if (k == 150) r.feet[0].R_WS = rotX(0.06);
+  }));
+  EXPECT_FALSE(trial([](int k, TickRecord& r) {
+    if (k >= 150) r.base_z_m = 0.5;
+  }));
+  RunFigures no_push;  // a trial without a push says nothing
+  EXPECT_FALSE(sweepTrialSurvived(no_push));
 }
 
 TEST(LogSchema, EveryColumnHoldsItsValue) {

@@ -5,6 +5,7 @@
 
 #include "support/temp.hpp"
 
+#include <cmath>
 #include <fstream>
 
 #include "mocca/common/error.hpp"
@@ -51,6 +52,48 @@ TEST(Scenario, ShippedDemoLoads) {
   EXPECT_EQ(spec.name, "demo");
   ASSERT_EQ(spec.world.pushes.size(), 1u);
   EXPECT_DOUBLE_EQ(spec.world.pushes[0].impulse(), 12.0);
+}
+
+TEST(Scenario, KindsAndTheirDefaultCriteria) {
+  using mocca::scenario::ScenarioKind;
+  auto load = [](const char* f) {
+    return mocca::scenario::loadScenario(mocca::sourceDir() / "scenarios" / f);
+  };
+  EXPECT_EQ(load("balance.yaml").kind, ScenarioKind::kBalance);
+  EXPECT_EQ(load("push.yaml").kind, ScenarioKind::kPush);
+  EXPECT_EQ(load("rolling-platform.yaml").kind, ScenarioKind::kPlatform);
+  EXPECT_EQ(load("single-leg.yaml").kind, ScenarioKind::kSingleLeg);
+  const auto b = load("balance.yaml").criteria;
+  std::vector<std::string> names;
+  for (const auto& c : b) names.push_back(c.name);
+  EXPECT_EQ(names, (std::vector<std::string>{"fell", "fallback_ticks", "com_drift_m",
+                                             "foot_slip_m", "cop_margin_m"}));
+  EXPECT_EQ(b[2].threshold, 0.001);
+  EXPECT_EQ(b[4].comparison, mocca::scenario::Comparison::kGreaterEqual);
+  EXPECT_EQ(b[4].threshold, 0.015);
+}
+
+TEST(Scenario, CriteriaMayOnlyBeTightened) {
+  // Tighter: a smaller "<" bound, a larger ">=" bound.
+  const auto spec = mocca::scenario::loadScenario(writeScenario(
+      "tight", scenarioText() + "criteria:\n  com_drift_m: 0.0005\n  cop_margin_m: 0.02\n"));
+  for (const auto& c : spec.criteria) {
+    if (c.name == "com_drift_m") {
+      EXPECT_EQ(c.threshold, 0.0005);
+    }
+    if (c.name == "cop_margin_m") {
+      EXPECT_EQ(c.threshold, 0.02);
+    }
+  }
+  expectError("loose_lt", scenarioText() + "criteria:\n  com_drift_m: 0.002\n",
+              "criteria.com_drift_m: 0.002 is looser than the balance kind's default < 0.001");
+  expectError("loose_ge", scenarioText() + "criteria:\n  cop_margin_m: 0.01\n",
+              "criteria.cop_margin_m: 0.01 is looser");
+  expectError("loose_eq", scenarioText() + "criteria:\n  fallback_ticks: 3\n",
+              "criteria.fallback_ticks: 3 is looser");
+  expectError("unknown", scenarioText() + "criteria:\n  rest_time_s: 1.0\n",
+              "'rest_time_s' is not a criterion of a balance scenario (its criteria: fell, "
+              "fallback_ticks, com_drift_m, foot_slip_m, cop_margin_m)");
 }
 
 TEST(Scenario, InvalidFilesAreRejected) {
@@ -110,11 +153,16 @@ nlohmann::json runQuietly(const mocca::scenario::ScenarioSpec& spec, const fs::p
       spec, {.out_dir = out, .video = false, .progress = false, .plots = false});
 }
 
-// Success with no fallback torques and no measured CoP or friction violations.
+// No fall, no fallback torques, no measured CoP more than 1 mm outside a loaded sole and no
+// friction violations. (Not `success`: that is now the conjunction of the scenario kind's
+// criteria, which these short runs are not built to meet.)
 void expectCleanRun(const nlohmann::json& m) {
-  EXPECT_TRUE(m["success"].get<bool>());
+  EXPECT_TRUE(std::isnan(m["fall_time_s"].get<double>())) << m["status"];
   EXPECT_EQ(m["fallback_ticks"].get<int>(), 0);
-  EXPECT_EQ(m["measured_cop_violations"].get<int>(), 0);
+  for (const auto& foot : m["feet"]) {
+    const double margin = foot["min_cop_margin_m"].get<double>();
+    EXPECT_TRUE(std::isnan(margin) || margin >= -1e-3) << foot["name"] << " " << margin;
+  }
   EXPECT_EQ(m["measured_friction_violations"].get<int>(), 0);
 }
 
