@@ -7,7 +7,9 @@ mocca="$1"; src="$2"
 # shellcheck source=../support/cli.sh
 source "$src/tests/support/cli.sh"
 
-sed -e 's/^duration_s: .*/duration_s: 1.0/' -e 's/start_s: 2.0/start_s: 0.3/' \
+# The push at 0.1 s: the push kind's criteria need the robot at rest by the end (it is, 0.73 s
+# after the pulse).
+sed -e 's/^duration_s: .*/duration_s: 1.0/' -e 's/start_s: 2.0/start_s: 0.1/' \
     -e "s#robot: ../robots/humanoid.yaml#robot: $src/robots/humanoid.yaml#" \
     -e "s#description: ../controllers/#description: $src/controllers/#" \
     -e 's/width: 800/width: 320/' -e 's/height: 600/height: 240/' \
