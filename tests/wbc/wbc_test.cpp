@@ -279,11 +279,12 @@ TEST(Wbc, FallbackTicksDoNotAllocate) {
     Eigen::VectorXd q = model.nominalConfiguration(), v = Eigen::VectorXd::Zero(model.nv());
     if (reason == mocca::wbc::FallbackReason::kBadState) {
       ctrl.update(q, v, refs);  // warm-up (a good tick)
+      ASSERT_TRUE(ctrl.report().ok);
       q[9] = std::nan("");
     } else {
+      ctrl.update(q, v, refs);  // warm-up (a good tick): no fallback before the measured one
+      ASSERT_TRUE(ctrl.report().ok);
       refs.contacts[1].active = false;
-      ctrl.update(q, v, refs);  // warm-up: the solver's first solve may size its work space
-      ctrl.update(model.nominalConfiguration(), v, ctrl.makeReferences());  // a good tick
       q[9] += 1e-4;
     }
     long allocations;
