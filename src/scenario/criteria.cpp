@@ -72,7 +72,10 @@ std::vector<Criterion> defaultCriteria(ScenarioKind kind) {
   const Criterion slip{"foot_slip_m", C::kLess, 0.0005};
   switch (kind) {
     case ScenarioKind::kBalance:
-      return {fell, fallback, {"com_drift_m", C::kLess, 0.001}, slip,
+      return {fell,
+              fallback,
+              {"com_drift_m", C::kLess, 0.001},
+              slip,
               {"cop_margin_m", C::kGreaterEqual, 0.015}};
     case ScenarioKind::kPush:
       return {fell, fallback, rotation, {"rest_time_s", C::kLessEqual, 3.0}, posture, chatter};
@@ -109,8 +112,7 @@ double criterionValue(const RunFigures& f, const std::string& name) {
   return std::numeric_limits<double>::quiet_NaN();
 }
 
-std::vector<CriterionResult> evaluate(const std::vector<Criterion>& criteria,
-                                      const RunFigures& f) {
+std::vector<CriterionResult> evaluate(const std::vector<Criterion>& criteria, const RunFigures& f) {
   std::vector<CriterionResult> out;
   for (const auto& c : criteria) {
     const double v = criterionValue(f, c.name);

@@ -90,12 +90,12 @@ double RunMetrics::observeFoot(std::size_t i, const FootTick& fc, double t, doub
     // Tangential only, in the sole's frame on the surface: sinking into MuJoCo's soft contact
     // is not slip.
     const Eigen::Isometry3d& X = fc.X_surface;
-    const Eigen::Vector3d slip =
-        (X.linear() * foot.R0_WS).transpose() * (fc.p_WS - X * foot.p0_WS);
+    const Eigen::Vector3d slip = (X.linear() * foot.R0_WS).transpose() * (fc.p_WS - X * foot.p0_WS);
     ff.max_slip_m = std::max(ff.max_slip_m, slip.head<2>().norm());
     rotation = wbc::rotationLog(fc.R_WS * (X.linear() * foot.R0_WS).transpose()).norm();
     ff.max_rotation_rad = std::max(ff.max_rotation_rad, rotation);
-    if (fc.wrench[2] >= setup_.loaded_fraction * setup_.weight_n) {
+    if (fc.wrench[2] >= setup_.loaded_fraction * setup_.weight_n &&
+        t >= setup_.cop_margin_from_s - 1e-12) {
       const Eigen::Vector2d cop = fc.cop();
       const double margin = std::min(foot.half_extents_m.x() - std::abs(cop.x()),
                                      foot.half_extents_m.y() - std::abs(cop.y()));

@@ -2,8 +2,8 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
-#include <stdexcept>
 #include <numbers>
+#include <stdexcept>
 
 #include "mocca/common/error.hpp"
 #include "mocca/io/json.hpp"

@@ -206,6 +206,9 @@ TEST(RunMetrics, FrictionRatioAndCopOnLoadedFeetOnly) {
     // Foot 1: the CoP 2 cm beyond the sole's front edge (x = 0.12 > 0.1) for 4 ticks:
     // p_x = −τ_y / f_z.
     if (k >= 40 && k < 44) r.feet[1].wrench[4] = -0.12 * r.feet[1].wrench[2];
+    // At t = 0 (before cop_margin_from_s, 10 ms) foot 0's CoP 3 cm out: the initial placement,
+    // not judged.
+    if (k == 0) r.feet[0].wrench[4] = -0.13 * r.feet[0].wrench[2];
     // Foot 1 unloaded (1 N < 0.5 % of 500 N) with a huge ratio and CoP: not judged (nor its
     // CoP margin: below 10 % of the weight).
     if (k >= 50 && k < 60) {
@@ -446,11 +449,9 @@ TEST(RunMetrics, RestTimeAfterThePushInItsOwnUnits) {
     return feed(m, edit).rest_time_s;
   };
   // |l|/m = 6 mm/s until 2.0 s: at rest from 2.0 s, 0.9 s after the pulse's end (1.1 s).
-  EXPECT_NEAR(rest([](int k, TickRecord& r) { r.momentum[0] = k < 200 ? 0.3 : 0.2; }), 0.9,
-              1e-9);
+  EXPECT_NEAR(rest([](int k, TickRecord& r) { r.momentum[0] = k < 200 ? 0.3 : 0.2; }), 0.9, 1e-9);
   // |κ|/m = 0.006 m²/s until 2.5 s.
-  EXPECT_NEAR(rest([](int k, TickRecord& r) { r.momentum[5] = k < 250 ? 0.3 : 0.0; }), 1.4,
-              1e-9);
+  EXPECT_NEAR(rest([](int k, TickRecord& r) { r.momentum[5] = k < 250 ? 0.3 : 0.0; }), 1.4, 1e-9);
   // Joint 0 at 0.06 rad/s until 1.5 s; joint 1 (not judged) moves throughout.
   EXPECT_NEAR(rest([](int k, TickRecord& r) {
                 r.v_actuated_rad_s = Eigen::Vector2d(k < 150 ? 0.06 : 0.0, 1.0);

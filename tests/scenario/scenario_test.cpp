@@ -66,8 +66,8 @@ TEST(Scenario, KindsAndTheirDefaultCriteria) {
   const auto b = load("balance.yaml").criteria;
   std::vector<std::string> names;
   for (const auto& c : b) names.push_back(c.name);
-  EXPECT_EQ(names, (std::vector<std::string>{"fell", "fallback_ticks", "com_drift_m",
-                                             "foot_slip_m", "cop_margin_m"}));
+  EXPECT_EQ(names, (std::vector<std::string>{"fell", "fallback_ticks", "com_drift_m", "foot_slip_m",
+                                             "cop_margin_m"}));
   EXPECT_EQ(b[2].threshold, 0.001);
   EXPECT_EQ(b[4].comparison, mocca::scenario::Comparison::kGreaterEqual);
   EXPECT_EQ(b[4].threshold, 0.015);
@@ -118,8 +118,7 @@ TEST(Scenario, InvalidFilesAreRejected) {
   expectError("integrator", scenarioText("", "world:\n  integrator: verlet\n"),
               "world.integrator: must be 'model' (the robot model's own), 'euler', 'implicit' or "
               "'rk4', got 'verlet'");
-  expectError("integrator_case", scenarioText("", "world:\n  integrator: Euler\n"),
-              "got 'Euler'");
+  expectError("integrator_case", scenarioText("", "world:\n  integrator: Euler\n"), "got 'Euler'");
   expectError("integrator_type", scenarioText("", "world:\n  integrator: [euler]\n"),
               "world.integrator");
   expectError("self_collision", scenarioText("", "world:\n  self_collision: sometimes\n"),
@@ -176,16 +175,15 @@ TEST(Scenario, IntegratorSettingIsReadAndReachesTheRun) {
                                                       {"implicit", Integrator::kImplicit},
                                                       {"rk4", Integrator::kRk4}};
   for (const auto& [name, expected] : cases) {
-    const auto spec = mocca::scenario::loadScenario(writeScenario(
-        std::string("integ_") + name, scenarioText("", std::string("world:\n  integrator: ") +
-                                                           name + "\n")));
+    const auto spec = mocca::scenario::loadScenario(
+        writeScenario(std::string("integ_") + name,
+                      scenarioText("", std::string("world:\n  integrator: ") + name + "\n")));
     EXPECT_EQ(spec.world.integrator, expected) << name;
   }
   EXPECT_TRUE(mocca::scenario::loadScenario(writeScenario("self_default", scenarioText()))
                   .world.self_collision);
   EXPECT_FALSE(mocca::scenario::loadScenario(
-                   writeScenario("self_off",
-                                 scenarioText("", "world:\n  self_collision: false\n")))
+                   writeScenario("self_off", scenarioText("", "world:\n  self_collision: false\n")))
                    .world.self_collision);
   // A run reports the integrator MuJoCo used: the humanoid's file says implicit, the scenario
   // says euler.

@@ -272,8 +272,8 @@ TEST(Wbc, FallbackTicksDoNotAllocate) {
       std::remove_if(tasks.begin(), tasks.end(),
                      [](const auto& t) { return t.type == "contact" || t.type == "wrench_cone"; }),
       tasks.end());
-  for (const auto reason : {mocca::wbc::FallbackReason::kBadState,
-                            mocca::wbc::FallbackReason::kInactiveWrench}) {
+  for (const auto reason :
+       {mocca::wbc::FallbackReason::kBadState, mocca::wbc::FallbackReason::kInactiveWrench}) {
     WholeBodyController ctrl(model, desc);
     auto refs = ctrl.makeReferences();
     Eigen::VectorXd q = model.nominalConfiguration(), v = Eigen::VectorXd::Zero(model.nv());
@@ -327,10 +327,9 @@ TEST(Wbc, NoTickAllocatesOnAnyShippedRobotOrController) {
     for (const char* name : {"default", "paper"}) {
       const RobotModel model =
           RobotModel::fromYaml(mocca::sourceDir() / "robots" / (robot + ".yaml"));
-      WholeBodyController ctrl(model, mocca::wbc::loadControllerDescription(
-                                          mocca::sourceDir() / "controllers" /
-                                              (std::string(name) + ".yaml"),
-                                          model));
+      WholeBodyController ctrl(
+          model, mocca::wbc::loadControllerDescription(
+                     mocca::sourceDir() / "controllers" / (std::string(name) + ".yaml"), model));
       auto refs = ctrl.makeReferences();
       Eigen::VectorXd q = model.nominalConfiguration(), v = Eigen::VectorXd::Zero(model.nv());
       ctrl.update(q, v, refs);  // warm-up

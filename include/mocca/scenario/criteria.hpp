@@ -55,8 +55,7 @@ std::vector<Criterion> defaultCriteria(ScenarioKind kind);
 /// The figure a criterion judges (NaN for an unknown name).
 double criterionValue(const RunFigures& f, const std::string& name);
 /// Every criterion's verdict on `f`.
-std::vector<CriterionResult> evaluate(const std::vector<Criterion>& criteria,
-                                      const RunFigures& f);
+std::vector<CriterionResult> evaluate(const std::vector<Criterion>& criteria, const RunFigures& f);
 
 /// Per actuated joint (actuator order): the feet() index of the foot whose kinematic chain from
 /// the floating base holds the joint (a leg joint), else −1.

@@ -50,10 +50,10 @@ struct TickRecord {
   int other_contacts = 0;      ///< contacts of non-foot robot bodies (a fall)
   int self_contacts = 0;       ///< robot-robot contacts
   Eigen::Vector3d push_force_n = Eigen::Vector3d::Zero();  ///< external push (world) [N]
-  Eigen::VectorXd tau_nm;          ///< commanded torques, actuator order [N·m]
-  Eigen::VectorXd q_actuated_rad;  ///< actuated joint positions, actuator order [rad]
+  Eigen::VectorXd tau_nm;            ///< commanded torques, actuator order [N·m]
+  Eigen::VectorXd q_actuated_rad;    ///< actuated joint positions, actuator order [rad]
   Eigen::VectorXd v_actuated_rad_s;  ///< actuated joint velocities, actuator order [rad/s]
-  double platform_position = 0.0;  ///< platform joint [m or rad]; 0 without one
+  double platform_position = 0.0;    ///< platform joint [m or rad]; 0 without one
   // The controller's report (the whole-body controller; the defaults for the joint PD).
   double solve_us = 0.0;
   double tick_us = 0.0;       ///< the controller's whole tick, wall clock [µs]
@@ -75,7 +75,7 @@ struct TickRecord {
 
 /// One foot's limits and initial pose, as the metrics judge it.
 struct FootSetup {
-  std::string name;  ///< the foot frame's name
+  std::string name;                                          ///< the foot frame's name
   Eigen::Vector2d half_extents_m = Eigen::Vector2d::Zero();  ///< sole half-extents [m]
   double friction = 1.0;                                     ///< friction coefficient [-]
   Eigen::Vector3d p0_WS = Eigen::Vector3d::Zero();           ///< sole pose at t = 0
@@ -128,6 +128,10 @@ struct MetricsSetup {
   /// A sole is loaded (its CoP margin is judged) while it carries at least this share of the
   /// weight.
   double loaded_fraction = 0.1;
+  /// The CoP margin is judged from this time on [s]: the first ticks' wrenches are MuJoCo's
+  /// answer to the initial placement (at t = 0 before any torque acted; TALOS's soles start on
+  /// their outer edge for 3 ms), not the controller's balance.
+  double cop_margin_from_s = 0.01;
 };
 
 /// The bench JSON of DESIGN.md for a series of timings [µs].
@@ -162,16 +166,17 @@ struct PushFigures {
 struct FootFigures {
   std::string name;
   /// The smallest distance of the measured CoP to the sole's nearest edge while the sole is
-  /// planned in contact and loaded (setup loaded_fraction of the weight); NaN if never [m].
+  /// planned in contact and loaded (setup loaded_fraction of the weight), from setup
+  /// cop_margin_from_s on; NaN if never [m].
   /// Negative: outside the sole (not possible for a rigid box sole).
   double min_cop_margin_m = std::numeric_limits<double>::quiet_NaN();
-  double max_rotation_rad = 0.0;  ///< relative to the surface, while planned in contact
-  double max_slip_m = 0.0;        ///< tangential, relative to the surface, planned in contact
-  int planned_contacts = 0;       ///< contact phases planned (a phase begins when not released)
+  double max_rotation_rad = 0.0;     ///< relative to the surface, while planned in contact
+  double max_slip_m = 0.0;           ///< tangential, relative to the surface, planned in contact
+  int planned_contacts = 0;          ///< contact phases planned (a phase begins when not released)
   int touchdowns = 0, liftoffs = 0;  ///< contact-point changes 0 ↔ > 0 while planned in contact
   /// Longest time without contact points while planned in contact, once touched in the phase [s].
   double max_contact_gap_s = 0.0;
-  int long_gaps = 0;                 ///< gaps longer than setup max_contact_gap_s
+  int long_gaps = 0;  ///< gaps longer than setup max_contact_gap_s
 };
 
 /// A run's figures (metrics.json's keys in brackets where they differ).

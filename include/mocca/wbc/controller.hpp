@@ -53,11 +53,11 @@ ControllerDescription loadControllerDescription(const std::filesystem::path& fil
 /// Why a tick returned fallback torques (kNone: it did not).
 enum class FallbackReason {
   kNone,
-  kBadState,         ///< non-finite state or references of the wrong size
-  kOtherModel,       ///< model data of another model
-  kSolverFailed,     ///< the HQP did not reach an optimum, or x is not finite
-  kHardViolated,     ///< the hard level (cones, torque limits) needs slack
-  kInactiveWrench,   ///< a released contact carries a wrench
+  kBadState,        ///< non-finite state or references of the wrong size
+  kOtherModel,      ///< model data of another model
+  kSolverFailed,    ///< the HQP did not reach an optimum, or x is not finite
+  kHardViolated,    ///< the hard level (cones, torque limits) needs slack
+  kInactiveWrench,  ///< a released contact carries a wrench
 };
 /// A static string for `r` ("" for kNone): "bad state", "bad state: data of another model",
 /// "solver failed", "hard constraints violated", "an inactive contact carries a wrench".
