@@ -38,4 +38,5 @@ sed 's/body: pelvis/body: tail/' "$tmp/short.yaml" >"$tmp/bad2.yaml"
 err=$("$mocca" sim "$tmp/bad2.yaml" --out "$tmp/badrun2" 2>&1 >/dev/null); code=$?
 check "unknown push body: exit 2 naming the file, listing bodies" "[ $code -eq 2 ] && grep -q \"$tmp/bad2.yaml: world.pushes\\[0\\].body: .tail.\" <<<\"\$err\" && grep -q 'tail' <<<\"\$err\" && grep -q 'pelvis' <<<\"\$err\""
 check "no metrics.json after unknown body" "[ ! -e \"$tmp/badrun2/metrics.json\" ]"
+check "unknown push body: MuJoCo's world is not listed as a robot body" "! grep -q 'are: world' <<<\"\$err\""
 exit $fail
