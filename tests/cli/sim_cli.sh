@@ -29,8 +29,14 @@ if command -v ffprobe >/dev/null; then
   check "video has 31 frames at 30 fps over 1 s (got $frames)" "[ \"$frames\" -ge 30 ] && [ \"$frames\" -le 31 ]"
 fi
 
-# --controller replaces the scenario's controller description (here: the LQR momentum feedback).
-"$mocca" sim "$tmp/short.yaml" --controller "$src/controllers/default-lqr.yaml" --out "$tmp/lqr" \
+# --controller replaces the scenario's controller description (here: the LQR momentum feedback),
+# on 1 s of quiet balance (whose criteria a 1 s run can meet; the pushed short demo is not at rest
+# within 0.9 s of its pulse under the LQR).
+sed -e 's/^duration_s: .*/duration_s: 1.0/' \
+    -e "s#robot: ../robots/humanoid.yaml#robot: $src/robots/humanoid.yaml#" \
+    -e "s#description: ../controllers/#description: $src/controllers/#" \
+    "$src/scenarios/balance.yaml" >"$tmp/balance.yaml"
+"$mocca" sim "$tmp/balance.yaml" --controller "$src/controllers/default-lqr.yaml" --out "$tmp/lqr" \
   >/dev/null 2>&1; code=$?
 check "--controller default-lqr: exits 0" "[ $code -eq 0 ]"
 check "--controller reaches the run" "grep -q '\"controller\": \"wbc:default-lqr\"' \"$tmp/lqr/metrics.json\""
