@@ -1,10 +1,11 @@
 // The push sweep: the largest impulse survived per direction, against the capture-point bound.
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <numbers>
+#include <stdexcept>
 
 #include "mocca/common/error.hpp"
-#include "mocca/io/csv.hpp"
 #include "mocca/io/json.hpp"
 #include "mocca/io/plot.hpp"
 #include "mocca/robot/robot_data.hpp"
@@ -15,11 +16,7 @@ namespace mocca::scenario {
 
 namespace fs = std::filesystem;
 
-bool sweepTrialSurvived(const RunFigures& f, bool single_leg, double max_foot_rotation_rad) {
-  return f.success() && !f.pushes.empty() &&
-         f.pushes.front().max_foot_rotation_rad < max_foot_rotation_rad &&
-         (!single_leg || f.swing_foot_contact_ticks == 0);
-}
+bool sweepTrialSurvived(const RunFigures& f) { return !f.pushes.empty() && f.success(); }
 
 namespace {
 
@@ -54,12 +51,8 @@ struct Sweep {
   fs::path trial_dir;
   int trials = 0;
 
-  // "Survived": no fall (base height, non-sole contacts), the soles in contact kept flat from the
-  // push on, and on one foot the swing foot touching nothing once lifted.
-  bool survived(const RunResult& r) const {
-    return sweepTrialSurvived(r.metrics, spec.single_leg.has_value(),
-                              options.max_foot_rotation_rad);
-  }
+  // "Survived": the trial's run passed the scenario's criteria.
+  bool survived(const RunResult& r) const { return sweepTrialSurvived(r.metrics); }
 
   // The unpushed run (the push with zero force): whether it survives (and got to the push's
   // start), and into `data` its state there, which gives the bound (*have_state: it got there).
@@ -126,6 +119,23 @@ nlohmann::json pushSweep(const ScenarioSpec& spec, const SweepOptions& options) 
                          std::to_string(push_end) + " s)");
   }
   const std::vector<int> support = supportSoles(spec, model, base_push);
+  // The bodies come from the command line (--bodies), not the scenario file: check them here so
+  // that the error names the option (body 0, MuJoCo's world, is no robot body).
+  const std::vector<std::string> names = model.bodyNames();
+  for (const auto& body : options.bodies) {
+    if (body == "base") continue;
+    bool known = false;
+    std::string list;
+    for (std::size_t k = 1; k < names.size(); ++k) {
+      known = known || names[k] == body;
+      list += (list.empty() ? "" : ", ") + names[k];
+    }
+    if (!known) {
+      throw InputError("", "--bodies",
+                       "'" + body + "' is not a body of robot '" + model.description().name +
+                           "' (its bodies: base, " + list + ")");
+    }
+  }
   fs::create_directories(options.out_dir);
   std::error_code ec;
   fs::remove(options.out_dir / "metrics.json", ec);
@@ -141,20 +151,28 @@ nlohmann::json pushSweep(const ScenarioSpec& spec, const SweepOptions& options) 
   bool have_state = false;
   const bool unpushed_ok = sweep.unpushedRun(&data, &have_state);
 
-  std::vector<std::string> cols = {"t_s", "direction_rad"};
+  // sweep.csv is a table over directions, not a time series: its first column is its abscissa,
+  // direction_rad (DESIGN.md's t_s-first rule, which io::CsvWriter enforces, is for time
+  // series; docs/outputs.md). Written here, row by row.
+  std::vector<std::string> cols = {"direction_rad"};
   for (const auto& b : options.bodies) {
     cols.push_back(b + "_survived_ns");
     cols.push_back(b + "_bound_ns");
   }
-  // The CSV's first column is t_s by convention; here it is the trial index.
-  io::CsvWriter csv(options.out_dir / "sweep.csv", cols);
+  std::ofstream csv(options.out_dir / "sweep.csv");
+  for (std::size_t c = 0; c < cols.size(); ++c) csv << (c ? "," : "") << cols[c];
+  csv << "\n";
+  auto cell = [&csv](double v, bool first = false) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.17g", v);
+    csv << (first ? "" : ",") << buf;
+  };
   nlohmann::json m;
   m["directions"] = nlohmann::json::array();
   double worst_ratio = 1e9;
   for (int i = 0; i < options.directions; ++i) {
     const double angle = 2.0 * std::numbers::pi * i / options.directions;
-    csv.add(static_cast<double>(i));
-    csv.add(angle);
+    cell(angle, true);
     for (const auto& body : options.bodies) {
       const double bound = have_state ? capturePointBound(model, data, angle, support) : 0.0;
       double lo = 0.0, hi = 2.0 * bound;
@@ -164,8 +182,8 @@ nlohmann::json pushSweep(const ScenarioSpec& spec, const SweepOptions& options) 
       }
       if (!unpushed_ok) hi = 0.0;
       const double ratio = bound > 0.0 ? lo / bound : 0.0;
-      csv.add(lo);
-      csv.add(bound);
+      cell(lo);
+      cell(bound);
       worst_ratio = std::min(worst_ratio, ratio);
       m["directions"].push_back({{"body", body},
                                  {"direction_rad", angle},
@@ -174,15 +192,18 @@ nlohmann::json pushSweep(const ScenarioSpec& spec, const SweepOptions& options) 
                                  {"capture_point_bound_ns", bound},
                                  {"ratio", ratio}});
     }
-    csv.endRow();
+    csv << "\n";
   }
   csv.close();
+  if (!csv) {
+    throw std::runtime_error("cannot write " + (options.out_dir / "sweep.csv").string());
+  }
   fs::remove_all(sweep.trial_dir, ec);
   io::plotCsv(options.out_dir / "sweep.csv", options.out_dir / "sweep.png",
               {.title = spec.name + ": largest impulse survived vs capture-point bound",
                .x_column = "direction_rad",
                .x_label = "push direction [rad]",
-               .y_columns = std::vector<std::string>(cols.begin() + 2, cols.end())});
+               .y_columns = std::vector<std::string>(cols.begin() + 1, cols.end())});
   const bool ok = unpushed_ok && worst_ratio >= 0.5;
   m["success"] = ok;
   m["status"] = !unpushed_ok ? "fails without a push"

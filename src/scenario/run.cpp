@@ -164,8 +164,8 @@ std::unique_ptr<feedback::MomentumFeedback> makeFeedbackLaw(const robot::RobotMo
                                                             const WbcStack& w,
                                                             const robot::RobotData& d0) {
   if (w.desc.feedback_type == wbc::MomentumFeedbackType::kPd) {
-    return std::make_unique<feedback::MomentumPd>(model.totalMass(), w.desc.kp_com,
-                                                  w.desc.kd_com, w.desc.kd_kappa);
+    return std::make_unique<feedback::MomentumPd>(model.totalMass(), w.desc.kp_com, w.desc.kd_com,
+                                                  w.desc.kd_kappa);
   }
   std::vector<contact::ContactSurface> soles;
   for (int s = 0; s < w.slots.size(); ++s) {
@@ -179,9 +179,9 @@ std::unique_ptr<feedback::MomentumFeedback> makeFeedbackLaw(const robot::RobotMo
                                              : contact::ContactType::kPoint;
     soles.push_back(c);
   }
-  return std::make_unique<feedback::StationaryLqr>(model.totalMass(), d0.com(), soles,
-                                                   w.desc.lqr, std::vector<double>{0.25, 0.1,
-                                                   0.05, 0.02}, model.gravity());
+  return std::make_unique<feedback::StationaryLqr>(model.totalMass(), d0.com(), soles, w.desc.lqr,
+                                                   std::vector<double>{0.25, 0.1, 0.05, 0.02},
+                                                   model.gravity());
 }
 
 // @param d0 the model data at the initial state. @throws InputError (the scenario's file) for a
@@ -191,8 +191,7 @@ std::unique_ptr<WbcStack> makeWbcStack(const robot::RobotModel& model, const Sce
                                        const robot::RobotData& d0) {
   auto w = std::make_unique<WbcStack>();
   w->desc = wbc::loadControllerDescription(spec.wbc_description, model);
-  w->controller =
-      std::make_unique<wbc::WholeBodyController>(model, w->desc, spec.world.control_dt);
+  w->controller = std::make_unique<wbc::WholeBodyController>(model, w->desc, spec.world.control_dt);
   std::vector<int> frames;
   for (const auto& c : w->controller->contacts()) frames.push_back(c.frame);
   try {
@@ -231,8 +230,7 @@ std::unique_ptr<WbcStack> makeWbcStack(const robot::RobotModel& model, const Sce
 // One whole-body-controlled tick at the world's sensed state (`data` already updated there):
 // the torques (na) [N·m]. The support motion is the world's (privileged: the platform's known
 // motion at each sole), to be replaced by an estimate from the stance sole's twist (issue 21).
-const Eigen::VectorXd& wbcTick(const sim::World& world, const robot::RobotData& data,
-                               WbcStack* w) {
+const Eigen::VectorXd& wbcTick(const sim::World& world, const robot::RobotData& data, WbcStack* w) {
   for (int s = 0; s < w->slots.size(); ++s) {
     auto& sm = w->support[s];
     world.surfaceMotion(world.foot(w->slots.foot[s]).p_WS, &sm.X, &sm.V, &sm.A);
@@ -257,7 +255,8 @@ MetricsSetup metricsSetup(const ScenarioSpec& spec, const robot::RobotModel& mod
   s.base_z0_m = world.q()[2];
   for (std::size_t i = 0; i < model.feet().size(); ++i) {
     const auto& frame = model.frames()[model.feet()[i]];
-    s.feet.push_back({.half_extents_m = frame.half_extents,
+    s.feet.push_back({.name = frame.name,
+                      .half_extents_m = frame.half_extents,
                       .friction = frame.friction,
                       .p0_WS = world.foot(i).p_WS,
                       .R0_WS = world.foot(i).R_WS});
@@ -277,6 +276,7 @@ MetricsSetup metricsSetup(const ScenarioSpec& spec, const robot::RobotModel& mod
     s.swing_lifted_s = spec.single_leg->liftedTime();
   }
   s.expected_ticks = steps + 1;
+  setupCriteria(spec, model, &s);
   return s;
 }
 
@@ -307,8 +307,10 @@ void senseTick(const sim::World& world, const robot::RobotData& data,
   r->other_contacts = world.otherContacts();
   r->self_contacts = world.selfContacts();
   r->push_force_n = world.pushForce();
-  for (int i = 0; i < model.na(); ++i)
+  for (int i = 0; i < model.na(); ++i) {
     r->q_actuated_rad[i] = world.q()[model.actuatedQposIndices()[i]];
+    r->v_actuated_rad_s[i] = world.v()[model.actuatedDofs()[i]];
+  }
   r->platform_position = world.platformPosition();
 }
 
@@ -318,6 +320,9 @@ void reportTick(const WbcStack& runner, double tick_us, TickRecord* r) {
   r->solve_us = rep.solve_us;
   r->tick_us = tick_us;
   r->controller_ok = rep.ok;
+  r->fallback_reason = rep.fallback;
+  r->torque_ratio_unclamped = rep.max_torque_ratio;
+  r->torque_rows_at_limit = rep.torque_rows_at_limit;
   r->hard_slack = rep.hard_slack;
   r->com_ref_m = runner.out.momentum.state.r;
   r->swing_error_m = runner.out.swing_error_m;
@@ -364,7 +369,11 @@ class ScenarioRun {
     clearRunDirectory(options.out_dir);
     std::vector<std::string> foot_names;
     for (int f : model_.feet()) foot_names.push_back(model_.frames()[f].name);
-    schema_ = std::make_unique<LogSchema>(foot_names, model_.actuatedJointNames());
+    std::vector<std::string> leg_joints;
+    const std::vector<int> leg = legOfActuatedJoints(model_);
+    for (int a = 0; a < model_.na(); ++a)
+      if (leg[a] >= 0) leg_joints.push_back(model_.actuatedJointNames()[a]);
+    schema_ = std::make_unique<LogSchema>(foot_names, model_.actuatedJointNames(), leg_joints);
     log_ = std::make_unique<io::CsvWriter>(csvPath(), schema_->columns());
     video_ = openVideo(spec, options, model_, world_);
     steps_ = static_cast<int>(std::lround(spec.duration_s / spec.world.control_dt));

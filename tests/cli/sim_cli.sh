@@ -7,7 +7,9 @@ mocca="$1"; src="$2"
 # shellcheck source=../support/cli.sh
 source "$src/tests/support/cli.sh"
 
-sed -e 's/^duration_s: .*/duration_s: 1.0/' -e 's/start_s: 2.0/start_s: 0.3/' \
+# The push at 0.1 s: the push kind's criteria need the robot at rest by the end (it is, 0.73 s
+# after the pulse).
+sed -e 's/^duration_s: .*/duration_s: 1.0/' -e 's/start_s: 2.0/start_s: 0.1/' \
     -e "s#robot: ../robots/humanoid.yaml#robot: $src/robots/humanoid.yaml#" \
     -e "s#description: ../controllers/#description: $src/controllers/#" \
     -e 's/width: 800/width: 320/' -e 's/height: 600/height: 240/' \
@@ -27,6 +29,20 @@ if command -v ffprobe >/dev/null; then
   check "video has 31 frames at 30 fps over 1 s (got $frames)" "[ \"$frames\" -ge 30 ] && [ \"$frames\" -le 31 ]"
 fi
 
+# --controller replaces the scenario's controller description (here: the LQR momentum feedback),
+# on 1 s of quiet balance (whose criteria a 1 s run can meet; the pushed short demo is not at rest
+# within 0.9 s of its pulse under the LQR).
+sed -e 's/^duration_s: .*/duration_s: 1.0/' \
+    -e "s#robot: ../robots/humanoid.yaml#robot: $src/robots/humanoid.yaml#" \
+    -e "s#description: ../controllers/#description: $src/controllers/#" \
+    "$src/scenarios/balance.yaml" >"$tmp/balance.yaml"
+"$mocca" sim "$tmp/balance.yaml" --controller "$src/controllers/default-lqr.yaml" --out "$tmp/lqr" \
+  >/dev/null 2>&1; code=$?
+check "--controller default-lqr: exits 0" "[ $code -eq 0 ]"
+check "--controller reaches the run" "grep -q '\"controller\": \"wbc:default-lqr\"' \"$tmp/lqr/metrics.json\""
+err=$("$mocca" sim "$tmp/short.yaml" --controller "$tmp/none.yaml" --out "$tmp/nolqr" 2>&1 >/dev/null); code=$?
+check "--controller missing file: exit 2 naming it" "[ $code -eq 2 ] && grep -q \"$tmp/none.yaml\" <<<\"\$err\""
+
 sed 's/peak_n: 120.0/peak_n: -5/' "$tmp/short.yaml" >"$tmp/bad.yaml"
 err=$("$mocca" sim "$tmp/bad.yaml" --out "$tmp/badrun" 2>&1 >/dev/null); code=$?
 check "negative push: exit 2" "[ $code -eq 2 ]"
@@ -36,4 +52,5 @@ sed 's/body: pelvis/body: tail/' "$tmp/short.yaml" >"$tmp/bad2.yaml"
 err=$("$mocca" sim "$tmp/bad2.yaml" --out "$tmp/badrun2" 2>&1 >/dev/null); code=$?
 check "unknown push body: exit 2 naming the file, listing bodies" "[ $code -eq 2 ] && grep -q \"$tmp/bad2.yaml: world.pushes\\[0\\].body: .tail.\" <<<\"\$err\" && grep -q 'tail' <<<\"\$err\" && grep -q 'pelvis' <<<\"\$err\""
 check "no metrics.json after unknown body" "[ ! -e \"$tmp/badrun2/metrics.json\" ]"
+check "unknown push body: MuJoCo's world is not listed as a robot body" "! grep -q 'are: world' <<<\"\$err\""
 exit $fail

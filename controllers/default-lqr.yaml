@@ -1,5 +1,4 @@
-# The default hierarchy with the time-varying LQR as momentum feedback on a plan (the stationary
-# LQR about the initial stance otherwise): scenarios/walk-lqr.yaml.
+# default.yaml with the LQR momentum feedback (mocca sim --controller controllers/default-lqr.yaml).
 # The default hierarchy: ordered so that no level is dead (every level keeps freedom to act on).
 #   1 Newton–Euler; 2 contacts, wrench cones, torque and joint limits;
 #   3 linear momentum rate + swing foot + base orientation;
@@ -8,12 +7,11 @@
 # arms' freedom away from the posture (κ̇ = −Kκ κ only damps κ, nothing restores the arms): on
 # TALOS, 10 s of quiet standing then let the arms drift by 0.19 rad after 4 s and the CoM by
 # 6.7 mm. Weighted against the posture, the same run keeps the CoM within 0.07 mm.
-name: lqr
+name: default-lqr
 contacts: [left_foot, right_foot]
+# The stationary LQR (docs/controller.md "Momentum feedback") with its default cost, in place of
+# default.yaml's momentum PD; everything else is default.yaml's.
 momentum_feedback:
-  kp_com: [40.0, 40.0, 40.0]     # CoM stiffness [1/s²]
-  kd_com: [12.0, 12.0, 12.0]     # linear momentum damping [1/s]
-  kd_kappa: [4.0, 4.0, 4.0]      # angular momentum damping [1/s]
   type: lqr
 levels:
   - name: dynamics
