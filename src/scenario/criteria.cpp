@@ -56,6 +56,7 @@ bool atLeastAsStrict(Comparison c, double tighter, double than) {
 }
 
 ScenarioKind scenarioKind(const ScenarioSpec& spec) {
+  if (spec.plan_file) return ScenarioKind::kWalk;  // a plan to follow (walk, stepping stones)
   if (spec.single_leg) return ScenarioKind::kSingleLeg;
   if (spec.world.platform) return ScenarioKind::kPlatform;
   if (!spec.world.pushes.empty()) return ScenarioKind::kPush;

@@ -441,6 +441,18 @@ class ScenarioRun {
       result.json["plan"]["planner"] = p.summary();
       result.json["plan"]["retimed_swings"] = p.follower->retimedSwings();
       result.json["plan"]["swings_short_of_clearance"] = p.follower->clearanceShortfalls();
+      // The plan's criteria join the run's verdict (docs/outputs.md "plan").
+      if (!result.json["plan"]["passed"].get<bool>()) {
+        std::string failed;
+        for (const auto& [name, c] : result.json["plan"]["criteria"].items()) {
+          if (c["verdict"] == "fail") failed += (failed.empty() ? "" : ", ") + name;
+        }
+        const std::string before = result.json["success"].get<bool>()
+                                       ? std::string()
+                                       : result.json["status"].get<std::string>() + "; ";
+        result.json["success"] = false;
+        result.json["status"] = before + "plan criteria failed: " + failed;
+      }
     }
     io::writeJsonFile(options_.out_dir / "metrics.json", io::encodeNonFinite(result.json));
     return result;
