@@ -1,0 +1,131 @@
+// Scenarios with a plan: the `plan:` key (duration from the plan, the robot must be the plan's,
+// the controller must be the whole-body one) and PlanMetrics on synthetic ticks (CoP margin,
+// friction ratio, the unloading exemption, fallback and non-foot contact counts, per-contact
+// placement, verdicts).
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "mocca/common/error.hpp"
+#include "mocca/common/paths.hpp"
+#include "mocca/scenario/plan_metrics.hpp"
+#include "mocca/scenario/scenario.hpp"
+#include "support/temp.hpp"
+
+namespace mocca::scenario {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path write(const std::string& name, const std::string& text) {
+  const fs::path p = test::tempDir() / (name + ".yaml");
+  std::ofstream(p) << text;
+  return p;
+}
+
+std::string scenario(const std::string& robot, const std::string& plan,
+                     const std::string& extra = "") {
+  return "name: t\nrobot: " + (mocca::sourceDir() / "robots" / robot).string() +
+         "\nplan: " + (mocca::sourceDir() / "plans" / plan).string() + "\n" + extra +
+         "controller:\n  type: wbc\n  description: " +
+         (mocca::sourceDir() / "controllers/default.yaml").string() + "\n";
+}
+
+TEST(PlanScenario, ShippedScenariosLoadWithThePlansDuration) {
+  const ScenarioSpec walk = loadScenario(mocca::sourceDir() / "scenarios/walk.yaml");
+  ASSERT_TRUE(walk.plan_file.has_value());
+  EXPECT_EQ(walk.plan_file->filename(), "walk-upright.yaml");
+  EXPECT_DOUBLE_EQ(walk.duration_s, 30.0);
+  const ScenarioSpec stones = loadScenario(mocca::sourceDir() / "scenarios/stepping-stones.yaml");
+  EXPECT_DOUBLE_EQ(stones.duration_s, 15.0);
+  // duration_s given: it wins.
+  const ScenarioSpec s =
+      loadScenario(write("short", scenario("humanoid.yaml", "walk.yaml", "duration_s: 2.5\n")));
+  EXPECT_DOUBLE_EQ(s.duration_s, 2.5);
+}
+
+TEST(PlanScenario, APlanForAnotherRobotIsAnInputError) {
+  try {
+    loadScenario(write("talos", scenario("talos.yaml", "walk.yaml")));
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "plan");
+    EXPECT_NE(std::string(e.what()).find("humanoid.yaml"), std::string::npos) << e.what();
+  }
+}
+
+TEST(PlanScenario, APlanNeedsTheWholeBodyController) {
+  const std::string text =
+      "name: t\nrobot: " + (mocca::sourceDir() / "robots/humanoid.yaml").string() +
+      "\nplan: " + (mocca::sourceDir() / "plans/walk.yaml").string() +
+      "\ncontroller:\n  type: joint_pd\n  gains:\n    - joints: \".*\"\n"
+      "      kp: 100\n      kd: 4\n";
+  EXPECT_THROW(loadScenario(write("pd", text)), InputError);
+}
+
+PlanTick stance(double fz, double cop_x, double ft) {
+  PlanTick t;
+  t.slots.resize(1);
+  auto& s = t.slots[0];
+  s.state = motion::ContactPhaseState::kLoaded;
+  s.half_extents = Eigen::Vector2d(0.1, 0.05);
+  s.friction = 0.5;
+  s.wrench_S << ft, 0.0, fz, 0.0, -cop_x * fz, 0.0;  // p_x = −τ_y / f_z
+  return t;
+}
+
+TEST(PlanMetrics, CopMarginFrictionAndTheUnloadingExemption) {
+  PlanMetrics m(700.0);
+  m.observe(stance(700.0, 0.08, 140.0));  // margin 0.02 m; |f_t|/f_z/μ = 0.4
+  EXPECT_NEAR(m.minCopMargin(), 0.02, 1e-12);
+  EXPECT_NEAR(m.maxFrictionFraction(), 0.4, 1e-12);
+  PlanTick unloading = stance(100.0, 0.099, 10.0);
+  unloading.slots[0].state = motion::ContactPhaseState::kUnloading;
+  m.observe(unloading);  // its CoP is exempt, its friction is not (0.2)
+  EXPECT_NEAR(m.minCopMargin(), 0.02, 1e-12);
+  m.observe(stance(10.0, 0.1, 9.0));  // below 3 % of m g: neither is judged
+  EXPECT_NEAR(m.maxFrictionFraction(), 0.4, 1e-12);
+  m.observe(stance(700.0, -0.097, 0.0));  // 3 mm from the heel
+  EXPECT_NEAR(m.minCopMargin(), 0.003, 1e-12);
+  PlanTick bad = stance(700.0, 0.0, 0.0);
+  bad.controller_ok = false;
+  bad.other_contacts = 2;
+  bad.com_ref_m.x() = 0.04;
+  m.observe(bad);
+  EXPECT_EQ(m.fallbackTicks(), 1);
+  EXPECT_EQ(m.nonFootContactTicks(), 1);
+  EXPECT_NEAR(m.maxComError(), 0.04, 1e-12);
+
+  std::vector<std::vector<motion::ContactOutcome>> outcomes(1);
+  outcomes[0].resize(2);
+  outcomes[0][0].reached = true;
+  outcomes[0][1].reached = true;
+  outcomes[0][1].position_error_m = 0.004;
+  const nlohmann::json j = m.toJson(outcomes, {"left_foot"});
+  const auto& c = j.at("criteria");
+  EXPECT_EQ(c.at("all_contacts_reached").at("verdict"), "pass");
+  EXPECT_EQ(c.at("max_placement_error_m").at("verdict"), "pass");
+  EXPECT_EQ(c.at("min_stance_cop_margin_m").at("verdict"), "fail");  // 3 mm < 5 mm
+  EXPECT_EQ(c.at("max_com_error_m").at("verdict"), "fail");          // 4 cm > 3 cm
+  EXPECT_EQ(c.at("fallback_ticks").at("verdict"), "fail");
+  EXPECT_EQ(c.at("non_foot_contact_ticks").at("verdict"), "fail");
+  EXPECT_EQ(c.at("max_friction_ratio_fraction_of_mu").at("verdict"), "pass");
+  EXPECT_FALSE(j.at("passed").get<bool>());
+  EXPECT_EQ(j.at("contacts")[1].at("name"), "left_foot[1]");
+  outcomes[0][1].reached = false;
+  EXPECT_EQ(m.toJson(outcomes, {}).at("criteria").at("all_contacts_reached").at("verdict"), "fail");
+}
+
+TEST(PlanMetrics, AQuietRunPasses) {
+  PlanMetrics m(700.0);
+  for (int k = 0; k < 10; ++k) m.observe(stance(700.0, 0.01, 50.0));
+  std::vector<std::vector<motion::ContactOutcome>> outcomes(1, {motion::ContactOutcome{}});
+  outcomes[0][0].reached = true;
+  EXPECT_TRUE(m.passed(outcomes));
+  m.fail("stumble");
+  EXPECT_FALSE(m.passed(outcomes));
+}
+
+}  // namespace
+}  // namespace mocca::scenario
