@@ -45,6 +45,7 @@ void PlanMetrics::observe(const PlanTick& tick) {
   sum_k2_ += (tick.h - tick.h_ref).tail<3>().squaredNorm();
   max_hold_s_ = std::max(max_hold_s_, tick.t_s - tick.t_plan_s);
   const double f_min = criteria_.min_judged_force_fraction * weight_;
+  if (tick.t_s < criteria_.judge_from_s) return;
   for (const auto& s : tick.slots) {
     using S = motion::ContactPhaseState;
     if (s.state != S::kLoaded && s.state != S::kUnloading) continue;

@@ -66,6 +66,7 @@ TEST(PlanScenario, APlanNeedsTheWholeBodyController) {
 
 PlanTick stance(double fz, double cop_x, double ft) {
   PlanTick t;
+  t.t_s = 1.0;
   t.slots.resize(1);
   auto& s = t.slots[0];
   s.state = motion::ContactPhaseState::kLoaded;
@@ -115,6 +116,18 @@ TEST(PlanMetrics, CopMarginFrictionAndTheUnloadingExemption) {
   EXPECT_EQ(j.at("contacts")[1].at("name"), "left_foot[1]");
   outcomes[0][1].reached = false;
   EXPECT_EQ(m.toJson(outcomes, {}).at("criteria").at("all_contacts_reached").at("verdict"), "fail");
+}
+
+TEST(PlanMetrics, TheFirstTenMillisecondsAreNotJudged) {
+  PlanMetrics m(700.0);
+  PlanTick t = stance(700.0, 0.1, 600.0);  // on the edge, sliding
+  t.t_s = 0.005;
+  m.observe(t);
+  EXPECT_DOUBLE_EQ(m.maxFrictionFraction(), 0.0);
+  t.t_s = 0.01;
+  m.observe(t);
+  EXPECT_GT(m.maxFrictionFraction(), 1.0);
+  EXPECT_NEAR(m.minCopMargin(), 0.0, 1e-12);
 }
 
 TEST(PlanMetrics, AQuietRunPasses) {

@@ -24,6 +24,9 @@ struct PlanCriteria {
   /// Force below which a sole's friction ratio and CoP are not judged (fraction of m g): the
   /// touchdown detection's threshold.
   double min_judged_force_fraction = 0.03;
+  /// Friction and CoP are judged from this time on [s]: before, the wrenches answer the initial
+  /// placement (TALOS's soles start on their edge for 3 ms; as the run's cop_margin_m criterion).
+  double judge_from_s = 0.01;
 };
 
 /// One slot at one tick.
