@@ -9,6 +9,7 @@
 
 #include "mocca/common/error.hpp"
 #include "mocca/common/paths.hpp"
+#include "mocca/scenario/criteria.hpp"
 #include "mocca/scenario/plan_metrics.hpp"
 #include "mocca/scenario/scenario.hpp"
 #include "support/temp.hpp"
@@ -37,6 +38,7 @@ TEST(PlanScenario, ShippedScenariosLoadWithThePlansDuration) {
   ASSERT_TRUE(walk.plan_file.has_value());
   EXPECT_EQ(walk.plan_file->filename(), "walk-upright.yaml");
   EXPECT_DOUBLE_EQ(walk.duration_s, 30.0);
+  EXPECT_EQ(walk.kind, ScenarioKind::kWalk);
   const ScenarioSpec stones = loadScenario(mocca::sourceDir() / "scenarios/stepping-stones.yaml");
   EXPECT_DOUBLE_EQ(stones.duration_s, 15.0);
   // duration_s given: it wins.
