@@ -7,7 +7,7 @@ world:
   integrator: euler
 controller:
   type: wbc
-  description: ../controllers/default.yaml
+  description: ../controllers/talos-walk.yaml
 video:
   distance_m: 3.5
   azimuth_rad: 2.0
