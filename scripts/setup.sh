@@ -39,7 +39,7 @@ cmake --build build -j"$jobs"
 case "$what" in
   build) ;;
   demo)
-    ./build/mocca sim scenarios/demo.yaml --out out/demo --video
+    ./build/mocca sim scenarios/walk.yaml --out out/demo --video
     echo "demo: outputs in out/demo (metrics.json, log.csv, PNG plots, video.mp4)" >&2
     ;;
   test)
