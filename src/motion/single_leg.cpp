@@ -43,6 +43,7 @@ SingleLeg::SingleLeg(const robot::RobotModel& model, ContactSlots slots,
   com_target_.z() = com0_.z();
   swing_p0_ = d0.position(slots_.frame[swing_]);
   swing_R0_ = d0.rotation(slots_.frame[swing_]);
+  liftoff_.weight = model.totalMass() * -model.gravity().z();
 }
 
 MotionOutput SingleLeg::makeOutput() const {
@@ -61,9 +62,9 @@ void SingleLeg::comReference(double t, Eigen::Vector3d* r, Eigen::Vector3d* rd,
 // While both feet carry weight during the shift: the preferred wrenches split the weight by
 // where the CoM reference lies between the two soles (then the regularisation shifts weight
 // from foot to foot instead of driving each centre of pressure to its sole's edge), the swing
-// foot's share capped by its normal-force bound.
-void SingleLeg::preferDistribution(double t, const robot::RobotData& data, double swing_max,
-                                   References* refs) const {
+// foot's share capped by its normal-force bound. @return the swing foot's preferred f_z [N].
+double SingleLeg::preferDistribution(double t, const robot::RobotData& data, double swing_max,
+                                     References* refs) const {
   Eigen::Vector3d r, rd, rdd;
   comReference(t, &r, &rd, &rdd);
   const Eigen::Vector3d ps = data.position(slots_.frame[support_]);
@@ -87,6 +88,39 @@ void SingleLeg::preferDistribution(double t, const robot::RobotData& data, doubl
     cr.preferred.head<3>() =
         data.rotation(slots_.frame[c]).transpose() * Eigen::Vector3d(ft.x(), ft.y(), fz);
   }
+  return fw;
+}
+
+// The swing contact until its release: active, with the shift's weight split, then the
+// unloading ramp and the zero-bound hold. @return true once the contact is released: at the
+// detected lift-off (the sole measures f_z < liftoff_fraction · m g for liftoff_ticks ticks while
+// the schedule, bound and preferred share, also asks for less than that), or at the latest at
+// liftOffTime().
+bool SingleLeg::holdSwingContact(double t, const robot::SensorSnapshot& sensors,
+                                 const robot::RobotData& data, References* refs) {
+  auto& cr = refs->contacts[swing_];
+  const double unload_start = params_.shift_start_s + params_.shift_duration_s;
+  if (t >= params_.liftOffTime()) return true;
+  const double fz = sensors.feet[slots_.foot[swing_]].wrench_S[2];
+  double scheduled = 0.0;
+  cr.active = true;
+  if (t < unload_start) {
+    cr.max_normal_force = 1e9;
+    scheduled = preferDistribution(t, data, 1e9, refs);
+  } else {
+    // Unload: the normal-force bound ramps to zero from the force the foot carries now (a
+    // short hold at zero follows, so the measured force has vanished when the swing begins).
+    if (unload_from_ < 0.0) unload_from_ = std::max(0.0, std::isfinite(fz) ? fz : 0.0);
+    cr.max_normal_force =
+        unload_from_ * std::max(0.0, 1.0 - (t - unload_start) / params_.unload_duration_s);
+    scheduled = preferDistribution(t, data, cr.max_normal_force, refs);  // capped by the bound
+  }
+  // Lift-off detection: a sole that has already unloaded is released at once, rather than held
+  // in contact with no force (it would float on the contact's softness, touching and leaving).
+  const double threshold = liftoff_.liftoff_fraction * liftoff_.weight;
+  unloaded_ticks_ =
+      (scheduled < threshold && std::isfinite(fz) && fz < threshold) ? unloaded_ticks_ + 1 : 0;
+  return unloaded_ticks_ >= liftoff_.liftoff_ticks;
 }
 
 void SingleLeg::scheduleContacts(double t, const robot::SensorSnapshot& sensors,
@@ -97,44 +131,26 @@ void SingleLeg::scheduleContacts(double t, const robot::SensorSnapshot& sensors,
   cs.active = true;
   cs.max_normal_force = 1e9;
   cs.has_swing = false;
-  const double unload_start = params_.shift_start_s + params_.shift_duration_s;
-  // A short hold with the bound at zero before the contact is released, so the measured force
-  // has vanished when the swing begins.
-  const double lift_start = params_.liftOffTime();
-  if (t < unload_start) {
-    cr.active = true;
-    cr.max_normal_force = 1e9;
-    preferDistribution(t, data, 1e9, &refs);
-    return;
-  }
-  if (t < lift_start) {
-    // Unload: the normal-force bound ramps to zero from the force the foot carries now.
-    if (unload_from_ < 0.0) {
-      unload_from_ = std::max(0.0, sensors.feet[slots_.foot[swing_]].wrench_S[2]);
-    }
-    cr.active = true;
-    cr.max_normal_force =
-        unload_from_ * std::max(0.0, 1.0 - (t - unload_start) / params_.unload_duration_s);
-    preferDistribution(t, data, cr.max_normal_force, &refs);
-    return;
-  }
-  for (auto& c : refs.contacts) c.has_preferred = false;
-  if (cr.active) {
-    // Lift-off: swing from where the sole is now, so the swing task pulls it nowhere sideways
-    // while it still touches.
+  if (t_release_ < 0.0) {
+    if (!holdSwingContact(t, sensors, data, &refs)) return;
+    // Released: swing from where the sole is now, so the swing task pulls it nowhere sideways
+    // while it may still touch; the lift and the swing are timed from here.
+    t_release_ = t;
     swing_p0_ = data.position(slots_.frame[swing_]);
     swing_R0_ = data.rotation(slots_.frame[swing_]);
   }
+  for (auto& c : refs.contacts) c.has_preferred = false;
   cr.active = false;
+  cr.max_normal_force = 0.0;
   cr.has_swing = true;
   cr.R_swing = swing_R0_;
-  const double xl = (t - lift_start) / params_.lift_duration_s;
+  const double xl = (t - t_release_) / params_.lift_duration_s;
   Eigen::Vector3d p = swing_p0_, v = Eigen::Vector3d::Zero(), a = Eigen::Vector3d::Zero();
   p.z() += params_.lift_height_m * smooth(xl);
   v.z() = params_.lift_height_m * smoothRate(xl) / params_.lift_duration_s;
   a.z() =
       params_.lift_height_m * smoothAcc(xl) / (params_.lift_duration_s * params_.lift_duration_s);
-  const double ts = t - lift_start - params_.lift_duration_s;
+  const double ts = t - t_release_ - params_.lift_duration_s;
   if (ts > 0.0) {
     // x = A sin²(π f τ): starts and turns with zero velocity.
     const double w = std::numbers::pi * params_.swing_frequency_hz;

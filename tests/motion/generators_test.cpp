@@ -265,6 +265,65 @@ TEST(SingleLeg, FollowsTheShiftUnloadLiftSwingSchedule) {
   for (std::size_t k = 0; k < s.size(); ++k) EXPECT_LT(s[k].imbalance, 1e-9) << times[k];
 }
 
+// The lift-off detection: a swing sole measured unloaded (f_z < 1 % m g for 3 ticks) while the
+// schedule also asks less than 1 % m g of it is released at once, before the planned
+// liftOffTime(), and the lift is timed from that release; a sole measured unloaded while the
+// schedule still wants weight from it (mid-shift) stays in contact.
+TEST(SingleLeg, ReleasesAnUnloadedSoleAtItsDetectedLiftoff) {
+  const auto& m = humanoid();
+  StandingState st(0.5 * m.totalMass() * 9.81);
+  const ContactSlots slots = ContactSlots::of(m, footFrames({0, 1}));
+  const SingleLegParams p = legParams();
+  SingleLeg gen(m, slots, p, 0, st.data);
+  MotionOutput out = gen.makeOutput();
+  std::vector<SupportMotion> support(2);
+  const double weight = m.totalMass() * -m.gravity().z();
+  auto& fz = st.sensors.feet[slots.foot[1]].wrench_S[2];
+  auto tick = [&](double t) {
+    st.sensors.time = t;
+    gen.update(st.sensors, st.data, support, &out);
+  };
+  // Mid-shift the schedule wants a good share of the weight on the swing foot: no release,
+  // however long its sole reads zero.
+  fz = 0.0;
+  for (int k = 0; k < 20; ++k) tick(1.0 + 1e-3 * k);
+  EXPECT_TRUE(out.refs.contacts[1].active);
+  EXPECT_GT(out.refs.contacts[1].preferred[2], 0.1 * weight);
+  // Near the end of the shift the preferred share drops below 1 % m g (smoothstep ≥ 0.99 from
+  // x ≈ 0.942, t ≈ 1.442 s); the sole carries 300 N until 1.46 s, then nothing.
+  int released_at = -1;
+  double last_preferred = 0.0;
+  for (int k = 0; k <= 60; ++k) {
+    const double t = 1.43 + 1e-3 * k;
+    fz = t < 1.46 - 1e-9 ? 300.0 : 0.0;
+    tick(t);
+    if (out.refs.contacts[1].active) {
+      last_preferred = out.refs.contacts[1].preferred[2];
+    } else if (released_at < 0) {
+      released_at = k;
+    }
+  }
+  // Released at the third unloaded tick (1.460, 1.461, 1.462), well before liftOffTime().
+  ASSERT_EQ(released_at, 32);
+  const double t_release = 1.43 + 1e-3 * released_at;
+  EXPECT_LT(t_release, p.liftOffTime() - 0.2);
+  // No force jump: the last scheduled share was below the lift-off threshold.
+  EXPECT_LT(last_preferred, 0.01 * weight);
+  EXPECT_GE(last_preferred, 0.0);
+  // Released for good (a touch does not re-engage it); the lift runs from the release.
+  fz = 50.0;
+  const Vector3d p0 = st.data.position(m.feet()[1]);
+  tick(t_release + 0.5 * p.lift_duration_s);
+  EXPECT_FALSE(out.refs.contacts[1].active);
+  EXPECT_TRUE(out.swing_tracked);
+  EXPECT_FALSE(out.refs.contacts[0].has_preferred || out.refs.contacts[1].has_preferred);
+  EXPECT_NEAR(out.refs.contacts[1].p_swing.z(), p0.z() + 0.5 * p.lift_height_m, 1e-12);
+  EXPECT_NEAR(out.refs.contacts[1].p_swing.x(), p0.x(), 1e-14);
+  tick(t_release + p.lift_duration_s + 1.0);  // 1 s into the swing at 0.5 Hz: A forward
+  EXPECT_NEAR(out.refs.contacts[1].p_swing.x(), p0.x() + p.swing_amplitude_m, 1e-12);
+  EXPECT_LT(plannedImbalance(out).norm(), 1e-9);
+}
+
 TEST(SingleLeg, ReversedContactOrderGivesTheSameSchedulePerFoot) {
   const std::vector<double> times{0.0, 0.9, 1.55, 1.8, 3.0};
   const auto a = runLeg({0, 1}, 0, times);  // left support, slot 0

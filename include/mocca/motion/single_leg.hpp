@@ -7,6 +7,7 @@
 // a plan for the plan-following one: it reacts to the measured state (the unloading starts from
 // the force the foot carries, the swing from where the sole is at lift-off) and never steps.
 
+#include "mocca/motion/contact_events.hpp"
 #include "mocca/motion/motion_generator.hpp"
 
 namespace mocca::motion {
@@ -22,11 +23,13 @@ struct SingleLegParams {
   double swing_frequency_hz = 0.5;
   /// The zero-bound hold after unloading, before the contact is released [s].
   static constexpr double kReleaseHold = 0.05;
-  /// The swing contact is released (lift-off starts) at this time [s].
+  /// The swing contact is released (lift-off starts) at this time at the latest [s]: earlier
+  /// where the sole is measured unloaded before (SingleLeg: the lift-off detection).
   double liftOffTime() const {
     return shift_start_s + shift_duration_s + unload_duration_s + kReleaseHold;
   }
-  /// The swing foot has reached its lift height (the swing begins) at this time [s].
+  /// The swing foot has reached its lift height (the swing begins) at this time at the latest [s]
+  /// (lift and swing are timed from the actual release).
   double liftedTime() const { return liftOffTime() + lift_duration_s; }
 };
 
@@ -52,8 +55,10 @@ class SingleLeg : public MotionGenerator {
   void comReference(double t, Eigen::Vector3d* r, Eigen::Vector3d* rd, Eigen::Vector3d* rdd) const;
 
  private:
-  void preferDistribution(double t, const robot::RobotData& data, double swing_max,
-                          References* refs) const;
+  double preferDistribution(double t, const robot::RobotData& data, double swing_max,
+                            References* refs) const;
+  bool holdSwingContact(double t, const robot::SensorSnapshot& sensors,
+                        const robot::RobotData& data, References* refs);
   void scheduleContacts(double t, const robot::SensorSnapshot& sensors,
                         const robot::RobotData& data, MotionOutput* out);
 
@@ -66,6 +71,11 @@ class SingleLeg : public MotionGenerator {
   Eigen::VectorXd q_posture_;
   double unload_from_ = -1.0;  ///< the swing foot's normal force when unloading began [N]
   double swing_error_ = 0.0;
+  /// The lift-off rule (liftoff_fraction, liftoff_ticks of ContactEventParams' defaults;
+  /// weight = m g).
+  ContactEventParams liftoff_;
+  int unloaded_ticks_ = 0;   ///< consecutive ticks with the swing sole and its schedule unloaded
+  double t_release_ = -1.0;  ///< when the swing contact was released (< 0: not yet) [s]
 };
 
 }  // namespace mocca::motion
