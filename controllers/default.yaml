@@ -6,6 +6,13 @@
 # arms' freedom away from the posture (κ̇ = −Kκ κ only damps κ, nothing restores the arms): on
 # TALOS, 10 s of quiet standing then let the arms drift by 0.19 rad after 4 s and the CoM by
 # 6.7 mm. Weighted against the posture, the same run keeps the CoM within 0.07 mm.
+# The weights at level 4 compare κ̇ rows [N·m] with posture rows [rad/s²]: a body of inertia I
+# moving by q̈ costs (I q̈)² in the κ̇ rows, and κ̇ = −Kκ κ only damps. At weight 1 with kp 50,
+# after push-talos's 20 N·s push TALOS's torso_2_joint stayed at 0.117 rad (its posture command
+# below the joint's 2 N·m dry friction); on one leg the humanoid's torso swung ±0.2 rad with the
+# swing leg. The κ̇ rows at 0.3 and the posture at kp 100 (kd 20, critically damped) let the
+# upper body return: push-talos 0.117 → 0.029 rad, the CoM excursions unchanged
+# (docs/controller.md, "The weights of level 4").
 name: default
 contacts: [left_foot, right_foot]
 momentum_feedback:
@@ -43,10 +50,10 @@ levels:
     tasks:
       - type: momentum
         weight: 1.0
-        axis_weights: [0, 0, 0, 1, 1, 1]
+        axis_weights: [0, 0, 0, 0.3, 0.3, 0.3]
       - type: posture
-        kp: 50.0
-        kd: 14.0
+        kp: 100.0
+        kd: 20.0
   - name: force_regularisation
     tasks:
       - type: force_regularisation
