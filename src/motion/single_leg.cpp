@@ -9,6 +9,7 @@
 
 #include "generator_common.hpp"
 #include "mocca/motion/standing.hpp"
+#include "mocca/robot/leg_geometry.hpp"
 
 namespace mocca::motion {
 
@@ -21,7 +22,92 @@ double smooth(double x) {
 double smoothRate(double x) { return (x <= 0.0 || x >= 1.0) ? 0.0 : 6.0 * x * (1.0 - x); }
 double smoothAcc(double x) { return (x <= 0.0 || x >= 1.0) ? 0.0 : 6.0 - 12.0 * x; }
 
+bool inSubtree(const mjModel* m, int body, int root) {
+  for (; body > 0; body = m->body_parentid[body]) {
+    if (body == root) return true;
+  }
+  return body == root;
+}
+
 }  // namespace
+
+// The static load of the support leg in single support once the CoM is over `target`, estimated
+// from d0 (docs/motion.md, "The lean"): every body not in the support leg translates rigidly by Δ
+// (the pelvis upright, the posture kept), the support leg's bodies and joint anchors by Δ scaled
+// with their height between the sole and the hip (the leg tilts about the sole), Δ such that the
+// CoM reaches the target. A hinge joint of the support leg then carries the moment about its
+// axis of the weight of every body on the base side of it. The worst joint by |τ| / limit, and
+// the lean: the rotation of the base side, the swing leg excepted (its foot stays where the swing
+// task holds it), about that joint's axis that brings its |τ| to kLeanTorqueFraction of the
+// limit (linearised; none when the worst ratio is below that fraction).
+StanceLoad SingleLeg::estimateStanceLoad(const robot::RobotData& d0) const {
+  StanceLoad out;
+  const mjModel* m = model_.mj();
+  const mjData* d = d0.mj();
+  const auto legs = robot::legGeometry(model_, d0);
+  const robot::LegGeometry* stance = nullptr;
+  const robot::LegGeometry* swing = nullptr;
+  for (const auto& leg : legs) {
+    if (leg.frame == slots_.frame[support_]) stance = &leg;
+    if (leg.frame == slots_.frame[swing_]) swing = &leg;
+  }
+  if (stance == nullptr || stance->joints.empty()) return out;
+  const int hip_body = m->jnt_bodyid[stance->joints.front()];
+  const int swing_root =
+      swing != nullptr && !swing->joints.empty() ? m->jnt_bodyid[swing->joints.front()] : -1;
+  const Eigen::Vector3d p_sole = d0.position(slots_.frame[support_]);
+  const double z_hip = d->xanchor[3 * stance->joints.front() + 2];
+  auto scale = [&](double z) {
+    return z_hip - p_sole.z() > 1e-6 ? std::clamp((z - p_sole.z()) / (z_hip - p_sole.z()), 0.0, 1.0)
+                                     : 1.0;
+  };
+  // Δ: m (target − com0) = Δ · (Σ_upper m_b + Σ_leg m_b s_b), horizontal.
+  double moving = 0.0;
+  for (int b = 1; b < m->nbody; ++b) {
+    const double s = inSubtree(m, b, hip_body) ? scale(d->xipos[3 * b + 2]) : 1.0;
+    moving += m->body_mass[b] * s;
+  }
+  Eigen::Vector3d delta = model_.totalMass() / std::max(moving, 1e-9) * (com_target_ - com0_);
+  delta.z() = 0.0;
+  auto moved = [&](const double* x, double s) {
+    return Eigen::Vector3d(Eigen::Map<const Eigen::Vector3d>(x) + s * delta);
+  };
+  const Eigen::Vector3d g = model_.gravity();
+  for (int j : stance->joints) {
+    if (m->jnt_type[j] != mjJNT_HINGE) continue;
+    const int dof = m->jnt_dofadr[j];
+    const auto& dofs = model_.actuatedDofs();
+    const auto it = std::find(dofs.begin(), dofs.end(), dof);
+    if (it == dofs.end()) continue;
+    const double limit = model_.torqueLimits()[it - dofs.begin()];
+    if (!(limit > 0.0) || !std::isfinite(limit)) continue;
+    const int jb = m->jnt_bodyid[j];
+    const Eigen::Vector3d a = Eigen::Map<const Eigen::Vector3d>(d->xaxis + 3 * j);
+    const Eigen::Vector3d p = moved(d->xanchor + 3 * j, scale(d->xanchor[3 * j + 2]));
+    double tau = 0.0, dtau = 0.0;
+    for (int b = 1; b < m->nbody; ++b) {
+      if (inSubtree(m, b, jb)) continue;  // the sole's side of the joint
+      const double s = inSubtree(m, b, hip_body) ? scale(d->xipos[3 * b + 2]) : 1.0;
+      const Eigen::Vector3d r = moved(d->xipos + 3 * b, s) - p;
+      const Eigen::Vector3d w = m->body_mass[b] * g;
+      tau += a.dot(r.cross(w));
+      if (swing_root < 0 || !inSubtree(m, b, swing_root)) dtau += a.dot(a.cross(r).cross(w));
+    }
+    const double ratio = std::abs(tau) / limit;
+    if (ratio > out.ratio) {
+      out.ratio = ratio;
+      out.joint = j;
+      out.axis_W = a;
+      out.lean_rad = 0.0;
+      if (ratio > SingleLegParams::kLeanTorqueFraction && std::abs(dtau) > 1e-9) {
+        const double target = std::copysign(SingleLegParams::kLeanTorqueFraction * limit, tau);
+        out.lean_rad = std::clamp((target - tau) / dtau, -SingleLegParams::kMaxLean,
+                                  SingleLegParams::kMaxLean);
+      }
+    }
+  }
+  return out;
+}
 
 SingleLeg::SingleLeg(const robot::RobotModel& model, ContactSlots slots,
                      const SingleLegParams& params, int support_slot, const robot::RobotData& d0)
@@ -44,6 +130,7 @@ SingleLeg::SingleLeg(const robot::RobotModel& model, ContactSlots slots,
   swing_p0_ = d0.position(slots_.frame[swing_]);
   swing_R0_ = d0.rotation(slots_.frame[swing_]);
   liftoff_.weight = model.totalMass() * -model.gravity().z();
+  stance_load_ = estimateStanceLoad(d0);
 }
 
 MotionOutput SingleLeg::makeOutput() const {
@@ -57,6 +144,14 @@ void SingleLeg::comReference(double t, Eigen::Vector3d* r, Eigen::Vector3d* rd,
   *r = com0_ + smooth(x) * delta;
   *rd = smoothRate(x) / params_.shift_duration_s * delta;
   *rdd = smoothAcc(x) / (params_.shift_duration_s * params_.shift_duration_s) * delta;
+}
+
+void SingleLeg::baseReference(double t, Eigen::Matrix3d* R, Eigen::Vector3d* w) const {
+  // The lean comes in with the shift (the same smoothstep), about the worst joint's axis.
+  const double x = (t - params_.shift_start_s) / params_.shift_duration_s;
+  const double phi = stance_load_.lean_rad;
+  *R = Eigen::AngleAxisd(phi * smooth(x), stance_load_.axis_W).toRotationMatrix() * R_base0_;
+  *w = phi * smoothRate(x) / params_.shift_duration_s * stance_load_.axis_W;
 }
 
 // While both feet carry weight during the shift: the preferred wrenches split the weight by
@@ -170,8 +265,7 @@ void SingleLeg::update(const robot::SensorSnapshot& sensors, const robot::RobotD
   const double t = sensors.time;
   References& refs = out->refs;
   detail::copySupport(support, &refs);
-  refs.R_base = R_base0_;
-  refs.w_base.setZero();
+  baseReference(t, &refs.R_base, &refs.w_base);
   refs.q_posture = q_posture_;
   scheduleContacts(t, sensors, data, out);
   const double m = model_.totalMass();

@@ -7,6 +7,8 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -406,6 +408,60 @@ TEST(ApplyFeedback, StationaryLqrAtTheReferenceReproducesThePlannedWrenches) {
     EXPECT_TRUE(out.refs.contacts[c].preferred.isApprox(out.momentum.wrench_C[c], 1e-9));
   }
   EXPECT_LT((out.refs.momentum_rate - out.momentum.rate).norm(), 1e-8);
+}
+
+// The lean (docs/motion.md): the light robot's hip-roll motors are too weak to hold the CoM over
+// one sole with the pelvis upright (its model file: 1.40 × the limit; the estimate, from the
+// initial state, 1.29); SingleLeg leans the base towards the support foot about the hip-roll
+// axis, with the shift's smoothstep. The humanoid needs no lean: its base reference stays put.
+TEST(SingleLeg, LeansWhereTheSupportLegCannotHoldTheShiftUpright) {
+  const auto light = robot::RobotModel::fromYaml(mocca::sourceDir() / "robots/light.yaml");
+  robot::RobotData d(light);
+  d.update(light.nominalConfiguration(), Eigen::VectorXd::Zero(light.nv()));
+  const std::vector<int> frames{light.feet()[0], light.feet()[1]};  // support: the left foot
+  const SingleLegParams p = legParams();
+  SingleLeg gen(light, ContactSlots::of(light, frames), p, 0, d);
+  const StanceLoad& load = gen.stanceLoad();
+  EXPECT_GT(load.ratio, 1.2);
+  EXPECT_LT(load.ratio, 1.5);
+  ASSERT_GE(load.joint, 0);
+  EXPECT_STREQ(light.mj()->names + light.mj()->name_jntadr[load.joint], "left_hip_roll");
+  EXPECT_GT(std::abs(load.lean_rad), 0.1);
+  EXPECT_LE(std::abs(load.lean_rad), SingleLegParams::kMaxLean);
+  EXPECT_LT(std::abs(load.axis_W.z()), 1e-9);  // a horizontal axis
+  // The lean brings the upper body over the support foot (+y of the swing foot here).
+  const Eigen::Matrix3d R0 = d.rotation(light.baseFrame());
+  Eigen::Matrix3d R;
+  Vector3d w;
+  gen.baseReference(0.0, &R, &w);
+  EXPECT_TRUE(R.isApprox(R0, 1e-14));
+  EXPECT_EQ(w.norm(), 0.0);
+  gen.baseReference(p.shift_start_s + p.shift_duration_s + 1.0, &R, &w);
+  const Vector3d up = R * R0.transpose() * Vector3d::UnitZ();
+  const double side = (d.position(frames[0]) - d.position(frames[1])).y();
+  EXPECT_GT(up.y() * side, 0.0);
+  EXPECT_NEAR(std::acos(std::clamp(up.z(), -1.0, 1.0)), std::abs(load.lean_rad), 1e-9);
+  EXPECT_EQ(w.norm(), 0.0);
+  // Mid-shift: the angular velocity is the rotation's rate (central difference).
+  const double t = p.shift_start_s + 0.4 * p.shift_duration_s, h = 1e-6;
+  Eigen::Matrix3d Rp, Rm;
+  Vector3d wp, wm;
+  gen.baseReference(t + h, &Rp, &wp);
+  gen.baseReference(t - h, &Rm, &wm);
+  gen.baseReference(t, &R, &w);
+  const Eigen::AngleAxisd dR(Rp * Rm.transpose());
+  EXPECT_LT((dR.angle() * dR.axis() / (2 * h) - w).norm(), 1e-6);
+  EXPECT_GT(w.norm(), 0.01);
+
+  // The humanoid: well within its limits, no lean.
+  const auto& m = humanoid();
+  StandingState st;
+  SingleLeg hum(m, ContactSlots::of(m, footFrames({0, 1})), p, 0, st.data);
+  EXPECT_GT(hum.stanceLoad().ratio, 0.1);
+  EXPECT_LT(hum.stanceLoad().ratio, SingleLegParams::kLeanTorqueFraction);
+  EXPECT_EQ(hum.stanceLoad().lean_rad, 0.0);
+  hum.baseReference(p.shift_start_s + p.shift_duration_s, &R, &w);
+  EXPECT_TRUE(R.isApprox(st.data.rotation(m.baseFrame()), 1e-14));
 }
 
 }  // namespace

@@ -28,9 +28,23 @@ struct SingleLegParams {
   double liftOffTime() const {
     return shift_start_s + shift_duration_s + unload_duration_s + kReleaseHold;
   }
+  /// The lean (docs/motion.md): where the support leg's static single-support torque would
+  /// exceed this fraction of a joint's limit with the pelvis upright, the base leans (about
+  /// that joint's axis, with the shift) so far that the estimate comes down to it.
+  static constexpr double kLeanTorqueFraction = 0.7;
+  static constexpr double kMaxLean = 0.3;  ///< the largest lean [rad]
   /// The swing foot has reached its lift height (the swing begins) at this time at the latest [s]
   /// (lift and swing are timed from the actual release).
   double liftedTime() const { return liftOffTime() + lift_duration_s; }
+};
+
+/// The support leg's static single-support load with the CoM over the support sole and the
+/// pelvis upright (SingleLeg's estimate from the initial state), and the lean that relieves it.
+struct StanceLoad {
+  double ratio = 0.0;  ///< the worst |τ| / limit over the support leg's joints [-]
+  int joint = -1;      ///< its MuJoCo joint id (-1: none)
+  Eigen::Vector3d axis_W = Eigen::Vector3d::UnitX();  ///< its axis at the initial state (world)
+  double lean_rad = 0.0;  ///< the base's lean about axis_W (0: none needed) [rad]
 };
 
 class SingleLeg : public MotionGenerator {
@@ -51,10 +65,16 @@ class SingleLeg : public MotionGenerator {
   int swingSlot() const { return swing_; }
   const SingleLegParams& params() const { return params_; }
 
+  /// The support leg's static load and the lean (fixed at construction).
+  const StanceLoad& stanceLoad() const { return stance_load_; }
+  /// The base orientation reference and its angular velocity at time t (world).
+  void baseReference(double t, Eigen::Matrix3d* R, Eigen::Vector3d* w) const;
+
   /// The CoM reference r*, ṙ*, r̈* at time t before the carry-along (world) [m, m/s, m/s²].
   void comReference(double t, Eigen::Vector3d* r, Eigen::Vector3d* rd, Eigen::Vector3d* rdd) const;
 
  private:
+  StanceLoad estimateStanceLoad(const robot::RobotData& d0) const;
   double preferDistribution(double t, const robot::RobotData& data, double swing_max,
                             References* refs) const;
   bool holdSwingContact(double t, const robot::SensorSnapshot& sensors,
@@ -76,6 +96,7 @@ class SingleLeg : public MotionGenerator {
   ContactEventParams liftoff_;
   int unloaded_ticks_ = 0;   ///< consecutive ticks with the swing sole and its schedule unloaded
   double t_release_ = -1.0;  ///< when the swing contact was released (< 0: not yet) [s]
+  StanceLoad stance_load_;
 };
 
 }  // namespace mocca::motion
