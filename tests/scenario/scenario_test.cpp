@@ -259,15 +259,17 @@ TEST(Scenario, ShippedSingleLegNeedsNoFallbackTorques) {
 }
 
 TEST(Scenario, SingleLegCountsSwingFootContactsOnceLifted) {
-  // With a lift of −2 cm and no swing, the "swing" foot is pressed into the ground after its
+  // With a lift of −1 cm and no swing, the "swing" foot is pressed into the ground after its
   // release: the ticks after the lift time count; before that (a support, then lifting) nothing.
+  // (The release comes at the detected lift-off, here at the unloading's start, 0.6 s; pressed
+  // 2 cm down from there the foot tilted the robot until it left the ground at 0.92 s.)
   const std::string text =
       "name: t\nrobot: " + (mocca::sourceDir() / "robots/humanoid.yaml").string() +
       "\nduration_s: 1.1\ncontroller:\n  type: wbc\n  description: " +
       (mocca::sourceDir() / "controllers/default.yaml").string() +
       "\nsingle_leg:\n  support: left_foot\n  shift_start_s: 0.1\n"
       "  shift_duration_s: 0.5\n  unload_duration_s: 0.1\n"
-      "  lift_height_m: -0.02\n  lift_duration_s: 0.2\n"
+      "  lift_height_m: -0.01\n  lift_duration_s: 0.2\n"
       "  swing_amplitude_m: 0.0\n";
   const auto spec = mocca::scenario::loadScenario(writeScenario("flat_swing", text));
   ASSERT_TRUE(spec.single_leg);
@@ -282,7 +284,7 @@ TEST(Scenario, SingleLegCountsSwingFootContactsOnceLifted) {
              .on_tick = [&](double, const mocca::robot::RobotData&) { ++ticks_seen; }});
   EXPECT_EQ(ticks_seen, 1101);
   const int contact_ticks = m["swing_foot_contact_ticks"].get<int>();
-  // Ticks from 0.95 to 1.1 s: 151 at most (counted from the release at 0.75 s: up to 351).
+  // Ticks from 0.95 to 1.1 s: 151 at most (counted from the release at 0.6 s: up to 501).
   EXPECT_GT(contact_ticks, 100);
   EXPECT_LE(contact_ticks, 151);
 }
@@ -303,10 +305,12 @@ TEST(Scenario, ControllerContactOrderDoesNotChangeTheMetrics) {
   text.replace(text.find(normal), normal.size(), "contacts: [right_foot, left_foot]");
   std::ofstream(dir / "reversed.yaml") << text;
   auto scenario = [&](const fs::path& controller) {
+    // A 0.8 s shift: over 0.5 s the shift threw the arms to their limits (posture error 2.9 rad)
+    // and the stance sole slipped by 3.4 mm (6.3 mm with default.yaml's posture at kp 100).
     return "name: t\nrobot: " + (mocca::sourceDir() / "robots/humanoid.yaml").string() +
-           "\nduration_s: 2.0\ncontroller:\n  type: wbc\n  description: " + controller.string() +
+           "\nduration_s: 2.3\ncontroller:\n  type: wbc\n  description: " + controller.string() +
            "\nsingle_leg:\n  support: left_foot\n  shift_start_s: 0.1\n"
-           "  shift_duration_s: 0.5\n  unload_duration_s: 0.1\n"
+           "  shift_duration_s: 0.8\n  unload_duration_s: 0.1\n"
            "  lift_height_m: 0.05\n  lift_duration_s: 0.2\n"
            "  swing_amplitude_m: 0.05\n  swing_frequency_hz: 1.0\n";
   };
