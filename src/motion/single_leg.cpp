@@ -9,6 +9,7 @@
 
 #include "generator_common.hpp"
 #include "mocca/motion/standing.hpp"
+#include "mocca/robot/leg_geometry.hpp"
 
 namespace mocca::motion {
 
@@ -21,7 +22,92 @@ double smooth(double x) {
 double smoothRate(double x) { return (x <= 0.0 || x >= 1.0) ? 0.0 : 6.0 * x * (1.0 - x); }
 double smoothAcc(double x) { return (x <= 0.0 || x >= 1.0) ? 0.0 : 6.0 - 12.0 * x; }
 
+bool inSubtree(const mjModel* m, int body, int root) {
+  for (; body > 0; body = m->body_parentid[body]) {
+    if (body == root) return true;
+  }
+  return body == root;
+}
+
 }  // namespace
+
+// The static load of the support leg in single support once the CoM is over `target`, estimated
+// from d0 (docs/motion.md, "The lean"): every body not in the support leg translates rigidly by Δ
+// (the pelvis upright, the posture kept), the support leg's bodies and joint anchors by Δ scaled
+// with their height between the sole and the hip (the leg tilts about the sole), Δ such that the
+// CoM reaches the target. A hinge joint of the support leg then carries the moment about its
+// axis of the weight of every body on the base side of it. The worst joint by |τ| / limit, and
+// the lean: the rotation of the base side, the swing leg excepted (its foot stays where the swing
+// task holds it), about that joint's axis that brings its |τ| to kLeanTorqueFraction of the
+// limit (linearised; none when the worst ratio is below that fraction).
+StanceLoad SingleLeg::estimateStanceLoad(const robot::RobotData& d0) const {
+  StanceLoad out;
+  const mjModel* m = model_.mj();
+  const mjData* d = d0.mj();
+  const auto legs = robot::legGeometry(model_, d0);
+  const robot::LegGeometry* stance = nullptr;
+  const robot::LegGeometry* swing = nullptr;
+  for (const auto& leg : legs) {
+    if (leg.frame == slots_.frame[support_]) stance = &leg;
+    if (leg.frame == slots_.frame[swing_]) swing = &leg;
+  }
+  if (stance == nullptr || stance->joints.empty()) return out;
+  const int hip_body = m->jnt_bodyid[stance->joints.front()];
+  const int swing_root =
+      swing != nullptr && !swing->joints.empty() ? m->jnt_bodyid[swing->joints.front()] : -1;
+  const Eigen::Vector3d p_sole = d0.position(slots_.frame[support_]);
+  const double z_hip = d->xanchor[3 * stance->joints.front() + 2];
+  auto scale = [&](double z) {
+    return z_hip - p_sole.z() > 1e-6 ? std::clamp((z - p_sole.z()) / (z_hip - p_sole.z()), 0.0, 1.0)
+                                     : 1.0;
+  };
+  // Δ: m (target − com0) = Δ · (Σ_upper m_b + Σ_leg m_b s_b), horizontal.
+  double moving = 0.0;
+  for (int b = 1; b < m->nbody; ++b) {
+    const double s = inSubtree(m, b, hip_body) ? scale(d->xipos[3 * b + 2]) : 1.0;
+    moving += m->body_mass[b] * s;
+  }
+  Eigen::Vector3d delta = model_.totalMass() / std::max(moving, 1e-9) * (com_target_ - com0_);
+  delta.z() = 0.0;
+  auto moved = [&](const double* x, double s) {
+    return Eigen::Vector3d(Eigen::Map<const Eigen::Vector3d>(x) + s * delta);
+  };
+  const Eigen::Vector3d g = model_.gravity();
+  for (int j : stance->joints) {
+    if (m->jnt_type[j] != mjJNT_HINGE) continue;
+    const int dof = m->jnt_dofadr[j];
+    const auto& dofs = model_.actuatedDofs();
+    const auto it = std::find(dofs.begin(), dofs.end(), dof);
+    if (it == dofs.end()) continue;
+    const double limit = model_.torqueLimits()[it - dofs.begin()];
+    if (!(limit > 0.0) || !std::isfinite(limit)) continue;
+    const int jb = m->jnt_bodyid[j];
+    const Eigen::Vector3d a = Eigen::Map<const Eigen::Vector3d>(d->xaxis + 3 * j);
+    const Eigen::Vector3d p = moved(d->xanchor + 3 * j, scale(d->xanchor[3 * j + 2]));
+    double tau = 0.0, dtau = 0.0;
+    for (int b = 1; b < m->nbody; ++b) {
+      if (inSubtree(m, b, jb)) continue;  // the sole's side of the joint
+      const double s = inSubtree(m, b, hip_body) ? scale(d->xipos[3 * b + 2]) : 1.0;
+      const Eigen::Vector3d r = moved(d->xipos + 3 * b, s) - p;
+      const Eigen::Vector3d w = m->body_mass[b] * g;
+      tau += a.dot(r.cross(w));
+      if (swing_root < 0 || !inSubtree(m, b, swing_root)) dtau += a.dot(a.cross(r).cross(w));
+    }
+    const double ratio = std::abs(tau) / limit;
+    if (ratio > out.ratio) {
+      out.ratio = ratio;
+      out.joint = j;
+      out.axis_W = a;
+      out.lean_rad = 0.0;
+      if (ratio > SingleLegParams::kLeanTorqueFraction && std::abs(dtau) > 1e-9) {
+        const double target = std::copysign(SingleLegParams::kLeanTorqueFraction * limit, tau);
+        out.lean_rad = std::clamp((target - tau) / dtau, -SingleLegParams::kMaxLean,
+                                  SingleLegParams::kMaxLean);
+      }
+    }
+  }
+  return out;
+}
 
 SingleLeg::SingleLeg(const robot::RobotModel& model, ContactSlots slots,
                      const SingleLegParams& params, int support_slot, const robot::RobotData& d0)
@@ -43,6 +129,8 @@ SingleLeg::SingleLeg(const robot::RobotModel& model, ContactSlots slots,
   com_target_.z() = com0_.z();
   swing_p0_ = d0.position(slots_.frame[swing_]);
   swing_R0_ = d0.rotation(slots_.frame[swing_]);
+  liftoff_.weight = model.totalMass() * -model.gravity().z();
+  stance_load_ = estimateStanceLoad(d0);
 }
 
 MotionOutput SingleLeg::makeOutput() const {
@@ -58,12 +146,20 @@ void SingleLeg::comReference(double t, Eigen::Vector3d* r, Eigen::Vector3d* rd,
   *rdd = smoothAcc(x) / (params_.shift_duration_s * params_.shift_duration_s) * delta;
 }
 
+void SingleLeg::baseReference(double t, Eigen::Matrix3d* R, Eigen::Vector3d* w) const {
+  // The lean comes in with the shift (the same smoothstep), about the worst joint's axis.
+  const double x = (t - params_.shift_start_s) / params_.shift_duration_s;
+  const double phi = stance_load_.lean_rad;
+  *R = Eigen::AngleAxisd(phi * smooth(x), stance_load_.axis_W).toRotationMatrix() * R_base0_;
+  *w = phi * smoothRate(x) / params_.shift_duration_s * stance_load_.axis_W;
+}
+
 // While both feet carry weight during the shift: the preferred wrenches split the weight by
 // where the CoM reference lies between the two soles (then the regularisation shifts weight
 // from foot to foot instead of driving each centre of pressure to its sole's edge), the swing
-// foot's share capped by its normal-force bound.
-void SingleLeg::preferDistribution(double t, const robot::RobotData& data, double swing_max,
-                                   References* refs) const {
+// foot's share capped by its normal-force bound. @return the swing foot's preferred f_z [N].
+double SingleLeg::preferDistribution(double t, const robot::RobotData& data, double swing_max,
+                                     References* refs) const {
   Eigen::Vector3d r, rd, rdd;
   comReference(t, &r, &rd, &rdd);
   const Eigen::Vector3d ps = data.position(slots_.frame[support_]);
@@ -87,6 +183,39 @@ void SingleLeg::preferDistribution(double t, const robot::RobotData& data, doubl
     cr.preferred.head<3>() =
         data.rotation(slots_.frame[c]).transpose() * Eigen::Vector3d(ft.x(), ft.y(), fz);
   }
+  return fw;
+}
+
+// The swing contact until its release: active, with the shift's weight split, then the
+// unloading ramp and the zero-bound hold. @return true once the contact is released: at the
+// detected lift-off (the sole measures f_z < liftoff_fraction · m g for liftoff_ticks ticks while
+// the schedule, bound and preferred share, also asks for less than that), or at the latest at
+// liftOffTime().
+bool SingleLeg::holdSwingContact(double t, const robot::SensorSnapshot& sensors,
+                                 const robot::RobotData& data, References* refs) {
+  auto& cr = refs->contacts[swing_];
+  const double unload_start = params_.shift_start_s + params_.shift_duration_s;
+  if (t >= params_.liftOffTime()) return true;
+  const double fz = sensors.feet[slots_.foot[swing_]].wrench_S[2];
+  double scheduled = 0.0;
+  cr.active = true;
+  if (t < unload_start) {
+    cr.max_normal_force = 1e9;
+    scheduled = preferDistribution(t, data, 1e9, refs);
+  } else {
+    // Unload: the normal-force bound ramps to zero from the force the foot carries now (a
+    // short hold at zero follows, so the measured force has vanished when the swing begins).
+    if (unload_from_ < 0.0) unload_from_ = std::max(0.0, std::isfinite(fz) ? fz : 0.0);
+    cr.max_normal_force =
+        unload_from_ * std::max(0.0, 1.0 - (t - unload_start) / params_.unload_duration_s);
+    scheduled = preferDistribution(t, data, cr.max_normal_force, refs);  // capped by the bound
+  }
+  // Lift-off detection: a sole that has already unloaded is released at once, rather than held
+  // in contact with no force (it would float on the contact's softness, touching and leaving).
+  const double threshold = liftoff_.liftoff_fraction * liftoff_.weight;
+  unloaded_ticks_ =
+      (scheduled < threshold && std::isfinite(fz) && fz < threshold) ? unloaded_ticks_ + 1 : 0;
+  return unloaded_ticks_ >= liftoff_.liftoff_ticks;
 }
 
 void SingleLeg::scheduleContacts(double t, const robot::SensorSnapshot& sensors,
@@ -97,44 +226,26 @@ void SingleLeg::scheduleContacts(double t, const robot::SensorSnapshot& sensors,
   cs.active = true;
   cs.max_normal_force = 1e9;
   cs.has_swing = false;
-  const double unload_start = params_.shift_start_s + params_.shift_duration_s;
-  // A short hold with the bound at zero before the contact is released, so the measured force
-  // has vanished when the swing begins.
-  const double lift_start = params_.liftOffTime();
-  if (t < unload_start) {
-    cr.active = true;
-    cr.max_normal_force = 1e9;
-    preferDistribution(t, data, 1e9, &refs);
-    return;
-  }
-  if (t < lift_start) {
-    // Unload: the normal-force bound ramps to zero from the force the foot carries now.
-    if (unload_from_ < 0.0) {
-      unload_from_ = std::max(0.0, sensors.feet[slots_.foot[swing_]].wrench_S[2]);
-    }
-    cr.active = true;
-    cr.max_normal_force =
-        unload_from_ * std::max(0.0, 1.0 - (t - unload_start) / params_.unload_duration_s);
-    preferDistribution(t, data, cr.max_normal_force, &refs);
-    return;
-  }
-  for (auto& c : refs.contacts) c.has_preferred = false;
-  if (cr.active) {
-    // Lift-off: swing from where the sole is now, so the swing task pulls it nowhere sideways
-    // while it still touches.
+  if (t_release_ < 0.0) {
+    if (!holdSwingContact(t, sensors, data, &refs)) return;
+    // Released: swing from where the sole is now, so the swing task pulls it nowhere sideways
+    // while it may still touch; the lift and the swing are timed from here.
+    t_release_ = t;
     swing_p0_ = data.position(slots_.frame[swing_]);
     swing_R0_ = data.rotation(slots_.frame[swing_]);
   }
+  for (auto& c : refs.contacts) c.has_preferred = false;
   cr.active = false;
+  cr.max_normal_force = 0.0;
   cr.has_swing = true;
   cr.R_swing = swing_R0_;
-  const double xl = (t - lift_start) / params_.lift_duration_s;
+  const double xl = (t - t_release_) / params_.lift_duration_s;
   Eigen::Vector3d p = swing_p0_, v = Eigen::Vector3d::Zero(), a = Eigen::Vector3d::Zero();
   p.z() += params_.lift_height_m * smooth(xl);
   v.z() = params_.lift_height_m * smoothRate(xl) / params_.lift_duration_s;
   a.z() =
       params_.lift_height_m * smoothAcc(xl) / (params_.lift_duration_s * params_.lift_duration_s);
-  const double ts = t - lift_start - params_.lift_duration_s;
+  const double ts = t - t_release_ - params_.lift_duration_s;
   if (ts > 0.0) {
     // x = A sin²(π f τ): starts and turns with zero velocity.
     const double w = std::numbers::pi * params_.swing_frequency_hz;
@@ -154,8 +265,7 @@ void SingleLeg::update(const robot::SensorSnapshot& sensors, const robot::RobotD
   const double t = sensors.time;
   References& refs = out->refs;
   detail::copySupport(support, &refs);
-  refs.R_base = R_base0_;
-  refs.w_base.setZero();
+  baseReference(t, &refs.R_base, &refs.w_base);
   refs.q_posture = q_posture_;
   scheduleContacts(t, sensors, data, out);
   const double m = model_.totalMass();

@@ -7,6 +7,8 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -265,6 +267,65 @@ TEST(SingleLeg, FollowsTheShiftUnloadLiftSwingSchedule) {
   for (std::size_t k = 0; k < s.size(); ++k) EXPECT_LT(s[k].imbalance, 1e-9) << times[k];
 }
 
+// The lift-off detection: a swing sole measured unloaded (f_z < 1 % m g for 3 ticks) while the
+// schedule also asks less than 1 % m g of it is released at once, before the planned
+// liftOffTime(), and the lift is timed from that release; a sole measured unloaded while the
+// schedule still wants weight from it (mid-shift) stays in contact.
+TEST(SingleLeg, ReleasesAnUnloadedSoleAtItsDetectedLiftoff) {
+  const auto& m = humanoid();
+  StandingState st(0.5 * m.totalMass() * 9.81);
+  const ContactSlots slots = ContactSlots::of(m, footFrames({0, 1}));
+  const SingleLegParams p = legParams();
+  SingleLeg gen(m, slots, p, 0, st.data);
+  MotionOutput out = gen.makeOutput();
+  std::vector<SupportMotion> support(2);
+  const double weight = m.totalMass() * -m.gravity().z();
+  auto& fz = st.sensors.feet[slots.foot[1]].wrench_S[2];
+  auto tick = [&](double t) {
+    st.sensors.time = t;
+    gen.update(st.sensors, st.data, support, &out);
+  };
+  // Mid-shift the schedule wants a good share of the weight on the swing foot: no release,
+  // however long its sole reads zero.
+  fz = 0.0;
+  for (int k = 0; k < 20; ++k) tick(1.0 + 1e-3 * k);
+  EXPECT_TRUE(out.refs.contacts[1].active);
+  EXPECT_GT(out.refs.contacts[1].preferred[2], 0.1 * weight);
+  // Near the end of the shift the preferred share drops below 1 % m g (smoothstep ≥ 0.99 from
+  // x ≈ 0.942, t ≈ 1.442 s); the sole carries 300 N until 1.46 s, then nothing.
+  int released_at = -1;
+  double last_preferred = 0.0;
+  for (int k = 0; k <= 60; ++k) {
+    const double t = 1.43 + 1e-3 * k;
+    fz = t < 1.46 - 1e-9 ? 300.0 : 0.0;
+    tick(t);
+    if (out.refs.contacts[1].active) {
+      last_preferred = out.refs.contacts[1].preferred[2];
+    } else if (released_at < 0) {
+      released_at = k;
+    }
+  }
+  // Released at the third unloaded tick (1.460, 1.461, 1.462), well before liftOffTime().
+  ASSERT_EQ(released_at, 32);
+  const double t_release = 1.43 + 1e-3 * released_at;
+  EXPECT_LT(t_release, p.liftOffTime() - 0.2);
+  // No force jump: the last scheduled share was below the lift-off threshold.
+  EXPECT_LT(last_preferred, 0.01 * weight);
+  EXPECT_GE(last_preferred, 0.0);
+  // Released for good (a touch does not re-engage it); the lift runs from the release.
+  fz = 50.0;
+  const Vector3d p0 = st.data.position(m.feet()[1]);
+  tick(t_release + 0.5 * p.lift_duration_s);
+  EXPECT_FALSE(out.refs.contacts[1].active);
+  EXPECT_TRUE(out.swing_tracked);
+  EXPECT_FALSE(out.refs.contacts[0].has_preferred || out.refs.contacts[1].has_preferred);
+  EXPECT_NEAR(out.refs.contacts[1].p_swing.z(), p0.z() + 0.5 * p.lift_height_m, 1e-12);
+  EXPECT_NEAR(out.refs.contacts[1].p_swing.x(), p0.x(), 1e-14);
+  tick(t_release + p.lift_duration_s + 1.0);  // 1 s into the swing at 0.5 Hz: A forward
+  EXPECT_NEAR(out.refs.contacts[1].p_swing.x(), p0.x() + p.swing_amplitude_m, 1e-12);
+  EXPECT_LT(plannedImbalance(out).norm(), 1e-9);
+}
+
 TEST(SingleLeg, ReversedContactOrderGivesTheSameSchedulePerFoot) {
   const std::vector<double> times{0.0, 0.9, 1.55, 1.8, 3.0};
   const auto a = runLeg({0, 1}, 0, times);  // left support, slot 0
@@ -347,6 +408,60 @@ TEST(ApplyFeedback, StationaryLqrAtTheReferenceReproducesThePlannedWrenches) {
     EXPECT_TRUE(out.refs.contacts[c].preferred.isApprox(out.momentum.wrench_C[c], 1e-9));
   }
   EXPECT_LT((out.refs.momentum_rate - out.momentum.rate).norm(), 1e-8);
+}
+
+// The lean (docs/motion.md): the light robot's hip-roll motors are too weak to hold the CoM over
+// one sole with the pelvis upright (its model file: 1.40 × the limit; the estimate, from the
+// initial state, 1.29); SingleLeg leans the base towards the support foot about the hip-roll
+// axis, with the shift's smoothstep. The humanoid needs no lean: its base reference stays put.
+TEST(SingleLeg, LeansWhereTheSupportLegCannotHoldTheShiftUpright) {
+  const auto light = robot::RobotModel::fromYaml(mocca::sourceDir() / "robots/light.yaml");
+  robot::RobotData d(light);
+  d.update(light.nominalConfiguration(), Eigen::VectorXd::Zero(light.nv()));
+  const std::vector<int> frames{light.feet()[0], light.feet()[1]};  // support: the left foot
+  const SingleLegParams p = legParams();
+  SingleLeg gen(light, ContactSlots::of(light, frames), p, 0, d);
+  const StanceLoad& load = gen.stanceLoad();
+  EXPECT_GT(load.ratio, 1.2);
+  EXPECT_LT(load.ratio, 1.5);
+  ASSERT_GE(load.joint, 0);
+  EXPECT_STREQ(light.mj()->names + light.mj()->name_jntadr[load.joint], "left_hip_roll");
+  EXPECT_GT(std::abs(load.lean_rad), 0.1);
+  EXPECT_LE(std::abs(load.lean_rad), SingleLegParams::kMaxLean);
+  EXPECT_LT(std::abs(load.axis_W.z()), 1e-9);  // a horizontal axis
+  // The lean brings the upper body over the support foot (+y of the swing foot here).
+  const Eigen::Matrix3d R0 = d.rotation(light.baseFrame());
+  Eigen::Matrix3d R;
+  Vector3d w;
+  gen.baseReference(0.0, &R, &w);
+  EXPECT_TRUE(R.isApprox(R0, 1e-14));
+  EXPECT_EQ(w.norm(), 0.0);
+  gen.baseReference(p.shift_start_s + p.shift_duration_s + 1.0, &R, &w);
+  const Vector3d up = R * R0.transpose() * Vector3d::UnitZ();
+  const double side = (d.position(frames[0]) - d.position(frames[1])).y();
+  EXPECT_GT(up.y() * side, 0.0);
+  EXPECT_NEAR(std::acos(std::clamp(up.z(), -1.0, 1.0)), std::abs(load.lean_rad), 1e-9);
+  EXPECT_EQ(w.norm(), 0.0);
+  // Mid-shift: the angular velocity is the rotation's rate (central difference).
+  const double t = p.shift_start_s + 0.4 * p.shift_duration_s, h = 1e-6;
+  Eigen::Matrix3d Rp, Rm;
+  Vector3d wp, wm;
+  gen.baseReference(t + h, &Rp, &wp);
+  gen.baseReference(t - h, &Rm, &wm);
+  gen.baseReference(t, &R, &w);
+  const Eigen::AngleAxisd dR(Rp * Rm.transpose());
+  EXPECT_LT((dR.angle() * dR.axis() / (2 * h) - w).norm(), 1e-6);
+  EXPECT_GT(w.norm(), 0.01);
+
+  // The humanoid: well within its limits, no lean.
+  const auto& m = humanoid();
+  StandingState st;
+  SingleLeg hum(m, ContactSlots::of(m, footFrames({0, 1})), p, 0, st.data);
+  EXPECT_GT(hum.stanceLoad().ratio, 0.1);
+  EXPECT_LT(hum.stanceLoad().ratio, SingleLegParams::kLeanTorqueFraction);
+  EXPECT_EQ(hum.stanceLoad().lean_rad, 0.0);
+  hum.baseReference(p.shift_start_s + p.shift_duration_s, &R, &w);
+  EXPECT_TRUE(R.isApprox(st.data.rotation(m.baseFrame()), 1e-14));
 }
 
 }  // namespace
