@@ -5,6 +5,8 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
 #include <vector>
 
 #include "dual_qp.hpp"
@@ -59,7 +61,118 @@ class Cascade {
   int maxIneqRows() const { return maxIneq_; }
 
  private:
+  // ε of the dual start (dualStart()), relative to the largest diagonal entry of BᵀB: small
+  // enough that the strictly convex QP's active set is one of the level's optima (bench hqp),
+  // large enough that H's condition number, at most 1 + r · 1e8 (BᵀB's largest eigenvalue is at
+  // most its trace, r times its largest diagonal entry), leaves the dual method's factors accurate.
+  static constexpr double kDualRegularisation = 1e-8;
+  static constexpr unsigned char kBlockMemory = 100;  // solves a blocking row stays in the guess
+  static constexpr int kDirectGuess = 8;  // guess rows the direct step may hold (directStep())
+  static constexpr int kPendingBlocks = 4;  // blocked steps before pending warm rows are dropped
+  static constexpr int kGuessAdds = 8;  // rows a blocked warm guess may be completed with
+  static constexpr int kKqUpdates = 32;  // updates before K = B Q₂ is formed afresh (rounding)
+  static constexpr int kImplicitAdds = 1;  // rows added to the implicit Q (addRow())
+  /// What one stage (a level, or the least-norm stage) shares between the pieces of
+  /// solveStage(): its rows, its start, and the state of its active-set iterations.
+  struct Stage {
+    // The stage's rows (beginStage()).
+    int k = 0;
+    bool minNorm = false;
+    LevelReport* rep = nullptr;
+    int r = 0;               ///< dimension of z (columns of Z)
+    int iMid = 0, iEnd = 0;  ///< inequality rows [0, iMid) hard (higher levels'), [iMid, iEnd) soft
+    int mEq = 0;             ///< the stage's non-zero equality rows (eqRow_), or n
+    bool eqContiguous = false, hasLinear = false;
+    double tolP = 0.0, xScale = 0.0;  ///< rowTol()'s primal tolerance and size of x
+    // Its projection and start (projectStage(), seedActiveSet(), directStep(), dualStart()).
+    long wOff = 0;           ///< offset of the level's rows in warm_ and blockedRecently_
+    bool warm = false;       ///< the level starts from a guess
+    double pendSpent = 0.0;  ///< flops spent on projections through pending reflectors
+    double linScale = 0.0;
+    bool startViolated = false, consistentGuess = false;
+    int nGuessed = 0, higherActive = 0;
+    int dualIterations = 0;
+    bool dualEligible = false, stepEnded = false;
+    int stepViolates = 0;
+    int ldN = 0;
+    SolveStatus status = SolveStatus::kMaxIterations;
+    int it = 0;
+    int lastReleased = -1;
+    bool emptyStart = false;
+    int nGuess = 0, nDepGuess = 0, guessRank = 0;
+    bool forgetGuess = false;
+    // The active-set iterations (iterate()).
+    int pendingBlocks = 0;   ///< blocked steps while warm rows were still pending
+    bool lsqStale = false;   ///< a row joined the working set after the last least-squares solve
+    int guessAdds = 0;       ///< rows a blocked warm guess was completed with (ratioTest())
+    bool forgetWeak = false;  ///< the optimum is that of a consistent level (finishStage())
+    int t = 0, nV = 0, rho = 0;  ///< hard rows S_[0..t), soft rows in the objective V_[0..nV), rank
+    /// `fact`: Nt_ (implicit Householder Q) or, when `explicitQ`, Qd_/Rd_ hold Nᵀ = Q R for the
+    /// rows Seff_[0..rho) in that order (iterate()).
+    bool fact = false, explicitQ = false;
+    int ldQ = 0;
+    bool updates = false;
+    /// K = B Q₂ of the last least-squares step kept in Kq_ (kqMB rows, kqNV soft rows, updated
+    /// kqUpdates times since it was formed).
+    bool kqValid = false;
+    int kqMB = 0, kqNV = 0, kqUpdates = 0;
+    int implicitAdds = 0;  ///< rows the implicit Q may still take (addRow())
+    // One iteration's step and ratio test.
+    bool anyPending = false, ray = false, guessing = false;
+    int mB = 0;
+    double endViolation = 0.0, alpha = 0.0, pNorm = 0.0;
+    int endRow = -1, block = -1, worst = -1;
+    signed char endSide = 0, side = 0;
+    bool toObjective = false;
+  };
   SolveStatus solveStage(int k, bool minNormStage, LevelReport& report, HqpResult& result);
+  // The pieces of solveStage(), in their order (cascade_stage.cpp, cascade_iterate.cpp).
+  /// The stage's rows; true if it is skipped (no freedom, or nothing to optimise).
+  bool beginStage(Stage& s);
+  /// Forms Z if the stage's rows would cost more through the pending reflectors; projects the
+  /// equality rows into B_, d_; C x, and the linear term.
+  void projectStage(Stage& s);
+  /// Projects inequality row j onto Z (once a stage); false if it is fixed by higher levels.
+  bool ensureProjected(Stage& s, int j);
+  /// The initial active set: the warm guess or the higher level's, the rows the start violates.
+  void seedActiveSet(Stage& s);
+  /// The direct step from the QR of the level's equality rows (docs/qp.md, step 1).
+  void directStep(Stage& s);
+  /// The direct step's guess rows put at their bounds (p_ += Q [0; y₂]); returns guessRank.
+  void directStepToGuess(Stage& s, int rhoE);
+  /// Whether the direct step's end (p_) holds every row it must; vz_ ← the rows' motion.
+  bool directStepEnds(Stage& s, bool full);
+  /// The dual start of a cold level (Goldfarb–Idnani, dual_qp.hpp).
+  void dualStart(Stage& s);
+  /// The primal active-set iterations, and their pieces.
+  void iterate(Stage& s);
+  void formWorkingSet(Stage& s);
+  void pendingStep(Stage& s);
+  /// The least-squares step p_ on the working set's nullspace; false: start the next iteration.
+  bool leastSquaresStep(Stage& s);
+  void ratioTest(Stage& s);
+  /// Takes the step to its block: 0 start the next iteration, 1 stop, 2 check the multipliers.
+  int takeStep(Stage& s);
+  /// At the working set's minimiser: the multipliers; true if optimal (the stage ends).
+  bool checkMultipliers(Stage& s);
+  void releaseWorst(Stage& s);
+  void dropPending(Stage& s);
+  /// The working set's QR (Nt_/tauN_ or Qd_/Rd_, rows Seff_[0..rho)) and its updates.
+  void makeExplicit(Stage& s);
+  void kqLoseFirstColumn(Stage& s);
+  bool addRow(Stage& s, int j);
+  void dropRow(Stage& s, int pos);
+  /// x += Z z; the level's rows relaxed for the levels below; its next warm guess.
+  void finishStage(Stage& s);
+  /// Feasibility tolerance of row j: relative to its bound and to the size of its terms.
+  double rowTol(const Stage& s, int j, double bnd) const {
+    return s.tolP * std::max(std::abs(bnd), ciNorm_[j] * s.xScale);
+  }
+  // guessRow_[g]: row j held at its upper bound as j + 1, at its lower as −(j + 1).
+  static int guessCode(int j, int side) { return side > 0 ? j + 1 : -(j + 1); }
+  int guessAt(int g) const { return std::abs(guessRow_[g]) - 1; }
+  auto Q1(const Stage& s) { return Qd_.topLeftCorner(s.r, s.rho); }
+  auto Q2(const Stage& s) { return Qd_.block(0, s.rho, s.r, s.r - s.rho); }
   bool minNormLsq(int mB, int kdim, bool hasLinear, double rayTol);
   void minNormLsqWide(int mB, int kdim);
   void eliminate(int k, LevelReport& report);

@@ -1,0 +1,587 @@
+// Cascade::solveStage() (cascade.hpp), its start: the stage's rows and their projection, the
+// initial active set, the direct step and the dual start; and its end.
+#include "cascade.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "givens.hpp"
+#include "householder.hpp"
+
+namespace mocca::qp::detail {
+
+namespace {
+constexpr double kInf = std::numeric_limits<double>::infinity();
+}  // namespace
+
+bool Cascade::beginStage(Stage& stage) {
+  LevelReport& rep = *stage.rep;
+  auto& r = stage.r;
+  auto& iMid = stage.iMid;
+  auto& iEnd = stage.iEnd;
+  auto& mEq = stage.mEq;
+  auto& eqContiguous = stage.eqContiguous;
+  auto& hasLinear = stage.hasLinear;
+  auto& tolP = stage.tolP;
+  auto& xScale = stage.xScale;
+  const auto k = stage.k;
+  const auto minNorm = stage.minNorm;
+  r = r_;
+  iMid = minNorm ? ineqBegin[numLevels] : ineqBegin[k];
+  iEnd = minNorm ? iMid : ineqBegin[k + 1];
+  // The stage's equality rows: all n identity rows of the least-norm stage, else the level's rows
+  // that are not identically zero (eqRow_: a zero row, e.g. a task axis of weight 0 or an
+  // inactive contact's, adds nothing to the least squares nor to the elimination).
+  mEq = 0;
+  if (minNorm) {
+    mEq = n_;
+  } else {
+    for (int e = eqBegin[k]; e < eqBegin[k + 1]; ++e)
+      if (aeNorm_[e] > 0.0) eqRow_[mEq++] = e;
+  }
+  eqContiguous = !minNorm && mEq == eqBegin[k + 1] - eqBegin[k];
+  mEqRows_ = minNorm ? 0 : mEq;
+  presetRank_ = -1;
+  savedRank_ = -1;
+  hasLinear = !minNorm && (k == linearLevel);
+  tolP = options.primalTol;
+  // Feasibility tolerance of row j: relative to its bound and to the size of its terms.
+  xScale = std::max(1.0, x_.cwiseAbs().maxCoeff());
+
+  // Current-level rows start with their own bounds.
+  for (int j = iMid; j < iEnd; ++j) {
+    lo_[j] = li[j];
+    hi_[j] = ui[j];
+  }
+  nFix_ = 0;
+  fixesAll_ = false;
+  const bool nothing = (mEq == 0 && iEnd == iMid && !hasLinear);
+  if (r == 0 || nothing) {
+    rep.skipped = true;
+    for (int j = iMid; j < iEnd; ++j) state_[j] = 0;
+    relaxByViolation(iMid, iEnd);  // constant here
+    if (!minNorm) {
+      std::copy(state_.begin(), state_.begin() + iEnd,
+                warm_.begin() + static_cast<long>(k) * std::max(maxIneq_, 1));
+      warmValid_[k] = 1;
+      consistent_[k] = 0;
+    }
+    return true;
+  }
+  return false;
+}
+
+void Cascade::projectStage(Stage& stage) {
+  const auto r = stage.r;
+  const auto iEnd = stage.iEnd;
+  const auto mEq = stage.mEq;
+  const auto eqContiguous = stage.eqContiguous;
+  const auto hasLinear = stage.hasLinear;
+  auto& wOff = stage.wOff;
+  auto& warm = stage.warm;
+  auto& pendSpent = stage.pendSpent;
+  auto& linScale = stage.linScale;
+  const auto k = stage.k;
+  const auto minNorm = stage.minNorm;
+  wOff = static_cast<long>(k) * std::max(maxIneq_, 1);
+  warm = options.warmStart && !minNorm && (fromSolution_ || warmValid_[k]);
+  // Deferred eliminations: Z is formed before a stage whose rows would cost more through the
+  // pending reflectors (always before the least-norm stage, whose rows are Z itself).
+  // Rows that come later (the iterations' entering rows) count against the same cost: once the
+  // projections through the pending reflectors have cost more than forming Z, Z is formed (at
+  // most twice the flops of the better choice made in hindsight).
+  pendSpent = 0.0;
+  if (nPend_ > 0) {
+    const signed char* guess = warm ? (fromSolution_ ? lastActive_.data() : &warm_[wOff])
+                                    : (options.seedFromHigherLevel ? state_.data() : nullptr);
+    const double eqExtra = minNorm ? 0.0 : startExtra(mEq, 0, nullptr);
+    if (minNorm || eqExtra + startExtra(0, iEnd, guess) > materialiseCost())
+      materialise();
+    else
+      pendSpent = eqExtra;  // the equality rows' share, spent below
+  }
+  // The base (Z itself when nothing is pending): rBase_ columns.
+  const int R0 = rBase_;
+  auto Zb = Z_.middleCols(zOff_, R0);
+  // Projected least-squares rows of this stage: rows × Zb, then through the pending reflectors.
+  if (minNorm) {
+    if (zIdentity_)
+      B_.topLeftCorner(n_, r).setIdentity();
+    else
+      B_.topLeftCorner(n_, r) = Zb;
+    d_.head(n_) = -x_;
+  } else if (mEq > 0) {
+    bool anySparse = false;
+    for (int i = 0; i < mEq && !anySparse; ++i) anySparse = aeNnz_[eqRow_[i]] >= 0;
+    const int ldB = static_cast<int>(B_.rows());
+    if (zIdentity_ && eqContiguous) {
+      B_.topLeftCorner(mEq, R0) = AeT.middleCols(eqRow_[0], mEq).transpose();
+    } else if (zIdentity_) {
+      for (int i = 0; i < mEq; ++i) B_.row(i).head(R0) = AeT.col(eqRow_[i]).transpose();
+    } else if (!anySparse && eqContiguous) {
+      B_.topLeftCorner(mEq, R0).noalias() = AeT.middleCols(eqRow_[0], mEq).transpose() * Zb;
+    } else {
+      const size_t stride = sparseCap_ + 1;
+      for (int i = 0; i < mEq; ++i) {
+        const int e = eqRow_[i];
+        if (aeNnz_[e] >= 0)
+          projectSparse(&aeIdx_[e * stride], &aeVal_[e * stride], aeNnz_[e], B_.data() + i, ldB);
+        else
+          B_.row(i).head(R0).noalias() = AeT.col(e).transpose() * Zb;
+      }
+    }
+    finishRows(B_.data(), ldB, mEq);
+    // Row norms column by column (B_ is column-major: a row's entries are strided).
+    rowNorm_.head(mEq).setZero();
+    for (int c = 0; c < r; ++c) rowNorm_.head(mEq) += B_.col(c).head(mEq).cwiseAbs2();
+    for (int i = 0; i < mEq; ++i) {
+      const int e = eqRow_[i];
+      const double s = sqrtWe[e];
+      const double rowNorm = std::sqrt(rowNorm_[i]);
+      if (rowNorm <= options.rankTol * aeNorm_[e]) {
+        B_.row(i).head(r).setZero();
+        d_[i] = 0.0;
+      } else {
+        B_.row(i).head(r) *= s;
+        d_[i] = s * (be[e] - AeT.col(e).dot(x_));
+      }
+    }
+  }
+  ++epoch_;
+  // Rows are projected on demand (only working-set and soft-active rows need C_j Z); the ratio
+  // test works in x-space.
+  ++stamp_;
+  if (iEnd > 0) {
+    // C x: the rows a higher stage already had are carried (cv_ + vz_ at its end, below).
+    if (iEnd > cvRows_) ineqValues(cvRows_, iEnd, x_.data(), cv_.data());
+    cvRows_ = std::max(cvRows_, iEnd);
+    vz_.head(iEnd).setZero();
+    lambda_.head(iEnd).setZero();
+  }
+  linScale = 0.0;
+  if (hasLinear) {
+    projectRow(linear.data(), -1, nullptr, nullptr, cLin_.data());
+    linScale = cLin_.head(r).cwiseAbs().maxCoeff();
+  }
+
+}
+
+bool Cascade::ensureProjected(Stage& stage, int j) {
+  const auto r = stage.r;
+  auto& pendSpent = stage.pendSpent;
+  if (czStamp_[j] != stamp_) {
+    czStamp_[j] = stamp_;
+    if (nPend_ > 0) {
+      pendSpent += pendingExtra(ciNnz_[j]);
+      if (pendSpent > materialiseCost()) materialise();
+    }
+    const size_t at = static_cast<size_t>(j) * (sparseCap_ + 1);
+    projectRow(CiT.col(j).data(), ciNnz_[j], &ciIdx_[at], &ciVal_[at], CZt_.col(j).data());
+    const double nz = CZt_.col(j).head(r).norm();
+    czNorm_[j] = nz <= options.rankTol * ciNorm_[j] ? 0.0 : nz;
+  }
+  return czNorm_[j] > 0.0;
+}
+
+void Cascade::seedActiveSet(Stage& stage) {
+  const auto iMid = stage.iMid;
+  const auto iEnd = stage.iEnd;
+  const auto wOff = stage.wOff;
+  const auto warm = stage.warm;
+  auto& startViolated = stage.startViolated;
+  auto& consistentGuess = stage.consistentGuess;
+  auto& nGuessed = stage.nGuessed;
+  auto& higherActive = stage.higherActive;
+  const auto k = stage.k;
+  // Initial active sets: the warm guess (or the higher level's active set), then the rows that the
+  // start point violates must be soft-active.
+  startViolated = false;  // a row of this level is outside its interval at the start
+  // The guess of a consistent level (see the direct step below): its rows and sides, before the
+  // rows the start violates are put in the objective.
+  consistentGuess = warm && !fromSolution_ && consistent_[k] != 0;
+  nGuessed = 0;
+  higherActive = 0;  // rows active at the higher level's optimum (a cold level's seeds)
+  for (int j = 0; j < iEnd; ++j) {
+    if (!warm && j < iMid && state_[j] != 0 && fixed_[j] == 0) ++higherActive;
+    if (warm) state_[j] = fromSolution_ ? lastActive_[j] : warm_[wOff + j];
+    if (!warm && (j >= iMid || !options.seedFromHigherLevel)) state_[j] = 0;
+    if (ciNorm_[j] == 0.0 || fixed_[j] != 0) {
+      state_[j] = 0;
+      continue;
+    }
+    if ((state_[j] > 0 && hi_[j] == kInf) || (state_[j] < 0 && lo_[j] == -kInf)) state_[j] = 0;
+    const signed char guessed = state_[j];
+    if (j >= iMid) {
+      const double c = cv_[j];
+      if (c > hi_[j] + rowTol(stage, j, hi_[j]))
+        state_[j] = 1, startViolated = true;
+      else if (c < lo_[j] - rowTol(stage, j, lo_[j]))
+        state_[j] = -1, startViolated = true;
+    }
+    if (state_[j] != 0 && !ensureProjected(stage, j)) {  // fixed by higher levels
+      state_[j] = 0;
+      continue;
+    }
+    if (consistentGuess && guessed != 0) guessRow_[nGuessed++] = guessCode(j, guessed);
+  }
+}
+
+void Cascade::directStep(Stage& stage) {
+  const auto r = stage.r;
+  const auto iMid = stage.iMid;
+  const auto iEnd = stage.iEnd;
+  const auto mEq = stage.mEq;
+  const auto hasLinear = stage.hasLinear;
+  const auto warm = stage.warm;
+  const auto startViolated = stage.startViolated;
+  const auto consistentGuess = stage.consistentGuess;
+  const auto nGuessed = stage.nGuessed;
+  auto& dualIterations = stage.dualIterations;
+  auto& dualEligible = stage.dualEligible;
+  auto& stepEnded = stage.stepEnded;
+  auto& stepViolates = stage.stepViolates;
+  auto& ldN = stage.ldN;
+  auto& status = stage.status;
+  auto& it = stage.it;
+  auto& lastReleased = stage.lastReleased;
+  auto& emptyStart = stage.emptyStart;
+  auto& nGuess = stage.nGuess;
+  auto& nDepGuess = stage.nDepGuess;
+  auto& guessRank = stage.guessRank;
+  auto& forgetGuess = stage.forgetGuess;
+  const auto k = stage.k;
+  const auto minNorm = stage.minNorm;
+  dualIterations = 0;
+  dualEligible = !warm && options.dualStart && !minNorm && !hasLinear && mEq > 0 &&
+                            iMid == iEnd && iMid > 0;
+  stepEnded = false;  // the direct step was computed and its end checked on every row
+  stepViolates = 0;    // rows outside their intervals at its end
+  z_.head(r).setZero();
+  ldN = static_cast<int>(Nt_.rows());
+  status = SolveStatus::kMaxIterations;
+  it = 0;
+  lastReleased = -1;  // the row the last multiplier check released (see the ratio test)
+  // A level whose equality rows are independent, with no linear term and an empty initial working
+  // set (no guess, no row violated at the start), e.g. Newton–Euler first: its least-squares
+  // optimum meets the rows exactly, and its least-norm step is z = Q [R⁻ᵀ Πᵀ d̂; 0] from the QR of
+  // its unit-scaled rows, (B̂)ᵀ Π = Q R, which the elimination needs anyway. If that step blocks
+  // on no inequality row (the ratio test below, as the iterations' first one would run it), it is
+  // the level's optimum (objective zero, nothing active): no least-squares factorisation and no
+  // iteration. Otherwise the iterations start from z = 0 as usual.
+  // Dependent rows (rank ρ < their number): the weighted least squares in their row space,
+  // z = Q [y; 0] with y = argmin ‖diag(σ) Π R(0:ρ, :)ᵀ y − d‖ (σᵢ the row's weight times its norm):
+  // one QR of the mB × ρ matrix instead of the pivoted QR and RZ of the level's own, and the
+  // rank is the one the elimination decides. When the step blocks, the QR is kept (Ne_) for the
+  // elimination. With inequality rows about, only levels with fewer rows than z has dimensions,
+  // or that left freedom at the last solve, are tried: a level whose rows take all the freedom
+  // needs no elimination, and its own least squares alone is cheaper.
+  //
+  // Started from the previous solution, a few guess rows (that solution's active set, usually
+  // rows a lower level pushes against) may be in the working set: with independent rows, the
+  // step then also puts them at their bounds, z = z₀ + Q [0; y₂] with y₂ the least-norm solution
+  // of (W Q₂) y₂ = w − W z₀ in the rows' nullspace (Q₂ = Q's last r − ρ columns), the least-norm
+  // z meeting both. If nothing blocks, the level's objective is zero there: its optimum, the
+  // guess rows weakly active.
+  //
+  // A level whose last solve was consistent (consistentGuess) tries its own guess the same way
+  // in the default warm start, whatever its start violates: guess rows that depend on the
+  // others are left to them and must end within rowTol of their bound, and the step's end is
+  // checked instead of its path (every other row inside its interval, those violated at the
+  // start included): the objective is zero there and every higher row holds.
+  emptyStart = !minNorm && !hasLinear && mEq > 0 &&
+                    (iEnd == 0 || mEq < r || leftFreedom_[k] != 0);
+  nGuess = 0, nDepGuess = 0, guessRank = 0;
+  forgetGuess = false;  // the direct step met a consistent level's guess, with freedom left
+  if (emptyStart && consistentGuess) {
+    nGuess = nGuessed;
+  } else if (emptyStart) {
+    for (int j = 0; j < iEnd; ++j)
+      if (state_[j] != 0) guessRow_[nGuess++] = guessCode(j, state_[j]);
+    if (nGuess > 0 && !(fromSolution_ && !startViolated && nGuess <= kDirectGuess))
+      emptyStart = false;
+  }
+  for (int g = 0; g < nGuess && emptyStart; ++g) guessStamp_[guessAt(g)] = stamp_;
+  if (!emptyStart) return;
+  int cols = 0;
+  for (int i = 0; i < mEq; ++i) {
+    const int e = eqRow_[i];
+    const double scale = 1.0 / (sqrtWe[e] * aeNorm_[e]);
+    Nt_.col(cols).head(r) = B_.row(i).head(r).transpose() * scale;
+    tmp2_[cols] = d_[i] * scale;
+    ++cols;
+  }
+  const int rhoE = pivotedQr(Nt_.data(), ldN, r, cols, 0.0, options.rankTol, permN_.data(),
+                             tauN_.data(), norm2_.data());
+  bool full = rhoE == cols;
+  if (full) {
+    p_.head(r).setZero();
+    for (int c = 0; c < rhoE; ++c) p_[c] = tmp2_[permN_[c]];
+    solveUpperT(Nt_.data(), ldN, rhoE, p_.data());
+    applyQ(Nt_.data(), ldN, r, rhoE, tauN_.data(), p_.data());
+  } else if (rhoE > 0 && nGuess == 0) {
+    double* M = K_.data();
+    const int ldK = static_cast<int>(K_.rows());
+    for (int c = 0; c < cols; ++c) {
+      const int e = eqRow_[permN_[c]];
+      const double sigma = sqrtWe[e] * aeNorm_[e];
+      const double* rc = Nt_.data() + static_cast<long>(c) * ldN;  // R(:, c), upper part
+      for (int q = 0; q < rhoE; ++q) M[c + static_cast<long>(q) * ldK] = q <= c ? sigma * rc[q] : 0.0;
+      tmp_[c] = d_[permN_[c]];
+    }
+    const int rm = pivotedQr(M, ldK, cols, rhoE, 0.0, 0.0, rowOrder_.data(), tauZ_.data(),
+                             norm2_.data());
+    if (rm == rhoE) {
+      applyQt(M, ldK, cols, rm, tauZ_.data(), tmp_.data());
+      solveUpper(M, ldK, rm, tmp_.data());
+      p_.head(r).setZero();
+      for (int q = 0; q < rm; ++q) p_[rowOrder_[q]] = tmp_[q];
+      applyQ(Nt_.data(), ldN, r, rhoE, tauN_.data(), p_.data());
+      full = true;
+    }
+  }
+  // More guess rows than freedom (at most n columns fit in Yw_): the iterations instead.
+  if (nGuess > r - rhoE) full = false;
+  if (full && nGuess > 0) directStepToGuess(stage, rhoE);
+  full = directStepEnds(stage, full);
+  if (full) {
+    // The guess rows are at their bounds, weakly active (held, for the level's own rows);
+    // nothing else is.
+    for (int j = 0; j < iEnd; ++j) state_[j] = 0;
+    for (int g = 0; g < nGuess; ++g) {
+      const int j = guessAt(g);
+      const signed char side = guessRow_[g] > 0 ? 1 : -1;
+      if (guessStamp_[j] != stamp_) {  // dependent: active if it ended at its bound
+        const double bnd = side > 0 ? hi_[j] : lo_[j];
+        if (std::abs(cv_[j] + vz_[j] - bnd) > rowTol(stage, j, bnd)) continue;
+      }
+      state_[j] = j >= iMid && options.holdSoftRows ? static_cast<signed char>(2 * side) : side;
+    }
+    forgetGuess = nGuess > 0 && rhoE + guessRank < r;
+    z_.head(r) = p_.head(r);
+    presetRank_ = rhoE;
+    lsqRank_ = rhoE;
+    status = SolveStatus::kOptimal;
+    it = 1;
+  } else {
+    Ne_.topLeftCorner(r, cols) = Nt_.topLeftCorner(r, cols);
+    tauE_.head(rhoE) = tauN_.head(rhoE);
+    savedRank_ = rhoE;
+  }
+}
+
+void Cascade::directStepToGuess(Stage& stage, int rhoE) {
+  const auto r = stage.r;
+  const auto ldN = stage.ldN;
+  const auto nGuess = stage.nGuess;
+  auto& nDepGuess = stage.nDepGuess;
+  auto& guessRank = stage.guessRank;
+  const int keep = r - rhoE;
+  // Qᵀ (W Z)ᵀ with W's rows unit-scaled, all columns at once (Yw_ is scratch here); its
+  // rows ρ.. are G = (W Q₂)ᵀ.
+  const int ldG = static_cast<int>(Yw_.rows());
+  int nW = 0;
+  for (int g = 0; g < nGuess; ++g) {
+    const int j = guessAt(g);
+    const double sc = 1.0 / czNorm_[j];
+    Yw_.col(nW).head(r) = CZt_.col(j).head(r) * sc;  // projected when the guess was taken
+    const double bnd = guessRow_[g] > 0 ? hi_[j] : lo_[j];
+    tmp2_[nW] = (bnd - cv_[j] - CZt_.col(j).head(r).dot(p_.head(r))) * sc;
+    ++nW;
+  }
+  applyQtToColumns(Nt_.data(), ldN, r, rhoE, tauN_.data(), Yw_.data(), ldG, nW);
+  double* G = Yw_.data() + rhoE;
+  const int rw = deferredQr(G, ldG, keep, nW, options.rankTol, permK_.data(), tauK_.data());
+  // Guess rows that depend on the others (the rw taken first are independent), e.g. a
+  // wrench cone's rows at its vertex, are left to the others and checked at the end.
+  nDepGuess = nW - rw;
+  guessRank = rw;
+  for (int c = rw; c < nW; ++c) guessStamp_[guessAt(permK_[c])] = -stamp_ - 1;
+  q_.head(keep).setZero();
+  for (int c = 0; c < rw; ++c) q_[c] = tmp2_[permK_[c]];
+  solveUpperT(G, ldG, rw, q_.data());
+  applyQ(G, ldG, keep, rw, tauK_.data(), q_.data());
+  tmp_.head(rhoE).setZero();
+  tmp_.segment(rhoE, keep) = q_.head(keep);
+  applyQ(Nt_.data(), ldN, r, rhoE, tauN_.data(), tmp_.data());
+  p_.head(r) += tmp_.head(r);
+}
+
+bool Cascade::directStepEnds(Stage& stage, bool full) {
+  const auto r = stage.r;
+  const auto iEnd = stage.iEnd;
+  const auto startViolated = stage.startViolated;
+  const auto dualEligible = stage.dualEligible;
+  auto& stepEnded = stage.stepEnded;
+  auto& stepViolates = stage.stepViolates;
+  const auto nGuess = stage.nGuess;
+  auto& nDepGuess = stage.nDepGuess;
+  const double pNorm = full ? p_.head(r).cwiseAbs().maxCoeff() : 0.0;
+  if (full && iEnd > 0 && (pNorm > 0.0 || startViolated || nDepGuess > 0)) {
+    const double pxNorm = rowMotion(iEnd);
+    if (dualEligible && nGuess == 0) {
+      stepEnded = true;
+      for (int j = 0; j < iEnd; ++j) {
+        if (fixed_[j] != 0 || ciNorm_[j] == 0.0) continue;
+        const double end = cv_[j] + sAll_[j];
+        stepViolates += end > hi_[j] + rowTol(stage, j, hi_[j]) || end < lo_[j] - rowTol(stage, j, lo_[j]);
+      }
+    }
+    for (int j = 0; j < iEnd && full; ++j) {
+      if (fixed_[j] != 0 || ciNorm_[j] == 0.0 || guessStamp_[j] == stamp_) continue;
+      const double sj = sAll_[j];
+      const double end = cv_[j] + sj;
+      if (guessStamp_[j] == -stamp_ - 1) {  // a dependent guess row: met to rounding
+        full = end <= hi_[j] + rowTol(stage, j, hi_[j]) && end >= lo_[j] - rowTol(stage, j, lo_[j]);
+        continue;
+      }
+      if (state_[j] != 0) {  // outside its interval at the start: inside at the end
+        full = end <= hi_[j] && end >= lo_[j];
+        continue;
+      }
+      if (std::abs(sj) <= 1e-13 * ciNorm_[j] * pxNorm) continue;
+      full = sj > 0.0 ? end <= hi_[j] : end >= lo_[j];
+    }
+    if (full) vz_.head(iEnd) = sAll_.head(iEnd);
+  }
+  return full;
+}
+
+void Cascade::dualStart(Stage& stage) {
+  const auto r = stage.r;
+  const auto iMid = stage.iMid;
+  const auto mEq = stage.mEq;
+  const auto wOff = stage.wOff;
+  const auto higherActive = stage.higherActive;
+  auto& dualIterations = stage.dualIterations;
+  const auto dualEligible = stage.dualEligible;
+  auto& stepEnded = stage.stepEnded;
+  auto& stepViolates = stage.stepViolates;
+  const auto status = stage.status;
+  // A cold level whose objective is its equality tasks alone, under the higher levels' rows,
+  // starts from the active set of the same QP made strictly convex, min ½‖B z − d‖² + ½ε‖z‖²
+  // (ε = kDualRegularisation × the largest diagonal entry of BᵀB), solved by the Goldfarb–Idnani
+  // dual method (dual_qp.hpp). On the saturated bench hqp's momentum level it takes as many
+  // iterations as the primal ones from the higher level's active set (77 for 31 active rows,
+  // 1.5–3.3 per row on seeds 1–5), each about 2.6 µs against 6.7, and leaves the primal
+  // iterations one. The guess only decides where the primal iterations below start; they make
+  // the point the level's exact optimum (ε does not enter it). If the dual solve stops short (its
+  // own limit, half of maxIterations; rounding), the usual start is kept, with the primal
+  // iterations' whole limit.
+  //
+  // It comes after the direct step, and only where many rows are likely to be active: more than
+  // options.dualStartRows end outside their intervals at the direct step's end or, where that
+  // step is not tried (a seeded start, or more rows than freedom), more than that many were
+  // active at the higher level's optimum; never after a direct step that solved the level. With
+  // fewer, the primal iterations add them for less than its set-up (projecting every row, BᵀB,
+  // the dual solver's factorisation: ≈ 25–50 µs a level on bench hqp, whose balancing regime's
+  // cold momentum and posture levels meet 0–4 rows; the saturated regime's momentum level
+  // starts from 11–16 seeded rows and ends on ≈ 31).
+  if (dualEligible && status != SolveStatus::kOptimal &&
+      (stepEnded ? stepViolates : higherActive) > options.dualStartRows) {
+    int mc = 0;
+    for (int j = 0; j < iMid; ++j) {
+      if (fixed_[j] != 0 || ciNorm_[j] == 0.0 || (lo_[j] == -kInf && hi_[j] == kInf)) continue;
+      if (!ensureProjected(stage, j)) continue;
+      dualRow_[mc] = j;
+      Nd_.col(mc).head(r) = CZt_.col(j).head(r);
+      cd_[mc] = cv_[j];
+      lod_[mc] = lo_[j];
+      hid_[mc] = hi_[j];
+      tolD_[mc] = rowTol(stage, j, std::max(lo_[j] == -kInf ? 0.0 : std::abs(lo_[j]),
+                                     hi_[j] == kInf ? 0.0 : std::abs(hi_[j])));
+      ++mc;
+    }
+    auto B = B_.topLeftCorner(mEq, r);
+    auto H = Hd_.topLeftCorner(r, r);
+    H.noalias() = B.transpose() * B;
+    const double hMax = H.diagonal().maxCoeff();
+    if (mc > 0 && hMax > 0.0) {
+      H.diagonal().array() += kDualRegularisation * hMax;
+      // −Bᵀd as a product and a sign flip: Eigen evaluates a negated product into a temporary
+      // on the heap, noalias() or not (tests/qp/alloc_test.cpp sees it).
+      gd_.head(r).noalias() = B.transpose() * d_.head(mEq);
+      gd_.head(r) = -gd_.head(r);
+      const SolveStatus ds =
+          dual_.solve(r, mc, Hd_.data(), static_cast<int>(Hd_.rows()), gd_.data(), Nd_.data(),
+                      static_cast<int>(Nd_.rows()), cd_.data(), lod_.data(), hid_.data(),
+                      tolD_.data(), options.maxIterations / 2);
+      dualIterations = dual_.iterations();
+      if (ds == SolveStatus::kOptimal) {
+        for (int c = 0; c < mc; ++c) state_[dualRow_[c]] = 0;
+        // The rows it holds are the ones the level's least-norm preference pushes against, as a
+        // row blocking a primal step is: remembered alike (see the next tick's guess, below).
+        for (int a = 0; a < dual_.numActive(); ++a) {
+          const int j = dualRow_[dual_.activeRow(a)];
+          state_[j] = static_cast<signed char>(dual_.activeSide(a));
+          blockedRecently_[wOff + j] = kBlockMemory;
+        }
+      }
+    }
+  }
+
+}
+
+void Cascade::finishStage(Stage& stage) {
+  LevelReport& rep = *stage.rep;
+  const auto iMid = stage.iMid;
+  const auto iEnd = stage.iEnd;
+  const auto wOff = stage.wOff;
+  auto& dualIterations = stage.dualIterations;
+  const auto status = stage.status;
+  const auto it = stage.it;
+  const auto nGuess = stage.nGuess;
+  const auto forgetGuess = stage.forgetGuess;
+  const auto forgetWeak = stage.forgetWeak;
+  auto& rho = stage.rho;
+  const auto k = stage.k;
+  const auto minNorm = stage.minNorm;
+  // Rows not in a working set carry no multiplier.
+  for (int j = 0; j < iEnd; ++j)
+    if (state_[j] == 0) lambda_[j] = 0.0;
+
+  rep.iterations = it + dualIterations;
+  rep.dualIterations = dualIterations;
+  int active = 0;
+  for (int j = 0; j < iEnd; ++j) active += state_[j] != 0;
+  rep.activeConstraints = active;
+
+  applyZ(z_.data(), zx_.data());
+  x_ += zx_.head(n_);
+  // C x at the new x: vz_ = C Z z accumulated step by step (one pass over the rows fewer per
+  // stage than recomputing them).
+  for (int j = 0; j < iEnd; ++j) cv_[j] += vz_[j];
+  // This level's rows become hard for the levels below, relaxed by their optimal violation.
+  relaxByViolation(iMid, iEnd, cv_.data());
+  if (!minNorm) {
+    // The next tick's guess: this optimum's active set, less (on a consistent level with
+    // freedom left) the higher levels' rows that have not blocked a step here within
+    // kBlockMemory solves. Such a level's optimum is not unique: the rows it happened to reach
+    // would stay in its guess, weakly active, tick after tick, each one costing the level's
+    // factorisations; one that matters blocks the next step and is remembered. (Where the
+    // working set and the level's rows fix z, the working set is what defines the point:
+    // dropping its 22 rows there let one tick of TALOS-like drift take 155 iterations, test
+    // WarmGuessSurvivesABlockedFirstStep.)
+    // One row is forgotten per solve: rows remembered together (those a cold solve's dual start
+    // held, or that blocked its iterations) would otherwise all leave the guess on the same
+    // tick, and the ones that matter be found again one iteration each (seed 1 of
+    // WarmGuessSurvivesABlockedFirstStep: 101 iterations at tick 100). Forgotten one at a time,
+    // a row that matters blocks the next step and is remembered again.
+    std::copy(state_.begin(), state_.begin() + iEnd, warm_.begin() + wOff);
+    bool forgotten = false;
+    auto forgetIfWeak = [&](int j) {
+      if (!forgotten && j < iMid && blockedRecently_[wOff + j] == 0 && warm_[wOff + j] != 0) {
+        warm_[wOff + j] = 0;
+        forgotten = true;
+      }
+    };
+    for (int i = 0; i < rho && forgetWeak; ++i) forgetIfWeak(Seff_[i]);
+    for (int g = 0; g < nGuess && forgetGuess; ++g) forgetIfWeak(guessAt(g));  // direct step's
+    for (int j = 0; j < iEnd; ++j)
+      if (blockedRecently_[wOff + j] > 0) --blockedRecently_[wOff + j];
+    warmValid_[k] = 1;
+    consistent_[k] = status == SolveStatus::kOptimal && nFix_ == 0;
+  }
+}
+
+}  // namespace mocca::qp::detail
