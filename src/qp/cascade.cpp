@@ -25,7 +25,11 @@ Cascade::Cascade(int n, int maxLevels, int maxEqRows, int maxIneqRows, const Hqp
       maxEq_(maxEqRows),
       maxIneq_(maxIneqRows),
       maxB_(std::max(maxEqRows, n) + maxIneqRows),
-      dual_(std::max(n, 1), std::max(maxIneqRows, 1)) {
+      dual_(std::max(n, 1), std::max(maxIneqRows, 1)),
+      // Columns of N: a working set (≤ maxIneq rows) or a level's rows to eliminate (its
+      // equality rows, a linear term and the inequality rows it fixes).
+      ws_(std::max(n, 1), std::max({std::max(n, 1), maxEqRows + maxIneqRows + 1, 1}) + 1, maxB_,
+          std::max(maxIneqRows, 1)) {
   const int nn = std::max(n, 1);
   AeT.setZero(nn, std::max(maxEq_, 1));
   be.setZero(std::max(maxEq_, 1));
@@ -48,8 +52,6 @@ Cascade::Cascade(int n, int maxLevels, int maxEqRows, int maxIneqRows, const Hqp
   zx_.setZero(nn);
   x_.setZero(nn);
   CZt_.setZero(nn, mi);
-  Qd_.setZero(nn, nn);
-  Rd_.setZero(nn, nn);
   czStamp_.assign(mi, -1);
   sticky_.assign(mi, -1);
   px_.setZero(nn);
@@ -89,22 +91,19 @@ Cascade::Cascade(int n, int maxLevels, int maxEqRows, int maxIneqRows, const Hqp
   sigEq_.assign(maxLevels_ + 2, -1);
   sigIneq_.assign(maxLevels_ + 2, -1);
 
-  // Columns of Nt_: a working set (≤ maxIneq rows) or a level's rows to eliminate (its equality
+  // Columns of ws_.N: a working set (≤ maxIneq rows) or a level's rows to eliminate (its equality
   // rows, a linear term and the inequality rows it fixes).
   const int wide = std::max({nn, maxEq_ + maxIneq_ + 1, 1}) + 1;
-  Nt_.setZero(nn, wide);
   Ne_.setZero(nn, std::max(maxEq_, 1));
   tauE_.setZero(std::max(maxEq_, 1));
   rowv_.setZero(nn + 1);
   B_.setZero(maxB_, nn);
   K_.setZero(maxB_, nn);
   Ksort_.setZero(maxB_, nn);
-  Kq_.setZero(maxB_, nn);
   Yw_.setZero(nn, nn);
   rowNorm_.setZero(maxB_);
   rowOrder_.assign(maxB_, 0);
   d_.setZero(maxB_);
-  tauN_.setZero(wide);
   tauK_.setZero(nn);
   tauZ_.setZero(nn);
   norm2_.setZero(2 * std::max(wide, maxB_) + 2);
@@ -120,13 +119,11 @@ Cascade::Cascade(int n, int maxLevels, int maxEqRows, int maxIneqRows, const Hqp
   grad_.setZero(nn);
   cLin_.setZero(nn);
   delta_.setZero(nn);
-  permN_.assign(wide, 0);
   permK_.assign(nn, 0);
   S_.assign(mi, 0);
   V_.assign(mi, 0);
   kqV_.assign(mi, 0);
   eqRow_.assign(std::max(maxEq_, 1), 0);
-  Seff_.assign(mi, 0);
   pending_.assign(nn, 0);
   depEpoch_.assign(mi, -1);
   sparseCap_ = nn / 4;
@@ -332,6 +329,7 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
   s.k = k;
   s.minNorm = minNorm;
   s.rep = &rep;
+  ws_.reset();
   if (beginStage(s)) return SolveStatus::kOptimal;
   projectStage(s);
   seedActiveSet(s);

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "dual_qp.hpp"
+#include "working_set_qr.hpp"
 #include "mocca/qp/hqp_solver.hpp"
 
 namespace mocca::qp::detail {
@@ -70,8 +71,6 @@ class Cascade {
   static constexpr int kDirectGuess = 8;  // guess rows the direct step may hold (directStep())
   static constexpr int kPendingBlocks = 4;  // blocked steps before pending warm rows are dropped
   static constexpr int kGuessAdds = 8;  // rows a blocked warm guess may be completed with
-  static constexpr int kKqUpdates = 32;  // updates before K = B Q₂ is formed afresh (rounding)
-  static constexpr int kImplicitAdds = 1;  // rows added to the implicit Q (addRow())
   /// What one stage (a level, or the least-norm stage) shares between the pieces of
   /// solveStage(): its rows, its start, and the state of its active-set iterations.
   struct Stage {
@@ -106,17 +105,9 @@ class Cascade {
     bool lsqStale = false;   ///< a row joined the working set after the last least-squares solve
     int guessAdds = 0;       ///< rows a blocked warm guess was completed with (ratioTest())
     bool forgetWeak = false;  ///< the optimum is that of a consistent level (finishStage())
-    int t = 0, nV = 0, rho = 0;  ///< hard rows S_[0..t), soft rows in the objective V_[0..nV), rank
-    /// `fact`: Nt_ (implicit Householder Q) or, when `explicitQ`, Qd_/Rd_ hold Nᵀ = Q R for the
-    /// rows Seff_[0..rho) in that order (iterate()).
-    bool fact = false, explicitQ = false;
+    int t = 0, nV = 0;  ///< hard rows S_[0..t), soft rows in the objective V_[0..nV)
     int ldQ = 0;
-    bool updates = false;
-    /// K = B Q₂ of the last least-squares step kept in Kq_ (kqMB rows, kqNV soft rows, updated
-    /// kqUpdates times since it was formed).
-    bool kqValid = false;
-    int kqMB = 0, kqNV = 0, kqUpdates = 0;
-    int implicitAdds = 0;  ///< rows the implicit Q may still take (addRow())
+    bool updates = false;  ///< options.factorizationUpdates
     // One iteration's step and ratio test.
     bool anyPending = false, ray = false, guessing = false;
     int mB = 0;
@@ -157,9 +148,7 @@ class Cascade {
   bool checkMultipliers(Stage& s);
   void releaseWorst(Stage& s);
   void dropPending(Stage& s);
-  /// The working set's QR (Nt_/tauN_ or Qd_/Rd_, rows Seff_[0..rho)) and its updates.
-  void makeExplicit(Stage& s);
-  void kqLoseFirstColumn(Stage& s);
+  /// Row j (CZt_, czNorm_) into / out of the working set's QR (ws_).
   bool addRow(Stage& s, int j);
   void dropRow(Stage& s, int pos);
   /// x += Z z; the level's rows relaxed for the levels below; its next warm guess.
@@ -171,8 +160,8 @@ class Cascade {
   // guessRow_[g]: row j held at its upper bound as j + 1, at its lower as −(j + 1).
   static int guessCode(int j, int side) { return side > 0 ? j + 1 : -(j + 1); }
   int guessAt(int g) const { return std::abs(guessRow_[g]) - 1; }
-  auto Q1(const Stage& s) { return Qd_.topLeftCorner(s.r, s.rho); }
-  auto Q2(const Stage& s) { return Qd_.block(0, s.rho, s.r, s.r - s.rho); }
+  auto Q1(const Stage& s) { return ws_.Q.topLeftCorner(s.r, ws_.rank); }
+  auto Q2(const Stage& s) { return ws_.Q.block(0, ws_.rank, s.r, s.r - ws_.rank); }
   bool minNormLsq(int mB, int kdim, bool hasLinear, double rayTol);
   void minNormLsqWide(int mB, int kdim);
   void eliminate(int k, LevelReport& report);
@@ -183,6 +172,9 @@ class Cascade {
 
   int n_, maxLevels_, maxEq_, maxIneq_, maxB_;
   DualQp dual_;  // a cold level's starting active set (solveStage())
+  /// The working set's QR (iterate()); its N, tau and perm are also the scratch of the QRs of a
+  /// level's equality rows (directStep(), eliminate()).
+  WorkingSetQr ws_;
   // Nullspace basis Z (orthonormal, n × r_), kept as Z = Zb Q[:, S:] (docs/qp.md, "Deferred
   // eliminations"): the base Zb is columns [zOff_, zOff_ + rBase_) of Z_, or I_n while
   // zIdentity_; Q = H_0 ⋯ H_{S−1} are the S = nPend_ reflectors the levels' eliminations left
@@ -217,7 +209,7 @@ class Cascade {
   int mEqRows_ = 0;
   int lsqRank_ = 0;  // rank of the last least-squares matrix B Q₂
   /// ≥ 0: the stage was solved by its direct step (solveStage()) and left the QR of its
-  /// unit-scaled equality rows in Nt_, of this rank, for eliminate(); −1: eliminate() factorises.
+  /// unit-scaled equality rows in ws_.N, of this rank, for eliminate(); −1: eliminate() factorises.
   int presetRank_ = -1;
   /// ≥ 0: the stage factorised its unit-scaled equality rows before iterating (Ne_, tauE_: the QR
   /// eliminate() would compute, of this rank) but needed the iterations; eliminate() reuses it
@@ -258,17 +250,15 @@ class Cascade {
   std::vector<int> sigEq_, sigIneq_;
   int sigLevels_ = -1, sigLinear_ = -2;
   // Active-set iteration workspace.
-  Eigen::MatrixXd Nt_, B_, K_, Ksort_;
-  Eigen::MatrixXd Kq_;    // B Q₂ kept across the iterations of a level (see solveStage())
-  std::vector<int> kqV_;  // the soft rows whose B rows Kq_ was formed with
+  Eigen::MatrixXd B_, K_, Ksort_;
+  std::vector<int> kqV_;  // the soft rows whose B rows ws_.K was formed with
   Eigen::MatrixXd Yw_;  // scratch columns (the direct step's guess rows)
-  Eigen::MatrixXd Qd_, Rd_;  // explicit Q (r × r) and R (ρ × ρ) of the working set, updated
   Eigen::VectorXd rowv_;
   Eigen::VectorXd rowNorm_;
   std::vector<int> rowOrder_;
-  Eigen::VectorXd d_, tauN_, tauK_, tauZ_, norm2_, e_, h_, ht_, q_, z_, p_, p0_, tmp_, tmp2_, grad_,
+  Eigen::VectorXd d_, tauK_, tauZ_, norm2_, e_, h_, ht_, q_, z_, p_, p0_, tmp_, tmp2_, grad_,
       cLin_, delta_;
-  std::vector<int> permN_, permK_, S_, V_, Seff_;
+  std::vector<int> permK_, S_, V_;
   std::vector<char> pending_;
   // Rows found dependent on the working set since it last lost a row (depEpoch_[j] == epoch_)
   // do not block the ratio test.

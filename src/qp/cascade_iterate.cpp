@@ -19,10 +19,10 @@ void Cascade::iterate(Stage& stage) {
   auto& it = stage.it;
   auto& ldQ = stage.ldQ;
   auto& updates = stage.updates;
-  // Factorisation of the working set of hard rows. `fact`: Nt_ (implicit Householder Q) or, when
-  // `explicitQ`, Qd_/Rd_ (explicit Q, updated by Givens rotations when one row enters or leaves)
-  // hold Nᵀ = Q R for the rows Seff_[0..rho) in that order.
-  ldQ = static_cast<int>(Qd_.rows());
+  // Factorisation of the working set of hard rows. `fact`: ws_.N (implicit Householder Q) or, when
+  // `explicitQ`, ws_.Q/ws_.R (explicit Q, updated by Givens rotations when one row enters or leaves)
+  // hold Nᵀ = Q R for the rows ws_.rows[0..rho) in that order.
+  ldQ = static_cast<int>(ws_.Q.rows());
   updates = options.factorizationUpdates;
   // K = B Q₂ of the last least-squares step, kept across iterations (kq*): when a row enters or
   // leaves, the rotations that update Q₂ update K's columns too (O(mB r) instead of the O(mB r²)
@@ -47,15 +47,11 @@ void Cascade::formWorkingSet(Stage& stage) {
   const auto r = stage.r;
   const auto iMid = stage.iMid;
   const auto iEnd = stage.iEnd;
-  const auto ldN = stage.ldN;
   auto& t = stage.t;
   auto& nV = stage.nV;
-  auto& rho = stage.rho;
-  auto& fact = stage.fact;
-  auto& explicitQ = stage.explicitQ;
+  auto& rho = ws_.rank;
+  auto& fact = ws_.updatable;
   const auto updates = stage.updates;
-  auto& kqValid = stage.kqValid;
-  auto& implicitAdds = stage.implicitAdds;
   t = 0;
   nV = 0;
   // Soft rows of this level: ±1 in the objective (V), ±2 held at their bound as hard rows.
@@ -68,33 +64,29 @@ void Cascade::formWorkingSet(Stage& stage) {
     for (int j = iMid; j < iEnd; ++j)
       if (state_[j] == 2 || state_[j] == -2) S_[t++] = j;
     // Working set of hard rows: Nᵀ Π = Q R, rows scaled to unit norm.
-    for (int c = 0; c < t; ++c) Nt_.col(c).head(r) = CZt_.col(S_[c]).head(r) / czNorm_[S_[c]];
-    rho = t > 0 ? deferredQr(Nt_.data(), ldN, r, t, options.rankTol, permN_.data(), tauN_.data())
-                : 0;
+    for (int c = 0; c < t; ++c) ws_.N.col(c).head(r) = CZt_.col(S_[c]).head(r) / czNorm_[S_[c]];
+    rho = ws_.factorise(r, t, options.rankTol);
     for (int c = rho; c < t; ++c) {  // dependent on the others
-      state_[S_[permN_[c]]] = 0;
-      depEpoch_[S_[permN_[c]]] = epoch_;
+      state_[S_[ws_.perm[c]]] = 0;
+      depEpoch_[S_[ws_.perm[c]]] = epoch_;
     }
-    for (int i = 0; i < rho; ++i) Seff_[i] = S_[permN_[i]];
+    for (int i = 0; i < rho; ++i) ws_.rows[i] = S_[ws_.perm[i]];
     fact = updates;
-    explicitQ = false;
-    kqValid = false;
-    implicitAdds = kImplicitAdds;
   }
 }
 
 void Cascade::pendingStep(Stage& stage) {
   const auto r = stage.r;
   const auto ldN = stage.ldN;
-  auto& rho = stage.rho;
-  auto& explicitQ = stage.explicitQ;
+  auto& rho = ws_.rank;
+  auto& explicitQ = ws_.explicitQ;
   const auto ldQ = stage.ldQ;
   auto& anyPending = stage.anyPending;
 
   // Rows of the working set that the current point does not meet yet (warm guesses).
   anyPending = false;
   for (int i = 0; i < rho; ++i) {
-    const int j = Seff_[i];
+    const int j = ws_.rows[i];
     const double bnd = state_[j] > 0 ? hi_[j] : lo_[j];
     const double gap = bnd - (cv_[j] + vz_[j]);
     pending_[i] = std::abs(gap) > rowTol(stage, j, bnd);
@@ -104,12 +96,12 @@ void Cascade::pendingStep(Stage& stage) {
   p0_.head(r).setZero();
   if (anyPending && explicitQ) {
     for (int i = 0; i < rho; ++i) tmp_[i] = delta_[i];
-    solveUpperT(Rd_.data(), ldQ, rho, tmp_.data());
+    solveUpperT(ws_.R.data(), ldQ, rho, tmp_.data());
     p0_.head(r).noalias() = Q1(stage) * tmp_.head(rho);
   } else if (anyPending) {
     for (int i = 0; i < rho; ++i) p0_[i] = delta_[i];
-    solveUpperT(Nt_.data(), ldN, rho, p0_.data());
-    applyQ(Nt_.data(), ldN, r, rho, tauN_.data(), p0_.data());
+    solveUpperT(ws_.N.data(), ldN, rho, p0_.data());
+    applyQ(ws_.N.data(), ldN, r, rho, ws_.tau.data(), p0_.data());
   }
 }
 
@@ -120,13 +112,13 @@ bool Cascade::leastSquaresStep(Stage& stage) {
   const auto linScale = stage.linScale;
   const auto ldN = stage.ldN;
   const auto nV = stage.nV;
-  auto& rho = stage.rho;
-  auto& fact = stage.fact;
-  auto& explicitQ = stage.explicitQ;
-  auto& kqValid = stage.kqValid;
-  auto& kqMB = stage.kqMB;
-  auto& kqNV = stage.kqNV;
-  auto& kqUpdates = stage.kqUpdates;
+  auto& rho = ws_.rank;
+  auto& fact = ws_.updatable;
+  auto& explicitQ = ws_.explicitQ;
+  auto& kqValid = ws_.kValid;
+  auto& kqMB = ws_.kRows;
+  auto& kqNV = ws_.kSoft;
+  auto& kqUpdates = ws_.kUpdates;
   const auto anyPending = stage.anyPending;
   auto& ray = stage.ray;
   auto& mB = stage.mB;
@@ -160,7 +152,7 @@ bool Cascade::leastSquaresStep(Stage& stage) {
     accumulateQ2(r, rho, W);
   }
   if (reuseK) {
-    K_.topLeftCorner(mB, kdim) = Kq_.topLeftCorner(mB, kdim);
+    K_.topLeftCorner(mB, kdim) = ws_.K.topLeftCorner(mB, kdim);
   } else if (explicitQ || q2Formed) {
     K_.topLeftCorner(mB, kdim).noalias() = B * Q2(stage);
   } else if (rho == 0) {
@@ -169,12 +161,12 @@ bool Cascade::leastSquaresStep(Stage& stage) {
     // K = B Q₂: the reflectors applied from the right to all rows at once (column-wise), then
     // the columns ρ.. shifted to the front.
     K_.topLeftCorner(mB, r) = B;
-    applyQtToRows(Nt_.data(), ldN, r, rho, tauN_.data(), K_.data(), static_cast<int>(K_.rows()),
+    applyQtToRows(ws_.N.data(), ldN, r, rho, ws_.tau.data(), K_.data(), static_cast<int>(K_.rows()),
                   mB);
     for (int c = 0; c < kdim; ++c) K_.col(c).head(mB) = K_.col(rho + c).head(mB);
   }
   if (!reuseK && fact) {
-    Kq_.topLeftCorner(mB, kdim) = K_.topLeftCorner(mB, kdim);
+    ws_.K.topLeftCorner(mB, kdim) = K_.topLeftCorner(mB, kdim);
     kqValid = true;
     kqMB = mB;
     kqNV = nV;
@@ -185,7 +177,7 @@ bool Cascade::leastSquaresStep(Stage& stage) {
     h_.head(kdim).noalias() = Q2(stage).transpose() * cLin_.head(r);
   } else if (hasLinear) {
     rowv_.head(r) = cLin_.head(r);
-    applyQt(Nt_.data(), ldN, r, rho, tauN_.data(), rowv_.data());
+    applyQt(ws_.N.data(), ldN, r, rho, ws_.tau.data(), rowv_.data());
     h_.head(kdim) = rowv_.segment(rho, kdim);
   }
   // Squared row norms of K (rowNorm_) and of B (norm2_), column by column (contiguous).
@@ -228,7 +220,7 @@ bool Cascade::leastSquaresStep(Stage& stage) {
   ray = minNormLsq(mB, kdim, hasLinear, options.dualTol * linScale);
   if (ray && anyPending) {
     for (int i = 0; i < rho; ++i)
-      if (pending_[i]) state_[Seff_[i]] = 0;
+      if (pending_[i]) state_[ws_.rows[i]] = 0;
     fact = false;
     ++epoch_;
     return false;
@@ -240,7 +232,7 @@ bool Cascade::leastSquaresStep(Stage& stage) {
   } else {
     p_.head(rho).setZero();
     p_.segment(rho, kdim) = q_.head(kdim);
-    applyQ(Nt_.data(), ldN, r, rho, tauN_.data(), p_.data());
+    applyQ(ws_.N.data(), ldN, r, rho, ws_.tau.data(), p_.data());
   }
   if (!ray) p_.head(r) += p0_.head(r);
   return true;
@@ -325,7 +317,7 @@ int Cascade::takeStep(Stage& stage) {
   auto& pendingBlocks = stage.pendingBlocks;
   auto& lsqStale = stage.lsqStale;
   auto& guessAdds = stage.guessAdds;
-  auto& fact = stage.fact;
+  auto& fact = ws_.updatable;
   const auto updates = stage.updates;
   const auto anyPending = stage.anyPending;
   const auto ray = stage.ray;
@@ -427,8 +419,8 @@ bool Cascade::checkMultipliers(Stage& stage) {
   const auto lsqStale = stage.lsqStale;
   auto& forgetWeak = stage.forgetWeak;
   const auto nV = stage.nV;
-  auto& rho = stage.rho;
-  auto& explicitQ = stage.explicitQ;
+  auto& rho = ws_.rank;
+  auto& explicitQ = ws_.explicitQ;
   const auto ldQ = stage.ldQ;
   const auto mB = stage.mB;
   auto& worst = stage.worst;
@@ -459,17 +451,17 @@ bool Cascade::checkMultipliers(Stage& stage) {
                       1e-14 * termScale;
   if (explicitQ) {
     tmp_.head(rho).noalias() = Q1(stage).transpose() * grad_.head(r);
-    solveUpper(Rd_.data(), ldQ, rho, tmp_.data());
+    solveUpper(ws_.R.data(), ldQ, rho, tmp_.data());
   } else {
     for (int i = 0; i < r; ++i) tmp_[i] = grad_[i];
-    applyQt(Nt_.data(), ldN, r, rho, tauN_.data(), tmp_.data());
-    solveUpper(Nt_.data(), ldN, rho, tmp_.data());
+    applyQt(ws_.N.data(), ldN, r, rho, ws_.tau.data(), tmp_.data());
+    solveUpper(ws_.N.data(), ldN, rho, tmp_.data());
   }
   worst = -1;
   toObjective = false;  // the worst is a held soft row that asks to be violated
   double worstViol = tolD;
   for (int i = 0; i < rho; ++i) {
-    const int j = Seff_[i];
+    const int j = ws_.rows[i];
     const double lamHat = tmp_[i];
     lambda_[j] = lamHat / czNorm_[j];
     const double viol = state_[j] < 0 ? -lamHat : lamHat;
@@ -515,7 +507,7 @@ bool Cascade::checkMultipliers(Stage& stage) {
     if (!minNorm) {
       const double tolStrong = 1e3 * tolD;
       for (int i = 0; i < rho; ++i) {
-        const int j = Seff_[i];
+        const int j = ws_.rows[i];
         if (j >= iMid) continue;  // held soft rows leave the working set on either sign
         const double right = state_[j] < 0 ? tmp_[i] : -tmp_[i];
         if (right > tolStrong) fixList_[nFix_++] = j;
@@ -544,7 +536,7 @@ bool Cascade::checkMultipliers(Stage& stage) {
 void Cascade::releaseWorst(Stage& stage) {
   const auto iMid = stage.iMid;
   auto& lastReleased = stage.lastReleased;
-  auto& fact = stage.fact;
+  auto& fact = ws_.updatable;
   const auto worst = stage.worst;
   const auto toObjective = stage.toObjective;
   if (worst >= iMid && (state_[worst] == 2 || state_[worst] == -2)) {
@@ -553,7 +545,7 @@ void Cascade::releaseWorst(Stage& stage) {
     ++epoch_;
     if (fact) {
       int pos = 0;
-      while (Seff_[pos] != worst) ++pos;
+      while (ws_.rows[pos] != worst) ++pos;
       dropRow(stage, pos);
     }
   } else if (worst >= iMid) {
@@ -568,7 +560,7 @@ void Cascade::releaseWorst(Stage& stage) {
     ++epoch_;  // the working set lost a row: dependent rows may block again
     if (fact) {
       int pos = 0;
-      while (Seff_[pos] != worst) ++pos;
+      while (ws_.rows[pos] != worst) ++pos;
       dropRow(stage, pos);
     }
   }
@@ -577,8 +569,8 @@ void Cascade::releaseWorst(Stage& stage) {
 }
 
 void Cascade::dropPending(Stage& stage) {
-  auto& rho = stage.rho;
-  auto& fact = stage.fact;
+  auto& rho = ws_.rank;
+  auto& fact = ws_.updatable;
   // Warm rows not reached yet stay in the working set: the next step aims at them again
   // with the blocking row added (each block adds an independent row, so this ends). They
   // are dropped, and found again by the ratio test if they matter, only after more than
@@ -588,7 +580,7 @@ void Cascade::dropPending(Stage& stage) {
   // says nothing about the guess.
   for (int i = 0; i < rho; ++i) {
     if (!pending_[i]) continue;
-    const int j = Seff_[i];
+    const int j = ws_.rows[i];
     const double bnd = state_[j] > 0 ? hi_[j] : lo_[j];
     if (std::abs(bnd - (cv_[j] + vz_[j])) > rowTol(stage, j, bnd)) {
       state_[j] = 0;
@@ -598,125 +590,12 @@ void Cascade::dropPending(Stage& stage) {
   }
 }
 
-void Cascade::makeExplicit(Stage& stage) {
-  const auto r = stage.r;
-  const auto ldN = stage.ldN;
-  auto& rho = stage.rho;
-  auto& explicitQ = stage.explicitQ;
-  const auto ldQ = stage.ldQ;
-  Qd_.topLeftCorner(r, r).setIdentity();
-  applyQtToRows(Nt_.data(), ldN, r, rho, tauN_.data(), Qd_.data(), ldQ, r);
-  for (int c = 0; c < rho; ++c) Rd_.col(c).head(c + 1) = Nt_.col(c).head(c + 1);
-  explicitQ = true;
-}
-
-void Cascade::kqLoseFirstColumn(Stage& stage) {
-  const auto r = stage.r;
-  auto& rho = stage.rho;
-  auto& kqValid = stage.kqValid;
-  const auto kqMB = stage.kqMB;
-  auto& kqUpdates = stage.kqUpdates;
-  for (int c = 0; c + 1 < r - rho; ++c) Kq_.col(c).head(kqMB) = Kq_.col(c + 1).head(kqMB);
-  kqValid = ++kqUpdates < kKqUpdates;
-}
-
 bool Cascade::addRow(Stage& stage, int j) {
-  const auto r = stage.r;
-  const auto ldN = stage.ldN;
-  auto& rho = stage.rho;
-  auto& explicitQ = stage.explicitQ;
-  auto& kqValid = stage.kqValid;
-  const auto kqMB = stage.kqMB;
-  auto& implicitAdds = stage.implicitAdds;
-  // Appends row j (unit-scaled C_j Z) to the factorisation; false if it depends on the others.
-  // The first row after a factorisation from scratch (on a warm tick, usually the one row that
-  // completes the guess) joins the implicit Q as one more Householder column (Qᵀu, then a
-  // reflector on its last r − ρ entries: what the QR does with a last column), without forming
-  // Q, which costs about as much as that factorisation (bench hqp's momentum level: p99 tick
-  // −8 µs). Later rows go by Givens rotations on the explicit Q: with Q implicit, each later
-  // iteration's K = B Q₂ costs 4 mB r ρ flops instead of 2 mB r (r − ρ) (cold solves slower).
-  if (!explicitQ && implicitAdds > 0) {
-    --implicitAdds;
-    if (rho >= r) return false;
-    Nt_.col(rho).head(r) = CZt_.col(j).head(r) * (1.0 / czNorm_[j]);
-    double* col = Nt_.data() + static_cast<long>(rho) * ldN;
-    applyQt(Nt_.data(), ldN, r, rho, tauN_.data(), col);
-    if (!(Nt_.col(rho).segment(rho, r - rho).norm() > options.rankTol)) return false;
-    tauN_[rho] = makeReflector(col + rho, r - rho);
-    if (kqValid) {  // K = B Q₂ ← K H (the new reflector on Q₂'s columns)
-      applyReflectorToRows(col + rho, tauN_[rho], Kq_.data(), Kq_.rows(), kqMB, r - rho);
-      kqLoseFirstColumn(stage);
-    }
-    Seff_[rho] = j;
-    ++rho;
-    return true;
-  }
-  if (!explicitQ) makeExplicit(stage);
-  tmp_.head(r - rho).noalias() = Q2(stage).transpose() * CZt_.col(j).head(r);
-  tmp_.head(r - rho) /= czNorm_[j];
-  for (int i = r - rho - 1; i >= 1; --i) {
-    const double a = tmp_[i - 1], b = tmp_[i];
-    if (b == 0.0) continue;
-    const double h = givensNorm(a, b), c = a / h, sn = b / h;
-    tmp_[i - 1] = h;
-    tmp_[i] = 0.0;
-    rotateColumns(&Qd_(0, rho + i - 1), &Qd_(0, rho + i), r, c, sn);
-    if (kqValid) rotateColumns(&Kq_(0, i - 1), &Kq_(0, i), kqMB, c, sn);
-  }
-  if (rho >= r || !(std::abs(tmp_[0]) > options.rankTol)) return false;
-  if (kqValid) kqLoseFirstColumn(stage);  // Q₂'s first column joins Q₁
-  Rd_.col(rho).head(rho).noalias() = Q1(stage).transpose() * CZt_.col(j).head(r);
-  Rd_.col(rho).head(rho) /= czNorm_[j];
-  Rd_(rho, rho) = tmp_[0];
-  Seff_[rho] = j;
-  ++rho;
-  return true;
+  return ws_.add(stage.r, CZt_.col(j).data(), czNorm_[j], j, options.rankTol);
 }
 
 void Cascade::dropRow(Stage& stage, int pos) {
-  const auto r = stage.r;
-  const auto ldN = stage.ldN;
-  auto& rho = stage.rho;
-  auto& fact = stage.fact;
-  auto& explicitQ = stage.explicitQ;
-  const auto ldQ = stage.ldQ;
-  auto& kqValid = stage.kqValid;
-  const auto kqMB = stage.kqMB;
-  auto& kqUpdates = stage.kqUpdates;
-  // Removes the row at position pos of the factorisation. With Q implicit, the first pos
-  // reflectors are those of the rows before pos (the QR takes its columns in order), so they are
-  // kept and only the rows after pos are factorised again, through them: on a warm tick the row
-  // released is usually one of the last (rows in index order, limits last), where forming Q for
-  // Givens rotations cost about as much as the working set's factorisation (bench hqp's p99 ticks:
-  // the momentum level releases one limit row of its guess).
-  if (!explicitQ) {
-    const int tail = rho - 1 - pos;
-    double* T = Nt_.data() + static_cast<long>(pos) * ldN;
-    for (int c = 0; c < tail; ++c) {
-      const int j = Seff_[pos + 1 + c];
-      Seff_[pos + c] = j;
-      Nt_.col(pos + c).head(r) = CZt_.col(j).head(r) * (1.0 / czNorm_[j]);
-    }
-    applyQtToColumns(Nt_.data(), ldN, r, pos, tauN_.data(), T, ldN, tail);
-    // The rows after pos stay independent of the others (to rounding): deferredQr() then
-    // leaves them in their order. If it finds one dependent, the working set is factorised
-    // from scratch at the next iteration instead, which drops it as usual.
-    const int rk = tail > 0 ? deferredQr(T + pos, ldN, r - pos, tail, options.rankTol,
-                                         permK_.data(), tauN_.data() + pos)
-                            : 0;
-    if (rk < tail) fact = false;
-    rho = pos + rk;
-    kqValid = false;
-    return;
-  }
-  for (int c = pos; c + 1 < rho; ++c) Seff_[c] = Seff_[c + 1];
-  deleteTriangularColumn(Rd_.data(), ldQ, rho, pos, Qd_.data(), ldQ, r);
-  --rho;
-  if (kqValid) {  // Q₁'s last column joins Q₂ in front: K gains B q as its first column
-    for (int c = r - rho - 1; c >= 1; --c) Kq_.col(c).head(kqMB) = Kq_.col(c - 1).head(kqMB);
-    Kq_.col(0).head(kqMB).noalias() = B_.topLeftCorner(kqMB, r) * Qd_.col(rho).head(r);
-    kqValid = ++kqUpdates < kKqUpdates;
-  }
+  ws_.drop(stage.r, pos, CZt_, czNorm_, B_, options.rankTol);
 }
 
 }  // namespace mocca::qp::detail

@@ -258,7 +258,7 @@ void Cascade::directStep(Stage& stage) {
   stepEnded = false;  // the direct step was computed and its end checked on every row
   stepViolates = 0;    // rows outside their intervals at its end
   z_.head(r).setZero();
-  ldN = static_cast<int>(Nt_.rows());
+  ldN = static_cast<int>(ws_.N.rows());
   status = SolveStatus::kMaxIterations;
   it = 0;
   lastReleased = -1;  // the row the last multiplier check released (see the ratio test)
@@ -307,27 +307,27 @@ void Cascade::directStep(Stage& stage) {
   for (int i = 0; i < mEq; ++i) {
     const int e = eqRow_[i];
     const double scale = 1.0 / (sqrtWe[e] * aeNorm_[e]);
-    Nt_.col(cols).head(r) = B_.row(i).head(r).transpose() * scale;
+    ws_.N.col(cols).head(r) = B_.row(i).head(r).transpose() * scale;
     tmp2_[cols] = d_[i] * scale;
     ++cols;
   }
-  const int rhoE = pivotedQr(Nt_.data(), ldN, r, cols, 0.0, options.rankTol, permN_.data(),
-                             tauN_.data(), norm2_.data());
+  const int rhoE = pivotedQr(ws_.N.data(), ldN, r, cols, 0.0, options.rankTol, ws_.perm.data(),
+                             ws_.tau.data(), norm2_.data());
   bool full = rhoE == cols;
   if (full) {
     p_.head(r).setZero();
-    for (int c = 0; c < rhoE; ++c) p_[c] = tmp2_[permN_[c]];
-    solveUpperT(Nt_.data(), ldN, rhoE, p_.data());
-    applyQ(Nt_.data(), ldN, r, rhoE, tauN_.data(), p_.data());
+    for (int c = 0; c < rhoE; ++c) p_[c] = tmp2_[ws_.perm[c]];
+    solveUpperT(ws_.N.data(), ldN, rhoE, p_.data());
+    applyQ(ws_.N.data(), ldN, r, rhoE, ws_.tau.data(), p_.data());
   } else if (rhoE > 0 && nGuess == 0) {
     double* M = K_.data();
     const int ldK = static_cast<int>(K_.rows());
     for (int c = 0; c < cols; ++c) {
-      const int e = eqRow_[permN_[c]];
+      const int e = eqRow_[ws_.perm[c]];
       const double sigma = sqrtWe[e] * aeNorm_[e];
-      const double* rc = Nt_.data() + static_cast<long>(c) * ldN;  // R(:, c), upper part
+      const double* rc = ws_.N.data() + static_cast<long>(c) * ldN;  // R(:, c), upper part
       for (int q = 0; q < rhoE; ++q) M[c + static_cast<long>(q) * ldK] = q <= c ? sigma * rc[q] : 0.0;
-      tmp_[c] = d_[permN_[c]];
+      tmp_[c] = d_[ws_.perm[c]];
     }
     const int rm = pivotedQr(M, ldK, cols, rhoE, 0.0, 0.0, rowOrder_.data(), tauZ_.data(),
                              norm2_.data());
@@ -336,7 +336,7 @@ void Cascade::directStep(Stage& stage) {
       solveUpper(M, ldK, rm, tmp_.data());
       p_.head(r).setZero();
       for (int q = 0; q < rm; ++q) p_[rowOrder_[q]] = tmp_[q];
-      applyQ(Nt_.data(), ldN, r, rhoE, tauN_.data(), p_.data());
+      applyQ(ws_.N.data(), ldN, r, rhoE, ws_.tau.data(), p_.data());
       full = true;
     }
   }
@@ -364,8 +364,8 @@ void Cascade::directStep(Stage& stage) {
     status = SolveStatus::kOptimal;
     it = 1;
   } else {
-    Ne_.topLeftCorner(r, cols) = Nt_.topLeftCorner(r, cols);
-    tauE_.head(rhoE) = tauN_.head(rhoE);
+    Ne_.topLeftCorner(r, cols) = ws_.N.topLeftCorner(r, cols);
+    tauE_.head(rhoE) = ws_.tau.head(rhoE);
     savedRank_ = rhoE;
   }
 }
@@ -389,7 +389,7 @@ void Cascade::directStepToGuess(Stage& stage, int rhoE) {
     tmp2_[nW] = (bnd - cv_[j] - CZt_.col(j).head(r).dot(p_.head(r))) * sc;
     ++nW;
   }
-  applyQtToColumns(Nt_.data(), ldN, r, rhoE, tauN_.data(), Yw_.data(), ldG, nW);
+  applyQtToColumns(ws_.N.data(), ldN, r, rhoE, ws_.tau.data(), Yw_.data(), ldG, nW);
   double* G = Yw_.data() + rhoE;
   const int rw = deferredQr(G, ldG, keep, nW, options.rankTol, permK_.data(), tauK_.data());
   // Guess rows that depend on the others (the rw taken first are independent), e.g. a
@@ -403,7 +403,7 @@ void Cascade::directStepToGuess(Stage& stage, int rhoE) {
   applyQ(G, ldG, keep, rw, tauK_.data(), q_.data());
   tmp_.head(rhoE).setZero();
   tmp_.segment(rhoE, keep) = q_.head(keep);
-  applyQ(Nt_.data(), ldN, r, rhoE, tauN_.data(), tmp_.data());
+  applyQ(ws_.N.data(), ldN, r, rhoE, ws_.tau.data(), tmp_.data());
   p_.head(r) += tmp_.head(r);
 }
 
@@ -533,7 +533,7 @@ void Cascade::finishStage(Stage& stage) {
   const auto nGuess = stage.nGuess;
   const auto forgetGuess = stage.forgetGuess;
   const auto forgetWeak = stage.forgetWeak;
-  auto& rho = stage.rho;
+  auto& rho = ws_.rank;
   const auto k = stage.k;
   const auto minNorm = stage.minNorm;
   // Rows not in a working set carry no multiplier.
@@ -575,7 +575,7 @@ void Cascade::finishStage(Stage& stage) {
         forgotten = true;
       }
     };
-    for (int i = 0; i < rho && forgetWeak; ++i) forgetIfWeak(Seff_[i]);
+    for (int i = 0; i < rho && forgetWeak; ++i) forgetIfWeak(ws_.rows[i]);
     for (int g = 0; g < nGuess && forgetGuess; ++g) forgetIfWeak(guessAt(g));  // direct step's
     for (int j = 0; j < iEnd; ++j)
       if (blockedRecently_[wOff + j] > 0) --blockedRecently_[wOff + j];

@@ -158,41 +158,41 @@ void Cascade::eliminate(int k, LevelReport& rep) {
     rep.rank = r;
     return;
   }
-  const int ldN = static_cast<int>(Nt_.rows());
+  const int ldN = static_cast<int>(ws_.N.rows());
   int rho = 0;
   if (presetRank_ >= 0) {
     rho = presetRank_;  // the stage's direct step factorised exactly these rows (nothing fixed)
   } else if (savedRank_ >= 0 && nFix_ == 0 && k != linearLevel) {
     // The stage factorised exactly these rows before its iterations (and fixed no other row).
     rho = savedRank_;
-    Nt_.topLeftCorner(r, m) = Ne_.topLeftCorner(r, m);
-    tauN_.head(rho) = tauE_.head(rho);
+    ws_.N.topLeftCorner(r, m) = Ne_.topLeftCorner(r, m);
+    ws_.tau.head(rho) = tauE_.head(rho);
   } else {
     int cols = 0;
     // The projected rows A_i Z are still in B_ (rows 0..m of this stage, weighted by √w; zero
     // where the projection was negligible, which the rank decision below would not pick either).
     for (int i = 0; i < m; ++i) {
       const int e = eqRow_[i];
-      Nt_.col(cols).head(r) = B_.row(i).head(r).transpose() / (sqrtWe[e] * aeNorm_[e]);
+      ws_.N.col(cols).head(r) = B_.row(i).head(r).transpose() / (sqrtWe[e] * aeNorm_[e]);
       ++cols;
     }
     // A linear term is part of the level's value too: the optimal set keeps cᵀx (c ⟂ the rows).
     if (k == linearLevel) {
       const double cn = linear.norm();
       if (cn > 0.0) {
-        projectRow(linear.data(), -1, nullptr, nullptr, Nt_.col(cols).data());
-        Nt_.col(cols).head(r) /= cn;
+        projectRow(linear.data(), -1, nullptr, nullptr, ws_.N.col(cols).data());
+        ws_.N.col(cols).head(r) /= cn;
         ++cols;
       }
     }
     // The inequality rows this level fixed (projected and scaled during the stage).
     for (int f = 0; f < nFix_; ++f) {
       const int j = fixList_[f];
-      Nt_.col(cols).head(r) = CZt_.col(j).head(r) / czNorm_[j];
+      ws_.N.col(cols).head(r) = CZt_.col(j).head(r) / czNorm_[j];
       ++cols;
     }
-    rho = cols > 0 ? pivotedQr(Nt_.data(), ldN, r, cols, 0.0, options.rankTol, permN_.data(),
-                               tauN_.data(), norm2_.data())
+    rho = cols > 0 ? pivotedQr(ws_.N.data(), ldN, r, cols, 0.0, options.rankTol, ws_.perm.data(),
+                               ws_.tau.data(), norm2_.data())
                    : 0;
   }
   // Z ← Z Q₂ (n × (r − ρ)), deferred: the ρ reflectors join the pending ones (acting on base
@@ -203,9 +203,9 @@ void Cascade::eliminate(int k, LevelReport& rep) {
     const int S = nPend_;
     const long ldV = Vb_.rows();
     for (int c = 0; c < rho; ++c) {
-      const double* src = Nt_.data() + static_cast<long>(c) * ldN;
+      const double* src = ws_.N.data() + static_cast<long>(c) * ldN;
       std::copy(src + c + 1, src + r, Vb_.data() + (S + c) * ldV + S + c + 1);
-      tauB_[S + c] = tauN_[c];
+      tauB_[S + c] = ws_.tau[c];
     }
     nPend_ += rho;
     r_ -= rho;
