@@ -64,13 +64,13 @@ Cascade::Cascade(int n, int maxLevels, int maxEqRows, int maxIneqRows, const Hqp
   lo_.setZero(mi);
   hi_.setZero(mi);
   lambda_.setZero(mi);
-  state_.assign(mi, 0);
+  state_.assign(mi, kFree);
   fixed_.assign(mi, 0);
   fixList_.assign(mi, 0);
   fixLambda_.setZero(mi);
-  warm_.assign(static_cast<size_t>(maxLevels_ + 1) * mi, 0);
+  warm_.assign(static_cast<size_t>(maxLevels_ + 1) * mi, kFree);
   warmValid_.assign(maxLevels_ + 1, 0);
-  lastActive_.assign(mi, 0);
+  lastActive_.assign(mi, kFree);
   leftFreedom_.assign(maxLevels_ + 1, 0);
   consistent_.assign(maxLevels_ + 1, 0);
   guessRow_.assign(mi, 0);
@@ -255,7 +255,7 @@ void Cascade::run(HqpResult& result) {
   }
   xStart_ = x_.head(n_);
   if (mI > 0) lambda_.head(mI).setZero();
-  std::fill(state_.begin(), state_.begin() + std::max(mI, 1), 0);
+  std::fill(state_.begin(), state_.begin() + std::max(mI, 1), kFree);
   std::fill(fixed_.begin(), fixed_.begin() + std::max(mI, 1), 0);
 
   result.status = SolveStatus::kOptimal;
@@ -279,7 +279,7 @@ void Cascade::run(HqpResult& result) {
     if (multiplierStage < 0 ? !rep.skipped : k == multiplierStage) {
       for (int j = 0; j < mI; ++j) {
         const bool used = j < rows && !rep.skipped;
-        const signed char side = fixed_[j] != 0 ? fixed_[j] : state_[j];
+        const signed char side = fixed_[j] != 0 ? fixed_[j] : static_cast<signed char>(state_[j]);
         result.active[j] = used ? (side > 0) - (side < 0) : 0;
         result.lambda[j] = used ? (fixed_[j] != 0 ? fixLambda_[j] : lambda_[j]) : 0.0;
       }
@@ -301,7 +301,7 @@ void Cascade::run(HqpResult& result) {
   result.x.head(n_) = x_;
   lastValid_ = result.status == SolveStatus::kOptimal && x_.allFinite();
   crashStale_ = result.iterations > 2 * L;
-  for (int j = 0; j < mI; ++j) lastActive_[j] = static_cast<signed char>(result.active[j]);
+  for (int j = 0; j < mI; ++j) lastActive_[j] = static_cast<RowState>(result.active[j]);
   if (mE > 0) e_.head(mE).noalias() = AeT.leftCols(mE).transpose() * x_;
   ineqValues(0, mI, x_.data(), sAll_.data());
   for (int k = 0; k < L; ++k) {

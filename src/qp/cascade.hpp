@@ -19,6 +19,26 @@ namespace mocca::qp::detail {
 /// those while staging them).
 InputCheck checkProblem(const HqpProblem& problem, bool matrixEntries);
 
+/// The state of an inequality row in a stage (Cascade::state_) and in a level's guess (warm_).
+/// Its sign is the side: > 0 the upper bound, < 0 the lower.
+enum RowState : signed char {
+  kFree = 0,          ///< not in the working set nor in the objective
+  kAtUpper = 1,       ///< a hard row in the working set at its upper bound; a soft row (of the
+                      ///< stage's level) above it, in the objective
+  kAtLower = -1,      ///< the same at the lower bound
+  kHeldAtUpper = 2,   ///< a soft row held at its upper bound as a hard row of the working set
+  kHeldAtLower = -2,  ///< the same at the lower bound
+};
+/// kAtUpper for side > 0, else kAtLower.
+inline RowState atSide(int side) { return side > 0 ? kAtUpper : kAtLower; }
+/// kHeldAtUpper for side > 0, else kHeldAtLower.
+inline RowState heldAtSide(int side) { return side > 0 ? kHeldAtUpper : kHeldAtLower; }
+inline bool isHeld(RowState s) { return s == kHeldAtUpper || s == kHeldAtLower; }
+/// At a bound and not held: a hard row in the working set, or a soft row in the objective.
+inline bool isAtBound(RowState s) { return s == kAtUpper || s == kAtLower; }
+/// A held soft row released into the objective at the same side.
+inline RowState unheld(RowState s) { return s > 0 ? kAtUpper : kAtLower; }
+
 class Cascade {
  public:
   Cascade(int n, int maxLevels, int maxEqRows, int maxIneqRows, const HqpOptions& options);
@@ -198,7 +218,7 @@ class Cascade {
   Eigen::VectorXd px_;
   Eigen::VectorXd czNorm_, ciNorm_, aeNorm_, cv_, vz_, sAll_, lo_, hi_, lambda_;
   int cvRows_ = 0;  // rows [0, cvRows_) of cv_ hold C x at x_
-  std::vector<signed char> state_;
+  std::vector<RowState> state_;
   // Rows fixed by a higher level's optimality (eliminated into Z with that level's equalities):
   // ±1 the side they are held at, 0 free. fixList_[0..nFix_): the rows the current stage fixes.
   std::vector<signed char> fixed_;
@@ -226,11 +246,11 @@ class Cascade {
   Eigen::MatrixXd Ne_;
   Eigen::VectorXd tauE_;
   Eigen::VectorXd fixLambda_;      // their multiplier at the stage that fixed them
-  std::vector<signed char> warm_;  // (maxLevels+1) × maxIneq
+  std::vector<RowState> warm_;  // (maxLevels+1) × maxIneq
   std::vector<char> warmValid_;
   // The previous solution's active set (result.active; x is x_ itself), valid when that solve
   // was optimal and the shape has not changed since; fromSolution_: this solve starts from it.
-  std::vector<signed char> lastActive_;
+  std::vector<RowState> lastActive_;
   bool lastValid_ = false, fromSolution_ = false;
   /// Per level and row (as warm_): solves left during which the row, having blocked a step of
   /// that level, stays in its guess even when weakly active (see solveStage()).
@@ -309,7 +329,7 @@ class Cascade {
   double materialiseCost() const;
   /// pendingExtra() summed over a stage's mEq equality rows (eqRow_) and the inequality rows
   /// of its initial guess (`guess`: warm_ or lastActive_ from row 0, or nullptr).
-  double startExtra(int mEq, int iEnd, const signed char* guess) const;
+  double startExtra(int mEq, int iEnd, const RowState* guess) const;
 };
 
 }  // namespace mocca::qp::detail

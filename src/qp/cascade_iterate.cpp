@@ -54,20 +54,20 @@ void Cascade::formWorkingSet(Stage& stage) {
   const auto updates = stage.updates;
   t = 0;
   nV = 0;
-  // Soft rows of this level: ±1 in the objective (V), ±2 held at their bound as hard rows.
+  // Soft rows of this level: kAtUpper/kAtLower in the objective (V), held (isHeld()) as hard rows.
   for (int j = iMid; j < iEnd; ++j)
-    if (state_[j] == 1 || state_[j] == -1) V_[nV++] = j;
+    if (isAtBound(state_[j])) V_[nV++] = j;
 
   if (!fact) {
     for (int j = 0; j < iMid; ++j)
       if (state_[j] != 0) S_[t++] = j;
     for (int j = iMid; j < iEnd; ++j)
-      if (state_[j] == 2 || state_[j] == -2) S_[t++] = j;
+      if (isHeld(state_[j])) S_[t++] = j;
     // Working set of hard rows: Nᵀ Π = Q R, rows scaled to unit norm.
     for (int c = 0; c < t; ++c) ws_.N.col(c).head(r) = CZt_.col(S_[c]).head(r) / czNorm_[S_[c]];
     rho = ws_.factorise(r, t, options.rankTol);
     for (int c = rho; c < t; ++c) {  // dependent on the others
-      state_[S_[ws_.perm[c]]] = 0;
+      state_[S_[ws_.perm[c]]] = kFree;
       depEpoch_[S_[ws_.perm[c]]] = epoch_;
     }
     for (int i = 0; i < rho; ++i) ws_.rows[i] = S_[ws_.perm[i]];
@@ -220,7 +220,7 @@ bool Cascade::leastSquaresStep(Stage& stage) {
   ray = minNormLsq(mB, kdim, hasLinear, options.dualTol * linScale);
   if (ray && anyPending) {
     for (int i = 0; i < rho; ++i)
-      if (pending_[i]) state_[ws_.rows[i]] = 0;
+      if (pending_[i]) state_[ws_.rows[i]] = kFree;
     fact = false;
     ++epoch_;
     return false;
@@ -379,25 +379,25 @@ int Cascade::takeStep(Stage& stage) {
       // for a violation (then it joins the objective) or for the inside (then it leaves).
       const bool hold = block >= iMid && options.holdSoftRows;
       if (!minNorm) blockedRecently_[wOff + block] = kBlockMemory;
-      state_[block] = hold ? static_cast<signed char>(2 * side) : side;
+      state_[block] = hold ? heldAtSide(side) : atSide(side);
       if (fact && (block < iMid || hold)) {
         if (addRow(stage, block)) {
           atMinimiser = full;
           lsqStale = full;  // lsqRank_ is of B Q₂ without this row
         } else if (hold) {
-          state_[block] = side;  // dependent on the working set: in the objective instead
+          state_[block] = atSide(side);  // dependent on the working set: in the objective instead
         } else if (anyPending && !full) {
           // Dependent on the working set, but the step also moves the pending (guessed) rows,
           // and with them this row: the guess and this row's bound do not go together. The
           // pending rows are dropped; the next step stays in the working set's nullspace.
           // (Passing the row over instead let a lower level step through five such rows of
           // the contact level, 3.9 N·m of torque over its limit, humanoid single-leg t=10.169.)
-          state_[block] = 0;
+          state_[block] = kFree;
           dropPending(stage);
         } else {
           // Dependent on the working set (to rankTol): it cannot block a step in the working
           // set's nullspace by more than rounding, so it is passed over until a row leaves.
-          state_[block] = 0;
+          state_[block] = kFree;
           depEpoch_[block] = epoch_;
           atMinimiser = full;
         }
@@ -539,9 +539,9 @@ void Cascade::releaseWorst(Stage& stage) {
   auto& fact = ws_.updatable;
   const auto worst = stage.worst;
   const auto toObjective = stage.toObjective;
-  if (worst >= iMid && (state_[worst] == 2 || state_[worst] == -2)) {
+  if (worst >= iMid && (isHeld(state_[worst]))) {
     // A held soft row: into the objective (still at its bound) or out of the working set.
-    state_[worst] = toObjective ? static_cast<signed char>(state_[worst] / 2) : 0;
+    state_[worst] = toObjective ? unheld(state_[worst]) : kFree;
     ++epoch_;
     if (fact) {
       int pos = 0;
@@ -551,12 +551,12 @@ void Cascade::releaseWorst(Stage& stage) {
   } else if (worst >= iMid) {
     // A soft row leaves at the side of its interval where it now is (normally inside).
     const double val = cv_[worst] + vz_[worst];
-    const signed char was = state_[worst];
-    state_[worst] = 0;
-    if (was > 0 && val < li[worst]) state_[worst] = -1;
-    if (was < 0 && val > ui[worst]) state_[worst] = 1;
+    const RowState was = state_[worst];
+    state_[worst] = kFree;
+    if (was > 0 && val < li[worst]) state_[worst] = kAtLower;
+    if (was < 0 && val > ui[worst]) state_[worst] = kAtUpper;
   } else {
-    state_[worst] = 0;
+    state_[worst] = kFree;
     ++epoch_;  // the working set lost a row: dependent rows may block again
     if (fact) {
       int pos = 0;
@@ -583,7 +583,7 @@ void Cascade::dropPending(Stage& stage) {
     const int j = ws_.rows[i];
     const double bnd = state_[j] > 0 ? hi_[j] : lo_[j];
     if (std::abs(bnd - (cv_[j] + vz_[j])) > rowTol(stage, j, bnd)) {
-      state_[j] = 0;
+      state_[j] = kFree;
       fact = false;
       ++epoch_;
     }

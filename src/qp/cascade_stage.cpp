@@ -59,7 +59,7 @@ bool Cascade::beginStage(Stage& stage) {
   const bool nothing = (mEq == 0 && iEnd == iMid && !hasLinear);
   if (r == 0 || nothing) {
     rep.skipped = true;
-    for (int j = iMid; j < iEnd; ++j) state_[j] = 0;
+    for (int j = iMid; j < iEnd; ++j) state_[j] = kFree;
     relaxByViolation(iMid, iEnd);  // constant here
     if (!minNorm) {
       std::copy(state_.begin(), state_.begin() + iEnd,
@@ -93,7 +93,7 @@ void Cascade::projectStage(Stage& stage) {
   // most twice the flops of the better choice made in hindsight).
   pendSpent = 0.0;
   if (nPend_ > 0) {
-    const signed char* guess = warm ? (fromSolution_ ? lastActive_.data() : &warm_[wOff])
+    const RowState* guess = warm ? (fromSolution_ ? lastActive_.data() : &warm_[wOff])
                                     : (options.seedFromHigherLevel ? state_.data() : nullptr);
     const double eqExtra = minNorm ? 0.0 : startExtra(mEq, 0, nullptr);
     if (minNorm || eqExtra + startExtra(0, iEnd, guess) > materialiseCost())
@@ -205,22 +205,22 @@ void Cascade::seedActiveSet(Stage& stage) {
   for (int j = 0; j < iEnd; ++j) {
     if (!warm && j < iMid && state_[j] != 0 && fixed_[j] == 0) ++higherActive;
     if (warm) state_[j] = fromSolution_ ? lastActive_[j] : warm_[wOff + j];
-    if (!warm && (j >= iMid || !options.seedFromHigherLevel)) state_[j] = 0;
+    if (!warm && (j >= iMid || !options.seedFromHigherLevel)) state_[j] = kFree;
     if (ciNorm_[j] == 0.0 || fixed_[j] != 0) {
-      state_[j] = 0;
+      state_[j] = kFree;
       continue;
     }
-    if ((state_[j] > 0 && hi_[j] == kInf) || (state_[j] < 0 && lo_[j] == -kInf)) state_[j] = 0;
-    const signed char guessed = state_[j];
+    if ((state_[j] > 0 && hi_[j] == kInf) || (state_[j] < 0 && lo_[j] == -kInf)) state_[j] = kFree;
+    const RowState guessed = state_[j];
     if (j >= iMid) {
       const double c = cv_[j];
       if (c > hi_[j] + rowTol(stage, j, hi_[j]))
-        state_[j] = 1, startViolated = true;
+        state_[j] = kAtUpper, startViolated = true;
       else if (c < lo_[j] - rowTol(stage, j, lo_[j]))
-        state_[j] = -1, startViolated = true;
+        state_[j] = kAtLower, startViolated = true;
     }
     if (state_[j] != 0 && !ensureProjected(stage, j)) {  // fixed by higher levels
-      state_[j] = 0;
+      state_[j] = kFree;
       continue;
     }
     if (consistentGuess && guessed != 0) guessRow_[nGuessed++] = guessCode(j, guessed);
@@ -347,7 +347,7 @@ void Cascade::directStep(Stage& stage) {
   if (full) {
     // The guess rows are at their bounds, weakly active (held, for the level's own rows);
     // nothing else is.
-    for (int j = 0; j < iEnd; ++j) state_[j] = 0;
+    for (int j = 0; j < iEnd; ++j) state_[j] = kFree;
     for (int g = 0; g < nGuess; ++g) {
       const int j = guessAt(g);
       const signed char side = guessRow_[g] > 0 ? 1 : -1;
@@ -355,7 +355,7 @@ void Cascade::directStep(Stage& stage) {
         const double bnd = side > 0 ? hi_[j] : lo_[j];
         if (std::abs(cv_[j] + vz_[j] - bnd) > rowTol(stage, j, bnd)) continue;
       }
-      state_[j] = j >= iMid && options.holdSoftRows ? static_cast<signed char>(2 * side) : side;
+      state_[j] = j >= iMid && options.holdSoftRows ? heldAtSide(side) : atSide(side);
     }
     forgetGuess = nGuess > 0 && rhoE + guessRank < r;
     z_.head(r) = p_.head(r);
@@ -508,12 +508,12 @@ void Cascade::dualStart(Stage& stage) {
                       tolD_.data(), options.maxIterations / 2);
       dualIterations = dual_.iterations();
       if (ds == SolveStatus::kOptimal) {
-        for (int c = 0; c < mc; ++c) state_[dualRow_[c]] = 0;
+        for (int c = 0; c < mc; ++c) state_[dualRow_[c]] = kFree;
         // The rows it holds are the ones the level's least-norm preference pushes against, as a
         // row blocking a primal step is: remembered alike (see the next tick's guess, below).
         for (int a = 0; a < dual_.numActive(); ++a) {
           const int j = dualRow_[dual_.activeRow(a)];
-          state_[j] = static_cast<signed char>(dual_.activeSide(a));
+          state_[j] = static_cast<RowState>(dual_.activeSide(a));
           blockedRecently_[wOff + j] = kBlockMemory;
         }
       }
@@ -571,7 +571,7 @@ void Cascade::finishStage(Stage& stage) {
     bool forgotten = false;
     auto forgetIfWeak = [&](int j) {
       if (!forgotten && j < iMid && blockedRecently_[wOff + j] == 0 && warm_[wOff + j] != 0) {
-        warm_[wOff + j] = 0;
+        warm_[wOff + j] = kFree;
         forgotten = true;
       }
     };

@@ -104,7 +104,7 @@ double Cascade::materialiseCost() const {
   return 4.0 * (S * R0 - S * (S - 1.0) / 2.0) * r + (zIdentity_ ? 0.0 : 2.0 * n_ * R0 * r);
 }
 
-double Cascade::startExtra(int mEq, int iEnd, const signed char* guess) const {
+double Cascade::startExtra(int mEq, int iEnd, const RowState* guess) const {
   double extra = 0.0;
   for (int i = 0; i < mEq; ++i) extra += pendingExtra(aeNnz_[eqRow_[i]]);
   if (guess != nullptr)
