@@ -44,23 +44,23 @@ Cascade::Cascade(int n, int maxLevels, int maxEqRows, int maxIneqRows, const Hqp
 
   const int mi = std::max(maxIneq_, 1);
   Z_.setZero(nn, nn);
-  Vb_.setZero(nn, nn);
+  pendingV_.setZero(nn, nn);
   Wm_.setZero(nn, nn);
   Pm_.setZero(nn, nn);
-  tauB_.setZero(nn);
-  yb_.setZero(nn);
-  zx_.setZero(nn);
+  pendingTau_.setZero(nn);
+  baseCoords_.setZero(nn);
+  zInX_.setZero(nn);
   x_.setZero(nn);
   CZt_.setZero(nn, mi);
   czStamp_.assign(mi, -1);
   sticky_.assign(mi, -1);
-  px_.setZero(nn);
+  stepX_.setZero(nn);
   czNorm_.setZero(mi);
   ciNorm_.setZero(mi);
   aeNorm_.setZero(std::max(maxEq_, 1));
-  cv_.setZero(mi);
-  vz_.setZero(mi);
-  sAll_.setZero(mi);
+  rowValue_.setZero(mi);
+  rowChange_.setZero(mi);
+  rowProducts_.setZero(mi);
   lo_.setZero(mi);
   hi_.setZero(mi);
   lambda_.setZero(mi);
@@ -94,8 +94,8 @@ Cascade::Cascade(int n, int maxLevels, int maxEqRows, int maxIneqRows, const Hqp
   // Columns of ws_.N: a working set (≤ maxIneq rows) or a level's rows to eliminate (its equality
   // rows, a linear term and the inequality rows it fixes).
   const int wide = std::max({nn, maxEq_ + maxIneq_ + 1, 1}) + 1;
-  Ne_.setZero(nn, std::max(maxEq_, 1));
-  tauE_.setZero(std::max(maxEq_, 1));
+  eqQr_.setZero(nn, std::max(maxEq_, 1));
+  eqTau_.setZero(std::max(maxEq_, 1));
   rowv_.setZero(nn + 1);
   B_.setZero(maxB_, nn);
   K_.setZero(maxB_, nn);
@@ -103,22 +103,24 @@ Cascade::Cascade(int n, int maxLevels, int maxEqRows, int maxIneqRows, const Hqp
   Yw_.setZero(nn, nn);
   rowNorm_.setZero(maxB_);
   rowOrder_.assign(maxB_, 0);
-  d_.setZero(maxB_);
+  lsqTarget_.setZero(maxB_);
   tauK_.setZero(nn);
   tauZ_.setZero(nn);
   norm2_.setZero(2 * std::max(wide, maxB_) + 2);
-  e_.setZero(maxB_);
-  h_.setZero(nn);
-  ht_.setZero(nn);
-  q_.setZero(nn);
+  lsqResidual_.setZero(maxB_);
+  linearQ2_.setZero(nn);
+  linearRz_.setZero(nn);
+  stepQ2_.setZero(nn);
   z_.setZero(nn);
-  p_.setZero(nn);
-  p0_.setZero(nn);
-  tmp_.setZero(std::max(nn, maxB_) + 1);
-  tmp2_.setZero(std::max(nn, maxB_) + 1);
+  step_.setZero(nn);
+  guessStep_.setZero(nn);
+  work_.setZero(std::max(nn, maxB_) + 1);
+  termSize_.setZero(std::max(nn, maxB_) + 1);
+  lsqSolution_.setZero(std::max(nn, maxB_) + 1);
+  directRhs_.setZero(std::max(nn, maxB_) + 1);
   grad_.setZero(nn);
-  cLin_.setZero(nn);
-  delta_.setZero(nn);
+  linearZ_.setZero(nn);
+  pendingGap_.setZero(nn);
   permK_.assign(nn, 0);
   S_.assign(mi, 0);
   V_.assign(mi, 0);
@@ -185,8 +187,8 @@ bool Cascade::crashStart(int mE, int mI) {
   if (lltC_.info() != Eigen::Success) return false;
   lltC_.solveInPlace(g);  // g is now the start point
   if (!g.allFinite()) return false;
-  ineqValues(0, mI, g.data(), sAll_.data());
-  if (!(violation(sAll_.data()) < at0)) return false;
+  ineqValues(0, mI, g.data(), rowProducts_.data());
+  if (!(violation(rowProducts_.data()) < at0)) return false;
   x_.head(n) = g;
   return true;
 }
@@ -302,18 +304,18 @@ void Cascade::run(HqpResult& result) {
   lastValid_ = result.status == SolveStatus::kOptimal && x_.allFinite();
   crashStale_ = result.iterations > 2 * L;
   for (int j = 0; j < mI; ++j) lastActive_[j] = static_cast<RowState>(result.active[j]);
-  if (mE > 0) e_.head(mE).noalias() = AeT.leftCols(mE).transpose() * x_;
-  ineqValues(0, mI, x_.data(), sAll_.data());
+  if (mE > 0) lsqResidual_.head(mE).noalias() = AeT.leftCols(mE).transpose() * x_;
+  ineqValues(0, mI, x_.data(), rowProducts_.data());
   for (int k = 0; k < L; ++k) {
     LevelReport& rep = result.levels[k];
     double r2 = 0.0;
     for (int i = eqBegin[k]; i < eqBegin[k + 1]; ++i) {
-      const double ri = e_[i] - be[i];
+      const double ri = lsqResidual_[i] - be[i];
       r2 += ri * ri;
     }
     double s2 = 0.0;
     for (int j = ineqBegin[k]; j < ineqBegin[k + 1]; ++j) {
-      const double c = sAll_[j];
+      const double c = rowProducts_[j];
       const double w = c - std::clamp(c, li[j], ui[j]);
       s2 += w * w;
     }

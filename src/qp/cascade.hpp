@@ -141,7 +141,7 @@ class Cascade {
   /// The stage's rows; true if it is skipped (no freedom, or nothing to optimise).
   bool beginStage(Stage& s);
   /// Forms Z if the stage's rows would cost more through the pending reflectors; projects the
-  /// equality rows into B_, d_; C x, and the linear term.
+  /// equality rows into B_, lsqTarget_; C x, and the linear term.
   void projectStage(Stage& s);
   /// Projects inequality row j onto Z (once a stage); false if it is fixed by higher levels.
   bool ensureProjected(Stage& s, int j);
@@ -149,9 +149,9 @@ class Cascade {
   void seedActiveSet(Stage& s);
   /// The direct step from the QR of the level's equality rows (docs/qp.md, step 1).
   void directStep(Stage& s);
-  /// The direct step's guess rows put at their bounds (p_ += Q [0; y₂]); returns guessRank.
+  /// The direct step's guess rows put at their bounds (step_ += Q [0; y₂]); returns guessRank.
   void directStepToGuess(Stage& s, int rhoE);
-  /// Whether the direct step's end (p_) holds every row it must; vz_ ← the rows' motion.
+  /// Whether the direct step's end (step_) holds every row it must; rowChange_ ← the rows' motion.
   bool directStepEnds(Stage& s, bool full);
   /// The dual start of a cold level (Goldfarb–Idnani, dual_qp.hpp).
   void dualStart(Stage& s);
@@ -159,7 +159,7 @@ class Cascade {
   void iterate(Stage& s);
   void formWorkingSet(Stage& s);
   void pendingStep(Stage& s);
-  /// The least-squares step p_ on the working set's nullspace; false: start the next iteration.
+  /// The least-squares step step_ on the working set's nullspace; false: start the next iteration.
   bool leastSquaresStep(Stage& s);
   void ratioTest(Stage& s);
   /// Takes the step to its block: 0 start the next iteration, 1 stop, 2 check the multipliers.
@@ -199,13 +199,15 @@ class Cascade {
   // eliminations"): the base Zb is columns [zOff_, zOff_ + rBase_) of Z_, or I_n while
   // zIdentity_; Q = H_0 ⋯ H_{S−1} are the S = nPend_ reflectors the levels' eliminations left
   // since Z was last formed, H_i acting on base coordinates [i, rBase_) (its vector in column i
-  // of Vb_ from row i, as a factorisation stores it; its τ in tauB_). r_ = rBase_ − nPend_.
+  // of pendingV_ from row i, as a factorisation stores it; its τ in pendingTau_). r_ = rBase_ − nPend_.
   Eigen::MatrixXd Z_;
   int zOff_ = 0, r_ = 0, rBase_ = 0, nPend_ = 0;
   bool zIdentity_ = true;  // the base is the identity (Z_ is not read)
-  Eigen::MatrixXd Vb_;
+  Eigen::MatrixXd pendingV_;
   Eigen::MatrixXd Wm_, Pm_;  // materialise()'s scratch (any time within a stage)
-  Eigen::VectorXd tauB_, yb_, zx_;
+  Eigen::VectorXd pendingTau_;
+  Eigen::VectorXd baseCoords_;  // applyZ()'s base coordinates Q [0; z]
+  Eigen::VectorXd zInX_;        // Z z at a stage's end
   Eigen::VectorXd x_;
   // Inequality rows, projected.
   Eigen::MatrixXd CZt_;  // column j: (C_j Z)ᵀ, valid when czStamp_[j] == stamp_
@@ -215,9 +217,12 @@ class Cascade {
   std::vector<long long> czStamp_;
   std::vector<long long> sticky_;  // == stamp_: released and re-blocked at once in this stage
   long long stamp_ = 0;
-  Eigen::VectorXd px_;
-  Eigen::VectorXd czNorm_, ciNorm_, aeNorm_, cv_, vz_, sAll_, lo_, hi_, lambda_;
-  int cvRows_ = 0;  // rows [0, cvRows_) of cv_ hold C x at x_
+  Eigen::VectorXd stepX_;  // the step in x-space, Z p (rowMotion())
+  Eigen::VectorXd czNorm_, ciNorm_, aeNorm_, lo_, hi_, lambda_;
+  Eigen::VectorXd rowValue_;     // C x of the inequality rows at the stage's start
+  Eigen::VectorXd rowChange_;    // C Z z: their change since (accumulated step by step)
+  Eigen::VectorXd rowProducts_;  // C v for a v: a step's motion of the rows (rowMotion()), or values
+  int cvRows_ = 0;  // rows [0, cvRows_) of rowValue_ hold C x at x_
   std::vector<RowState> state_;
   // Rows fixed by a higher level's optimality (eliminated into Z with that level's equalities):
   // ±1 the side they are held at, 0 free. fixList_[0..nFix_): the rows the current stage fixes.
@@ -231,7 +236,7 @@ class Cascade {
   /// ≥ 0: the stage was solved by its direct step (solveStage()) and left the QR of its
   /// unit-scaled equality rows in ws_.N, of this rank, for eliminate(); −1: eliminate() factorises.
   int presetRank_ = -1;
-  /// ≥ 0: the stage factorised its unit-scaled equality rows before iterating (Ne_, tauE_: the QR
+  /// ≥ 0: the stage factorised its unit-scaled equality rows before iterating (eqQr_, eqTau_: the QR
   /// eliminate() would compute, of this rank) but needed the iterations; eliminate() reuses it
   /// when the level fixed no inequality row. −1: none.
   int savedRank_ = -1;
@@ -243,8 +248,8 @@ class Cascade {
   /// guessStamp_[j] == stamp_ marks them.
   std::vector<int> guessRow_;
   std::vector<long long> guessStamp_;
-  Eigen::MatrixXd Ne_;
-  Eigen::VectorXd tauE_;
+  Eigen::MatrixXd eqQr_;
+  Eigen::VectorXd eqTau_;
   Eigen::VectorXd fixLambda_;      // their multiplier at the stage that fixed them
   std::vector<RowState> warm_;  // (maxLevels+1) × maxIneq
   std::vector<char> warmValid_;
@@ -276,8 +281,22 @@ class Cascade {
   Eigen::VectorXd rowv_;
   Eigen::VectorXd rowNorm_;
   std::vector<int> rowOrder_;
-  Eigen::VectorXd d_, tauK_, tauZ_, norm2_, e_, h_, ht_, q_, z_, p_, p0_, tmp_, tmp2_, grad_,
-      cLin_, delta_;
+  Eigen::VectorXd lsqTarget_;    // d: the least-squares rows' targets, B z ≈ d (rows of B_)
+  Eigen::VectorXd lsqResidual_;  // e = B z − d (then Qᵀe inside minNormLsq())
+  Eigen::VectorXd stepQ2_;       // the least-squares step in Q₂'s coordinates (minNormLsq())
+  Eigen::VectorXd linearQ2_;     // Q₂ᵀ c: the linear term on the working set's nullspace
+  Eigen::VectorXd linearRz_;     // linearQ2_ permuted and through the RZ reflectors
+  Eigen::VectorXd linearZ_;      // Zᵀ c: the linear term projected
+  Eigen::VectorXd z_;            // the stage's point in z (x = x* + Z z)
+  Eigen::VectorXd step_;         // the step p in z (the direct step, or an iteration's)
+  Eigen::VectorXd guessStep_;    // p₀: the step onto the pending warm rows (pendingStep())
+  Eigen::VectorXd pendingGap_;   // the working set's rows' gaps to their bounds, unit-scaled
+  Eigen::VectorXd grad_;         // Bᵀe (+ c): the gradient at a full step
+  Eigen::VectorXd termSize_;     // |d| + |B||z|: the gradient's terms' size (checkMultipliers())
+  Eigen::VectorXd lsqSolution_;  // minNormLsq()'s solution before its permutation
+  Eigen::VectorXd directRhs_;    // the direct step's right-hand sides (equality and guess rows)
+  Eigen::VectorXd work_;         // scratch of the multipliers, R solves and sorting
+  Eigen::VectorXd tauK_, tauZ_, norm2_;  // the least-squares QR's and RZ's τ, column norms
   std::vector<int> permK_, S_, V_;
   std::vector<char> pending_;
   // Rows found dependent on the working set since it last lost a row (depEpoch_[j] == epoch_)
@@ -302,10 +321,10 @@ class Cascade {
   bool stageRows(const Eigen::MatrixXd& rows, int at, bool eq);
   /// out[j] ← C_j x for the inequality rows j in [begin, end) (sparse rows from their non-zeros).
   void ineqValues(int begin, int end, const double* x, double* out) const;
-  /// The step p_ (in z) in x-space, px_ = Z p, and the motion of rows [0, end) along it,
-  /// sAll_ = C px. Returns ‖px‖.
+  /// The step step_ (in z) in x-space, stepX_ = Z p, and the motion of rows [0, end) along it,
+  /// rowProducts_ = C px. Returns ‖px‖.
   double rowMotion(int end);
-  /// Bounds [lo_, hi_] of rows [begin, end) ← [l, u] shifted by their violation at x_ (sAll_ gets
+  /// Bounds [lo_, hi_] of rows [begin, end) ← [l, u] shifted by their violation at x_ (rowProducts_ gets
   /// their values): the rows hold for the levels below with their optimal slack.
   /// `values`: C x of the rows at x_ (nullptr: computed here).
   void relaxByViolation(int begin, int end, const double* values = nullptr);

@@ -88,20 +88,20 @@ void Cascade::pendingStep(Stage& stage) {
   for (int i = 0; i < rho; ++i) {
     const int j = ws_.rows[i];
     const double bnd = state_[j] > 0 ? hi_[j] : lo_[j];
-    const double gap = bnd - (cv_[j] + vz_[j]);
+    const double gap = bnd - (rowValue_[j] + rowChange_[j]);
     pending_[i] = std::abs(gap) > rowTol(stage, j, bnd);
     anyPending = anyPending || pending_[i];
-    delta_[i] = gap / czNorm_[j];
+    pendingGap_[i] = gap / czNorm_[j];
   }
-  p0_.head(r).setZero();
+  guessStep_.head(r).setZero();
   if (anyPending && explicitQ) {
-    for (int i = 0; i < rho; ++i) tmp_[i] = delta_[i];
-    solveUpperT(ws_.R.data(), ldQ, rho, tmp_.data());
-    p0_.head(r).noalias() = Q1(stage) * tmp_.head(rho);
+    for (int i = 0; i < rho; ++i) work_[i] = pendingGap_[i];
+    solveUpperT(ws_.R.data(), ldQ, rho, work_.data());
+    guessStep_.head(r).noalias() = Q1(stage) * work_.head(rho);
   } else if (anyPending) {
-    for (int i = 0; i < rho; ++i) p0_[i] = delta_[i];
-    solveUpperT(ws_.N.data(), ldN, rho, p0_.data());
-    applyQ(ws_.N.data(), ldN, r, rho, ws_.tau.data(), p0_.data());
+    for (int i = 0; i < rho; ++i) guessStep_[i] = pendingGap_[i];
+    solveUpperT(ws_.N.data(), ldN, rho, guessStep_.data());
+    applyQ(ws_.N.data(), ldN, r, rho, ws_.tau.data(), guessStep_.data());
   }
 }
 
@@ -132,13 +132,13 @@ bool Cascade::leastSquaresStep(Stage& stage) {
     // Violations count in the row's own scale: dist(C_j x, [l, u]) / ‖C_j‖ (docs/qp.md).
     const double s = std::sqrt(wi[j]) / ciNorm_[j];
     B_.row(mEq + a).head(r) = s * CZt_.col(j).head(r).transpose();
-    d_[mEq + a] = s * ((state_[j] > 0 ? ui[j] : li[j]) - cv_[j]);
+    lsqTarget_[mEq + a] = s * ((state_[j] > 0 ? ui[j] : li[j]) - rowValue_[j]);
   }
   mB = mEq + nV;
   auto B = B_.topLeftCorner(mB, r);
-  tmp_.head(r) = z_.head(r) + p0_.head(r);
-  e_.head(mB).noalias() = B * tmp_.head(r);
-  e_.head(mB) -= d_.head(mB);
+  work_.head(r) = z_.head(r) + guessStep_.head(r);
+  lsqResidual_.head(mB).noalias() = B * work_.head(r);
+  lsqResidual_.head(mB) -= lsqTarget_.head(mB);
   // Q₂ formed (backward accumulation, 4ρr(r − ρ), then products with it) when that is cheaper
   // than applying the ρ reflectors to the mB rows of B (4 mB r ρ): little freedom left.
   const bool q2Formed =
@@ -174,11 +174,11 @@ bool Cascade::leastSquaresStep(Stage& stage) {
     std::copy(V_.begin(), V_.begin() + nV, kqV_.begin());
   }
   if (hasLinear && (explicitQ || q2Formed)) {
-    h_.head(kdim).noalias() = Q2(stage).transpose() * cLin_.head(r);
+    linearQ2_.head(kdim).noalias() = Q2(stage).transpose() * linearZ_.head(r);
   } else if (hasLinear) {
-    rowv_.head(r) = cLin_.head(r);
+    rowv_.head(r) = linearZ_.head(r);
     applyQt(ws_.N.data(), ldN, r, rho, ws_.tau.data(), rowv_.data());
-    h_.head(kdim) = rowv_.segment(rho, kdim);
+    linearQ2_.head(kdim) = rowv_.segment(rho, kdim);
   }
   // Squared row norms of K (rowNorm_) and of B (norm2_), column by column (contiguous).
   const bool sortRows = mB > 1 && kdim > 0 && (hasLinear || mB >= kdim);  // see minNormLsqWide()
@@ -213,9 +213,9 @@ bool Cascade::leastSquaresStep(Stage& stage) {
       double* dst = Ksort_.data() + static_cast<long>(c) * ldK;
       for (int i = 0; i < mB; ++i) dst[i] = src[rowOrder_[i]];
     }
-    for (int i = 0; i < mB; ++i) rowNorm_[i] = e_[rowOrder_[i]];
+    for (int i = 0; i < mB; ++i) rowNorm_[i] = lsqResidual_[rowOrder_[i]];
     K_.topLeftCorner(mB, kdim) = Ksort_.topLeftCorner(mB, kdim);
-    e_.head(mB) = rowNorm_.head(mB);
+    lsqResidual_.head(mB) = rowNorm_.head(mB);
   }
   ray = minNormLsq(mB, kdim, hasLinear, options.dualTol * linScale);
   if (ray && anyPending) {
@@ -226,15 +226,15 @@ bool Cascade::leastSquaresStep(Stage& stage) {
     return false;
   }
   if (explicitQ || q2Formed) {
-    p_.head(r).noalias() = Q2(stage) * q_.head(kdim);
+    step_.head(r).noalias() = Q2(stage) * stepQ2_.head(kdim);
   } else if (rho == 0) {
-    p_.head(r) = q_.head(r);
+    step_.head(r) = stepQ2_.head(r);
   } else {
-    p_.head(rho).setZero();
-    p_.segment(rho, kdim) = q_.head(kdim);
-    applyQ(ws_.N.data(), ldN, r, rho, ws_.tau.data(), p_.data());
+    step_.head(rho).setZero();
+    step_.segment(rho, kdim) = stepQ2_.head(kdim);
+    applyQ(ws_.N.data(), ldN, r, rho, ws_.tau.data(), step_.data());
   }
-  if (!ray) p_.head(r) += p0_.head(r);
+  if (!ray) step_.head(r) += guessStep_.head(r);
   return true;
 }
 
@@ -261,7 +261,7 @@ void Cascade::ratioTest(Stage& stage) {
   alpha = ray ? kInf : 1.0;
   block = -1;
   side = 0;
-  pNorm = p_.head(r).cwiseAbs().maxCoeff();
+  pNorm = step_.head(r).cwiseAbs().maxCoeff();
   if (iEnd > 0 && pNorm > 0.0) {
     const double pxNorm = rowMotion(iEnd);
     for (int j = 0; j < iEnd; ++j) {
@@ -272,9 +272,9 @@ void Cascade::ratioTest(Stage& stage) {
       // are tested like any other (a rank-1 working set of one pending row and two rows
       // dependent on it let a last level step 0.5 through one of them).
       if (!anyPending && depEpoch_[j] == epoch_) continue;
-      const double s = sAll_[j];
+      const double s = rowProducts_[j];
       if (std::abs(s) <= 1e-13 * ciNorm_[j] * pxNorm) continue;
-      const double val = cv_[j] + vz_[j];
+      const double val = rowValue_[j] + rowChange_[j];
       if (s > 0.0 && hi_[j] < kInf) {
         const double a = std::max(0.0, hi_[j] - val) / s;
         if (a < alpha) {
@@ -356,8 +356,8 @@ int Cascade::takeStep(Stage& stage) {
     return 1;
   }
   if (alpha > 0.0) {
-    z_.head(r) += alpha * p_.head(r);
-    if (iEnd > 0 && pNorm > 0.0) vz_.head(iEnd) += alpha * sAll_.head(iEnd);
+    z_.head(r) += alpha * step_.head(r);
+    if (iEnd > 0 && pNorm > 0.0) rowChange_.head(iEnd) += alpha * rowProducts_.head(iEnd);
   }
   bool atMinimiser = false;
   lsqStale = false;
@@ -429,10 +429,10 @@ bool Cascade::checkMultipliers(Stage& stage) {
   auto B = B_.topLeftCorner(mB, r);
 
   // Full step: z minimises the level on its working set. Check the multipliers.
-  e_.head(mB).noalias() = B * z_.head(r);
-  e_.head(mB) -= d_.head(mB);
-  grad_.head(r).noalias() = B.transpose() * e_.head(mB);
-  if (hasLinear) grad_.head(r) += cLin_.head(r);
+  lsqResidual_.head(mB).noalias() = B * z_.head(r);
+  lsqResidual_.head(mB) -= lsqTarget_.head(mB);
+  grad_.head(r).noalias() = B.transpose() * lsqResidual_.head(mB);
+  if (hasLinear) grad_.head(r) += linearZ_.head(r);
   // Relative to the gradient where we are, with a floor at rounding level of the gradient's
   // terms, |B|ᵀ|d| (a consistent level has a vanishing gradient at its optimum, and so has an
   // inconsistent one whose residual the remaining freedom cannot reduce: there Bᵀd cancels,
@@ -443,26 +443,26 @@ bool Cascade::checkMultipliers(Stage& stage) {
   // gradient (without them, rounding-size multipliers there were taken as strong and rows fixed
   // that other optima leave inactive: `mocca qp fuzz --trials 5000`, trial 3767).
   double termScale = 0.0;
-  tmp2_.head(mB) = d_.head(mB).cwiseAbs();
-  tmp2_.head(mB).noalias() += B.cwiseAbs() * z_.head(r).cwiseAbs();
+  termSize_.head(mB) = lsqTarget_.head(mB).cwiseAbs();
+  termSize_.head(mB).noalias() += B.cwiseAbs() * z_.head(r).cwiseAbs();
   for (int c = 0; c < r; ++c)
-    termScale = std::max(termScale, B.col(c).cwiseAbs().dot(tmp2_.head(mB)));
+    termScale = std::max(termScale, B.col(c).cwiseAbs().dot(termSize_.head(mB)));
   const double tolD = options.dualTol * std::max(grad_.head(r).cwiseAbs().maxCoeff(), linScale) +
                       1e-14 * termScale;
   if (explicitQ) {
-    tmp_.head(rho).noalias() = Q1(stage).transpose() * grad_.head(r);
-    solveUpper(ws_.R.data(), ldQ, rho, tmp_.data());
+    work_.head(rho).noalias() = Q1(stage).transpose() * grad_.head(r);
+    solveUpper(ws_.R.data(), ldQ, rho, work_.data());
   } else {
-    for (int i = 0; i < r; ++i) tmp_[i] = grad_[i];
-    applyQt(ws_.N.data(), ldN, r, rho, ws_.tau.data(), tmp_.data());
-    solveUpper(ws_.N.data(), ldN, rho, tmp_.data());
+    for (int i = 0; i < r; ++i) work_[i] = grad_[i];
+    applyQt(ws_.N.data(), ldN, r, rho, ws_.tau.data(), work_.data());
+    solveUpper(ws_.N.data(), ldN, rho, work_.data());
   }
   worst = -1;
   toObjective = false;  // the worst is a held soft row that asks to be violated
   double worstViol = tolD;
   for (int i = 0; i < rho; ++i) {
     const int j = ws_.rows[i];
-    const double lamHat = tmp_[i];
+    const double lamHat = work_[i];
     lambda_[j] = lamHat / czNorm_[j];
     const double viol = state_[j] < 0 ? -lamHat : lamHat;
     if (sticky_[j] == stamp_ && std::abs(viol) <= 1e3 * tolD) continue;
@@ -479,7 +479,7 @@ bool Cascade::checkMultipliers(Stage& stage) {
   for (int a = 0; a < nV; ++a) {
     const int j = V_[a];
     const double bnd = state_[j] > 0 ? ui[j] : li[j];
-    const double w = cv_[j] + vz_[j] - bnd;
+    const double w = rowValue_[j] + rowChange_[j] - bnd;
     const double we = wi[j] / (ciNorm_[j] * ciNorm_[j]);
     lambda_[j] = -we * w;
     // A soft row's multiplier is its violation: its sign is judged in the row's own units
@@ -509,13 +509,13 @@ bool Cascade::checkMultipliers(Stage& stage) {
       for (int i = 0; i < rho; ++i) {
         const int j = ws_.rows[i];
         if (j >= iMid) continue;  // held soft rows leave the working set on either sign
-        const double right = state_[j] < 0 ? tmp_[i] : -tmp_[i];
+        const double right = state_[j] < 0 ? work_[i] : -work_[i];
         if (right > tolStrong) fixList_[nFix_++] = j;
       }
       for (int a = 0; a < nV; ++a) {
         const int j = V_[a];
         const double bnd = state_[j] > 0 ? ui[j] : li[j];
-        const double w = cv_[j] + vz_[j] - bnd;
+        const double w = rowValue_[j] + rowChange_[j] - bnd;
         if ((state_[j] > 0 ? w : -w) > rowTol(stage, j, bnd)) fixList_[nFix_++] = j;
       }
       // Every multiplier of rounding size, no row left violated, and freedom left beside the
@@ -523,7 +523,7 @@ bool Cascade::checkMultipliers(Stage& stage) {
       // unique. The higher levels' rows it happened to reach, which have not blocked a step
       // of this level recently, are left out of its next guess.
       forgetWeak = nFix_ == 0 && !lsqStale && rho + lsqRank_ < r;
-      for (int i = 0; i < rho && forgetWeak; ++i) forgetWeak = std::abs(tmp_[i]) <= tolStrong;
+      for (int i = 0; i < rho && forgetWeak; ++i) forgetWeak = std::abs(work_[i]) <= tolStrong;
       // Every row of the working set and of the objective fixed, and together they span z:
       // no freedom is left, which the factors already show (no elimination QR needed).
       fixesAll_ = !lsqStale && nFix_ == rho + nV && rho + lsqRank_ == r;
@@ -550,7 +550,7 @@ void Cascade::releaseWorst(Stage& stage) {
     }
   } else if (worst >= iMid) {
     // A soft row leaves at the side of its interval where it now is (normally inside).
-    const double val = cv_[worst] + vz_[worst];
+    const double val = rowValue_[worst] + rowChange_[worst];
     const RowState was = state_[worst];
     state_[worst] = kFree;
     if (was > 0 && val < li[worst]) state_[worst] = kAtLower;
@@ -582,7 +582,7 @@ void Cascade::dropPending(Stage& stage) {
     if (!pending_[i]) continue;
     const int j = ws_.rows[i];
     const double bnd = state_[j] > 0 ? hi_[j] : lo_[j];
-    if (std::abs(bnd - (cv_[j] + vz_[j])) > rowTol(stage, j, bnd)) {
+    if (std::abs(bnd - (rowValue_[j] + rowChange_[j])) > rowTol(stage, j, bnd)) {
       state_[j] = kFree;
       fact = false;
       ++epoch_;

@@ -20,10 +20,10 @@ void Cascade::minNormLsqWide(int mB, int kdim) {
   const int rho = pivotedQr(Kt, ldS, kdim, mB, options.lsqRankTol, 0.0, permK_.data(), tauK_.data(),
                             norm2_.data());
   lsqRank_ = rho;
-  double* y = tmp2_.data();
-  for (int i = 0; i < mB; ++i) tmp_[i] = -e_[permK_[i]];  // −Πᵀe
+  double* y = lsqSolution_.data();
+  for (int i = 0; i < mB; ++i) work_[i] = -lsqResidual_[permK_[i]];  // −Πᵀe
   if (rho == mB) {
-    for (int i = 0; i < rho; ++i) y[i] = tmp_[i];
+    for (int i = 0; i < rho; ++i) y[i] = work_[i];
     solveUpperT(Kt, ldS, rho, y);
   } else if (rho > 0) {
     // M = [R₁₁ᵀ; R₁₂ᵀ] into K_ (free now): M(i, c) = R(c, i).
@@ -34,19 +34,19 @@ void Cascade::minNormLsqWide(int mB, int kdim) {
         M[i + static_cast<long>(c) * ldK] = i >= c ? Kt[c + static_cast<long>(i) * ldS] : 0.0;
     const int rm =
         pivotedQr(M, ldK, mB, rho, 0.0, 0.0, rowOrder_.data(), tauZ_.data(), norm2_.data());
-    applyQt(M, ldK, mB, rm, tauZ_.data(), tmp_.data());
-    solveUpper(M, ldK, rm, tmp_.data());
+    applyQt(M, ldK, mB, rm, tauZ_.data(), work_.data());
+    solveUpper(M, ldK, rm, work_.data());
     for (int i = 0; i < rho; ++i) y[i] = 0.0;
-    for (int i = 0; i < rm; ++i) y[rowOrder_[i]] = tmp_[i];
+    for (int i = 0; i < rm; ++i) y[rowOrder_[i]] = work_[i];
   }
-  q_.head(kdim).setZero();
-  for (int i = 0; i < rho; ++i) q_[i] = y[i];
-  applyQ(Kt, ldS, kdim, rho, tauK_.data(), q_.data());
+  stepQ2_.head(kdim).setZero();
+  for (int i = 0; i < rho; ++i) stepQ2_[i] = y[i];
+  applyQ(Kt, ldS, kdim, rho, tauK_.data(), stepQ2_.data());
 }
 
-// min_q ½‖K q + e‖² + hᵀq with the least norm, K = K_(0:mB, 0:kdim), e = e_, h = h_.
+// min_q ½‖K q + e‖² + hᵀq with the least norm, K = K_(0:mB, 0:kdim), e = lsqResidual_, h = linearQ2_.
 // Returns true when h has a component along the nullspace of K (the objective is unbounded along
-// a zero-curvature ray); q_ is then that descent direction.
+// a zero-curvature ray); stepQ2_ is then that descent direction.
 bool Cascade::minNormLsq(int mB, int kdim, bool hasLinear, double rayTol) {
   lsqRank_ = 0;
   if (kdim == 0) return false;
@@ -62,37 +62,37 @@ bool Cascade::minNormLsq(int mB, int kdim, bool hasLinear, double rayTol) {
                                      tauK_.data(), norm2_.data())
                          : 0;
   lsqRank_ = rho;
-  applyQt(K, ld, mB, rho, tauK_.data(), e_.data());
+  applyQt(K, ld, mB, rho, tauK_.data(), lsqResidual_.data());
   const bool trapezoid = rho < kdim && rho > 0;
-  if (trapezoid) rzFactor(K, ld, rho, kdim, tauZ_.data(), tmp_.data());
-  double* w = tmp2_.data();
+  if (trapezoid) rzFactor(K, ld, rho, kdim, tauZ_.data(), work_.data());
+  double* w = lsqSolution_.data();
   bool ray = false;
   if (hasLinear) {
-    for (int i = 0; i < kdim; ++i) ht_[i] = h_[permK_[i]];
+    for (int i = 0; i < kdim; ++i) linearRz_[i] = linearQ2_[permK_[i]];
     if (trapezoid)
       for (int i = rho - 1; i >= 0; --i)
-        applyRzReflector(K, ld, rho, kdim, tauZ_[i], i, ht_.data());
+        applyRzReflector(K, ld, rho, kdim, tauZ_[i], i, linearRz_.data());
     double nullPart = 0.0;
-    for (int i = rho; i < kdim; ++i) nullPart = std::max(nullPart, std::abs(ht_[i]));
+    for (int i = rho; i < kdim; ++i) nullPart = std::max(nullPart, std::abs(linearRz_[i]));
     if (nullPart > rayTol) {
       ray = true;
       for (int i = 0; i < rho; ++i) w[i] = 0.0;
-      for (int i = rho; i < kdim; ++i) w[i] = -ht_[i];
+      for (int i = rho; i < kdim; ++i) w[i] = -linearRz_[i];
     } else {
-      for (int i = 0; i < rho; ++i) tmp_[i] = ht_[i];
-      solveUpperT(K, ld, rho, tmp_.data());
-      for (int i = 0; i < rho; ++i) w[i] = -(e_[i] + tmp_[i]);
+      for (int i = 0; i < rho; ++i) work_[i] = linearRz_[i];
+      solveUpperT(K, ld, rho, work_.data());
+      for (int i = 0; i < rho; ++i) w[i] = -(lsqResidual_[i] + work_[i]);
       solveUpper(K, ld, rho, w);
       for (int i = rho; i < kdim; ++i) w[i] = 0.0;
     }
   } else {
-    for (int i = 0; i < rho; ++i) w[i] = -e_[i];
+    for (int i = 0; i < rho; ++i) w[i] = -lsqResidual_[i];
     solveUpper(K, ld, rho, w);
     for (int i = rho; i < kdim; ++i) w[i] = 0.0;
   }
   if (trapezoid)
     for (int i = 0; i < rho; ++i) applyRzReflector(K, ld, rho, kdim, tauZ_[i], i, w);
-  for (int i = 0; i < kdim; ++i) q_[permK_[i]] = w[i];
+  for (int i = 0; i < kdim; ++i) stepQ2_[permK_[i]] = w[i];
   return ray;
 }
 

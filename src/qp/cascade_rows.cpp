@@ -274,15 +274,15 @@ void Cascade::ineqValues(int begin, int end, const double* x, double* out) const
 }
 
 double Cascade::rowMotion(int end) {
-  applyZ(p_.data(), px_.data());
-  ineqValues(0, end, px_.data(), sAll_.data());
-  return px_.norm();
+  applyZ(step_.data(), stepX_.data());
+  ineqValues(0, end, stepX_.data(), rowProducts_.data());
+  return stepX_.norm();
 }
 
 void Cascade::relaxByViolation(int begin, int end, const double* values) {
   if (values == nullptr) {
-    ineqValues(begin, end, x_.data(), sAll_.data());
-    values = sAll_.data();
+    ineqValues(begin, end, x_.data(), rowProducts_.data());
+    values = rowProducts_.data();
   }
   for (int j = begin; j < end; ++j) {
     const double c = values[j];

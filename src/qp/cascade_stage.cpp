@@ -110,7 +110,7 @@ void Cascade::projectStage(Stage& stage) {
       B_.topLeftCorner(n_, r).setIdentity();
     else
       B_.topLeftCorner(n_, r) = Zb;
-    d_.head(n_) = -x_;
+    lsqTarget_.head(n_) = -x_;
   } else if (mEq > 0) {
     bool anySparse = false;
     for (int i = 0; i < mEq && !anySparse; ++i) anySparse = aeNnz_[eqRow_[i]] >= 0;
@@ -141,10 +141,10 @@ void Cascade::projectStage(Stage& stage) {
       const double rowNorm = std::sqrt(rowNorm_[i]);
       if (rowNorm <= options.rankTol * aeNorm_[e]) {
         B_.row(i).head(r).setZero();
-        d_[i] = 0.0;
+        lsqTarget_[i] = 0.0;
       } else {
         B_.row(i).head(r) *= s;
-        d_[i] = s * (be[e] - AeT.col(e).dot(x_));
+        lsqTarget_[i] = s * (be[e] - AeT.col(e).dot(x_));
       }
     }
   }
@@ -153,16 +153,16 @@ void Cascade::projectStage(Stage& stage) {
   // test works in x-space.
   ++stamp_;
   if (iEnd > 0) {
-    // C x: the rows a higher stage already had are carried (cv_ + vz_ at its end, below).
-    if (iEnd > cvRows_) ineqValues(cvRows_, iEnd, x_.data(), cv_.data());
+    // C x: the rows a higher stage already had are carried (rowValue_ + rowChange_ at its end, below).
+    if (iEnd > cvRows_) ineqValues(cvRows_, iEnd, x_.data(), rowValue_.data());
     cvRows_ = std::max(cvRows_, iEnd);
-    vz_.head(iEnd).setZero();
+    rowChange_.head(iEnd).setZero();
     lambda_.head(iEnd).setZero();
   }
   linScale = 0.0;
   if (hasLinear) {
-    projectRow(linear.data(), -1, nullptr, nullptr, cLin_.data());
-    linScale = cLin_.head(r).cwiseAbs().maxCoeff();
+    projectRow(linear.data(), -1, nullptr, nullptr, linearZ_.data());
+    linScale = linearZ_.head(r).cwiseAbs().maxCoeff();
   }
 
 }
@@ -213,7 +213,7 @@ void Cascade::seedActiveSet(Stage& stage) {
     if ((state_[j] > 0 && hi_[j] == kInf) || (state_[j] < 0 && lo_[j] == -kInf)) state_[j] = kFree;
     const RowState guessed = state_[j];
     if (j >= iMid) {
-      const double c = cv_[j];
+      const double c = rowValue_[j];
       if (c > hi_[j] + rowTol(stage, j, hi_[j]))
         state_[j] = kAtUpper, startViolated = true;
       else if (c < lo_[j] - rowTol(stage, j, lo_[j]))
@@ -272,7 +272,7 @@ void Cascade::directStep(Stage& stage) {
   // Dependent rows (rank ρ < their number): the weighted least squares in their row space,
   // z = Q [y; 0] with y = argmin ‖diag(σ) Π R(0:ρ, :)ᵀ y − d‖ (σᵢ the row's weight times its norm):
   // one QR of the mB × ρ matrix instead of the pivoted QR and RZ of the level's own, and the
-  // rank is the one the elimination decides. When the step blocks, the QR is kept (Ne_) for the
+  // rank is the one the elimination decides. When the step blocks, the QR is kept (eqQr_) for the
   // elimination. With inequality rows about, only levels with fewer rows than z has dimensions,
   // or that left freedom at the last solve, are tried: a level whose rows take all the freedom
   // needs no elimination, and its own least squares alone is cheaper.
@@ -308,17 +308,17 @@ void Cascade::directStep(Stage& stage) {
     const int e = eqRow_[i];
     const double scale = 1.0 / (sqrtWe[e] * aeNorm_[e]);
     ws_.N.col(cols).head(r) = B_.row(i).head(r).transpose() * scale;
-    tmp2_[cols] = d_[i] * scale;
+    directRhs_[cols] = lsqTarget_[i] * scale;
     ++cols;
   }
   const int rhoE = pivotedQr(ws_.N.data(), ldN, r, cols, 0.0, options.rankTol, ws_.perm.data(),
                              ws_.tau.data(), norm2_.data());
   bool full = rhoE == cols;
   if (full) {
-    p_.head(r).setZero();
-    for (int c = 0; c < rhoE; ++c) p_[c] = tmp2_[ws_.perm[c]];
-    solveUpperT(ws_.N.data(), ldN, rhoE, p_.data());
-    applyQ(ws_.N.data(), ldN, r, rhoE, ws_.tau.data(), p_.data());
+    step_.head(r).setZero();
+    for (int c = 0; c < rhoE; ++c) step_[c] = directRhs_[ws_.perm[c]];
+    solveUpperT(ws_.N.data(), ldN, rhoE, step_.data());
+    applyQ(ws_.N.data(), ldN, r, rhoE, ws_.tau.data(), step_.data());
   } else if (rhoE > 0 && nGuess == 0) {
     double* M = K_.data();
     const int ldK = static_cast<int>(K_.rows());
@@ -327,16 +327,16 @@ void Cascade::directStep(Stage& stage) {
       const double sigma = sqrtWe[e] * aeNorm_[e];
       const double* rc = ws_.N.data() + static_cast<long>(c) * ldN;  // R(:, c), upper part
       for (int q = 0; q < rhoE; ++q) M[c + static_cast<long>(q) * ldK] = q <= c ? sigma * rc[q] : 0.0;
-      tmp_[c] = d_[ws_.perm[c]];
+      work_[c] = lsqTarget_[ws_.perm[c]];
     }
     const int rm = pivotedQr(M, ldK, cols, rhoE, 0.0, 0.0, rowOrder_.data(), tauZ_.data(),
                              norm2_.data());
     if (rm == rhoE) {
-      applyQt(M, ldK, cols, rm, tauZ_.data(), tmp_.data());
-      solveUpper(M, ldK, rm, tmp_.data());
-      p_.head(r).setZero();
-      for (int q = 0; q < rm; ++q) p_[rowOrder_[q]] = tmp_[q];
-      applyQ(ws_.N.data(), ldN, r, rhoE, ws_.tau.data(), p_.data());
+      applyQt(M, ldK, cols, rm, tauZ_.data(), work_.data());
+      solveUpper(M, ldK, rm, work_.data());
+      step_.head(r).setZero();
+      for (int q = 0; q < rm; ++q) step_[rowOrder_[q]] = work_[q];
+      applyQ(ws_.N.data(), ldN, r, rhoE, ws_.tau.data(), step_.data());
       full = true;
     }
   }
@@ -353,19 +353,19 @@ void Cascade::directStep(Stage& stage) {
       const signed char side = guessRow_[g] > 0 ? 1 : -1;
       if (guessStamp_[j] != stamp_) {  // dependent: active if it ended at its bound
         const double bnd = side > 0 ? hi_[j] : lo_[j];
-        if (std::abs(cv_[j] + vz_[j] - bnd) > rowTol(stage, j, bnd)) continue;
+        if (std::abs(rowValue_[j] + rowChange_[j] - bnd) > rowTol(stage, j, bnd)) continue;
       }
       state_[j] = j >= iMid && options.holdSoftRows ? heldAtSide(side) : atSide(side);
     }
     forgetGuess = nGuess > 0 && rhoE + guessRank < r;
-    z_.head(r) = p_.head(r);
+    z_.head(r) = step_.head(r);
     presetRank_ = rhoE;
     lsqRank_ = rhoE;
     status = SolveStatus::kOptimal;
     it = 1;
   } else {
-    Ne_.topLeftCorner(r, cols) = ws_.N.topLeftCorner(r, cols);
-    tauE_.head(rhoE) = ws_.tau.head(rhoE);
+    eqQr_.topLeftCorner(r, cols) = ws_.N.topLeftCorner(r, cols);
+    eqTau_.head(rhoE) = ws_.tau.head(rhoE);
     savedRank_ = rhoE;
   }
 }
@@ -386,7 +386,7 @@ void Cascade::directStepToGuess(Stage& stage, int rhoE) {
     const double sc = 1.0 / czNorm_[j];
     Yw_.col(nW).head(r) = CZt_.col(j).head(r) * sc;  // projected when the guess was taken
     const double bnd = guessRow_[g] > 0 ? hi_[j] : lo_[j];
-    tmp2_[nW] = (bnd - cv_[j] - CZt_.col(j).head(r).dot(p_.head(r))) * sc;
+    directRhs_[nW] = (bnd - rowValue_[j] - CZt_.col(j).head(r).dot(step_.head(r))) * sc;
     ++nW;
   }
   applyQtToColumns(ws_.N.data(), ldN, r, rhoE, ws_.tau.data(), Yw_.data(), ldG, nW);
@@ -397,14 +397,14 @@ void Cascade::directStepToGuess(Stage& stage, int rhoE) {
   nDepGuess = nW - rw;
   guessRank = rw;
   for (int c = rw; c < nW; ++c) guessStamp_[guessAt(permK_[c])] = -stamp_ - 1;
-  q_.head(keep).setZero();
-  for (int c = 0; c < rw; ++c) q_[c] = tmp2_[permK_[c]];
-  solveUpperT(G, ldG, rw, q_.data());
-  applyQ(G, ldG, keep, rw, tauK_.data(), q_.data());
-  tmp_.head(rhoE).setZero();
-  tmp_.segment(rhoE, keep) = q_.head(keep);
-  applyQ(ws_.N.data(), ldN, r, rhoE, ws_.tau.data(), tmp_.data());
-  p_.head(r) += tmp_.head(r);
+  stepQ2_.head(keep).setZero();
+  for (int c = 0; c < rw; ++c) stepQ2_[c] = directRhs_[permK_[c]];
+  solveUpperT(G, ldG, rw, stepQ2_.data());
+  applyQ(G, ldG, keep, rw, tauK_.data(), stepQ2_.data());
+  work_.head(rhoE).setZero();
+  work_.segment(rhoE, keep) = stepQ2_.head(keep);
+  applyQ(ws_.N.data(), ldN, r, rhoE, ws_.tau.data(), work_.data());
+  step_.head(r) += work_.head(r);
 }
 
 bool Cascade::directStepEnds(Stage& stage, bool full) {
@@ -416,21 +416,21 @@ bool Cascade::directStepEnds(Stage& stage, bool full) {
   auto& stepViolates = stage.stepViolates;
   const auto nGuess = stage.nGuess;
   auto& nDepGuess = stage.nDepGuess;
-  const double pNorm = full ? p_.head(r).cwiseAbs().maxCoeff() : 0.0;
+  const double pNorm = full ? step_.head(r).cwiseAbs().maxCoeff() : 0.0;
   if (full && iEnd > 0 && (pNorm > 0.0 || startViolated || nDepGuess > 0)) {
     const double pxNorm = rowMotion(iEnd);
     if (dualEligible && nGuess == 0) {
       stepEnded = true;
       for (int j = 0; j < iEnd; ++j) {
         if (fixed_[j] != 0 || ciNorm_[j] == 0.0) continue;
-        const double end = cv_[j] + sAll_[j];
+        const double end = rowValue_[j] + rowProducts_[j];
         stepViolates += end > hi_[j] + rowTol(stage, j, hi_[j]) || end < lo_[j] - rowTol(stage, j, lo_[j]);
       }
     }
     for (int j = 0; j < iEnd && full; ++j) {
       if (fixed_[j] != 0 || ciNorm_[j] == 0.0 || guessStamp_[j] == stamp_) continue;
-      const double sj = sAll_[j];
-      const double end = cv_[j] + sj;
+      const double sj = rowProducts_[j];
+      const double end = rowValue_[j] + sj;
       if (guessStamp_[j] == -stamp_ - 1) {  // a dependent guess row: met to rounding
         full = end <= hi_[j] + rowTol(stage, j, hi_[j]) && end >= lo_[j] - rowTol(stage, j, lo_[j]);
         continue;
@@ -442,7 +442,7 @@ bool Cascade::directStepEnds(Stage& stage, bool full) {
       if (std::abs(sj) <= 1e-13 * ciNorm_[j] * pxNorm) continue;
       full = sj > 0.0 ? end <= hi_[j] : end >= lo_[j];
     }
-    if (full) vz_.head(iEnd) = sAll_.head(iEnd);
+    if (full) rowChange_.head(iEnd) = rowProducts_.head(iEnd);
   }
   return full;
 }
@@ -485,7 +485,7 @@ void Cascade::dualStart(Stage& stage) {
       if (!ensureProjected(stage, j)) continue;
       dualRow_[mc] = j;
       Nd_.col(mc).head(r) = CZt_.col(j).head(r);
-      cd_[mc] = cv_[j];
+      cd_[mc] = rowValue_[j];
       lod_[mc] = lo_[j];
       hid_[mc] = hi_[j];
       tolD_[mc] = rowTol(stage, j, std::max(lo_[j] == -kInf ? 0.0 : std::abs(lo_[j]),
@@ -500,7 +500,7 @@ void Cascade::dualStart(Stage& stage) {
       H.diagonal().array() += kDualRegularisation * hMax;
       // −Bᵀd as a product and a sign flip: Eigen evaluates a negated product into a temporary
       // on the heap, noalias() or not (tests/qp/alloc_test.cpp sees it).
-      gd_.head(r).noalias() = B.transpose() * d_.head(mEq);
+      gd_.head(r).noalias() = B.transpose() * lsqTarget_.head(mEq);
       gd_.head(r) = -gd_.head(r);
       const SolveStatus ds =
           dual_.solve(r, mc, Hd_.data(), static_cast<int>(Hd_.rows()), gd_.data(), Nd_.data(),
@@ -546,13 +546,13 @@ void Cascade::finishStage(Stage& stage) {
   for (int j = 0; j < iEnd; ++j) active += state_[j] != 0;
   rep.activeConstraints = active;
 
-  applyZ(z_.data(), zx_.data());
-  x_ += zx_.head(n_);
-  // C x at the new x: vz_ = C Z z accumulated step by step (one pass over the rows fewer per
+  applyZ(z_.data(), zInX_.data());
+  x_ += zInX_.head(n_);
+  // C x at the new x: rowChange_ = C Z z accumulated step by step (one pass over the rows fewer per
   // stage than recomputing them).
-  for (int j = 0; j < iEnd; ++j) cv_[j] += vz_[j];
+  for (int j = 0; j < iEnd; ++j) rowValue_[j] += rowChange_[j];
   // This level's rows become hard for the levels below, relaxed by their optimal violation.
-  relaxByViolation(iMid, iEnd, cv_.data());
+  relaxByViolation(iMid, iEnd, rowValue_.data());
   if (!minNorm) {
     // The next tick's guess: this optimum's active set, less (on a consistent level with
     // freedom left) the higher levels' rows that have not blocked a step here within

@@ -56,14 +56,14 @@ void Cascade::projectRow(const double* dense, int nnz, const int* idx, const dou
         Z_.middleCols(zOff_, R0).transpose() * Eigen::Map<const Eigen::VectorXd>(dense, n_);
   }
   if (nPend_ > 0) {
-    applyQt(Vb_.data(), static_cast<int>(Vb_.rows()), R0, nPend_, tauB_.data(), out);
+    applyQt(pendingV_.data(), static_cast<int>(pendingV_.rows()), R0, nPend_, pendingTau_.data(), out);
     std::copy(out + nPend_, out + R0, out);
   }
 }
 
 void Cascade::finishRows(double* X, long ldX, int m) const {
   if (nPend_ == 0 || m == 0) return;
-  applyQtToRows(Vb_.data(), static_cast<int>(Vb_.rows()), rBase_, nPend_, tauB_.data(), X,
+  applyQtToRows(pendingV_.data(), static_cast<int>(pendingV_.rows()), rBase_, nPend_, pendingTau_.data(), X,
                 static_cast<int>(ldX), m);
   for (int c = 0; c < r_; ++c) {
     const double* src = X + (nPend_ + c) * ldX;
@@ -76,10 +76,10 @@ void Cascade::applyZ(const double* z, double* out) {
   const double* y = z;
   if (nPend_ > 0) {
     // y = Q [0; z] in base coordinates.
-    std::fill(yb_.data(), yb_.data() + nPend_, 0.0);
-    std::copy(z, z + r_, yb_.data() + nPend_);
-    applyQ(Vb_.data(), static_cast<int>(Vb_.rows()), R0, nPend_, tauB_.data(), yb_.data());
-    y = yb_.data();
+    std::fill(baseCoords_.data(), baseCoords_.data() + nPend_, 0.0);
+    std::copy(z, z + r_, baseCoords_.data() + nPend_);
+    applyQ(pendingV_.data(), static_cast<int>(pendingV_.rows()), R0, nPend_, pendingTau_.data(), baseCoords_.data());
+    y = baseCoords_.data();
   }
   Eigen::Map<Eigen::VectorXd> o(out, n_);
   if (zIdentity_)
@@ -126,7 +126,7 @@ void Cascade::materialise() {
       std::fill(w, w + R0, 0.0);
       w[S + c] = 1.0;
     }
-    applyQToColumns(Vb_.data(), static_cast<int>(Vb_.rows()), R0, S, tauB_.data(), W, ldW, r);
+    applyQToColumns(pendingV_.data(), static_cast<int>(pendingV_.rows()), R0, S, pendingTau_.data(), W, ldW, r);
     if (zIdentity_) {
       zOff_ = S;
     } else {
@@ -165,8 +165,8 @@ void Cascade::eliminate(int k, LevelReport& rep) {
   } else if (savedRank_ >= 0 && nFix_ == 0 && k != linearLevel) {
     // The stage factorised exactly these rows before its iterations (and fixed no other row).
     rho = savedRank_;
-    ws_.N.topLeftCorner(r, m) = Ne_.topLeftCorner(r, m);
-    ws_.tau.head(rho) = tauE_.head(rho);
+    ws_.N.topLeftCorner(r, m) = eqQr_.topLeftCorner(r, m);
+    ws_.tau.head(rho) = eqTau_.head(rho);
   } else {
     int cols = 0;
     // The projected rows A_i Z are still in B_ (rows 0..m of this stage, weighted by √w; zero
@@ -201,11 +201,11 @@ void Cascade::eliminate(int k, LevelReport& rep) {
   const int keep = r - rho;
   if (rho > 0 && keep > 0) {
     const int S = nPend_;
-    const long ldV = Vb_.rows();
+    const long ldV = pendingV_.rows();
     for (int c = 0; c < rho; ++c) {
       const double* src = ws_.N.data() + static_cast<long>(c) * ldN;
-      std::copy(src + c + 1, src + r, Vb_.data() + (S + c) * ldV + S + c + 1);
-      tauB_[S + c] = ws_.tau[c];
+      std::copy(src + c + 1, src + r, pendingV_.data() + (S + c) * ldV + S + c + 1);
+      pendingTau_[S + c] = ws_.tau[c];
     }
     nPend_ += rho;
     r_ -= rho;
