@@ -5,7 +5,6 @@
 #include <cmath>
 #include <limits>
 
-#include "givens.hpp"
 #include "householder.hpp"
 
 namespace mocca::qp::detail {
@@ -29,7 +28,8 @@ Cascade::Cascade(int n, int maxLevels, int maxEqRows, int maxIneqRows, const Hqp
       // Columns of N: a working set (≤ maxIneq rows) or a level's rows to eliminate (its
       // equality rows, a linear term and the inequality rows it fixes).
       ws_(std::max(n, 1), std::max({std::max(n, 1), maxEqRows + maxIneqRows + 1, 1}) + 1, maxB_,
-          std::max(maxIneqRows, 1)) {
+          std::max(maxIneqRows, 1)),
+      basis_(n) {
   const int nn = std::max(n, 1);
   AeT.setZero(nn, std::max(maxEq_, 1));
   be.setZero(std::max(maxEq_, 1));
@@ -43,12 +43,6 @@ Cascade::Cascade(int n, int maxLevels, int maxEqRows, int maxIneqRows, const Hqp
   linear.setZero(nn);
 
   const int mi = std::max(maxIneq_, 1);
-  Z_.setZero(nn, nn);
-  pendingV_.setZero(nn, nn);
-  Wm_.setZero(nn, nn);
-  Pm_.setZero(nn, nn);
-  pendingTau_.setZero(nn);
-  baseCoords_.setZero(nn);
   zInX_.setZero(nn);
   x_.setZero(nn);
   CZt_.setZero(nn, mi);
@@ -228,14 +222,14 @@ void Cascade::run(HqpResult& result) {
     }
   }
 
-  // The base of Z is I until a stage forms Z (zIdentity_: Z_ is not read; the eliminations'
+  // The base of Z is I until a stage forms Z (basis_.identity: basis_.Z is not read; the eliminations'
   // reflectors may be pending on it, see "Deferred eliminations").
-  zIdentity_ = true;
-  zOff_ = 0;
+  basis_.identity = true;
+  basis_.zOff = 0;
   cvRows_ = 0;
-  r_ = n_;
-  rBase_ = n_;
-  nPend_ = 0;
+  basis_.r = n_;
+  basis_.rBase = n_;
+  basis_.nPend = 0;
   // From the previous solution (options.warmStartFromSolution): the cascade starts at its x, and
   // every level's guess is its active set (lastActive_), instead of x = 0 and the level's own
   // active set of the previous call.
@@ -270,7 +264,7 @@ void Cascade::run(HqpResult& result) {
     const bool minNorm = (k == L);
     LevelReport& rep = minNorm ? result.minimalNorm : result.levels[k];
     rep = LevelReport{};
-    rep.freedom = r_;
+    rep.freedom = basis_.r;
     if (minNorm && !options.minimalNorm) {
       rep.skipped = true;
       break;
@@ -342,5 +336,75 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
   return s.status;
 }
 
+
+double Cascade::startExtra(int mEq, int iEnd, const RowState* guess) const {
+  double extra = 0.0;
+  for (int i = 0; i < mEq; ++i) extra += basis_.pendingExtra(aeNnz_[eqRow_[i]]);
+  if (guess != nullptr)
+    for (int j = 0; j < iEnd; ++j)
+      if (guess[j] != 0 && fixed_[j] == 0) extra += basis_.pendingExtra(ciNnz_[j]);
+  return extra;
+}
+
+// Shrinks the nullspace basis by this level's equality rows and the inequality rows it fixes:
+// Z ← Z Q₂ with (rows · Z)ᵀ Π = Q R.
+void Cascade::eliminate(int k, LevelReport& rep) {
+  const int m = mEqRows_;  // the stage's non-zero equality rows, eqRow_[0..m)
+  const int r = basis_.r;
+  if ((m == 0 && nFix_ == 0 && k != linearLevel) || r == 0) return;
+  // The inequality rows this level fixes are held at their side by the levels below.
+  for (int f = 0; f < nFix_; ++f) {
+    const int j = fixList_[f];
+    fixed_[j] = state_[j] > 0 ? 1 : -1;
+    fixLambda_[j] = lambda_[j];
+  }
+  if (fixesAll_ && k != linearLevel) {
+    basis_.clear();  // no freedom left: Z is not needed any more
+    rep.rank = r;
+    return;
+  }
+  const int ldN = static_cast<int>(ws_.N.rows());
+  int rho = 0;
+  if (presetRank_ >= 0) {
+    rho = presetRank_;  // the stage's direct step factorised exactly these rows (nothing fixed)
+  } else if (savedRank_ >= 0 && nFix_ == 0 && k != linearLevel) {
+    // The stage factorised exactly these rows before its iterations (and fixed no other row).
+    rho = savedRank_;
+    ws_.N.topLeftCorner(r, m) = eqQr_.topLeftCorner(r, m);
+    ws_.tau.head(rho) = eqTau_.head(rho);
+  } else {
+    int cols = 0;
+    // The projected rows A_i Z are still in B_ (rows 0..m of this stage, weighted by √w; zero
+    // where the projection was negligible, which the rank decision below would not pick either).
+    for (int i = 0; i < m; ++i) {
+      const int e = eqRow_[i];
+      ws_.N.col(cols).head(r) = B_.row(i).head(r).transpose() / (sqrtWe[e] * aeNorm_[e]);
+      ++cols;
+    }
+    // A linear term is part of the level's value too: the optimal set keeps cᵀx (c ⟂ the rows).
+    if (k == linearLevel) {
+      const double cn = linear.norm();
+      if (cn > 0.0) {
+        basis_.projectRow(linear.data(), -1, nullptr, nullptr, ws_.N.col(cols).data());
+        ws_.N.col(cols).head(r) /= cn;
+        ++cols;
+      }
+    }
+    // The inequality rows this level fixed (projected and scaled during the stage).
+    for (int f = 0; f < nFix_; ++f) {
+      const int j = fixList_[f];
+      ws_.N.col(cols).head(r) = CZt_.col(j).head(r) / czNorm_[j];
+      ++cols;
+    }
+    rho = cols > 0 ? pivotedQr(ws_.N.data(), ldN, r, cols, 0.0, options.rankTol, ws_.perm.data(),
+                               ws_.tau.data(), norm2_.data())
+                   : 0;
+  }
+  // Z ← Z Q₂ (n × (r − ρ)), deferred: the ρ reflectors join the pending ones (acting on base
+  // coordinates [S, R₀), S = basis_.nPend), applied to the rows later levels project, and to Z when
+  // a stage forms it (basis_.materialise()). No freedom left: Z is not needed any more.
+  basis_.eliminate(ws_.N.data(), ldN, ws_.tau.data(), rho);
+  rep.rank = rho;
+}
 
 }  // namespace mocca::qp::detail

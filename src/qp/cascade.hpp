@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "dual_qp.hpp"
+#include "nullspace_basis.hpp"
 #include "working_set_qr.hpp"
 #include "mocca/qp/hqp_solver.hpp"
 
@@ -195,18 +196,7 @@ class Cascade {
   /// The working set's QR (iterate()); its N, tau and perm are also the scratch of the QRs of a
   /// level's equality rows (directStep(), eliminate()).
   WorkingSetQr ws_;
-  // Nullspace basis Z (orthonormal, n × r_), kept as Z = Zb Q[:, S:] (docs/qp.md, "Deferred
-  // eliminations"): the base Zb is columns [zOff_, zOff_ + rBase_) of Z_, or I_n while
-  // zIdentity_; Q = H_0 ⋯ H_{S−1} are the S = nPend_ reflectors the levels' eliminations left
-  // since Z was last formed, H_i acting on base coordinates [i, rBase_) (its vector in column i
-  // of pendingV_ from row i, as a factorisation stores it; its τ in pendingTau_). r_ = rBase_ − nPend_.
-  Eigen::MatrixXd Z_;
-  int zOff_ = 0, r_ = 0, rBase_ = 0, nPend_ = 0;
-  bool zIdentity_ = true;  // the base is the identity (Z_ is not read)
-  Eigen::MatrixXd pendingV_;
-  Eigen::MatrixXd Wm_, Pm_;  // materialise()'s scratch (any time within a stage)
-  Eigen::VectorXd pendingTau_;
-  Eigen::VectorXd baseCoords_;  // applyZ()'s base coordinates Q [0; z]
+  NullspaceBasis basis_;  // Z, with the levels' eliminations deferred
   Eigen::VectorXd zInX_;        // Z z at a stage's end
   Eigen::VectorXd x_;
   // Inequality rows, projected.
@@ -328,24 +318,6 @@ class Cascade {
   /// their values): the rows hold for the levels below with their optimal slack.
   /// `values`: C x of the rows at x_ (nullptr: computed here).
   void relaxByViolation(int begin, int end, const double* values = nullptr);
-  /// out ← (row Zb)ᵀ for a sparse row (nnz entries idx/val), Zb = the rBase_ columns of the
-  /// base from zOff_ (Z itself when no elimination is pending).
-  void projectSparse(const int* idx, const double* val, int nnz, double* out, int stride) const;
-  /// out[0..r_) ← (a Z)ᵀ for the x-space row a (dense, or sparse: nnz ≥ 0 entries idx/val);
-  /// out must hold rBase_ entries (the base coordinates are formed in place).
-  void projectRow(const double* dense, int nnz, const int* idx, const double* val,
-                  double* out) const;
-  /// The m rows of X (column-major, leading dimension ldX) hold rows × Zb: applies the pending
-  /// reflectors, leaving rows × Z in columns [0, r_).
-  void finishRows(double* X, long ldX, int m) const;
-  /// out (n) ← Z z.
-  void applyZ(const double* z, double* out);
-  /// Forms Z = Zb Q[:, S:] explicitly (the new base; nothing pending after).
-  void materialise();
-  /// Flops a row with nnz non-zeros (−1: dense) costs more through the pending reflectors
-  /// than through an explicit Z; and the flops of forming Z (materialise()).
-  double pendingExtra(int nnz) const;
-  double materialiseCost() const;
   /// pendingExtra() summed over a stage's mEq equality rows (eqRow_) and the inequality rows
   /// of its initial guess (`guess`: warm_ or lastActive_ from row 0, or nullptr).
   double startExtra(int mEq, int iEnd, const RowState* guess) const;

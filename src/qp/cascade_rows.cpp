@@ -274,7 +274,7 @@ void Cascade::ineqValues(int begin, int end, const double* x, double* out) const
 }
 
 double Cascade::rowMotion(int end) {
-  applyZ(step_.data(), stepX_.data());
+  basis_.applyZ(step_.data(), stepX_.data());
   ineqValues(0, end, stepX_.data(), rowProducts_.data());
   return stepX_.norm();
 }

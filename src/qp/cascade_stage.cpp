@@ -27,7 +27,7 @@ bool Cascade::beginStage(Stage& stage) {
   auto& xScale = stage.xScale;
   const auto k = stage.k;
   const auto minNorm = stage.minNorm;
-  r = r_;
+  r = basis_.r;
   iMid = minNorm ? ineqBegin[numLevels] : ineqBegin[k];
   iEnd = minNorm ? iMid : ineqBegin[k + 1];
   // The stage's equality rows: all n identity rows of the least-norm stage, else the level's rows
@@ -92,21 +92,21 @@ void Cascade::projectStage(Stage& stage) {
   // projections through the pending reflectors have cost more than forming Z, Z is formed (at
   // most twice the flops of the better choice made in hindsight).
   pendSpent = 0.0;
-  if (nPend_ > 0) {
+  if (basis_.nPend > 0) {
     const RowState* guess = warm ? (fromSolution_ ? lastActive_.data() : &warm_[wOff])
                                     : (options.seedFromHigherLevel ? state_.data() : nullptr);
     const double eqExtra = minNorm ? 0.0 : startExtra(mEq, 0, nullptr);
-    if (minNorm || eqExtra + startExtra(0, iEnd, guess) > materialiseCost())
-      materialise();
+    if (minNorm || eqExtra + startExtra(0, iEnd, guess) > basis_.materialiseCost())
+      basis_.materialise();
     else
       pendSpent = eqExtra;  // the equality rows' share, spent below
   }
-  // The base (Z itself when nothing is pending): rBase_ columns.
-  const int R0 = rBase_;
-  auto Zb = Z_.middleCols(zOff_, R0);
+  // The base (Z itself when nothing is pending): basis_.rBase columns.
+  const int R0 = basis_.rBase;
+  auto Zb = basis_.Z.middleCols(basis_.zOff, R0);
   // Projected least-squares rows of this stage: rows × Zb, then through the pending reflectors.
   if (minNorm) {
-    if (zIdentity_)
+    if (basis_.identity)
       B_.topLeftCorner(n_, r).setIdentity();
     else
       B_.topLeftCorner(n_, r) = Zb;
@@ -115,9 +115,9 @@ void Cascade::projectStage(Stage& stage) {
     bool anySparse = false;
     for (int i = 0; i < mEq && !anySparse; ++i) anySparse = aeNnz_[eqRow_[i]] >= 0;
     const int ldB = static_cast<int>(B_.rows());
-    if (zIdentity_ && eqContiguous) {
+    if (basis_.identity && eqContiguous) {
       B_.topLeftCorner(mEq, R0) = AeT.middleCols(eqRow_[0], mEq).transpose();
-    } else if (zIdentity_) {
+    } else if (basis_.identity) {
       for (int i = 0; i < mEq; ++i) B_.row(i).head(R0) = AeT.col(eqRow_[i]).transpose();
     } else if (!anySparse && eqContiguous) {
       B_.topLeftCorner(mEq, R0).noalias() = AeT.middleCols(eqRow_[0], mEq).transpose() * Zb;
@@ -126,12 +126,12 @@ void Cascade::projectStage(Stage& stage) {
       for (int i = 0; i < mEq; ++i) {
         const int e = eqRow_[i];
         if (aeNnz_[e] >= 0)
-          projectSparse(&aeIdx_[e * stride], &aeVal_[e * stride], aeNnz_[e], B_.data() + i, ldB);
+          basis_.projectSparse(&aeIdx_[e * stride], &aeVal_[e * stride], aeNnz_[e], B_.data() + i, ldB);
         else
           B_.row(i).head(R0).noalias() = AeT.col(e).transpose() * Zb;
       }
     }
-    finishRows(B_.data(), ldB, mEq);
+    basis_.finishRows(B_.data(), ldB, mEq);
     // Row norms column by column (B_ is column-major: a row's entries are strided).
     rowNorm_.head(mEq).setZero();
     for (int c = 0; c < r; ++c) rowNorm_.head(mEq) += B_.col(c).head(mEq).cwiseAbs2();
@@ -161,7 +161,7 @@ void Cascade::projectStage(Stage& stage) {
   }
   linScale = 0.0;
   if (hasLinear) {
-    projectRow(linear.data(), -1, nullptr, nullptr, linearZ_.data());
+    basis_.projectRow(linear.data(), -1, nullptr, nullptr, linearZ_.data());
     linScale = linearZ_.head(r).cwiseAbs().maxCoeff();
   }
 
@@ -172,12 +172,12 @@ bool Cascade::ensureProjected(Stage& stage, int j) {
   auto& pendSpent = stage.pendSpent;
   if (czStamp_[j] != stamp_) {
     czStamp_[j] = stamp_;
-    if (nPend_ > 0) {
-      pendSpent += pendingExtra(ciNnz_[j]);
-      if (pendSpent > materialiseCost()) materialise();
+    if (basis_.nPend > 0) {
+      pendSpent += basis_.pendingExtra(ciNnz_[j]);
+      if (pendSpent > basis_.materialiseCost()) basis_.materialise();
     }
     const size_t at = static_cast<size_t>(j) * (sparseCap_ + 1);
-    projectRow(CiT.col(j).data(), ciNnz_[j], &ciIdx_[at], &ciVal_[at], CZt_.col(j).data());
+    basis_.projectRow(CiT.col(j).data(), ciNnz_[j], &ciIdx_[at], &ciVal_[at], CZt_.col(j).data());
     const double nz = CZt_.col(j).head(r).norm();
     czNorm_[j] = nz <= options.rankTol * ciNorm_[j] ? 0.0 : nz;
   }
@@ -546,7 +546,7 @@ void Cascade::finishStage(Stage& stage) {
   for (int j = 0; j < iEnd; ++j) active += state_[j] != 0;
   rep.activeConstraints = active;
 
-  applyZ(z_.data(), zInX_.data());
+  basis_.applyZ(z_.data(), zInX_.data());
   x_ += zInX_.head(n_);
   // C x at the new x: rowChange_ = C Z z accumulated step by step (one pass over the rows fewer per
   // stage than recomputing them).
