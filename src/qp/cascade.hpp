@@ -76,6 +76,21 @@ class Cascade {
   void prepareResult(HqpResult& result) const;
   void resetWarm();
 
+  /// What staging recorded of row `row` of AeT (eq) or CiT: its norm, its non-zeros (−1: more
+  /// than n/4, dense) and, when sparse, their indices and values (cascade_rows.cpp).
+  double rowNorm(bool eq, int row) const { return (eq ? aeNorm_ : ciNorm_)[row]; }
+  int rowNonZeros(bool eq, int row) const { return (eq ? aeNnz_ : ciNnz_)[row]; }
+  const int* rowIndices(bool eq, int row) const {
+    return (eq ? aeIdx_ : ciIdx_).data() + static_cast<size_t>(row) * (sparseCap_ + 1);
+  }
+  const double* rowValues(bool eq, int row) const {
+    return (eq ? aeVal_ : ciVal_).data() + static_cast<size_t>(row) * (sparseCap_ + 1);
+  }
+  /// C_j x for the inequality rows j in [begin, end) (from their recorded non-zeros when sparse).
+  void rowValuesAt(int begin, int end, const double* x, double* out) const {
+    ineqValues(begin, end, x, out);
+  }
+
   int n() const { return n_; }
   const Eigen::VectorXd& startPoint() const { return xStart_; }
   int maxLevels() const { return maxLevels_; }
