@@ -97,7 +97,7 @@ bool Cascade::minNormLsq(int mB, int kdim, bool hasLinear, double rayTol) {
 }
 
 // W ← H₀ ⋯ H_{ρ−1} W for W = [0; I] (r × (r − ρ)), the reflectors of ws_.N/ws_.tau: Q₂ by
-// backward accumulation (W must hold [0; I] on entry). Out of line: inlined into solveStage(),
+// backward accumulation (W must hold [0; I] on entry). Out of line: inlined into the iterations,
 // the kernel cost a warm bench hqp solve 2 µs (25.8 → 27.8 µs, three alternated runs).
 void Cascade::accumulateQ2(int r, int rho, Eigen::Ref<Eigen::MatrixXd, 0, Eigen::OuterStride<>> W) {
   applyQToColumns(ws_.N.data(), static_cast<int>(ws_.N.rows()), r, rho, ws_.tau.data(), W.data(),
