@@ -222,8 +222,8 @@ void Cascade::run(HqpResult& result) {
     }
   }
 
-  // The base of Z is I until a stage forms Z (basis_.identity: basis_.Z is not read; the eliminations'
-  // reflectors may be pending on it, see "Deferred eliminations").
+  // The base of Z is I until a stage forms Z (basis_.identity: basis_.Z is not read; the
+  // eliminations' reflectors may be pending on it, see "Deferred eliminations").
   basis_.identity = true;
   basis_.zOff = 0;
   cvRows_ = 0;
@@ -335,7 +335,6 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
   finishStage(s);
   return s.status;
 }
-
 
 double Cascade::startExtra(int mEq, int iEnd, const RowState* guess) const {
   double extra = 0.0;

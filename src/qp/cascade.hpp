@@ -10,9 +10,9 @@
 #include <vector>
 
 #include "dual_qp.hpp"
+#include "mocca/qp/hqp_solver.hpp"
 #include "nullspace_basis.hpp"
 #include "working_set_qr.hpp"
-#include "mocca/qp/hqp_solver.hpp"
 
 namespace mocca::qp::detail {
 
@@ -104,9 +104,9 @@ class Cascade {
   // most its trace, r times its largest diagonal entry), leaves the dual method's factors accurate.
   static constexpr double kDualRegularisation = 1e-8;
   static constexpr unsigned char kBlockMemory = 100;  // solves a blocking row stays in the guess
-  static constexpr int kDirectGuess = 8;  // guess rows the direct step may hold (directStep())
+  static constexpr int kDirectGuess = 8;    // guess rows the direct step may hold (directStep())
   static constexpr int kPendingBlocks = 4;  // blocked steps before pending warm rows are dropped
-  static constexpr int kGuessAdds = 8;  // rows a blocked warm guess may be completed with
+  static constexpr int kGuessAdds = 8;      // rows a blocked warm guess may be completed with
   /// What one stage (a level, or the least-norm stage) shares between the pieces of
   /// solveStage(): its rows, its start, and the state of its active-set iterations.
   struct Stage {
@@ -137,11 +137,11 @@ class Cascade {
     int nGuess = 0, nDepGuess = 0, guessRank = 0;
     bool forgetGuess = false;
     // The active-set iterations (iterate()).
-    int pendingBlocks = 0;   ///< blocked steps while warm rows were still pending
-    bool lsqStale = false;   ///< a row joined the working set after the last least-squares solve
-    int guessAdds = 0;       ///< rows a blocked warm guess was completed with (ratioTest())
+    int pendingBlocks = 0;    ///< blocked steps while warm rows were still pending
+    bool lsqStale = false;    ///< a row joined the working set after the last least-squares solve
+    int guessAdds = 0;        ///< rows a blocked warm guess was completed with (ratioTest())
     bool forgetWeak = false;  ///< the optimum is that of a consistent level (finishStage())
-    int t = 0, nV = 0;  ///< hard rows S_[0..t), soft rows in the objective V_[0..nV)
+    int t = 0, nV = 0;        ///< hard rows S_[0..t), soft rows in the objective V_[0..nV)
     int ldQ = 0;
     bool updates = false;  ///< options.factorizationUpdates
     // One iteration's step and ratio test.
@@ -212,7 +212,7 @@ class Cascade {
   /// level's equality rows (directStep(), eliminate()).
   WorkingSetQr ws_;
   NullspaceBasis basis_;  // Z, with the levels' eliminations deferred
-  Eigen::VectorXd zInX_;        // Z z at a stage's end
+  Eigen::VectorXd zInX_;  // Z z at a stage's end
   Eigen::VectorXd x_;
   // Inequality rows, projected.
   Eigen::MatrixXd CZt_;  // column j: (C_j Z)ᵀ, valid when czStamp_[j] == stamp_
@@ -224,10 +224,11 @@ class Cascade {
   long long stamp_ = 0;
   Eigen::VectorXd stepX_;  // the step in x-space, Z p (rowMotion())
   Eigen::VectorXd czNorm_, ciNorm_, aeNorm_, lo_, hi_, lambda_;
-  Eigen::VectorXd rowValue_;     // C x of the inequality rows at the stage's start
-  Eigen::VectorXd rowChange_;    // C Z z: their change since (accumulated step by step)
-  Eigen::VectorXd rowProducts_;  // C v for a v: a step's motion of the rows (rowMotion()), or values
-  int cvRows_ = 0;  // rows [0, cvRows_) of rowValue_ hold C x at x_
+  Eigen::VectorXd rowValue_;   // C x of the inequality rows at the stage's start
+  Eigen::VectorXd rowChange_;  // C Z z: their change since (accumulated step by step)
+  Eigen::VectorXd
+      rowProducts_;  // C v for a v: a step's motion of the rows (rowMotion()), or values
+  int cvRows_ = 0;   // rows [0, cvRows_) of rowValue_ hold C x at x_
   std::vector<RowState> state_;
   // Rows fixed by a higher level's optimality (eliminated into Z with that level's equalities):
   // ±1 the side they are held at, 0 free. fixList_[0..nFix_): the rows the current stage fixes.
@@ -241,8 +242,8 @@ class Cascade {
   /// ≥ 0: the stage was solved by its direct step (solveStage()) and left the QR of its
   /// unit-scaled equality rows in ws_.N, of this rank, for eliminate(); −1: eliminate() factorises.
   int presetRank_ = -1;
-  /// ≥ 0: the stage factorised its unit-scaled equality rows before iterating (eqQr_, eqTau_: the QR
-  /// eliminate() would compute, of this rank) but needed the iterations; eliminate() reuses it
+  /// ≥ 0: the stage factorised its unit-scaled equality rows before iterating (eqQr_, eqTau_: the
+  /// QR eliminate() would compute, of this rank) but needed the iterations; eliminate() reuses it
   /// when the level fixed no inequality row. −1: none.
   int savedRank_ = -1;
   std::vector<char> leftFreedom_;  // per level: its last solve left z freedom (rank < freedom)
@@ -255,7 +256,7 @@ class Cascade {
   std::vector<long long> guessStamp_;
   Eigen::MatrixXd eqQr_;
   Eigen::VectorXd eqTau_;
-  Eigen::VectorXd fixLambda_;      // their multiplier at the stage that fixed them
+  Eigen::VectorXd fixLambda_;   // their multiplier at the stage that fixed them
   std::vector<RowState> warm_;  // (maxLevels+1) × maxIneq
   std::vector<char> warmValid_;
   // The previous solution's active set (result.active; x is x_ itself), valid when that solve
@@ -275,14 +276,14 @@ class Cascade {
   Eigen::VectorXd xc_;
   Eigen::LLT<Eigen::MatrixXd> lltC_;
   bool crashUsed_ = false;
-  Eigen::VectorXd xStart_;  // n: where the last run() started (startPoint())
+  Eigen::VectorXd xStart_;   // n: where the last run() started (startPoint())
   bool crashStale_ = false;  // the last solve took more than two iterations a level
   std::vector<int> sigEq_, sigIneq_;
   int sigLevels_ = -1, sigLinear_ = -2;
   // Active-set iteration workspace.
   Eigen::MatrixXd B_, K_, Ksort_;
   std::vector<int> kqV_;  // the soft rows whose B rows ws_.K was formed with
-  Eigen::MatrixXd Yw_;  // scratch columns (the direct step's guess rows)
+  Eigen::MatrixXd Yw_;    // scratch columns (the direct step's guess rows)
   Eigen::VectorXd rowv_;
   Eigen::VectorXd rowNorm_;
   std::vector<int> rowOrder_;
@@ -329,9 +330,9 @@ class Cascade {
   /// The step step_ (in z) in x-space, stepX_ = Z p, and the motion of rows [0, end) along it,
   /// rowProducts_ = C px. Returns ‖px‖.
   double rowMotion(int end);
-  /// Bounds [lo_, hi_] of rows [begin, end) ← [l, u] shifted by their violation at x_ (rowProducts_ gets
-  /// their values): the rows hold for the levels below with their optimal slack.
-  /// `values`: C x of the rows at x_ (nullptr: computed here).
+  /// Bounds [lo_, hi_] of rows [begin, end) ← [l, u] shifted by their violation at x_ (rowProducts_
+  /// gets their values): the rows hold for the levels below with their optimal slack. `values`: C x
+  /// of the rows at x_ (nullptr: computed here).
   void relaxByViolation(int begin, int end, const double* values = nullptr);
   /// pendingExtra() summed over a stage's mEq equality rows (eqRow_) and the inequality rows
   /// of its initial guess (`guess`: warm_ or lastActive_ from row 0, or nullptr).

@@ -20,8 +20,8 @@ void Cascade::iterate(Stage& stage) {
   auto& ldQ = stage.ldQ;
   auto& updates = stage.updates;
   // Factorisation of the working set of hard rows. `fact`: ws_.N (implicit Householder Q) or, when
-  // `explicitQ`, ws_.Q/ws_.R (explicit Q, updated by Givens rotations when one row enters or leaves)
-  // hold Nᵀ = Q R for the rows ws_.rows[0..rho) in that order.
+  // `explicitQ`, ws_.Q/ws_.R (explicit Q, updated by Givens rotations when one row enters or
+  // leaves) hold Nᵀ = Q R for the rows ws_.rows[0..rho) in that order.
   ldQ = static_cast<int>(ws_.Q.rows());
   updates = options.factorizationUpdates;
   // K = B Q₂ of the last least-squares step, kept across iterations (kq*): when a row enters or
@@ -367,7 +367,8 @@ int Cascade::takeStep(Stage& stage) {
     // step: the pending rows are dropped at the first block (else a dependent row blocking
     // with the pending rows' motion cycled to the iteration limit).
     const bool positive = alpha > 1e-12;
-    if (anyPending && (!updates || (positive && ++pendingBlocks > kPendingBlocks))) dropPending(stage);
+    if (anyPending && (!updates || (positive && ++pendingBlocks > kPendingBlocks)))
+      dropPending(stage);
     // Blocked within rounding of the full step: the point is the minimiser on the working set
     // and stays so with the blocking row held at its bound (or passed over), so the
     // multipliers are checked now rather than after another, zero-length step. Warm ticks
@@ -447,8 +448,8 @@ bool Cascade::checkMultipliers(Stage& stage) {
   termSize_.head(mB).noalias() += B.cwiseAbs() * z_.head(r).cwiseAbs();
   for (int c = 0; c < r; ++c)
     termScale = std::max(termScale, B.col(c).cwiseAbs().dot(termSize_.head(mB)));
-  const double tolD = options.dualTol * std::max(grad_.head(r).cwiseAbs().maxCoeff(), linScale) +
-                      1e-14 * termScale;
+  const double tolD =
+      options.dualTol * std::max(grad_.head(r).cwiseAbs().maxCoeff(), linScale) + 1e-14 * termScale;
   if (explicitQ) {
     work_.head(rho).noalias() = Q1(stage).transpose() * grad_.head(r);
     solveUpper(ws_.R.data(), ldQ, rho, work_.data());

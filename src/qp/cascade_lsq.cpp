@@ -44,9 +44,9 @@ void Cascade::minNormLsqWide(int mB, int kdim) {
   applyQ(Kt, ldS, kdim, rho, tauK_.data(), stepQ2_.data());
 }
 
-// min_q ½‖K q + e‖² + hᵀq with the least norm, K = K_(0:mB, 0:kdim), e = lsqResidual_, h = linearQ2_.
-// Returns true when h has a component along the nullspace of K (the objective is unbounded along
-// a zero-curvature ray); stepQ2_ is then that descent direction.
+// min_q ½‖K q + e‖² + hᵀq with the least norm, K = K_(0:mB, 0:kdim), e = lsqResidual_, h =
+// linearQ2_. Returns true when h has a component along the nullspace of K (the objective is
+// unbounded along a zero-curvature ray); stepQ2_ is then that descent direction.
 bool Cascade::minNormLsq(int mB, int kdim, bool hasLinear, double rayTol) {
   lsqRank_ = 0;
   if (kdim == 0) return false;

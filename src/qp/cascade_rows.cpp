@@ -14,7 +14,6 @@ namespace mocca::qp::detail {
 namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-
 /// One pass over x[0..n): returns the number of non-zero entries (NaN counts as non-zero) and
 /// sets ss to the sum of squares. Two entries at a time where SSE2 is available (GCC vectorises
 /// neither the count nor, without reassociation, the sum).
@@ -182,8 +181,7 @@ bool Cascade::stageRows(const Eigen::MatrixXd& rows, int at, bool eq) {
       _mm_storeu_si128(reinterpret_cast<__m128i*>(bits), nz0);
       _mm_storeu_si128(reinterpret_cast<__m128i*>(bits + 2), nz1);
       n0 = appendNonZeros(bits[0] | bits[1], c0, d0, n0, sparseCap_, idx0, val0);
-      n1 = appendNonZeros(bits[2] | bits[3], c0, d1, n1, sparseCap_, idx0 + stride,
-                          val0 + stride);
+      n1 = appendNonZeros(bits[2] | bits[3], c0, d1, n1, sparseCap_, idx0 + stride, val0 + stride);
     }
     // What recordRow() records, for both rows at once. A finite sum of squares has only finite
     // terms, so testing both rows' entries exactly when either sum is not finite tests that row.
@@ -291,6 +289,5 @@ void Cascade::relaxByViolation(int begin, int end, const double* values) {
     hi_[j] = ui[j] + w;
   }
 }
-
 
 }  // namespace mocca::qp::detail

@@ -94,7 +94,7 @@ void Cascade::projectStage(Stage& stage) {
   pendSpent = 0.0;
   if (basis_.nPend > 0) {
     const RowState* guess = warm ? (fromSolution_ ? lastActive_.data() : &warm_[wOff])
-                                    : (options.seedFromHigherLevel ? state_.data() : nullptr);
+                                 : (options.seedFromHigherLevel ? state_.data() : nullptr);
     const double eqExtra = minNorm ? 0.0 : startExtra(mEq, 0, nullptr);
     if (minNorm || eqExtra + startExtra(0, iEnd, guess) > basis_.materialiseCost())
       basis_.materialise();
@@ -126,7 +126,8 @@ void Cascade::projectStage(Stage& stage) {
       for (int i = 0; i < mEq; ++i) {
         const int e = eqRow_[i];
         if (aeNnz_[e] >= 0)
-          basis_.projectSparse(&aeIdx_[e * stride], &aeVal_[e * stride], aeNnz_[e], B_.data() + i, ldB);
+          basis_.projectSparse(&aeIdx_[e * stride], &aeVal_[e * stride], aeNnz_[e], B_.data() + i,
+                               ldB);
         else
           B_.row(i).head(R0).noalias() = AeT.col(e).transpose() * Zb;
       }
@@ -153,7 +154,8 @@ void Cascade::projectStage(Stage& stage) {
   // test works in x-space.
   ++stamp_;
   if (iEnd > 0) {
-    // C x: the rows a higher stage already had are carried (rowValue_ + rowChange_ at its end, below).
+    // C x: the rows a higher stage already had are carried (rowValue_ + rowChange_ at its end,
+    // below).
     if (iEnd > cvRows_) ineqValues(cvRows_, iEnd, x_.data(), rowValue_.data());
     cvRows_ = std::max(cvRows_, iEnd);
     rowChange_.head(iEnd).setZero();
@@ -164,7 +166,6 @@ void Cascade::projectStage(Stage& stage) {
     basis_.projectRow(linear.data(), -1, nullptr, nullptr, linearZ_.data());
     linScale = linearZ_.head(r).cwiseAbs().maxCoeff();
   }
-
 }
 
 bool Cascade::ensureProjected(Stage& stage, int j) {
@@ -253,10 +254,10 @@ void Cascade::directStep(Stage& stage) {
   const auto k = stage.k;
   const auto minNorm = stage.minNorm;
   dualIterations = 0;
-  dualEligible = !warm && options.dualStart && !minNorm && !hasLinear && mEq > 0 &&
-                            iMid == iEnd && iMid > 0;
+  dualEligible =
+      !warm && options.dualStart && !minNorm && !hasLinear && mEq > 0 && iMid == iEnd && iMid > 0;
   stepEnded = false;  // the direct step was computed and its end checked on every row
-  stepViolates = 0;    // rows outside their intervals at its end
+  stepViolates = 0;   // rows outside their intervals at its end
   z_.head(r).setZero();
   ldN = static_cast<int>(ws_.N.rows());
   status = SolveStatus::kMaxIterations;
@@ -289,8 +290,7 @@ void Cascade::directStep(Stage& stage) {
   // others are left to them and must end within rowTol of their bound, and the step's end is
   // checked instead of its path (every other row inside its interval, those violated at the
   // start included): the objective is zero there and every higher row holds.
-  emptyStart = !minNorm && !hasLinear && mEq > 0 &&
-                    (iEnd == 0 || mEq < r || leftFreedom_[k] != 0);
+  emptyStart = !minNorm && !hasLinear && mEq > 0 && (iEnd == 0 || mEq < r || leftFreedom_[k] != 0);
   nGuess = 0, nDepGuess = 0, guessRank = 0;
   forgetGuess = false;  // the direct step met a consistent level's guess, with freedom left
   if (emptyStart && consistentGuess) {
@@ -326,11 +326,12 @@ void Cascade::directStep(Stage& stage) {
       const int e = eqRow_[ws_.perm[c]];
       const double sigma = sqrtWe[e] * aeNorm_[e];
       const double* rc = ws_.N.data() + static_cast<long>(c) * ldN;  // R(:, c), upper part
-      for (int q = 0; q < rhoE; ++q) M[c + static_cast<long>(q) * ldK] = q <= c ? sigma * rc[q] : 0.0;
+      for (int q = 0; q < rhoE; ++q)
+        M[c + static_cast<long>(q) * ldK] = q <= c ? sigma * rc[q] : 0.0;
       work_[c] = lsqTarget_[ws_.perm[c]];
     }
-    const int rm = pivotedQr(M, ldK, cols, rhoE, 0.0, 0.0, rowOrder_.data(), tauZ_.data(),
-                             norm2_.data());
+    const int rm =
+        pivotedQr(M, ldK, cols, rhoE, 0.0, 0.0, rowOrder_.data(), tauZ_.data(), norm2_.data());
     if (rm == rhoE) {
       applyQt(M, ldK, cols, rm, tauZ_.data(), work_.data());
       solveUpper(M, ldK, rm, work_.data());
@@ -424,7 +425,8 @@ bool Cascade::directStepEnds(Stage& stage, bool full) {
       for (int j = 0; j < iEnd; ++j) {
         if (fixed_[j] != 0 || ciNorm_[j] == 0.0) continue;
         const double end = rowValue_[j] + rowProducts_[j];
-        stepViolates += end > hi_[j] + rowTol(stage, j, hi_[j]) || end < lo_[j] - rowTol(stage, j, lo_[j]);
+        stepViolates +=
+            end > hi_[j] + rowTol(stage, j, hi_[j]) || end < lo_[j] - rowTol(stage, j, lo_[j]);
       }
     }
     for (int j = 0; j < iEnd && full; ++j) {
@@ -488,8 +490,9 @@ void Cascade::dualStart(Stage& stage) {
       cd_[mc] = rowValue_[j];
       lod_[mc] = lo_[j];
       hid_[mc] = hi_[j];
-      tolD_[mc] = rowTol(stage, j, std::max(lo_[j] == -kInf ? 0.0 : std::abs(lo_[j]),
-                                     hi_[j] == kInf ? 0.0 : std::abs(hi_[j])));
+      tolD_[mc] = rowTol(stage, j,
+                         std::max(lo_[j] == -kInf ? 0.0 : std::abs(lo_[j]),
+                                  hi_[j] == kInf ? 0.0 : std::abs(hi_[j])));
       ++mc;
     }
     auto B = B_.topLeftCorner(mEq, r);
@@ -519,7 +522,6 @@ void Cascade::dualStart(Stage& stage) {
       }
     }
   }
-
 }
 
 void Cascade::finishStage(Stage& stage) {

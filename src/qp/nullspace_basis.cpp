@@ -21,7 +21,7 @@ NullspaceBasis::NullspaceBasis(int dim) : n(dim) {
 }
 
 void NullspaceBasis::projectSparse(const int* idx, const double* val, int nnz, double* out,
-                            int stride) const {
+                                   int stride) const {
   const int cols = rBase;
   const long ldZ = Z.rows();
   // Four columns per pass: four independent sums (each in the order of one column alone), so
@@ -56,7 +56,7 @@ void NullspaceBasis::projectSparse(const int* idx, const double* val, int nnz, d
 }
 
 void NullspaceBasis::projectRow(const double* dense, int nnz, const int* idx, const double* val,
-                         double* out) const {
+                                double* out) const {
   const int R0 = rBase;
   if (identity) {
     std::copy(dense, dense + n, out);
@@ -104,8 +104,7 @@ double NullspaceBasis::pendingExtra(int nnz) const {
   // base; with Z formed, its product with Z alone.
   if (nPend == 0) return 0.0;
   const double R0 = rBase, S = nPend, len = nnz >= 0 ? nnz : n;
-  return 4.0 * (S * R0 - S * (S - 1.0) / 2.0) + (identity ? 0.0 : 2.0 * len * R0) -
-         2.0 * len * r;
+  return 4.0 * (S * R0 - S * (S - 1.0) / 2.0) + (identity ? 0.0 : 2.0 * len * R0) - 2.0 * len * r;
 }
 
 double NullspaceBasis::materialiseCost() const {

@@ -16,12 +16,12 @@ class NullspaceBasis {
  public:
   explicit NullspaceBasis(int n);
 
-  int n;                    ///< dimension of x
-  Eigen::MatrixXd Z;        ///< the explicit base (columns [zOff, zOff + rBase)), unless identity
+  int n;              ///< dimension of x
+  Eigen::MatrixXd Z;  ///< the explicit base (columns [zOff, zOff + rBase)), unless identity
   int zOff = 0, r = 0, rBase = 0, nPend = 0;
-  bool identity = true;     ///< the base is I_n (Z is not read)
-  Eigen::MatrixXd V;        ///< the pending reflectors' vectors
-  Eigen::VectorXd tau;      ///< their τ
+  bool identity = true;  ///< the base is I_n (Z is not read)
+  Eigen::MatrixXd V;     ///< the pending reflectors' vectors
+  Eigen::VectorXd tau;   ///< their τ
 
   /// Z = I_n (the start of a solve).
   void reset() {
@@ -59,7 +59,7 @@ class NullspaceBasis {
   void eliminate(const double* N, int ldN, const double* tauN, int rho);
 
  private:
-  Eigen::MatrixXd Wm_, Pm_;    // materialise()'s scratch
+  Eigen::MatrixXd Wm_, Pm_;     // materialise()'s scratch
   Eigen::VectorXd baseCoords_;  // applyZ()'s base coordinates Q [0; z]
 };
 

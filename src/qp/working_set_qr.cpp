@@ -92,8 +92,7 @@ bool WorkingSetQr::add(int r, const double* c, double cNorm, int row, double ran
 }
 
 void WorkingSetQr::drop(int r, int pos, const Eigen::MatrixXd& rowVectors,
-                        const Eigen::VectorXd& rowNorms, const Eigen::MatrixXd& B,
-                        double rankTol) {
+                        const Eigen::VectorXd& rowNorms, const Eigen::MatrixXd& B, double rankTol) {
   // With Q implicit, the first pos reflectors are those of the rows before pos (the QR takes its
   // columns in order), so they are kept and only the rows after pos are factorised again,
   // through them: on a warm tick the row released is usually one of the last (rows in index

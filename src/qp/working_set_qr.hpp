@@ -24,14 +24,14 @@ class WorkingSetQr {
   /// it (also the caller's scratch for other QRs between working sets, e.g. a level's equality
   /// rows: the direct step and the elimination).
   Eigen::MatrixXd N;
-  Eigen::VectorXd tau;           ///< the reflectors' τ
-  std::vector<int> perm;         ///< factorise()'s column permutation (and the caller's scratch)
-  Eigen::MatrixXd Q, R;          ///< explicit form (r × r and rank × rank), when explicitQ
-  std::vector<int> rows;         ///< rows[0..rank): the row (caller's index) of each column
-  int rank = 0;                  ///< ρ: the number of independent rows held
-  bool updatable = false;        ///< the factorisation may be updated (else refactorise)
-  bool explicitQ = false;        ///< Q and R are explicit (else N, tau)
-  int implicitAdds = 0;          ///< rows the implicit Q may still take as reflectors
+  Eigen::VectorXd tau;     ///< the reflectors' τ
+  std::vector<int> perm;   ///< factorise()'s column permutation (and the caller's scratch)
+  Eigen::MatrixXd Q, R;    ///< explicit form (r × r and rank × rank), when explicitQ
+  std::vector<int> rows;   ///< rows[0..rank): the row (caller's index) of each column
+  int rank = 0;            ///< ρ: the number of independent rows held
+  bool updatable = false;  ///< the factorisation may be updated (else refactorise)
+  bool explicitQ = false;  ///< Q and R are explicit (else N, tau)
+  int implicitAdds = 0;    ///< rows the implicit Q may still take as reflectors
   // ---- the tracked product K = B Q₂ (columns [0, r − rank)) ----
   Eigen::MatrixXd K;
   bool kValid = false;
@@ -73,8 +73,8 @@ class WorkingSetQr {
   void kLoseFirstColumn(int r);
 
  private:
-  Eigen::VectorXd work_;        // add()'s Q₂ᵀu
-  std::vector<int> dropPerm_;   // drop()'s deferredQr permutation
+  Eigen::VectorXd work_;       // add()'s Q₂ᵀu
+  std::vector<int> dropPerm_;  // drop()'s deferredQr permutation
 };
 
 }  // namespace mocca::qp::detail

@@ -87,7 +87,8 @@ TEST(CascadeRows, StagingRecordsNormsAndSparsityOfEveryRow) {
     Eigen::VectorXd x(n), values(m);
     for (int c = 0; c < n; ++c) x[c] = std::sin(1.0 + c);
     cascade.rowValuesAt(0, m, x.data(), values.data());
-    EXPECT_LE((values - C * x).cwiseAbs().maxCoeff(), 1e-12 * (1.0 + (C * x).cwiseAbs().maxCoeff()));
+    EXPECT_LE((values - C * x).cwiseAbs().maxCoeff(),
+              1e-12 * (1.0 + (C * x).cwiseAbs().maxCoeff()));
   }
 }
 

@@ -28,7 +28,7 @@ int eliminate(NullspaceBasis& basis, Eigen::MatrixXd& Zref, const Eigen::MatrixX
   std::vector<int> perm(m);
   std::vector<double> tau(m), norm2(2 * m + 2);
   const int rho = mocca::qp::detail::pivotedQr(P.data(), r, r, m, 0.0, 1e-9, perm.data(),
-                                                tau.data(), norm2.data());
+                                               tau.data(), norm2.data());
   Eigen::MatrixXd Q = Eigen::MatrixXd::Identity(r, r);
   mocca::qp::detail::applyQToColumns(P.data(), r, r, rho, tau.data(), Q.data(), r, r);
   basis.eliminate(P.data(), r, tau.data(), rho);
@@ -117,8 +117,9 @@ TEST(NullspaceBasis, DeferredEliminationsMatchTheExplicitBasis) {
     expectMatches(basis, Zref, rng, "formed again");
     // Orthonormal, and orthogonal to every row eliminated.
     const Eigen::MatrixXd Z = basis.Z.middleCols(basis.zOff, basis.r);
-    EXPECT_LE((Z.transpose() * Z - Eigen::MatrixXd::Identity(basis.r, basis.r)).cwiseAbs().maxCoeff(),
-              kTol);
+    EXPECT_LE(
+        (Z.transpose() * Z - Eigen::MatrixXd::Identity(basis.r, basis.r)).cwiseAbs().maxCoeff(),
+        kTol);
     EXPECT_LE((A1 * Z).cwiseAbs().maxCoeff(), kTol);
     EXPECT_LE((A2 * Z).cwiseAbs().maxCoeff(), kTol);
     EXPECT_LE((A3 * Z).cwiseAbs().maxCoeff(), kTol);

@@ -16,9 +16,9 @@ namespace {
 
 using mocca::qp::detail::WorkingSetQr;
 
-constexpr int kDim = 12;     // r
-constexpr int kRows = 10;    // candidate rows
-constexpr int kBRows = 7;    // least-squares rows of the tracked product
+constexpr int kDim = 12;   // r
+constexpr int kRows = 10;  // candidate rows
+constexpr int kBRows = 7;  // least-squares rows of the tracked product
 constexpr double kTol = 1e-12;
 
 struct Fixture {
