@@ -178,8 +178,11 @@ class Cascade {
   /// The least-squares step step_ on the working set's nullspace; false: start the next iteration.
   bool leastSquaresStep(Stage& s);
   void ratioTest(Stage& s);
-  /// Takes the step to its block: 0 start the next iteration, 1 stop, 2 check the multipliers.
-  int takeStep(Stage& s);
+  /// What takeStep() leaves the iteration to do.
+  enum class StepOutcome { kNextIteration, kStop, kCheckMultipliers };
+  /// Takes the step to its block: kStop on an unbounded ray, kCheckMultipliers at the working
+  /// set's minimiser, else kNextIteration.
+  StepOutcome takeStep(Stage& s);
   /// At the working set's minimiser: the multipliers; true if optimal (the stage ends).
   bool checkMultipliers(Stage& s);
   void releaseWorst(Stage& s);

@@ -35,9 +35,9 @@ void Cascade::iterate(Stage& stage) {
     pendingStep(stage);
     if (!leastSquaresStep(stage)) continue;
     ratioTest(stage);
-    const int next = takeStep(stage);
-    if (next == 0) continue;
-    if (next == 1) break;
+    const StepOutcome next = takeStep(stage);
+    if (next == StepOutcome::kNextIteration) continue;
+    if (next == StepOutcome::kStop) break;
     if (checkMultipliers(stage)) break;
     releaseWorst(stage);
   }
@@ -306,7 +306,7 @@ void Cascade::ratioTest(Stage& stage) {
   }
 }
 
-int Cascade::takeStep(Stage& stage) {
+Cascade::StepOutcome Cascade::takeStep(Stage& stage) {
   const auto r = stage.r;
   const auto iMid = stage.iMid;
   const auto iEnd = stage.iEnd;
@@ -353,7 +353,7 @@ int Cascade::takeStep(Stage& stage) {
   if (ray && block < 0) {
     status = SolveStatus::kUnbounded;
     ++it;
-    return 1;
+    return StepOutcome::kStop;
   }
   if (alpha > 0.0) {
     z_.head(r) += alpha * step_.head(r);
@@ -404,9 +404,9 @@ int Cascade::takeStep(Stage& stage) {
         }
       }
     }
-    if (!atMinimiser) return 0;
+    if (!atMinimiser) return StepOutcome::kNextIteration;
   }
-  return 2;
+  return StepOutcome::kCheckMultipliers;
 }
 
 bool Cascade::checkMultipliers(Stage& stage) {
