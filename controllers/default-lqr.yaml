@@ -9,10 +9,23 @@
 # 6.7 mm. Weighted against the posture, the same run keeps the CoM within 0.07 mm.
 name: default-lqr
 contacts: [left_foot, right_foot]
-# The stationary LQR (docs/controller.md "Momentum feedback") with its default cost, in place of
-# default.yaml's momentum PD; everything else is default.yaml's.
+# The stationary LQR (docs/controller.md "Momentum feedback") in place of default.yaml's momentum
+# PD; everything else is default.yaml's. One cost per unit mass for every robot, by Bryson's rule
+# (weight = 1 / acceptable value², README "PD vs LQR"):
+#   r: 5 cm (about the sole's half-width) → 400 1/m²;
+#   l/m: 0.175 m/s (5 cm of capture-point margin × ω₀ = √(g/0.8 m) = 3.5 1/s) → 33 s²/m²;
+#   κ/m: 0.1 m²/s (a radius of gyration of 0.3 m turning at ≈ 1 rad/s) → 100 s²/m⁴;
+#   f/m tangential: 4 m/s² (half the friction limit μ g, μ = 0.8) → 0.0625 s⁴/m²;
+#   f/m normal: 4.9 m/s² (half the weight) → 0.042 s⁴/m²;
+#   τ/m: 0.5 m²/s² (the CoP 5 cm off the sole centre under the full weight) → 4 s⁴/m⁴.
 momentum_feedback:
   type: lqr
+  lqr:
+    q_com: [400.0, 400.0, 400.0]
+    q_com_velocity: [33.0, 33.0, 33.0]
+    q_angular: [100.0, 100.0, 100.0]
+    r_force: [0.0625, 0.042]
+    r_torque: [4.0, 4.0]
 levels:
   - name: dynamics
     tasks:

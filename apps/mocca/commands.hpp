@@ -14,6 +14,8 @@ void registerModel(CLI::App& app, Action& selected);  // mocca model info ROBOT.
 void registerSim(CLI::App& app, Action& selected);    // mocca sim SCENARIO.yaml --out DIR
 void registerPushSweep(CLI::App& app,
                        Action& selected);            // mocca push-sweep SCENARIO.yaml --out DIR
+void registerCompareFeedback(CLI::App& app,
+                             Action& selected);  // mocca compare-feedback --out DIR
 void registerQp(CLI::App& app, Action& selected);    // mocca qp solve FILE
 void registerPlan(CLI::App& app, Action& selected);  // mocca plan PLAN.yaml --out DIR
 void registerBenchPlan(CLI::App& bench, Action& selected);   // mocca bench plan

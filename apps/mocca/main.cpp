@@ -15,6 +15,7 @@ int main(int argc, char** argv) {
   mocca::cli::registerModel(app, selected);
   mocca::cli::registerSim(app, selected);
   mocca::cli::registerPushSweep(app, selected);
+  mocca::cli::registerCompareFeedback(app, selected);
   mocca::cli::registerQp(app, selected);
   mocca::cli::registerPlan(app, selected);
   CLI::App* bench = app.add_subcommand("bench", "Benchmarks that print JSON timings");

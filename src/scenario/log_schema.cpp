@@ -35,6 +35,8 @@ LogSchema::LogSchema(std::vector<std::string> feet, std::vector<std::string> joi
   cols.push_back("hard_slack");
   cols.push_back("swing_error_m");
   cols.push_back("platform");
+  for (const char* a : {"x", "y", "z"}) cols.push_back(std::string("ldot_error_") + a + "_n");
+  for (const char* a : {"x", "y", "z"}) cols.push_back(std::string("kdot_error_") + a + "_nm");
 }
 
 void LogSchema::writeRow(io::CsvWriter& log, const TickRecord& r) const {
@@ -58,6 +60,7 @@ void LogSchema::writeRow(io::CsvWriter& log, const TickRecord& r) const {
   log.add(r.hard_slack);
   log.add(r.swing_error_m);
   log.add(r.platform_position);
+  log.add(r.momentum_rate_error);
   log.endRow();  // throws unless the count matches the columns
 }
 

@@ -119,6 +119,12 @@ void RunMetrics::observe(const TickRecord& r) {
     f_.max_hard_slack = std::max(f_.max_hard_slack, r.hard_slack);
     if (!r.controller_ok) ++f_.fallback_ticks;
     f_.max_com_error_m = std::max(f_.max_com_error_m, (r.com_m - r.com_ref_m).norm());
+    const double el = r.momentum_rate_error.head<3>().norm();
+    const double ea = r.momentum_rate_error.tail<3>().norm();
+    sum_sq_linear_rate_error_ += el * el;
+    sum_sq_angular_rate_error_ += ea * ea;
+    f_.max_linear_rate_error_n = std::max(f_.max_linear_rate_error_n, el);
+    f_.max_angular_rate_error_nm = std::max(f_.max_angular_rate_error_nm, ea);
     if (setup_.single_leg && r.swing_tracked) {
       f_.max_swing_error_m = std::max(f_.max_swing_error_m, r.swing_error_m);
     }
@@ -176,6 +182,9 @@ RunFigures RunMetrics::figures() const {
   if (setup_.controller_report) {
     f.solve_time = TimingSummary::of(solve_times_);
     f.controller_tick = TimingSummary::of(tick_times_);
+    const double n = std::max<std::size_t>(1, tick_times_.size());
+    f.rms_linear_rate_error_n = std::sqrt(sum_sq_linear_rate_error_ / n);
+    f.rms_angular_rate_error_nm = std::sqrt(sum_sq_angular_rate_error_ / n);
   }
   for (const auto& p : setup_.pushes) f.pushes.push_back(pushFigures(p));
   return f;
@@ -223,6 +232,10 @@ nlohmann::json metricsJson(const RunFigures& f, const RunInfo& info) {
     m["max_com_error_m"] = f.max_com_error_m;
     m["fallback_ticks"] = f.fallback_ticks;
     m["max_hard_slack"] = f.max_hard_slack;
+    m["rms_linear_rate_error_n"] = f.rms_linear_rate_error_n;
+    m["max_linear_rate_error_n"] = f.max_linear_rate_error_n;
+    m["rms_angular_rate_error_nm"] = f.rms_angular_rate_error_nm;
+    m["max_angular_rate_error_nm"] = f.max_angular_rate_error_nm;
     m["solve_time"] = timingJson(f.solve_time);
     m["controller_tick"] = timingJson(f.controller_tick);
     if (f.single_leg) {

@@ -300,8 +300,33 @@ void senseTick(const sim::World& world, const robot::RobotData& data,
   r->platform_position = world.platformPosition();
 }
 
+// Realised minus desired momentum rate after the controller's update: the rate of its solved
+// contact wrenches λ (x = [v̇; λ], sole frames) about the measured CoM plus gravity, minus the
+// desired rate it was given. Zero after a fallback (no solution acted).
+Eigen::Matrix<double, 6, 1> momentumRateError(const robot::RobotModel& model,
+                                              const WbcStack& runner) {
+  Eigen::Matrix<double, 6, 1> e = Eigen::Matrix<double, 6, 1>::Zero();
+  const wbc::WholeBodyController& c = *runner.controller;
+  const Eigen::VectorXd& x = c.solution();
+  const auto& contacts = c.contacts();
+  const Eigen::Index nv = x.size() - 6 * static_cast<Eigen::Index>(contacts.size());
+  if (!c.report().ok || !x.allFinite() || nv < 0) return e;
+  const robot::RobotData& d = c.data();
+  e.head<3>() = model.totalMass() * model.gravity();
+  for (std::size_t i = 0; i < contacts.size(); ++i) {
+    const auto lambda = x.segment<6>(nv + 6 * static_cast<Eigen::Index>(i));
+    const Eigen::Matrix3d& R = d.rotation(contacts[i].frame);
+    const Eigen::Vector3d f = R * lambda.head<3>();
+    e.head<3>() += f;
+    e.tail<3>() += R * lambda.tail<3>() + (d.position(contacts[i].frame) - d.com()).cross(f);
+  }
+  return e - runner.out.refs.momentum_rate;
+}
+
 // The controller's part of tick record r, after its update.
-void reportTick(const WbcStack& runner, double tick_us, TickRecord* r) {
+void reportTick(const robot::RobotModel& model, const WbcStack& runner, double tick_us,
+                TickRecord* r) {
+  r->momentum_rate_error = momentumRateError(model, runner);
   const auto& rep = runner.controller->report();
   r->solve_us = rep.solve_us;
   r->tick_us = tick_us;
@@ -379,7 +404,7 @@ class ScenarioRun {
     if (wbc_) {
       split_.lap(WallSplit::kLogging);
       tau_ = wbcTick(world_, data_, wbc_.get());
-      reportTick(*wbc_, 1e6 * split_.lap(WallSplit::kController), &rec_);
+      reportTick(model_, *wbc_, 1e6 * split_.lap(WallSplit::kController), &rec_);
     } else {
       tau_ = (*joint_pd_)(world_.q(), world_.v());
     }

@@ -59,6 +59,10 @@ struct TickRecord {
   double swing_error_m = 0.0;
   /// After this tick's controller update the swing contact is released (the foot is tracked).
   bool swing_tracked = false;
+  /// Realised minus desired momentum rate [l̇; κ̇] [N, N·m]: the rate the controller's solved
+  /// contact wrenches give about the measured CoM (Σ G_i λ_i + [m g; 0]) minus the rate the
+  /// feedback law asked for (all six rows, whatever the momentum task's axis weights).
+  Eigen::Matrix<double, 6, 1> momentum_rate_error = Eigen::Matrix<double, 6, 1>::Zero();
 
   /// A record for `feet` feet and `na` actuated joints.
   static TickRecord sized(int feet, int na);
@@ -153,6 +157,9 @@ struct RunFigures {
   double max_com_error_m = 0.0;  ///< max |r − r_ref|
   int fallback_ticks = 0;
   double max_hard_slack = 0.0;
+  /// RMS over the run and max of |l̇ − l̇_des| [N] and |κ̇ − κ̇_des| [N·m] (momentum_rate_error).
+  double rms_linear_rate_error_n = 0.0, max_linear_rate_error_n = 0.0;
+  double rms_angular_rate_error_nm = 0.0, max_angular_rate_error_nm = 0.0;
   TimingSummary solve_time, controller_tick;
   // Single leg (with a controller report).
   bool single_leg = false;
@@ -202,6 +209,7 @@ class RunMetrics {
   bool prev_swing_tracked_ = false;
   double prev_swing_error_ = 0.0;
   std::vector<double> solve_times_, tick_times_;
+  double sum_sq_linear_rate_error_ = 0.0, sum_sq_angular_rate_error_ = 0.0;
   // Per tick, for the per-push report: |h_G|, the swing error (NaN when untracked), the largest
   // rotation of a sole held in contact.
   std::vector<double> times_, momentum_norms_, swing_errors_, foot_rotations_;

@@ -1,0 +1,309 @@
+// The PD-vs-LQR comparison's summary: reads each run group's sweep and half-bound results and
+// writes summary.md, one sweep and one half-bound CSV and plot per case (robot, layout, support),
+// and the acceptance checks of issue 20 (docs/outputs.md "compare-feedback").
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <limits>
+#include <map>
+#include <numbers>
+#include <sstream>
+
+#include "mocca/io/csv.hpp"
+#include "mocca/io/json.hpp"
+#include "mocca/io/plot.hpp"
+#include "mocca/scenario/feedback_comparison.hpp"
+#include "mocca/scenario/scenario.hpp"
+#include "feedback_comparison_detail.hpp"
+
+namespace mocca::scenario {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace detail {
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+const std::array<const char*, 3> kLaws = {"pd", "pd_matched", "lqr"};
+const std::array<const char*, 2> kBodies = {"pelvis", "torso"};
+
+json readOr(const fs::path& file) {
+  std::error_code ec;
+  if (!fs::exists(file, ec)) return nullptr;
+  try {
+    return io::readJsonFile(file);
+  } catch (const std::exception&) {
+    return nullptr;
+  }
+}
+
+double num(const json& j, const char* key) {
+  if (j.is_null() || !j.contains(key)) return kNaN;
+  return io::toDouble(j[key]);
+}
+
+// NaN (not recovered / not settled) compares as +∞.
+double orInf(double x) { return std::isnan(x) ? std::numeric_limits<double>::infinity() : x; }
+
+struct LawData {
+  json sweep[2];  ///< pelvis, torso metrics.json (null if missing)
+  json half;      ///< half/result.json
+};
+
+std::string fmt(double x, const char* f = "%.2f") {
+  if (std::isnan(x)) return "–";
+  if (std::isinf(x)) return "∞";
+  char b[64];
+  std::snprintf(b, sizeof(b), f, x);
+  return b;
+}
+
+// The acceptance of issue 20 for `law` against `base`: survives ≥ base's impulse − one bisection
+// step everywhere; at half the bound, peak CoM deviation and recovery time ≤ base's in ≥ 3/4 of
+// the directions.
+json acceptance(const std::map<std::string, LawData>& d, const std::string& law,
+                const std::string& base, int dirs, int bisections) {
+  int survive_fail = 0, better = 0, peak_le = 0, recovery_le = 0, compared = 0;
+  json misses = json::array();
+  for (int b = 0; b < 2; ++b) {
+    const json& sl = d.at(law).sweep[b];
+    const json& sb = d.at(base).sweep[b];
+    if (sl.is_null() || sb.is_null()) continue;
+    for (int i = 0; i < dirs; ++i) {
+      const double bound = num(sb["directions"][i], "capture_point_bound_ns");
+      const double step = 2.0 * bound / std::pow(2.0, bisections);
+      const double jl = num(sl["directions"][i], "survived_ns");
+      const double jb = num(sb["directions"][i], "survived_ns");
+      if (jl < jb - step - 1e-9) {
+        ++survive_fail;
+        misses.push_back({{"body", kBodies[b]},
+                          {"direction_deg", 360.0 * i / dirs},
+                          {"survived_ns", jl},
+                          {"base_survived_ns", jb},
+                          {"step_ns", step}});
+      }
+    }
+  }
+  const json& hl = d.at(law).half;
+  const json& hb = d.at(base).half;
+  if (!hl.is_null() && !hb.is_null()) {
+    for (int i = 0; i < dirs; ++i) {
+      const json& a = hl["directions"][i];
+      const json& c = hb["directions"][i];
+      const bool p = num(a, "peak_com_deviation_m") <= num(c, "peak_com_deviation_m");
+      const bool r = orInf(num(a, "recovery_time_s")) <= orInf(num(c, "recovery_time_s"));
+      peak_le += p;
+      recovery_le += r;
+      better += p && r;
+      ++compared;
+    }
+  }
+  const int need = (3 * dirs + 3) / 4;  // 6 of 8, 3 of 4
+  return {{"against", base},
+          {"survive_misses", survive_fail},
+          {"survive_miss_list", misses},
+          {"survive_ok", survive_fail == 0},
+          {"directions_peak_and_recovery_le", better},
+          {"directions_peak_le", peak_le},
+          {"directions_recovery_le", recovery_le},
+          {"directions_compared", compared},
+          {"directions_needed", need},
+          {"half_bound_ok", compared == dirs && better >= need},
+          {"ok", survive_fail == 0 && compared == dirs && better >= need}};
+}
+
+void writeCaseCsvAndPlots(const fs::path& out, const std::string& tag, const std::string& title,
+                          const std::map<std::string, LawData>& d, int dirs) {
+  std::vector<std::string> cols = {"t_s", "direction_deg", "bound_ns"};
+  for (const char* body : kBodies) {
+    for (const char* law : kLaws) cols.push_back(std::string(law) + "_" + body + "_survived_ns");
+  }
+  const fs::path sweep_csv = out / (tag + "-sweep.csv");
+  {
+    io::CsvWriter csv(sweep_csv, cols);
+    for (int i = 0; i < dirs; ++i) {
+      csv.add(i);
+      csv.add(360.0 * i / dirs);
+      const json& s0 = d.at("pd").sweep[0];
+      csv.add(s0.is_null() ? kNaN : num(s0["directions"][i], "capture_point_bound_ns"));
+      for (int b = 0; b < 2; ++b) {
+        for (const char* law : kLaws) {
+          const json& s = d.at(law).sweep[b];
+          csv.add(s.is_null() ? kNaN : num(s["directions"][i], "survived_ns"));
+        }
+      }
+      csv.endRow();
+    }
+    csv.close();
+  }
+  io::plotCsv(sweep_csv, out / (tag + "-sweep.png"),
+              {.title = title + ": largest impulse survived (PD, matched PD, LQR)",
+               .x_column = "direction_deg",
+               .x_label = "push direction [deg]",
+               .y_columns = std::vector<std::string>(cols.begin() + 2, cols.end()),
+               .decimate = false});
+
+  const std::array<const char*, 4> keys = {"peak_com_deviation_m", "recovery_time_s",
+                                           "linear_settling_time_s", "angular_settling_time_s"};
+  std::vector<std::string> hcols = {"t_s", "direction_deg"};
+  for (const char* k : keys) {
+    for (const char* law : kLaws) hcols.push_back(std::string(law) + "_" + k);
+  }
+  const fs::path half_csv = out / (tag + "-half.csv");
+  {
+    io::CsvWriter csv(half_csv, hcols);
+    for (int i = 0; i < dirs; ++i) {
+      csv.add(i);
+      csv.add(360.0 * i / dirs);
+      for (const char* k : keys) {
+        for (const char* law : kLaws) {
+          const json& h = d.at(law).half;
+          csv.add(h.is_null() ? kNaN : num(h["directions"][i], k));
+        }
+      }
+      csv.endRow();
+    }
+    csv.close();
+  }
+  io::MultiPlotSpec mp{.title = title + ": half the capture-point bound at the pelvis",
+                       .x_column = "direction_deg",
+                       .x_label = "push direction [deg]",
+                       .panels = {},
+                       .decimate = false};
+  const std::array<const char*, 4> names = {"peak CoM deviation", "recovery time (5 mm)",
+                                            "linear momentum settling (10 %)",
+                                            "angular momentum settling (10 %)"};
+  for (int k = 0; k < 4; ++k) {
+    io::PlotPanel p{.title = names[k], .y_columns = {}, .y_label = {}, .legend = {}};
+    for (const char* law : kLaws) {
+      p.y_columns.push_back(std::string(law) + "_" + keys[k]);
+      p.legend.push_back(law);
+    }
+    mp.panels.push_back(p);
+  }
+  io::plotCsvPanels(half_csv, out / (tag + "-half.png"), mp);
+}
+
+void markdownCase(std::ostream& md, const std::string& title, const std::map<std::string, LawData>& d,
+                  int dirs, const json& acc) {
+  md << "### " << title << "\n\nLargest impulse survived [N·s] (bisection on [0, 2 × bound]):\n\n"
+     << "| dir [°] | bound | pelvis PD | pelvis PD matched | pelvis LQR | torso PD | torso PD "
+        "matched | torso LQR |\n|---|---|---|---|---|---|---|---|\n";
+  for (int i = 0; i < dirs; ++i) {
+    const json& s0 = d.at("pd").sweep[0];
+    md << "| " << fmt(360.0 * i / dirs, "%.0f") << " | "
+       << fmt(s0.is_null() ? kNaN : num(s0["directions"][i], "capture_point_bound_ns"), "%.1f");
+    for (int b = 0; b < 2; ++b) {
+      for (const char* law : kLaws) {
+        const json& s = d.at(law).sweep[b];
+        md << " | " << fmt(s.is_null() ? kNaN : num(s["directions"][i], "survived_ns"), "%.1f");
+      }
+    }
+    md << " |\n";
+  }
+  md << "\nAt half the bound, pelvis push (PD / PD matched / LQR): peak CoM deviation [mm], "
+        "recovery time [s] (last > 5 mm after the push), linear and angular momentum settling "
+        "[s] (last > 10 % of the peak deviation from the unpushed run; – not settled):\n\n"
+     << "| dir [°] | impulse [N·s] | peak dev | recovery | linear settling | angular settling "
+        "|\n|---|---|---|---|---|---|\n";
+  auto triple = [&](int i, const char* key, double scale, const char* f) {
+    std::string s;
+    for (const char* law : kLaws) {
+      const json& h = d.at(law).half;
+      if (!s.empty()) s += " / ";
+      s += fmt(h.is_null() ? kNaN : scale * num(h["directions"][i], key), f);
+    }
+    return s;
+  };
+  for (int i = 0; i < dirs; ++i) {
+    const json& h = d.at("pd").half;
+    md << "| " << fmt(360.0 * i / dirs, "%.0f") << " | "
+       << fmt(h.is_null() ? kNaN : num(h["directions"][i], "impulse_ns"), "%.1f") << " | "
+       << triple(i, "peak_com_deviation_m", 1e3, "%.1f") << " | "
+       << triple(i, "recovery_time_s", 1.0, "%.2f") << " | "
+       << triple(i, "linear_settling_time_s", 1.0, "%.2f") << " | "
+       << triple(i, "angular_settling_time_s", 1.0, "%.2f") << " |\n";
+  }
+  md << "\nRealised − desired momentum rate, unpushed run, RMS (max): ";
+  for (const char* law : kLaws) {
+    const json& h = d.at(law).half;
+    const json u = h.is_null() ? json(nullptr) : h["unpushed"];
+    md << law << " linear " << fmt(num(u, "rms_linear_rate_error_n"), "%.2g") << " N ("
+       << fmt(num(u, "max_linear_rate_error_n"), "%.2g") << "), angular "
+       << fmt(num(u, "rms_angular_rate_error_nm"), "%.2g") << " N·m ("
+       << fmt(num(u, "max_angular_rate_error_nm"), "%.2g") << "); ";
+  }
+  md << "\n\n";
+  for (const auto& a : acc) {
+    md << "Acceptance, LQR against " << a["against"].get<std::string>() << ": survives ≥ its "
+       << "impulse − one step in every direction and body: "
+       << (a["survive_ok"].get<bool>() ? "yes" : "**no**") << " ("
+       << a["survive_misses"].get<int>() << " misses); peak deviation and recovery ≤ in "
+       << a["directions_peak_and_recovery_le"].get<int>() << " of "
+       << a["directions_compared"].get<int>() << " directions (peak alone "
+       << a["directions_peak_le"].get<int>() << ", recovery alone "
+       << a["directions_recovery_le"].get<int>() << "; needed " << a["directions_needed"].get<int>()
+       << "): " << (a["ok"].get<bool>() ? "**met**" : "**not met**") << ".\n\n";
+  }
+}
+
+}  // namespace
+
+json summarise(const std::vector<Group>& groups, const FeedbackComparisonOptions& o, int dirs,
+               int bisections) {
+  // Cases in order of first appearance.
+  std::vector<std::string> order;
+  std::map<std::string, std::map<std::string, LawData>> cases;
+  std::map<std::string, const Group*> first;
+  for (const auto& g : groups) {
+    const std::string tag = g.robot + "-" + g.layout + "-" + g.support;
+    if (!cases.count(tag)) {
+      order.push_back(tag);
+      first[tag] = &g;
+    }
+    LawData& ld = cases[tag][g.law];
+    ld.sweep[0] = readOr(g.dir / "sweep-pelvis" / "metrics.json");
+    ld.sweep[1] = readOr(g.dir / "sweep-torso" / "metrics.json");
+    ld.half = readOr(g.dir / "half" / "result.json");
+  }
+  json summary;
+  summary["directions"] = dirs;
+  summary["bisections"] = bisections;
+  summary["quick"] = o.quick;
+  summary["cases"] = json::array();
+  std::ostringstream md;
+  md << "# PD vs LQR momentum feedback (`mocca compare-feedback`)\n\n" << dirs << " directions, "
+     << bisections << " bisections; half-bound pushes at the pelvis with the shipped PD's bound.\n\n";
+  for (const auto& tag : order) {
+    const Group& g = *first[tag];
+    const auto& d = cases[tag];
+    json acc = json::array();
+    acc.push_back(acceptance(d, "lqr", "pd", dirs, bisections));
+    acc.push_back(acceptance(d, "lqr", "pd_matched", dirs, bisections));
+    json c = {{"robot", g.robot}, {"layout", g.layout}, {"support", g.support}};
+    c["acceptance"] = acc;
+    for (const char* law : kLaws) {
+      const LawData& ld = d.at(law);
+      c["laws"][law] = {{"sweep_pelvis", ld.sweep[0]}, {"sweep_torso", ld.sweep[1]},
+                        {"half_bound", ld.half}};
+    }
+    summary["cases"].push_back(c);
+    const std::string title = g.robot + ", " + g.support + " support, " +
+                              (g.layout == "default" ? "shipped layout (κ̇ at level 4)"
+                                                     : "paper layout (all momentum rows at level 3)");
+    try {
+      writeCaseCsvAndPlots(o.out_dir, tag, title, d, dirs);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "compare-feedback: plots of %s: %s\n", tag.c_str(), e.what());
+    }
+    markdownCase(md, title, d, dirs, acc);
+  }
+  std::ofstream(o.out_dir / "summary.md") << md.str();
+  return summary;
+}
+
+}  // namespace detail
+
+}  // namespace mocca::scenario
