@@ -161,8 +161,10 @@ void moveAngularRowsUp(YAML::Node* doc) {
   }
 }
 
+}  // namespace
+
 // Writes the description of (law, layout) for a robot into dir; returns its path.
-fs::path writeController(const fs::path& dir, const std::string& robot, const std::string& law,
+fs::path writeComparisonController(const fs::path& dir, const std::string& robot, const std::string& law,
                          const std::string& layout, const MatchedPd& matched) {
   const fs::path src = sourceDir() / "controllers";
   YAML::Node doc = YAML::LoadFile((src / "default.yaml").string());
@@ -195,6 +197,8 @@ fs::path writeController(const fs::path& dir, const std::string& robot, const st
   if (!out) throw std::runtime_error("cannot write " + file.string());
   return file;
 }
+
+namespace {
 
 ScenarioSpec scenarioFor(const RobotCase& rc, bool single, const fs::path& controller) {
   ScenarioSpec spec =
@@ -398,7 +402,7 @@ json compareFeedback(const FeedbackComparisonOptions& options) {
       for (const char* support : kSupports) {
         for (const char* law : kLaws) {
           detail::Group g{key, layout, support, law, {}, {}, rc.torso};
-          const fs::path ctrl = writeController(o.out_dir / "controllers", key, law, layout, m);
+          const fs::path ctrl = writeComparisonController(o.out_dir / "controllers", key, law, layout, m);
           g.dir = o.out_dir / "runs" / key / layout / support / law;
           g.spec = scenarioFor(rc, std::string(support) == "single", ctrl);
           groups.push_back(g);

@@ -47,6 +47,16 @@ struct MatchedPd {
 /// the LQR cost `cost`. @throws std::runtime_error if the stationary LQR does not converge.
 MatchedPd matchedPd(const robot::RobotModel& model, const feedback::LqrCost& cost);
 
+/// Writes the controller description of one law ("pd", "pd_matched", "lqr") and layout
+/// ("default": controllers/default.yaml's levels; "level3": all six momentum rows at level 3, the
+/// angular-only momentum task beside the posture dropped) into dir; returns its path. pd_matched
+/// takes the horizontal kp_com, kd_com of `matched` (the vertical gains and Kκ stay the shipped
+/// PD's); lqr takes controllers/default-lqr.yaml's momentum_feedback.
+std::filesystem::path writeComparisonController(const std::filesystem::path& dir,
+                                                const std::string& robot, const std::string& law,
+                                                const std::string& layout,
+                                                const MatchedPd& matched);
+
 struct FeedbackComparisonOptions {
   std::filesystem::path out_dir;
   /// 4 directions × 4 bisections on the humanoid only (unless `robots` is given).
