@@ -27,7 +27,7 @@ void registerCompareFeedback(CLI::App& app, Action& selected) {
       "compare-feedback",
       "PD (shipped, matched bandwidth) vs LQR momentum feedback: push sweeps and half-bound pushes");
   static std::string out, robots, layouts;
-  static bool quick = false, gains_only = false;
+  static bool quick = false, gains_only = false, summary_only = false;
   static int workers = 2, directions = 0, bisections = 0;
   c->add_option("--out", out, "output directory (summary.json, summary.md, *.csv, *.png, runs/)")
       ->required();
@@ -40,6 +40,8 @@ void registerCompareFeedback(CLI::App& app, Action& selected) {
       ->check(CLI::PositiveNumber);
   c->add_flag("--gains-only", gains_only,
               "write the controllers and matched_pd.json (LQR poles, matched PD) only");
+  c->add_flag("--summary-only", summary_only,
+              "run nothing: summarise the runs already in --out (same options as the run)");
   c->add_option("--workers", workers, "worker processes (default 2)")->check(CLI::PositiveNumber);
   c->callback([&selected] {
     selected = [] {
@@ -52,6 +54,7 @@ void registerCompareFeedback(CLI::App& app, Action& selected) {
       o.bisections = bisections;
       o.workers = workers;
       o.gains_only = gains_only;
+      o.summary_only = summary_only;
       const auto s = scenario::compareFeedback(o);
       nlohmann::json brief;
       for (const auto& cs : s["cases"]) {

@@ -438,7 +438,7 @@ json compareFeedback(const FeedbackComparisonOptions& options) {
     };
     return cost(a) > cost(b);
   });
-  int failed = runPool(jobs, o.workers, o.progress);
+  int failed = o.summary_only ? 0 : runPool(jobs, o.workers, o.progress);
 
   // Phase 2: half the bound of the shipped PD's pelvis sweep, per direction, at the base.
   jobs.clear();
@@ -458,7 +458,7 @@ json compareFeedback(const FeedbackComparisonOptions& options) {
                       halfBoundJob(g.spec, bounds, g.dir / "half");
                     }});
   }
-  failed += runPool(jobs, o.workers, o.progress);
+  if (!o.summary_only) failed += runPool(jobs, o.workers, o.progress);
 
   json summary = detail::summarise(groups, o, dirs, bisections);
   summary["matched_pd"] = matched_json;

@@ -63,13 +63,13 @@ std::string fmt(double x, const char* f = "%.2f") {
 // The acceptance of issue 20 for `law` against `base`: survives ≥ base's impulse − one bisection
 // step everywhere; at half the bound, peak CoM deviation and recovery time ≤ base's in ≥ 3/4 of
 // the directions.
-json acceptance(const std::map<std::string, LawData>& d, const std::string& law,
-                const std::string& base, int dirs, int bisections) {
+json acceptance(const LawData& dl, const LawData& db, const std::string& base, int dirs,
+                int bisections) {
   int survive_fail = 0, better = 0, peak_le = 0, recovery_le = 0, compared = 0;
   json misses = json::array();
   for (int b = 0; b < 2; ++b) {
-    const json& sl = d.at(law).sweep[b];
-    const json& sb = d.at(base).sweep[b];
+    const json& sl = dl.sweep[b];
+    const json& sb = db.sweep[b];
     if (sl.is_null() || sb.is_null()) continue;
     for (int i = 0; i < dirs; ++i) {
       const double bound = num(sb["directions"][i], "capture_point_bound_ns");
@@ -86,8 +86,8 @@ json acceptance(const std::map<std::string, LawData>& d, const std::string& law,
       }
     }
   }
-  const json& hl = d.at(law).half;
-  const json& hb = d.at(base).half;
+  const json& hl = dl.half;
+  const json& hb = db.half;
   if (!hl.is_null() && !hb.is_null()) {
     for (int i = 0; i < dirs; ++i) {
       const json& a = hl["directions"][i];
@@ -245,7 +245,8 @@ void markdownCase(std::ostream& md, const std::string& title, const std::map<std
        << a["directions_compared"].get<int>() << " directions (peak alone "
        << a["directions_peak_le"].get<int>() << ", recovery alone "
        << a["directions_recovery_le"].get<int>() << "; needed " << a["directions_needed"].get<int>()
-       << "): " << (a["ok"].get<bool>() ? "**met**" : "**not met**") << ".\n\n";
+       << ": " << (a["half_bound_ok"].get<bool>() ? "met" : "not met") << "); both: "
+       << (a["ok"].get<bool>() ? "**met**" : "**not met**") << ".\n\n";
   }
 }
 
@@ -280,8 +281,14 @@ json summarise(const std::vector<Group>& groups, const FeedbackComparisonOptions
     const Group& g = *first[tag];
     const auto& d = cases[tag];
     json acc = json::array();
-    acc.push_back(acceptance(d, "lqr", "pd", dirs, bisections));
-    acc.push_back(acceptance(d, "lqr", "pd_matched", dirs, bisections));
+    acc.push_back(acceptance(d.at("lqr"), d.at("pd"), "pd", dirs, bisections));
+    acc.push_back(acceptance(d.at("lqr"), d.at("pd_matched"), "pd_matched", dirs, bisections));
+    // The shipped pair: default-lqr.yaml's layout (level 3) against default.yaml's PD.
+    const std::string dflt = g.robot + "-default-" + g.support;
+    if (g.layout == "level3" && cases.count(dflt)) {
+      acc.push_back(acceptance(d.at("lqr"), cases.at(dflt).at("pd"), "pd (shipped layout)", dirs,
+                               bisections));
+    }
     json c = {{"robot", g.robot}, {"layout", g.layout}, {"support", g.support}};
     c["acceptance"] = acc;
     for (const char* law : kLaws) {

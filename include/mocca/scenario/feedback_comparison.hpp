@@ -67,6 +67,7 @@ struct FeedbackComparisonOptions {
   int bisections = 0;                ///< 0: 7 (quick 4)
   int workers = 2;                   ///< worker processes
   bool gains_only = false;  ///< write the controllers and matched_pd.json only (no runs)
+  bool summary_only = false;  ///< no runs: summarise the runs already in out_dir
   bool progress = true;
 };
 
