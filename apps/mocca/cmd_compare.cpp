@@ -23,16 +23,17 @@ std::vector<std::string> splitList(const std::string& s) {
 }  // namespace
 
 void registerCompareFeedback(CLI::App& app, Action& selected) {
-  auto* c = app.add_subcommand(
-      "compare-feedback",
-      "PD (shipped, matched bandwidth) vs LQR momentum feedback: push sweeps and half-bound pushes");
+  auto* c = app.add_subcommand("compare-feedback",
+                               "PD (shipped, matched bandwidth) vs LQR momentum feedback: push "
+                               "sweeps and half-bound pushes");
   static std::string out, robots, layouts;
   static bool quick = false, gains_only = false, summary_only = false;
   static int workers = 2, directions = 0, bisections = 0;
   c->add_option("--out", out, "output directory (summary.json, summary.md, *.csv, *.png, runs/)")
       ->required();
   c->add_flag("--quick", quick, "4 directions x 4 bisections, the humanoid only");
-  c->add_option("--robots", robots, "comma-separated: humanoid,talos (default: both; quick: humanoid)");
+  c->add_option("--robots", robots,
+                "comma-separated: humanoid,talos (default: both; quick: humanoid)");
   c->add_option("--layouts", layouts, "comma-separated: default,level3 (default: both)");
   c->add_option("--directions", directions, "push directions (default 8, quick 4)")
       ->check(CLI::PositiveNumber);

@@ -18,6 +18,7 @@
 #include <map>
 #include <numbers>
 
+#include "feedback_comparison_detail.hpp"
 #include "mocca/common/error.hpp"
 #include "mocca/common/paths.hpp"
 #include "mocca/io/csv.hpp"
@@ -26,7 +27,6 @@
 #include "mocca/robot/robot_data.hpp"
 #include "mocca/scenario/scenario.hpp"
 #include "mocca/wbc/controller.hpp"
-#include "feedback_comparison_detail.hpp"
 
 namespace mocca::scenario {
 
@@ -49,8 +49,7 @@ MatchedPd matchedPd(const robot::RobotModel& model, const feedback::LqrCost& cos
     c.type = contact::ContactType::kSurface;
     soles.push_back(c);
   }
-  const feedback::StationaryLqr lqr(model.totalMass(), d.com(), soles, cost, {},
-                                    model.gravity());
+  const feedback::StationaryLqr lqr(model.totalMass(), d.com(), soles, cost, {}, model.gravity());
   std::array<double, feedback::kMaxContacts> balanced{};
   balanced[0] = -1.0;
   const std::uint32_t all = (1u << soles.size()) - 1u;
@@ -164,8 +163,9 @@ void moveAngularRowsUp(YAML::Node* doc) {
 }  // namespace
 
 // Writes the description of (law, layout) for a robot into dir; returns its path.
-fs::path writeComparisonController(const fs::path& dir, const std::string& robot, const std::string& law,
-                         const std::string& layout, const MatchedPd& matched) {
+fs::path writeComparisonController(const fs::path& dir, const std::string& robot,
+                                   const std::string& law, const std::string& layout,
+                                   const MatchedPd& matched) {
   const fs::path src = sourceDir() / "controllers";
   YAML::Node doc = YAML::LoadFile((src / "default.yaml").string());
   if (law == "pd_matched") {
@@ -181,7 +181,8 @@ fs::path writeComparisonController(const fs::path& dir, const std::string& robot
     mf["kp_com"] = sequence(kp);
     mf["kd_com"] = sequence(kd);
   } else if (law == "lqr") {
-    doc["momentum_feedback"] = YAML::LoadFile((src / "default-lqr.yaml").string())["momentum_feedback"];
+    doc["momentum_feedback"] =
+        YAML::LoadFile((src / "default-lqr.yaml").string())["momentum_feedback"];
   }
   if (layout == "level3") moveAngularRowsUp(&doc);
   const std::string name = law + "-" + layout + (law == "pd_matched" ? "-" + robot : "");
@@ -203,7 +204,7 @@ namespace {
 ScenarioSpec scenarioFor(const RobotCase& rc, bool single, const fs::path& controller) {
   ScenarioSpec spec =
       loadScenario(sourceDir() / "scenarios" / (single ? rc.single_scenario : rc.double_scenario));
-  spec.world.pushes.resize(1);      // the first push: its start, duration and shape
+  spec.world.pushes.resize(1);        // the first push: its start, duration and shape
   if (single) spec.duration_s = 7.0;  // the push at 4 s, 3 s to recover
   spec.wbc_description = controller;
   return spec;
@@ -250,8 +251,7 @@ int runPool(const std::vector<Job>& jobs, int workers, bool progress) {
     if (!ok) ++failed;
     ++done;
     if (progress) {
-      const double s =
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       std::fprintf(stderr, "compare-feedback: [%zu/%zu, %.0f s] %s%s\n", done, jobs.size(), s,
                    jobs[it->second].name.c_str(), ok ? "" : " FAILED");
     }
@@ -318,19 +318,21 @@ json response(const Series& ref, const Series& s, double t_push, double t_end) {
 }
 
 // The unpushed run and one push at half the bound per direction (at the base); result.json.
-void halfBoundJob(const ScenarioSpec& spec, const std::vector<double>& bounds, const fs::path& dir) {
+void halfBoundJob(const ScenarioSpec& spec, const std::vector<double>& bounds,
+                  const fs::path& dir) {
   fs::create_directories(dir);
   Series ref;
   ScenarioSpec unpushed = spec;
   unpushed.world.pushes[0].peak_n = 0.0;
   const RunResult r0 = runRecorded(unpushed, dir / "trial", &ref);
   json out;
-  out["unpushed"] = {{"survived", sweepTrialSurvived(r0.metrics, spec.single_leg.has_value(), 0.05)},
-                     {"rms_linear_rate_error_n", r0.metrics.rms_linear_rate_error_n},
-                     {"max_linear_rate_error_n", r0.metrics.max_linear_rate_error_n},
-                     {"rms_angular_rate_error_nm", r0.metrics.rms_angular_rate_error_nm},
-                     {"max_angular_rate_error_nm", r0.metrics.max_angular_rate_error_nm},
-                     {"max_com_error_m", r0.metrics.max_com_error_m}};
+  out["unpushed"] = {
+      {"survived", sweepTrialSurvived(r0.metrics, spec.single_leg.has_value(), 0.05)},
+      {"rms_linear_rate_error_n", r0.metrics.rms_linear_rate_error_n},
+      {"max_linear_rate_error_n", r0.metrics.max_linear_rate_error_n},
+      {"rms_angular_rate_error_nm", r0.metrics.rms_angular_rate_error_nm},
+      {"max_angular_rate_error_nm", r0.metrics.max_angular_rate_error_nm},
+      {"max_com_error_m", r0.metrics.max_com_error_m}};
   out["directions"] = json::array();
   const int nd = static_cast<int>(bounds.size());
   for (int i = 0; i < nd; ++i) {
@@ -361,8 +363,9 @@ void halfBoundJob(const ScenarioSpec& spec, const std::vector<double>& bounds, c
 
 json compareFeedback(const FeedbackComparisonOptions& options) {
   FeedbackComparisonOptions o = options;
-  if (o.robots.empty()) o.robots = o.quick ? std::vector<std::string>{"humanoid"}
-                                           : std::vector<std::string>{"humanoid", "talos"};
+  if (o.robots.empty())
+    o.robots = o.quick ? std::vector<std::string>{"humanoid"}
+                       : std::vector<std::string>{"humanoid", "talos"};
   if (o.layouts.empty()) o.layouts = {"default", "level3"};
   for (const auto& l : o.layouts) {
     if (l != "default" && l != "level3") {
@@ -402,7 +405,8 @@ json compareFeedback(const FeedbackComparisonOptions& options) {
       for (const char* support : kSupports) {
         for (const char* law : kLaws) {
           detail::Group g{key, layout, support, law, {}, {}, rc.torso};
-          const fs::path ctrl = writeComparisonController(o.out_dir / "controllers", key, law, layout, m);
+          const fs::path ctrl =
+              writeComparisonController(o.out_dir / "controllers", key, law, layout, m);
           g.dir = o.out_dir / "runs" / key / layout / support / law;
           g.spec = scenarioFor(rc, std::string(support) == "single", ctrl);
           groups.push_back(g);
@@ -411,7 +415,11 @@ json compareFeedback(const FeedbackComparisonOptions& options) {
     }
   }
   io::writeJsonFile(o.out_dir / "matched_pd.json", matched_json);
-  if (o.gains_only) return {{"matched_pd", matched_json}, {"cases", json::array()}, {"failed_jobs", 0}, {"wall_time_s", 0.0}};
+  if (o.gains_only)
+    return {{"matched_pd", matched_json},
+            {"cases", json::array()},
+            {"failed_jobs", 0},
+            {"wall_time_s", 0.0}};
 
   // Phase 1: the sweeps, one job per group and body.
   std::vector<Job> jobs;
@@ -446,17 +454,16 @@ json compareFeedback(const FeedbackComparisonOptions& options) {
     const bool have_default =
         std::find(o.layouts.begin(), o.layouts.end(), "default") != o.layouts.end();
     const fs::path pd_sweep = o.out_dir / "runs" / g.robot / (have_default ? "default" : g.layout) /
-                              g.support / "pd" /
-                              "sweep-pelvis" / "metrics.json";
-    jobs.push_back({g.robot + "/" + g.layout + "/" + g.support + "/" + g.law + " half bound",
-                    [&g, pd_sweep] {
-                      const json m = io::readJsonFile(pd_sweep);
-                      std::vector<double> bounds;
-                      for (const auto& d : m["directions"]) {
-                        bounds.push_back(io::toDouble(d["capture_point_bound_ns"]));
-                      }
-                      halfBoundJob(g.spec, bounds, g.dir / "half");
-                    }});
+                              g.support / "pd" / "sweep-pelvis" / "metrics.json";
+    jobs.push_back(
+        {g.robot + "/" + g.layout + "/" + g.support + "/" + g.law + " half bound", [&g, pd_sweep] {
+           const json m = io::readJsonFile(pd_sweep);
+           std::vector<double> bounds;
+           for (const auto& d : m["directions"]) {
+             bounds.push_back(io::toDouble(d["capture_point_bound_ns"]));
+           }
+           halfBoundJob(g.spec, bounds, g.dir / "half");
+         }});
   }
   if (!o.summary_only) failed += runPool(jobs, o.workers, o.progress);
 

@@ -9,12 +9,12 @@
 #include <numbers>
 #include <sstream>
 
+#include "feedback_comparison_detail.hpp"
 #include "mocca/io/csv.hpp"
 #include "mocca/io/json.hpp"
 #include "mocca/io/plot.hpp"
 #include "mocca/scenario/feedback_comparison.hpp"
 #include "mocca/scenario/scenario.hpp"
-#include "feedback_comparison_detail.hpp"
 
 namespace mocca::scenario {
 
@@ -186,8 +186,8 @@ void writeCaseCsvAndPlots(const fs::path& out, const std::string& tag, const std
   io::plotCsvPanels(half_csv, out / (tag + "-half.png"), mp);
 }
 
-void markdownCase(std::ostream& md, const std::string& title, const std::map<std::string, LawData>& d,
-                  int dirs, const json& acc) {
+void markdownCase(std::ostream& md, const std::string& title,
+                  const std::map<std::string, LawData>& d, int dirs, const json& acc) {
   md << "### " << title << "\n\nLargest impulse survived [N·s] (bisection on [0, 2 × bound]):\n\n"
      << "| dir [°] | bound | pelvis PD | pelvis PD matched | pelvis LQR | torso PD | torso PD "
         "matched | torso LQR |\n|---|---|---|---|---|---|---|---|\n";
@@ -239,14 +239,14 @@ void markdownCase(std::ostream& md, const std::string& title, const std::map<std
   for (const auto& a : acc) {
     md << "Acceptance, LQR against " << a["against"].get<std::string>() << ": survives ≥ its "
        << "impulse − one step in every direction and body: "
-       << (a["survive_ok"].get<bool>() ? "yes" : "**no**") << " ("
-       << a["survive_misses"].get<int>() << " misses); peak deviation and recovery ≤ in "
+       << (a["survive_ok"].get<bool>() ? "yes" : "**no**") << " (" << a["survive_misses"].get<int>()
+       << " misses); peak deviation and recovery ≤ in "
        << a["directions_peak_and_recovery_le"].get<int>() << " of "
        << a["directions_compared"].get<int>() << " directions (peak alone "
        << a["directions_peak_le"].get<int>() << ", recovery alone "
        << a["directions_recovery_le"].get<int>() << "; needed " << a["directions_needed"].get<int>()
-       << ": " << (a["half_bound_ok"].get<bool>() ? "met" : "not met") << "); both: "
-       << (a["ok"].get<bool>() ? "**met**" : "**not met**") << ".\n\n";
+       << ": " << (a["half_bound_ok"].get<bool>() ? "met" : "not met")
+       << "); both: " << (a["ok"].get<bool>() ? "**met**" : "**not met**") << ".\n\n";
   }
 }
 
@@ -275,8 +275,9 @@ json summarise(const std::vector<Group>& groups, const FeedbackComparisonOptions
   summary["quick"] = o.quick;
   summary["cases"] = json::array();
   std::ostringstream md;
-  md << "# PD vs LQR momentum feedback (`mocca compare-feedback`)\n\n" << dirs << " directions, "
-     << bisections << " bisections; half-bound pushes at the pelvis with the shipped PD's bound.\n\n";
+  md << "# PD vs LQR momentum feedback (`mocca compare-feedback`)\n\n"
+     << dirs << " directions, " << bisections
+     << " bisections; half-bound pushes at the pelvis with the shipped PD's bound.\n\n";
   for (const auto& tag : order) {
     const Group& g = *first[tag];
     const auto& d = cases[tag];
@@ -293,13 +294,14 @@ json summarise(const std::vector<Group>& groups, const FeedbackComparisonOptions
     c["acceptance"] = acc;
     for (const char* law : kLaws) {
       const LawData& ld = d.at(law);
-      c["laws"][law] = {{"sweep_pelvis", ld.sweep[0]}, {"sweep_torso", ld.sweep[1]},
-                        {"half_bound", ld.half}};
+      c["laws"][law] = {
+          {"sweep_pelvis", ld.sweep[0]}, {"sweep_torso", ld.sweep[1]}, {"half_bound", ld.half}};
     }
     summary["cases"].push_back(c);
-    const std::string title = g.robot + ", " + g.support + " support, " +
-                              (g.layout == "default" ? "shipped layout (κ̇ at level 4)"
-                                                     : "paper layout (all momentum rows at level 3)");
+    const std::string title =
+        g.robot + ", " + g.support + " support, " +
+        (g.layout == "default" ? "shipped layout (κ̇ at level 4)"
+                               : "paper layout (all momentum rows at level 3)");
     try {
       writeCaseCsvAndPlots(o.out_dir, tag, title, d, dirs);
     } catch (const std::exception& e) {

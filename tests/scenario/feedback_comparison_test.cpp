@@ -2,13 +2,15 @@
 // controller layouts, and the realised-minus-desired momentum rate that runs log.
 #include <gtest/gtest.h>
 
+#include <yaml-cpp/yaml.h>
 #include <Eigen/Eigenvalues>
 #include <cmath>
 #include <filesystem>
-#include <yaml-cpp/yaml.h>
 
+#include "mocca/common/error.hpp"
 #include "mocca/common/paths.hpp"
 #include "mocca/io/csv.hpp"
+#include "mocca/io/json.hpp"
 #include "mocca/robot/robot_model.hpp"
 #include "mocca/scenario/feedback_comparison.hpp"
 #include "mocca/scenario/metrics.hpp"
@@ -27,8 +29,8 @@ const mocca::robot::RobotModel& humanoid() {
 }
 
 mocca::feedback::LqrCost shippedCost() {
-  return mocca::wbc::loadControllerDescription(
-             mocca::sourceDir() / "controllers/default-lqr.yaml", humanoid())
+  return mocca::wbc::loadControllerDescription(mocca::sourceDir() / "controllers/default-lqr.yaml",
+                                               humanoid())
       .lqr;
 }
 
@@ -96,14 +98,15 @@ TEST(ComparisonController, LayoutsAndLaws) {
       mocca::scenario::writeComparisonController(dir, "humanoid", "lqr", "level3", m).string());
   int momentum_tasks = 0;
   for (const auto& level : l3["levels"]) {
-    for (const auto& t : level["tasks"]) momentum_tasks += t["type"].as<std::string>() == "momentum";
+    for (const auto& t : level["tasks"])
+      momentum_tasks += t["type"].as<std::string>() == "momentum";
   }
   EXPECT_EQ(momentum_tasks, 1);
   EXPECT_EQ(momentumTask(l3, true)["axis_weights"].as<std::vector<double>>(),
             std::vector<double>(6, 1.0));
   EXPECT_EQ(l3["momentum_feedback"]["type"].as<std::string>(), "lqr");
-  const fs::path pdm = mocca::scenario::writeComparisonController(dir, "humanoid", "pd_matched",
-                                                                  "default", m);
+  const fs::path pdm =
+      mocca::scenario::writeComparisonController(dir, "humanoid", "pd_matched", "default", m);
   const auto desc = mocca::wbc::loadControllerDescription(pdm, humanoid());
   EXPECT_DOUBLE_EQ(desc.kp_com(0), m.kp_com(0));
   EXPECT_DOUBLE_EQ(desc.kd_com(1), m.kd_com(1));
@@ -174,6 +177,49 @@ TEST(MomentumRateError, MetricsRmsAndMax) {
   EXPECT_DOUBLE_EQ(f.max_linear_rate_error_n, 4.0);
   EXPECT_NEAR(f.rms_angular_rate_error_nm, std::sqrt(2.0), 1e-12);
   EXPECT_DOUBLE_EQ(f.max_angular_rate_error_nm, 2.0);
+}
+
+}  // namespace
+
+namespace {
+
+// The whole pipeline at its smallest (one direction, one bisection, the shipped layout, the
+// humanoid): every job runs in the pool, and the summary has every case and law, the acceptance
+// of the LQR against both PDs, and the files it names.
+TEST(CompareFeedback, SmallestRunWritesEverySummaryPart) {
+  const fs::path dir = tempDir("pipeline");
+  mocca::scenario::FeedbackComparisonOptions o;
+  o.out_dir = dir;
+  o.robots = {"humanoid"};
+  o.layouts = {"default"};
+  o.directions = 1;
+  o.bisections = 1;
+  o.progress = false;
+  const auto s = mocca::scenario::compareFeedback(o);
+  EXPECT_EQ(s["failed_jobs"].get<int>(), 0);
+  ASSERT_EQ(s["cases"].size(), 2u);  // double, single
+  for (const auto& c : s["cases"]) {
+    ASSERT_EQ(c["acceptance"].size(), 2u);
+    for (const char* law : {"pd", "pd_matched", "lqr"}) {
+      const auto& l = c["laws"][law];
+      ASSERT_FALSE(l["sweep_pelvis"].is_null()) << law;
+      ASSERT_FALSE(l["sweep_torso"].is_null()) << law;
+      ASSERT_FALSE(l["half_bound"].is_null()) << law;
+      EXPECT_TRUE(l["half_bound"]["directions"][0]["survived"].get<bool>()) << law;
+      EXPECT_GT(mocca::io::toDouble(l["half_bound"]["directions"][0]["peak_com_deviation_m"]), 0.0);
+    }
+  }
+  for (const char* f : {"summary.json", "summary.md", "matched_pd.json",
+                        "humanoid-default-double-sweep.csv", "humanoid-default-single-half.csv"}) {
+    EXPECT_TRUE(fs::exists(dir / f)) << f;
+  }
+  EXPECT_THROW(
+      {
+        auto bad = o;
+        bad.robots = {"atlas"};
+        mocca::scenario::compareFeedback(bad);
+      },
+      mocca::InputError);
 }
 
 }  // namespace

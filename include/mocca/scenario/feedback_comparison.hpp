@@ -26,9 +26,9 @@ namespace mocca::scenario {
 /// of the linearised Eq. 1 (scaled state (r, l/m, κ/m)). The loop decouples into three 3-state
 /// subsystems, (r_x, l_x, κ_y), (r_y, l_y, κ_x) and (r_z, l_z, κ_z) (the model is symmetric in
 /// the feet); in each, the CoM's two poles are the complex pair if there is one, else the two
-/// real poles whose eigenvectors carry the most CoM (least |κ|/|r|): the PD's CoM loop r̈ = −kp r − kd ṙ has s² + kd s + kp = (s − λ₁)(s − λ₂), so
-/// kp = λ₁λ₂ and kd = −(λ₁ + λ₂); the third pole λ₃ is the angular momentum's, κ̇ = −Kκ κ,
-/// Kκ = −λ₃.
+/// real poles whose eigenvectors carry the most CoM (least |κ|/|r|): the PD's CoM loop r̈ = −kp r −
+/// kd ṙ has s² + kd s + kp = (s − λ₁)(s − λ₂), so kp = λ₁λ₂ and kd = −(λ₁ + λ₂); the third pole λ₃
+/// is the angular momentum's, κ̇ = −Kκ κ, Kκ = −λ₃.
 struct MatchedPd {
   Eigen::Vector3d kp_com = Eigen::Vector3d::Zero();    ///< [1/s²]
   Eigen::Vector3d kd_com = Eigen::Vector3d::Zero();    ///< [1/s]
@@ -66,8 +66,8 @@ struct FeedbackComparisonOptions {
   int directions = 0;                ///< 0: 8 (quick 4)
   int bisections = 0;                ///< 0: 7 (quick 4)
   int workers = 2;                   ///< worker processes
-  bool gains_only = false;  ///< write the controllers and matched_pd.json only (no runs)
-  bool summary_only = false;  ///< no runs: summarise the runs already in out_dir
+  bool gains_only = false;           ///< write the controllers and matched_pd.json only (no runs)
+  bool summary_only = false;         ///< no runs: summarise the runs already in out_dir
   bool progress = true;
 };
 
