@@ -179,6 +179,13 @@ void RunMetrics::observe(const TickRecord& r) {
       if (f_.fallback_ticks == 0) f_.first_fallback_reason = wbc::toString(r.fallback_reason);
       ++f_.fallback_ticks;
     }
+    f_.max_com_error_m = std::max(f_.max_com_error_m, (r.com_m - r.com_ref_m).norm());
+    const double el = r.momentum_rate_error.head<3>().norm();
+    const double ea = r.momentum_rate_error.tail<3>().norm();
+    sum_sq_linear_rate_error_ += el * el;
+    sum_sq_angular_rate_error_ += ea * ea;
+    f_.max_linear_rate_error_n = std::max(f_.max_linear_rate_error_n, el);
+    f_.max_angular_rate_error_nm = std::max(f_.max_angular_rate_error_nm, ea);
     if (setup_.single_leg && r.swing_tracked) {
       f_.max_swing_error_m = std::max(f_.max_swing_error_m, r.swing_error_m);
     }
@@ -252,6 +259,9 @@ RunFigures RunMetrics::figures() const {
   if (setup_.controller_report) {
     f.solve_time = TimingSummary::of(solve_times_);
     f.controller_tick = TimingSummary::of(tick_times_);
+    const double n = std::max<std::size_t>(1, tick_times_.size());
+    f.rms_linear_rate_error_n = std::sqrt(sum_sq_linear_rate_error_ / n);
+    f.rms_angular_rate_error_nm = std::sqrt(sum_sq_angular_rate_error_ / n);
   }
   for (const auto& p : setup_.pushes) f.pushes.push_back(pushFigures(p));
   for (const auto& ff : f.feet) {
@@ -384,6 +394,10 @@ nlohmann::json metricsJson(const RunFigures& f, const RunInfo& info) {
     m["fallback_ticks"] = f.fallback_ticks;
     m["first_fallback_reason"] = std::string(f.first_fallback_reason);
     m["max_hard_slack"] = f.max_hard_slack;
+    m["rms_linear_rate_error_n"] = f.rms_linear_rate_error_n;
+    m["max_linear_rate_error_n"] = f.max_linear_rate_error_n;
+    m["rms_angular_rate_error_nm"] = f.rms_angular_rate_error_nm;
+    m["max_angular_rate_error_nm"] = f.max_angular_rate_error_nm;
     m["solve_time"] = timingJson(f.solve_time);
     m["controller_tick"] = timingJson(f.controller_tick);
     if (f.single_leg) {
