@@ -327,7 +327,7 @@ void halfBoundJob(const ScenarioSpec& spec, const std::vector<double>& bounds,
   const RunResult r0 = runRecorded(unpushed, dir / "trial", &ref);
   json out;
   out["unpushed"] = {
-      {"survived", sweepTrialSurvived(r0.metrics, spec.single_leg.has_value(), 0.05)},
+      {"survived", sweepTrialSurvived(r0.metrics)},
       {"rms_linear_rate_error_n", r0.metrics.rms_linear_rate_error_n},
       {"max_linear_rate_error_n", r0.metrics.max_linear_rate_error_n},
       {"rms_angular_rate_error_nm", r0.metrics.rms_angular_rate_error_nm},
@@ -348,7 +348,7 @@ void halfBoundJob(const ScenarioSpec& spec, const std::vector<double>& bounds,
     json d = response(ref, s, p.start_s, p.start_s + p.duration_s);
     d["direction_rad"] = angle;
     d["impulse_ns"] = 0.5 * bounds[i];
-    d["survived"] = sweepTrialSurvived(r.metrics, spec.single_leg.has_value(), 0.05);
+    d["survived"] = sweepTrialSurvived(r.metrics);
     d["rms_linear_rate_error_n"] = r.metrics.rms_linear_rate_error_n;
     d["rms_angular_rate_error_nm"] = r.metrics.rms_angular_rate_error_nm;
     d["max_angular_rate_error_nm"] = r.metrics.max_angular_rate_error_nm;
