@@ -112,8 +112,10 @@ TEST(ComparisonController, LayoutsAndLaws) {
   EXPECT_DOUBLE_EQ(desc.kd_com(1), m.kd_com(1));
   EXPECT_DOUBLE_EQ(desc.kp_com(2), 40.0);  // the shipped vertical gain
   const auto dflt = YAML::LoadFile(pdm.string());
+  // The shipped layout keeps controllers/default.yaml's κ̇ weights at level 4.
+  const auto shipped = YAML::LoadFile((mocca::sourceDir() / "controllers/default.yaml").string());
   EXPECT_EQ(momentumTask(dflt, true)["axis_weights"].as<std::vector<double>>(),
-            (std::vector<double>{0, 0, 0, 1, 1, 1}));
+            momentumTask(shipped, true)["axis_weights"].as<std::vector<double>>());
   // Every generated description loads.
   for (const char* law : {"pd", "pd_matched", "lqr"}) {
     for (const char* layout : {"default", "level3"}) {
@@ -140,7 +142,9 @@ TEST(MomentumRateError, ZeroOnTheRowsOfLevelThree) {
         mocca::scenario::writeComparisonController(dir, "humanoid", "lqr", layout, m);
     const auto r = mocca::scenario::run(
         spec, {.out_dir = dir / layout, .video = false, .progress = false, .plots = false});
-    ASSERT_TRUE(r.metrics.success());
+    // 0.2 s after the pulse the push kind's rest criterion cannot hold yet: the run must not
+    // fall, nor fall back.
+    ASSERT_FALSE(r.metrics.fell);
     EXPECT_EQ(r.metrics.fallback_ticks, 0);
     EXPECT_LT(r.metrics.max_linear_rate_error_n, 1e-6 * mg) << layout;
     if (std::string(layout) == "level3") {
