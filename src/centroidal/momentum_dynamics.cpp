@@ -7,11 +7,13 @@ MomentumRate momentumRate(double mass, const MomentumState& x,
   MomentumRate d;
   d.r_dot = x.l / mass;
   d.l_dot = mass * gravity_W;
-  for (const WorldWrench& w : wrenches) {
-    d.l_dot += w.f_W;
-    d.kappa_dot += w.tau_W + (w.p_W - x.r).cross(w.f_W);
-  }
+  for (const WorldWrench& w : wrenches) addWrench(x, w, &d);
   return d;
+}
+
+void addWrench(const MomentumState& x, const WorldWrench& w, MomentumRate* rate) {
+  rate->l_dot += w.f_W;
+  rate->kappa_dot += w.tau_W + (w.p_W - x.r).cross(w.f_W);
 }
 
 }  // namespace mocca::centroidal

@@ -105,11 +105,12 @@ Eigen::Vector2d MomentumTrajectory::cop(int phase, double t) const {
 }
 
 MomentumRate MomentumTrajectory::rate(double t) const {
-  std::vector<WorldWrench> ws;
-  ws.reserve(phases_.size());
+  // Eq. 1 wrench by wrench (no buffer of wrenches: called at 1 kHz by the plan follower).
+  const MomentumState x = state(t);
+  MomentumRate d = momentumRate(mass_, x, {}, gravity_);
   for (std::size_t j = 0; j < phases_.size(); ++j)
-    ws.push_back(worldWrench(static_cast<int>(j), t));
-  return momentumRate(mass_, state(t), ws, gravity_);
+    addWrench(x, worldWrench(static_cast<int>(j), t), &d);
+  return d;
 }
 
 int MomentumTrajectory::activePhase(int effector, double t) const {

@@ -136,16 +136,9 @@ void PlanFollower::momentumReference(double tp, MotionOutput* out) const {
   const double tq = std::clamp(tp, 0.0, trajectory_.duration());
   auto& ref = out->momentum;
   ref.state = trajectory_.state(tq);
-  const double m = trajectory_.mass();
-  Eigen::Vector3d l_dot = m * trajectory_.gravity(), k_dot = Eigen::Vector3d::Zero();
+  const centroidal::MomentumRate rate = trajectory_.rate(tq);
   const auto& phases = trajectory_.phases();
-  for (std::size_t j = 0; j < phases.size(); ++j) {
-    if (tq < phases[j].t_start || tq > phases[j].t_end) continue;
-    const centroidal::WorldWrench w = trajectory_.worldWrench(static_cast<int>(j), tq);
-    l_dot += w.f_W;
-    k_dot += (w.p_W - ref.state.r).cross(w.f_W) + w.tau_W;
-  }
-  ref.rate << l_dot, k_dot;
+  ref.rate << rate.l_dot, rate.kappa_dot;
   for (auto& u : ref.wrench_C) u.setZero();
   for (int s = 0; s < slots_.size(); ++s) {
     auto& cr = out->refs.contacts[s];

@@ -38,6 +38,10 @@ struct WorldWrench {
 /// Eq. 1: the rate of the momentum state under the given wrenches.
 /// @param mass total mass m [kg], > 0
 /// @param gravity_W gravity acceleration g in W [m/s^2]
+/// Adds one wrench's share of Eq. 1 to `rate`: f to l̇, τ + (p − r) × f to κ̇ (r = x.r).
+/// Allocation-free, for callers that visit their wrenches one at a time.
+void addWrench(const MomentumState& x, const WorldWrench& w, MomentumRate* rate);
+
 MomentumRate momentumRate(double mass, const MomentumState& x,
                           std::span<const WorldWrench> wrenches,
                           const Eigen::Vector3d& gravity_W = kGravity_W);
