@@ -3,17 +3,9 @@
 #include <Eigen/Dense>
 #include <algorithm>
 
+#include "mocca/common/skew.hpp"
+
 namespace mocca::feedback {
-
-namespace {
-
-Eigen::Matrix3d skew(const Eigen::Vector3d& a) {
-  Eigen::Matrix3d S;
-  S << 0.0, -a.z(), a.y(), a.z(), 0.0, -a.x(), -a.y(), a.x(), 0.0;
-  return S;
-}
-
-}  // namespace
 
 Eigen::Vector3d OperatingPoint::totalForce() const {
   Eigen::Vector3d F = Eigen::Vector3d::Zero();

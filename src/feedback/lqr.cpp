@@ -6,17 +6,13 @@
 #include <limits>
 #include <stdexcept>
 
+#include "mocca/common/skew.hpp"
+
 namespace mocca::feedback {
 
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
-
-Eigen::Matrix3d skew(const Eigen::Vector3d& a) {
-  Eigen::Matrix3d S;
-  S << 0.0, -a.z(), a.y(), a.z(), 0.0, -a.x(), -a.y(), a.x(), 0.0;
-  return S;
-}
 
 // M̃ += G diag(w) Gᵀ for a sole-frame wrench at (p, R) about c.
 void addContact(const Eigen::Vector3d& p, const Eigen::Matrix3d& R, const Eigen::Vector3d& c,

@@ -3,17 +3,12 @@
 #include <cmath>
 #include <limits>
 
+#include "mocca/common/skew.hpp"
 #include "mocca/contact/wrench_cone.hpp"
 
 namespace mocca::wbc {
 
 namespace {
-
-Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
-  Eigen::Matrix3d S;
-  S << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
-  return S;
-}
 
 int numContacts(const Context& ctx) { return static_cast<int>(ctx.contacts->size()); }
 
