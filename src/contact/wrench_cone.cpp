@@ -1,5 +1,6 @@
 #include "mocca/contact/wrench_cone.hpp"
 
+#include <algorithm>
 #include <cassert>
 #include <cmath>
 #include <numbers>
@@ -91,6 +92,11 @@ Eigen::MatrixXd contactWrenchCone(const ContactSurface& surface, int facets) {
 Eigen::Vector2d centerOfPressure(const Eigen::Matrix<double, 6, 1>& w_C) {
   if (w_C(2) <= 1e-9) return Eigen::Vector2d::Zero();
   return {-w_C(4) / w_C(2), w_C(3) / w_C(2)};
+}
+
+double copMargin(const Eigen::Matrix<double, 6, 1>& w_C, const Eigen::Vector2d& half_extents) {
+  const Eigen::Vector2d cop = centerOfPressure(w_C);
+  return std::min(half_extents.x() - std::abs(cop.x()), half_extents.y() - std::abs(cop.y()));
 }
 
 }  // namespace mocca::contact

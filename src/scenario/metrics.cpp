@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "mocca/contact/wrench_cone.hpp"
 #include "mocca/wbc/context.hpp"
 
 namespace mocca::scenario {
@@ -96,9 +97,7 @@ double RunMetrics::observeFoot(std::size_t i, const FootTick& fc, double t, doub
     ff.max_rotation_rad = std::max(ff.max_rotation_rad, rotation);
     if (fc.wrench[2] >= setup_.loaded_fraction * setup_.weight_n &&
         t >= setup_.cop_margin_from_s - 1e-12) {
-      const Eigen::Vector2d cop = fc.cop();
-      const double margin = std::min(foot.half_extents_m.x() - std::abs(cop.x()),
-                                     foot.half_extents_m.y() - std::abs(cop.y()));
+      const double margin = contact::copMargin(fc.wrench, foot.half_extents_m);
       if (std::isnan(ff.min_cop_margin_m) || margin < ff.min_cop_margin_m)
         ff.min_cop_margin_m = margin;
     }

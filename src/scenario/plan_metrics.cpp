@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "mocca/contact/wrench_cone.hpp"
+
 namespace mocca::scenario {
 
 namespace {
@@ -57,10 +59,7 @@ void PlanMetrics::observe(const PlanTick& tick) {
       t_friction_ = tick.t_s;
     }
     if (s.state == S::kUnloading) continue;  // the CoP leaves the sole's centre as it unloads
-    // CoP p_x = −τ_y/f_z, p_y = τ_x/f_z (DESIGN.md).
-    const double px = -s.wrench_S[4] / fz, py = s.wrench_S[3] / fz;
-    const double margin =
-        std::min(s.half_extents.x() - std::abs(px), s.half_extents.y() - std::abs(py));
+    const double margin = contact::copMargin(s.wrench_S, s.half_extents);
     if (margin < min_cop_margin_) {
       min_cop_margin_ = margin;
       t_cop_ = tick.t_s;

@@ -57,4 +57,8 @@ Eigen::MatrixXd contactWrenchCone(const ContactSurface& surface, int facets = 4)
 /// p_y = tau_x / f_z. Returns (0, 0) when f_z <= 1e-9 N (no pressure).
 Eigen::Vector2d centerOfPressure(const Eigen::Matrix<double, 6, 1>& w_C);
 
+/// Distance of that centre of pressure to the nearest edge of the sole rectangle of
+/// `half_extents` [m]: min(X − |p_x|, Y − |p_y|), negative outside the sole.
+double copMargin(const Eigen::Matrix<double, 6, 1>& w_C, const Eigen::Vector2d& half_extents);
+
 }  // namespace mocca::contact
