@@ -7,6 +7,7 @@
 
 #include "fixtures.hpp"
 #include "mocca/common/error.hpp"
+#include "mocca/common/paths.hpp"
 
 namespace mocca::centroidal {
 namespace {
@@ -18,6 +19,9 @@ class ShippedPlan : public ::testing::TestWithParam<std::string> {};
 // Every shipped plan solves, and its trajectory meets every wrench constraint at every 1 kHz
 // sample (not only at knots); inactive contacts carry exactly zero wrench.
 TEST_P(ShippedPlan, SolvesAndHoldsConstraintsAtEverySample) {
+  // A TALOS plan is set up from TALOS's model, read from ../shared.
+  if (GetParam().find("talos") != std::string::npos && !mocca::sharedDir())
+    GTEST_SKIP() << "../shared (TALOS) is absent";
   const Case c = testing::shippedCase(GetParam());
   const PlanResult r = planMomentum(c.plan, c.params);
   ASSERT_TRUE(r.success) << toString(r.status);
