@@ -8,15 +8,12 @@
 #include "mocca/common/error.hpp"
 #include "mocca/common/paths.hpp"
 #include "mocca/robot/leg_geometry.hpp"
+#include "support/robots.hpp"
 
 namespace mocca::centroidal {
 namespace {
 
-const robot::RobotModel& humanoid() {
-  static const robot::RobotModel model =
-      robot::RobotModel::fromYaml(sourceDir() / "robots" / "humanoid.yaml");
-  return model;
-}
+using mocca::test::humanoid;
 
 contact::ContactPlan walk() { return contact::loadContactPlan(testing::planPath("walk")); }
 

@@ -20,17 +20,14 @@
 #include "mocca/motion/plan_follower.hpp"
 #include "mocca/robot/robot_data.hpp"
 #include "mocca/robot/robot_model.hpp"
+#include "support/robots.hpp"
 
 namespace mocca::motion {
 namespace {
 
 using Eigen::Vector3d;
 
-const robot::RobotModel& humanoid() {
-  static const robot::RobotModel m =
-      robot::RobotModel::fromYaml(mocca::sourceDir() / "robots/humanoid.yaml");
-  return m;
-}
+using mocca::test::humanoid;
 
 // The walk planned for the humanoid at rest in its nominal posture.
 struct Walk {

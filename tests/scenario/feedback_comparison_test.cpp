@@ -16,17 +16,14 @@
 #include "mocca/scenario/metrics.hpp"
 #include "mocca/scenario/scenario.hpp"
 #include "mocca/wbc/controller.hpp"
+#include "support/robots.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
 using mocca::scenario::MatchedPd;
 
-const mocca::robot::RobotModel& humanoid() {
-  static const auto m =
-      mocca::robot::RobotModel::fromYaml(mocca::sourceDir() / "robots/humanoid.yaml");
-  return m;
-}
+using mocca::test::humanoid;
 
 mocca::feedback::LqrCost shippedCost() {
   return mocca::wbc::loadControllerDescription(mocca::sourceDir() / "controllers/default-lqr.yaml",

@@ -21,10 +21,7 @@ using mocca::sim::World;
 using mocca::sim::WorldSpec;
 using mocca::test::StandController;
 
-const RobotModel& humanoid() {
-  static const RobotModel model = RobotModel::fromYaml(mocca::test::robotYaml("humanoid"));
-  return model;
-}
+using mocca::test::humanoid;
 
 Eigen::Matrix3d baseRotation(const SensorSnapshot& s) {
   return s.imu.orientation().normalized().toRotationMatrix();

@@ -24,10 +24,7 @@ using mocca::test::StandController;
 using mocca::sim::World;
 using mocca::sim::WorldSpec;
 
-const RobotModel& humanoid() {
-  static const RobotModel model = RobotModel::fromYaml(mocca::test::robotYaml("humanoid"));
-  return model;
-}
+using mocca::test::humanoid;
 
 TEST(World, StandingRobotFeelsItsWeightUnderTheSoles) {
   const auto& model = humanoid();

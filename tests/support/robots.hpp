@@ -29,6 +29,13 @@ inline std::filesystem::path robotYaml(const std::string& name) {
   return mocca::sourceDir() / "robots" / (name + ".yaml");
 }
 
+/// The shipped humanoid's model, loaded once per test binary.
+inline const mocca::robot::RobotModel& humanoid() {
+  static const mocca::robot::RobotModel model =
+      mocca::robot::RobotModel::fromYaml(robotYaml("humanoid"));
+  return model;
+}
+
 /// A random state near the nominal posture: base anywhere within 1 m, any orientation, joints
 /// perturbed by up to ±0.4 rad inside their limits; velocities ~ N(0, 1) (base linear N(0, 0.5)).
 inline void randomState(const mocca::robot::RobotModel& model, std::mt19937& rng,

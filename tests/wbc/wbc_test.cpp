@@ -18,6 +18,7 @@
 #include "mocca/common/paths.hpp"
 #include "mocca/contact/wrench_cone.hpp"
 #include "mocca/wbc/controller.hpp"
+#include "support/robots.hpp"
 
 namespace {
 
@@ -26,10 +27,7 @@ using mocca::robot::RobotData;
 using mocca::robot::RobotModel;
 using mocca::wbc::WholeBodyController;
 
-const RobotModel& humanoid() {
-  static const RobotModel m = RobotModel::fromYaml(mocca::sourceDir() / "robots/humanoid.yaml");
-  return m;
-}
+using mocca::test::humanoid;
 
 mocca::wbc::ControllerDescription description(const std::string& name) {
   return mocca::wbc::loadControllerDescription(
