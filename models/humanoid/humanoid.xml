@@ -26,7 +26,8 @@
   Collisions: every geom contype="1" conaffinity="0" (no self-collision; collides with world geoms that
     have contype="0" conaffinity="1"). Soles: condim 3, friction 1. This file has NO floor and no light:
     the world that includes it adds terrain and lights. Foot geoms are in group 0, the rest in group 1.
-  Joint limits: every joint limited="true" (autolimits is off in 2.2.2); knee 0..2.4 (no hyperextension).
+  Joint limits: every joint limited="true" (autolimits is off in 2.2.2); knee 0..2.4 (no hyperextension);
+    ankle pitch -1.27..0.8 (dorsiflexion to TALOS's 1.27 rad: README.md, "Ankle ranges").
   Torque limits (N*m): hip yaw 150, hip roll 200, hip pitch 200, knee 300, ankle pitch 200, ankle roll 150,
     torso 200, shoulders 80, elbows 60, neck 20. Joint damping 0.5 (legs, torso), 0.3 (arms), 0.2 (neck),
     armature 0.05 (legs), 0.04 (torso), 0.02 (arms), 0.01 (neck); no frictionloss.
@@ -69,7 +70,7 @@
               <geom name="left_shin_geom" type="capsule" fromto="0 0 -0.05 0 0 -0.33" size="0.045" rgba="0.75 0.77 0.8 1" contype="1" conaffinity="0" group="1"/>
               <body name="left_ankle_link" pos="0 0 -0.38">
                 <inertial pos="0 0 0" mass="0.3" diaginertia="0.000251875 0.00018375 0.000251875"/>
-                <joint name="left_ankle_pitch" type="hinge" axis="0 1 0" limited="true" range="-1 0.8" damping="0.5" armature="0.05"/>
+                <joint name="left_ankle_pitch" type="hinge" axis="0 1 0" limited="true" range="-1.27 0.8" damping="0.5" armature="0.05"/>
                 <geom name="left_ankle_geom" type="cylinder" pos="0 0 0" quat="0.707107 0.707107 0 0" size="0.035 0.04" rgba="0.25 0.27 0.3 1" contype="1" conaffinity="0" group="1"/>
                 <body name="left_foot" pos="0 0 0">
                   <inertial pos="0 0 -0.055" mass="1.2" diaginertia="0.00169 0.00509 0.00628"/>
@@ -103,7 +104,7 @@
               <geom name="right_shin_geom" type="capsule" fromto="0 0 -0.05 0 0 -0.33" size="0.045" rgba="0.75 0.77 0.8 1" contype="1" conaffinity="0" group="1"/>
               <body name="right_ankle_link" pos="0 0 -0.38">
                 <inertial pos="0 0 0" mass="0.3" diaginertia="0.000251875 0.00018375 0.000251875"/>
-                <joint name="right_ankle_pitch" type="hinge" axis="0 1 0" limited="true" range="-1 0.8" damping="0.5" armature="0.05"/>
+                <joint name="right_ankle_pitch" type="hinge" axis="0 1 0" limited="true" range="-1.27 0.8" damping="0.5" armature="0.05"/>
                 <geom name="right_ankle_geom" type="cylinder" pos="0 0 0" quat="0.707107 0.707107 0 0" size="0.035 0.04" rgba="0.25 0.27 0.3 1" contype="1" conaffinity="0" group="1"/>
                 <body name="right_foot" pos="0 0 0">
                   <inertial pos="0 0 -0.055" mass="1.2" diaginertia="0.00169 0.00509 0.00628"/>
