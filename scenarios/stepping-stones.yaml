@@ -1,4 +1,5 @@
-# Climb the stepping stones of plans/stepping-stones-slow.yaml (8 stones rising 0.48 m, tilted up to 20 deg); the stones come from the plan on the humanoid:
+# Climb the stepping stones of plans/stepping-stones-slow.yaml (8 stones rising 0.48 m, tilted up to 20 deg:
+# 20 deg in pitch, rolls up to 10 deg); the stones come from the plan on the humanoid:
 # planner (from the robot's initial state) → momentum feedback → whole-body controller.
 name: stepping-stones
 robot: ../robots/humanoid.yaml

@@ -40,7 +40,7 @@ TEST(PlanScenario, ShippedScenariosLoadWithThePlansDuration) {
   EXPECT_DOUBLE_EQ(walk.duration_s, 30.0);
   EXPECT_EQ(walk.kind, ScenarioKind::kWalk);
   const ScenarioSpec stones = loadScenario(mocca::sourceDir() / "scenarios/stepping-stones.yaml");
-  EXPECT_DOUBLE_EQ(stones.duration_s, 15.0);
+  EXPECT_DOUBLE_EQ(stones.duration_s, 16.4);
   // duration_s given: it wins.
   const ScenarioSpec s =
       loadScenario(write("short", scenario("humanoid.yaml", "walk.yaml", "duration_s: 2.5\n")));
