@@ -18,6 +18,7 @@
 #include "mocca/io/video.hpp"
 #include "mocca/motion/single_leg.hpp"
 #include "mocca/motion/standing.hpp"
+#include "mocca/motion/support_estimator.hpp"
 #include "mocca/robot/robot_data.hpp"
 #include "mocca/scenario/joint_pd.hpp"
 #include "mocca/scenario/log_schema.hpp"
@@ -130,6 +131,9 @@ struct WbcStack {
   motion::MotionOutput out;
   feedback::FeedbackOutput feedback;
   std::vector<motion::SupportMotion> support;  ///< per slot
+  /// On a platform: the support's motion estimated from the soles' twists (no-slip); without
+  /// one the support is known static (identity and zeros).
+  std::unique_ptr<motion::SupportEstimator> support_estimator;
   /// A scenario with a plan: its planner output, feedback law and metrics (the generator is
   /// its PlanFollower, the law its law).
   std::unique_ptr<detail::PlanStack> plan;
@@ -224,18 +228,20 @@ std::unique_ptr<WbcStack> makeWbcStack(const robot::RobotModel& model, const Sce
   w->law = w->plan ? std::move(w->plan->law) : makeFeedbackLaw(model, *w, d0);
   w->out = w->generator->makeOutput();
   w->support.resize(w->slots.size());
+  if (spec.world.platform) {
+    w->support_estimator =
+        std::make_unique<motion::SupportEstimator>(w->slots, spec.world.control_dt);
+  }
   return w;
 }
 
 // One whole-body-controlled tick at the world's sensed state (`data` already updated there):
-// the torques (na) [N·m]. The support motion is the world's (privileged: the platform's known
-// motion at each sole), to be replaced by an estimate from the stance sole's twist (issue 21).
+// the torques (na) [N·m]. The controller reads the sensor snapshot only: on a platform the
+// support's motion is estimated from the soles' twists (motion::SupportEstimator), never read
+// from the platform's joint.
 const Eigen::VectorXd& wbcTick(const sim::World& world, const robot::RobotData& data, WbcStack* w) {
-  for (int s = 0; s < w->slots.size(); ++s) {
-    auto& sm = w->support[s];
-    world.surfaceMotion(world.foot(w->slots.foot[s]).p_WS, &sm.X, &sm.V, &sm.A);
-  }
   const robot::SensorSnapshot& sensors = world.sensors();
+  if (w->support_estimator) w->support_estimator->update(sensors, data, w->out.refs, w->support);
   w->generator->update(sensors, data, w->support, &w->out);
   // A plan's feedback law runs on the plan's clock (held while a late touchdown is awaited).
   const double t_law = w->plan ? w->plan->follower->planTime() : sensors.time;

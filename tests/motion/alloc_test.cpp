@@ -1,7 +1,7 @@
 // The motion layer's per-tick calls allocate nothing: SwingTrajectory::plan() and evaluate(),
 // ContactTracker::update() and PlanClock::update(), Standing::update() and SingleLeg::update()
-// with applyFeedback() (PD and stationary LQR) (malloc, calloc, realloc and operator new
-// counted: support/alloc_counter.hpp).
+// with applyFeedback() (PD and stationary LQR), and SupportEstimator::update() (malloc, calloc,
+// realloc and operator new counted: support/alloc_counter.hpp).
 
 #include <gtest/gtest.h>
 
@@ -15,6 +15,7 @@
 #include "mocca/motion/plan_follower.hpp"
 #include "mocca/motion/single_leg.hpp"
 #include "mocca/motion/standing.hpp"
+#include "mocca/motion/support_estimator.hpp"
 #include "mocca/motion/swing_trajectory.hpp"
 #include "mocca/robot/robot_data.hpp"
 #include "support/alloc_counter.hpp"
@@ -161,6 +162,33 @@ TEST(MotionAllocation, GeneratorUpdateAndFeedbackAllocateNothing) {
     count = counter.count();
   }
   EXPECT_TRUE(out_l.swing_tracked);  // the swing was reached
+  EXPECT_TRUE(std::isfinite(sum));
+  EXPECT_EQ(count, 0);
+}
+
+TEST(MotionAllocation, SupportEstimatorUpdateAllocatesNothing) {
+  const auto& m = fixture::humanoid();
+  fixture::StandingState st(300.0);
+  const ContactSlots slots = ContactSlots::of(m, fixture::footFrames({0, 1}));
+  SupportEstimator est(slots, 0.001);
+  References refs;
+  refs.contacts.resize(2);
+  std::vector<SupportMotion> support(2);
+  double sum = 0.0;
+  long count = 0;
+  {
+    test::AllocationCounter counter;
+    for (int k = 0; k < 2000; ++k) {
+      st.sensors.time = 0.001 * k;
+      st.sensors.v[0] = 0.1 * std::sin(0.01 * k);
+      st.sensors.v[4] = 0.05;
+      st.sensors.feet[0].contacts = k % 300 < 150 ? 4 : 0;  // a sole lifting and landing
+      st.data.update(st.sensors.q, st.sensors.v);
+      est.update(st.sensors, st.data, refs, support);
+      sum += support[0].X.translation().sum() + support[1].A.sum();
+    }
+    count = counter.count();
+  }
   EXPECT_TRUE(std::isfinite(sum));
   EXPECT_EQ(count, 0);
 }
