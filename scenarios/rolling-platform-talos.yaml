@@ -1,4 +1,6 @@
-# Both feet on a board driven along x: ±0.1 m at 0.5 Hz (after a 1 s smooth start).
+# Both feet on a board driven along x: ±0.05 m at 0.5 Hz (after a 2 s smooth start): a peak
+# acceleration of 0.49 m/s², whose quasi-static CoP demand z_G·a/g (0.029–0.045 m on the three
+# robots) is at most half a sole's half-length (docs/scenario.md "The platform profiles").
 name: rolling-platform-talos
 robot: ../robots/talos.yaml
 duration_s: 8.0
@@ -12,9 +14,9 @@ world:
   platform:
     type: rolling
     axis: [1.0, 0.0, 0.0]
-    amplitude: 0.1
+    amplitude: 0.05
     frequency_hz: 0.5
-    ramp_s: 1.0
+    ramp_s: 2.0
 controller:
   type: wbc
   description: ../controllers/default.yaml

@@ -130,6 +130,10 @@ void checkSpec(const WorldSpec& spec) {
   }
 }
 
+// The time constant of the platform board's contacts [s] (MuJoCo's solref, damping ratio 1): 5
+// physics steps at the shipped 1 ms, above MuJoCo's stability floor of 2 steps.
+constexpr double kPlatformContactTimeConstS = 0.005;
+
 // A stiff PD drive of the platform (natural frequency 40 Hz for the board plus the robot's mass
 // or inertia), with the reference velocity fed forward: F = kp (x_ref − x) + kv (ẋ_ref − ẋ).
 void platformGains(const PlatformSpec& p, double robot_mass, double* kp, double* kv) {
@@ -239,7 +243,13 @@ std::shared_ptr<mjModel> World::compileModel(const robot::RobotDescription& robo
       << "\" axis=\"" << vec(axis) << "\" pos=\"0 0 " << p.half_extents.z()
       << "\" damping=\"0\"/>\n"
       << "      <geom name=\"mocca_platform_board\" type=\"box\" size=\"" << vec(p.half_extents)
-      << "\" mass=\"" << p.mass << "\" rgba=\"0.7 0.55 0.3 1\" " << contact << "/>\n"
+      << "\" mass=\"" << p.mass << "\" rgba=\"0.7 0.55 0.3 1\" "
+      << contact
+      // The board's own contact, whatever the robot's geoms say (priority: MuJoCo then takes
+      // this geom's solref and friction for its contacts): a stiff rigid board (docs/scenario.md
+      // "The platform's contact"). MuJoCo's default 0.02 s lets a loaded sole creep on it in
+      // proportion to its tangential force.
+      << " priority=\"1\" solref=\"" << kPlatformContactTimeConstS << " 1\"/>\n"
       << "    </body>\n";
     double kp = 0.0, kv = 0.0;
     platformGains(p, robot_mass, &kp, &kv);
