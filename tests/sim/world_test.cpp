@@ -186,6 +186,41 @@ TEST(World, PlatformsFollowTheirProfiles) {
   }
 }
 
+// The board's contacts carry the board's own parameters, whatever the robot's geoms say (TALOS's
+// have solref 0.001, which MuJoCo would otherwise average with the board's): the 5 ms time
+// constant that keeps a loaded sole's creep on it small, and the world's friction
+// (docs/scenario.md "The platforms").
+void expectBoardContactParameters(const RobotModel& model) {
+  WorldSpec spec;
+  spec.ground_height = -0.3;
+  spec.friction = 0.9;
+  spec.platform = mocca::sim::PlatformSpec{};
+  spec.platform->profile.amplitude = 0.05;
+  World world(model, spec);
+  StandController ctrl(model);
+  for (int k = 0; k < 50; ++k) world.step(ctrl(world.q(), world.v()));
+  const int board = mj_name2id(world.mj(), mjOBJ_GEOM, "mocca_platform_board");
+  ASSERT_GE(board, 0);
+  int on_board = 0;
+  const mjData* d = world.mjData_();
+  for (int i = 0; i < d->ncon; ++i) {
+    const mjContact& c = d->contact[i];
+    if (c.geom1 != board && c.geom2 != board) continue;
+    ++on_board;
+    EXPECT_DOUBLE_EQ(c.solref[0], 0.005);
+    EXPECT_DOUBLE_EQ(c.solref[1], 1.0);
+    EXPECT_DOUBLE_EQ(c.friction[0], 0.9);
+  }
+  EXPECT_GE(on_board, 4);  // both soles stand on it
+}
+
+TEST(World, PlatformBoardContactsHaveTheBoardsParameters) {
+  expectBoardContactParameters(humanoid());
+  if (mocca::sharedDir()) {
+    expectBoardContactParameters(RobotModel::fromYaml(mocca::test::robotYaml("talos")));
+  }
+}
+
 TEST(World, MotionProfileDerivativesMatchFiniteDifferences) {
   mocca::sim::MotionProfile p{0.1, 0.5, 0.2, 1.0};
   for (double t : {0.3, 0.7, 1.1, 2.5}) {
