@@ -247,7 +247,7 @@ std::shared_ptr<mjModel> World::compileModel(const robot::RobotDescription& robo
       << contact
       // The board's own contact, whatever the robot's geoms say (priority: MuJoCo then takes
       // this geom's solref and friction for its contacts): a stiff rigid board (docs/scenario.md
-      // "The platform's contact"). MuJoCo's default 0.02 s lets a loaded sole creep on it in
+      // "The platforms"). MuJoCo's default 0.02 s lets a loaded sole creep on it in
       // proportion to its tangential force.
       << " priority=\"1\" solref=\"" << kPlatformContactTimeConstS << " 1\"/>\n"
       << "    </body>\n";
