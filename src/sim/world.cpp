@@ -130,9 +130,10 @@ void checkSpec(const WorldSpec& spec) {
   }
 }
 
-// The time constant of the platform board's contacts [s] (MuJoCo's solref, damping ratio 1): 5
-// physics steps at the shipped 1 ms, above MuJoCo's stability floor of 2 steps.
-constexpr double kPlatformContactTimeConstS = 0.005;
+// The time constant of the platform board's contacts [s] (MuJoCo's solref, damping ratio 1): 3
+// physics steps at the shipped 1 ms, above MuJoCo's floor of 2 steps (which it enforces; TALOS's
+// own geoms ask for 1 ms, i.e. that floor).
+constexpr double kPlatformContactTimeConstS = 0.003;
 
 // A stiff PD drive of the platform (natural frequency 40 Hz for the board plus the robot's mass
 // or inertia), with the reference velocity fed forward: F = kp (x_ref − x) + kv (ẋ_ref − ẋ).
@@ -248,7 +249,7 @@ std::shared_ptr<mjModel> World::compileModel(const robot::RobotDescription& robo
       // The board's own contact, whatever the robot's geoms say (priority: MuJoCo then takes
       // this geom's solref and friction for its contacts): a stiff rigid board (docs/scenario.md
       // "The platforms"). MuJoCo's default 0.02 s lets a loaded sole creep on it in
-      // proportion to its tangential force.
+      // proportion to its tangential force and to that time constant.
       << " priority=\"1\" solref=\"" << kPlatformContactTimeConstS << " 1\"/>\n"
       << "    </body>\n";
     double kp = 0.0, kv = 0.0;

@@ -105,7 +105,7 @@ void expectGoodEstimate(const EstimateErrors& e, bool rolling) {
   // acceleration follows the profile's: its RMS error is below half the signal's. (A sanity
   // bound, not issue 21's. The "truth" is the profile's analytic acceleration; the board's drive
   // rings about it and the soles rock on it, and the estimate sees both through its 10 Hz filter.
-  // Measured: rolling 21 % humanoid, 12 % TALOS, 11 % light; tilting 22 %, 44 %, 15 %.)
+  // Measured: rolling 15 % humanoid, 11 % TALOS, 11 % light; tilting 14 %, 34 %, 13 %.)
   const int part = rolling ? 0 : 1;  // the acceleration's moving part: linear or angular
   if (rolling) {
     EXPECT_GT(e.travel_m, 0.03);

@@ -187,7 +187,7 @@ TEST(World, PlatformsFollowTheirProfiles) {
 }
 
 // The board's contacts carry the board's own parameters, whatever the robot's geoms say (TALOS's
-// have solref 0.001, which MuJoCo would otherwise average with the board's): the 5 ms time
+// have solref 0.001, which MuJoCo would otherwise average with the board's): the 3 ms time
 // constant that keeps a loaded sole's creep on it small, and the world's friction
 // (docs/scenario.md "The platforms").
 void expectBoardContactParameters(const RobotModel& model) {
@@ -207,7 +207,7 @@ void expectBoardContactParameters(const RobotModel& model) {
     const mjContact& c = d->contact[i];
     if (c.geom1 != board && c.geom2 != board) continue;
     ++on_board;
-    EXPECT_DOUBLE_EQ(c.solref[0], 0.005);
+    EXPECT_DOUBLE_EQ(c.solref[0], 0.003);
     EXPECT_DOUBLE_EQ(c.solref[1], 1.0);
     EXPECT_DOUBLE_EQ(c.friction[0], 0.9);
   }
