@@ -163,7 +163,8 @@ class World {
   /// Motion of the supporting surface at world point p_W: its displacement since the platform
   /// was at 0, and the twist and acceleration of the surface point at p_W, world-aligned
   /// [linear; angular] (position and velocity measured; acceleration from the profile, since the
-  /// stiff drive makes the measured one ring). Identity and zeros without a platform.
+  /// stiff drive makes the measured one ring). Identity and zeros without a platform. Ground
+  /// truth, for the metrics and tests: the controller estimates it (motion::SupportEstimator).
   void surfaceMotion(const Eigen::Vector3d& p_W, Eigen::Isometry3d* X,
                      Eigen::Matrix<double, 6, 1>* V, Eigen::Matrix<double, 6, 1>* A) const;
 
