@@ -13,12 +13,20 @@
 # swing leg. The κ̇ rows at 0.3 and the posture at kp 100 (kd 20, critically damped) let the
 # upper body return: push-talos 0.117 → 0.029 rad, the CoM excursions unchanged
 # (docs/controller.md, "The weights of level 4").
+# joint_friction: the model's dry friction (MJCF frictionloss; TALOS 1 N·m a joint) paid as a
+# feed-forward in the direction v + T v̇ the solution moves each joint (docs/controller.md "Joint
+# friction"); nothing on a model without frictionloss. Without it TALOS's light swing foot sticks
+# and lands 0.095 rad off.
 name: default
 contacts: [left_foot, right_foot]
 momentum_feedback:
   kp_com: [40.0, 40.0, 40.0]     # CoM stiffness [1/s²]
   kd_com: [12.0, 12.0, 12.0]     # linear momentum damping [1/s]
   kd_kappa: [4.0, 4.0, 4.0]      # angular momentum damping [1/s]
+joint_friction:
+  compensate: true
+  lookahead_s: 0.05              # T [s]
+  velocity_scale: 0.1            # v_s [rad/s]
 levels:
   - name: dynamics
     tasks:

@@ -110,7 +110,7 @@ std::string_view toString(FallbackReason r) {
 ControllerDescription loadControllerDescription(const std::filesystem::path& file,
                                                 const robot::RobotModel& model) {
   const auto root = YamlNode::loadFile(file);
-  root.allowOnly({"name", "contacts", "momentum_feedback", "levels"});
+  root.allowOnly({"name", "contacts", "momentum_feedback", "joint_friction", "levels"});
   ControllerDescription d;
   d.file = std::filesystem::absolute(file).lexically_normal();
   d.name = root.required("name").asString();
@@ -149,6 +149,12 @@ ControllerDescription loadControllerDescription(const std::filesystem::path& fil
     if (const auto g = mf->optional("kp_com")) d.kp_com = gain3(*g);
     if (const auto g = mf->optional("kd_com")) d.kd_com = gain3(*g);
     if (const auto g = mf->optional("kd_kappa")) d.kd_kappa = gain3(*g);
+  }
+  if (const auto jf = root.optional("joint_friction")) {
+    jf->allowOnly({"compensate", "lookahead_s", "velocity_scale"});
+    if (const auto c = jf->optional("compensate")) d.joint_friction.enabled = c->asBool();
+    if (const auto l = jf->optional("lookahead_s")) d.joint_friction.lookahead_s = l->asNonNegative();
+    if (const auto v = jf->optional("velocity_scale")) d.joint_friction.velocity_scale = v->asPositive();
   }
   const auto levels = root.required("levels");
   for (const auto& l : levels.elements()) {
@@ -265,6 +271,11 @@ WholeBodyController::WholeBodyController(const robot::RobotModel& model,
   solver_ = std::make_unique<qp::HqpSolver>(n, static_cast<int>(problem_.levels.size()), eq_total,
                                             ineq_total, options);
   x_.setZero(n);
+  friction_loss_.setZero(model.na());
+  if (desc_.joint_friction.enabled) {
+    for (int a = 0; a < model.na(); ++a)
+      friction_loss_[a] = model.mj()->dof_frictionloss[model.actuatedDofs()[a]];
+  }
   tau_.setZero(model.na());
   tau_good_.setZero(model.na());
   report_.hard_level = hard_level_;
@@ -296,6 +307,7 @@ void WholeBodyController::fallback(FallbackReason reason) {
   report_.reason = toString(reason);
   report_.max_torque_ratio = 0.0;
   report_.torque_rows_at_limit = 0;
+  report_.max_friction_torque = 0.0;
   for (int a = 0; a < model_.na(); ++a) {
     const double lim = model_.torqueLimits()[a];
     tau_[a] = std::isfinite(tau_good_[a]) ? std::clamp(tau_good_[a], -lim, lim) : 0.0;
@@ -407,12 +419,20 @@ void WholeBodyController::compute(const robot::RobotData& data, const References
   } else {
     const auto& M = data.massMatrix();
     const auto& h = data.nonlinearEffects();
+    const auto& jf = desc_.joint_friction;
     report_.max_torque_ratio = 0.0;
     report_.torque_rows_at_limit = 0;
+    report_.max_friction_torque = 0.0;
     for (int a = 0; a < model_.na(); ++a) {
       const int i = model_.actuatedDofs()[a];
-      const double t =
-          M.row(i).dot(x_.head(ctx_.nv)) + h[i] - J_lambda_.row(i).dot(x_.tail(ctx_.nlambda));
+      // Dry friction opposes the motion the solution asks for: v + T v̇ (a joint held by
+      // stiction has v ≈ 0, but v̇ says where the tasks want it to go).
+      const double heading = data.v()[i] + jf.lookahead_s * x_[i];
+      const double tau_f =
+          friction_loss_[a] * std::clamp(heading / jf.velocity_scale, -1.0, 1.0);
+      report_.max_friction_torque = std::max(report_.max_friction_torque, std::abs(tau_f));
+      const double t = M.row(i).dot(x_.head(ctx_.nv)) + h[i] -
+                       J_lambda_.row(i).dot(x_.tail(ctx_.nlambda)) + tau_f;
       const double lim = model_.torqueLimits()[a];
       const double ratio = std::abs(t) / lim;  // before clamping: saturation is visible
       report_.max_torque_ratio = std::max(report_.max_torque_ratio, ratio);

@@ -29,6 +29,18 @@ struct LevelSpec {
   std::vector<TaskSpec> tasks;
 };
 
+/// Compensation of the joints' dry friction that the model declares (MJCF `frictionloss`,
+/// mjModel::dof_frictionloss): after the solve each actuated joint's torque gets
+/// τ_f = f_loss · clamp((v + lookahead_s · v̇) / velocity_scale, −1, 1), v the measured joint
+/// velocity and v̇ the solution's joint acceleration: the friction the joint meets when it moves
+/// the way the tasks ask (docs/controller.md "Joint friction"). Viscous damping and armature
+/// need none: h and M carry them. A model without frictionloss gets τ_f = 0.
+struct FrictionCompensation {
+  bool enabled = true;          ///< `joint_friction.compensate`
+  double lookahead_s = 0.05;    ///< `joint_friction.lookahead_s` [s]
+  double velocity_scale = 0.1;  ///< `joint_friction.velocity_scale` [rad/s or m/s], > 0
+};
+
 /// Which momentum feedback law the description asks for (docs/controller.md "Momentum feedback").
 enum class MomentumFeedbackType { kPd, kLqr };
 
@@ -42,11 +54,13 @@ struct ControllerDescription {
   /// `momentum_feedback.type` (default pd) and the LQR's cost (`momentum_feedback.lqr`).
   MomentumFeedbackType feedback_type = MomentumFeedbackType::kPd;
   feedback::LqrCost lqr;
+  FrictionCompensation joint_friction;
 };
 
 /// Reads and validates a description against the robot. @throws InputError (file, field, value)
 /// for unknown tasks or contacts, empty levels, negative gains or weights, an unknown feedback
-/// type, non-positive LQR weights or wrongly sized ones.
+/// type, non-positive LQR weights or wrongly sized ones, a negative friction look-ahead or a
+/// non-positive velocity scale.
 ControllerDescription loadControllerDescription(const std::filesystem::path& file,
                                                 const robot::RobotModel& model);
 
@@ -73,6 +87,9 @@ struct ControllerReport {
   /// (their torque-limit rows are active).
   double max_torque_ratio = 0.0;
   int torque_rows_at_limit = 0;
+  /// max_i |τ_f,i|: the largest joint-friction compensation in those torques [N·m]
+  /// (FrictionCompensation; 0 on a fallback tick).
+  double max_friction_torque = 0.0;
   double time_us = 0.0;  ///< whole update() [µs]
   double solve_us = 0.0;
   qp::SolveStatus status = qp::SolveStatus::kOptimal;
@@ -127,6 +144,8 @@ class WholeBodyController {
   qp::HqpProblem problem_;
   std::unique_ptr<qp::HqpSolver> solver_;
   Eigen::VectorXd x_, tau_, tau_good_;
+  /// Dry friction of each actuated joint (the model's dof_frictionloss; zeros when disabled).
+  Eigen::VectorXd friction_loss_;
   ControllerReport report_;
   int hard_level_ = -1;
 };
