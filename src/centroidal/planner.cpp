@@ -48,6 +48,11 @@ PlannerParameters plannerParameters(const contact::ContactPlan& plan, double mas
         throw InputError(file, field, "must be an integer in [3, 64], got " + v.Scalar());
       }
       p.friction_facets = static_cast<int>(f);
+    } else if (key == "friction_fraction") {
+      p.friction_fraction = number(v, file, field);
+      if (!(p.friction_fraction > 0.0 && p.friction_fraction <= 1.0)) {
+        throw InputError(file, field, "must be in (0, 1], got " + v.Scalar());
+      }
     } else if (key == "final_at_rest") {
       try {
         p.final_at_rest = v.as<bool>();
@@ -87,8 +92,8 @@ PlannerParameters plannerParameters(const contact::ContactPlan& plan, double mas
       }
     } else {
       throw InputError(file, field,
-                       "unknown key (allowed: knot_dt_s, friction_facets, final_at_rest, "
-                       "reference_smoothing_s, weights)");
+                       "unknown key (allowed: knot_dt_s, friction_facets, friction_fraction, "
+                       "final_at_rest, reference_smoothing_s, weights)");
     }
   }
   return p;
@@ -100,7 +105,9 @@ TrajectoryCheck checkTrajectory(const MomentumTrajectory& traj, const PlannerPar
   const auto& phases = traj.phases();
   std::vector<Eigen::MatrixXd> cones;
   for (const ContactPhase& ph : phases) {
-    cones.push_back(contact::contactWrenchCone(ph.surface, p.friction_facets));
+    contact::ContactSurface planned = ph.surface;  // the planner's cone: friction_fraction · μ
+    planned.friction *= p.friction_fraction;
+    cones.push_back(contact::contactWrenchCone(planned, p.friction_facets));
   }
   std::vector<int> leg_of(phases.size(), -1);
   for (std::size_t j = 0; j < phases.size(); ++j) {

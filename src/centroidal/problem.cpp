@@ -46,6 +46,10 @@ PlannerParameters checked(const contact::ContactPlan& plan, const PlannerParamet
     throw InputError(file, "planner.friction_facets",
                      "must be in [3, 64], got " + std::to_string(p.friction_facets));
   }
+  if (!(p.friction_fraction > 0.0 && p.friction_fraction <= 1.0)) {
+    throw InputError(file, "planner.friction_fraction",
+                     "must be in (0, 1], got " + std::to_string(p.friction_fraction));
+  }
   return p;
 }
 }  // namespace
@@ -96,7 +100,9 @@ void CentroidalProblem::buildGrid(const contact::ContactPlan& plan) {
       ph.t_start = ct.t_start;
       ph.t_end = std::min(ct.t_end, T);
       phases_.push_back(ph);
-      cones_.push_back(contact::contactWrenchCone(ct.surface, params_.friction_facets));
+      contact::ContactSurface planned = ct.surface;  // the cone within friction_fraction · μ
+      planned.friction *= params_.friction_fraction;
+      cones_.push_back(contact::contactWrenchCone(planned, params_.friction_facets));
     }
   }
   std::sort(bp.begin(), bp.end());

@@ -222,15 +222,18 @@ TEST(Planner, WarmStartReplansAfterAChangeOfTheContactPlan) {
 
 TEST(Planner, ReadsAndChecksThePlannerSection) {
   std::string text = testing::kStaticPlan;
-  text += "planner:\n  knot_dt_s: 0.05\n  friction_facets: 8\n  weights: {com: 10}\n";
+  text += "planner:\n  knot_dt_s: 0.05\n  friction_facets: 8\n  friction_fraction: 0.8\n"
+          "  weights: {com: 10}\n";
   const Case c = testing::yamlCase(text);
   EXPECT_DOUBLE_EQ(c.params.knot_dt, 0.05);
   EXPECT_EQ(c.params.friction_facets, 8);
+  EXPECT_DOUBLE_EQ(c.params.friction_fraction, 0.8);
   EXPECT_DOUBLE_EQ(c.params.weights.com, 10.0);
   EXPECT_TRUE(planMomentum(c.plan, c.params).success);
   for (const char* bad :
        {"planner:\n  knot_dt_s: -1\n", "planner:\n  colour: 1\n",
-        "planner:\n  friction_facets: 2.5\n", "planner:\n  weights: {speed: 1}\n"}) {
+        "planner:\n  friction_facets: 2.5\n", "planner:\n  weights: {speed: 1}\n",
+        "planner:\n  friction_fraction: 0\n", "planner:\n  friction_fraction: 1.5\n"}) {
     try {
       testing::yamlCase(std::string(testing::kStaticPlan) + bad);
       ADD_FAILURE() << "accepted " << bad;
@@ -242,6 +245,23 @@ TEST(Planner, ReadsAndChecksThePlannerSection) {
   PlannerParameters p = testing::yamlCase(testing::kStaticPlan).params;
   p.mass = -1.0;
   EXPECT_THROW(CentroidalProblem(c.plan, p), InputError);
+}
+
+// planner.friction_fraction: the humanoid's stepping stones (stones tilted up to 20 deg, mu 0.7)
+// planned with the full cone use more than 0.8 mu somewhere; planned at 0.8 every 1 kHz sample
+// stays inside the pyramid of 0.8 mu, the surfaces' own mu unchanged.
+TEST(Planner, FrictionFractionPlansWithinTheReducedCone) {
+  Case c = testing::shippedCase("stepping-stones");
+  const PlanResult full = planMomentum(c.plan, c.params);
+  ASSERT_TRUE(full.success);
+  const double mg = c.params.mass * 9.81;
+  PlannerParameters reduced = c.params;
+  reduced.friction_fraction = 0.8;
+  EXPECT_GT(checkTrajectory(full.trajectory, reduced).max_friction_violation, 1e-3 * mg);
+  const PlanResult r = planMomentum(c.plan, reduced);
+  ASSERT_TRUE(r.success) << toString(r.status);
+  EXPECT_LE(r.check.max_friction_violation, 1e-8 * mg);
+  for (const ContactPhase& ph : r.trajectory.phases()) EXPECT_DOUBLE_EQ(ph.surface.friction, 0.7);
 }
 
 TEST(Reference, PutsTheComOverTheSupport) {

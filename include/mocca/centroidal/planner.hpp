@@ -64,13 +64,14 @@ struct PlanResult {
 };
 
 /// Reads the plan's `planner:` section into parameters (robot numbers given separately).
-/// Keys: knot_dt_s, friction_facets, final_at_rest, reference_smoothing_s, and `weights:` with
-/// com, linear_momentum, angular_momentum, force, torque, force_rate, torque_rate.
+/// Keys: knot_dt_s, friction_facets, friction_fraction, final_at_rest, reference_smoothing_s, and
+/// `weights:` with com, linear_momentum, angular_momentum, force, torque, force_rate, torque_rate.
 /// @throws mocca::InputError naming the plan file, the key and the value
 PlannerParameters plannerParameters(const contact::ContactPlan& plan, double mass,
                                     double max_contact_distance, double nominal_com_height);
 
-/// Samples the constraints of `trajectory` every dt [s].
+/// Samples the constraints of `trajectory` every dt [s] (the friction rows against the planner's
+/// cones, friction_fraction · μ).
 TrajectoryCheck checkTrajectory(const MomentumTrajectory& trajectory, const PlannerParameters& p,
                                 double dt = 1e-3);
 

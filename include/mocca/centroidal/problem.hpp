@@ -75,6 +75,10 @@ struct PlannerParameters {
   double nominal_com_height = 0.85;      ///< CoM height above the support [m]
   double knot_dt = 0.1;                  ///< largest segment length [s]
   int friction_facets = 4;               ///< faces of the friction pyramids
+  /// The pyramids are inscribed in the cone of friction_fraction · μ (each contact's μ), in
+  /// (0, 1]: < 1 plans within the friction a controller keeps to (the plan follower's cone is
+  /// 0.8 μ), the surfaces keep their μ.
+  double friction_fraction = 1.0;
   bool final_at_rest = true;             ///< require l(T) = 0 and kappa(T) = 0
   double reference_smoothing = 0.6;      ///< reference moving-average window [s]
   Eigen::Vector3d gravity = kGravity_W;  ///< [m/s^2]
