@@ -153,8 +153,10 @@ ControllerDescription loadControllerDescription(const std::filesystem::path& fil
   if (const auto jf = root.optional("joint_friction")) {
     jf->allowOnly({"compensate", "lookahead_s", "velocity_scale"});
     if (const auto c = jf->optional("compensate")) d.joint_friction.enabled = c->asBool();
-    if (const auto l = jf->optional("lookahead_s")) d.joint_friction.lookahead_s = l->asNonNegative();
-    if (const auto v = jf->optional("velocity_scale")) d.joint_friction.velocity_scale = v->asPositive();
+    if (const auto l = jf->optional("lookahead_s"))
+      d.joint_friction.lookahead_s = l->asNonNegative();
+    if (const auto v = jf->optional("velocity_scale"))
+      d.joint_friction.velocity_scale = v->asPositive();
   }
   const auto levels = root.required("levels");
   for (const auto& l : levels.elements()) {
@@ -428,8 +430,7 @@ void WholeBodyController::compute(const robot::RobotData& data, const References
       // Dry friction opposes the motion the solution asks for: v + T v̇ (a joint held by
       // stiction has v ≈ 0, but v̇ says where the tasks want it to go).
       const double heading = data.v()[i] + jf.lookahead_s * x_[i];
-      const double tau_f =
-          friction_loss_[a] * std::clamp(heading / jf.velocity_scale, -1.0, 1.0);
+      const double tau_f = friction_loss_[a] * std::clamp(heading / jf.velocity_scale, -1.0, 1.0);
       report_.max_friction_torque = std::max(report_.max_friction_torque, std::abs(tau_f));
       const double t = M.row(i).dot(x_.head(ctx_.nv)) + h[i] -
                        J_lambda_.row(i).dot(x_.tail(ctx_.nlambda)) + tau_f;

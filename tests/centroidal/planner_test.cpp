@@ -222,8 +222,9 @@ TEST(Planner, WarmStartReplansAfterAChangeOfTheContactPlan) {
 
 TEST(Planner, ReadsAndChecksThePlannerSection) {
   std::string text = testing::kStaticPlan;
-  text += "planner:\n  knot_dt_s: 0.05\n  friction_facets: 8\n  friction_fraction: 0.8\n"
-          "  weights: {com: 10}\n";
+  text +=
+      "planner:\n  knot_dt_s: 0.05\n  friction_facets: 8\n  friction_fraction: 0.8\n"
+      "  weights: {com: 10}\n";
   const Case c = testing::yamlCase(text);
   EXPECT_DOUBLE_EQ(c.params.knot_dt, 0.05);
   EXPECT_EQ(c.params.friction_facets, 8);

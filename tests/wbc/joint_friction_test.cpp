@@ -22,8 +22,8 @@ using mocca::wbc::ControllerDescription;
 using mocca::wbc::WholeBodyController;
 
 ControllerDescription defaultDescription(const RobotModel& model, bool compensate) {
-  auto d = mocca::wbc::loadControllerDescription(
-      mocca::sourceDir() / "controllers/default.yaml", model);
+  auto d =
+      mocca::wbc::loadControllerDescription(mocca::sourceDir() / "controllers/default.yaml", model);
   d.joint_friction.enabled = compensate;
   return d;
 }
@@ -104,7 +104,8 @@ double wristErrorAfterStep(const RobotModel& model, bool compensate) {
     const auto& d = ctrl.data();
     if (k == 0) r0 = d.com();
     // The momentum PD of default.yaml about the initial CoM.
-    refs.momentum_rate.head<3>() = m * 40.0 * (r0 - d.com()) - 12.0 * d.centroidalMomentum().head<3>();
+    refs.momentum_rate.head<3>() =
+        m * 40.0 * (r0 - d.com()) - 12.0 * d.centroidalMomentum().head<3>();
     refs.momentum_rate.tail<3>() = -4.0 * d.centroidalMomentum().tail<3>();
     EXPECT_TRUE(ctrl.report().ok) << "tick " << k;
     world.step(tau);

@@ -419,6 +419,13 @@ TEST(Wbc, BadDescriptionsFailAtLoad) {
             head + "levels:\n  - name: a\n    tasks:\n      - type: posture\n        kp: -1\n",
             "levels[0].tasks[0].kp");
   expectBad("key", head + "levels: []\ncolour: red\n", "unknown key 'colour'");
+  const std::string level = "levels:\n  - name: a\n    tasks:\n      - type: posture\n";
+  expectBad("friction_scale", head + "joint_friction: {velocity_scale: 0}\n" + level,
+            "joint_friction.velocity_scale");
+  expectBad("friction_lookahead", head + "joint_friction: {lookahead_s: -0.1}\n" + level,
+            "joint_friction.lookahead_s");
+  expectBad("friction_key", head + "joint_friction: {stiction: 1}\n" + level,
+            "unknown key 'stiction'");
 }
 
 }  // namespace

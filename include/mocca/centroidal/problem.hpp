@@ -70,11 +70,11 @@ struct InitialStateOptions {
 };
 
 struct PlannerParameters {
-  double mass = 0.0;                     ///< robot's total mass [kg]
-  double max_contact_distance = 1.0;     ///< largest CoM-to-contact distance [m]
-  double nominal_com_height = 0.85;      ///< CoM height above the support [m]
-  double knot_dt = 0.1;                  ///< largest segment length [s]
-  int friction_facets = 4;               ///< faces of the friction pyramids
+  double mass = 0.0;                  ///< robot's total mass [kg]
+  double max_contact_distance = 1.0;  ///< largest CoM-to-contact distance [m]
+  double nominal_com_height = 0.85;   ///< CoM height above the support [m]
+  double knot_dt = 0.1;               ///< largest segment length [s]
+  int friction_facets = 4;            ///< faces of the friction pyramids
   /// The pyramids are inscribed in the cone of friction_fraction · μ (each contact's μ), in
   /// (0, 1]: < 1 plans within the friction a controller keeps to (the plan follower's cone is
   /// 0.8 μ), the surfaces keep their μ.
