@@ -31,8 +31,7 @@ void orderEffectors(const std::vector<std::string>& names, contact::ContactPlan*
 
 }  // namespace
 
-ScenarioSpec withPlanTerrain(const ScenarioSpec& spec) {
-  if (!spec.plan_file || !spec.world.stones.empty()) return spec;
+contact::ContactPlan alignedPlan(const ScenarioSpec& spec) {
   const contact::ContactPlan plan = loadPlan(spec);
   const robot::RobotModel model(robot::loadRobotDescription(spec.robot_file));
   const centroidal::RobotPlan rp = centroidal::planForRobot(plan, model);
@@ -48,6 +47,12 @@ ScenarioSpec withPlanTerrain(const ScenarioSpec& spec) {
       c.surface.R_WC = Rz * c.surface.R_WC;
     }
   }
+  return moved;
+}
+
+ScenarioSpec withPlanTerrain(const ScenarioSpec& spec) {
+  if (!spec.plan_file || !spec.world.stones.empty()) return spec;
+  const contact::ContactPlan moved = alignedPlan(spec);
   sim::TerrainOptions opt;
   opt.ground_height = spec.world.ground_height;
   ScenarioSpec out = spec;

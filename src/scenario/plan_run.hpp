@@ -21,6 +21,10 @@
 
 namespace mocca::scenario::detail {
 
+/// The scenario's plan moved rigidly onto the robot's nominal stance (planForRobot's yaw and
+/// translation), its t = 0 contacts not set onto the soles: the frame of the plan's stones.
+contact::ContactPlan alignedPlan(const ScenarioSpec& spec);
+
 /// `spec` with the stones of its plan when it has a plan and no `world.stones` of its own (else
 /// `spec` unchanged). @throws InputError (the plan's or the scenario's file)
 ScenarioSpec withPlanTerrain(const ScenarioSpec& spec);

@@ -24,6 +24,7 @@
 #include "mocca/scenario/metrics.hpp"
 #include "mocca/scenario/scenario.hpp"
 #include "mocca/wbc/controller.hpp"
+#include "perturbation_run.hpp"
 #include "plan_run.hpp"
 
 namespace mocca::scenario {
@@ -54,8 +55,11 @@ struct WallSplit {
 };
 
 struct ModelAndWorld {
-  std::unique_ptr<robot::RobotModel> model;
+  std::unique_ptr<robot::RobotModel> model;  ///< the simulated robot's (true) model
   std::unique_ptr<sim::World> world;
+  /// The controller's model when the scenario perturbs its masses (else the controller's is
+  /// `model`).
+  std::unique_ptr<robot::RobotModel> controller_model;
 };
 
 // The robot's model is compiled once: a world without a platform adds only geoms and lights to
@@ -66,14 +70,16 @@ ModelAndWorld buildWorld(const ScenarioSpec& spec) {
   ModelAndWorld mw;
   // The world checks names against the model; its errors belong to this scenario file.
   try {
+    // The simulated world: the scenario's, perturbed (stones, capture pushes).
+    const sim::WorldSpec world_spec = detail::simulatedWorld(spec);
     if (spec.world.platform) {
       mw.model = std::make_unique<robot::RobotModel>(robot::loadRobotDescription(spec.robot_file));
-      mw.world = std::make_unique<sim::World>(*mw.model, spec.world);
+      mw.world = std::make_unique<sim::World>(*mw.model, world_spec);
     } else {
       const robot::RobotDescription desc = robot::loadRobotDescription(spec.robot_file);
       std::shared_ptr<mjModel> world_mj;
       try {
-        world_mj = sim::World::compileModel(desc, spec.world, 0.0);
+        world_mj = sim::World::compileModel(desc, world_spec, 0.0);
       } catch (const std::runtime_error&) {
         // A robot model that does not compile is the robot description's input error: let the
         // robot's own compile report it (file, field, MuJoCo's message), else rethrow.
@@ -82,8 +88,9 @@ ModelAndWorld buildWorld(const ScenarioSpec& spec) {
       }
       mw.model = std::make_unique<robot::RobotModel>(
           desc, std::shared_ptr<mjModel>(mj_copyModel(nullptr, world_mj.get()), mj_deleteModel));
-      mw.world = std::make_unique<sim::World>(*mw.model, spec.world, std::move(world_mj));
+      mw.world = std::make_unique<sim::World>(*mw.model, world_spec, std::move(world_mj));
     }
+    mw.controller_model = detail::controllerModel(spec, *mw.model);
   } catch (const InputError& e) {
     if (!e.file().empty()) throw;
     throw InputError(spec.file.string(), e.field(), e.message());
@@ -384,13 +391,20 @@ class ScenarioRun {
         model_(*mw_.model),
         world_(*mw_.world),
         data_(model_),
+        cmodel_(mw_.controller_model ? *mw_.controller_model : model_),
+        cdata_own_(mw_.controller_model ? std::make_unique<robot::RobotData>(cmodel_) : nullptr),
+        cdata_(cdata_own_ ? cdata_own_.get() : &data_),
+        perturb_(spec_, spec_.world.pushes.size()),
         split_(wall_start) {
-    data_.update(world_.q(), world_.v());
+    updateData();
     if (spec_.controller_type == "wbc") {
-      wbc_ = makeWbcStack(model_, spec_, data_);
+      wbc_ = makeWbcStack(cmodel_, spec_, *cdata_);
     } else {
       joint_pd_ = std::make_unique<JointPdController>(model_, spec.controller, spec.file.string());
     }
+    // A perturbed initial state: after the plan and the references were made from the nominal.
+    perturb_.applyInitialState(model_, &world_);
+    updateData();
     clearRunDirectory(options.out_dir);
     std::vector<std::string> foot_names;
     for (int f : model_.feet()) foot_names.push_back(model_.frames()[f].name);
@@ -418,14 +432,14 @@ class ScenarioRun {
   bool tick(int k) {
     if (k > 0) world_.step(tau_);
     split_.lap(WallSplit::kPhysics);
-    data_.update(world_.q(), world_.v());
+    updateData();
     split_.lap(WallSplit::kModel);
     senseTick(world_, data_, model_, metrics_->setup(), wbc_.get(), &rec_);
     if (options_.on_tick) options_.on_tick(rec_.t_s, data_);
     if (wbc_) {
       split_.lap(WallSplit::kLogging);
-      tau_ = wbcTick(world_, data_, wbc_.get());
-      reportTick(model_, *wbc_, 1e6 * split_.lap(WallSplit::kController), &rec_);
+      tau_ = wbcTick(world_, *cdata_, wbc_.get());
+      reportTick(cmodel_, *wbc_, 1e6 * split_.lap(WallSplit::kController), &rec_);
       if (wbc_->plan) {
         detail::observePlanTick(*wbc_->plan->follower, wbc_->out, model_, data_, world_.sensors(),
                                 wbc_->controller->report().ok, rec_.other_contacts,
@@ -438,6 +452,7 @@ class ScenarioRun {
     metrics_->observe(rec_);
     schema_->writeRow(*log_, rec_);
     if (video_) video_->addFrameIfDue(world_.mjData_());
+    perturb_.beforeStep(rec_.t_s, spec_.world.control_dt, model_, data_, &world_);
     if (options_.progress && k > 0 && k % progress_every_ == 0) {
       std::fprintf(stderr, "sim %s: t = %.1f / %.1f s\n", spec_.name.c_str(), rec_.t_s,
                    spec_.duration_s);
@@ -479,12 +494,19 @@ class ScenarioRun {
         result.json["status"] = before + "plan criteria failed: " + failed;
       }
     }
+    if (spec_.perturbations.any()) result.json["perturbations"] = perturb_.report(model_, cmodel_);
     io::writeJsonFile(options_.out_dir / "metrics.json", io::encodeNonFinite(result.json));
     return result;
   }
 
  private:
   fs::path csvPath() const { return options_.out_dir / "log.csv"; }
+
+  // The model data at the world's state: the true model's, and the controller's if it differs.
+  void updateData() {
+    data_.update(world_.q(), world_.v());
+    if (cdata_ != &data_) cdata_->update(world_.q(), world_.v());
+  }
 
   RunInfo info() const {
     RunInfo info;
@@ -509,7 +531,11 @@ class ScenarioRun {
   ModelAndWorld mw_;
   const robot::RobotModel& model_;
   sim::World& world_;
-  robot::RobotData data_;
+  robot::RobotData data_;  ///< the true model's, for the metrics
+  const robot::RobotModel& cmodel_;  ///< the controller's model (model_ unless perturbed)
+  std::unique_ptr<robot::RobotData> cdata_own_;
+  robot::RobotData* cdata_;  ///< the controller's model data (&data_ unless perturbed)
+  detail::PerturbationRun perturb_;
   std::unique_ptr<JointPdController> joint_pd_;
   std::unique_ptr<WbcStack> wbc_;
   std::unique_ptr<LogSchema> schema_;

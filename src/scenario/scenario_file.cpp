@@ -152,7 +152,7 @@ std::vector<Criterion> readCriteria(ScenarioKind kind, const std::optional<YamlN
 ScenarioSpec loadScenario(const fs::path& file) {
   const auto root = YamlNode::loadFile(file);
   root.allowOnly({"name", "robot", "duration_s", "world", "controller", "video",
-                  "fall_height_fraction", "single_leg", "criteria", "plan"});
+                  "fall_height_fraction", "single_leg", "criteria", "plan", "perturbations"});
   ScenarioSpec spec;
   spec.file = fs::absolute(file).lexically_normal();
   spec.name = root.required("name").asString();
@@ -253,6 +253,13 @@ ScenarioSpec loadScenario(const fs::path& file) {
   }
   if (const auto f = root.optional("fall_height_fraction"))
     spec.fall_height_fraction = f->asPositive();
+  if (const auto p = root.optional("perturbations")) {
+    spec.perturbations = readPerturbations(*p);
+    if (spec.perturbations.controllerModelPerturbed() && spec.controller_type != "wbc") {
+      p->fail("controller mass perturbations need controller type wbc");
+    }
+  }
+  spec.perturbations.file = spec.file.string();
   spec.kind = scenarioKind(spec);
   spec.criteria = readCriteria(spec.kind, root.optional("criteria"));
   return spec;

@@ -466,6 +466,18 @@ void World::step(const Eigen::VectorXd& tau) {
   senseState();
 }
 
+void World::setPushPeak(std::size_t i, double peak_n) {
+  if (i >= spec_.pushes.size()) {
+    throw InputError("", "pushes", "no push " + std::to_string(i) + " (the world has " +
+                                       std::to_string(spec_.pushes.size()) + ")");
+  }
+  if (!(std::isfinite(peak_n) && peak_n >= 0.0)) {
+    throw InputError("", "pushes[" + std::to_string(i) + "].peak_n",
+                     "must be finite and >= 0, got " + std::to_string(peak_n));
+  }
+  spec_.pushes[i].peak_n = peak_n;
+}
+
 double World::platformPosition() const {
   if (platform_joint_ < 0) return 0.0;
   return data_->qpos[model_->jnt_qposadr[platform_joint_]];

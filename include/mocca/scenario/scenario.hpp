@@ -20,6 +20,7 @@
 #include "mocca/scenario/capture_point.hpp"
 #include "mocca/scenario/criteria.hpp"
 #include "mocca/scenario/metrics.hpp"
+#include "mocca/scenario/perturbations.hpp"
 #include "mocca/sim/world.hpp"
 
 namespace mocca::scenario {
@@ -84,6 +85,9 @@ struct ScenarioSpec {
   /// initial state and executed by motion::PlanFollower. Its robot must be the scenario's; the
   /// duration defaults to the plan's; without `world.stones` the stones come from the plan.
   std::optional<std::filesystem::path> plan_file;
+  /// How the simulated world differs from what the controller and the plan assume (robustness
+  /// cases; docs/scenario.md "Perturbations"). Default: not at all.
+  Perturbations perturbations;
   VideoSpec video;
   /// A fall: the base below this fraction of its initial height, or a non-foot contact.
   double fall_height_fraction = 0.75;

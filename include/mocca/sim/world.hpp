@@ -158,6 +158,9 @@ class World {
   /// The external force applied in the last physics step [N] (world) and the impulse so far [N·s].
   const Eigen::Vector3d& pushForce() const { return push_force_; }
   double appliedImpulse() const { return applied_impulse_; }
+  /// Sets push i's peak force (spec.pushes order) [N], ≥ 0: for a push sized during the run (a
+  /// fraction of the capture-point bound at its start). @throws InputError for a bad i or peak.
+  void setPushPeak(std::size_t i, double peak_n);
   /// Platform joint position [m or rad] (0 without a platform).
   double platformPosition() const;
   /// Motion of the supporting surface at world point p_W: its displacement since the platform

@@ -1,0 +1,11 @@
+# Robustness case 'mass-1.05' of the flat walk (plans/walk-upright.yaml) on the humanoid (issue 19 item 9):
+# the controller's model masses x1.05 of the simulated robot's.
+# Run the set: scripts/robustness.py (docs/scenario.md "Perturbations").
+name: walk-mass-1.05
+robot: ../../robots/humanoid.yaml
+plan: ../../plans/walk-upright.yaml
+controller:
+  type: wbc
+  description: ../../controllers/default.yaml
+perturbations:
+  controller_mass_scale: 1.05

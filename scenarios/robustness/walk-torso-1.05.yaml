@@ -1,0 +1,11 @@
+# Robustness case 'torso-1.05' of the flat walk (plans/walk-upright.yaml) on the humanoid (issue 19 item 9):
+# the controller's torso body 5 % heavier than the simulated robot's.
+# Run the set: scripts/robustness.py (docs/scenario.md "Perturbations").
+name: walk-torso-1.05
+robot: ../../robots/humanoid.yaml
+plan: ../../plans/walk-upright.yaml
+controller:
+  type: wbc
+  description: ../../controllers/default.yaml
+perturbations:
+  controller_body_mass_scale: {torso: 1.05}

@@ -1,0 +1,121 @@
+#include "perturbation_run.hpp"
+
+#include "mocca/common/error.hpp"
+#include "plan_run.hpp"
+
+namespace mocca::scenario::detail {
+
+sim::WorldSpec simulatedWorld(const ScenarioSpec& spec) {
+  sim::WorldSpec world = spec.world;
+  const Perturbations& p = spec.perturbations;
+  if (!p.stones.empty()) {
+    bool contact_target = false;
+    for (const auto& s : p.stones) contact_target = contact_target || s.stone < 0;
+    std::optional<contact::ContactPlan> plan;
+    if (contact_target && spec.plan_file) plan = alignedPlan(spec);
+    world.stones = perturbStones(p, spec.world.stones, plan ? &*plan : nullptr,
+                                 spec.world.ground_height);
+  }
+  for (const CapturePush& c : p.pushes) {
+    sim::PushSpec push;
+    push.body = c.body;
+    push.point_B = c.point_B;
+    push.direction = c.direction;
+    push.shape = c.shape;
+    push.peak_n = 0.0;  // sized at its start (PerturbationRun::beforeStep)
+    push.start_s = c.start_s;
+    push.duration_s = c.duration_s;
+    world.pushes.push_back(push);
+  }
+  return world;
+}
+
+std::unique_ptr<robot::RobotModel> controllerModel(const ScenarioSpec& spec,
+                                                   const robot::RobotModel& truth) {
+  const Perturbations& p = spec.perturbations;
+  if (!p.controllerModelPerturbed()) return nullptr;
+  std::shared_ptr<mjModel> m(mj_copyModel(nullptr, truth.mj()), mj_deleteModel);
+  robot::scaleMasses(m.get(), p.controller_mass_scale, p.controller_body_mass_scale,
+                     spec.file.string(), "perturbations.controller_body_mass_scale");
+  return std::make_unique<robot::RobotModel>(truth.description(), std::move(m));
+}
+
+PerturbationRun::PerturbationRun(const ScenarioSpec& spec, std::size_t nominal_pushes)
+    : spec_(spec), first_push_(nominal_pushes), sized_(spec.perturbations.pushes.size()) {}
+
+void PerturbationRun::applyInitialState(const robot::RobotModel& truth, sim::World* world) const {
+  const InitialPerturbation& init = spec_.perturbations.initial;
+  if (!init.any()) return;
+  const Eigen::VectorXd q =
+      perturbedInitialConfiguration(truth, world->q(), init, spec_.file.string());
+  world->reset(q, Eigen::VectorXd::Zero(truth.nv()));
+}
+
+void PerturbationRun::beforeStep(double t, double dt, const robot::RobotModel& truth,
+                                 const robot::RobotData& data, sim::World* world) {
+  const auto& pushes = spec_.perturbations.pushes;
+  for (std::size_t j = 0; j < pushes.size(); ++j) {
+    Sized& s = sized_[j];
+    if (s.done || t + dt < pushes[j].start_s - 1e-9) continue;
+    std::vector<int> loaded;
+    const double weight = truth.totalMass() * -truth.gravity().z();
+    for (std::size_t f = 0; f < truth.feet().size(); ++f) {
+      if (world->foot(static_cast<int>(f)).wrench[2] > 0.03 * weight) {
+        loaded.push_back(truth.feet()[f]);
+        s.loaded.push_back(truth.frames()[truth.feet()[f]].name);
+      }
+    }
+    s.done = true;
+    s.t_s = t;
+    if (!loaded.empty()) {
+      s.impulse_ns = capturePushImpulse(truth, data, pushes[j], loaded, &s.bound_ns);
+      s.peak_n = peakForImpulse(pushes[j].shape, pushes[j].duration_s, s.impulse_ns);
+    }
+    world->setPushPeak(first_push_ + j, s.peak_n);
+  }
+}
+
+nlohmann::json PerturbationRun::report(const robot::RobotModel& truth,
+                                       const robot::RobotModel& controller) const {
+  const Perturbations& p = spec_.perturbations;
+  nlohmann::json j;
+  j["simulated_mass_kg"] = truth.totalMass();
+  j["controller_mass_kg"] = controller.totalMass();
+  j["controller_mass_scale"] = p.controller_mass_scale;
+  nlohmann::json bodies = nlohmann::json::object();
+  for (const auto& b : p.controller_body_mass_scale) bodies[b.body] = b.scale;
+  j["controller_body_mass_scale"] = bodies;
+  j["stones"] = nlohmann::json::array();
+  for (const auto& s : p.stones) {
+    nlohmann::json e = {{"height_m", s.height_m}, {"tilt_rad", s.tilt_rad}};
+    if (s.stone >= 0) {
+      e["stone"] = s.stone;
+    } else {
+      e["contact"] = {{"effector", s.effector}, {"index", s.contact}};
+    }
+    j["stones"].push_back(e);
+  }
+  if (p.initial.com_offset_m) {
+    const auto& c = *p.initial.com_offset_m;
+    j["initial"]["com_offset_m"] = {c.x(), c.y(), c.z()};
+  }
+  if (p.initial.any()) j["initial"]["base_pitch_rad"] = p.initial.base_pitch_rad;
+  j["pushes"] = nlohmann::json::array();
+  for (std::size_t k = 0; k < p.pushes.size(); ++k) {
+    const auto& d = p.pushes[k].direction;
+    const Sized& s = sized_[k];
+    j["pushes"].push_back({{"body", p.pushes[k].body},
+                           {"direction", {d.x(), d.y(), d.z()}},
+                           {"start_s", p.pushes[k].start_s},
+                           {"capture_bound_fraction", p.pushes[k].capture_bound_fraction},
+                           {"sized", s.done},
+                           {"sized_at_s", s.t_s},
+                           {"loaded_soles", s.loaded},
+                           {"capture_bound_ns", s.bound_ns},
+                           {"impulse_ns", s.impulse_ns},
+                           {"peak_n", s.peak_n}});
+  }
+  return j;
+}
+
+}  // namespace mocca::scenario::detail
