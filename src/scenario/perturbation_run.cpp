@@ -1,20 +1,23 @@
 #include "perturbation_run.hpp"
 
+#include <algorithm>
+
 #include "mocca/common/error.hpp"
 #include "plan_run.hpp"
 
-namespace mocca::scenario::detail {
+namespace mocca::scenario {
 
-sim::WorldSpec simulatedWorld(const ScenarioSpec& spec) {
+sim::WorldSpec simulatedWorld(const ScenarioSpec& spec_in) {
+  const ScenarioSpec spec = detail::withPlanTerrain(spec_in);
   sim::WorldSpec world = spec.world;
   const Perturbations& p = spec.perturbations;
   if (!p.stones.empty()) {
     bool contact_target = false;
     for (const auto& s : p.stones) contact_target = contact_target || s.stone < 0;
     std::optional<contact::ContactPlan> plan;
-    if (contact_target && spec.plan_file) plan = alignedPlan(spec);
-    world.stones = perturbStones(p, spec.world.stones, plan ? &*plan : nullptr,
-                                 spec.world.ground_height);
+    if (contact_target && spec.plan_file) plan = detail::alignedPlan(spec);
+    world.stones =
+        perturbStones(p, spec.world.stones, plan ? &*plan : nullptr, spec.world.ground_height);
   }
   for (const CapturePush& c : p.pushes) {
     sim::PushSpec push;
@@ -40,8 +43,51 @@ std::unique_ptr<robot::RobotModel> controllerModel(const ScenarioSpec& spec,
   return std::make_unique<robot::RobotModel>(truth.description(), std::move(m));
 }
 
+namespace detail {
+
 PerturbationRun::PerturbationRun(const ScenarioSpec& spec, std::size_t nominal_pushes)
-    : spec_(spec), first_push_(nominal_pushes), sized_(spec.perturbations.pushes.size()) {}
+    : spec_(spec), first_push_(nominal_pushes), sized_(spec.perturbations.pushes.size()) {
+  const Perturbations& p = spec.perturbations;
+  if (p.stones.empty()) return;
+  std::optional<contact::ContactPlan> plan;
+  if (spec.plan_file) plan = alignedPlan(spec);
+  (void)perturbStones(p, spec.world.stones, plan ? &*plan : nullptr, spec.world.ground_height,
+                      &motions_);
+}
+
+std::vector<std::vector<motion::ContactOutcome>> PerturbationRun::onSimulatedSurfaces(
+    const motion::PlanFollower& follower) {
+  std::vector<std::vector<motion::ContactOutcome>> out = follower.outcomes();
+  nominal_position_error_m_ = nominal_angle_error_rad_ = 0.0;
+  contacts_on_moved_stones_ = 0;
+  for (std::size_t s = 0; s < out.size(); ++s) {
+    const int e = follower.effectorOf(static_cast<int>(s));
+    const auto& contacts = follower.plan().effectors[e].contacts;
+    for (std::size_t k = 0; k < out[s].size() && k < contacts.size(); ++k) {
+      motion::ContactOutcome& o = out[s][k];
+      if (!o.reached) continue;
+      nominal_position_error_m_ = std::max(nominal_position_error_m_, o.position_error_m);
+      nominal_angle_error_rad_ = std::max(nominal_angle_error_rad_, o.angle_error_rad);
+      const contact::ContactSurface& c = contacts[k].surface;
+      for (const SurfaceMotion& m : motions_) {
+        if (!m.carries(c)) continue;
+        ++contacts_on_moved_stones_;
+        // The measured sole at touchdown, from its pose in the planned contact frame.
+        const Eigen::Vector3d p = c.p_WC + c.R_WC * o.p_C;
+        const double angle = o.rotation_C.norm();
+        const Eigen::Vector3d axis =
+            angle > 0.0 ? Eigen::Vector3d(o.rotation_C / angle) : Eigen::Vector3d::UnitZ();
+        const Eigen::Matrix3d R = c.R_WC * Eigen::AngleAxisd(angle, axis).toRotationMatrix();
+        const Eigen::Vector3d p_sim = m.X * c.p_WC;
+        const Eigen::Matrix3d R_sim = m.X.linear() * c.R_WC;
+        o.position_error_m = (p - p_sim).norm();
+        o.angle_error_rad = Eigen::AngleAxisd(R_sim.transpose() * R).angle();
+        break;
+      }
+    }
+  }
+  return out;
+}
 
 void PerturbationRun::applyInitialState(const robot::RobotModel& truth, sim::World* world) const {
   const InitialPerturbation& init = spec_.perturbations.initial;
@@ -100,6 +146,11 @@ nlohmann::json PerturbationRun::report(const robot::RobotModel& truth,
     j["initial"]["com_offset_m"] = {c.x(), c.y(), c.z()};
   }
   if (p.initial.any()) j["initial"]["base_pitch_rad"] = p.initial.base_pitch_rad;
+  if (!p.stones.empty()) {
+    j["contacts_on_perturbed_stones"] = contacts_on_moved_stones_;
+    j["max_placement_error_to_nominal_plan_m"] = nominal_position_error_m_;
+    j["max_placement_angle_error_to_nominal_plan_rad"] = nominal_angle_error_rad_;
+  }
   j["pushes"] = nlohmann::json::array();
   for (std::size_t k = 0; k < p.pushes.size(); ++k) {
     const auto& d = p.pushes[k].direction;
@@ -118,4 +169,6 @@ nlohmann::json PerturbationRun::report(const robot::RobotModel& truth,
   return j;
 }
 
-}  // namespace mocca::scenario::detail
+}  // namespace detail
+
+}  // namespace mocca::scenario

@@ -1,14 +1,14 @@
 #pragma once
 // Internal to the scenario module: a scenario's perturbations (mocca/scenario/perturbations.hpp)
-// in a run. The simulated world (perturbed stones, the capture pushes appended at zero force),
-// the controller's model (masses scaled; the world keeps the true model), the simulated robot's
-// initial state, and the sizing of the capture pushes at their start.
+// in a run after its set-up (simulatedWorld, controllerModel): the simulated robot's initial
+// state, and the sizing of the capture pushes at their start.
 
 #include <nlohmann/json.hpp>
 
 #include <memory>
 #include <vector>
 
+#include "mocca/motion/plan_follower.hpp"
 #include "mocca/robot/robot_data.hpp"
 #include "mocca/robot/robot_model.hpp"
 #include "mocca/scenario/perturbations.hpp"
@@ -16,16 +16,6 @@
 #include "mocca/sim/world.hpp"
 
 namespace mocca::scenario::detail {
-
-/// The world the simulation runs: spec.world (with the plan's stones already, withPlanTerrain)
-/// with its stones perturbed and the capture pushes appended (peak 0 until sized).
-/// @throws InputError (the scenario's file, the perturbation's field)
-sim::WorldSpec simulatedWorld(const ScenarioSpec& spec);
-
-/// The controller's model: `truth` with its masses scaled (robot::scaleMasses on a copy of its
-/// MuJoCo model), or nullptr when the scenario does not perturb it.
-std::unique_ptr<robot::RobotModel> controllerModel(const ScenarioSpec& spec,
-                                                   const robot::RobotModel& truth);
 
 /// A run's perturbations after the set-up: the initial state and the pushes sized on the way.
 class PerturbationRun {
@@ -38,8 +28,15 @@ class PerturbationRun {
 
   /// Before the world steps from time t by dt: sizes each capture push that starts within the
   /// step from the true state `data` and the soles loaded then (f_z > 3 % of m g).
-  void beforeStep(double t, double dt, const robot::RobotModel& truth,
-                  const robot::RobotData& data, sim::World* world);
+  void beforeStep(double t, double dt, const robot::RobotModel& truth, const robot::RobotData& data,
+                  sim::World* world);
+
+  /// The follower's contact outcomes measured against the simulated surfaces: a reached contact
+  /// on a perturbed stone gets its position and angle errors against the planned contact moved
+  /// with its stone (SurfaceMotion::X); the others are unchanged. Remembers the largest errors
+  /// against the nominal plan for report().
+  std::vector<std::vector<motion::ContactOutcome>> onSimulatedSurfaces(
+      const motion::PlanFollower& follower);
 
   /// The `perturbations` object of metrics.json: the scenario's block, the masses, each capture
   /// push's bound, impulse and peak.
@@ -54,6 +51,9 @@ class PerturbationRun {
     std::vector<std::string> loaded;
   };
   std::vector<Sized> sized_;
+  std::vector<SurfaceMotion> motions_;  ///< of the perturbed stones
+  double nominal_position_error_m_ = 0.0, nominal_angle_error_rad_ = 0.0;
+  int contacts_on_moved_stones_ = 0;
 };
 
 }  // namespace mocca::scenario::detail

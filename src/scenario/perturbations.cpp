@@ -4,6 +4,7 @@
 
 #include <Eigen/Geometry>
 #include <Eigen/QR>
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -46,8 +47,9 @@ StonePerturbation readStone(const YamlNode& s, const std::string& field) {
   const auto stone = s.optional("stone");
   const auto contact = s.optional("contact");
   if (stone.has_value() == contact.has_value()) {
-    s.fail("give exactly one of 'stone' (an index into the world's stones) and 'contact' "
-           "({effector, index}: a planned contact)");
+    s.fail(
+        "give exactly one of 'stone' (an index into the world's stones) and 'contact' "
+        "({effector, index}: a planned contact)");
   }
   if (stone) {
     p.stone = stone->asInt();
@@ -67,8 +69,10 @@ StonePerturbation readStone(const YamlNode& s, const std::string& field) {
   if (const auto a = s.optional("tilt_axis")) {
     Eigen::Vector3d axis = finiteVector(*a);
     axis.z() = 0.0;
-    if (!(axis.norm() > 1e-9)) a->fail("must have a horizontal component, got " + vec(a->asVector(3)));
-    if (std::abs(a->asVector(3).z()) > 1e-12) a->fail("must be horizontal (z = 0), got " + vec(a->asVector(3)));
+    if (!(axis.norm() > 1e-9))
+      a->fail("must have a horizontal component, got " + vec(a->asVector(3)));
+    if (std::abs(a->asVector(3).z()) > 1e-12)
+      a->fail("must be horizontal (z = 0), got " + vec(a->asVector(3)));
     p.tilt_axis = axis.normalized();
   }
   if (p.height_m == 0.0 && p.tilt_rad == 0.0) s.fail("needs a non-zero height_m or tilt_rad");
@@ -76,8 +80,8 @@ StonePerturbation readStone(const YamlNode& s, const std::string& field) {
 }
 
 CapturePush readPush(const YamlNode& n) {
-  n.allowOnly({"body", "point_m", "direction", "shape", "start_s", "duration_s",
-               "capture_bound_fraction"});
+  n.allowOnly(
+      {"body", "point_m", "direction", "shape", "start_s", "duration_s", "capture_bound_fraction"});
   CapturePush p;
   p.body = n.required("body").asString();
   if (const auto pt = n.optional("point_m")) p.point_B = finiteVector(*pt);
@@ -106,9 +110,8 @@ CapturePush readPush(const YamlNode& n) {
 // The stone under planned contact (effector, index) of the aligned plan: its index in `stones`,
 // or −1 if the contact is on the ground; *surface the contact's surface.
 int stoneUnderContact(const Perturbations& p, const StonePerturbation& s,
-                      const std::vector<sim::StoneSpec>& stones,
-                      const contact::ContactPlan* plan, double ground_height,
-                      contact::ContactSurface* surface) {
+                      const std::vector<sim::StoneSpec>& stones, const contact::ContactPlan* plan,
+                      double ground_height, contact::ContactSurface* surface) {
   if (plan == nullptr) {
     throw InputError(p.file, s.field + ".contact", "a contact target needs a scenario with a plan");
   }
@@ -119,9 +122,9 @@ int stoneUnderContact(const Perturbations& p, const StonePerturbation& s,
     names += (names.empty() ? "" : ", ") + eff.name;
   }
   if (e == nullptr) {
-    throw InputError(p.file, s.field + ".contact.effector",
-                     "'" + s.effector + "' is not an effector of the plan (its effectors: " + names +
-                         ")");
+    throw InputError(
+        p.file, s.field + ".contact.effector",
+        "'" + s.effector + "' is not an effector of the plan (its effectors: " + names + ")");
   }
   if (s.contact >= static_cast<int>(e->contacts.size())) {
     throw InputError(p.file, s.field + ".contact.index",
@@ -160,8 +163,8 @@ sim::StoneSpec groundStone(const contact::ContactSurface& c, double ground_heigh
 }  // namespace
 
 Perturbations readPerturbations(const YamlNode& node) {
-  node.allowOnly({"controller_mass_scale", "controller_body_mass_scale", "stones", "initial",
-                  "pushes"});
+  node.allowOnly(
+      {"controller_mass_scale", "controller_body_mass_scale", "stones", "initial", "pushes"});
   Perturbations p;
   p.file = node.file();
   if (const auto s = node.optional("controller_mass_scale")) {
@@ -176,18 +179,21 @@ Perturbations readPerturbations(const YamlNode& node) {
   if (const auto stones = node.optional("stones")) {
     const auto elements = stones->elements();
     for (std::size_t i = 0; i < elements.size(); ++i) {
-      p.stones.push_back(readStone(elements[i], node.path() + ".stones[" + std::to_string(i) + "]"));
+      p.stones.push_back(
+          readStone(elements[i], node.path() + ".stones[" + std::to_string(i) + "]"));
     }
   }
   if (const auto i = node.optional("initial")) {
     i->allowOnly({"com_offset_m", "base_pitch_rad"});
     if (const auto c = i->optional("com_offset_m")) {
       p.initial.com_offset_m = finiteVector(*c);
-      if (p.initial.com_offset_m->norm() > 0.1) c->fail("must be at most 0.1 m, got " + vec(*p.initial.com_offset_m));
+      if (p.initial.com_offset_m->norm() > 0.1)
+        c->fail("must be at most 0.1 m, got " + vec(*p.initial.com_offset_m));
     }
     if (const auto b = i->optional("base_pitch_rad")) {
       p.initial.base_pitch_rad = finite(*b);
-      if (std::abs(p.initial.base_pitch_rad) > 0.5) b->fail("|pitch| must be <= 0.5 rad, got " + b->asString());
+      if (std::abs(p.initial.base_pitch_rad) > 0.5)
+        b->fail("|pitch| must be <= 0.5 rad, got " + b->asString());
     }
   }
   if (const auto pushes = node.optional("pushes")) {
@@ -199,8 +205,11 @@ Perturbations readPerturbations(const YamlNode& node) {
 std::vector<sim::StoneSpec> perturbStones(const Perturbations& p,
                                           const std::vector<sim::StoneSpec>& nominal,
                                           const contact::ContactPlan* aligned_plan,
-                                          double ground_height) {
+                                          double ground_height,
+                                          std::vector<SurfaceMotion>* motions) {
   std::vector<sim::StoneSpec> stones = nominal;
+  if (motions != nullptr) motions->clear();
+  std::vector<int> done;
   for (const StonePerturbation& s : p.stones) {
     int i = s.stone;
     if (s.stone >= 0) {
@@ -213,18 +222,29 @@ std::vector<sim::StoneSpec> perturbStones(const Perturbations& p,
       contact::ContactSurface surface;
       i = stoneUnderContact(p, s, nominal, aligned_plan, ground_height, &surface);
       if (i < 0) {
-        if (s.height_m <= 0.0) {
-          throw InputError(p.file, s.field + ".height_m",
-                           "contact " + std::to_string(s.contact) + " of '" + s.effector +
-                               "' is on the flat ground: it can only be raised (height_m > 0), "
-                               "got " + str(s.height_m));
+        if (s.height_m < 0.0) {
+          throw InputError(
+              p.file, s.field + ".height_m",
+              "contact " + std::to_string(s.contact) + " of '" + s.effector +
+                  "' is on the flat ground: it can only be raised or tilted (height_m >= 0), "
+                  "got " +
+                  str(s.height_m));
         }
         stones.push_back(groundStone(surface, ground_height));
         i = static_cast<int>(stones.size()) - 1;
       }
     }
+    if (std::find(done.begin(), done.end(), i) != done.end()) {
+      throw InputError(p.file, s.field,
+                       "stone " + std::to_string(i) + " is perturbed twice (once per stone)");
+    }
+    done.push_back(i);
     sim::StoneSpec& st = stones[i];
     Eigen::Matrix3d R = sim::rotationFromRpy(st.rpy);
+    SurfaceMotion motion;
+    motion.center = st.top_center;
+    motion.R = R;
+    motion.half_extents = st.half_extents.head<2>();
     if (s.tilt_rad != 0.0) {
       Eigen::Vector3d axis;
       if (s.tilt_axis) {
@@ -237,18 +257,31 @@ std::vector<sim::StoneSpec> perturbStones(const Perturbations& p,
         }
         axis.normalize();
       }
-      R = Eigen::AngleAxisd(s.tilt_rad, axis).toRotationMatrix() * R;
+      const Eigen::Matrix3d dR = Eigen::AngleAxisd(s.tilt_rad, axis).toRotationMatrix();
+      R = dR * R;
       st.rpy = sim::rpyFromRotation(R);
+      // About the top centre: x ↦ c + dR (x − c).
+      motion.X.linear() = dR;
+      motion.X.translation() = st.top_center - dR * st.top_center;
     }
     st.top_center.z() += s.height_m;
+    motion.X.pretranslate(Eigen::Vector3d(0.0, 0.0, s.height_m));
+    if (motions != nullptr) motions->push_back(motion);
     // Deep enough that the bottom face's highest corner stays 5 cm below the ground.
-    const double hz = (st.top_center.z() - ground_height + 0.05 +
-                       std::abs(R(2, 0)) * st.half_extents.x() +
-                       std::abs(R(2, 1)) * st.half_extents.y()) /
-                      (2.0 * R(2, 2));
+    const double hz =
+        (st.top_center.z() - ground_height + 0.05 + std::abs(R(2, 0)) * st.half_extents.x() +
+         std::abs(R(2, 1)) * st.half_extents.y()) /
+        (2.0 * R(2, 2));
     st.half_extents.z() = std::max(st.half_extents.z(), hz);
   }
   return stones;
+}
+
+bool SurfaceMotion::carries(const contact::ContactSurface& c) const {
+  const Eigen::Vector3d local = R.transpose() * (c.p_WC - center);
+  return std::abs(local.z()) <= 1e-3 && std::abs(local.x()) <= half_extents.x() + 1e-9 &&
+         std::abs(local.y()) <= half_extents.y() + 1e-9 &&
+         c.R_WC.col(2).dot(R.col(2)) >= std::cos(1e-3);
 }
 
 namespace {
@@ -276,7 +309,8 @@ double solveSoles(const robot::RobotModel& model, robot::RobotData* d,
       e.segment<3>(6 * f) = p_target[f] - d->position(feet[f]);
       const Eigen::AngleAxisd aa(R_target[f] * d->rotation(feet[f]).transpose());
       e.segment<3>(6 * f + 3) = aa.angle() * aa.axis();
-      for (int a = 0; a < na; ++a) J.block<6, 1>(6 * f, a) = d->jacobian(feet[f]).col(model.actuatedDofs()[a]);
+      for (int a = 0; a < na; ++a)
+        J.block<6, 1>(6 * f, a) = d->jacobian(feet[f]).col(model.actuatedDofs()[a]);
     }
     err = e.norm();
     if (err < 1e-10) break;

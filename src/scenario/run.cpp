@@ -71,7 +71,8 @@ ModelAndWorld buildWorld(const ScenarioSpec& spec) {
   // The world checks names against the model; its errors belong to this scenario file.
   try {
     // The simulated world: the scenario's, perturbed (stones, capture pushes).
-    const sim::WorldSpec world_spec = detail::simulatedWorld(spec);
+    const sim::WorldSpec world_spec =
+        spec.perturbations.any() ? simulatedWorld(spec) : spec.world;
     if (spec.world.platform) {
       mw.model = std::make_unique<robot::RobotModel>(robot::loadRobotDescription(spec.robot_file));
       mw.world = std::make_unique<sim::World>(*mw.model, world_spec);
@@ -90,7 +91,7 @@ ModelAndWorld buildWorld(const ScenarioSpec& spec) {
           desc, std::shared_ptr<mjModel>(mj_copyModel(nullptr, world_mj.get()), mj_deleteModel));
       mw.world = std::make_unique<sim::World>(*mw.model, world_spec, std::move(world_mj));
     }
-    mw.controller_model = detail::controllerModel(spec, *mw.model);
+    mw.controller_model = controllerModel(spec, *mw.model);
   } catch (const InputError& e) {
     if (!e.file().empty()) throw;
     throw InputError(spec.file.string(), e.field(), e.message());
@@ -477,7 +478,9 @@ class ScenarioRun {
     result.json = metricsJson(result.metrics, info());
     if (wbc_ && wbc_->plan) {
       const auto& p = *wbc_->plan;
-      result.json["plan"] = p.metrics->toJson(p.follower->outcomes(), p.slot_names);
+      // Placement against the simulated surfaces (a perturbed stone's contacts moved with it).
+      result.json["plan"] =
+          p.metrics->toJson(perturb_.onSimulatedSurfaces(*p.follower), p.slot_names);
       result.json["plan"]["planner"] = p.summary();
       result.json["plan"]["retimed_swings"] = p.follower->retimedSwings();
       result.json["plan"]["swings_short_of_clearance"] = p.follower->clearanceShortfalls();

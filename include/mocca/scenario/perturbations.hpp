@@ -15,6 +15,8 @@
 #include <nlohmann/json.hpp>
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -34,9 +36,9 @@ namespace mocca::scenario {
 /// `tilt_axis` through its centre, then raised by `height_m`; the box is deepened so that its
 /// bottom stays below the ground.
 struct StonePerturbation {
-  int stone = -1;        ///< index into the world's stones (the plan's or `world.stones`), or −1
-  std::string effector;  ///< or: the plan's effector ...
-  int contact = -1;      ///< ... and the index of its contact in the plan file
+  int stone = -1;         ///< index into the world's stones (the plan's or `world.stones`), or −1
+  std::string effector;   ///< or: the plan's effector ...
+  int contact = -1;       ///< ... and the index of its contact in the plan file
   double height_m = 0.0;  ///< along world z [m]
   double tilt_rad = 0.0;  ///< [rad]
   /// World axis (horizontal, unit) of the tilt; unset: the stone's own tilt axis (z × n, so
@@ -88,6 +90,17 @@ struct Perturbations {
 /// push direction, a fraction outside (0, 2]).
 Perturbations readPerturbations(const YamlNode& node);
 
+/// Where a perturbation moved a stone's top face: X maps the nominal face onto the simulated one.
+struct SurfaceMotion {
+  Eigen::Vector3d center = Eigen::Vector3d::Zero();        ///< the nominal top face's centre [m]
+  Eigen::Matrix3d R = Eigen::Matrix3d::Identity();         ///< its orientation (z: the normal)
+  Eigen::Vector2d half_extents = Eigen::Vector2d::Zero();  ///< [m]
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();     ///< nominal → simulated (world)
+  /// `c` lies on the nominal face: its origin within 1 mm of the face's plane and inside it, its
+  /// normal within 1 mrad of the face's.
+  bool carries(const contact::ContactSurface& c) const;
+};
+
 /// The simulated stones: `stones` with the perturbations applied (a contact on the ground adds a
 /// stone). `aligned_plan`: the scenario's plan moved onto the robot (needed by contact targets).
 /// @throws InputError (the scenario's file and the perturbation's field) for a stone index out of
@@ -96,7 +109,8 @@ Perturbations readPerturbations(const YamlNode& node);
 std::vector<sim::StoneSpec> perturbStones(const Perturbations& p,
                                           const std::vector<sim::StoneSpec>& stones,
                                           const contact::ContactPlan* aligned_plan,
-                                          double ground_height);
+                                          double ground_height,
+                                          std::vector<SurfaceMotion>* motions = nullptr);
 
 /// The simulated robot's initial configuration for `initial` from `q0` (a configuration at rest
 /// with the soles on their supports): see InitialPerturbation. Solved by Gauss–Newton on the
@@ -112,6 +126,20 @@ Eigen::VectorXd perturbedInitialConfiguration(const robot::RobotModel& model,
 /// frame indices): capture_bound_fraction × capturePointBound [N·s]; and `*bound` the bound.
 double capturePushImpulse(const robot::RobotModel& model, const robot::RobotData& data,
                           const CapturePush& p, const std::vector<int>& loaded, double* bound);
+
+struct ScenarioSpec;
+
+/// The world a run of `spec` simulates: the scenario's world, with the stones of its plan when it
+/// has none of its own (as the run makes them), its stones perturbed and the capture pushes
+/// appended after its own pushes (peak 0 until sized at their start).
+/// @throws InputError (the scenario's file, the perturbation's field)
+sim::WorldSpec simulatedWorld(const ScenarioSpec& spec);
+
+/// The controller's model of a run of `spec`: `truth` with its masses scaled (robot::scaleMasses
+/// on a copy of its MuJoCo model), or nullptr when the scenario does not perturb it.
+/// @throws InputError (the scenario's file) for an unknown body
+std::unique_ptr<robot::RobotModel> controllerModel(const ScenarioSpec& spec,
+                                                   const robot::RobotModel& truth);
 
 /// The peak force of a pulse of `shape` and `duration_s` whose impulse is `impulse_ns` [N].
 double peakForImpulse(sim::PushSpec::Shape shape, double duration_s, double impulse_ns);
