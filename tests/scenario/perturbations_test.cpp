@@ -191,6 +191,46 @@ TEST(Perturbations, TheStoneInTheSimulatedWorldIsRaisedAndTilted) {
   EXPECT_LT(wb.mjData_()->geom_xpos[3 * g + 2] - wb.mj()->geom_size[3 * g + 2], 0.0);
 }
 
+TEST(Perturbations, TheSurfaceMotionCarriesAFootholdOntoTheSimulatedFace) {
+  // A stone rolled 0.2 rad, then tilted 0.1 rad about x and raised 2 cm.
+  sim::StoneSpec stone;
+  stone.top_center = Eigen::Vector3d(1.0, 0.5, 0.2);
+  stone.half_extents = Eigen::Vector3d(0.14, 0.09, 0.2);
+  stone.rpy = Eigen::Vector3d(0.2, 0.0, 0.0);
+  Perturbations p;
+  p.file = "f.yaml";
+  p.stones.push_back({.stone = 0, .height_m = 0.02, .tilt_rad = 0.1, .field = "s"});
+  std::vector<SurfaceMotion> motions;
+  const auto out = perturbStones(p, {stone}, nullptr, 0.0, &motions);
+  ASSERT_EQ(motions.size(), 1u);
+  const Eigen::Matrix3d R0 = sim::rotationFromRpy(stone.rpy);
+  const Eigen::Matrix3d R1 = sim::rotationFromRpy(out[0].rpy);
+  EXPECT_NEAR(Eigen::AngleAxisd(R1 * R0.transpose()).angle(), 0.1, 1e-12);
+  EXPECT_NEAR(std::acos(R1(2, 2)), 0.3, 1e-12);  // steeper about its own axis
+  // A foothold off the centre of the nominal face: carried, and moved onto the simulated face.
+  contact::ContactSurface c;
+  c.p_WC = stone.top_center + R0 * Eigen::Vector3d(0.05, -0.03, 0.0);
+  c.R_WC = R0;
+  EXPECT_TRUE(motions[0].carries(c));
+  const Eigen::Vector3d moved = motions[0].X * c.p_WC;
+  const Eigen::Vector3d local = R1.transpose() * (moved - out[0].top_center);
+  EXPECT_NEAR(local.z(), 0.0, 1e-12);
+  EXPECT_NEAR(local.x(), 0.05, 1e-12);
+  EXPECT_NEAR(local.y(), -0.03, 1e-12);
+  EXPECT_LT((motions[0].X.linear() * c.R_WC - R1).norm(), 1e-12);
+  // Not carried: a foothold above the face, one outside it, one tilted against it.
+  contact::ContactSurface above = c, outside = c, tilted = c;
+  above.p_WC += R0.col(2) * 0.01;
+  outside.p_WC = stone.top_center + R0 * Eigen::Vector3d(0.2, 0.0, 0.0);
+  tilted.R_WC = Eigen::Matrix3d::Identity();
+  EXPECT_FALSE(motions[0].carries(above));
+  EXPECT_FALSE(motions[0].carries(outside));
+  EXPECT_FALSE(motions[0].carries(tilted));
+  // Once per stone.
+  p.stones.push_back(p.stones[0]);
+  EXPECT_THROW((void)perturbStones(p, {stone}, nullptr, 0.0), InputError);
+}
+
 TEST(Perturbations, AGroundContactGetsARaisedTile) {
   const ScenarioSpec s = loadScenario(
       write("tile", scenario("walk-upright.yaml",
