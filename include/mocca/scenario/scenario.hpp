@@ -3,7 +3,8 @@
 // a duration; running one writes a run directory (CSV log, PNG plots, optional MP4, metrics.json).
 // Schema: docs/scenario.md. Sources: scenario_file.cpp (loading), run.cpp (the run loop),
 // metrics.{hpp,cpp} (typed metrics), log_schema.{hpp,cpp} (log.csv), capture_point.{hpp,cpp},
-// push_sweep.cpp, criteria.{hpp,cpp} (scenario kinds and their pass/fail criteria); the
+// push_sweep.cpp, criteria.{hpp,cpp} (scenario kinds and their pass/fail criteria),
+// perturbations.{hpp,cpp} and perturbation_run.{hpp,cpp} (the `perturbations:` block); the
 // references a wbc scenario tracks come from the motion generators (mocca/motion/standing.hpp,
 // single_leg.hpp).
 
