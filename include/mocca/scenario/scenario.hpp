@@ -3,7 +3,8 @@
 // a duration; running one writes a run directory (CSV log, PNG plots, optional MP4, metrics.json).
 // Schema: docs/scenario.md. Sources: scenario_file.cpp (loading), run.cpp (the run loop),
 // metrics.{hpp,cpp} (typed metrics), log_schema.{hpp,cpp} (log.csv), capture_point.{hpp,cpp},
-// push_sweep.cpp, criteria.{hpp,cpp} (scenario kinds and their pass/fail criteria); the
+// push_sweep.cpp, criteria.{hpp,cpp} (scenario kinds and their pass/fail criteria),
+// perturbations.{hpp,cpp} and perturbation_run.{hpp,cpp} (the `perturbations:` block); the
 // references a wbc scenario tracks come from the motion generators (mocca/motion/standing.hpp,
 // single_leg.hpp).
 
@@ -20,6 +21,7 @@
 #include "mocca/scenario/capture_point.hpp"
 #include "mocca/scenario/criteria.hpp"
 #include "mocca/scenario/metrics.hpp"
+#include "mocca/scenario/perturbations.hpp"
 #include "mocca/sim/world.hpp"
 
 namespace mocca::scenario {
@@ -84,6 +86,9 @@ struct ScenarioSpec {
   /// initial state and executed by motion::PlanFollower. Its robot must be the scenario's; the
   /// duration defaults to the plan's; without `world.stones` the stones come from the plan.
   std::optional<std::filesystem::path> plan_file;
+  /// How the simulated world differs from what the controller and the plan assume (robustness
+  /// cases; docs/scenario.md "Perturbations"). Default: not at all.
+  Perturbations perturbations;
   VideoSpec video;
   /// A fall: the base below this fraction of its initial height, or a non-foot contact.
   double fall_height_fraction = 0.75;
