@@ -65,7 +65,10 @@ CentroidalProblem::CentroidalProblem(const contact::ContactPlan& plan,
                                      const PlannerParameters& params)
     : params_(checked(plan, params)),
       file_(plan.file.string()),
-      reference_(plan, params.mass, params.nominal_com_height, params.reference_smoothing) {
+      reference_(params.reference
+                     ? params.reference->shifted(params.reference_offset)
+                     : CentroidalReference(plan, params.mass, params.nominal_com_height,
+                                           params.reference_smoothing)) {
   contact::validate(plan);
   buildGrid(plan);
   if (params_.initial.state) {
@@ -280,6 +283,18 @@ void CentroidalProblem::buildCost() {
       quad(x_col_[0] + i, in.com_weight, x_init_.r(i));
       quad(x_col_[0] + 3 + i, in.linear_momentum_weight, x_init_.l(i) / params_.mass);
       quad(x_col_[0] + 6 + i, in.angular_momentum_weight, x_init_.kappa(i) / params_.mass);
+    }
+  }
+  for (const InitialStateOptions::Wrench& u : params_.initial.wrenches) {
+    for (std::size_t j = 0; j < phases_.size(); ++j) {
+      if (phases_[j].effector != u.effector || phases_[j].contact != u.contact) continue;
+      const int b = phase_blocks_[j][0];
+      if (b < 0) continue;  // no load at t = 0
+      for (int i = 0; i < ublocks_[b].dim; ++i) {
+        const InitialStateOptions& in = params_.initial;
+        quad(ublocks_[b].col + i, i < 3 ? in.force_weight : in.torque_weight,
+             u.wrench_C(i) / params_.mass);
+      }
     }
   }
   // Rates: (u_{k+1} - u_k)^2 / h per phase and segment (an absent knot value is zero).

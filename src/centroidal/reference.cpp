@@ -96,8 +96,14 @@ CentroidalReference::CentroidalReference(const contact::ContactPlan& plan, doubl
   }
 }
 
+CentroidalReference CentroidalReference::shifted(double t_offset) const {
+  CentroidalReference out = *this;
+  out.t0_ += t_offset;
+  return out;
+}
+
 Eigen::Vector3d CentroidalReference::sample(const std::vector<Eigen::Vector3d>& s, double t) const {
-  const double u = std::clamp(t / dt_, 0.0, static_cast<double>(s.size() - 1));
+  const double u = std::clamp((t + t0_) / dt_, 0.0, static_cast<double>(s.size() - 1));
   const int i = std::min(static_cast<int>(u), static_cast<int>(s.size()) - 2);
   const double a = u - i;
   return (1.0 - a) * s[i] + a * s[i + 1];

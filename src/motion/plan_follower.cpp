@@ -97,6 +97,7 @@ PlanFollower::PlanFollower(const robot::RobotModel& model, ContactSlots slots,
           angleOf(eff.contacts[0].surface.R_WC.transpose() * d0.rotation(slots_.frame[s]));
     }
   }
+  events_.assign(n, ContactEvent::kNone);
   clock_.reset(0.0, 0.0);
   yaw0_ = centroidal::supportYaw(phases, 0.0);
 }
@@ -120,12 +121,15 @@ PlannedContact PlanFollower::planned(int slot, int k, double tp) const {
     return pc;
   }
   const contact::Contact& c = eff.contacts[k];
-  const double T = trajectory_.duration();
+  const double T = duration();
   pc.t_start = c.t_start;
   pc.t_end = c.t_end >= T - 1e-9 ? kInf : c.t_end;
   pc.p_WC = c.surface.p_WC;
   pc.R_WC = c.surface.R_WC;
-  pc.fz = trajectory_.wrench(phaseOf(slot, k), std::clamp(tp, 0.0, T))(2);
+  // A contact a re-plan dropped (it had ended) has no phase: its planned force is zero.
+  const int j = phaseOf(slot, k);
+  pc.fz = j < 0 ? 0.0
+                : trajectory_.wrench(j, std::clamp(tp - t_traj0_, 0.0, trajectory_.duration()))(2);
   return pc;
 }
 
@@ -133,7 +137,7 @@ PlannedContact PlanFollower::planned(int slot, int k, double tp) const {
 // the slot's active phase, rotated from its contact frame into the measured sole frame; it is
 // also the slot's preferred wrench.
 void PlanFollower::momentumReference(double tp, MotionOutput* out) const {
-  const double tq = std::clamp(tp, 0.0, trajectory_.duration());
+  const double tq = std::clamp(tp - t_traj0_, 0.0, trajectory_.duration());
   auto& ref = out->momentum;
   ref.state = trajectory_.state(tq);
   const centroidal::MomentumRate rate = trajectory_.rate(tq);
@@ -271,6 +275,7 @@ void PlanFollower::update(const robot::SensorSnapshot& sensors, const robot::Rob
     const ContactStatus st = trackers_[s].update(t, tp, wrench, data.position(slots_.frame[s]),
                                                  data.rotation(slots_.frame[s]), pc);
     handleEvent(s, st, t, tp, out);
+    events_[s] = st.event;
     auto& cr = out->refs.contacts[s];
     cr.active = st.active;
     cr.max_normal_force = st.max_normal_force;
@@ -284,12 +289,48 @@ void PlanFollower::update(const robot::SensorSnapshot& sensors, const robot::Rob
   }
   detail::measureContacts(model_, slots_, data, out);
   momentumReference(tp, out);
-  const double yaw =
-      centroidal::supportYaw(trajectory_.phases(), std::clamp(tp, 0.0, trajectory_.duration()));
+  const double yaw = centroidal::supportYaw(
+      trajectory_.phases(), std::clamp(tp - t_traj0_, 0.0, trajectory_.duration()));
   out->refs.R_base =
       Eigen::AngleAxisd(yaw - yaw0_, Eigen::Vector3d::UnitZ()).toRotationMatrix() * R_base0_;
   out->refs.w_base.setZero();
   out->refs.q_posture = q_posture_;
+}
+
+bool PlanFollower::replaceTrajectory(centroidal::MomentumTrajectory* trajectory, double t_start) {
+  // centroidal::cutPlan's rule: the contacts ending at or before t_start are dropped.
+  constexpr double kEps = 1e-9;  // [s]
+  const auto& phases = trajectory->phases();
+  std::size_t expected = 0;
+  for (int s = 0; s < slots_.size(); ++s) {
+    const auto& contacts = plan_.effectors[effector_[s]].contacts;
+    for (const auto& c : contacts) expected += c.t_end > t_start + kEps ? 1 : 0;
+  }
+  if (phases.size() != expected) return false;
+  for (const auto& ph : phases) {
+    if (ph.effector < 0 || ph.effector >= static_cast<int>(plan_.effectors.size())) return false;
+  }
+  // Per slot: the number of dropped contacts d, then phase j of contact c ↔ plan contact c + d.
+  // Checked in full before anything is written.
+  for (int pass = 0; pass < 2; ++pass) {
+    for (int s = 0; s < slots_.size(); ++s) {
+      const auto& contacts = plan_.effectors[effector_[s]].contacts;
+      int dropped = 0;
+      for (const auto& c : contacts) dropped += c.t_end > t_start + kEps ? 0 : 1;
+      if (pass == 1) {
+        for (auto& j : phase_of_[s]) j = -1;
+      }
+      for (std::size_t j = 0; j < phases.size(); ++j) {
+        if (phases[j].effector != effector_[s]) continue;
+        const int k = phases[j].contact + dropped;
+        if (k < 0 || k >= static_cast<int>(contacts.size())) return false;
+        if (pass == 1) phase_of_[s][k] = static_cast<int>(j);
+      }
+    }
+  }
+  std::swap(trajectory_, *trajectory);
+  t_traj0_ = t_start;
+  return true;
 }
 
 }  // namespace mocca::motion

@@ -69,6 +69,37 @@ nlohmann::json PlanStack::summary() const {
           {"feedback_law", law_name}};
 }
 
+nlohmann::json PlanStack::replanSummary() const {
+  if (!replanner) return {{"enabled", false}};
+  const motion::ReplanStats& st = replanner->stats();
+  const motion::ReplanParams& p = replanner->params();
+  nlohmann::json failures = nlohmann::json::array();
+  for (int i = 0; i < std::min(st.failed, motion::ReplanStats::kMaxFailures); ++i) {
+    const auto& f = st.failures[i];
+    failures.push_back({{"t_request_s", f.t_request_s},
+                        {"status", f.mismatch ? std::string("phase mismatch")
+                                              : std::string(centroidal::toString(f.status))}});
+  }
+  return {{"enabled", true},
+          {"rate_hz", p.rate_hz},
+          {"delay_s", p.delay_s},
+          {"initial_state", p.soft_initial_state ? "soft" : "hard"},
+          {"requested", st.requested},
+          {"installed", st.installed},
+          {"failed", st.failed},
+          {"failures", failures},
+          {"at_touchdown", st.at_touchdown},
+          {"at_liftoff", st.at_liftoff},
+          {"at_rate", st.at_rate},
+          {"max_com_jump_m", st.max_com_jump_m},
+          {"max_momentum_jump_ns", st.max_momentum_jump_ns},
+          {"solve_ms_mean", st.requested ? st.solve_ms_total / st.requested : 0.0},
+          {"solve_ms_max", st.solve_ms_max},
+          {"lqr_ms_mean", st.requested ? st.lqr_ms_total / st.requested : 0.0},
+          {"lqr_ms_max", st.lqr_ms_max},
+          {"wait_ms_total", st.wait_ms_total}};
+}
+
 std::unique_ptr<motion::PlanFollower> makePlanStack(const robot::RobotModel& model,
                                                     const motion::ContactSlots& slots,
                                                     const ScenarioSpec& spec,
@@ -102,6 +133,13 @@ std::unique_ptr<motion::PlanFollower> makePlanStack(const robot::RobotModel& mod
     stack->law = std::make_unique<feedback::MomentumPd>(model.totalMass(), desc.kp_com, desc.kd_com,
                                                         desc.kd_kappa);
     stack->law_name = "pd";
+  }
+  if (spec.replan) {
+    std::optional<feedback::LqrCost> cost;
+    if (desc.feedback_type == wbc::MomentumFeedbackType::kLqr) cost = desc.lqr;
+    stack->replanner = std::make_unique<motion::Replanner>(stack->robot_plan.plan,
+                                                           stack->robot_plan.params, *spec.replan,
+                                                           cost);
   }
   stack->metrics = std::make_unique<PlanMetrics>(model.totalMass() * -model.gravity().z());
   return follower;

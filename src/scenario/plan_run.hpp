@@ -5,7 +5,7 @@
 // (centroidal::planForRobot), its effectors ordered as the controller's contacts, the momentum
 // trajectory (centroidal::planMomentum), the motion::PlanFollower, the momentum feedback law on
 // the trajectory (feedback::TimeVaryingLqr for `momentum_feedback: {type: lqr}`, else the PD with
-// the plan's rate as feed-forward) and the plan's metrics.
+// the plan's rate as feed-forward), the re-planner of a `replan:` and the plan's metrics.
 
 #include <memory>
 #include <string>
@@ -15,6 +15,7 @@
 #include "mocca/centroidal/robot_plan.hpp"
 #include "mocca/feedback/momentum_feedback.hpp"
 #include "mocca/motion/plan_follower.hpp"
+#include "mocca/motion/replanner.hpp"
 #include "mocca/scenario/plan_metrics.hpp"
 #include "mocca/scenario/scenario.hpp"
 #include "mocca/wbc/controller.hpp"
@@ -33,8 +34,13 @@ struct PlanStack {
   std::unique_ptr<PlanMetrics> metrics;
   std::vector<std::string> slot_names;
   std::string law_name;  ///< "tv_lqr" or "pd"
+  /// The scenario's `replan:` (else null). Destroyed before the follower (it may be solving on
+  /// the follower's trajectory).
+  std::unique_ptr<motion::Replanner> replanner;
   /// The plan's summary for metrics.json (solver, cost, checks).
   nlohmann::json summary() const;
+  /// The re-planner's figures for metrics.json (plan.replan; {"enabled": false} without one).
+  nlohmann::json replanSummary() const;
 };
 
 /// Plans and builds the follower (returned; `stack->follower` points to it).

@@ -236,9 +236,15 @@ const Eigen::VectorXd& wbcTick(const sim::World& world, const robot::RobotData& 
     world.surfaceMotion(world.foot(w->slots.foot[s]).p_WS, &sm.X, &sm.V, &sm.A);
   }
   const robot::SensorSnapshot& sensors = world.sensors();
+  motion::Replanner* replanner = w->plan ? w->plan->replanner.get() : nullptr;
+  if (replanner) replanner->beforeUpdate(sensors.time, w->plan->follower, &w->law);
   w->generator->update(sensors, data, w->support, &w->out);
-  // A plan's feedback law runs on the plan's clock (held while a late touchdown is awaited).
-  const double t_law = w->plan ? w->plan->follower->planTime() : sensors.time;
+  if (replanner) {
+    replanner->afterUpdate(sensors.time, motion::measuredState(data), *w->plan->follower);
+  }
+  // A plan's feedback law runs on its trajectory's clock (the plan's, held while a late
+  // touchdown is awaited, minus the start of a re-planned trajectory).
+  const double t_law = w->plan ? w->plan->follower->trajectoryTime() : sensors.time;
   motion::applyFeedback(*w->law, t_law, data, &w->feedback, &w->out);
   // `data` is at the world's sensed state already: the controller reuses it.
   return w->controller->update(data, w->out.refs);
@@ -464,6 +470,7 @@ class ScenarioRun {
       const auto& p = *wbc_->plan;
       result.json["plan"] = p.metrics->toJson(p.follower->outcomes(), p.slot_names);
       result.json["plan"]["planner"] = p.summary();
+      result.json["plan"]["replan"] = p.replanSummary();
       result.json["plan"]["retimed_swings"] = p.follower->retimedSwings();
       result.json["plan"]["swings_short_of_clearance"] = p.follower->clearanceShortfalls();
       // The plan's criteria join the run's verdict (docs/outputs.md "plan").

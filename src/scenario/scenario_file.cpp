@@ -147,12 +147,35 @@ std::vector<Criterion> readCriteria(ScenarioKind kind, const std::optional<YamlN
   return criteria;
 }
 
+// `replan:` (docs/scenario.md): motion::ReplanParams.
+motion::ReplanParams readReplan(const YamlNode& r) {
+  r.allowOnly({"rate_hz", "delay_s", "at_touchdown", "at_liftoff", "initial_state",
+               "min_remaining_s"});
+  motion::ReplanParams p;
+  if (const auto v = r.optional("rate_hz")) p.rate_hz = v->asNonNegative();
+  if (const auto v = r.optional("delay_s")) {
+    p.delay_s = v->asPositive();
+    if (p.delay_s > 1.0) v->fail(std::to_string(p.delay_s) + " s: at most 1 s");
+  }
+  if (const auto v = r.optional("at_touchdown")) p.at_touchdown = v->asBool();
+  if (const auto v = r.optional("at_liftoff")) p.at_liftoff = v->asBool();
+  if (const auto v = r.optional("initial_state")) {
+    const std::string s = v->asString();
+    if (s != "soft" && s != "hard") v->fail("'" + s + "' is not soft or hard");
+    p.soft_initial_state = s == "soft";
+  }
+  if (const auto v = r.optional("min_remaining_s")) p.min_remaining_s = v->asNonNegative();
+  if (p.rate_hz == 0.0 && !p.at_touchdown && !p.at_liftoff)
+    r.fail("re-plans at no rate and at no event: set rate_hz, at_touchdown or at_liftoff");
+  return p;
+}
+
 }  // namespace
 
 ScenarioSpec loadScenario(const fs::path& file) {
   const auto root = YamlNode::loadFile(file);
   root.allowOnly({"name", "robot", "duration_s", "world", "controller", "video",
-                  "fall_height_fraction", "single_leg", "criteria", "plan"});
+                  "fall_height_fraction", "single_leg", "criteria", "plan", "replan"});
   ScenarioSpec spec;
   spec.file = fs::absolute(file).lexically_normal();
   spec.name = root.required("name").asString();
@@ -238,6 +261,10 @@ ScenarioSpec loadScenario(const fs::path& file) {
     root.required("plan").fail("a plan needs controller type wbc");
   if (spec.plan_file && spec.single_leg)
     root.required("plan").fail("plan and single_leg exclude each other");
+  if (const auto r = root.optional("replan")) {
+    if (!spec.plan_file) r->fail("re-planning needs a plan (the scenario's plan:)");
+    spec.replan = readReplan(*r);
+  }
   if (const auto v = root.optional("video")) {
     v->allowOnly({"fps", "width", "height", "distance_m", "azimuth_rad", "elevation_rad"});
     if (const auto x = v->optional("fps")) spec.video.fps = x->asPositive();

@@ -26,6 +26,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -67,6 +68,17 @@ struct InitialStateOptions {
   double com_weight = 1e4;               ///< w_r [1/m^2]
   double linear_momentum_weight = 1e3;   ///< w_v [s^2/m^2]
   double angular_momentum_weight = 1e3;  ///< w_k [s^2/m^4]
+  /// Re-planning: wrenches of contacts in progress at t = 0 (a plan cut while they carry load),
+  /// which the plan's t = 0 wrenches should start from: the cost gains
+  /// w_f |(f_0 − f^)/m|^2 + w_t |(tau_0 − tau^)/m|^2 per entry (contact frame, as the plan's).
+  struct Wrench {
+    int effector = 0;  ///< index into the plan's effectors
+    int contact = 0;   ///< index into its contacts (one active at t = 0)
+    Eigen::Matrix<double, 6, 1> wrench_C = Eigen::Matrix<double, 6, 1>::Zero();  ///< [N, N·m]
+  };
+  std::vector<Wrench> wrenches;
+  double force_weight = 1.0;    ///< w_f [s^2/m^2] (per unit time, as the cost's other terms)
+  double torque_weight = 10.0;  ///< w_t [s^2/m^4]
 };
 
 struct PlannerParameters {
@@ -87,6 +99,10 @@ struct PlannerParameters {
   /// Bound on the vertical CoM acceleration |z''| [m/s^2] (0: none).
   double max_vertical_acceleration = 0.5 * 9.81;
   InitialStateOptions initial;
+  /// Re-planning: track this reference from reference_offset [s] on (the full plan's, for a plan
+  /// cut at reference_offset: CentroidalReference::shifted) instead of one built from the plan.
+  std::shared_ptr<const CentroidalReference> reference;
+  double reference_offset = 0.0;  ///< [s]
 };
 
 /// The yaw R_yaw of the hip points at t [rad]: the heading of the mean x axis (projected on the

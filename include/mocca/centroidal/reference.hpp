@@ -23,6 +23,11 @@ class CentroidalReference {
   CentroidalReference(const contact::ContactPlan& plan, double mass, double nominal_com_height,
                       double smoothing_s = 0.6);
 
+  /// The same reference seen from t_offset [s] on: shifted(τ).com(t) = com(t + τ) (re-planning
+  /// a plan cut at τ tracks the full plan's reference, not one built from the cut plan, whose
+  /// smoothing window would be truncated at the cut).
+  CentroidalReference shifted(double t_offset) const;
+
   Eigen::Vector3d com(double t) const;             ///< r_ref(t) [m]
   Eigen::Vector3d comVelocity(double t) const;     ///< r_ref'(t) [m/s]
   Eigen::Vector3d linearMomentum(double t) const;  ///< l_ref(t) = m r_ref'(t) [N·s]
@@ -31,6 +36,7 @@ class CentroidalReference {
  private:
   double mass_;
   double dt_ = 0.01;                // sample spacing [s]
+  double t0_ = 0.0;                 // time offset of the samples (shifted()) [s]
   std::vector<Eigen::Vector3d> r_;  // samples of r_ref
   std::vector<Eigen::Vector3d> v_;  // samples of r_ref'
   Eigen::Vector3d sample(const std::vector<Eigen::Vector3d>& s, double t) const;

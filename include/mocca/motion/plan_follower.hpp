@@ -5,7 +5,7 @@
 // the momentum trajectory planned on it (centroidal::planMomentum) and the obstacle boxes the
 // swing feet must clear. Each tick:
 //   - a PlanClock gives the plan time t_p (held while a late touchdown is awaited, at most
-//     max_hold_s: beyond, the run fails: re-planning is not part of this generator);
+//     max_hold_s: beyond, the run fails);
 //   - per slot a ContactTracker turns the sole's measured wrench and pose into the contact's
 //     schedule (active, normal-force bound) and its events; at each lift-off a SwingTrajectory is
 //     planned from the measured lift-off pose to the next contact's frame, touchdown at its
@@ -17,6 +17,8 @@
 //   - the base orientation reference is the initial base orientation turned by the change of the
 //     plan's support yaw (centroidal::supportYaw; level when the initial base is level), the
 //     posture the nominal one.
+// Re-planning (motion::Replanner) replaces the momentum trajectory at a given plan time
+// (replaceTrajectory); everything else continues.
 // update() allocates nothing and throws nothing once constructed.
 
 #include <array>
@@ -76,10 +78,31 @@ class PlanFollower : public MotionGenerator {
   void update(const robot::SensorSnapshot& sensors, const robot::RobotData& data,
               std::span<const SupportMotion> support, MotionOutput* out) override;
 
-  /// The plan time of the last update [s] (the time at which to evaluate a plan's feedback law).
+  /// The plan time of the last update [s] (the contact plan's clock; held while a late touchdown
+  /// is awaited).
   double planTime() const { return t_plan_; }
-  /// The plan's duration [s].
-  double duration() const { return trajectory_.duration(); }
+  /// The time at which to evaluate the feedback law of the current momentum trajectory [s]:
+  /// planTime() − trajectoryStart() (they are equal until a re-plan).
+  double trajectoryTime() const { return t_plan_ - t_traj0_; }
+  /// The plan's duration [s] (the contact plan's clock).
+  double duration() const { return t_traj0_ + trajectory_.duration(); }
+  /// The momentum trajectory being followed (after a re-plan: the cut plan's, starting at
+  /// trajectoryStart() of the plan's clock).
+  const centroidal::MomentumTrajectory& trajectory() const { return trajectory_; }
+  /// The plan time at which the current trajectory's t = 0 lies [s] (0 until a re-plan).
+  double trajectoryStart() const { return t_traj0_; }
+  /// Re-planning (receding horizon): from the next update() on, the momentum reference and the
+  /// planned wrenches come from `trajectory`, planned on centroidal::cutPlan(plan(), t_start) (its
+  /// phases the cut plan's contacts: those ending at or before t_start dropped, the others kept
+  /// with their indices shifted). The clock, the contact trackers, the swings and the contact
+  /// plan continue. Swaps: `*trajectory` receives the previous trajectory (to be freed off the
+  /// 1 kHz path). Allocates nothing, throws nothing.
+  /// @return false (nothing changed) if the trajectory's phases are not those of the cut plan
+  bool replaceTrajectory(centroidal::MomentumTrajectory* trajectory, double t_start);
+  /// The contact event of a slot at the last update (kNone if none).
+  ContactEvent lastEvent(int slot) const { return events_[slot]; }
+  /// The plan clock is held (a late touchdown awaited) at the last update.
+  bool clockHeld() const { return clock_.held(); }
   const ContactSlots& slots() const { return slots_; }
   /// Per slot, per planned contact of its effector: the outcome so far.
   const std::vector<std::vector<ContactOutcome>>& outcomes() const { return outcomes_; }
@@ -126,6 +149,8 @@ class PlanFollower : public MotionGenerator {
   double yaw0_ = 0.0;
   Eigen::VectorXd q_posture_;
   double t_plan_ = 0.0;
+  double t_traj0_ = 0.0;             ///< plan time of trajectory_'s t = 0 [s]
+  std::vector<ContactEvent> events_;  ///< per slot, of the last update
   int retimed_ = 0, clearance_short_ = 0;
 };
 

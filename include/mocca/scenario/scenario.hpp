@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "mocca/motion/replanner.hpp"
 #include "mocca/robot/robot_data.hpp"
 #include "mocca/scenario/capture_point.hpp"
 #include "mocca/scenario/criteria.hpp"
@@ -84,6 +85,8 @@ struct ScenarioSpec {
   /// initial state and executed by motion::PlanFollower. Its robot must be the scenario's; the
   /// duration defaults to the plan's; without `world.stones` the stones come from the plan.
   std::optional<std::filesystem::path> plan_file;
+  /// Re-planning while following the plan (docs/scenario.md `replan:`; motion::Replanner).
+  std::optional<motion::ReplanParams> replan;
   VideoSpec video;
   /// A fall: the base below this fraction of its initial height, or a non-foot contact.
   double fall_height_fraction = 0.75;

@@ -1,0 +1,16 @@
+# scenarios/walk.yaml with re-planning (docs/scenario.md `replan:`): the planner re-plans the
+# remainder of plans/walk-upright.yaml at every touchdown and lift-off and once a second, from the
+# state predicted 50 ms ahead, and the new plan takes over 50 ms after the request.
+name: walk-replan
+robot: ../robots/humanoid.yaml
+plan: ../plans/walk-upright.yaml
+replan:
+  rate_hz: 1.0
+  delay_s: 0.05
+controller:
+  type: wbc
+  description: ../controllers/default.yaml
+video:
+  distance_m: 3.5
+  azimuth_rad: 2.0
+  elevation_rad: -0.3
