@@ -1,5 +1,6 @@
 # scenarios/walk.yaml with re-planning (docs/scenario.md `replan:`): the planner re-plans the
-# remainder of plans/walk-upright.yaml at every touchdown and lift-off and once a second, from the
+# remainder of plans/walk-upright.yaml at every touchdown and lift-off, once a second and when the
+# CoM velocity leaves the plan's by 0.03 m/s (a push), from the
 # state predicted 50 ms ahead, and the new plan takes over 50 ms after the request.
 name: walk-replan
 robot: ../robots/humanoid.yaml
@@ -7,6 +8,7 @@ plan: ../plans/walk-upright.yaml
 replan:
   rate_hz: 1.0
   delay_s: 0.05
+  error_velocity_mps: 0.03
 controller:
   type: wbc
   description: ../controllers/default.yaml

@@ -152,18 +152,25 @@ void Replanner::afterUpdate(double t, const centroidal::MomentumState& x,
     rate_due_ = true;
     while (t + kTimeEps >= next_rate_t_) next_rate_t_ += 1.0 / replan_.rate_hz;
   }
-  if (!(event_due_ || rate_due_) || pending_ || follower.clockHeld()) return;
+  const centroidal::MomentumTrajectory& traj = follower.trajectory();
+  const double t0 = follower.trajectoryStart(), T = traj.duration();
+  const centroidal::MomentumState a = traj.state(std::clamp(follower.planTime() - t0, 0.0, T));
+  // A disturbance: the measured CoM velocity this far off the plan's.
+  if (replan_.error_velocity_mps > 0.0 && !pending_ &&
+      (x.l - a.l).norm() > replan_.error_velocity_mps * traj.mass()) {
+    error_due_ = true;
+  }
+  if (!(event_due_ || rate_due_ || error_due_) || pending_ || follower.clockHeld()) return;
   const double tau = follower.planTime() + replan_.delay_s;
   const bool enough_left = tau + replan_.min_remaining_s <= follower.duration();
   if (enough_left) {
     // The prediction (header): x̂ = x_k + (x*(τ) − x*(t_p)) + (l_k − l*(t_p)) Δ / m on r.
-    const centroidal::MomentumTrajectory& traj = follower.trajectory();
-    const double t0 = follower.trajectoryStart(), T = traj.duration();
-    const centroidal::MomentumState a = traj.state(std::clamp(follower.planTime() - t0, 0.0, T));
     const centroidal::MomentumState b = traj.state(std::clamp(tau - t0, 0.0, T));
     job_.x0.r = x.r + (b.r - a.r) + (x.l - a.l) * (replan_.delay_s / traj.mass());
     job_.x0.l = x.l + (b.l - a.l);
-    job_.x0.kappa = replan_.measured_angular_momentum ? x.kappa + (b.kappa - a.kappa) : b.kappa;
+    job_.x0.kappa = replan_.measured_angular_momentum || error_due_
+                        ? Eigen::Vector3d(x.kappa + (b.kappa - a.kappa))
+                        : b.kappa;
     job_.t_request = t;
     job_.t_switch = t + replan_.delay_s;
     job_.t_cut = tau;
@@ -174,6 +181,7 @@ void Replanner::afterUpdate(double t, const centroidal::MomentumState& x,
     stats_.at_touchdown += due_touchdown_ ? 1 : 0;
     stats_.at_liftoff += due_liftoff_ ? 1 : 0;
     stats_.at_rate += rate_due_ ? 1 : 0;
+    stats_.at_error += error_due_ ? 1 : 0;
     if (replan_.threaded) {
       {
         std::lock_guard<std::mutex> lock(mutex_);
@@ -182,7 +190,7 @@ void Replanner::afterUpdate(double t, const centroidal::MomentumState& x,
       cv_.notify_all();
     }
   }
-  event_due_ = rate_due_ = due_touchdown_ = due_liftoff_ = false;
+  event_due_ = rate_due_ = error_due_ = due_touchdown_ = due_liftoff_ = false;
 }
 
 }  // namespace mocca::motion

@@ -73,6 +73,7 @@ nlohmann::json PlanStack::replanSummary() const {
   if (!replanner) return {{"enabled", false}};
   const motion::ReplanStats& st = replanner->stats();
   const motion::ReplanParams& p = replanner->params();
+  const int solved = st.installed + st.failed;
   nlohmann::json failures = nlohmann::json::array();
   for (int i = 0; i < std::min(st.failed, motion::ReplanStats::kMaxFailures); ++i) {
     const auto& f = st.failures[i];
@@ -91,11 +92,13 @@ nlohmann::json PlanStack::replanSummary() const {
           {"at_touchdown", st.at_touchdown},
           {"at_liftoff", st.at_liftoff},
           {"at_rate", st.at_rate},
+          {"at_error", st.at_error},
+          {"error_velocity_mps", p.error_velocity_mps},
           {"max_com_jump_m", st.max_com_jump_m},
           {"max_momentum_jump_ns", st.max_momentum_jump_ns},
-          {"solve_ms_mean", st.requested ? st.solve_ms_total / st.requested : 0.0},
+          {"solve_ms_mean", solved ? st.solve_ms_total / solved : 0.0},
           {"solve_ms_max", st.solve_ms_max},
-          {"lqr_ms_mean", st.requested ? st.lqr_ms_total / st.requested : 0.0},
+          {"lqr_ms_mean", solved ? st.lqr_ms_total / solved : 0.0},
           {"lqr_ms_max", st.lqr_ms_max},
           {"wait_ms_total", st.wait_ms_total}};
 }

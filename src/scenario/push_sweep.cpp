@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "mocca/common/error.hpp"
+#include "mocca/contact/contact_plan.hpp"
 #include "mocca/io/json.hpp"
 #include "mocca/io/plot.hpp"
 #include "mocca/robot/robot_data.hpp"
@@ -24,6 +25,29 @@ namespace {
 // (the push must then come once the swing foot has lifted), else every foot.
 std::vector<int> supportSoles(const ScenarioSpec& spec, const robot::RobotModel& model,
                               const sim::PushSpec& base_push) {
+  if (spec.plan_file) {
+    // A plan: the feet whose planned contacts cover the push's start (its single support's
+    // stance sole, or both in double support).
+    const contact::ContactPlan plan = contact::loadContactPlan(*spec.plan_file);
+    std::vector<int> soles;
+    for (int f : model.feet()) {
+      for (const auto& e : plan.effectors) {
+        if (e.name != model.frames()[f].name) continue;
+        for (const auto& c : e.contacts) {
+          if (c.t_start <= base_push.start_s && base_push.start_s <= c.t_end) {
+            soles.push_back(f);
+            break;
+          }
+        }
+      }
+    }
+    if (soles.empty()) {
+      throw InputError(spec.file.string(), "world.pushes[0].start_s",
+                       "no foot of the plan is in contact at the push's start (" +
+                           std::to_string(base_push.start_s) + " s)");
+    }
+    return soles;
+  }
   if (!spec.single_leg) return model.feet();
   const std::string& stance = spec.single_leg->support;
   const int sole = model.frameIndex(stance);
@@ -51,8 +75,19 @@ struct Sweep {
   fs::path trial_dir;
   int trials = 0;
 
-  // "Survived": the trial's run passed the scenario's criteria.
-  bool survived(const RunResult& r) const { return sweepTrialSurvived(r.metrics); }
+  // "Survived": the trial's run passed the scenario's criteria; on a plan also without a motion
+  // failure (a stumble, a missed step, a late touchdown end the run early, without a fall), a
+  // fallback tick or a non-foot contact (the plan's other criteria, the CoM error to the plan
+  // among them, are for unpushed runs).
+  bool survived(const RunResult& r) const {
+    if (!sweepTrialSurvived(r.metrics)) return false;
+    if (!r.json.contains("plan")) return true;
+    const auto& c = r.json["plan"]["criteria"];
+    for (const char* k : {"motion_failure", "fallback_ticks", "non_foot_contact_ticks"}) {
+      if (!c.contains(k) || c[k]["verdict"] != "pass") return false;
+    }
+    return true;
+  }
 
   // The unpushed run (the push with zero force): whether it survives (and got to the push's
   // start), and into `data` its state there, which gives the bound (*have_state: it got there).
@@ -211,7 +246,7 @@ nlohmann::json pushSweep(const ScenarioSpec& spec, const SweepOptions& options) 
                              : "below half the capture-point bound";
   m["scenario"] = spec.name;
   m["robot"] = model.description().name;
-  m["support"] = spec.single_leg ? "single" : "double";
+  m["support"] = support.size() == 1 ? "single" : "double";
   std::vector<std::string> soles;
   for (int f : support) soles.push_back(model.frames()[f].name);
   m["support_soles"] = soles;

@@ -150,7 +150,7 @@ std::vector<Criterion> readCriteria(ScenarioKind kind, const std::optional<YamlN
 // `replan:` (docs/scenario.md): motion::ReplanParams.
 motion::ReplanParams readReplan(const YamlNode& r) {
   r.allowOnly({"rate_hz", "delay_s", "at_touchdown", "at_liftoff", "initial_state",
-               "min_remaining_s"});
+               "angular_momentum", "error_velocity_mps", "min_remaining_s"});
   motion::ReplanParams p;
   if (const auto v = r.optional("rate_hz")) p.rate_hz = v->asNonNegative();
   if (const auto v = r.optional("delay_s")) {
@@ -164,9 +164,17 @@ motion::ReplanParams readReplan(const YamlNode& r) {
     if (s != "soft" && s != "hard") v->fail("'" + s + "' is not soft or hard");
     p.soft_initial_state = s == "soft";
   }
+  if (const auto v = r.optional("angular_momentum")) {
+    const std::string s = v->asString();
+    if (s != "plan" && s != "measured") v->fail("'" + s + "' is not plan or measured");
+    p.measured_angular_momentum = s == "measured";
+  }
+  if (const auto v = r.optional("error_velocity_mps")) p.error_velocity_mps = v->asNonNegative();
   if (const auto v = r.optional("min_remaining_s")) p.min_remaining_s = v->asNonNegative();
-  if (p.rate_hz == 0.0 && !p.at_touchdown && !p.at_liftoff)
-    r.fail("re-plans at no rate and at no event: set rate_hz, at_touchdown or at_liftoff");
+  if (p.rate_hz == 0.0 && !p.at_touchdown && !p.at_liftoff && p.error_velocity_mps == 0.0) {
+    r.fail("re-plans at no rate, no event and no error: set rate_hz, at_touchdown, at_liftoff "
+           "or error_velocity_mps");
+  }
   return p;
 }
 

@@ -13,6 +13,7 @@
 #include "mocca/feedback/lqr.hpp"
 #include "mocca/motion/contact_events.hpp"
 #include "mocca/motion/plan_follower.hpp"
+#include "mocca/motion/replanner.hpp"
 #include "mocca/motion/single_leg.hpp"
 #include "mocca/motion/standing.hpp"
 #include "mocca/motion/swing_trajectory.hpp"
@@ -120,6 +121,54 @@ TEST(MotionAllocation, PlanFollowerUpdateAllocatesNothing) {
   }
   EXPECT_EQ(events, 2);  // released at the contact end, active again at the touchdown
   EXPECT_TRUE(f.outcomes()[right][1].reached);
+  EXPECT_EQ(count, 0);
+}
+
+// Re-planning on the 1 kHz path: Replanner::beforeUpdate (the install: waiting for the worker,
+// swapping the trajectory and the time-varying LQR) and afterUpdate (the request), with
+// PlanFollower::update and applyFeedback, allocate nothing on the control thread (the worker
+// thread's solves allocate, off the path: counted on this thread only).
+TEST(MotionAllocation, ReplanRequestAndInstallAllocateNothing) {
+  const auto model = robot::RobotModel::fromYaml(mocca::sourceDir() / "robots/humanoid.yaml");
+  robot::RobotData data(model);
+  data.update(model.nominalConfiguration(), Eigen::VectorXd::Zero(model.nv()));
+  const auto rp = centroidal::planForRobot(
+      contact::loadContactPlan(mocca::sourceDir() / "plans/walk.yaml"), model, &data);
+  const auto result = centroidal::planMomentum(rp.plan, rp.params);
+  ASSERT_TRUE(result.success);
+  const ContactSlots slots = ContactSlots::of(model, model.feet());
+  PlanFollower f(model, slots, rp.plan, result.trajectory, {groundBox()}, data);
+  const feedback::LqrCost cost;
+  std::unique_ptr<feedback::MomentumFeedback> law =
+      std::make_unique<feedback::TimeVaryingLqr>(result.trajectory, cost);
+  ReplanParams p;
+  p.rate_hz = 4.0;
+  Replanner rep(rp.plan, rp.params, p, cost);
+  MotionOutput out = f.makeOutput();
+  feedback::FeedbackOutput fb;
+  robot::SensorSnapshot snap(model);
+  snap.q = model.nominalConfiguration();
+  const std::vector<SupportMotion> support(2);
+  const double weight = model.totalMass() * -model.gravity().z();
+  for (auto& foot : snap.feet) foot.wrench_S[2] = 0.5 * weight;
+  long count = 0;
+  for (int k = 0; k <= 1100; ++k) {
+    const double t = 1e-3 * k;
+    snap.time = t;
+    const centroidal::MomentumState x = result.trajectory.state(t);
+    {
+      test::AllocationCounter counter(test::kThisThread);
+      rep.beforeUpdate(t, &f, &law);
+      f.update(snap, data, support, &out);
+      rep.afterUpdate(t, x, f);
+      applyFeedback(*law, f.trajectoryTime(), data, &fb, &out);
+      count += counter.count();
+    }
+    ASSERT_EQ(out.failure, nullptr);
+  }
+  EXPECT_EQ(rep.stats().installed, 4);  // requested at 0.25, 0.5, 0.75, 1.0 s
+  EXPECT_EQ(rep.stats().failed, 0);
+  EXPECT_GT(rep.stats().lqr_ms_max, 0.0);
   EXPECT_EQ(count, 0);
 }
 

@@ -4,21 +4,30 @@
 // realloc), every malloc, calloc and realloc of the code linked statically into the test
 // program, the library's included (Eigen allocates its temporaries with std::malloc, which
 // replacing operator new alone does not see). Include in exactly one translation unit of a test
-// program linked that way. Counting is armed by an AllocationCounter's lifetime.
+// program linked that way. Counting is armed by an AllocationCounter's lifetime; constructed with
+// kThisThread it counts only the constructing thread's allocations (a code path that hands work
+// to a thread of its own, whose allocations are not on the path).
 
 #include <atomic>
 #include <cstddef>
 #include <cstdlib>
 #include <new>
+#include <thread>
 
 namespace mocca::test {
 inline std::atomic<bool> gCountAllocations{false};
 inline std::atomic<long> gAllocations{0};
+inline std::atomic<bool> gThisThreadOnly{false};
+inline std::atomic<std::thread::id> gCountingThread{};
+
+enum CountScope { kAllThreads, kThisThread };
 
 /// Counts the allocations made during its lifetime (count()).
 struct AllocationCounter {
-  AllocationCounter() {
+  explicit AllocationCounter(CountScope scope = kAllThreads) {
     gAllocations = 0;
+    gCountingThread = std::this_thread::get_id();
+    gThisThreadOnly = scope == kThisThread;
     gCountAllocations = true;
   }
   ~AllocationCounter() { gCountAllocations = false; }
@@ -26,7 +35,9 @@ struct AllocationCounter {
 };
 
 inline void countAllocation() {
-  if (gCountAllocations.load(std::memory_order_relaxed)) gAllocations.fetch_add(1);
+  if (!gCountAllocations.load(std::memory_order_relaxed)) return;
+  if (gThisThreadOnly.load() && std::this_thread::get_id() != gCountingThread.load()) return;
+  gAllocations.fetch_add(1);
 }
 }  // namespace mocca::test
 

@@ -1,6 +1,7 @@
 #pragma once
 // motion::Replanner: re-planning (receding horizon) for a motion::PlanFollower (docs/motion.md
-// "Re-planning"). At a touchdown, at a lift-off and at a fixed rate, at controller time t_k with
+// "Re-planning"). At a touchdown, at a lift-off, at a fixed rate and (optionally) when the
+// measured CoM velocity leaves the plan's by a threshold (a push), at controller time t_k with
 // the follower at plan time t_p, it requests a plan of the remainder of the contact plan from
 // τ = t_p + Δ (centroidal::cutPlan), started from the state predicted at t_k + Δ, and installs it
 // at exactly t_k + Δ (PlanFollower::replaceTrajectory, and for a time-varying LQR its gains
@@ -58,6 +59,10 @@ struct ReplanParams {
   /// spends it through the stance CoP (to the sole's edge), while the feedback law's κ term
   /// only damps it.
   bool measured_angular_momentum = false;
+  /// A disturbance trigger: a re-plan whenever the measured CoM velocity is more than this off
+  /// the plan's, |l − l*(t_p)| / m [m/s] (0: none). Such a re-plan starts from the measured κ
+  /// (a push's angular momentum is the plan's to spend, as the swing leg's is not).
+  double error_velocity_mps = 0.0;
   double min_remaining_s = 1.0;  ///< no re-plan leaving less of the plan than this [s]
   /// true: solve on a worker thread; false: solve in the caller's thread at the install tick
   /// (the same results; allocates on the 1 kHz path: for tests).
@@ -73,7 +78,7 @@ struct ReplanStats {
     bool mismatch = false;  ///< the plan solved but its phases did not match the follower's
   };
   int requested = 0, installed = 0, failed = 0;
-  int at_touchdown = 0, at_liftoff = 0, at_rate = 0;  ///< requests by trigger (may overlap)
+  int at_touchdown = 0, at_liftoff = 0, at_rate = 0, at_error = 0;  ///< requests by trigger
   double solve_ms_total = 0.0, solve_ms_max = 0.0;    ///< planMomentum's solve + set-up [ms]
   double lqr_ms_total = 0.0, lqr_ms_max = 0.0;        ///< the TimeVaryingLqr's set-up [ms]
   double wait_ms_total = 0.0;  ///< wall time the simulation waited at the installs [ms]
@@ -132,7 +137,7 @@ class Replanner {
   const std::shared_ptr<const centroidal::CentroidalReference> reference_;
   Job job_;
   bool pending_ = false;  ///< caller's view: job_ requested, not installed
-  bool event_due_ = false, rate_due_ = false;
+  bool event_due_ = false, rate_due_ = false, error_due_ = false;
   bool due_touchdown_ = false, due_liftoff_ = false;
   double next_rate_t_ = 0.0;
   ReplanStats stats_;
