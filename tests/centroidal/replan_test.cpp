@@ -108,6 +108,66 @@ TEST(Replan, PushedInitialStateWithThePenaltySolves) {
   EXPECT_LT((stiff.trajectory.state(0.0).l / c.params.mass - v_push).norm(), (v0 - v_push).norm());
 }
 
+// Cut just after a touchdown (the walk's left foot lands at 16.0 s; its load ramps up over the
+// first knot interval): the cut plan's own reference, smoothed over a window truncated at the cut,
+// lies ahead of the full plan's, and the landing contact's wrench at t = 0 is free, so the re-plan
+// jumps (over 100 N sideways, the new contact loaded at once). Tracking the full plan's reference
+// from the cut on (PlannerParameters::reference, CentroidalReference::shifted) and starting the
+// contacts in progress from the full plan's wrenches (InitialStateOptions::wrenches), it continues
+// the full plan.
+TEST(Replan, TheFullPlansReferenceAndWrenchesContinueAPlanCutAfterATouchdown) {
+  const Case c = testing::shippedCase("walk");
+  const PlanResult full = planMomentum(c.plan, c.params);
+  ASSERT_TRUE(full.success);
+  const double t_cut = 16.05;
+  const contact::ContactPlan cut = cutPlan(c.plan, t_cut);
+  PlannerParameters p = c.params;
+  p.initial.state = full.trajectory.state(t_cut);
+  p.initial.soft = true;
+  PlanOptions opt;
+  opt.warm_start = &full.trajectory;
+  opt.warm_start_offset = t_cut;
+  // The largest wrench difference to the full plan at t = 0 and over [0, 0.5] s [N].
+  auto wrenchJump = [&](const PlanResult& r, double until) {
+    double d = 0.0;
+    for (double t = 0.0; t <= until + 1e-12; t += 0.01) {
+      for (std::size_t j = 0; j < r.trajectory.phases().size(); ++j) {
+        const ContactPhase& ph = r.trajectory.phases()[j];
+        if (t < ph.t_start || t > ph.t_end) continue;
+        const int jf = full.trajectory.activePhase(ph.effector, t + t_cut);
+        if (jf < 0) continue;
+        d = std::max(d, (r.trajectory.wrench(static_cast<int>(j), t).head<3>() -
+                         full.trajectory.wrench(jf, t + t_cut).head<3>())
+                            .norm());
+      }
+    }
+    return d;
+  };
+  const PlanResult plain = planMomentum(cut, p, opt);
+  ASSERT_TRUE(plain.success);
+  EXPECT_GT(wrenchJump(plain, 0.0), 100.0);
+  p.reference = std::make_shared<CentroidalReference>(c.plan, p.mass, p.nominal_com_height,
+                                                      p.reference_smoothing);
+  p.reference_offset = t_cut;
+  for (std::size_t e = 0; e < cut.effectors.size(); ++e) {
+    const int j = full.trajectory.activePhase(static_cast<int>(e), t_cut);
+    ASSERT_GE(j, 0);  // both feet carry load at the cut
+    p.initial.wrenches.push_back({static_cast<int>(e), 0, full.trajectory.wrench(j, t_cut)});
+  }
+  const PlanResult cont = planMomentum(cut, p, opt);
+  ASSERT_TRUE(cont.success);
+  EXPECT_LT(wrenchJump(cont, 0.0), 1.0);
+  EXPECT_LT(wrenchJump(cont, 0.5), 0.15 * c.params.mass * 9.81);
+  double dr = 0.0;
+  for (double t = 0.0; t <= 2.0; t += 0.01) {
+    dr = std::max(dr, (cont.trajectory.state(t).r - full.trajectory.state(t + t_cut).r).norm());
+  }
+  EXPECT_LT(dr, 2e-3);  // [m]
+  // The shifted reference is the full one, moved in time.
+  const CentroidalReference ref(c.plan, p.mass, p.nominal_com_height, p.reference_smoothing);
+  EXPECT_EQ(ref.shifted(t_cut).com(0.3), ref.com(t_cut + 0.3));
+}
+
 // Without the vertical-acceleration bound the jump's take-off and landing exceed 0.5 g; with it
 // the bound is attained (it is what shapes them), and only the exempt segments next to the flight
 // (free fall, and the unloading/loading ramps into and out of it) go beyond it.

@@ -2,7 +2,7 @@
 // errors, and the humanoid's walk with re-planning against the walk without: two runs
 // bit-identical (the solve runs on a worker thread, the simulation waits for it: wall-clock
 // timing must not change the results), and on an unperturbed walk the re-planned run stays within
-// 2 mm of the CoM of the run without (measured over the whole 30 s walk: 0.6 mm).
+// 2 mm of the CoM of the run without (over its first 4 s; over the whole 30 s walk: 2.0 mm).
 
 #include <gtest/gtest.h>
 
@@ -50,7 +50,7 @@ void expectInputError(const std::string& name, const std::string& text, const st
 TEST(ReplanScenario, TheKeyAndItsInputErrors) {
   const ScenarioSpec s = loadScenario(
       write("ok", walk("replan:\n  rate_hz: 2\n  delay_s: 0.02\n  initial_state: hard\n"
-                       "  at_liftoff: false\n  angular_momentum: measured\n")));
+                       "  at_liftoff: false\n  angular_momentum: measured\n  error_velocity_mps: 0.05\n")));
   ASSERT_TRUE(s.replan.has_value());
   EXPECT_DOUBLE_EQ(s.replan->rate_hz, 2.0);
   EXPECT_DOUBLE_EQ(s.replan->delay_s, 0.02);
@@ -58,6 +58,7 @@ TEST(ReplanScenario, TheKeyAndItsInputErrors) {
   EXPECT_TRUE(s.replan->at_touchdown);
   EXPECT_FALSE(s.replan->at_liftoff);
   EXPECT_TRUE(s.replan->measured_angular_momentum);
+  EXPECT_DOUBLE_EQ(s.replan->error_velocity_mps, 0.05);
   EXPECT_FALSE(loadScenario(write("none", walk(""))).replan.has_value());
   expectInputError("unknown", walk("replan:\n  rate: 2\n"), "replan.rate", "rate");
   expectInputError("negative", walk("replan:\n  rate_hz: -1\n"), "replan.rate_hz", "-1");
@@ -67,6 +68,8 @@ TEST(ReplanScenario, TheKeyAndItsInputErrors) {
                    "'firm'");
   expectInputError("kappa", walk("replan:\n  angular_momentum: zero\n"),
                    "replan.angular_momentum", "'zero'");
+  expectInputError("error", walk("replan:\n  error_velocity_mps: -0.1\n"),
+                   "replan.error_velocity_mps", "-0.1");
   expectInputError("never", walk("replan:\n  rate_hz: 0\n  at_touchdown: false\n"
                                  "  at_liftoff: false\n"),
                    "replan", "no rate");
