@@ -289,8 +289,8 @@ void PlanFollower::update(const robot::SensorSnapshot& sensors, const robot::Rob
   }
   detail::measureContacts(model_, slots_, data, out);
   momentumReference(tp, out);
-  const double yaw = centroidal::supportYaw(
-      trajectory_.phases(), std::clamp(tp - t_traj0_, 0.0, trajectory_.duration()));
+  const double yaw = centroidal::supportYaw(trajectory_.phases(),
+                                            std::clamp(tp - t_traj0_, 0.0, trajectory_.duration()));
   out->refs.R_base =
       Eigen::AngleAxisd(yaw - yaw0_, Eigen::Vector3d::UnitZ()).toRotationMatrix() * R_base0_;
   out->refs.w_base.setZero();

@@ -54,8 +54,7 @@ void Replanner::solve(Job* job) const {
     if (contacts.empty() || contacts[0].t_start > 0.0) continue;
     const int j = job->warm->activePhase(static_cast<int>(e), job->warm_offset);
     if (j < 0) continue;
-    p.initial.wrenches.push_back(
-        {static_cast<int>(e), 0, job->warm->wrench(j, job->warm_offset)});
+    p.initial.wrenches.push_back({static_cast<int>(e), 0, job->warm->wrench(j, job->warm_offset)});
   }
   p.reference = reference_;
   p.reference_offset = job->t_cut;
@@ -128,9 +127,8 @@ void Replanner::install(PlanFollower* follower, std::unique_ptr<feedback::Moment
   }
   if (!ok) {
     if (stats_.failed < ReplanStats::kMaxFailures) {
-      stats_.failures[stats_.failed] = {.t_request_s = job_.t_request,
-                                        .status = r.status,
-                                        .mismatch = mismatch};
+      stats_.failures[stats_.failed] = {
+          .t_request_s = job_.t_request, .status = r.status, .mismatch = mismatch};
     }
     ++stats_.failed;
   }

@@ -140,9 +140,8 @@ std::unique_ptr<motion::PlanFollower> makePlanStack(const robot::RobotModel& mod
   if (spec.replan) {
     std::optional<feedback::LqrCost> cost;
     if (desc.feedback_type == wbc::MomentumFeedbackType::kLqr) cost = desc.lqr;
-    stack->replanner = std::make_unique<motion::Replanner>(stack->robot_plan.plan,
-                                                           stack->robot_plan.params, *spec.replan,
-                                                           cost);
+    stack->replanner = std::make_unique<motion::Replanner>(
+        stack->robot_plan.plan, stack->robot_plan.params, *spec.replan, cost);
   }
   stack->metrics = std::make_unique<PlanMetrics>(model.totalMass() * -model.gravity().z());
   return follower;

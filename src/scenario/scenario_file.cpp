@@ -172,8 +172,9 @@ motion::ReplanParams readReplan(const YamlNode& r) {
   if (const auto v = r.optional("error_velocity_mps")) p.error_velocity_mps = v->asNonNegative();
   if (const auto v = r.optional("min_remaining_s")) p.min_remaining_s = v->asNonNegative();
   if (p.rate_hz == 0.0 && !p.at_touchdown && !p.at_liftoff && p.error_velocity_mps == 0.0) {
-    r.fail("re-plans at no rate, no event and no error: set rate_hz, at_touchdown, at_liftoff "
-           "or error_velocity_mps");
+    r.fail(
+        "re-plans at no rate, no event and no error: set rate_hz, at_touchdown, at_liftoff "
+        "or error_velocity_mps");
   }
   return p;
 }

@@ -115,8 +115,8 @@ TEST(Replanner, InstallsAtExactlyTkPlusDelayAndTheReferenceDoesNotJump) {
     max_dl = std::max(max_dl, (ticks[k].ref.state.l - p.l).norm());
     if (k > 0) {
       const double v = ticks[k].ref.state.l.norm() / m;
-      max_step_r = std::max(max_step_r,
-                            (ticks[k].ref.state.r - ticks[k - 1].ref.state.r).norm() - 1e-3 * v);
+      max_step_r =
+          std::max(max_step_r, (ticks[k].ref.state.r - ticks[k - 1].ref.state.r).norm() - 1e-3 * v);
     }
   }
   EXPECT_LT(max_dr, 2e-3);      // [m]

@@ -48,9 +48,10 @@ void expectInputError(const std::string& name, const std::string& text, const st
 }
 
 TEST(ReplanScenario, TheKeyAndItsInputErrors) {
-  const ScenarioSpec s = loadScenario(
-      write("ok", walk("replan:\n  rate_hz: 2\n  delay_s: 0.02\n  initial_state: hard\n"
-                       "  at_liftoff: false\n  angular_momentum: measured\n  error_velocity_mps: 0.05\n")));
+  const ScenarioSpec s = loadScenario(write(
+      "ok",
+      walk("replan:\n  rate_hz: 2\n  delay_s: 0.02\n  initial_state: hard\n"
+           "  at_liftoff: false\n  angular_momentum: measured\n  error_velocity_mps: 0.05\n")));
   ASSERT_TRUE(s.replan.has_value());
   EXPECT_DOUBLE_EQ(s.replan->rate_hz, 2.0);
   EXPECT_DOUBLE_EQ(s.replan->delay_s, 0.02);
@@ -66,12 +67,13 @@ TEST(ReplanScenario, TheKeyAndItsInputErrors) {
   expectInputError("long", walk("replan:\n  delay_s: 2\n"), "replan.delay_s", "at most 1 s");
   expectInputError("state", walk("replan:\n  initial_state: firm\n"), "replan.initial_state",
                    "'firm'");
-  expectInputError("kappa", walk("replan:\n  angular_momentum: zero\n"),
-                   "replan.angular_momentum", "'zero'");
+  expectInputError("kappa", walk("replan:\n  angular_momentum: zero\n"), "replan.angular_momentum",
+                   "'zero'");
   expectInputError("error", walk("replan:\n  error_velocity_mps: -0.1\n"),
                    "replan.error_velocity_mps", "-0.1");
-  expectInputError("never", walk("replan:\n  rate_hz: 0\n  at_touchdown: false\n"
-                                 "  at_liftoff: false\n"),
+  expectInputError("never",
+                   walk("replan:\n  rate_hz: 0\n  at_touchdown: false\n"
+                        "  at_liftoff: false\n"),
                    "replan", "no rate");
   expectInputError("no plan", walk("replan:\n  rate_hz: 1\n", false), "replan", "needs a plan");
 }

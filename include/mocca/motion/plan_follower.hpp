@@ -149,7 +149,7 @@ class PlanFollower : public MotionGenerator {
   double yaw0_ = 0.0;
   Eigen::VectorXd q_posture_;
   double t_plan_ = 0.0;
-  double t_traj0_ = 0.0;             ///< plan time of trajectory_'s t = 0 [s]
+  double t_traj0_ = 0.0;              ///< plan time of trajectory_'s t = 0 [s]
   std::vector<ContactEvent> events_;  ///< per slot, of the last update
   int retimed_ = 0, clearance_short_ = 0;
 };

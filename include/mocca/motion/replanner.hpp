@@ -79,8 +79,8 @@ struct ReplanStats {
   };
   int requested = 0, installed = 0, failed = 0;
   int at_touchdown = 0, at_liftoff = 0, at_rate = 0, at_error = 0;  ///< requests by trigger
-  double solve_ms_total = 0.0, solve_ms_max = 0.0;    ///< planMomentum's solve + set-up [ms]
-  double lqr_ms_total = 0.0, lqr_ms_max = 0.0;        ///< the TimeVaryingLqr's set-up [ms]
+  double solve_ms_total = 0.0, solve_ms_max = 0.0;  ///< planMomentum's solve + set-up [ms]
+  double lqr_ms_total = 0.0, lqr_ms_max = 0.0;      ///< the TimeVaryingLqr's set-up [ms]
   double wait_ms_total = 0.0;  ///< wall time the simulation waited at the installs [ms]
   /// The largest jump of the momentum reference at an install: |Δr| [m], |Δl| [N·s].
   double max_com_jump_m = 0.0, max_momentum_jump_ns = 0.0;
