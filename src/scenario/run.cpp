@@ -250,9 +250,15 @@ std::unique_ptr<WbcStack> makeWbcStack(const robot::RobotModel& model, const Sce
 const Eigen::VectorXd& wbcTick(const sim::World& world, const robot::RobotData& data, WbcStack* w) {
   const robot::SensorSnapshot& sensors = world.sensors();
   if (w->support_estimator) w->support_estimator->update(sensors, data, w->out.refs, w->support);
+  motion::Replanner* replanner = w->plan ? w->plan->replanner.get() : nullptr;
+  if (replanner) replanner->beforeUpdate(sensors.time, w->plan->follower, &w->law);
   w->generator->update(sensors, data, w->support, &w->out);
-  // A plan's feedback law runs on the plan's clock (held while a late touchdown is awaited).
-  const double t_law = w->plan ? w->plan->follower->planTime() : sensors.time;
+  if (replanner) {
+    replanner->afterUpdate(sensors.time, motion::measuredState(data), *w->plan->follower);
+  }
+  // A plan's feedback law runs on its trajectory's clock (the plan's, held while a late
+  // touchdown is awaited, minus the start of a re-planned trajectory).
+  const double t_law = w->plan ? w->plan->follower->trajectoryTime() : sensors.time;
   motion::applyFeedback(*w->law, t_law, data, &w->feedback, &w->out);
   // `data` is at the world's sensed state already: the controller reuses it.
   return w->controller->update(data, w->out.refs);
@@ -488,6 +494,7 @@ class ScenarioRun {
       result.json["plan"] =
           p.metrics->toJson(perturb_.onSimulatedSurfaces(*p.follower), p.slot_names);
       result.json["plan"]["planner"] = p.summary();
+      result.json["plan"]["replan"] = p.replanSummary();
       result.json["plan"]["retimed_swings"] = p.follower->retimedSwings();
       result.json["plan"]["swings_short_of_clearance"] = p.follower->clearanceShortfalls();
       // The plan's criteria join the run's verdict (docs/outputs.md "plan").

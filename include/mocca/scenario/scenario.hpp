@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "mocca/motion/replanner.hpp"
 #include "mocca/robot/robot_data.hpp"
 #include "mocca/scenario/capture_point.hpp"
 #include "mocca/scenario/criteria.hpp"
@@ -89,6 +90,8 @@ struct ScenarioSpec {
   /// How the simulated world differs from what the controller and the plan assume (robustness
   /// cases; docs/scenario.md "Perturbations"). Default: not at all.
   Perturbations perturbations;
+  /// Re-planning while following the plan (docs/scenario.md `replan:`; motion::Replanner).
+  std::optional<motion::ReplanParams> replan;
   VideoSpec video;
   /// A fall: the base below this fraction of its initial height, or a non-foot contact.
   double fall_height_fraction = 0.75;
