@@ -14,7 +14,14 @@ contacts: [left_foot, right_foot]
 # (weight = 1 / acceptable value², README "PD vs LQR"):
 #   r: 5 cm (about the sole's half-width) → 400 1/m²;
 #   l/m: 0.175 m/s (5 cm of capture-point margin × ω₀ = √(g/0.8 m) = 3.5 1/s) → 33 s²/m²;
-#   κ/m: 0.1 m²/s (a radius of gyration of 0.3 m turning at ≈ 1 rad/s) → 100 s²/m⁴;
+#   κ/m: 0.18 m²/s → 30 s²/m⁴. Not Bryson's 0.1 m²/s (100): the κ̇ rows sit at level 4, traded
+#     against the posture, so the κ̇ the LQR asks for is not realised (stepping stones, humanoid:
+#     realised − desired κ̇_y ≈ +80 N·m at each trailing-foot lift-off, with PD too), while its
+#     sole forces are (level 3). At 100 the LQR answered the resulting κ error (3.4 N·m·s) with
+#     +9.5 N of forward sole force per N·m·s, which, with κ̇ not following, moved the stance CoP
+#     back by h/f_z ≈ 1.1 mm per N, onto the heel bound at every lift-off (CoP margin 0.2 mm).
+#     At 30 that gain is −3.9 N per N·m·s and the margin 12.6 mm, like the PD's 12.2 mm
+#     (docs/controller.md "The angular-momentum weight");
 #   f/m tangential: 4 m/s² (half the friction limit μ g, μ = 0.8) → 0.0625 s⁴/m²;
 #   f/m normal: 4.9 m/s² (half the weight) → 0.042 s⁴/m²;
 #   τ/m: 0.5 m²/s² (the CoP 5 cm off the sole centre under the full weight) → 4 s⁴/m⁴.
@@ -23,7 +30,7 @@ momentum_feedback:
   lqr:
     q_com: [400.0, 400.0, 400.0]
     q_com_velocity: [33.0, 33.0, 33.0]
-    q_angular: [100.0, 100.0, 100.0]
+    q_angular: [30.0, 30.0, 30.0]
     r_force: [0.0625, 0.042]
     r_torque: [4.0, 4.0]
 levels:
