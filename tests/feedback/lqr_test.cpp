@@ -1,9 +1,10 @@
 // The LQRs: the finite-horizon gains converge to the stationary ones far from the horizon's
 // end; the RK4 integration is converged at 10 ms steps and restarts at every switch; the
 // closed-loop poles of every stance set of the shipped plans have Re ≤ −2 s⁻¹ with the default
-// cost; the CoM → angular-momentum coupling has the sign derived from the linearisation; Eq. 1
-// under the LQR wrenches returns from a perturbation along the stepping-stones plan; the law is
-// consistent with Eq. 1 and allocates nothing; the stationary table follows an unloading foot.
+// cost and with the shipped one (controllers/default-lqr.yaml); the CoM → angular-momentum
+// coupling has the sign derived from the linearisation; Eq. 1 under the LQR wrenches returns
+// from a perturbation along the stepping-stones plan; the law is consistent with Eq. 1 and
+// allocates nothing; the stationary table follows an unloading foot.
 
 #include <gtest/gtest.h>
 
@@ -13,7 +14,9 @@
 #include <Eigen/Eigenvalues>
 #include <cmath>
 #include <limits>
+#include <string>
 #include <vector>
+#include <yaml-cpp/yaml.h>
 
 #include "mocca/feedback/lqr.hpp"
 
@@ -88,8 +91,9 @@ TEST(TimeVaryingLqr, RestartsAtEverySwitchAndIsConvergedAtTenMillisecondSteps) {
   EXPECT_LT(worst, 1e-4);
 }
 
-TEST(Lqr, ClosedLoopPolesOfEveryStanceSetOfTheShippedPlans) {
-  const LqrCost cost;
+// Every stance set of the shipped plans: the stationary solution satisfies its equation, and the
+// stationary and time-varying closed loops have Re ≤ −2 s⁻¹.
+void expectStablePoles(const LqrCost& cost) {
   for (const char* name : fixtures::kShippedPlans) {
     SCOPED_TRACE(name);
     const auto& traj = fixtures::plannedTrajectory(name);
@@ -114,6 +118,32 @@ TEST(Lqr, ClosedLoopPolesOfEveryStanceSetOfTheShippedPlans) {
     }
     EXPECT_GT(stances, 0);
   }
+}
+
+TEST(Lqr, ClosedLoopPolesOfEveryStanceSetOfTheShippedPlans) { expectStablePoles(LqrCost{}); }
+
+// The cost that ships (controllers/default-lqr.yaml's momentum_feedback.lqr, read here with
+// yaml-cpp: the feedback module does not load controller descriptions) meets the same bound.
+TEST(Lqr, ShippedCostClosedLoopPolesOfEveryStanceSetOfTheShippedPlans) {
+  const YAML::Node n = YAML::LoadFile(std::string(MOCCA_SOURCE_DIR) +
+                                      "/controllers/default-lqr.yaml")["momentum_feedback"]["lqr"];
+  ASSERT_TRUE(n.IsMap());
+  auto v3 = [&](const char* key) {
+    const auto v = n[key].as<std::vector<double>>();
+    return Eigen::Vector3d(v.at(0), v.at(1), v.at(2));
+  };
+  auto v2 = [&](const char* key) {
+    const auto v = n[key].as<std::vector<double>>();
+    return Eigen::Vector2d(v.at(0), v.at(1));
+  };
+  LqrCost cost;
+  cost.q_com = v3("q_com");
+  cost.q_com_velocity = v3("q_com_velocity");
+  cost.q_angular = v3("q_angular");
+  cost.r_force = v2("r_force");
+  cost.r_torque = v2("r_torque");
+  if (n["min_load"]) cost.min_load = n["min_load"].as<double>();
+  expectStablePoles(cost);
 }
 
 TEST(Lqr, CoMToAngularMomentumCouplingHasTheDerivedSign) {
