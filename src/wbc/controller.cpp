@@ -52,6 +52,7 @@ std::unique_ptr<Task> makeTask(const TaskSpec& s) {
   } else if (s.type == "posture") {
     auto p = std::make_unique<PostureTask>();
     gains(p.get());
+    p->skip_constrained_chains = s.skip_constrained_chains;
     t = std::move(p);
   } else if (s.type == "force_regularisation") {
     t = std::make_unique<ForceRegularisationTask>();
@@ -157,7 +158,8 @@ ControllerDescription loadControllerDescription(const std::filesystem::path& fil
     level.name = l.required("name").asString();
     const auto tasks = l.required("tasks");
     for (const auto& t : tasks.elements()) {
-      t.allowOnly({"type", "weight", "kp", "kd", "facets", "max_deceleration", "axis_weights"});
+      t.allowOnly({"type", "weight", "kp", "kd", "facets", "max_deceleration", "axis_weights",
+                   "skip_constrained_chains"});
       TaskSpec s;
       const auto type = t.required("type");
       s.type = type.asString();
@@ -180,6 +182,10 @@ ControllerDescription loadControllerDescription(const std::filesystem::path& fil
         if (s.facets < 3) f->fail("a friction pyramid needs at least 3 facets");
       }
       if (const auto a = t.optional("max_deceleration")) s.max_deceleration = a->asNonNegative();
+      if (const auto k = t.optional("skip_constrained_chains")) {
+        if (s.type != "posture") k->fail("skip_constrained_chains is a posture task key");
+        s.skip_constrained_chains = k->asBool();
+      }
       if (const auto a = t.optional("axis_weights")) {
         s.axis_weights = a->asVector(6);
         if (!(s.axis_weights.minCoeff() >= 0.0)) a->fail("weights must be non-negative");

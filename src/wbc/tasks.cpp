@@ -190,10 +190,26 @@ int PostureTask::equalityRows(const Context& ctx) const { return ctx.model->na()
 
 void PostureTask::equalities(const Context& ctx, RowBlock A, VecBlock b) const {
   const auto& model = *ctx.model;
+  const auto& dofs = model.actuatedDofs();
   for (int a = 0; a < model.na(); ++a) {
-    A(a, model.actuatedDofs()[a]) = 1.0;
+    A(a, dofs[a]) = 1.0;
     b[a] = kp * (ctx.refs->q_posture[a] - ctx.data->q()[model.actuatedQposIndices()[a]]) -
-           kd * ctx.data->v()[model.actuatedDofs()[a]];
+           kd * ctx.data->v()[dofs[a]];
+  }
+  if (!skip_constrained_chains) return;
+  // The chain of a sole: the actuated joints whose columns of its Jacobian are non-zero.
+  for (int c = 0; c < numContacts(ctx); ++c) {
+    const auto& ref = ctx.refs->contacts[c];
+    if (!ref.active && !ref.has_swing) continue;
+    const auto& J = ctx.data->jacobian((*ctx.contacts)[c].frame);
+    int chain = 0;
+    for (int dof : dofs) chain += J.col(dof).isZero(0.0) ? 0 : 1;
+    if (chain > 6) continue;  // redundant: the posture resolves it
+    for (int a = 0; a < model.na(); ++a) {
+      if (J.col(dofs[a]).isZero(0.0)) continue;
+      A.row(a).setZero();  // a zero row, which the solver drops
+      b[a] = 0.0;
+    }
   }
 }
 

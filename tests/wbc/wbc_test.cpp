@@ -204,6 +204,68 @@ TEST(Wbc, JointLimitBoundsAreViable) {
   EXPECT_GT(max_q, model.positionUpper()[a] - 0.01);  // and it gets close: not overly cautious
 }
 
+// skip_constrained_chains: the posture rows of a leg whose sole is active or swinging are zero
+// rows (the leg joints named by the model: its six-joint chain is fixed by the contact or swing
+// task and the base), every other joint keeps its row; off, every joint has its row.
+TEST(Wbc, PostureSkipsOnlyTheJointsOfLegsWhoseSoleIsConstrained) {
+  const auto& model = humanoid();
+  RobotData data(model);
+  Eigen::VectorXd q = model.nominalConfiguration(), v = Eigen::VectorXd::Zero(model.nv());
+  // Every joint off its reference, so that each kept row has a non-zero b.
+  for (int a = 0; a < model.na(); ++a) q[model.actuatedQposIndices()[a]] += 0.1;
+  data.update(q, v);
+  std::vector<mocca::wbc::ContactState> contacts(2);
+  contacts[0].frame = model.feet()[0];  // left_foot
+  contacts[1].frame = model.feet()[1];  // right_foot
+  mocca::wbc::References refs;
+  refs.contacts.resize(2);
+  refs.q_posture = Eigen::VectorXd::Zero(model.na());
+  for (int a = 0; a < model.na(); ++a)
+    refs.q_posture[a] = model.nominalConfiguration()[model.actuatedQposIndices()[a]];
+  mocca::wbc::Context ctx;
+  ctx.model = &model;
+  ctx.data = &data;
+  ctx.refs = &refs;
+  ctx.contacts = &contacts;
+  ctx.nv = model.nv();
+  const int na = model.na();
+  auto rowsKept = [&](bool skip) {
+    mocca::wbc::PostureTask task;
+    task.skip_constrained_chains = skip;
+    Eigen::MatrixXd A = Eigen::MatrixXd::Zero(na, model.nv());
+    Eigen::VectorXd b = Eigen::VectorXd::Zero(na);
+    task.equalities(ctx, A.block(0, 0, na, model.nv()), b.segment(0, na));
+    std::vector<bool> kept(na);
+    for (int a = 0; a < na; ++a) {
+      kept[a] = A.row(a).norm() > 0.0;
+      EXPECT_EQ(kept[a], b[a] != 0.0) << model.actuatedJointNames()[a];
+    }
+    return kept;
+  };
+  auto isLeg = [&](int a, const std::string& side) {
+    const std::string& n = model.actuatedJointNames()[a];
+    return n.rfind(side, 0) == 0 && (n.find("hip") != std::string::npos ||
+                                     n.find("knee") != std::string::npos ||
+                                     n.find("ankle") != std::string::npos);
+  };
+  refs.contacts[0].active = true;  // left stance, right neither active nor swinging
+  refs.contacts[1].active = false;
+  auto kept = rowsKept(true);
+  int legs = 0;
+  for (int a = 0; a < na; ++a) {
+    legs += isLeg(a, "left_") ? 1 : 0;
+    EXPECT_EQ(kept[a], !isLeg(a, "left_")) << model.actuatedJointNames()[a];
+  }
+  EXPECT_EQ(legs, 6);
+  refs.contacts[1].has_swing = true;  // right swinging too
+  kept = rowsKept(true);
+  for (int a = 0; a < na; ++a) {
+    EXPECT_EQ(kept[a], !isLeg(a, "left_") && !isLeg(a, "right_")) << model.actuatedJointNames()[a];
+  }
+  kept = rowsKept(false);
+  for (int a = 0; a < na; ++a) EXPECT_TRUE(kept[a]) << model.actuatedJointNames()[a];
+}
+
 TEST(Wbc, DefaultHierarchyHasNoDeadLevelAndPaperShowsItsDeadLevels) {
   const auto& model = humanoid();
   for (const std::string name : {"default", "paper"}) {
@@ -417,6 +479,10 @@ TEST(Wbc, BadDescriptionsFailAtLoad) {
             head + "levels:\n  - name: a\n    tasks:\n      - type: posture\n        kp: -1\n",
             "levels[0].tasks[0].kp");
   expectBad("key", head + "levels: []\ncolour: red\n", "unknown key 'colour'");
+  expectBad("skip",
+            head + "levels:\n  - name: a\n    tasks:\n      - type: contact\n" +
+                "        skip_constrained_chains: true\n",
+            "a posture task key");
 }
 
 }  // namespace

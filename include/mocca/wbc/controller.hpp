@@ -21,6 +21,7 @@ struct TaskSpec {
   double kp = -1.0, kd = -1.0;  ///< < 0: the task's default
   int facets = 4;
   double max_deceleration = 20.0;
+  bool skip_constrained_chains = false;  ///< posture: PostureTask::skip_constrained_chains
   Eigen::Matrix<double, 6, 1> axis_weights = Eigen::Matrix<double, 6, 1>::Ones();
 };
 

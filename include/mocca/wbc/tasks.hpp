@@ -126,12 +126,19 @@ class BaseOrientationTask : public Task {
 };
 
 /// Actuated joints: v̇_a = Kp (q_ref − q) − Kd v_a.
+/// skip_constrained_chains: no row (a zero row) for a joint on the chain from the base to a sole
+/// that is active or has a swing reference, if that chain has at most 6 actuated joints: the
+/// contact or swing task and the base's motion fix those joints, and their posture errors (a
+/// swinging leg is up to 1 rad from the standing posture) would otherwise be traded, through the
+/// null space of the levels above, against the joints that are free (stepping stones: the torso
+/// leant back to its joint limit in every swing; docs/controller.md "Posture of constrained legs").
 class PostureTask : public Task {
  public:
   const char* type() const override { return "posture"; }
   int equalityRows(const Context& ctx) const override;
   void equalities(const Context& ctx, RowBlock A, VecBlock b) const override;
   double kp = 50.0, kd = 14.0;
+  bool skip_constrained_chains = false;
 };
 
 /// λ towards a distribution: the reference's preferred wrench, else an even split of the
