@@ -54,6 +54,7 @@ levels:
       - type: posture
         kp: 100.0
         kd: 20.0
+        skip_constrained_chains: true
   - name: force_regularisation
     tasks:
       - type: force_regularisation
