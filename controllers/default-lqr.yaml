@@ -68,6 +68,8 @@ levels:
       - type: posture
         kp: 100.0
         kd: 20.0
+        # No rows for the joints of a leg whose sole is in contact or swinging (its task fixes them;
+        # their errors leaned the torso to its limit in every swing: docs/controller.md).
         skip_constrained_chains: true
   - name: force_regularisation
     tasks:
