@@ -20,8 +20,9 @@ contacts: [left_foot, right_foot]
 #     sole forces are (level 3). At 100 the LQR answered the resulting κ error (3.4 N·m·s) with
 #     +9.5 N of forward sole force per N·m·s, which, with κ̇ not following, moved the stance CoP
 #     back by h/f_z ≈ 1.1 mm per N, onto the heel bound at every lift-off (CoP margin 0.2 mm).
-#     At 30 that gain is −3.9 N per N·m·s and the margin 12.6 mm, like the PD's 12.2 mm
-#     (docs/controller.md "The angular-momentum weight");
+#     At 30 that gain is −3.9 N per N·m·s and the margin 12.6 mm, like the PD's 12.2 mm (with
+#     the posture's skip_constrained_chains below: 27 mm; at 100 then 21 mm; docs/controller.md
+#     "The angular-momentum weight");
 #   f/m tangential: 4 m/s² (half the friction limit μ g, μ = 0.8) → 0.0625 s⁴/m²;
 #   f/m normal: 4.9 m/s² (half the weight) → 0.042 s⁴/m²;
 #   τ/m: 0.5 m²/s² (the CoP 5 cm off the sole centre under the full weight) → 4 s⁴/m⁴.
