@@ -115,16 +115,22 @@ struct RobotCase {
   std::string key;
   fs::path robot_file;
   std::string double_scenario, single_scenario;
+  std::string stones_scenario;  ///< the stepping-stones scenario (its plan, on this robot)
   std::string torso;  ///< the torso body pushed
 };
 
 RobotCase robotCase(const std::string& key) {
   const fs::path src = sourceDir();
   if (key == "humanoid") {
-    return {key, src / "robots/humanoid.yaml", "push.yaml", "single-leg.yaml", "torso"};
+    return {key,         src / "robots/humanoid.yaml", "push.yaml", "single-leg.yaml",
+            "stepping-stones.yaml", "torso"};
   }
   if (key == "talos") {
-    return {key, src / "robots/talos.yaml", "push-talos.yaml", "single-leg-talos.yaml",
+    return {key,
+            src / "robots/talos.yaml",
+            "push-talos.yaml",
+            "single-leg-talos.yaml",
+            "stepping-stones-talos.yaml",
             "torso_2_link"};
   }
   throw InputError("", "--robots", "unknown robot '" + key + "' (humanoid, talos)");
@@ -401,6 +407,14 @@ json compareFeedback(const FeedbackComparisonOptions& options) {
                          {"axis_poles_com_pair_then_kappa", axes},
                          {"max_coupling_outside_subsystems", m.max_coupling},
                          {"K_W_row_major", std::vector<double>(m.K_W.data(), m.K_W.data() + 54)}};
+    // K(t) over the stepping-stones plan (the time-varying LQR with the same cost).
+    const fs::path stones = sourceDir() / "scenarios" / rc.stones_scenario;
+    const PlannedScenario ps = planScenario(stones);
+    const GainSchedule gs = lqrGainSchedule(ps.trajectory, lqr_desc.lqr, ps.effectors, 0.01);
+    writeGainSchedule(gs, o.out_dir / ("gains-" + key + "-stepping-stones.csv"),
+                      o.out_dir / ("gains-" + key + "-stepping-stones.png"),
+                      "time-varying LQR gains, " + ps.plan_file.filename().string() + " on the " +
+                          key + " (controllers/default-lqr.yaml)");
     for (const auto& layout : o.layouts) {
       for (const char* support : kSupports) {
         for (const char* law : kLaws) {

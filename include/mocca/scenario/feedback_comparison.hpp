@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "mocca/centroidal/momentum_trajectory.hpp"
 #include "mocca/feedback/lqr.hpp"
 #include "mocca/robot/robot_model.hpp"
 
@@ -57,6 +58,51 @@ std::filesystem::path writeComparisonController(const std::filesystem::path& dir
                                                 const std::string& layout,
                                                 const MatchedPd& matched);
 
+/// The time-varying LQR's gains along a plan (issue 20 item 8), sampled every `dt`: per sample
+/// the total-wrench gain K_W(t) = G*(t) K(t) (6 × 9: [F; T about r*] − W* = −K_W (x − x*),
+/// G* the map of the stacked contact wrenches to the total wrench about the planned CoM, K the
+/// per-contact LQR gains), the planned load fractions, and the law's CoM → κ̇ map
+/// ∂κ̇_des/∂r = [F*]× − K_W[T, r] (3 × 3 [N·m/m]): the gravity moment of the planned forces F*
+/// about the displaced measured CoM (the A term, Eq. 1c) plus the LQR's feedback torque.
+struct GainSchedule {
+  double mass = 0.0;                   ///< [kg]
+  std::vector<std::string> effectors;  ///< the plan's effectors (slot order)
+  std::vector<double> switch_times;    ///< the LQR's segment starts [s]
+  std::vector<double> t;               ///< sample times [s]
+  std::vector<Eigen::VectorXd> load;   ///< per sample: f*_z,i / (m|g|), 0 when not in contact
+  std::vector<Eigen::Matrix<double, 6, 9>> K_W;       ///< per sample [N/m … N·m·s/(N·m·s)]
+  std::vector<Eigen::Matrix3d> com_to_kappa_rate;     ///< per sample, ∂κ̇_des/∂r [N·m/m]
+  std::vector<int> active_contacts;                   ///< per sample, contacts with gains
+};
+
+/// The gains of feedback::TimeVaryingLqr(trajectory, cost) at t = 0, dt, 2 dt, … ≤ duration
+/// (right-continuous at switches). `effectors`: a name per plan effector (for the CSV columns).
+GainSchedule lqrGainSchedule(const centroidal::MomentumTrajectory& trajectory,
+                             const feedback::LqrCost& cost, std::vector<std::string> effectors,
+                             double dt = 0.01);
+
+/// A scenario's plan planned on its robot as the scenario's run does (centroidal::planForRobot,
+/// here from the nominal posture at rest rather than the measured initial state; the effectors
+/// in the plan's order), and its momentum trajectory.
+/// @throws InputError for a scenario without `plan:` or a plan the planner cannot solve
+struct PlannedScenario {
+  std::vector<std::string> effectors;
+  centroidal::MomentumTrajectory trajectory;
+  std::filesystem::path plan_file;
+};
+PlannedScenario planScenario(const std::filesystem::path& scenario_file);
+
+/// The CSV column names of writeGainSchedule for these effectors: t_s, active_contacts,
+/// load_<effector>…, kw_<row>_<col> (rows fx fy fz tx ty tz, cols rx ry rz lx ly lz kx ky kz),
+/// kdot_<a>_r<b>_nm_per_m (∂κ̇_des,a/∂r_b, a, b ∈ x y z).
+std::vector<std::string> gainScheduleColumns(const std::vector<std::string>& effectors);
+
+/// Writes the schedule as a CSV (gainScheduleColumns) and, if png is not empty, a PNG of the
+/// CoM → κ̇ entries: −K_W[T, r] and ∂κ̇_des/∂r (x, y rows and columns), and the load fractions
+/// (the contact phases). @throws std::runtime_error if gnuplot fails
+void writeGainSchedule(const GainSchedule& s, const std::filesystem::path& csv,
+                       const std::filesystem::path& png, const std::string& title);
+
 struct FeedbackComparisonOptions {
   std::filesystem::path out_dir;
   /// 4 directions × 4 bisections on the humanoid only (unless `robots` is given).
@@ -66,7 +112,9 @@ struct FeedbackComparisonOptions {
   int directions = 0;                ///< 0: 8 (quick 4)
   int bisections = 0;                ///< 0: 7 (quick 4)
   int workers = 2;                   ///< worker processes
-  bool gains_only = false;           ///< write the controllers and matched_pd.json only (no runs)
+  /// write the controllers, matched_pd.json and the K(t) schedules (gains-ROBOT-stepping-stones.*)
+  /// only (no runs)
+  bool gains_only = false;
   bool summary_only = false;         ///< no runs: summarise the runs already in out_dir
   bool progress = true;
 };
