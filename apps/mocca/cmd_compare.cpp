@@ -40,7 +40,8 @@ void registerCompareFeedback(CLI::App& app, Action& selected) {
   c->add_option("--bisections", bisections, "bisection steps (default 7, quick 4)")
       ->check(CLI::PositiveNumber);
   c->add_flag("--gains-only", gains_only,
-              "write the controllers and matched_pd.json (LQR poles, matched PD) only");
+              "write the controllers, matched_pd.json (LQR poles, matched PD) and K(t) over the "
+              "stepping-stones plan (gains-ROBOT-stepping-stones.{csv,png}) only");
   c->add_flag("--summary-only", summary_only,
               "run nothing: summarise the runs already in --out (same options as the run)");
   c->add_option("--workers", workers, "worker processes (default 2)")->check(CLI::PositiveNumber);
