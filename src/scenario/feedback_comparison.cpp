@@ -116,14 +116,18 @@ struct RobotCase {
   fs::path robot_file;
   std::string double_scenario, single_scenario;
   std::string stones_scenario;  ///< the stepping-stones scenario (its plan, on this robot)
-  std::string torso;  ///< the torso body pushed
+  std::string torso;            ///< the torso body pushed
 };
 
 RobotCase robotCase(const std::string& key) {
   const fs::path src = sourceDir();
   if (key == "humanoid") {
-    return {key,         src / "robots/humanoid.yaml", "push.yaml", "single-leg.yaml",
-            "stepping-stones.yaml", "torso"};
+    return {key,
+            src / "robots/humanoid.yaml",
+            "push.yaml",
+            "single-leg.yaml",
+            "stepping-stones.yaml",
+            "torso"};
   }
   if (key == "talos") {
     return {key,

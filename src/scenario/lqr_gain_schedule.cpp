@@ -44,7 +44,8 @@ GainSchedule lqrGainSchedule(const centroidal::MomentumTrajectory& trajectory,
   const auto& phases = trajectory.phases();
   const int n_eff = static_cast<int>(s.effectors.size());
   for (const auto& ph : phases) {
-    if (ph.effector >= n_eff) throw std::invalid_argument("lqrGainSchedule: too few effector names");
+    if (ph.effector >= n_eff)
+      throw std::invalid_argument("lqrGainSchedule: too few effector names");
   }
   const double g = trajectory.gravity().norm();
   const int n = static_cast<int>(std::floor(trajectory.duration() / dt + 1e-9)) + 1;
@@ -145,16 +146,16 @@ void writeGainSchedule(const GainSchedule& s, const fs::path& csv, const fs::pat
   mp.title = title;
   mp.panel_height_px = 280;
   mp.decimate = false;  // ≈ 1,600 rows
-  io::PlotPanel fb{"LQR feedback torque about the CoM per CoM error, -(G K)[T, r]",
-                   {"fb_ty_rx_nm_per_m", "fb_tx_ry_nm_per_m", "fb_tx_rx_nm_per_m",
-                    "fb_ty_ry_nm_per_m"},
-                   "[N·m/m]",
-                   {"T_y <- r_x", "T_x <- r_y", "T_x <- r_x", "T_y <- r_y"}};
-  io::PlotPanel net{"desired angular-momentum rate per CoM error, [F*]x - (G K)[T, r]",
-                    {"kdot_y_rx_nm_per_m", "kdot_x_ry_nm_per_m", "kdot_x_rx_nm_per_m",
-                     "kdot_y_ry_nm_per_m"},
-                    "[N·m/m]",
-                    {"kdot_y <- r_x", "kdot_x <- r_y", "kdot_x <- r_x", "kdot_y <- r_y"}};
+  io::PlotPanel fb{
+      "LQR feedback torque about the CoM per CoM error, -(G K)[T, r]",
+      {"fb_ty_rx_nm_per_m", "fb_tx_ry_nm_per_m", "fb_tx_rx_nm_per_m", "fb_ty_ry_nm_per_m"},
+      "[N·m/m]",
+      {"T_y <- r_x", "T_x <- r_y", "T_x <- r_x", "T_y <- r_y"}};
+  io::PlotPanel net{
+      "desired angular-momentum rate per CoM error, [F*]x - (G K)[T, r]",
+      {"kdot_y_rx_nm_per_m", "kdot_x_ry_nm_per_m", "kdot_x_rx_nm_per_m", "kdot_y_ry_nm_per_m"},
+      "[N·m/m]",
+      {"kdot_y <- r_x", "kdot_x <- r_y", "kdot_x <- r_x", "kdot_y <- r_y"}};
   io::PlotPanel loads{"contact phases: planned load f*_z / (m g)", {}, "[-]", {}};
   for (const auto& e : s.effectors) {
     loads.y_columns.push_back("load_" + e);

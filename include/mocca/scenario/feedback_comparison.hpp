@@ -70,9 +70,9 @@ struct GainSchedule {
   std::vector<double> switch_times;    ///< the LQR's segment starts [s]
   std::vector<double> t;               ///< sample times [s]
   std::vector<Eigen::VectorXd> load;   ///< per sample: f*_z,i / (m|g|), 0 when not in contact
-  std::vector<Eigen::Matrix<double, 6, 9>> K_W;       ///< per sample [N/m … N·m·s/(N·m·s)]
-  std::vector<Eigen::Matrix3d> com_to_kappa_rate;     ///< per sample, ∂κ̇_des/∂r [N·m/m]
-  std::vector<int> active_contacts;                   ///< per sample, contacts with gains
+  std::vector<Eigen::Matrix<double, 6, 9>> K_W;    ///< per sample (units: docs/outputs.md)
+  std::vector<Eigen::Matrix3d> com_to_kappa_rate;  ///< per sample, ∂κ̇_des/∂r [N·m/m]
+  std::vector<int> active_contacts;                ///< per sample, contacts with gains
 };
 
 /// The gains of feedback::TimeVaryingLqr(trajectory, cost) at t = 0, dt, 2 dt, … ≤ duration
@@ -115,7 +115,7 @@ struct FeedbackComparisonOptions {
   /// write the controllers, matched_pd.json and the K(t) schedules (gains-ROBOT-stepping-stones.*)
   /// only (no runs)
   bool gains_only = false;
-  bool summary_only = false;         ///< no runs: summarise the runs already in out_dir
+  bool summary_only = false;  ///< no runs: summarise the runs already in out_dir
   bool progress = true;
 };
 
