@@ -6,6 +6,9 @@
 #include <Eigen/Eigenvalues>
 #include <cmath>
 #include <filesystem>
+#include <string>
+
+#include <unistd.h>
 
 #include "mocca/common/error.hpp"
 #include "mocca/common/paths.hpp"
@@ -82,7 +85,9 @@ YAML::Node momentumTask(const YAML::Node& doc, bool angular) {
 }
 
 fs::path tempDir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("mocca_cmp_test_" + name);
+  // Per process: other checkouts run this binary at the same time on the same machine.
+  const fs::path d =
+      fs::temp_directory_path() / ("mocca_cmp_test_" + name + "_" + std::to_string(::getpid()));
   fs::remove_all(d);
   fs::create_directories(d);
   return d;

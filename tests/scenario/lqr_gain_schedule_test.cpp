@@ -6,6 +6,9 @@
 
 #include <cmath>
 #include <filesystem>
+#include <string>
+
+#include <unistd.h>
 
 #include "mocca/common/paths.hpp"
 #include "mocca/feedback/lqr.hpp"
@@ -133,7 +136,8 @@ TEST(LqrGainSchedule, CoMToAngularMomentumSignInDoubleSupport) {
 // The CSV: the named columns, one row per 10 ms of the plan, the values of the schedule.
 TEST(LqrGainSchedule, CsvHasTheColumnsAndRows) {
   const GainSchedule& s = schedule();
-  const fs::path dir = fs::temp_directory_path() / "mocca_gain_schedule_test";
+  const fs::path dir =
+      fs::temp_directory_path() / ("mocca_gain_schedule_test_" + std::to_string(::getpid()));
   fs::create_directories(dir);
   mocca::scenario::writeGainSchedule(s, dir / "gains.csv", {}, "");
   const mocca::io::CsvTable csv = mocca::io::readCsv(dir / "gains.csv");
