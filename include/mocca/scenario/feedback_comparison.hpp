@@ -6,7 +6,8 @@
 // and on one foot, for two layouts of the momentum rows (the shipped one, κ̇ at level 4 with the
 // posture, and the paper's, all six rows at level 3). Runs are independent and go to a pool of
 // worker processes (fork). Outputs (docs/outputs.md "compare-feedback"): controllers/*.yaml (the
-// descriptions used), one directory per run group, summary.json, summary.md, *.csv and *.png.
+// descriptions used), one directory per run group, summary.json, summary.md, *.csv and *.png, and
+// (also with gains_only) K(t) of the time-varying LQR over each robot's stepping-stones plan.
 
 #include <nlohmann/json.hpp>
 
@@ -81,20 +82,23 @@ GainSchedule lqrGainSchedule(const centroidal::MomentumTrajectory& trajectory,
                              const feedback::LqrCost& cost, std::vector<std::string> effectors,
                              double dt = 0.01);
 
-/// A scenario's plan planned on its robot as the scenario's run does (centroidal::planForRobot,
-/// here from the nominal posture at rest rather than the measured initial state; the effectors
-/// in the plan's order), and its momentum trajectory.
-/// @throws InputError for a scenario without `plan:` or a plan the planner cannot solve
+/// A scenario's plan planned on its robot, and its momentum trajectory.
 struct PlannedScenario {
-  std::vector<std::string> effectors;
+  std::vector<std::string> effectors;  ///< the plan's effectors, in its order (slot i)
   centroidal::MomentumTrajectory trajectory;
   std::filesystem::path plan_file;
 };
+/// Plans a scenario's `plan:` on its robot as the scenario's run does (centroidal::planForRobot,
+/// then centroidal::planMomentum), here from the nominal posture at rest rather than the measured
+/// initial state, the effectors in the plan's order.
+/// @throws InputError for a scenario without `plan:` or a plan the planner cannot solve (naming
+///         the scenario file)
 PlannedScenario planScenario(const std::filesystem::path& scenario_file);
 
 /// The CSV column names of writeGainSchedule for these effectors: t_s, active_contacts,
 /// load_<effector>…, kw_<row>_<col> (rows fx fy fz tx ty tz, cols rx ry rz lx ly lz kx ky kz),
-/// kdot_<a>_r<b>_nm_per_m (∂κ̇_des,a/∂r_b, a, b ∈ x y z).
+/// kdot_<a>_r<b>_nm_per_m (∂κ̇_des,a/∂r_b, a, b ∈ x y z), fb_t<a>_r<b>_nm_per_m (−K_W[T_a, r_b],
+/// a, b ∈ x y: the plotted feedback torque).
 std::vector<std::string> gainScheduleColumns(const std::vector<std::string>& effectors);
 
 /// Writes the schedule as a CSV (gainScheduleColumns) and, if png is not empty, a PNG of the
