@@ -6,6 +6,7 @@
 #include <random>
 
 #include "mocca/centroidal/solver.hpp"
+#include "mocca/common/check.hpp"
 
 namespace mocca::centroidal {
 
@@ -197,6 +198,7 @@ SolverResult solveInteriorPoint(const CentroidalProblem& problem, const Eigen::V
   const auto t_begin = std::chrono::steady_clock::now();
   const int n = problem.numVariables(), me = problem.numEqualities(),
             mi = problem.numInequalities();
+  checkSize("centroidal::solveInteriorPoint", "z0 (the problem's variables)", z0.size(), n);
   const auto& eq_blocks = problem.equalityJacobianBlocks();
   const auto& in_blocks = problem.inequalityJacobianBlocks();
   Kkt kkt(problem);

@@ -5,6 +5,7 @@
 #include <chrono>
 
 #include "mocca/centroidal/solver.hpp"
+#include "mocca/common/check.hpp"
 
 namespace mocca::centroidal {
 
@@ -171,6 +172,8 @@ class CentroidalTnlp : public Ipopt::TNLP {
 SolverResult solveIpopt(const CentroidalProblem& problem, const Eigen::VectorXd& z0,
                         const SolverOptions& options) {
   const auto t_begin = std::chrono::steady_clock::now();
+  checkSize("centroidal::solveIpopt", "z0 (the problem's variables)", z0.size(),
+            problem.numVariables());
   Ipopt::SmartPtr<CentroidalTnlp> nlp = new CentroidalTnlp(problem, z0);
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
   app->Options()->SetIntegerValue("print_level", options.verbose ? 5 : 0);

@@ -1,7 +1,9 @@
 #include "mocca/centroidal/momentum_trajectory.hpp"
 
 #include <algorithm>
-#include <cassert>
+#include <string>
+
+#include "mocca/common/check.hpp"
 
 #include "mocca/contact/wrench_cone.hpp"
 #include "segment.hpp"
@@ -44,11 +46,18 @@ MomentumTrajectory::MomentumTrajectory(double mass, const Eigen::Vector3d& gravi
       knots_(std::move(knots_s)),
       phases_(std::move(phases)),
       wrenches_(std::move(wrenches_C)) {
-  assert(mass_ > 0.0 && knots_.size() >= 2 && wrenches_.size() == phases_.size());
+  constexpr const char* kWhere = "MomentumTrajectory";
+  if (!(mass_ > 0.0)) throwInvalidArgument(kWhere, "mass must be > 0, got " + std::to_string(mass_));
+  if (knots_.size() < 2) {
+    throwInvalidArgument(kWhere, "needs at least 2 knots, got " + std::to_string(knots_.size()));
+  }
+  checkSize(kWhere, "wrenches_C (one per phase)", static_cast<long>(wrenches_.size()),
+            static_cast<long>(phases_.size()));
   const int n = static_cast<int>(knots_.size());
   knot_terms_.assign(n, Eigen::Matrix<double, 9, 1>::Zero());
   for (std::size_t j = 0; j < phases_.size(); ++j) {
-    assert(wrenches_[j].rows() == 6 && wrenches_[j].cols() == n);
+    checkSize(kWhere, "a phase's wrench matrix rows", wrenches_[j].rows(), 6);
+    checkSize(kWhere, "a phase's wrench matrix columns (one per knot)", wrenches_[j].cols(), n);
     const auto& s = phases_[j].surface;
     for (int k = 0; k < n; ++k) {
       const Eigen::Vector3d f = s.R_WC * wrenches_[j].col(k).head<3>() / mass_;

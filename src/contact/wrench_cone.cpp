@@ -1,9 +1,11 @@
 #include "mocca/contact/wrench_cone.hpp"
 
 #include <algorithm>
-#include <cassert>
 #include <cmath>
 #include <numbers>
+#include <string>
+
+#include "mocca/common/check.hpp"
 
 namespace mocca::contact {
 
@@ -20,12 +22,28 @@ void frictionRows(double mu, int facets, Eigen::Ref<Eigen::MatrixXd> rows) {
     rows(i, 2) = -inner;
   }
 }
+// The parameters every cone needs, checked in every build type (cheap: a few comparisons).
+void checkConeParameters(const char* where, double friction, int facets) {
+  if (!(friction > 0.0)) {
+    throwInvalidArgument(where, "friction must be > 0, got " + std::to_string(friction));
+  }
+  if (facets < 3) {
+    throwInvalidArgument(where, "facets must be >= 3, got " + std::to_string(facets));
+  }
+}
 }  // namespace
 
 void surfaceWrenchCone(const Eigen::Vector2d& half_extents, double friction, int facets,
                        Eigen::Ref<Eigen::MatrixXd> A) {
-  assert(half_extents.x() > 0.0 && half_extents.y() > 0.0 && friction > 0.0 && facets >= 3);
-  assert(A.rows() == surfaceWrenchConeRows(facets) && A.cols() == 6);
+  constexpr const char* kWhere = "contact::surfaceWrenchCone";
+  checkConeParameters(kWhere, friction, facets);
+  if (!(half_extents.x() > 0.0 && half_extents.y() > 0.0)) {
+    throwInvalidArgument(kWhere, "half_extents must be > 0, got (" +
+                                     std::to_string(half_extents.x()) + ", " +
+                                     std::to_string(half_extents.y()) + ")");
+  }
+  checkSize(kWhere, "A's rows (facets + 12)", A.rows(), surfaceWrenchConeRows(facets));
+  checkSize(kWhere, "A's columns", A.cols(), 6);
   const double X = half_extents.x();
   const double Y = half_extents.y();
   const double mu = friction / std::numbers::sqrt2;  // inscribed four-sided pyramid (Caron et al.)
@@ -74,7 +92,7 @@ Eigen::Matrix<double, Eigen::Dynamic, 6> surfaceWrenchCone(const Eigen::Vector2d
 }
 
 Eigen::Matrix<double, Eigen::Dynamic, 3> pointFrictionCone(double friction, int facets) {
-  assert(friction > 0.0 && facets >= 3);
+  checkConeParameters("contact::pointFrictionCone", friction, facets);
   Eigen::Matrix<double, Eigen::Dynamic, 3> A(facets, 3);
   Eigen::MatrixXd fr(facets, 3);
   frictionRows(friction, facets, fr);

@@ -3,6 +3,8 @@
 #include <Eigen/Dense>
 #include <cmath>
 
+#include "mocca/common/check.hpp"
+
 namespace mocca::feedback {
 
 Eigen::MatrixXd riccatiResidual(const Eigen::MatrixXd& A, const Eigen::MatrixXd& S,
@@ -45,6 +47,11 @@ double relativeResidual(const Eigen::MatrixXd& A, const Eigen::MatrixXd& S,
 CareResult solveCare(const Eigen::MatrixXd& A, const Eigen::MatrixXd& S, const Eigen::MatrixXd& Q,
                      double tol, int max_iterations) {
   const Eigen::Index n = A.rows();
+  checkSize("feedback::solveCare", "A's columns (A is n x n)", A.cols(), n);
+  checkSize("feedback::solveCare", "S's rows (n)", S.rows(), n);
+  checkSize("feedback::solveCare", "S's columns (n)", S.cols(), n);
+  checkSize("feedback::solveCare", "Q's rows (n)", Q.rows(), n);
+  checkSize("feedback::solveCare", "Q's columns (n)", Q.cols(), n);
   CareResult out;
   Eigen::MatrixXd Z(2 * n, 2 * n);
   Z << A, -S, -Q, -A.transpose();

@@ -1,6 +1,6 @@
 #include "mocca/robot/robot_data.hpp"
 
-#include <cassert>
+#include "mocca/common/check.hpp"
 
 namespace mocca::robot {
 
@@ -39,7 +39,8 @@ RobotData::RobotData(const RobotModel& model)
 void RobotData::update(const Eigen::VectorXd& q, const Eigen::VectorXd& v) {
   const mjModel* m = model_->mj();
   mjData* d = data_.get();
-  assert(q.size() == m->nq && v.size() == m->nv);
+  checkSize("RobotData::update", "q (nq)", q.size(), m->nq);
+  checkSize("RobotData::update", "v (nv)", v.size(), m->nv);
   q_ = q;
   v_ = v;
   mju_copy(d->qpos, q.data(), m->nq);

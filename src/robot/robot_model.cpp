@@ -4,6 +4,7 @@
 #include <limits>
 #include <utility>
 
+#include "mocca/common/check.hpp"
 #include "mocca/common/error.hpp"
 #include "mocca/robot/model_cache.hpp"
 
@@ -264,6 +265,8 @@ std::vector<std::string> RobotModel::siteNames() const {
 
 Eigen::VectorXd RobotModel::integrate(const Eigen::VectorXd& q, const Eigen::VectorXd& v,
                                       double dt) const {
+  checkSize("RobotModel::integrate", "q (nq)", q.size(), nq());
+  checkSize("RobotModel::integrate", "v (nv)", v.size(), nv());
   Eigen::VectorXd out = q;
   mj_integratePos(model_.get(), out.data(), v.data(), dt);
   return out;
@@ -271,6 +274,8 @@ Eigen::VectorXd RobotModel::integrate(const Eigen::VectorXd& q, const Eigen::Vec
 
 Eigen::VectorXd RobotModel::difference(const Eigen::VectorXd& q0, const Eigen::VectorXd& q1,
                                        double dt) const {
+  checkSize("RobotModel::difference", "q0 (nq)", q0.size(), nq());
+  checkSize("RobotModel::difference", "q1 (nq)", q1.size(), nq());
   Eigen::VectorXd v(nv());
   mj_differentiatePos(model_.get(), v.data(), dt, q0.data(), q1.data());
   return v;

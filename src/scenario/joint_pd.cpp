@@ -2,6 +2,7 @@
 
 #include <regex>
 
+#include "mocca/common/check.hpp"
 #include "mocca/common/error.hpp"
 
 namespace mocca::scenario {
@@ -47,6 +48,8 @@ JointPdController::JointPdController(const robot::RobotModel& model, const Joint
 
 Eigen::VectorXd JointPdController::operator()(const Eigen::VectorXd& q,
                                               const Eigen::VectorXd& v) const {
+  checkSize("JointPdController", "q (nq)", q.size(), model_.nq());
+  checkSize("JointPdController", "v (nv)", v.size(), model_.nv());
   Eigen::VectorXd tau(model_.na());
   for (int i = 0; i < model_.na(); ++i) {
     const double t = tau0_[i] + kp_[i] * (q_ref_[i] - q[model_.actuatedQposIndices()[i]]) -

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "collision_prefilter.hpp"
+#include "mocca/common/check.hpp"
 #include "mocca/common/error.hpp"
 
 namespace mocca::sim {
@@ -384,6 +385,8 @@ void World::disableSelfCollision() {
 void World::reset(const Eigen::VectorXd& q, const Eigen::VectorXd& v) {
   const mjModel* m = model_.get();
   mjData* d = data_.get();
+  checkSize("World::reset", "q (nq)", q.size(), robot_->nq());
+  checkSize("World::reset", "v (nv)", v.size(), robot_->nv());
   mj_resetData(m, d);
   mju_copy(d->qpos, q.data(), robot_->nq());
   mju_copy(d->qvel, v.data(), robot_->nv());
@@ -436,6 +439,7 @@ void World::step(const Eigen::VectorXd& tau) {
   mjData* d = data_.get();
   const auto& ids = robot_->actuatorIds();
   const auto& gears = robot_->actuatorGears();
+  checkSize("World::step", "tau (na)", tau.size(), robot_->na());
   for (int i = 0; i < robot_->na(); ++i) d->ctrl[ids[i]] = tau[i] / gears[i];
   for (int k = 0; k < substeps_; ++k) {
     // The first substep starts from a state whose position and velocity stages have run

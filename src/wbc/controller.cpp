@@ -95,6 +95,9 @@ std::string_view toString(FallbackReason r) {
       return "";
     case FallbackReason::kBadState:
       return "bad state";
+    case FallbackReason::kWrongSize:
+      return "bad state: q (nq), v (nv), the posture reference (na) or the contact references (one "
+             "per declared contact) of the wrong size";
     case FallbackReason::kOtherModel:
       return "bad state: data of another model";
     case FallbackReason::kSolverFailed:
@@ -312,7 +315,11 @@ const Eigen::VectorXd& WholeBodyController::update(const Eigen::VectorXd& q,
   report_.ok = true;
   report_.fallback = FallbackReason::kNone;
   report_.reason = toString(FallbackReason::kNone);
-  if (!q.allFinite() || !v.allFinite() || refs.contacts.size() != contacts_.size()) {
+  if (q.size() != model_.nq() || v.size() != model_.nv() || !sizesMatch(refs)) {
+    fallback(FallbackReason::kWrongSize);
+    return tau_;
+  }
+  if (!q.allFinite() || !v.allFinite()) {
     fallback(FallbackReason::kBadState);
     return tau_;
   }
@@ -333,7 +340,11 @@ const Eigen::VectorXd& WholeBodyController::update(const robot::RobotData& data,
     fallback(FallbackReason::kOtherModel);
     return tau_;
   }
-  if (!data.q().allFinite() || !data.v().allFinite() || refs.contacts.size() != contacts_.size()) {
+  if (!sizesMatch(refs)) {
+    fallback(FallbackReason::kWrongSize);
+    return tau_;
+  }
+  if (!data.q().allFinite() || !data.v().allFinite()) {
     fallback(FallbackReason::kBadState);
     return tau_;
   }
@@ -341,6 +352,10 @@ const Eigen::VectorXd& WholeBodyController::update(const robot::RobotData& data,
   report_.time_us =
       std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
   return tau_;
+}
+
+bool WholeBodyController::sizesMatch(const References& refs) const {
+  return refs.contacts.size() == contacts_.size() && refs.q_posture.size() == model_.na();
 }
 
 double WholeBodyController::inactiveWrench(const References& refs) const {

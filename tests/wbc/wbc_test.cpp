@@ -422,3 +422,34 @@ TEST(Wbc, BadDescriptionsFailAtLoad) {
 }
 
 }  // namespace
+
+namespace {
+
+// Sizes are checked in every build type without throwing (the 1 kHz path): a posture reference,
+// q or v of the wrong size is a fallback with its own reason, and the torques stay the last good.
+TEST(Wbc, WrongSizesAreAFallbackNamingThem) {
+  const auto& model = humanoid();
+  WholeBodyController ctrl(model, description("default"));
+  const auto good_refs = ctrl.makeReferences();
+  const Eigen::VectorXd q = model.nominalConfiguration(), v = Eigen::VectorXd::Zero(model.nv());
+  const Eigen::VectorXd good = ctrl.update(q, v, good_refs);
+  ASSERT_TRUE(ctrl.report().ok);
+  auto short_posture = good_refs;
+  short_posture.q_posture.resize(model.na() - 1);
+  const auto expectWrongSize = [&](const Eigen::VectorXd& tau) {
+    EXPECT_FALSE(ctrl.report().ok);
+    EXPECT_EQ(ctrl.report().fallback, mocca::wbc::FallbackReason::kWrongSize);
+    EXPECT_NE(ctrl.report().reason.find("posture reference (na)"), std::string_view::npos);
+    EXPECT_LT((tau - good).norm(), 1e-12);
+  };
+  expectWrongSize(ctrl.update(q, v, short_posture));
+  expectWrongSize(ctrl.update(q.head(model.nq() - 1), v, good_refs));
+  expectWrongSize(ctrl.update(q, Eigen::VectorXd::Zero(model.nv() + 1), good_refs));
+  RobotData data(model);
+  data.update(q, v);
+  expectWrongSize(ctrl.update(data, short_posture));
+  ctrl.update(q, v, good_refs);
+  EXPECT_TRUE(ctrl.report().ok);
+}
+
+}  // namespace

@@ -41,6 +41,8 @@ class MomentumTrajectory {
   ///        the contact frame at its origin (torque rows zero for point contacts, whole columns
   ///        zero outside [t_start, t_end])
   /// @param x0 the state at t = 0
+  /// @throws std::invalid_argument for mass <= 0, fewer than 2 knots, or wrenches_C not one
+  ///         6 x knots matrix per phase (checked in every build type)
   MomentumTrajectory(double mass, const Eigen::Vector3d& gravity_W, std::vector<double> knots_s,
                      std::vector<ContactPhase> phases, std::vector<Eigen::MatrixXd> wrenches_C,
                      const MomentumState& x0);

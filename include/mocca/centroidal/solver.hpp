@@ -52,6 +52,7 @@ struct SolverResult {
 };
 
 /// The fast structured interior-point solver. Allocates its workspace per call.
+/// @throws std::invalid_argument (both solvers) unless z0 has problem.numVariables() entries
 SolverResult solveInteriorPoint(const CentroidalProblem& problem, const Eigen::VectorXd& z0,
                                 const SolverOptions& options = {});
 

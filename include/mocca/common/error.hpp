@@ -1,6 +1,8 @@
 #pragma once
 // Errors a user can cause (a bad file, field or value). The CLI prints what() on one line and
-// exits with code 2. Programming errors are assertions, not InputError.
+// exits with code 2. Programming errors are not InputError: a wrong size or argument at an API
+// boundary throws std::invalid_argument in every build (mocca/common/check.hpp), and a module's
+// internal invariants are assertions.
 
 #include <stdexcept>
 #include <string>

@@ -31,11 +31,14 @@ namespace mocca::contact {
 /// @param facets       faces of the friction pyramid on the net force, >= 3 (default 4)
 /// @return A (12 + facets) x 6 [rows: facets friction, 4 CoP, 8 normal torque]; w admissible iff
 ///         A w <= 0, with w = [f (N); tau (N·m)] at the sole frame, in the sole frame.
+/// @throws std::invalid_argument for half-extents, friction or facets out of range (every build)
 Eigen::Matrix<double, Eigen::Dynamic, 6> surfaceWrenchCone(const Eigen::Vector2d& half_extents,
                                                            double friction, int facets = 4);
 
 /// The same rows written into A (surfaceWrenchConeRows(facets) x 6, e.g. a block of the
-/// caller's preallocated matrix), without allocating: for the 1 kHz path.
+/// caller's preallocated matrix), without allocating: for the 1 kHz path (whose arguments were
+/// validated when its controller was built, so that this never throws there).
+/// @throws std::invalid_argument as above, or when A is not surfaceWrenchConeRows(facets) x 6
 void surfaceWrenchCone(const Eigen::Vector2d& half_extents, double friction, int facets,
                        Eigen::Ref<Eigen::MatrixXd> A);
 
@@ -44,6 +47,7 @@ void surfaceWrenchCone(const Eigen::Vector2d& half_extents, double friction, int
 /// @param facets   faces of the pyramid, >= 3
 /// @return A facets x 3; a force f (N, in the contact frame, z along the normal) is admissible
 ///         iff A f <= 0. The rows imply f_z >= 0.
+/// @throws std::invalid_argument for friction <= 0 or facets < 3
 Eigen::Matrix<double, Eigen::Dynamic, 3> pointFrictionCone(double friction, int facets = 4);
 
 /// Number of rows surfaceWrenchCone returns for the given facet count.

@@ -19,6 +19,7 @@ struct CareResult {
 };
 
 /// @param tol relative change of the sign iterate at which the iteration stops
+/// @throws std::invalid_argument unless A, S and Q are all n x n
 CareResult solveCare(const Eigen::MatrixXd& A, const Eigen::MatrixXd& S, const Eigen::MatrixXd& Q,
                      double tol = 1e-12, int max_iterations = 100);
 

@@ -25,6 +25,7 @@ class RobotData {
 
   /// Computes kinematics, M, h, every frame's placement, Jacobian and drift, the CoM, its
   /// Jacobian, the centroidal momentum, A_G and Ȧ_G v at (q, v). No heap allocation.
+  /// @throws std::invalid_argument unless q has nq and v nv entries (in every build type)
   void update(const Eigen::VectorXd& q, const Eigen::VectorXd& v);
 
   const RobotModel& model() const { return *model_; }

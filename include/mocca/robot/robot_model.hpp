@@ -105,6 +105,7 @@ class RobotModel {
   std::vector<std::string> siteNames() const;
 
   /// q_out = q ⊕ v·dt (MuJoCo's mj_integratePos; quaternions stay normalised).
+  /// @throws std::invalid_argument unless q has nq and v nv entries (so for difference: q0, q1)
   Eigen::VectorXd integrate(const Eigen::VectorXd& q, const Eigen::VectorXd& v, double dt) const;
   /// v such that q1 = q0 ⊕ v·dt (MuJoCo's mj_differentiatePos).
   Eigen::VectorXd difference(const Eigen::VectorXd& q0, const Eigen::VectorXd& q1, double dt) const;

@@ -17,6 +17,7 @@ class JointPdController {
   JointPdController(const robot::RobotModel& model, const JointPdSpec& spec,
                     const std::string& file = "");
   /// Joint torques (na, actuator order) [N·m]; finite and within the limits.
+  /// @throws std::invalid_argument unless q has nq and v nv entries
   Eigen::VectorXd operator()(const Eigen::VectorXd& q, const Eigen::VectorXd& v) const;
   const Eigen::VectorXd& feedforward() const { return tau0_; }
 

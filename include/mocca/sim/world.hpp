@@ -127,11 +127,13 @@ class World {
   World& operator=(const World&) = delete;
 
   /// Sets the robot's state (and the platform to its profile at t = 0) and time 0.
+  /// @throws std::invalid_argument unless q has nq and v nv entries (the robot model's)
   void reset(const Eigen::VectorXd& q, const Eigen::VectorXd& v);
 
   /// Applies joint torques τ (na, actuator order; clamped by MuJoCo to the motor ranges) for one
   /// control period, with pushes and platform motion, then senses the new state and the contact
   /// forces of the period's last physics step (one constraint solve per physics step).
+  /// @throws std::invalid_argument unless tau has na entries (checked in every build type)
   void step(const Eigen::VectorXd& tau);
 
   double time() const { return data_->time; }

@@ -53,13 +53,16 @@ ControllerDescription loadControllerDescription(const std::filesystem::path& fil
 /// Why a tick returned fallback torques (kNone: it did not).
 enum class FallbackReason {
   kNone,
-  kBadState,        ///< non-finite state or references of the wrong size
+  kBadState,        ///< non-finite state
+  kWrongSize,       ///< q, v or the references of the wrong size (a caller's programming error)
   kOtherModel,      ///< model data of another model
   kSolverFailed,    ///< the HQP did not reach an optimum, or x is not finite
   kHardViolated,    ///< the hard level (cones, torque limits) needs slack
   kInactiveWrench,  ///< a released contact carries a wrench
 };
-/// A static string for `r` ("" for kNone): "bad state", "bad state: data of another model",
+/// A static string for `r` ("" for kNone): "bad state", "bad state: q (nq), v (nv), the posture
+/// reference (na) or the contact references (one per declared contact) of the wrong size",
+/// "bad state: data of another model",
 /// "solver failed", "hard constraints violated", "an inactive contact carries a wrench".
 std::string_view toString(FallbackReason r);
 
@@ -94,7 +97,9 @@ class WholeBodyController {
 
   /// Joint torques (na, actuator order) [N·m] for the measured state. Never NaN, never beyond
   /// the torque limits: on a bad state, a failed solve or violated hard constraints it returns
-  /// the last good torques clamped (zero before any) and report().ok = false.
+  /// the last good torques clamped (zero before any) and report().ok = false. Sizes are checked
+  /// in every build type, without throwing: q (nq), v (nv), refs.q_posture (na) and
+  /// refs.contacts (one per declared contact) of another size give FallbackReason::kWrongSize.
   const Eigen::VectorXd& update(const Eigen::VectorXd& q, const Eigen::VectorXd& v,
                                 const References& refs);
   /// The same for the measured state of `data`: a RobotData of this controller's model (the same
@@ -114,6 +119,8 @@ class WholeBodyController {
   void fallback(FallbackReason reason);
   /// Tasks, solve and τ for the state of `data` (already updated).
   void compute(const robot::RobotData& data, const References& refs);
+  /// Whether refs has a posture reference of na entries and one contact reference per contact.
+  bool sizesMatch(const References& refs) const;
   /// Largest |λ| entry of the inactive contacts in the solution (0 when all are active).
   double inactiveWrench(const References& refs) const;
 
