@@ -1,21 +1,25 @@
 #pragma once
-// Per-call timings of `mocca bench model` and `mocca bench wbc` as the bench JSON of DESIGN.md:
-// after one sort, median = t[n/2], p99 = t[n·99/100], max. (bench hqp and bench plan use their
-// own percentile conventions; see bench/RESULTS.md.)
+// Per-call timings of the CLI's benchmarks (`mocca bench model`, `wbc`, `hqp`, `plan`) as the
+// bench JSON of DESIGN.md: after one sort, the percentiles by mocca::percentileOfSorted (the one
+// rule, shared with metrics.json's timing keys) and the maximum.
 
 #include <algorithm>
 #include <nlohmann/json.hpp>
+#include <string>
 #include <vector>
+
+#include "mocca/common/percentile.hpp"
 
 namespace mocca::cli {
 
-/// {median_us, p99_us, max_us, n} of the timings [µs]; `us` must not be empty.
-inline nlohmann::json timingCase(std::vector<double> us) {
-  std::sort(us.begin(), us.end());
-  return {{"median_us", us[us.size() / 2]},
-          {"p99_us", us[us.size() * 99 / 100]},
-          {"max_us", us.back()},
-          {"n", us.size()}};
+/// {median_<unit>, p99_<unit>, max_<unit>, n} of the timings (in that unit: "us" or "ms");
+/// `t` must not be empty.
+inline nlohmann::json timingCase(std::vector<double> t, const std::string& unit = "us") {
+  std::sort(t.begin(), t.end());
+  return {{"median_" + unit, percentileOfSorted(t, 0.5)},
+          {"p99_" + unit, percentileOfSorted(t, 0.99)},
+          {"max_" + unit, t.back()},
+          {"n", t.size()}};
 }
 
 }  // namespace mocca::cli

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_timing.hpp"
 #include "commands.hpp"
 #include "mocca/centroidal/planner.hpp"
 #include "mocca/centroidal/robot_plan.hpp"
@@ -230,14 +231,6 @@ int runPlan(const fs::path& file, const fs::path& out, const std::string& solver
   return 0;
 }
 
-double percentile(std::vector<double> v, double q) {
-  std::sort(v.begin(), v.end());
-  const double pos = q * (v.size() - 1);
-  const std::size_t i = static_cast<std::size_t>(pos);
-  const double a = pos - i;
-  return i + 1 < v.size() ? (1 - a) * v[i] + a * v[i + 1] : v.back();
-}
-
 int runBench(int runs, const std::vector<std::string>& only) {
   const fs::path dir = sourceDir() / "plans";
   std::vector<fs::path> files;
@@ -259,13 +252,11 @@ int runBench(int runs, const std::vector<std::string>& only) {
       iterations = r.iterations;
       ok = ok && r.success;
     }
-    cases[name] = {{"median_ms", percentile(ms, 0.5)},
-                   {"p99_ms", percentile(ms, 0.99)},
-                   {"max_ms", *std::max_element(ms.begin(), ms.end())},
-                   {"n", runs},
-                   {"iterations", iterations},
-                   {"success", ok}};
-    std::fprintf(stderr, "bench plan: %s median %.1f ms\n", name.c_str(), percentile(ms, 0.5));
+    cases[name] = timingCase(ms, "ms");
+    cases[name]["iterations"] = iterations;
+    cases[name]["success"] = ok;
+    std::fprintf(stderr, "bench plan: %s median %.1f ms\n", name.c_str(),
+                 cases[name]["median_ms"].get<double>());
   }
   nlohmann::json j{{"benchmark", "plan"}, {"cases", cases}};
   std::cout << io::encodeNonFinite(j).dump(2) << std::endl;

@@ -12,6 +12,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "bench_timing.hpp"
 #include "commands.hpp"
 #include "mocca/common/error.hpp"
 #include "mocca/io/hqp_file.hpp"
@@ -107,14 +108,10 @@ struct BenchArgs {
 };
 
 nlohmann::json stats(std::vector<double> t, double iterations) {
-  std::sort(t.begin(), t.end());
-  const size_t n = t.size();
-  auto at = [&](double q) { return t[std::min(n - 1, static_cast<size_t>(q * (n - 1) + 0.5))]; };
-  return {{"median_us", at(0.5)},
-          {"p99_us", at(0.99)},
-          {"max_us", t.back()},
-          {"n", n},
-          {"mean_iterations", iterations / static_cast<double>(n)}};
+  const double n = static_cast<double>(t.size());
+  nlohmann::json j = timingCase(std::move(t));
+  j["mean_iterations"] = iterations / n;
+  return j;
 }
 
 // What every regime's run adds to: the largest lexicographic error, and whether all were optimal.

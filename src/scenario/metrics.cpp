@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "mocca/common/percentile.hpp"
 #include "mocca/contact/wrench_cone.hpp"
 #include "mocca/wbc/context.hpp"
 
@@ -29,12 +30,9 @@ TimingSummary TimingSummary::of(std::vector<double> us) {
   std::sort(us.begin(), us.end());
   s.n = us.size();
   if (us.empty()) return s;
-  auto at = [&](double p) {
-    return us[std::min(us.size() - 1, static_cast<std::size_t>(p * us.size()))];
-  };
-  s.median_us = us[us.size() / 2];
-  s.p99_us = at(0.99);
-  s.max_us = at(1.0);
+  s.median_us = percentileOfSorted(us, 0.5);
+  s.p99_us = percentileOfSorted(us, 0.99);
+  s.max_us = us.back();
   return s;
 }
 

@@ -144,7 +144,7 @@ struct TimingSummary {
   double p99_us = std::numeric_limits<double>::quiet_NaN();
   double max_us = std::numeric_limits<double>::quiet_NaN();
   std::size_t n = 0;
-  /// Of `us` (sorted here); NaN figures when empty.
+  /// Of `us` (sorted here; percentiles by mocca::percentileOfSorted); NaN figures when empty.
   static TimingSummary of(std::vector<double> us);
 };
 
