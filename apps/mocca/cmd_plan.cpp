@@ -68,8 +68,10 @@ std::vector<std::string> effectorColumns(const std::string& name) {
 void writeCsv(const fs::path& path, const contact::ContactPlan& plan, const PlanResult& r,
               const centroidal::CentroidalReference& ref) {
   std::vector<std::string> cols{"t_s"};
-  for (const char* q : {"com_%c_m", "com_ref_%c_m", "lin_mom_%c_ns", "ang_mom_%c_nms",
-                        "lin_mom_rate_%c_n", "ang_mom_rate_%c_nm"}) {
+  // The momentum columns are named as in the simulated runs' logs (scenario::LogSchema):
+  // l, κ and their rates l̇ (ldot), κ̇ (kdot).
+  for (const char* q : {"com_%c_m", "com_ref_%c_m", "l_%c_ns", "kappa_%c_nms", "ldot_%c_n",
+                        "kdot_%c_nm"}) {
     for (char a : {'x', 'y', 'z'}) {
       char buf[64];
       std::snprintf(buf, sizeof buf, q, a);
@@ -123,11 +125,11 @@ void writePlots(const fs::path& csv, const fs::path& dir, const contact::Contact
   io::plotCsvPanels(csv, dir / "com.png", com);
   io::MultiPlotSpec mom{"Momentum", "t_s", "", {}, 1000, 300};
   mom.panels.push_back({"linear momentum",
-                        {"lin_mom_x_ns", "lin_mom_y_ns", "lin_mom_z_ns"},
+                        {"l_x_ns", "l_y_ns", "l_z_ns"},
                         "[N·s]",
                         {"x", "y", "z"}});
   mom.panels.push_back({"angular momentum about the CoM",
-                        {"ang_mom_x_nms", "ang_mom_y_nms", "ang_mom_z_nms"},
+                        {"kappa_x_nms", "kappa_y_nms", "kappa_z_nms"},
                         "[N·m·s]",
                         {"x", "y", "z"}});
   io::plotCsvPanels(csv, dir / "momentum.png", mom);

@@ -15,6 +15,8 @@ done
 grep -q '"success": true' "$out/jump/metrics.json" || fail "success not true"
 grep -q '"status": "solved"' "$out/jump/metrics.json" || fail "status not solved"
 head -1 "$out/jump/trajectory.csv" | grep -q '^t_s,com_x_m,' || fail "bad CSV header"
+head -1 "$out/jump/trajectory.csv" | grep -q ",l_x_ns,l_y_ns,l_z_ns,kappa_x_nms,kappa_y_nms,kappa_z_nms,ldot_x_n," \
+  || fail "the momentum columns are not named as in a simulated run's log (l_x_ns, kappa_x_nms, ldot_x_n)"
 rows=$(($(wc -l < "$out/jump/trajectory.csv") - 1))
 [[ "$rows" -eq 4001 ]] || fail "expected 4001 rows at 1 kHz over 4 s, got $rows"
 
