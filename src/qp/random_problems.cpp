@@ -1,5 +1,7 @@
 #include "mocca/qp/random_problems.hpp"
 
+#include "mocca/common/gravity.hpp"
+
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
@@ -10,7 +12,7 @@ namespace mocca::qp {
 namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kMass = TalosLikeGenerator::mass();
-constexpr double kG = 9.81;  // m/s²
+constexpr double kG = kStandardGravity;  // m/s²
 
 // [v]×: skew(v) w = v × w.
 Eigen::Matrix3d skew(const Eigen::Vector3d& v) {

@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "mocca/common/error.hpp"
+#include "mocca/common/gravity.hpp"
 #include "mocca/common/yaml.hpp"
 
 namespace mocca::wbc {
@@ -415,9 +416,9 @@ void WholeBodyController::compute(const robot::RobotData& data, const References
   x_ = result.x;
   if (result.status != qp::SolveStatus::kOptimal || !x_.allFinite()) {
     fallback(FallbackReason::kSolverFailed);
-  } else if (report_.hard_slack > 1e-6 * model_.totalMass() * 9.81) {
+  } else if (report_.hard_slack > 1e-6 * model_.totalMass() * kStandardGravity) {
     fallback(FallbackReason::kHardViolated);
-  } else if (inactiveWrench(refs) > 1e-6 * model_.totalMass() * 9.81) {
+  } else if (inactiveWrench(refs) > 1e-6 * model_.totalMass() * kStandardGravity) {
     fallback(FallbackReason::kInactiveWrench);
   } else {
     const auto& M = data.massMatrix();

@@ -8,10 +8,12 @@
 #include <Eigen/Geometry>
 #include <span>
 
+#include "mocca/common/gravity.hpp"
+
 namespace mocca::centroidal {
 
-/// Standard gravity in W [m/s^2].
-inline const Eigen::Vector3d kGravity_W{0.0, 0.0, -9.81};
+/// Standard gravity in W [m/s^2] (mocca/common/gravity.hpp's).
+using mocca::kGravity_W;
 
 /// The state x = (r, l, kappa) of Eq. 1.
 struct MomentumState {

@@ -85,7 +85,7 @@ struct PlannerParameters {
   double min_leg_fraction = 0.6;   ///< f_min: (h - p)_z >= f_min L (implies |p - h| >= f_min L)
   double max_leg_fraction = 0.95;  ///< f_max: |p - h| <= f_max L
   /// Bound on the vertical CoM acceleration |z''| [m/s^2] (0: none).
-  double max_vertical_acceleration = 0.5 * 9.81;
+  double max_vertical_acceleration = 0.5 * kStandardGravity;
   InitialStateOptions initial;
 };
 
