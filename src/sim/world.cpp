@@ -10,6 +10,7 @@
 #include "collision_prefilter.hpp"
 #include "mocca/common/check.hpp"
 #include "mocca/common/error.hpp"
+#include "mocca/common/smoothstep.hpp"
 
 namespace mocca::sim {
 
@@ -58,12 +59,6 @@ void mirrorModelFolder(const fs::path& src, const fs::path& dir, bool strip_keyf
   }
 }
 
-double smoothstep(double x) {
-  if (x <= 0.0) return 0.0;
-  if (x >= 1.0) return 1.0;
-  return x * x * (3.0 - 2.0 * x);
-}
-
 }  // namespace
 
 Eigen::Matrix3d rotationFromRpy(const Eigen::Vector3d& rpy) {
@@ -77,13 +72,13 @@ Eigen::Vector3d MotionProfile::evaluate(double t) const {
   const double tau = t - start_s;
   if (tau <= 0.0 || amplitude == 0.0) return Eigen::Vector3d::Zero();
   const double w = 2.0 * kPi * frequency_hz;
-  // s(τ) = smoothstep(τ / ramp); derivatives by the chain rule.
+  // s(τ) = cubicSmoothstep(τ / ramp); derivatives by the chain rule.
   double s = 1.0, ds = 0.0, dds = 0.0;
   if (ramp_s > 0.0 && tau < ramp_s) {
-    const double x = tau / ramp_s;
-    s = smoothstep(x);
-    ds = 6.0 * x * (1.0 - x) / ramp_s;
-    dds = (6.0 - 12.0 * x) / (ramp_s * ramp_s);
+    const Scalar3 r = cubicSmoothstep(tau / ramp_s);
+    s = r.x;
+    ds = r.dx / ramp_s;
+    dds = r.ddx / (ramp_s * ramp_s);
   }
   const double sn = std::sin(w * tau), cs = std::cos(w * tau);
   return amplitude * Eigen::Vector3d(s * sn, ds * sn + s * w * cs,
