@@ -5,8 +5,8 @@
 #include <cstdio>
 
 #include "mocca/common/percentile.hpp"
+#include "mocca/common/so3.hpp"
 #include "mocca/contact/wrench_cone.hpp"
-#include "mocca/wbc/context.hpp"
 
 namespace mocca::scenario {
 
@@ -91,7 +91,7 @@ double RunMetrics::observeFoot(std::size_t i, const FootTick& fc, double t, doub
     const Eigen::Isometry3d& X = fc.X_surface;
     const Eigen::Vector3d slip = (X.linear() * foot.R0_WS).transpose() * (fc.p_WS - X * foot.p0_WS);
     ff.max_slip_m = std::max(ff.max_slip_m, slip.head<2>().norm());
-    rotation = wbc::rotationLog(fc.R_WS * (X.linear() * foot.R0_WS).transpose()).norm();
+    rotation = logSO3(fc.R_WS * (X.linear() * foot.R0_WS).transpose()).norm();
     ff.max_rotation_rad = std::max(ff.max_rotation_rad, rotation);
     if (fc.wrench[2] >= setup_.loaded_fraction * setup_.weight_n &&
         t >= setup_.cop_margin_from_s - 1e-12) {

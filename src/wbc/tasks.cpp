@@ -4,6 +4,7 @@
 #include <limits>
 
 #include "mocca/common/skew.hpp"
+#include "mocca/common/so3.hpp"
 #include "mocca/contact/wrench_cone.hpp"
 
 namespace mocca::wbc {
@@ -17,16 +18,11 @@ Vector6 poseError(const robot::RobotData& d, int frame, const Eigen::Vector3d& p
                   const Eigen::Matrix3d& R_t) {
   Vector6 e;
   e.head<3>() = d.position(frame) - p_t;
-  e.tail<3>() = rotationLog(d.rotation(frame) * R_t.transpose());
+  e.tail<3>() = logSO3(d.rotation(frame) * R_t.transpose());
   return e;
 }
 
 }  // namespace
-
-Eigen::Vector3d rotationLog(const Eigen::Matrix3d& R) {
-  const Eigen::AngleAxisd aa(R);
-  return aa.angle() * aa.axis();
-}
 
 int NewtonEulerTask::equalityRows(const Context& ctx) const {
   return static_cast<int>(ctx.unactuated.size());
@@ -182,7 +178,7 @@ void SwingFootTask::equalities(const Context& ctx, RowBlock A, VecBlock b) const
 void BaseOrientationTask::equalities(const Context& ctx, RowBlock A, VecBlock b) const {
   const int f = ctx.model->baseFrame();
   A.leftCols(ctx.nv) = ctx.data->jacobian(f).bottomRows<3>();
-  b = kp * rotationLog(ctx.refs->R_base * ctx.data->rotation(f).transpose()) +
+  b = kp * logSO3(ctx.refs->R_base * ctx.data->rotation(f).transpose()) +
       kd * (ctx.refs->w_base - ctx.data->twist(f).tail<3>()) - ctx.data->drift(f).tail<3>();
 }
 

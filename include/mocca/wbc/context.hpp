@@ -43,7 +43,4 @@ struct Context {
   int nlambda = 0;
 };
 
-/// log(R) as a rotation vector [rad].
-Eigen::Vector3d rotationLog(const Eigen::Matrix3d& R);
-
 }  // namespace mocca::wbc
