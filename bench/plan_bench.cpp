@@ -35,7 +35,7 @@ void BM_Plan(benchmark::State& state, const std::string& name, centroidal::Solve
     const centroidal::SolverResult r = solver == centroidal::SolverKind::kIpopt
                                            ? centroidal::solveIpopt(pr, pr.initialGuess())
                                            : centroidal::solveInteriorPoint(pr, pr.initialGuess());
-    if (r.status != centroidal::SolveStatus::kSolved) state.SkipWithError("not solved");
+    if (r.status != centroidal::SolveStatus::kOptimal) state.SkipWithError("not solved");
     iterations = r.iterations;
     benchmark::DoNotOptimize(r.cost);
   }
@@ -60,7 +60,7 @@ void BM_Replan(benchmark::State& state, const std::string& name, double t_cut, b
     const centroidal::CentroidalProblem pr(cut, p);
     const Eigen::VectorXd z0 = warm ? pr.initialGuess(full.trajectory, t_cut) : pr.initialGuess();
     const centroidal::SolverResult r = centroidal::solveInteriorPoint(pr, z0);
-    if (r.status != centroidal::SolveStatus::kSolved) state.SkipWithError("not solved");
+    if (r.status != centroidal::SolveStatus::kOptimal) state.SkipWithError("not solved");
     iterations = r.iterations;
     knots = pr.numKnots();
     benchmark::DoNotOptimize(r.cost);

@@ -153,7 +153,7 @@ nlohmann::json metrics(const PlanSetup& s, const PlanResult& r) {
   nlohmann::json j;
   j["success"] = r.success;
   j["status"] = r.success ? "solved" : centroidal::toString(r.status);
-  if (r.status == centroidal::SolveStatus::kSolved && !r.success) j["status"] = "check_failed";
+  if (r.status == centroidal::SolveStatus::kOptimal && !r.success) j["status"] = "check_failed";
   j["plan"] = s.plan.file.string();
   j["solver"] = r.solver;
   j["mass_kg"] = s.params.mass;

@@ -12,8 +12,8 @@ namespace mocca::centroidal {
 
 const char* toString(SolveStatus status) {
   switch (status) {
-    case SolveStatus::kSolved:
-      return "solved";
+    case SolveStatus::kOptimal:
+      return "optimal";
     case SolveStatus::kInfeasible:
       return "infeasible";
     case SolveStatus::kMaxIterations:
@@ -237,7 +237,7 @@ SolverResult solveInteriorPoint(const CentroidalProblem& problem, const Eigen::V
     }
     if (primal <= options.primal_tolerance && dual <= options.dual_tolerance * gscale &&
         mu <= options.complementarity_tolerance * gscale) {
-      res.status = SolveStatus::kSolved;
+      res.status = SolveStatus::kOptimal;
       break;
     }
     // Infeasibility: the primal residual stops decreasing while the multipliers blow up.

@@ -191,7 +191,7 @@ SolverResult solveIpopt(const CentroidalProblem& problem, const Eigen::VectorXd&
   switch (st) {
     case Ipopt::Solve_Succeeded:
     case Ipopt::Solved_To_Acceptable_Level:
-      res.status = SolveStatus::kSolved;
+      res.status = SolveStatus::kOptimal;
       break;
     case Ipopt::Infeasible_Problem_Detected:
     case Ipopt::Restoration_Failed:

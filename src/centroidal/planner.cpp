@@ -253,7 +253,7 @@ PlanResult planMomentum(const contact::ContactPlan& plan, const PlannerParameter
       out.check.max_hip_distance_below <= kReachToleranceBetweenKnots &&
       out.check.max_hip_distance_above <= kReachToleranceBetweenKnots &&
       out.check.max_vertical_acceleration_violation <= 1e-3 && out.check.max_inactive_wrench == 0.0;
-  out.success = res.status == SolveStatus::kSolved && checks_ok;
+  out.success = res.status == SolveStatus::kOptimal && checks_ok;
   if (!out.success) out.worst_constraints = problem.worstConstraints(res.z, 5);
   return out;
 }

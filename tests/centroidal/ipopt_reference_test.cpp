@@ -29,8 +29,8 @@ void expectSameOptimum(const std::string& name, const testing::Case* given = nul
   const Eigen::VectorXd z0 = p.initialGuess();
   const SolverResult fast = solveInteriorPoint(p, z0);
   const SolverResult ipopt = solveIpopt(p, z0);
-  ASSERT_EQ(fast.status, SolveStatus::kSolved);
-  ASSERT_EQ(ipopt.status, SolveStatus::kSolved);
+  ASSERT_EQ(fast.status, SolveStatus::kOptimal);
+  ASSERT_EQ(ipopt.status, SolveStatus::kOptimal);
   EXPECT_NEAR(fast.cost, ipopt.cost, 1e-6 * std::abs(ipopt.cost));
   const MomentumTrajectory a = p.trajectory(fast.z), b = p.trajectory(ipopt.z);
   const double mg = c.params.mass * 9.81;

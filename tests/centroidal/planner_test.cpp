@@ -25,7 +25,7 @@ TEST_P(ShippedPlan, SolvesAndHoldsConstraintsAtEverySample) {
   const Case c = testing::shippedCase(GetParam());
   const PlanResult r = planMomentum(c.plan, c.params);
   ASSERT_TRUE(r.success) << toString(r.status);
-  EXPECT_EQ(r.status, SolveStatus::kSolved);
+  EXPECT_EQ(r.status, SolveStatus::kOptimal);
   const double mg = c.params.mass * 9.81;
   EXPECT_EQ(r.check.samples, static_cast<int>(std::floor(c.plan.duration * 1000 + 1e-9)) + 1);
   EXPECT_LE(r.check.max_friction_violation, 1e-8 * mg);

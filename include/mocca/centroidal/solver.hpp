@@ -21,14 +21,20 @@
 
 namespace mocca::centroidal {
 
+/// The planner's solver outcome, named as qp::SolveStatus names its own (kOptimal, kInfeasible,
+/// kMaxIterations; "optimal", "infeasible", "max_iterations"); kNumericalError is the planner's
+/// own (qp's kUnbounded and kBadInput have no counterpart here).
 enum class SolveStatus {
-  kSolved,          ///< KKT conditions met to tolerance
+  kOptimal,         ///< KKT conditions met to tolerance
+  /// The former name of kOptimal, for branches written before the rename; use kOptimal.
+  kSolved [[deprecated("use SolveStatus::kOptimal")]] = kOptimal,
   kInfeasible,      ///< the constraints could not be met (locally: the problem is nonconvex)
   kMaxIterations,   ///< feasible to tolerance, but not optimal within the iteration limit
   kNumericalError,  ///< the linear algebra failed or produced non-finite numbers
 };
 
-/// "solved", "infeasible", "max_iterations", "numerical_error".
+/// "optimal", "infeasible", "max_iterations", "numerical_error" (a plan's metrics.json says
+/// "solved" when the solve was optimal and the plan's checks passed: see docs/planner.md).
 const char* toString(SolveStatus status);
 
 struct SolverOptions {
