@@ -1,8 +1,10 @@
 #include "mocca/io/csv.hpp"
 
+#include <algorithm>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <stdexcept>
@@ -270,41 +272,102 @@ std::vector<std::string> readCsvHeader(const std::filesystem::path& path) {
   return splitHeader(line);
 }
 
-CsvTable readCsv(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path.string(), "", "cannot open CSV file for reading");
-  CsvTable table;
-  std::string line;
-  if (!std::getline(in, line)) throw InputError(path.string(), "", "empty CSV file (no header)");
-  stripCarriageReturn(line);
-  table.names = splitHeader(line);
-  table.columns.resize(table.names.size());
-  std::size_t line_no = 1;
-  while (std::getline(in, line)) {
-    ++line_no;
-    stripCarriageReturn(line);
-    if (line.empty()) continue;
-    std::string_view rest(line);
-    std::size_t col = 0;
-    while (true) {
-      const std::size_t comma = rest.find(',');
-      if (col >= table.names.size()) {
-        throw InputError(
-            path.string(), "line " + std::to_string(line_no),
-            "more cells than the " + std::to_string(table.names.size()) + " header columns");
-      }
-      table.columns[col].push_back(
-          parseCell(rest.substr(0, comma), path, line_no, table.names[col]));
-      ++col;
-      if (comma == std::string_view::npos) break;
-      rest.remove_prefix(comma + 1);
+namespace {
+
+// The whole file in memory (one read: the plots read logs of ~10^5 rows).
+std::string slurp(const std::filesystem::path& path) {
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (f == nullptr) throw InputError(path.string(), "", "cannot open CSV file for reading");
+  std::string text;
+  std::error_code size_ec;
+  const auto size = std::filesystem::file_size(path, size_ec);
+  if (!size_ec) text.resize(static_cast<std::size_t>(size));
+  std::size_t got = std::fread(text.data(), 1, text.size(), f);
+  text.resize(got);
+  char chunk[1 << 16];  // in case the file grew since file_size
+  while ((got = std::fread(chunk, 1, sizeof chunk, f)) > 0) text.append(chunk, got);
+  const bool failed = std::ferror(f) != 0;
+  std::fclose(f);
+  if (failed) throw InputError(path.string(), "", "read error");
+  return text;
+}
+
+}  // namespace
+
+std::vector<std::vector<double>> readCsvColumns(const std::filesystem::path& path,
+                                                const std::vector<std::size_t>& indices,
+                                                std::vector<std::string>* header) {
+  const std::string text = slurp(path);
+  const char* p = text.data();
+  const char* const end = p + text.size();
+  const char* nl = static_cast<const char*>(std::memchr(p, '\n', text.size()));
+  if (text.empty()) throw InputError(path.string(), "", "empty CSV file (no header)");
+  std::string first(p, nl == nullptr ? end : nl);
+  stripCarriageReturn(first);
+  std::vector<std::string> names = splitHeader(first);
+  p = (nl == nullptr) ? end : nl + 1;
+
+  const std::size_t n_cols = names.size();
+  std::vector<int> slot(n_cols, -1);
+  for (std::size_t k = 0; k < indices.size(); ++k) {
+    if (indices[k] >= n_cols) {
+      throw std::out_of_range("readCsvColumns: column index " + std::to_string(indices[k]) +
+                              " of a CSV with " + std::to_string(n_cols) + " columns");
     }
-    if (col != table.names.size()) {
-      throw InputError(path.string(), "line " + std::to_string(line_no),
-                       std::to_string(col) + " cells, the header has " +
-                           std::to_string(table.names.size()) + " columns");
-    }
+    slot[indices[k]] = static_cast<int>(k);
   }
+  std::vector<std::vector<double>> cols(indices.size());
+  const auto rows_guess = static_cast<std::size_t>(std::count(p, end, '\n') + 1);
+  for (auto& c : cols) c.reserve(rows_guess);
+  std::vector<double> row(indices.size());
+  std::size_t line_no = 1;
+  while (p < end) {
+    ++line_no;
+    nl = static_cast<const char*>(std::memchr(p, '\n', static_cast<std::size_t>(end - p)));
+    const char* eol = (nl == nullptr) ? end : nl;
+    const char* next = (nl == nullptr) ? end : nl + 1;
+    if (eol > p && eol[-1] == '\r') --eol;
+    if (eol == p) {  // a blank line
+      p = next;
+      continue;
+    }
+    std::size_t col = 0;
+    const char* cell = p;
+    while (true) {
+      const char* q = static_cast<const char*>(
+          std::memchr(cell, ',', static_cast<std::size_t>(eol - cell)));
+      if (q == nullptr) q = eol;
+      if (col >= n_cols) {
+        throw InputError(path.string(), "line " + std::to_string(line_no),
+                         "more cells than the " + std::to_string(n_cols) + " header columns");
+      }
+      if (slot[col] >= 0) {
+        row[static_cast<std::size_t>(slot[col])] =
+            parseCell(std::string_view(cell, static_cast<std::size_t>(q - cell)), path, line_no,
+                      names[col]);
+      }
+      ++col;
+      if (q == eol) break;
+      cell = q + 1;
+    }
+    if (col != n_cols) {
+      throw InputError(path.string(), "line " + std::to_string(line_no),
+                       std::to_string(col) + " cells, the header has " + std::to_string(n_cols) +
+                           " columns");
+    }
+    for (std::size_t k = 0; k < cols.size(); ++k) cols[k].push_back(row[k]);
+    p = next;
+  }
+  if (header != nullptr) *header = std::move(names);
+  return cols;
+}
+
+CsvTable readCsv(const std::filesystem::path& path) {
+  const std::vector<std::string> names = readCsvHeader(path);
+  std::vector<std::size_t> all(names.size());
+  for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
+  CsvTable table;
+  table.columns = readCsvColumns(path, all, &table.names);
   return table;
 }
 

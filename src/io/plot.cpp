@@ -215,73 +215,16 @@ std::vector<PanelLayout> parseLayouts(const std::string& output) {
 
 bool near(double a, double b, double tol) { return std::abs(a - b) <= tol; }
 
-// A CSV cell as a number; infinities become NaN (gnuplot reads NaN as an undefined point, a gap
-// in the line, so that they neither break the autoscaling nor need a filter in the plot command).
-double parseCell(std::string_view cell) {
-  while (!cell.empty() && cell.front() == ' ') cell.remove_prefix(1);
-  if (!cell.empty() && cell.front() == '+') cell.remove_prefix(1);
-  double v = std::numeric_limits<double>::quiet_NaN();
-  const auto [end, ec] = std::from_chars(cell.data(), cell.data() + cell.size(), v);
-  if (ec != std::errc() || std::isinf(v)) return std::numeric_limits<double>::quiet_NaN();
-  (void)end;
-  return v;
-}
-
-// Reads the listed columns of the CSV (all data rows, in order) as numbers. A missing cell is NaN.
+// The listed columns of the CSV (io::readCsvColumns, the one reader), infinities made NaN:
+// gnuplot reads NaN as an undefined point, a gap in the line, so that they neither break the
+// autoscaling nor need a filter in the plot command.
 std::vector<std::vector<double>> readColumns(const std::filesystem::path& csv_path,
                                              const std::vector<std::size_t>& indices) {
-  std::FILE* f = std::fopen(csv_path.c_str(), "rb");
-  if (f == nullptr) throw InputError(csv_path.string(), "", "cannot open CSV file for reading");
-  std::string text;
-  std::error_code size_ec;
-  const auto size = std::filesystem::file_size(csv_path, size_ec);
-  if (!size_ec) text.resize(static_cast<std::size_t>(size));
-  std::size_t got = std::fread(text.data(), 1, text.size(), f);
-  text.resize(got);
-  char chunk[1 << 16];  // in case the file grew since file_size
-  while ((got = std::fread(chunk, 1, sizeof chunk, f)) > 0) text.append(chunk, got);
-  const bool failed = std::ferror(f) != 0;
-  std::fclose(f);
-  if (failed) throw InputError(csv_path.string(), "", "read error");
-
-  std::size_t n_cols = 0;
-  for (std::size_t i : indices) n_cols = std::max(n_cols, i + 1);
-  std::vector<int> slot(n_cols, -1);
-  for (std::size_t k = 0; k < indices.size(); ++k) slot[indices[k]] = static_cast<int>(k);
-
-  std::vector<std::vector<double>> cols(indices.size());
-  const char* p = text.data();
-  const char* const end = p + text.size();
-  const char* nl = static_cast<const char*>(std::memchr(p, '\n', text.size()));  // the header
-  p = (nl == nullptr) ? end : nl + 1;
-  const auto rows_guess = static_cast<std::size_t>(std::count(p, end, '\n') + 1);
-  for (auto& c : cols) c.reserve(rows_guess);
-  std::vector<double> row(indices.size());
-  while (p < end) {
-    nl = static_cast<const char*>(std::memchr(p, '\n', static_cast<std::size_t>(end - p)));
-    const char* eol = (nl == nullptr) ? end : nl;
-    const char* next = (nl == nullptr) ? end : nl + 1;
-    if (eol > p && eol[-1] == '\r') --eol;
-    if (eol == p) {  // empty line
-      p = next;
-      continue;
+  std::vector<std::vector<double>> cols = readCsvColumns(csv_path, indices);
+  for (auto& c : cols) {
+    for (double& v : c) {
+      if (std::isinf(v)) v = std::numeric_limits<double>::quiet_NaN();
     }
-    std::fill(row.begin(), row.end(), std::numeric_limits<double>::quiet_NaN());
-    std::size_t col = 0;
-    const char* cell = p;
-    while (col < n_cols) {
-      const char* q = cell;
-      while (q < eol && *q != ',') ++q;
-      if (slot[col] >= 0) {
-        row[static_cast<std::size_t>(slot[col])] =
-            parseCell(std::string_view(cell, static_cast<std::size_t>(q - cell)));
-      }
-      ++col;
-      if (q == eol) break;
-      cell = q + 1;
-    }
-    for (std::size_t k = 0; k < cols.size(); ++k) cols[k].push_back(row[k]);
-    p = next;
   }
   return cols;
 }

@@ -143,3 +143,38 @@ TEST(ReadCsv, ReportsMissingColumnAndBadCells) {
 
 }  // namespace
 }  // namespace mocca::io
+
+namespace {
+
+// readCsvColumns is the one reader (readCsv and the plots): the selected columns in the order
+// asked, nan/inf kept, the same strict rules as readCsv (a bad cell names line and column).
+TEST(ReadCsvColumns, ReadsTheListedColumnsWithReadCsvsRules) {
+  const auto dir = mocca::io::testing::freshDir("csv_columns");
+  {
+    std::ofstream f(dir / "t.csv");
+    f << "t_s,a,b\n0,1,nan\n\n0.5,inf,-2\r\n";
+  }
+  std::vector<std::string> header;
+  const auto cols = mocca::io::readCsvColumns(dir / "t.csv", {2, 0}, &header);
+  ASSERT_EQ(cols.size(), 2u);
+  ASSERT_EQ(cols[0].size(), 2u);
+  EXPECT_TRUE(std::isnan(cols[0][0]));
+  EXPECT_EQ(cols[0][1], -2.0);
+  EXPECT_EQ(cols[1][1], 0.5);
+  EXPECT_EQ(header, (std::vector<std::string>{"t_s", "a", "b"}));
+  const auto all = mocca::io::readCsv(dir / "t.csv");
+  EXPECT_TRUE(std::isinf(all.column("a")[1]));
+  {
+    std::ofstream f(dir / "bad.csv");
+    f << "t_s,a\n0,1\n1,x\n";
+  }
+  try {
+    mocca::io::readCsvColumns(dir / "bad.csv", {0});  // a column not asked for is checked too
+    ADD_FAILURE() << "no throw";
+  } catch (const mocca::InputError& e) {
+    EXPECT_EQ(e.field(), "line 3, column a");
+  }
+  EXPECT_THROW(mocca::io::readCsvColumns(dir / "t.csv", {3}), std::out_of_range);
+}
+
+}  // namespace

@@ -105,6 +105,17 @@ struct CsvTable {
 ///         counts or non-numeric cells
 CsvTable readCsv(const std::filesystem::path& path);
 
+/// Reads the listed columns (indices into the header) of a CSV file, every data row in order: the
+/// one CSV reader (readCsv and the plots use it). The rules are readCsv's: numeric cells, `nan`,
+/// `inf`, `-inf` accepted (kept as they are: a caller that cannot draw infinities maps them),
+/// blank lines skipped, every row exactly as many cells as the header.
+/// @param header if not null, receives the header's column names
+/// @throws mocca::InputError naming the file, line and column, as readCsv;
+///         std::out_of_range for an index past the header
+std::vector<std::vector<double>> readCsvColumns(const std::filesystem::path& path,
+                                                const std::vector<std::size_t>& indices,
+                                                std::vector<std::string>* header = nullptr);
+
 /// Reads only the header row of a CSV file (cheap, for checking column names).
 /// @throws mocca::InputError if the file cannot be read or is empty
 std::vector<std::string> readCsvHeader(const std::filesystem::path& path);

@@ -49,7 +49,8 @@ struct MultiPlotSpec {
 
 /// Plots columns of the CSV file `csv_path` into `png_path` (overwritten).
 /// @throws mocca::InputError naming the CSV file if a column is missing (the message lists the
-///         existing columns) or the CSV cannot be read
+///         existing columns) or the CSV cannot be read by io::readCsvColumns (a cell that is not
+///         a number, a row with another cell count; infinities are drawn as gaps)
 /// @throws std::invalid_argument for an empty column list, a legend of the wrong length or a
 ///         non-positive size
 /// @throws std::runtime_error if gnuplot is missing or fails (with gnuplot's own message)
