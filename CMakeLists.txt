@@ -34,10 +34,13 @@ pkg_check_modules(EGL REQUIRED IMPORTED_TARGET egl)
 set(MOCCA_SOURCE_DIR "${CMAKE_CURRENT_SOURCE_DIR}")
 set(MOCCA_SHARED_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared")
 
-# mocca_module(NAME DEPS ...): a static library built from src/NAME/*.cpp, headers in
-# include/mocca/NAME. The dependency lists below encode DESIGN.md's one-direction data flow.
+# mocca_module(NAME DEPS ... PRIVATE_DEPS ...): a static library built from src/NAME/*.cpp,
+# headers in include/mocca/NAME. DEPS are what its public headers include (PUBLIC links, passed on
+# to its users), PRIVATE_DEPS what only its sources include. The lists must equal the #include
+# graph and follow DESIGN.md's layering: scripts/check_deps.py checks both (ctest deps.check).
+# A module without sources is an INTERFACE library: all its dependencies are DEPS.
 function(mocca_module name)
-  cmake_parse_arguments(M "" "" "DEPS" ${ARGN})
+  cmake_parse_arguments(M "" "" "DEPS;PRIVATE_DEPS" ${ARGN})
   file(GLOB srcs CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/src/${name}/*.cpp")
   if(NOT srcs)
     # A module that is headers only (or not written yet).
@@ -48,25 +51,34 @@ function(mocca_module name)
   endif()
   add_library(mocca_${name} STATIC ${srcs})
   target_include_directories(mocca_${name} PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/include")
-  target_link_libraries(mocca_${name} PUBLIC ${M_DEPS})
+  target_link_libraries(mocca_${name} PUBLIC ${M_DEPS} PRIVATE ${M_PRIVATE_DEPS})
   target_compile_definitions(mocca_${name} PRIVATE MOCCA_SOURCE_DIR="${MOCCA_SOURCE_DIR}")
 endfunction()
 
+# Bottom first (DESIGN.md's layers; scripts/check_deps.py says which module may include which).
 mocca_module(common DEPS Eigen3::Eigen yaml-cpp)
 mocca_module(qp DEPS Eigen3::Eigen)
-mocca_module(robot DEPS mocca_common mujoco::mujoco yaml-cpp)
-mocca_module(contact DEPS mocca_common yaml-cpp)
-mocca_module(centroidal DEPS mocca_contact mocca_robot PkgConfig::IPOPT)
-mocca_module(feedback DEPS Eigen3::Eigen mocca_centroidal mocca_contact)
-mocca_module(motion DEPS mocca_robot mocca_contact mocca_centroidal mocca_feedback mocca_common)
-mocca_module(wbc DEPS mocca_robot mocca_contact mocca_qp mocca_motion)
-mocca_module(io DEPS mocca_common mocca_qp nlohmann_json::nlohmann_json mujoco::mujoco PkgConfig::EGL)
-mocca_module(sim DEPS mocca_robot mocca_contact mocca_io)
-mocca_module(scenario DEPS mocca_robot mocca_sim mocca_io mocca_feedback mocca_motion mocca_wbc)
-
+mocca_module(io DEPS Eigen3::Eigen nlohmann_json::nlohmann_json PRIVATE_DEPS mocca_common)
+# The HQP problem file (JSON) next to qp, and qp's test fixtures (random hierarchies, the
+# reference cascade): tests, benchmarks and `mocca qp` link them, no product module does.
+mocca_module(qpfile DEPS mocca_qp nlohmann_json::nlohmann_json PRIVATE_DEPS mocca_common mocca_io)
+mocca_module(testing DEPS mocca_qp PRIVATE_DEPS mocca_common)
+# The video renderer (MuJoCo offscreen + EGL -> ffmpeg): its own library, so that the plain
+# writers of io do not drag MuJoCo and EGL in.
+mocca_module(video DEPS mujoco::mujoco PRIVATE_DEPS mocca_io PkgConfig::EGL)
+mocca_module(robot DEPS Eigen3::Eigen mujoco::mujoco PRIVATE_DEPS mocca_common)
+mocca_module(contact DEPS Eigen3::Eigen yaml-cpp PRIVATE_DEPS mocca_common)
+mocca_module(centroidal DEPS mocca_common mocca_contact mocca_robot PRIVATE_DEPS PkgConfig::IPOPT)
+mocca_module(feedback DEPS mocca_centroidal mocca_contact PRIVATE_DEPS mocca_common)
+mocca_module(motion DEPS mocca_centroidal mocca_common mocca_contact mocca_feedback mocca_robot)
+mocca_module(wbc DEPS mocca_feedback mocca_motion mocca_qp mocca_robot
+             PRIVATE_DEPS mocca_common mocca_contact)
+mocca_module(sim DEPS mocca_contact mocca_robot PRIVATE_DEPS mocca_common)
+mocca_module(scenario DEPS mocca_feedback mocca_io mocca_motion mocca_robot mocca_sim mocca_wbc
+             PRIVATE_DEPS mocca_centroidal mocca_common mocca_contact mocca_video yaml-cpp)
 file(GLOB app_srcs CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/apps/mocca/*.cpp")
 add_executable(mocca ${app_srcs})
-target_link_libraries(mocca PRIVATE mocca_wbc mocca_centroidal mocca_contact mocca_scenario mocca_sim mocca_io mocca_robot mocca_qp mocca_common CLI11::CLI11)
+target_link_libraries(mocca PRIVATE mocca_centroidal mocca_common mocca_contact mocca_io mocca_qp mocca_qpfile mocca_robot mocca_scenario mocca_testing mocca_wbc CLI11::CLI11)
 target_compile_definitions(mocca PRIVATE MOCCA_SOURCE_DIR="${MOCCA_SOURCE_DIR}" MOCCA_VERSION="${PROJECT_VERSION}")
 
 if(MOCCA_BUILD_TESTS)
@@ -90,7 +102,12 @@ if(MOCCA_BUILD_TESTS)
     gtest_discover_tests(test_${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
   endfunction()
   mocca_tests(common DEPS mocca_common)
-  mocca_tests(qp DEPS mocca_qp mocca_io PkgConfig::IPOPT)
+  # The dependency check: CMake's link graph = the #include graph = DESIGN.md's layering.
+  find_package(Python3 REQUIRED COMPONENTS Interpreter)
+  add_test(NAME deps.check COMMAND Python3::Interpreter ${MOCCA_SOURCE_DIR}/scripts/check_deps.py
+                                   --root ${MOCCA_SOURCE_DIR})
+  set_tests_properties(deps.check PROPERTIES SKIP_RETURN_CODE 77)
+  mocca_tests(qp DEPS mocca_qp mocca_qpfile mocca_testing mocca_io PkgConfig::IPOPT)
   # The allocation tests count malloc, calloc and realloc too (tests/support/alloc_counter.hpp):
   # Eigen's temporaries come from std::malloc, not operator new.
   set(alloc_wrap "LINKER:--wrap=malloc,--wrap=calloc,--wrap=realloc")
@@ -100,8 +117,10 @@ if(MOCCA_BUILD_TESTS)
   mocca_tests(centroidal DEPS mocca_centroidal mocca_contact PkgConfig::IPOPT)
   mocca_tests(motion DEPS mocca_motion)
   target_link_options(test_motion PRIVATE ${alloc_wrap})
-  mocca_tests(io DEPS mocca_io PNG::PNG)
+  mocca_tests(io DEPS mocca_io mocca_common PNG::PNG)
   target_link_options(test_io PRIVATE ${alloc_wrap})
+  mocca_tests(video DEPS mocca_video mocca_common)
+  mocca_tests(qpfile DEPS mocca_qpfile mocca_testing mocca_common)
   mocca_tests(feedback DEPS mocca_feedback mocca_centroidal mocca_contact)
   target_link_options(test_feedback PRIVATE ${alloc_wrap})
   mocca_tests(wbc DEPS mocca_wbc mocca_sim)
@@ -125,7 +144,7 @@ if(MOCCA_BUILD_BENCH)
     get_filename_component(bname ${b} NAME_WE)
     add_executable(${bname} ${b})
     target_link_libraries(${bname} PRIVATE mocca_motion mocca_feedback mocca_centroidal mocca_contact mocca_scenario mocca_sim mocca_io mocca_robot mocca_qp
-                          benchmark::benchmark)
+                          mocca_testing mocca_video mocca_common benchmark::benchmark)
     target_compile_definitions(${bname} PRIVATE MOCCA_SOURCE_DIR="${MOCCA_SOURCE_DIR}")
   endforeach()
 endif()

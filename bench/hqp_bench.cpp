@@ -9,7 +9,7 @@
 #include "../src/qp/dual_qp.hpp"
 
 #include "mocca/qp/hqp_solver.hpp"
-#include "mocca/qp/random_problems.hpp"
+#include "mocca/testing/random_problems.hpp"
 
 namespace {
 

@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "mocca/io/csv.hpp"
-#include "mocca/io/video.hpp"
+#include "mocca/video/video.hpp"
 
 namespace {
 
@@ -57,14 +57,14 @@ void BM_VideoFrame(benchmark::State& state) {
   mj_forward(m, d);
   const auto path = std::filesystem::temp_directory_path() /
                     ("mocca_io_bench_" + std::to_string(::getpid()) + ".mp4");
-  const mocca::io::VideoOptions options{
+  const mocca::video::VideoOptions options{
       .path = path, .width = 800, .height = 800, .multisamples = state.range(0) == 2 ? 0 : -1};
   try {
     if (state.range(0) != 1) {
       mocca::io::OffscreenRenderer renderer(m, options);
       for (auto _ : state) benchmark::DoNotOptimize(renderer.render(d).data());
     } else {
-      mocca::io::VideoRecorder recorder(m, options);
+      mocca::video::VideoRecorder recorder(m, options);
       for (auto _ : state) recorder.addFrame(d);
       recorder.close();
     }

@@ -15,11 +15,11 @@
 #include "bench_timing.hpp"
 #include "commands.hpp"
 #include "mocca/common/error.hpp"
-#include "mocca/io/hqp_file.hpp"
+#include "mocca/qpfile/hqp_file.hpp"
 #include "mocca/io/json.hpp"
 #include "mocca/qp/hqp_solver.hpp"
-#include "mocca/qp/random_problems.hpp"
-#include "mocca/qp/reference_cascade.hpp"
+#include "mocca/testing/random_problems.hpp"
+#include "mocca/testing/reference_cascade.hpp"
 
 namespace mocca::cli {
 
@@ -42,7 +42,7 @@ qp::HqpSolver solverFor(const qp::HqpProblem& p, const qp::HqpOptions& options =
 }
 
 int runSolve(const SolveArgs& a) {
-  const qp::HqpProblem p = io::readHqpFile(a.file);
+  const qp::HqpProblem p = qp::readHqpFile(a.file);
   qp::HqpSolver solver = solverFor(p);
   const qp::HqpResult& r = solver.solve(p);
   if (r.status == qp::SolveStatus::kBadInput) {
@@ -321,7 +321,7 @@ int runFuzz(const FuzzArgs& a) {
       if (!a.failDir.empty() && static_cast<int>(saved.size()) < kMaxSaved) {
         const std::string f = a.failDir + "/fuzz-" + std::to_string(trial) + "-" +
                               std::to_string(t) + ".json";
-        io::writeHqpFile(f, p);
+        qp::writeHqpFile(f, p);
         w["file"] = f;
       }
       if (static_cast<int>(saved.size()) < kMaxSaved) saved.push_back(w);

@@ -16,7 +16,7 @@
 
 #include "mocca/common/error.hpp"
 #include "mocca/io/csv.hpp"
-#include "subprocess.hpp"
+#include "mocca/io/subprocess.hpp"
 
 namespace mocca::io {
 

@@ -1,4 +1,4 @@
-#include "subprocess.hpp"
+#include "mocca/io/subprocess.hpp"
 
 #include <fcntl.h>
 #include <signal.h>

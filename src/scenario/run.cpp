@@ -15,7 +15,7 @@
 #include "mocca/common/error.hpp"
 #include "mocca/feedback/lqr.hpp"
 #include "mocca/io/json.hpp"
-#include "mocca/io/video.hpp"
+#include "mocca/video/video.hpp"
 #include "mocca/motion/single_leg.hpp"
 #include "mocca/motion/standing.hpp"
 #include "mocca/robot/robot_data.hpp"
@@ -102,11 +102,11 @@ void clearRunDirectory(const fs::path& out) {
   for (const auto& png : LogSchema::plotFiles()) fs::remove(out / png, ec);
 }
 
-std::unique_ptr<io::VideoRecorder> openVideo(const ScenarioSpec& spec, const RunOptions& options,
+std::unique_ptr<video::VideoRecorder> openVideo(const ScenarioSpec& spec, const RunOptions& options,
                                              const robot::RobotModel& model,
                                              const sim::World& world) {
   if (!options.video) return nullptr;
-  io::VideoOptions vo;
+  video::VideoOptions vo;
   vo.path = options.out_dir / "video.mp4";
   vo.width = spec.video.width;
   vo.height = spec.video.height;
@@ -115,7 +115,7 @@ std::unique_ptr<io::VideoRecorder> openVideo(const ScenarioSpec& spec, const Run
   vo.distance_m = spec.video.distance_m;
   vo.azimuth_rad = spec.video.azimuth_rad;
   vo.elevation_rad = spec.video.elevation_rad;
-  return std::make_unique<io::VideoRecorder>(world.mj(), vo);
+  return std::make_unique<video::VideoRecorder>(world.mj(), vo);
 }
 
 // The whole-body control stack of a "wbc" scenario: the controller, the momentum feedback law of
@@ -514,7 +514,7 @@ class ScenarioRun {
   std::unique_ptr<WbcStack> wbc_;
   std::unique_ptr<LogSchema> schema_;
   std::unique_ptr<io::CsvWriter> log_;
-  std::unique_ptr<io::VideoRecorder> video_;
+  std::unique_ptr<video::VideoRecorder> video_;
   int steps_ = 0, progress_every_ = 1;
   std::unique_ptr<RunMetrics> metrics_;
   TickRecord rec_;

@@ -9,7 +9,7 @@
 
 #include "mocca/qp/hqp_solver.hpp"
 #include "mocca/qp/qp_solver.hpp"
-#include "mocca/qp/random_problems.hpp"
+#include "mocca/testing/random_problems.hpp"
 #include "random_qp.hpp"
 #include "support/alloc_counter.hpp"
 

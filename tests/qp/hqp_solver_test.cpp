@@ -8,9 +8,9 @@
 #include <random>
 
 #include "ipopt_oracle.hpp"
-#include "mocca/io/hqp_file.hpp"
+#include "mocca/qpfile/hqp_file.hpp"
 #include "mocca/qp/hqp_solver.hpp"
-#include "mocca/qp/random_problems.hpp"
+#include "mocca/testing/random_problems.hpp"
 #include "random_qp.hpp"
 
 namespace mocca::qp::test {
@@ -687,7 +687,7 @@ TEST(HqpSolver, HierarchiesTheFuzzerFoundAgainstIpopt) {
   for (const char* name : {"ill-conditioned-step-a", "ill-conditioned-step-b",
                            "rounding-linear-term", "soft-row-at-bound", "lsq-rank"}) {
     const HqpProblem p =
-        io::readHqpFile(std::string(MOCCA_SOURCE_DIR "/tests/qp/data/") + name + ".json");
+        readHqpFile(std::string(MOCCA_SOURCE_DIR "/tests/qp/data/") + name + ".json");
     const CascadeOracle o = ipoptCascade(p);
     ASSERT_TRUE(o.ok) << name;
     HqpSolver solver = makeSolver(p);
@@ -708,7 +708,7 @@ TEST(HqpSolver, HierarchiesTheFuzzerFoundAgainstIpopt) {
 // cycled to its iteration limit. Now it reaches the hierarchical solver's optimum.
 TEST(HqpSolver, ARowReleasedAndReblockedAtOnceDoesNotCycle) {
   const HqpProblem p =
-      io::readHqpFile(MOCCA_SOURCE_DIR "/tests/qp/data/release-reblock-cycle.json");
+      readHqpFile(MOCCA_SOURCE_DIR "/tests/qp/data/release-reblock-cycle.json");
   HqpSolver solver = makeSolver(p);
   const HqpResult& r = solver.solve(p);
   ASSERT_EQ(r.status, SolveStatus::kOptimal);

@@ -13,7 +13,7 @@
 
 #include "mocca/qp/hqp_problem.hpp"
 #include "mocca/qp/qp_solver.hpp"
-#include "mocca/qp/reference_cascade.hpp"
+#include "mocca/testing/reference_cascade.hpp"
 
 namespace mocca::qp::test {
 

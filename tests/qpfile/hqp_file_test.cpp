@@ -5,11 +5,11 @@
 #include <fstream>
 
 #include "mocca/common/error.hpp"
-#include "mocca/io/hqp_file.hpp"
+#include "mocca/qpfile/hqp_file.hpp"
 #include "mocca/qp/hqp_solver.hpp"
-#include "mocca/qp/random_problems.hpp"
+#include "mocca/testing/random_problems.hpp"
 
-namespace mocca::io {
+namespace mocca::qp {
 namespace {
 
 std::filesystem::path tempFile(const std::string& name) {
@@ -111,4 +111,4 @@ TEST(HqpFile, NonFiniteValuesLoadAndTheSolverRejectsThem) {
 }
 
 }  // namespace
-}  // namespace mocca::io
+}  // namespace mocca::qp

@@ -1,4 +1,4 @@
-#include "mocca/qp/random_problems.hpp"
+#include "mocca/testing/random_problems.hpp"
 
 #include "mocca/common/gravity.hpp"
 

@@ -1,4 +1,4 @@
-#include "mocca/io/video.hpp"
+#include "mocca/video/video.hpp"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -9,7 +9,7 @@
 
 #include "io/test_util.hpp"
 
-namespace mocca::io {
+namespace mocca::video {
 namespace {
 
 constexpr const char* kBoxOnPlane = R"(
@@ -69,7 +69,7 @@ double variance(std::span<const std::uint8_t> pixels) {
 }
 
 TEST(Video, RecordsFallingBox) {
-  const auto dir = testing::freshDir("video");
+  const auto dir = io::testing::freshDir("video");
   auto m = loadBox(dir);
   ASSERT_TRUE(m);
   std::unique_ptr<mjData, DataDeleter> d(mj_makeData(m.get()));
@@ -109,7 +109,7 @@ TEST(Video, RecordsFallingBox) {
 }
 
 TEST(Video, RendererImageIsTopDownAndOffscreenBufferIsChecked) {
-  const auto dir = testing::freshDir("video");
+  const auto dir = io::testing::freshDir("video");
   auto m = loadBox(dir);
   ASSERT_TRUE(m);
   std::unique_ptr<mjData, DataDeleter> d(mj_makeData(m.get()));
@@ -147,7 +147,7 @@ TEST(Video, RendererImageIsTopDownAndOffscreenBufferIsChecked) {
 }
 
 TEST(Video, FfmpegFailureIsReportedNotFatal) {
-  const auto dir = testing::freshDir("video");
+  const auto dir = io::testing::freshDir("video");
   auto m = loadBox(dir);
   ASSERT_TRUE(m);
   std::unique_ptr<mjData, DataDeleter> d(mj_makeData(m.get()));
@@ -174,7 +174,7 @@ TEST(Video, FfmpegFailureIsReportedNotFatal) {
 }
 
 TEST(Video, BadOptions) {
-  const auto dir = testing::freshDir("video");
+  const auto dir = io::testing::freshDir("video");
   auto m = loadBox(dir);
   ASSERT_TRUE(m);
   EXPECT_THROW(VideoRecorder(m.get(), VideoOptions{.path = dir / "a.mp4", .width = 321}),
@@ -192,4 +192,4 @@ TEST(Video, BadOptions) {
 }
 
 }  // namespace
-}  // namespace mocca::io
+}  // namespace mocca::video

@@ -1,11 +1,17 @@
-#include "mocca/io/hqp_file.hpp"
+#include "mocca/qpfile/hqp_file.hpp"
 
 #include <set>
 
 #include "mocca/common/error.hpp"
 #include "mocca/io/json.hpp"
 
-namespace mocca::io {
+namespace mocca::qp {
+
+using io::readJsonFile;
+using io::toDouble;
+using io::toJson;
+using io::toVector;
+using io::writeJsonFile;
 
 namespace {
 
@@ -162,4 +168,4 @@ void writeHqpFile(const std::filesystem::path& path, const qp::HqpProblem& probl
   writeJsonFile(path, hqpToJson(problem), 1);
 }
 
-}  // namespace mocca::io
+}  // namespace mocca::qp

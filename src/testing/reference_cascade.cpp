@@ -1,4 +1,4 @@
-#include "mocca/qp/reference_cascade.hpp"
+#include "mocca/testing/reference_cascade.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,6 +1,7 @@
 #pragma once
-// Internal: child processes for gnuplot and ffmpeg without a shell (argv is passed as is, so no
-// quoting or injection issues). Not part of the public API.
+// Child processes for gnuplot (io's plots) and ffmpeg (the video library) without a shell (argv is
+// passed as is, so no quoting or injection issues). A detail shared by those two, not an API for
+// other modules.
 
 #include <sys/types.h>
 

@@ -21,7 +21,7 @@
 
 #include <mujoco/mujoco.h>
 
-namespace mocca::io {
+namespace mocca::video {
 
 /// Thrown when headless rendering cannot start (no EGL display, config or context, or too old an
 /// OpenGL). what() starts with "offscreen rendering unavailable: ".
@@ -150,4 +150,4 @@ class VideoRecorder {
   double first_time_s_ = 0.0;
 };
 
-}  // namespace mocca::io
+}  // namespace mocca::video

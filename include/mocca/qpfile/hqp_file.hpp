@@ -10,7 +10,7 @@
 
 #include "mocca/qp/hqp_problem.hpp"
 
-namespace mocca::io {
+namespace mocca::qp {
 
 /// The hierarchy as the JSON document of the file format.
 nlohmann::json hqpToJson(const qp::HqpProblem& problem);
@@ -27,4 +27,4 @@ qp::HqpProblem readHqpFile(const std::filesystem::path& path);
 /// Writes a problem file atomically. @throws std::runtime_error naming the path
 void writeHqpFile(const std::filesystem::path& path, const qp::HqpProblem& problem);
 
-}  // namespace mocca::io
+}  // namespace mocca::qp

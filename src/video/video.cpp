@@ -1,4 +1,4 @@
-#include "mocca/io/video.hpp"
+#include "mocca/video/video.hpp"
 
 #include <EGL/egl.h>
 #include <EGL/eglext.h>
@@ -8,9 +8,11 @@
 #include <cstring>
 #include <mutex>
 
-#include "subprocess.hpp"
+#include "mocca/io/subprocess.hpp"
 
-namespace mocca::io {
+namespace mocca::video {
+
+namespace detail = io::detail;
 
 namespace {
 
@@ -412,4 +414,4 @@ void VideoRecorder::close() {
   }
 }
 
-}  // namespace mocca::io
+}  // namespace mocca::video
