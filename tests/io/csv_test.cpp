@@ -147,7 +147,8 @@ TEST(ReadCsv, ReportsMissingColumnAndBadCells) {
 namespace {
 
 // readCsvColumns is the one reader (readCsv and the plots): the selected columns in the order
-// asked, nan/inf kept, the same strict rules as readCsv (a bad cell names line and column).
+// asked, nan/inf kept, the same strict rules as readCsv (a bad cell names line and column; only
+// the cells of the columns asked for are parsed, every row's cell count is checked).
 TEST(ReadCsvColumns, ReadsTheListedColumnsWithReadCsvsRules) {
   const auto dir = mocca::io::testing::freshDir("csv_columns");
   {
@@ -169,7 +170,7 @@ TEST(ReadCsvColumns, ReadsTheListedColumnsWithReadCsvsRules) {
     f << "t_s,a\n0,1\n1,x\n";
   }
   try {
-    mocca::io::readCsvColumns(dir / "bad.csv", {0});  // a column not asked for is checked too
+    mocca::io::readCsvColumns(dir / "bad.csv", {1});
     ADD_FAILURE() << "no throw";
   } catch (const mocca::InputError& e) {
     EXPECT_EQ(e.field(), "line 3, column a");

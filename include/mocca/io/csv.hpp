@@ -108,7 +108,8 @@ CsvTable readCsv(const std::filesystem::path& path);
 /// Reads the listed columns (indices into the header) of a CSV file, every data row in order: the
 /// one CSV reader (readCsv and the plots use it). The rules are readCsv's: numeric cells, `nan`,
 /// `inf`, `-inf` accepted (kept as they are: a caller that cannot draw infinities maps them),
-/// blank lines skipped, every row exactly as many cells as the header.
+/// blank lines skipped, every row exactly as many cells as the header (only the cells of the
+/// listed columns are parsed: a plot of 3 columns of a 100-column log reads 3).
 /// @param header if not null, receives the header's column names
 /// @throws mocca::InputError naming the file, line and column, as readCsv;
 ///         std::out_of_range for an index past the header
