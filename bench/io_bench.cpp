@@ -61,7 +61,7 @@ void BM_VideoFrame(benchmark::State& state) {
       .path = path, .width = 800, .height = 800, .multisamples = state.range(0) == 2 ? 0 : -1};
   try {
     if (state.range(0) != 1) {
-      mocca::io::OffscreenRenderer renderer(m, options);
+      mocca::video::OffscreenRenderer renderer(m, options);
       for (auto _ : state) benchmark::DoNotOptimize(renderer.render(d).data());
     } else {
       mocca::video::VideoRecorder recorder(m, options);
