@@ -60,9 +60,11 @@ mocca_module(common DEPS Eigen3::Eigen yaml-cpp)
 mocca_module(qp DEPS Eigen3::Eigen)
 mocca_module(io DEPS Eigen3::Eigen nlohmann_json::nlohmann_json PRIVATE_DEPS mocca_common)
 # The HQP problem file (JSON) next to qp, and qp's test fixtures (random hierarchies, the
-# reference cascade, the fuzzer): tests, benchmarks and `mocca qp` link them, no product module does.
+# reference cascade, the fuzzer): tests, benchmarks and `mocca qp` link them, no product module
+# does.
 mocca_module(qpfile DEPS mocca_qp nlohmann_json::nlohmann_json PRIVATE_DEPS mocca_common mocca_io)
-mocca_module(testing DEPS mocca_qp nlohmann_json::nlohmann_json PRIVATE_DEPS mocca_common mocca_qpfile)
+mocca_module(testing DEPS mocca_qp nlohmann_json::nlohmann_json
+             PRIVATE_DEPS mocca_common mocca_qpfile)
 # The video renderer (MuJoCo offscreen + EGL -> ffmpeg): its own library, so that the plain
 # writers of io do not drag MuJoCo and EGL in.
 mocca_module(video DEPS mujoco::mujoco PRIVATE_DEPS mocca_io PkgConfig::EGL)

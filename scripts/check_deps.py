@@ -69,8 +69,8 @@ LAYERS = [
 #   only scenario (and the CLI) use it.
 # - qpfile: the HQP problem file (JSON) reader and writer, next to qp: qp, io and common; no
 #   product module uses it (the CLI and the tests do).
-# - testing: test fixtures (random problems, the reference cascade, the fuzzer): qp, qpfile and common; no
-#   product module includes it (tests, benchmarks and the CLI do).
+# - testing: test fixtures (random problems, the reference cascade, the fuzzer): qp, qpfile and
+#   common; no product module includes it (tests, benchmarks and the CLI do).
 RULES = {
     "common": {"may_include": set(), "leaf": True},
     "qp": {"may_include": set(), "leaf": True},
