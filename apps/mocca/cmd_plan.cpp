@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_timing.hpp"
 #include "commands.hpp"
 #include "mocca/centroidal/planner.hpp"
 #include "mocca/centroidal/robot_plan.hpp"
@@ -67,8 +68,10 @@ std::vector<std::string> effectorColumns(const std::string& name) {
 void writeCsv(const fs::path& path, const contact::ContactPlan& plan, const PlanResult& r,
               const centroidal::CentroidalReference& ref) {
   std::vector<std::string> cols{"t_s"};
-  for (const char* q : {"com_%c_m", "com_ref_%c_m", "lin_mom_%c_ns", "ang_mom_%c_nms",
-                        "lin_mom_rate_%c_n", "ang_mom_rate_%c_nm"}) {
+  // The momentum columns are named as in the simulated runs' logs (scenario::LogSchema):
+  // l, κ and their rates l̇ (ldot), κ̇ (kdot).
+  for (const char* q : {"com_%c_m", "com_ref_%c_m", "l_%c_ns", "kappa_%c_nms", "ldot_%c_n",
+                        "kdot_%c_nm"}) {
     for (char a : {'x', 'y', 'z'}) {
       char buf[64];
       std::snprintf(buf, sizeof buf, q, a);
@@ -122,11 +125,11 @@ void writePlots(const fs::path& csv, const fs::path& dir, const contact::Contact
   io::plotCsvPanels(csv, dir / "com.png", com);
   io::MultiPlotSpec mom{"Momentum", "t_s", "", {}, 1000, 300};
   mom.panels.push_back({"linear momentum",
-                        {"lin_mom_x_ns", "lin_mom_y_ns", "lin_mom_z_ns"},
+                        {"l_x_ns", "l_y_ns", "l_z_ns"},
                         "[N·s]",
                         {"x", "y", "z"}});
   mom.panels.push_back({"angular momentum about the CoM",
-                        {"ang_mom_x_nms", "ang_mom_y_nms", "ang_mom_z_nms"},
+                        {"kappa_x_nms", "kappa_y_nms", "kappa_z_nms"},
                         "[N·m·s]",
                         {"x", "y", "z"}});
   io::plotCsvPanels(csv, dir / "momentum.png", mom);
@@ -150,7 +153,7 @@ nlohmann::json metrics(const PlanSetup& s, const PlanResult& r) {
   nlohmann::json j;
   j["success"] = r.success;
   j["status"] = r.success ? "solved" : centroidal::toString(r.status);
-  if (r.status == centroidal::SolveStatus::kSolved && !r.success) j["status"] = "check_failed";
+  if (r.status == centroidal::SolveStatus::kOptimal && !r.success) j["status"] = "check_failed";
   j["plan"] = s.plan.file.string();
   j["solver"] = r.solver;
   j["mass_kg"] = s.params.mass;
@@ -230,14 +233,6 @@ int runPlan(const fs::path& file, const fs::path& out, const std::string& solver
   return 0;
 }
 
-double percentile(std::vector<double> v, double q) {
-  std::sort(v.begin(), v.end());
-  const double pos = q * (v.size() - 1);
-  const std::size_t i = static_cast<std::size_t>(pos);
-  const double a = pos - i;
-  return i + 1 < v.size() ? (1 - a) * v[i] + a * v[i + 1] : v.back();
-}
-
 int runBench(int runs, const std::vector<std::string>& only) {
   const fs::path dir = sourceDir() / "plans";
   std::vector<fs::path> files;
@@ -259,13 +254,11 @@ int runBench(int runs, const std::vector<std::string>& only) {
       iterations = r.iterations;
       ok = ok && r.success;
     }
-    cases[name] = {{"median_ms", percentile(ms, 0.5)},
-                   {"p99_ms", percentile(ms, 0.99)},
-                   {"max_ms", *std::max_element(ms.begin(), ms.end())},
-                   {"n", runs},
-                   {"iterations", iterations},
-                   {"success", ok}};
-    std::fprintf(stderr, "bench plan: %s median %.1f ms\n", name.c_str(), percentile(ms, 0.5));
+    cases[name] = timingCase(ms, "ms");
+    cases[name]["iterations"] = iterations;
+    cases[name]["success"] = ok;
+    std::fprintf(stderr, "bench plan: %s median %.1f ms\n", name.c_str(),
+                 cases[name]["median_ms"].get<double>());
   }
   nlohmann::json j{{"benchmark", "plan"}, {"cases", cases}};
   std::cout << io::encodeNonFinite(j).dump(2) << std::endl;

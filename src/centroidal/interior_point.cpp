@@ -6,13 +6,14 @@
 #include <random>
 
 #include "mocca/centroidal/solver.hpp"
+#include "mocca/common/check.hpp"
 
 namespace mocca::centroidal {
 
 const char* toString(SolveStatus status) {
   switch (status) {
-    case SolveStatus::kSolved:
-      return "solved";
+    case SolveStatus::kOptimal:
+      return "optimal";
     case SolveStatus::kInfeasible:
       return "infeasible";
     case SolveStatus::kMaxIterations:
@@ -197,6 +198,7 @@ SolverResult solveInteriorPoint(const CentroidalProblem& problem, const Eigen::V
   const auto t_begin = std::chrono::steady_clock::now();
   const int n = problem.numVariables(), me = problem.numEqualities(),
             mi = problem.numInequalities();
+  checkSize("centroidal::solveInteriorPoint", "z0 (the problem's variables)", z0.size(), n);
   const auto& eq_blocks = problem.equalityJacobianBlocks();
   const auto& in_blocks = problem.inequalityJacobianBlocks();
   Kkt kkt(problem);
@@ -235,7 +237,7 @@ SolverResult solveInteriorPoint(const CentroidalProblem& problem, const Eigen::V
     }
     if (primal <= options.primal_tolerance && dual <= options.dual_tolerance * gscale &&
         mu <= options.complementarity_tolerance * gscale) {
-      res.status = SolveStatus::kSolved;
+      res.status = SolveStatus::kOptimal;
       break;
     }
     // Infeasibility: the primal residual stops decreasing while the multipliers blow up.

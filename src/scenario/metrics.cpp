@@ -4,8 +4,9 @@
 #include <cmath>
 #include <cstdio>
 
+#include "mocca/common/percentile.hpp"
+#include "mocca/common/so3.hpp"
 #include "mocca/contact/wrench_cone.hpp"
-#include "mocca/wbc/context.hpp"
 
 namespace mocca::scenario {
 
@@ -29,12 +30,9 @@ TimingSummary TimingSummary::of(std::vector<double> us) {
   std::sort(us.begin(), us.end());
   s.n = us.size();
   if (us.empty()) return s;
-  auto at = [&](double p) {
-    return us[std::min(us.size() - 1, static_cast<std::size_t>(p * us.size()))];
-  };
-  s.median_us = us[us.size() / 2];
-  s.p99_us = at(0.99);
-  s.max_us = at(1.0);
+  s.median_us = percentileOfSorted(us, 0.5);
+  s.p99_us = percentileOfSorted(us, 0.99);
+  s.max_us = us.back();
   return s;
 }
 
@@ -93,7 +91,7 @@ double RunMetrics::observeFoot(std::size_t i, const FootTick& fc, double t, doub
     const Eigen::Isometry3d& X = fc.X_surface;
     const Eigen::Vector3d slip = (X.linear() * foot.R0_WS).transpose() * (fc.p_WS - X * foot.p0_WS);
     ff.max_slip_m = std::max(ff.max_slip_m, slip.head<2>().norm());
-    rotation = wbc::rotationLog(fc.R_WS * (X.linear() * foot.R0_WS).transpose()).norm();
+    rotation = logSO3(fc.R_WS * (X.linear() * foot.R0_WS).transpose()).norm();
     ff.max_rotation_rad = std::max(ff.max_rotation_rad, rotation);
     if (fc.wrench[2] >= setup_.loaded_fraction * setup_.weight_n &&
         t >= setup_.cop_margin_from_s - 1e-12) {

@@ -8,7 +8,9 @@
 #include <sstream>
 
 #include "collision_prefilter.hpp"
+#include "mocca/common/check.hpp"
 #include "mocca/common/error.hpp"
+#include "mocca/common/smoothstep.hpp"
 
 namespace mocca::sim {
 
@@ -57,12 +59,6 @@ void mirrorModelFolder(const fs::path& src, const fs::path& dir, bool strip_keyf
   }
 }
 
-double smoothstep(double x) {
-  if (x <= 0.0) return 0.0;
-  if (x >= 1.0) return 1.0;
-  return x * x * (3.0 - 2.0 * x);
-}
-
 }  // namespace
 
 Eigen::Matrix3d rotationFromRpy(const Eigen::Vector3d& rpy) {
@@ -76,13 +72,13 @@ Eigen::Vector3d MotionProfile::evaluate(double t) const {
   const double tau = t - start_s;
   if (tau <= 0.0 || amplitude == 0.0) return Eigen::Vector3d::Zero();
   const double w = 2.0 * kPi * frequency_hz;
-  // s(τ) = smoothstep(τ / ramp); derivatives by the chain rule.
+  // s(τ) = cubicSmoothstep(τ / ramp); derivatives by the chain rule.
   double s = 1.0, ds = 0.0, dds = 0.0;
   if (ramp_s > 0.0 && tau < ramp_s) {
-    const double x = tau / ramp_s;
-    s = smoothstep(x);
-    ds = 6.0 * x * (1.0 - x) / ramp_s;
-    dds = (6.0 - 12.0 * x) / (ramp_s * ramp_s);
+    const Scalar3 r = cubicSmoothstep(tau / ramp_s);
+    s = r.x;
+    ds = r.dx / ramp_s;
+    dds = r.ddx / (ramp_s * ramp_s);
   }
   const double sn = std::sin(w * tau), cs = std::cos(w * tau);
   return amplitude * Eigen::Vector3d(s * sn, ds * sn + s * w * cs,
@@ -395,6 +391,8 @@ void World::disableSelfCollision() {
 void World::reset(const Eigen::VectorXd& q, const Eigen::VectorXd& v) {
   const mjModel* m = model_.get();
   mjData* d = data_.get();
+  checkSize("World::reset", "q (nq)", q.size(), robot_->nq());
+  checkSize("World::reset", "v (nv)", v.size(), robot_->nv());
   mj_resetData(m, d);
   mju_copy(d->qpos, q.data(), robot_->nq());
   mju_copy(d->qvel, v.data(), robot_->nv());
@@ -447,6 +445,7 @@ void World::step(const Eigen::VectorXd& tau) {
   mjData* d = data_.get();
   const auto& ids = robot_->actuatorIds();
   const auto& gears = robot_->actuatorGears();
+  checkSize("World::step", "tau (na)", tau.size(), robot_->na());
   for (int i = 0; i < robot_->na(); ++i) d->ctrl[ids[i]] = tau[i] / gears[i];
   for (int k = 0; k < substeps_; ++k) {
     // The first substep starts from a state whose position and velocity stages have run

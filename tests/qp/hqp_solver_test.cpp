@@ -10,7 +10,7 @@
 #include <string>
 
 #include "hqp_test_util.hpp"
-#include "mocca/io/hqp_file.hpp"
+#include "mocca/qpfile/hqp_file.hpp"
 
 namespace mocca::qp::test {
 namespace {
@@ -167,7 +167,7 @@ TEST(HqpSolver, HierarchiesTheFuzzerFoundAgainstIpopt) {
   for (const char* name : {"ill-conditioned-step-a", "ill-conditioned-step-b",
                            "rounding-linear-term", "soft-row-at-bound", "lsq-rank"}) {
     const HqpProblem p =
-        io::readHqpFile(std::string(MOCCA_SOURCE_DIR "/tests/qp/data/") + name + ".json");
+        readHqpFile(std::string(MOCCA_SOURCE_DIR "/tests/qp/data/") + name + ".json");
     const CascadeOracle o = ipoptCascade(p);
     ASSERT_TRUE(o.ok) << name;
     HqpSolver solver = makeSolver(p);
@@ -187,8 +187,7 @@ TEST(HqpSolver, HierarchiesTheFuzzerFoundAgainstIpopt) {
 // its last level)
 // cycled to its iteration limit. Now it reaches the hierarchical solver's optimum.
 TEST(HqpSolver, ARowReleasedAndReblockedAtOnceDoesNotCycle) {
-  const HqpProblem p =
-      io::readHqpFile(MOCCA_SOURCE_DIR "/tests/qp/data/release-reblock-cycle.json");
+  const HqpProblem p = readHqpFile(MOCCA_SOURCE_DIR "/tests/qp/data/release-reblock-cycle.json");
   HqpSolver solver = makeSolver(p);
   const HqpResult& r = solver.solve(p);
   ASSERT_EQ(r.status, SolveStatus::kOptimal);

@@ -11,7 +11,7 @@
 
 #include "ipopt_oracle.hpp"
 #include "mocca/qp/hqp_solver.hpp"
-#include "mocca/qp/random_problems.hpp"
+#include "mocca/testing/random_problems.hpp"
 #include "random_qp.hpp"
 
 namespace mocca::qp::test {
