@@ -76,8 +76,8 @@ mocca_module(motion DEPS mocca_centroidal mocca_common mocca_contact mocca_feedb
 mocca_module(wbc DEPS mocca_feedback mocca_motion mocca_qp mocca_robot
              PRIVATE_DEPS mocca_common mocca_contact)
 mocca_module(sim DEPS mocca_contact mocca_robot PRIVATE_DEPS mocca_common)
-mocca_module(scenario DEPS mocca_feedback mocca_io mocca_motion mocca_robot mocca_sim mocca_wbc
-             PRIVATE_DEPS mocca_centroidal mocca_common mocca_contact mocca_video yaml-cpp)
+mocca_module(scenario DEPS mocca_centroidal mocca_common mocca_contact mocca_feedback mocca_io
+             mocca_motion mocca_robot mocca_sim mocca_wbc PRIVATE_DEPS mocca_video yaml-cpp)
 file(GLOB app_srcs CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/apps/mocca/*.cpp")
 add_executable(mocca ${app_srcs})
 target_link_libraries(mocca PRIVATE mocca_centroidal mocca_common mocca_contact mocca_io mocca_qp mocca_qpfile mocca_robot mocca_scenario mocca_testing mocca_wbc CLI11::CLI11)

@@ -199,7 +199,12 @@ TEST(Perturbations, TheSurfaceMotionCarriesAFootholdOntoTheSimulatedFace) {
   stone.rpy = Eigen::Vector3d(0.2, 0.0, 0.0);
   Perturbations p;
   p.file = "f.yaml";
-  p.stones.push_back({.stone = 0, .height_m = 0.02, .tilt_rad = 0.1, .field = "s"});
+  StonePerturbation sp;
+  sp.stone = 0;
+  sp.height_m = 0.02;
+  sp.tilt_rad = 0.1;
+  sp.field = "s";
+  p.stones.push_back(sp);
   std::vector<SurfaceMotion> motions;
   const auto out = perturbStones(p, {stone}, nullptr, 0.0, &motions);
   ASSERT_EQ(motions.size(), 1u);
