@@ -12,7 +12,7 @@ world:
   integrator: euler
 controller:
   type: wbc
-  description: ../controllers/talos-walk.yaml
+  description: ../controllers/default.yaml
 video:
   distance_m: 3.5
   azimuth_rad: 2.0

@@ -47,6 +47,23 @@ TEST(PlanScenario, ShippedScenariosLoadWithThePlansDuration) {
   EXPECT_DOUBLE_EQ(s.duration_s, 2.5);
 }
 
+// Every shipped scenario file (scenarios/ and scenarios/robustness/) loads: its robot, plan and
+// controller files exist and every key is valid (walk-talos-replan.yaml once named a controller
+// that had been removed). TALOS's scenarios need ../shared.
+TEST(PlanScenario, EveryShippedScenarioLoads) {
+  int loaded = 0;
+  for (const char* dir : {"scenarios", "scenarios/robustness"}) {
+    for (const auto& e : fs::directory_iterator(mocca::sourceDir() / dir)) {
+      if (e.path().extension() != ".yaml") continue;
+      if (!mocca::sharedDir() && e.path().filename().string().find("talos") != std::string::npos)
+        continue;
+      EXPECT_NO_THROW(loadScenario(e.path())) << e.path();
+      ++loaded;
+    }
+  }
+  EXPECT_GE(loaded, 20);
+}
+
 TEST(PlanScenario, APlanForAnotherRobotIsAnInputError) {
   try {
     loadScenario(write("talos", scenario("talos.yaml", "walk.yaml")));
