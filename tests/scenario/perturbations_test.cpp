@@ -23,9 +23,7 @@ namespace {
 namespace fs = std::filesystem;
 
 fs::path write(const std::string& name, const std::string& text) {
-  const fs::path p = test::tempDir() / (name + ".yaml");
-  std::ofstream(p) << text;
-  return p;
+  return test::writeYaml(name, text);
 }
 
 // A scenario following `plan` on the humanoid, with `extra` appended (e.g. a perturbations block).

@@ -20,9 +20,7 @@ namespace {
 namespace fs = std::filesystem;
 
 fs::path write(const std::string& name, const std::string& text) {
-  const fs::path p = test::tempDir() / (name + ".yaml");
-  std::ofstream(p) << text;
-  return p;
+  return test::writeYaml(name, text);
 }
 
 std::string walk(const std::string& extra, bool plan = true) {

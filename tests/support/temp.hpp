@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <filesystem>
+#include <fstream>
 #include <string>
 
 namespace mocca::test {
@@ -21,6 +22,13 @@ inline std::filesystem::path tempDir() {
              ("mocca_test_" + name + "_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   return dir;
+}
+
+/// Writes `text` to `name`.yaml in the test's tempDir() and returns its path.
+inline std::filesystem::path writeYaml(const std::string& name, const std::string& text) {
+  const std::filesystem::path p = tempDir() / (name + ".yaml");
+  std::ofstream(p) << text;
+  return p;
 }
 
 }  // namespace mocca::test
