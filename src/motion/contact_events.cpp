@@ -184,9 +184,10 @@ void SoleConformer::stop() {
 }
 
 bool SoleConformer::update(double t, const Vector6& wrench_S, const Eigen::Vector3d& p_WS,
-                           const Eigen::Matrix3d& R_WS) {
+                           const Eigen::Matrix3d& R_WS, const Vector6& V_WS) {
   if (!conforming_) return false;
-  if (!std::isfinite(t) || !wrench_S.allFinite() || !p_WS.allFinite() || !R_WS.allFinite())
+  if (!std::isfinite(t) || !wrench_S.allFinite() || !p_WS.allFinite() || !R_WS.allFinite() ||
+      !V_WS.allFinite())
     return false;
   const double dt = std::max(0.0, t - t_last_);
   t_last_ = t;
@@ -244,7 +245,9 @@ bool SoleConformer::update(double t, const Vector6& wrench_S, const Eigen::Vecto
   const Eigen::Vector3d r = targetPosition() - pivot_;
   V_ << w_.cross(r) - v_press_ * n, w_;
   A_ << alpha.cross(r) + w_.cross(w_.cross(r)) - a_press * n, alpha;
-  const bool flat = fz > params_.settle_fraction * weight_ && !on_edge;
+  const bool flat = fz > params_.settle_fraction * weight_ && !on_edge &&
+                    V_WS.head<3>().norm() <= params_.rest_speed &&
+                    V_WS.tail<3>().norm() <= params_.rest_rate;
   settled_ = flat ? settled_ + 1 : 0;
   if (settled_ < params_.settle_ticks && t - t0_ < params_.max_duration_s) return false;
   // Settled (or out of time): the measured pose becomes the contact's target, at rest.

@@ -264,7 +264,7 @@ void PlanFollower::conform(int slot, const ContactStatus& st, const Vector6& wre
     c.finish(data.position(f), data.rotation(f));
     settled = true;
   } else if (c.conforming() && st.event != ContactEvent::kTouchdown) {
-    settled = c.update(t, wrench_S, data.position(f), data.rotation(f));
+    settled = c.update(t, wrench_S, data.position(f), data.rotation(f), data.twist(f));
   }
   if (settled) {
     trackers_[slot].settle();

@@ -180,7 +180,7 @@ class PlanClock {
 /// contact's target about the measured centre of pressure while it sits within `edge_band` of a
 /// sole edge — heel bearing: toes down, an outer edge bearing: roll inwards — at up to
 /// `max_rate`, until the CoP shows a flat, loaded sole (f_z > `settle_fraction`·weight, the CoP
-/// out of every edge band, for `settle_ticks` ticks) or `max_duration_s` passes; the contact then
+/// out of every edge band, the sole at rest, for `settle_ticks` ticks) or `max_duration_s` passes; the contact then
 /// holds the *measured* settled pose. Its output is a rigid displacement D of the contact's target
 /// (world frame: target = D · pose at landing) with the target's twist and acceleration, which
 /// the plan follower composes into the contact's surface motion (ContactReference::X_surface).
@@ -191,7 +191,10 @@ struct ConformParams {
   double edge_band = 0.02;         ///< the CoP this close to an edge turns the sole [m]
   double min_force_fraction = 0.03;  ///< below f_z = this·weight the CoP is not used
   double settle_fraction = 0.03;   ///< settled: f_z above this·weight ...
-  int settle_ticks = 10;           ///< ... with the CoP off the edges, this many ticks
+  int settle_ticks = 10;           ///< ... with the CoP off the edges and the sole at rest
+                                   ///< (rest_speed, rest_rate), this many ticks
+  double rest_speed = 0.01;        ///< at rest: sole speed ≤ this [m/s] ...
+  double rest_rate = 0.05;         ///< ... and its angular speed ≤ this [rad/s]
   double max_duration_s = 0.4;     ///< conforming ends this long after the touchdown [s]
   double max_angle = 0.2;          ///< the turn stops at this angle from the landing pose [rad]
   double filter_s = 0.01;          ///< first-order filter on the turn rate [s]
@@ -212,11 +215,12 @@ class SoleConformer {
   void finish(const Eigen::Vector3d& p_WS, const Eigen::Matrix3d& R_WS);
   /// Ends it (lift-off): identity displacement, not conforming.
   void stop();
-  /// One tick while the contact is active: the sole's measured wrench and pose. Returns true on
+  /// One tick while the contact is active: the sole's measured wrench, pose and twist
+  /// (world-aligned [v; ω], from the joint encoders). Returns true on
   /// the tick the sole settled (or the time ran out): the displacement then jumps to the one that
   /// puts the target at the measured pose, and stays.
   bool update(double t, const Vector6& wrench_S, const Eigen::Vector3d& p_WS,
-              const Eigen::Matrix3d& R_WS);
+              const Eigen::Matrix3d& R_WS, const Vector6& V_WS);
 
   bool conforming() const { return conforming_; }
   /// The displacement of the target since the landing (world frame).
