@@ -231,9 +231,10 @@ bool SoleConformer::update(double t, const Vector6& wrench_S, const Eigen::Vecto
   v_press_ += a * (v_cmd - v_press_);
   const double a_press = dt > 0.0 ? (v_press_ - v_prev) / dt : 0.0;
   const Eigen::Vector3d n = targetRotation().col(2);
-  if (v_press_ * dt > 0.0) {
-    press_ += v_press_ * dt;
-    D_.pretranslate(-v_press_ * dt * n);
+  const double dpress = std::min(v_press_ * dt, params_.max_press - press_);
+  if (dpress > 0.0) {
+    press_ += dpress;
+    D_.pretranslate(-dpress * n);
   }
   const double turn = w_.norm() * dt;
   if (turn > 0.0) {
