@@ -95,6 +95,8 @@ nlohmann::json PlanMetrics::toJson(const std::vector<std::vector<motion::Contact
                           {"reached", o.reached},
                           {"t_touchdown_s", o.t_touchdown},
                           {"touchdown_offset_s", o.offset_s},
+                          {"t_settled_s", o.t_settled},
+                          {"conform_angle_rad", o.conform_angle_rad},
                           {"position_error_m", o.position_error_m},
                           {"angle_error_rad", o.angle_error_rad},
                           {"stumbled", o.stumbled},
