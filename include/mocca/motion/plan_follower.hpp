@@ -10,7 +10,9 @@
 //     schedule (active, normal-force bound) and its events; at each lift-off a SwingTrajectory is
 //     planned from the measured lift-off pose to the next contact's frame, touchdown at its
 //     planned start, and evaluated every tick into the slot's swing references; a stumble or a
-//     missed step sets MotionOutput::failure;
+//     missed step sets MotionOutput::failure; after each touchdown a SoleConformer lets the
+//     sole conform to the surface it found (the contact's target turned about the loaded edge,
+//     composed into ContactReference::X_surface) until it settles, the tracker in kLanding;
 //   - the momentum reference is the trajectory's state and rate at t_p, and per active slot the
 //     planned wrench u* (the plan's contact-frame wrench rotated into the measured sole frame,
 //     R_WSᵀ R_WC), which is also the slot's preferred wrench;
