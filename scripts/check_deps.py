@@ -2,7 +2,8 @@
 """Dependencies as declared = dependencies as included = DESIGN.md's layering.
 
 Usage: check_deps.py [--root DIR] [--design DESIGN.md]
-(ctest runs it as deps.check; exit 0: no difference, 1: differences listed, 77: no DESIGN.md)
+(ctest runs it as deps.check; exit 0: no difference, 1: differences listed; without DESIGN.md
+its module table is not compared, everything else is)
 
 Reads three graphs and fails (exit 1, one line per difference) unless they agree:
 
@@ -170,8 +171,10 @@ def check(root, design):
     errors = []
     cmake = os.path.join(root, "CMakeLists.txt")
     decl = declared_modules(cmake)
-    table = [m for m in design_order(design) if m != "apps/mocca"]
-    if not table:
+    # Without DESIGN.md (a clone without ../shared) the module table is not compared; the links,
+    # the includes and the layering (LAYERS and RULES above) still are.
+    table = [m for m in design_order(design) if m != "apps/mocca"] if design else []
+    if design and not table:
         errors.append(f"{design}: no module table found")
     for name in table:
         if name not in decl:
@@ -262,15 +265,14 @@ def main():
                 design = cand
                 break
     if design is None:
-        # ctest counts exit code 77 as skipped (SKIP_RETURN_CODE): a clone without ../shared.
-        print("check_deps: DESIGN.md not found (../shared absent; pass --design): skipped",
-              file=sys.stderr)
-        return 77
+        print("check_deps: DESIGN.md not found (../shared absent; pass --design): its module "
+              "table is not compared", file=sys.stderr)
     errors = check(a.root, design)
     for e in errors:
         print(e)
+    against = os.path.relpath(design, a.root) if design else "the layering (DESIGN.md absent)"
     print(f"check_deps: {len(errors)} difference(s) between CMakeLists.txt, the includes and "
-          f"{os.path.relpath(design, a.root)}")
+          f"{against}")
     return 1 if errors else 0
 
 
