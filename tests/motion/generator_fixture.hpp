@@ -10,14 +10,11 @@
 #include "mocca/robot/robot_data.hpp"
 #include "mocca/robot/robot_model.hpp"
 #include "mocca/robot/sensors.hpp"
+#include "support/robots.hpp"
 
 namespace mocca::motion::fixture {
 
-inline const robot::RobotModel& humanoid() {
-  static const robot::RobotModel m =
-      robot::RobotModel::fromYaml(mocca::sourceDir() / "robots/humanoid.yaml");
-  return m;
-}
+using mocca::test::humanoid;
 
 /// The model data and a snapshot at the nominal configuration, at rest, each sole carrying
 /// `fz` [N].

@@ -16,15 +16,12 @@
 #include "mocca/motion/replanner.hpp"
 #include "mocca/robot/robot_data.hpp"
 #include "mocca/robot/robot_model.hpp"
+#include "support/robots.hpp"
 
 namespace mocca::motion {
 namespace {
 
-const robot::RobotModel& humanoid() {
-  static const robot::RobotModel m =
-      robot::RobotModel::fromYaml(mocca::sourceDir() / "robots/humanoid.yaml");
-  return m;
-}
+using mocca::test::humanoid;
 
 // plans/walk.yaml for the humanoid; its first 2 s are double support.
 struct Walk {
