@@ -113,9 +113,10 @@ Eigen::Vector2d MomentumTrajectory::cop(int phase, double t) const {
   return contact::centerOfPressure(wrench(phase, t));
 }
 
-MomentumRate MomentumTrajectory::rate(double t) const {
+MomentumRate MomentumTrajectory::rate(double t) const { return rate(t, state(t)); }
+
+MomentumRate MomentumTrajectory::rate(double t, const MomentumState& x) const {
   // Eq. 1 wrench by wrench (no buffer of wrenches: called at 1 kHz by the plan follower).
-  const MomentumState x = state(t);
   MomentumRate d = momentumRate(mass_, x, {}, gravity_);
   for (std::size_t j = 0; j < phases_.size(); ++j)
     addWrench(x, worldWrench(static_cast<int>(j), t), &d);

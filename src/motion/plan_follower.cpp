@@ -140,7 +140,7 @@ void PlanFollower::momentumReference(double tp, MotionOutput* out) const {
   const double tq = std::clamp(tp - t_traj0_, 0.0, trajectory_.duration());
   auto& ref = out->momentum;
   ref.state = trajectory_.state(tq);
-  const centroidal::MomentumRate rate = trajectory_.rate(tq);
+  const centroidal::MomentumRate rate = trajectory_.rate(tq, ref.state);
   const auto& phases = trajectory_.phases();
   ref.rate << rate.l_dot, rate.kappa_dot;
   for (auto& u : ref.wrench_C) u.setZero();

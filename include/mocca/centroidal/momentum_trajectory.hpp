@@ -57,6 +57,8 @@ class MomentumTrajectory {
   MomentumState state(double t) const;
   /// Their rates at t, from Eq. 1 and the wrenches at t.
   MomentumRate rate(double t) const;
+  /// The same, given x = state(t) (for a caller that needs both: state is evaluated once).
+  MomentumRate rate(double t, const MomentumState& x) const;
   /// The wrench of a phase at t in its contact frame [f (N); tau (N·m)]: exactly zero outside
   /// [t_start, t_end].
   Eigen::Matrix<double, 6, 1> wrench(int phase, double t) const;
