@@ -41,6 +41,9 @@ std::unique_ptr<Task> makeTask(const TaskSpec& s) {
   } else if (s.type == "momentum") {
     auto m = std::make_unique<MomentumTask>();
     m->axis_weights = s.axis_weights;
+    m->posture_return = s.posture_return;
+    m->posture_return_damping = s.posture_return_damping;
+    m->swing_damping = s.swing_damping;
     t = std::move(m);
   } else if (s.type == "swing_foot") {
     auto w = std::make_unique<SwingFootTask>();
@@ -171,7 +174,8 @@ ControllerDescription loadControllerDescription(const std::filesystem::path& fil
     const auto tasks = l.required("tasks");
     for (const auto& t : tasks.elements()) {
       t.allowOnly({"type", "weight", "kp", "kd", "facets", "max_deceleration", "axis_weights",
-                   "skip_constrained_chains"});
+                   "skip_constrained_chains", "posture_return", "posture_return_damping",
+                   "swing_damping"});
       TaskSpec s;
       const auto type = t.required("type");
       s.type = type.asString();
@@ -197,6 +201,18 @@ ControllerDescription loadControllerDescription(const std::filesystem::path& fil
       if (const auto k = t.optional("skip_constrained_chains")) {
         if (s.type != "posture") k->fail("skip_constrained_chains is a posture task key");
         s.skip_constrained_chains = k->asBool();
+      }
+      if (const auto k = t.optional("posture_return")) {
+        if (s.type != "momentum") k->fail("posture_return is a momentum task key");
+        s.posture_return = k->asNonNegative();
+      }
+      if (const auto k = t.optional("posture_return_damping")) {
+        if (s.type != "momentum") k->fail("posture_return_damping is a momentum task key");
+        s.posture_return_damping = k->asNonNegative();
+      }
+      if (const auto k = t.optional("swing_damping")) {
+        if (s.type != "momentum") k->fail("swing_damping is a momentum task key");
+        s.swing_damping = k->asNonNegative();
       }
       if (const auto a = t.optional("axis_weights")) {
         s.axis_weights = a->asVector(6);

@@ -155,6 +155,27 @@ void MomentumTask::equalities(const Context& ctx, RowBlock A, VecBlock b) const 
   }
   b = ctx.refs->momentum_rate;
   b.head<3>() -= ctx.model->totalMass() * ctx.model->gravity();
+  if (posture_return > 0.0) {
+    const auto& model = *ctx.model;
+    const auto& A_G = ctx.data->centroidalMomentumMatrix();
+    for (int a = 0; a < model.na(); ++a) {
+      if (onConstrainedChain(ctx, a)) continue;
+      const int i = model.actuatedDofs()[a];
+      const double e = ctx.refs->q_posture[a] - ctx.data->q()[model.actuatedQposIndices()[a]];
+      const double rate = posture_return * e - posture_return_damping * ctx.data->v()[i];
+      b.tail<3>() += rate * A_G.col(i).tail<3>();
+    }
+  }
+  if (swing_damping > 0.0) {
+    const auto& model = *ctx.model;
+    const auto& A_G = ctx.data->centroidalMomentumMatrix();
+    for (int a = 0; a < model.na(); ++a) {
+      if (!onSwingChain(ctx, a)) continue;
+      const int i = model.actuatedDofs()[a];
+      A.block<3, 1>(3, i) = -A_G.col(i).tail<3>();
+      b.tail<3>() += swing_damping * ctx.data->v()[i] * A_G.col(i).tail<3>();
+    }
+  }
   for (int i = 0; i < 6; ++i) {
     A.row(i) *= axis_weights[i];
     b[i] *= axis_weights[i];
@@ -193,21 +214,38 @@ void PostureTask::equalities(const Context& ctx, RowBlock A, VecBlock b) const {
            kd * ctx.data->v()[dofs[a]];
   }
   if (!skip_constrained_chains) return;
-  // The chain of a sole: the actuated joints whose columns of its Jacobian are non-zero.
-  for (int c = 0; c < numContacts(ctx); ++c) {
-    const auto& ref = ctx.refs->contacts[c];
-    if (!ref.active && !ref.has_swing) continue;
-    const auto& J = ctx.data->jacobian((*ctx.contacts)[c].frame);
-    int chain = 0;
-    for (int dof : dofs) chain += J.col(dof).isZero(0.0) ? 0 : 1;
-    if (chain > 6) continue;  // redundant: the posture resolves it
-    for (int a = 0; a < model.na(); ++a) {
-      if (J.col(dofs[a]).isZero(0.0)) continue;
-      A.row(a).setZero();  // a zero row, which the solver drops
-      b[a] = 0.0;
-    }
+  for (int a = 0; a < model.na(); ++a) {
+    if (!onConstrainedChain(ctx, a)) continue;
+    A.row(a).setZero();  // a zero row, which the solver drops
+    b[a] = 0.0;
   }
 }
+
+namespace {
+
+// Whether actuated joint a is on the short chain (≤ 6 actuated joints) of a sole that is active
+// (unless swing_only) or inactive with a swing reference.
+bool onChain(const Context& ctx, int a, bool swing_only) {
+  const auto& dofs = ctx.model->actuatedDofs();
+  for (int c = 0; c < numContacts(ctx); ++c) {
+    const auto& ref = ctx.refs->contacts[c];
+    const bool swinging = !ref.active && ref.has_swing;
+    if (swing_only ? !swinging : !(ref.active || swinging)) continue;
+    // The chain of a sole: the actuated joints whose columns of its Jacobian are non-zero.
+    const auto& J = ctx.data->jacobian((*ctx.contacts)[c].frame);
+    if (J.col(dofs[a]).isZero(0.0)) continue;
+    int chain = 0;
+    for (int dof : dofs) chain += J.col(dof).isZero(0.0) ? 0 : 1;
+    if (chain <= 6) return true;  // longer chains are redundant: the posture resolves them
+  }
+  return false;
+}
+
+}  // namespace
+
+bool onConstrainedChain(const Context& ctx, int a) { return onChain(ctx, a, false); }
+
+bool onSwingChain(const Context& ctx, int a) { return onChain(ctx, a, true); }
 
 void ForceRegularisationTask::equalities(const Context& ctx, RowBlock A, VecBlock b) const {
   int active = 0;

@@ -22,6 +22,9 @@ struct TaskSpec {
   int facets = 4;
   double max_deceleration = 20.0;
   bool skip_constrained_chains = false;  ///< posture: PostureTask::skip_constrained_chains
+  double posture_return = 0.0;           ///< momentum: MomentumTask::posture_return [1/s²]
+  double posture_return_damping = 0.0;   ///< momentum: MomentumTask::posture_return_damping [1/s]
+  double swing_damping = 0.0;            ///< momentum: MomentumTask::swing_damping [1/s]
   Eigen::Matrix<double, 6, 1> axis_weights = Eigen::Matrix<double, 6, 1>::Ones();
 };
 

@@ -93,6 +93,14 @@ class JointLimitTask : public Task {
 };
 
 /// ḣ_G through the contact wrenches and gravity: Σ [R f; (p − r) × R f + R τ] = ḣ_des − [m g; 0].
+/// posture_return k_r > 0 [1/s²] adds to the angular rows' target the angular momentum rate that
+/// returns the free joints (those PostureTask::skip_constrained_chains keeps) to their posture:
+/// κ̇_des + A_κ,free (k_r (q_ref − q)_free − d_r v_free), A_κ,free the columns of the centroidal momentum matrix's
+/// angular rows for those joints [kg·m²/s], d_r = posture_return_damping [1/s]. With
+/// κ̇_des = −K_κ κ the angular rows then say κ̇ = −K_κ κ + A_κ (k_r Δq − d_r v): a hip strategy may spend angular momentum, but at rest (κ = 0) the
+/// joints' posture error has no component that the angular momentum sees, so the angular rows
+/// return the upper body instead of holding it wherever the last push left it
+/// (docs/controller.md, "Angular momentum with a posture return").
 class MomentumTask : public Task {
  public:
   const char* type() const override { return "momentum"; }
@@ -102,7 +110,22 @@ class MomentumTask : public Task {
   }
   void equalities(const Context& ctx, RowBlock A, VecBlock b) const override;
   Eigen::Matrix<double, 6, 1> axis_weights = Eigen::Matrix<double, 6, 1>::Ones();
+  double posture_return = 0.0;          ///< k_r [1/s²]; 0: none
+  double posture_return_damping = 0.0;  ///< d_r [1/s] (with k_r > 0)
+  /// swing_damping K_s > 0 [1/s]: the angular rows leave out the angular momentum of the swing
+  /// legs (the joints of the chains of inactive soles with a swing reference, as
+  /// onConstrainedChain): κ̇ − A_κ,s v̇_s = κ̇_des + K_s A_κ,s v_s, so that with κ̇_des = −K_κ κ
+  /// and K_s = K_κ the rows damp κ − A_κ,s v_s only. The swing leg's momentum is the motion
+  /// layer's; without this the upper body cancels it, and the arms swing with the leg.
+  double swing_damping = 0.0;
 };
+
+/// Whether actuated joint `a` (actuator order) lies on the chain from the base to a sole that is
+/// active or has a swing reference, that chain having at most 6 actuated joints (the chains whose
+/// joints the contact or swing task fixes: PostureTask::skip_constrained_chains).
+bool onConstrainedChain(const Context& ctx, int a);
+/// The same for the chains of inactive soles with a swing reference only.
+bool onSwingChain(const Context& ctx, int a);
 
 /// Inactive contacts with a swing reference: SE(3) PD + feed-forward on the sole frame.
 class SwingFootTask : public Task {
