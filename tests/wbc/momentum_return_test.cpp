@@ -66,9 +66,9 @@ struct Fixture {
 
   bool isLeg(int a, const std::string& side) const {
     const std::string& n = model.actuatedJointNames()[a];
-    return n.rfind(side, 0) == 0 && (n.find("hip") != std::string::npos ||
-                                     n.find("knee") != std::string::npos ||
-                                     n.find("ankle") != std::string::npos);
+    return n.rfind(side, 0) == 0 &&
+           (n.find("hip") != std::string::npos || n.find("knee") != std::string::npos ||
+            n.find("ankle") != std::string::npos);
   }
 };
 
@@ -160,11 +160,11 @@ TEST(MomentumReturn, SwingDampingLeavesTheSwingLegsMomentumOut) {
 // builds a task that has them.
 TEST(MomentumReturn, DescriptionKeys) {
   const auto& model = humanoid();
-  const std::string head = "name: t\ncontacts: [left_foot, right_foot]\nlevels:\n  - name: a\n"
-                           "    tasks:\n";
+  const std::string head =
+      "name: t\ncontacts: [left_foot, right_foot]\nlevels:\n  - name: a\n"
+      "    tasks:\n";
   auto load = [&](const std::string& name, const std::string& text) {
-    return mocca::wbc::loadControllerDescription(mocca::test::writeYaml(name, head + text),
-                                                 model);
+    return mocca::wbc::loadControllerDescription(mocca::test::writeYaml(name, head + text), model);
   };
   const auto d = load("good",
                       "      - type: momentum\n        posture_return: 25\n"

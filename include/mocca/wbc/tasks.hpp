@@ -95,12 +95,12 @@ class JointLimitTask : public Task {
 /// ḣ_G through the contact wrenches and gravity: Σ [R f; (p − r) × R f + R τ] = ḣ_des − [m g; 0].
 /// posture_return k_r > 0 [1/s²] adds to the angular rows' target the angular momentum rate that
 /// returns the free joints (those PostureTask::skip_constrained_chains keeps) to their posture:
-/// κ̇_des + A_κ,free (k_r (q_ref − q)_free − d_r v_free), A_κ,free the columns of the centroidal momentum matrix's
-/// angular rows for those joints [kg·m²/s], d_r = posture_return_damping [1/s]. With
-/// κ̇_des = −K_κ κ the angular rows then say κ̇ = −K_κ κ + A_κ (k_r Δq − d_r v): a hip strategy may spend angular momentum, but at rest (κ = 0) the
-/// joints' posture error has no component that the angular momentum sees, so the angular rows
-/// return the upper body instead of holding it wherever the last push left it
-/// (docs/controller.md, "Angular momentum with a posture return").
+/// κ̇_des + A_κ,free (k_r (q_ref − q)_free − d_r v_free), A_κ,free the columns of the centroidal
+/// momentum matrix's angular rows for those joints [kg·m²/s], d_r = posture_return_damping [1/s].
+/// With κ̇_des = −K_κ κ the angular rows then say κ̇ = −K_κ κ + A_κ (k_r Δq − d_r v): a hip strategy
+/// may spend angular momentum, but at rest (κ = 0) the joints' posture error has no component that
+/// the angular momentum sees, so the angular rows return the upper body instead of holding it
+/// wherever the last push left it (docs/controller.md, "Angular momentum with a posture return").
 class MomentumTask : public Task {
  public:
   const char* type() const override { return "momentum"; }
