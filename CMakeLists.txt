@@ -78,6 +78,17 @@ mocca_module(wbc DEPS mocca_feedback mocca_motion mocca_qp mocca_robot
 mocca_module(sim DEPS mocca_contact mocca_robot PRIVATE_DEPS mocca_common)
 mocca_module(scenario DEPS mocca_centroidal mocca_common mocca_contact mocca_feedback mocca_io
              mocca_motion mocca_robot mocca_sim mocca_wbc PRIVATE_DEPS mocca_video yaml-cpp)
+# The code's version (commit + a hash of the uncommitted diff), regenerated at every build: the
+# sweep jobs' cache keys (src/scenario/code_version.cpp; docs/scenario.md "Sweeps as jobs").
+set(MOCCA_GENERATED_DIR "${CMAKE_BINARY_DIR}/generated")
+add_custom_target(mocca_code_version
+  COMMAND ${CMAKE_COMMAND} -DSRC=${MOCCA_SOURCE_DIR}
+          -DOUT=${MOCCA_GENERATED_DIR}/mocca_code_version.hpp
+          -P ${MOCCA_SOURCE_DIR}/cmake/code_version.cmake
+  BYPRODUCTS ${MOCCA_GENERATED_DIR}/mocca_code_version.hpp
+  COMMENT "" VERBATIM)
+add_dependencies(mocca_scenario mocca_code_version)
+target_include_directories(mocca_scenario PRIVATE ${MOCCA_GENERATED_DIR})
 file(GLOB app_srcs CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/apps/mocca/*.cpp")
 add_executable(mocca ${app_srcs})
 target_link_libraries(mocca PRIVATE mocca_centroidal mocca_common mocca_contact mocca_io mocca_qp mocca_qpfile mocca_robot mocca_scenario mocca_testing mocca_wbc CLI11::CLI11)
@@ -135,6 +146,8 @@ if(MOCCA_BUILD_TESTS)
   foreach(t ${cli_tests})
     get_filename_component(tname ${t} NAME_WE)
     add_test(NAME cli.${tname} COMMAND bash ${t} $<TARGET_FILE:mocca> ${MOCCA_SOURCE_DIR})
+    # 77: the test cannot run here (e.g. the Slurm test without root or Slurm).
+    set_tests_properties(cli.${tname} PROPERTIES SKIP_RETURN_CODE 77)
   endforeach()
 endif()
 

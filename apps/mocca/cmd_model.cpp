@@ -1,4 +1,4 @@
-// `mocca model info`, `mocca sim` and `mocca bench model`.
+// `mocca model info`, `mocca sim` and `mocca bench model` (push sweeps: cmd_sweep.cpp).
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -14,6 +14,17 @@
 #include "mocca/scenario/scenario.hpp"
 
 namespace mocca::cli {
+
+scenario::ScenarioSpec loadScenarioWith(const std::string& file, const std::string& controller) {
+  auto spec = scenario::loadScenario(file);
+  if (controller.empty()) return spec;
+  if (spec.controller_type != "wbc") {
+    throw InputError(file, "controller.type",
+                     "'" + spec.controller_type + "': --controller needs a wbc scenario");
+  }
+  spec.wbc_description = std::filesystem::absolute(controller);
+  return spec;
+}
 
 namespace {
 
@@ -97,17 +108,6 @@ int modelInfo(const std::string& file, bool json) {
 
 // The scenario with its whole-body controller description replaced by `controller` (relative
 // to the working directory), if given. @throws InputError for a scenario that has no wbc.
-scenario::ScenarioSpec loadScenarioWith(const std::string& file, const std::string& controller) {
-  auto spec = scenario::loadScenario(file);
-  if (controller.empty()) return spec;
-  if (spec.controller_type != "wbc") {
-    throw InputError(file, "controller.type",
-                     "'" + spec.controller_type + "': --controller needs a wbc scenario");
-  }
-  spec.wbc_description = std::filesystem::absolute(controller);
-  return spec;
-}
-
 int runSim(const std::string& file, const std::string& controller, const std::string& out,
            bool video) {
   const auto spec = loadScenarioWith(file, controller);
@@ -160,44 +160,6 @@ void registerSim(CLI::App& app, Action& selected) {
   sim->add_option("--controller", controller,
                   "controller description YAML replacing the scenario's (wbc scenarios)");
   sim->callback([&selected] { selected = [] { return runSim(file, controller, out, video); }; });
-}
-
-void registerPushSweep(CLI::App& app, Action& selected) {
-  auto* sw = app.add_subcommand(
-      "push-sweep", "Bisect the largest push survived per direction, vs the capture-point bound");
-  static std::string file, out, bodies = "base", controller;
-  static int directions = 8, bisections = 6;
-  static double duration = 0.0;
-  sw->add_option("SCENARIO", file,
-                 "scenario YAML with a push (the first push's start, duration and shape are used)")
-      ->required();
-  sw->add_option("--out", out, "output directory (sweep.csv, sweep.png, metrics.json)")->required();
-  sw->add_option("--directions", directions, "number of horizontal directions")
-      ->check(CLI::PositiveNumber);
-  sw->add_option("--bisections", bisections, "bisection steps per direction")
-      ->check(CLI::NonNegativeNumber);
-  sw->add_option("--controller", controller,
-                 "controller description YAML replacing the scenario's (wbc scenarios)");
-  sw->add_option("--bodies", bodies, "comma-separated bodies to push ('base' = floating base)");
-  sw->add_option("--duration", duration,
-                 "simulated time of each trial [s] (default: the scenario's)")
-      ->check(CLI::PositiveNumber);
-  sw->callback([&selected] {
-    selected = [] {
-      const auto spec = loadScenarioWith(file, controller);
-      scenario::SweepOptions o;
-      o.out_dir = out;
-      o.directions = directions;
-      o.bisections = bisections;
-      o.duration_s = duration;
-      o.bodies.clear();
-      std::stringstream ss(bodies);
-      for (std::string b; std::getline(ss, b, ',');) o.bodies.push_back(b);
-      const auto m = scenario::pushSweep(spec, o);
-      std::printf("%s\n", io::encodeNonFinite(m).dump(2).c_str());
-      return m["success"].get<bool>() ? 0 : 1;
-    };
-  });
 }
 
 void registerBenchModel(CLI::App& bench, Action& selected) {

@@ -15,6 +15,8 @@ int main(int argc, char** argv) {
   mocca::cli::registerModel(app, selected);
   mocca::cli::registerSim(app, selected);
   mocca::cli::registerPushSweep(app, selected);
+  mocca::cli::registerMonteCarlo(app, selected);
+  mocca::cli::registerJob(app, selected);
   mocca::cli::registerCompareFeedback(app, selected);
   mocca::cli::registerQp(app, selected);
   mocca::cli::registerPlan(app, selected);

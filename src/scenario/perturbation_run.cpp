@@ -19,6 +19,10 @@ sim::WorldSpec simulatedWorld(const ScenarioSpec& spec_in) {
     world.stones =
         perturbStones(p, spec.world.stones, plan ? &*plan : nullptr, spec.world.ground_height);
   }
+  if (p.ground_friction) {
+    world.friction = *p.ground_friction;
+    world.friction_priority = true;
+  }
   for (const CapturePush& c : p.pushes) {
     sim::PushSpec push;
     push.body = c.body;
@@ -131,6 +135,12 @@ nlohmann::json PerturbationRun::report(const robot::RobotModel& truth,
   nlohmann::json bodies = nlohmann::json::object();
   for (const auto& b : p.controller_body_mass_scale) bodies[b.body] = b.scale;
   j["controller_body_mass_scale"] = bodies;
+  if (p.ground_friction) j["ground_friction"] = *p.ground_friction;
+  if (p.sole_wrench_noise.any()) {
+    j["sole_wrench_noise"] = {{"force_n", p.sole_wrench_noise.force_n},
+                              {"torque_nm", p.sole_wrench_noise.torque_nm},
+                              {"seed", p.sole_wrench_noise.seed}};
+  }
   j["stones"] = nlohmann::json::array();
   for (const auto& s : p.stones) {
     nlohmann::json e = {{"height_m", s.height_m}, {"tilt_rad", s.tilt_rad}};

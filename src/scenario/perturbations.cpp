@@ -163,8 +163,8 @@ sim::StoneSpec groundStone(const contact::ContactSurface& c, double ground_heigh
 }  // namespace
 
 Perturbations readPerturbations(const YamlNode& node) {
-  node.allowOnly(
-      {"controller_mass_scale", "controller_body_mass_scale", "stones", "initial", "pushes"});
+  node.allowOnly({"controller_mass_scale", "controller_body_mass_scale", "stones", "initial",
+                  "pushes", "ground_friction", "sole_wrench_noise"});
   Perturbations p;
   p.file = node.file();
   if (const auto s = node.optional("controller_mass_scale")) {
@@ -198,6 +198,18 @@ Perturbations readPerturbations(const YamlNode& node) {
   }
   if (const auto pushes = node.optional("pushes")) {
     for (const auto& e : pushes->elements()) p.pushes.push_back(readPush(e));
+  }
+  if (const auto f = node.optional("ground_friction")) p.ground_friction = f->asPositive();
+  if (const auto n = node.optional("sole_wrench_noise")) {
+    n->allowOnly({"force_n", "torque_nm", "seed"});
+    if (const auto f = n->optional("force_n")) p.sole_wrench_noise.force_n = f->asNonNegative();
+    if (const auto t = n->optional("torque_nm")) p.sole_wrench_noise.torque_nm = t->asNonNegative();
+    if (const auto s = n->optional("seed")) {
+      const double v = finite(*s);
+      if (v < 0 || v != std::floor(v) || v > 9.007199254740992e15)
+        s->fail("must be a non-negative integer below 2^53, got " + s->asString());
+      p.sole_wrench_noise.seed = static_cast<std::uint64_t>(v);
+    }
   }
   return p;
 }

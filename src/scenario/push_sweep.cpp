@@ -2,6 +2,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <limits>
 #include <numbers>
 #include <stdexcept>
 
@@ -11,7 +12,9 @@
 #include "mocca/io/plot.hpp"
 #include "mocca/robot/robot_data.hpp"
 #include "mocca/scenario/capture_point.hpp"
+#include "mocca/scenario/push_sweep_jobs.hpp"
 #include "mocca/scenario/scenario.hpp"
+#include "jobs_detail.hpp"
 
 namespace mocca::scenario {
 
@@ -65,11 +68,10 @@ std::vector<int> supportSoles(const ScenarioSpec& spec, const robot::RobotModel&
   return {sole};
 }
 
-// One sweep: its trials run into out_dir/trial.
+// One sweep: its trials run into trial_dir.
 struct Sweep {
   const ScenarioSpec& spec;
-  const SweepOptions& options;
-  const robot::RobotModel& model;
+  bool progress = true;
   sim::PushSpec base_push;
   double duration = 0.0;  ///< of each trial [s]
   fs::path trial_dir;
@@ -109,7 +111,7 @@ struct Sweep {
                                    }});
     ++trials;
     const bool ok = survived(r0) && have_state;
-    if (options.progress) {
+    if (progress) {
       std::fprintf(stderr, "sweep %s: unpushed run %s\n", spec.name.c_str(),
                    ok ? "survived" : "failed");
     }
@@ -130,7 +132,7 @@ struct Sweep {
         run(trial, {.out_dir = trial_dir, .video = false, .progress = false, .plots = false});
     ++trials;
     const bool ok = survived(r);
-    if (options.progress) {
+    if (progress) {
       std::fprintf(stderr, "sweep %s: %s %.0f°: %.2f N·s %s\n", spec.name.c_str(), body.c_str(),
                    angle * 180 / std::numbers::pi, impulse, ok ? "survived" : "failed");
     }
@@ -138,25 +140,34 @@ struct Sweep {
   }
 };
 
-}  // namespace
+// The checked set-up of a sweep: the robot, the scenario's first push, the trials' duration and
+// the support soles. @throws InputError for a scenario that cannot be swept or an unknown body.
+struct SweepSetup {
+  robot::RobotModel model;
+  sim::PushSpec base_push;
+  double duration = 0.0;
+  std::vector<int> support;
+};
 
-nlohmann::json pushSweep(const ScenarioSpec& spec, const SweepOptions& options) {
+SweepSetup prepareSweep(const ScenarioSpec& spec, const SweepOptions& options) {
   if (spec.world.pushes.empty()) {
     throw InputError(spec.file.string(), "world.pushes", "a push sweep needs a push to vary");
   }
-  const robot::RobotModel model = robot::RobotModel::fromYaml(spec.robot_file);
-  const sim::PushSpec base_push = spec.world.pushes.front();
-  const double push_end = base_push.start_s + base_push.duration_s;
-  const double duration = options.duration_s > 0.0 ? options.duration_s : spec.duration_s;
-  if (!(duration > push_end)) {
+  SweepSetup s{.model = robot::RobotModel::fromYaml(spec.robot_file),
+               .base_push = spec.world.pushes.front(),
+               .duration = 0.0,
+               .support = {}};
+  const double push_end = s.base_push.start_s + s.base_push.duration_s;
+  s.duration = options.duration_s > 0.0 ? options.duration_s : spec.duration_s;
+  if (!(s.duration > push_end)) {
     throw InputError("", "--duration",
-                     "a trial of " + std::to_string(duration) + " s ends before the push (" +
+                     "a trial of " + std::to_string(s.duration) + " s ends before the push (" +
                          std::to_string(push_end) + " s)");
   }
-  const std::vector<int> support = supportSoles(spec, model, base_push);
+  s.support = supportSoles(spec, s.model, s.base_push);
   // The bodies come from the command line (--bodies), not the scenario file: check them here so
   // that the error names the option (body 0, MuJoCo's world, is no robot body).
-  const std::vector<std::string> names = model.bodyNames();
+  const std::vector<std::string> names = s.model.bodyNames();
   for (const auto& body : options.bodies) {
     if (body == "base") continue;
     bool known = false;
@@ -167,25 +178,42 @@ nlohmann::json pushSweep(const ScenarioSpec& spec, const SweepOptions& options) 
     }
     if (!known) {
       throw InputError("", "--bodies",
-                       "'" + body + "' is not a body of robot '" + model.description().name +
+                       "'" + body + "' is not a body of robot '" + s.model.description().name +
                            "' (its bodies: base, " + list + ")");
     }
   }
-  fs::create_directories(options.out_dir);
-  std::error_code ec;
-  fs::remove(options.out_dir / "metrics.json", ec);
-  Sweep sweep{.spec = spec,
-              .options = options,
-              .model = model,
-              .base_push = base_push,
-              .duration = duration,
-              .trial_dir = options.out_dir / "trial",
-              .trials = 0};
+  return s;
+}
 
-  robot::RobotData data(model);
-  bool have_state = false;
-  const bool unpushed_ok = sweep.unpushedRun(&data, &have_state);
+double directionAngle(int i, int directions) { return 2.0 * std::numbers::pi * i / directions; }
 
+// One (direction, body) of the sweep: the bisection's bracket and the bound; `problem` says why a
+// job left it without a result.
+struct DirectionOutcome {
+  std::string body;
+  double angle = 0.0, lo = 0.0, hi = 0.0, bound = 0.0;
+  std::string problem;  ///< "" if computed
+};
+
+// The bisection on [0, 2 bound] of the largest impulse survived (none after a failed unpushed
+// run: the bracket is [0, 0]).
+DirectionOutcome bisect(Sweep& sweep, const std::string& body, double angle, double bound,
+                        bool unpushed_ok, int bisections) {
+  double lo = 0.0, hi = 2.0 * bound;
+  for (int k = 0; unpushed_ok && k < bisections; ++k) {
+    const double mid = 0.5 * (lo + hi);
+    (sweep.survives(body, angle, mid) ? lo : hi) = mid;
+  }
+  if (!unpushed_ok) hi = 0.0;
+  return {.body = body, .angle = angle, .lo = lo, .hi = hi, .bound = bound, .problem = ""};
+}
+
+// Writes sweep.csv, sweep.png and metrics.json from the outcomes (directions × bodies, in that
+// order) and returns the metrics. `failed_jobs`: the jobs without a result (jobs only).
+nlohmann::json writeSweep(const ScenarioSpec& spec, const SweepOptions& options,
+                          const SweepSetup& setup, bool unpushed_ok, int trials,
+                          const std::vector<DirectionOutcome>& outcomes,
+                          const nlohmann::json& failed_jobs) {
   // sweep.csv is a table over directions, not a time series: its first column is its abscissa,
   // direction_rad (DESIGN.md's t_s-first rule, which io::CsvWriter enforces, is for time
   // series; docs/outputs.md). Written here, row by row.
@@ -205,62 +233,224 @@ nlohmann::json pushSweep(const ScenarioSpec& spec, const SweepOptions& options) 
   nlohmann::json m;
   m["directions"] = nlohmann::json::array();
   double worst_ratio = 1e9;
-  for (int i = 0; i < options.directions; ++i) {
-    const double angle = 2.0 * std::numbers::pi * i / options.directions;
-    cell(angle, true);
-    for (const auto& body : options.bodies) {
-      const double bound = have_state ? capturePointBound(model, data, angle, support) : 0.0;
-      double lo = 0.0, hi = 2.0 * bound;
-      for (int k = 0; unpushed_ok && k < options.bisections; ++k) {
-        const double mid = 0.5 * (lo + hi);
-        (sweep.survives(body, angle, mid) ? lo : hi) = mid;
-      }
-      if (!unpushed_ok) hi = 0.0;
-      const double ratio = bound > 0.0 ? lo / bound : 0.0;
-      cell(lo);
-      cell(bound);
-      worst_ratio = std::min(worst_ratio, ratio);
-      m["directions"].push_back({{"body", body},
-                                 {"direction_rad", angle},
-                                 {"survived_ns", lo},
-                                 {"failed_ns", hi},
-                                 {"capture_point_bound_ns", bound},
-                                 {"ratio", ratio}});
-    }
-    csv << "\n";
+  const std::size_t nb = options.bodies.size();
+  for (std::size_t i = 0; i < outcomes.size(); ++i) {
+    const DirectionOutcome& o = outcomes[i];
+    if (i % nb == 0) cell(o.angle, true);
+    const double ratio = o.bound > 0.0 ? o.lo / o.bound : 0.0;
+    cell(o.lo);
+    cell(o.bound);
+    if (o.problem.empty()) worst_ratio = std::min(worst_ratio, ratio);
+    m["directions"].push_back({{"body", o.body},
+                               {"direction_rad", o.angle},
+                               {"survived_ns", o.lo},
+                               {"failed_ns", o.hi},
+                               {"capture_point_bound_ns", o.bound},
+                               {"ratio", o.problem.empty() ? ratio : o.lo}});
+    if (i % nb == nb - 1) csv << "\n";
   }
   csv.close();
   if (!csv) {
     throw std::runtime_error("cannot write " + (options.out_dir / "sweep.csv").string());
   }
-  fs::remove_all(sweep.trial_dir, ec);
   io::plotCsv(options.out_dir / "sweep.csv", options.out_dir / "sweep.png",
               {.title = spec.name + ": largest impulse survived vs capture-point bound",
                .x_column = "direction_rad",
                .x_label = "push direction [rad]",
                .y_columns = std::vector<std::string>(cols.begin() + 1, cols.end())});
-  const bool ok = unpushed_ok && worst_ratio >= 0.5;
+  const bool complete = failed_jobs.empty();
+  const bool ok = complete && unpushed_ok && worst_ratio >= 0.5;
   m["success"] = ok;
-  m["status"] = !unpushed_ok ? "fails without a push"
-                : ok         ? "ok"
-                             : "below half the capture-point bound";
+  m["status"] = !complete ? "incomplete: " + std::to_string(failed_jobs.size()) +
+                                " jobs without a result (failed_jobs)"
+                : !unpushed_ok ? "fails without a push"
+                : ok           ? "ok"
+                               : "below half the capture-point bound";
+  if (!complete) m["failed_jobs"] = failed_jobs;
   m["scenario"] = spec.name;
-  m["robot"] = model.description().name;
-  m["support"] = support.size() == 1 ? "single" : "double";
+  m["robot"] = setup.model.description().name;
+  m["support"] = setup.support.size() == 1 ? "single" : "double";
   std::vector<std::string> soles;
-  for (int f : support) soles.push_back(model.frames()[f].name);
+  for (int f : setup.support) soles.push_back(setup.model.frames()[f].name);
   m["support_soles"] = soles;
-  m["push_start_s"] = base_push.start_s;
-  m["push_duration_s"] = base_push.duration_s;
+  m["push_start_s"] = setup.base_push.start_s;
+  m["push_duration_s"] = setup.base_push.duration_s;
   m["push_shape"] =
-      base_push.shape == sim::PushSpec::Shape::kRectangular ? "rectangular" : "half_sine";
-  m["trial_duration_s"] = duration;
+      setup.base_push.shape == sim::PushSpec::Shape::kRectangular ? "rectangular" : "half_sine";
+  m["trial_duration_s"] = setup.duration;
   m["bisections"] = options.bisections;
   m["unpushed_survived"] = unpushed_ok;
   m["min_ratio_to_bound"] = worst_ratio;
-  m["trials"] = sweep.trials;
+  m["trials"] = trials;
   io::writeJsonFile(options.out_dir / "metrics.json", io::encodeNonFinite(m));
   return m;
 }
+
+void clearOutputs(const fs::path& out) {
+  fs::create_directories(out);
+  std::error_code ec;
+  fs::remove(out / "metrics.json", ec);
+}
+
+nlohmann::json vectorJson(const Eigen::VectorXd& v) {
+  return std::vector<double>(v.data(), v.data() + v.size());
+}
+
+Eigen::VectorXd jsonVector(const nlohmann::json& j) {
+  const auto x = j.get<std::vector<double>>();
+  return Eigen::Map<const Eigen::VectorXd>(x.data(), static_cast<Eigen::Index>(x.size()));
+}
+
+SweepOptions jobSweepOptions(const nlohmann::json& params) {
+  SweepOptions o;
+  o.duration_s = params.at("trial_duration_s").get<double>();
+  o.bodies.clear();
+  if (params.contains("body")) o.bodies = {params["body"].get<std::string>()};
+  return o;
+}
+
+}  // namespace
+
+nlohmann::json pushSweep(const ScenarioSpec& spec, const SweepOptions& options) {
+  const SweepSetup setup = prepareSweep(spec, options);
+  clearOutputs(options.out_dir);
+  Sweep sweep{.spec = spec,
+              .progress = options.progress,
+              .base_push = setup.base_push,
+              .duration = setup.duration,
+              .trial_dir = options.out_dir / "trial",
+              .trials = 0};
+  robot::RobotData data(setup.model);
+  bool have_state = false;
+  const bool unpushed_ok = sweep.unpushedRun(&data, &have_state);
+  std::vector<DirectionOutcome> outcomes;
+  for (int i = 0; i < options.directions; ++i) {
+    const double angle = directionAngle(i, options.directions);
+    for (const auto& body : options.bodies) {
+      const double bound =
+          have_state ? capturePointBound(setup.model, data, angle, setup.support) : 0.0;
+      outcomes.push_back(bisect(sweep, body, angle, bound, unpushed_ok, options.bisections));
+    }
+  }
+  std::error_code ec;
+  fs::remove_all(sweep.trial_dir, ec);
+  return writeSweep(spec, options, setup, unpushed_ok, sweep.trials, outcomes,
+                    nlohmann::json::array());
+}
+
+JobStages pushSweepJobs(const ScenarioSpec& spec, const SweepOptions& options) {
+  const SweepSetup setup = prepareSweep(spec, options);
+  const nlohmann::json inputs = scenarioInputs(spec);
+  nlohmann::json base = detail::scenarioParams(spec);
+  base["trial_duration_s"] = setup.duration;
+  const Job unpushed{.kind = "push_unpushed", .params = base, .inputs = inputs, .after = {}};
+  JobStages stages(2);
+  stages[0].push_back(unpushed);
+  for (int i = 0; i < options.directions; ++i) {
+    for (const auto& body : options.bodies) {
+      nlohmann::json p = base;
+      p["direction_index"] = i;
+      p["directions"] = options.directions;
+      p["body"] = body;
+      p["bisections"] = options.bisections;
+      stages[1].push_back(
+          {.kind = "push_direction", .params = p, .inputs = inputs, .after = {unpushed.key()}});
+    }
+  }
+  return stages;
+}
+
+nlohmann::json mergePushSweep(const ScenarioSpec& spec, const SweepOptions& options,
+                              const JobCache& cache) {
+  const SweepSetup setup = prepareSweep(spec, options);
+  const JobStages stages = pushSweepJobs(spec, options);
+  clearOutputs(options.out_dir);
+  nlohmann::json failed = nlohmann::json::array();
+  auto problem = [&](const Job& job, const std::string& what) {
+    failed.push_back({{"key", job.key()}, {"kind", job.kind}, {"what", what},
+                      {"problem", cache.problem(job.key())}});
+  };
+  const Job& unpushed = stages[0][0];
+  const auto u = cache.result(unpushed.key());
+  if (!u) problem(unpushed, "the unpushed run");
+  const bool unpushed_ok = u && (*u)["survived"].get<bool>();
+  int trials = u ? (*u)["trials"].get<int>() : 0;
+  std::vector<DirectionOutcome> outcomes;
+  for (const Job& job : stages[1]) {
+    const int i = job.params["direction_index"].get<int>();
+    const std::string body = job.params["body"].get<std::string>();
+    DirectionOutcome o{.body = body, .angle = directionAngle(i, options.directions), .problem = ""};
+    if (const auto r = cache.result(job.key())) {
+      o.lo = (*r)["survived_ns"].get<double>();
+      o.hi = (*r)["failed_ns"].get<double>();
+      o.bound = (*r)["capture_point_bound_ns"].get<double>();
+      trials += (*r)["trials"].get<int>();
+    } else {
+      o.lo = o.hi = o.bound = std::numeric_limits<double>::quiet_NaN();
+      o.problem = cache.problem(job.key());
+      char what[96];
+      std::snprintf(what, sizeof what, "direction %d (%.17g rad), body %s", i, o.angle,
+                    body.c_str());
+      problem(job, what);
+    }
+    outcomes.push_back(o);
+  }
+  return writeSweep(spec, options, setup, unpushed_ok, trials, outcomes, failed);
+}
+
+namespace detail {
+
+nlohmann::json runPushUnpushedJob(const Job& job, const fs::path& dir) {
+  const ScenarioSpec spec = jobScenario(job.params);
+  const SweepSetup setup = prepareSweep(spec, jobSweepOptions(job.params));
+  Sweep sweep{.spec = spec,
+              .progress = false,
+              .base_push = setup.base_push,
+              .duration = setup.duration,
+              .trial_dir = dir / "trial",
+              .trials = 0};
+  robot::RobotData data(setup.model);
+  bool have_state = false;
+  const bool ok = sweep.unpushedRun(&data, &have_state);
+  std::error_code ec;
+  fs::remove_all(sweep.trial_dir, ec);
+  nlohmann::json r = {{"survived", ok}, {"have_state", have_state}, {"trials", sweep.trials}};
+  // The state at the push's start, which gives the bound (doubles round-trip through JSON).
+  r["q"] = vectorJson(data.q());
+  r["v"] = vectorJson(data.v());
+  return r;
+}
+
+nlohmann::json runPushDirectionJob(const Job& job, const fs::path& dir, const JobCache& cache) {
+  const ScenarioSpec spec = jobScenario(job.params);
+  const SweepSetup setup = prepareSweep(spec, jobSweepOptions(job.params));
+  const auto u = cache.result(job.after.at(0));
+  if (!u) {
+    throw std::runtime_error("the unpushed run (job " + job.after[0] +
+                             ") has no result: " + cache.problem(job.after[0]));
+  }
+  robot::RobotData data(setup.model);
+  const bool have_state = (*u)["have_state"].get<bool>();
+  if (have_state) data.update(jsonVector((*u)["q"]), jsonVector((*u)["v"]));
+  const double angle = directionAngle(job.params["direction_index"].get<int>(),
+                                      job.params["directions"].get<int>());
+  const double bound =
+      have_state ? capturePointBound(setup.model, data, angle, setup.support) : 0.0;
+  Sweep sweep{.spec = spec,
+              .progress = false,
+              .base_push = setup.base_push,
+              .duration = setup.duration,
+              .trial_dir = dir / "trial",
+              .trials = 0};
+  const DirectionOutcome o = bisect(sweep, job.params["body"].get<std::string>(), angle, bound,
+                                    (*u)["survived"].get<bool>(),
+                                    job.params["bisections"].get<int>());
+  std::error_code ec;
+  fs::remove_all(sweep.trial_dir, ec);
+  return {{"survived_ns", o.lo}, {"failed_ns", o.hi}, {"capture_point_bound_ns", o.bound},
+          {"trials", sweep.trials}};
+}
+
+}  // namespace detail
 
 }  // namespace mocca::scenario

@@ -11,6 +11,8 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <numbers>
+#include <random>
 
 #include "mocca/common/error.hpp"
 #include "mocca/feedback/lqr.hpp"
@@ -247,8 +249,8 @@ std::unique_ptr<WbcStack> makeWbcStack(const robot::RobotModel& model, const Sce
 // the torques (na) [N·m]. The controller reads the sensor snapshot only: on a platform the
 // support's motion is estimated from the soles' twists (motion::SupportEstimator), never read
 // from the platform's joint.
-const Eigen::VectorXd& wbcTick(const sim::World& world, const robot::RobotData& data, WbcStack* w) {
-  const robot::SensorSnapshot& sensors = world.sensors();
+const Eigen::VectorXd& wbcTick(const robot::SensorSnapshot& sensors, const robot::RobotData& data,
+                               WbcStack* w) {
   if (w->support_estimator) w->support_estimator->update(sensors, data, w->out.refs, w->support);
   motion::Replanner* replanner = w->plan ? w->plan->replanner.get() : nullptr;
   if (replanner) replanner->beforeUpdate(sensors.time, w->plan->follower, &w->law);
@@ -392,6 +394,41 @@ nlohmann::json levelsAtEnd(const WbcStack& runner) {
 
 // A run in progress: the world and its controller, the log, the video and the metrics. The
 // constructor sets up (in this order: the world, the controller, the cleared run directory, the
+// The sole wrenches the controller reads with Gaussian noise (perturbations.sole_wrench_noise):
+// a copy of the snapshot (no allocation after the first tick: the sizes stay), the noise drawn by
+// Box–Muller from a 64-bit Mersenne Twister (the same numbers on every platform).
+class SoleWrenchNoiser {
+ public:
+  explicit SoleWrenchNoiser(const SoleWrenchNoise& n) : noise_(n), rng_(n.seed) {}
+  const robot::SensorSnapshot& apply(const robot::SensorSnapshot& truth) {
+    noisy_ = truth;
+    for (auto& foot : noisy_.feet) {
+      for (int k = 0; k < 6; ++k) {
+        foot.wrench_S[k] += (k < 3 ? noise_.force_n : noise_.torque_nm) * gauss();
+      }
+    }
+    return noisy_;
+  }
+
+ private:
+  double uniform() { return (static_cast<double>(rng_() >> 11) + 0.5) * 0x1.0p-53; }  // (0, 1)
+  double gauss() {
+    if (have_spare_) {
+      have_spare_ = false;
+      return spare_;
+    }
+    const double r = std::sqrt(-2.0 * std::log(uniform())), a = 2.0 * std::numbers::pi * uniform();
+    spare_ = r * std::sin(a);
+    have_spare_ = true;
+    return r * std::cos(a);
+  }
+  SoleWrenchNoise noise_;
+  std::mt19937_64 rng_;
+  robot::SensorSnapshot noisy_;
+  double spare_ = 0.0;
+  bool have_spare_ = false;
+};
+
 // log, the video); tick(k) runs control tick k; finish() writes the plots and metrics.json.
 class ScenarioRun {
  public:
@@ -412,6 +449,9 @@ class ScenarioRun {
     updateData();
     if (spec_.controller_type == "wbc") {
       wbc_ = makeWbcStack(cmodel_, spec_, *cdata_);
+      if (spec_.perturbations.sole_wrench_noise.any()) {
+        noiser_ = std::make_unique<SoleWrenchNoiser>(spec_.perturbations.sole_wrench_noise);
+      }
     } else {
       joint_pd_ = std::make_unique<JointPdController>(model_, spec.controller, spec.file.string());
     }
@@ -451,7 +491,8 @@ class ScenarioRun {
     if (options_.on_tick) options_.on_tick(rec_.t_s, data_);
     if (wbc_) {
       split_.lap(WallSplit::kLogging);
-      tau_ = wbcTick(world_, *cdata_, wbc_.get());
+      tau_ = wbcTick(noiser_ ? noiser_->apply(world_.sensors()) : world_.sensors(), *cdata_,
+                     wbc_.get());
       reportTick(cmodel_, *wbc_, 1e6 * split_.lap(WallSplit::kController), &rec_);
       if (wbc_->plan) {
         detail::observePlanTick(*wbc_->plan->follower, wbc_->out, model_, data_, world_.sensors(),
@@ -554,6 +595,7 @@ class ScenarioRun {
   detail::PerturbationRun perturb_;
   std::unique_ptr<JointPdController> joint_pd_;
   std::unique_ptr<WbcStack> wbc_;
+  std::unique_ptr<SoleWrenchNoiser> noiser_;  ///< null without sole wrench noise
   std::unique_ptr<LogSchema> schema_;
   std::unique_ptr<io::CsvWriter> log_;
   std::unique_ptr<video::VideoRecorder> video_;

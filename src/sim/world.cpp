@@ -215,7 +215,8 @@ std::shared_ptr<mjModel> World::compileModel(const robot::RobotDescription& robo
       << " 0.005 0.0001\"";
     return c.str();
   };
-  const std::string contact = contactWith(spec.friction);
+  const std::string contact =
+      contactWith(spec.friction) + (spec.friction_priority ? " priority=\"1\"" : "");
   if (spec.ground) {
     x << "    <geom name=\"mocca_ground\" type=\"plane\" size=\"0 0 0.1\" pos=\"0 0 "
       << spec.ground_height << "\" material=\"mocca_ground\" " << contact << "/>\n";

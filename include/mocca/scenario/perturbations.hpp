@@ -16,6 +16,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <cstdint>
 #include <memory>
 #include <optional>
 #include <string>
@@ -69,19 +70,34 @@ struct CapturePush {
   double capture_bound_fraction = 0.3;
 };
 
+/// Gaussian noise (zero mean, these standard deviations per component, drawn every control tick
+/// from a generator seeded with `seed`) on the sole wrenches the whole-body controller's side reads
+/// (the motion layer, the support estimator); the metrics read the true wrenches.
+struct SoleWrenchNoise {
+  double force_n = 0.0;    ///< [N]
+  double torque_nm = 0.0;  ///< [N·m]
+  std::uint64_t seed = 1;
+  bool any() const { return force_n > 0.0 || torque_nm > 0.0; }
+};
+
 struct Perturbations {
   double controller_mass_scale = 1.0;  ///< every body of the controller's model
   std::vector<robot::BodyMassScale> controller_body_mass_scale;  ///< and single bodies
   std::vector<StonePerturbation> stones;
   InitialPerturbation initial;
   std::vector<CapturePush> pushes;
+  /// The simulated ground's (and its stones') friction coefficient, acting alone (not combined
+  /// with the soles' by MuJoCo's maximum); unset: the world's `friction`, combined as usual.
+  std::optional<double> ground_friction;
+  SoleWrenchNoise sole_wrench_noise;
   std::string file;  ///< the scenario file, for errors
 
   bool controllerModelPerturbed() const {
     return controller_mass_scale != 1.0 || !controller_body_mass_scale.empty();
   }
   bool any() const {
-    return controllerModelPerturbed() || !stones.empty() || initial.any() || !pushes.empty();
+    return controllerModelPerturbed() || !stones.empty() || initial.any() || !pushes.empty() ||
+           ground_friction.has_value() || sole_wrench_noise.any();
   }
 };
 

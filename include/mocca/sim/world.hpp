@@ -76,6 +76,9 @@ struct WorldSpec {
   bool ground = true;
   double ground_height = 0.0;  ///< [m]
   double friction = 1.0;       ///< terrain friction coefficient [-]
+  /// The terrain's friction acts alone (MuJoCo geom priority) instead of MuJoCo's maximum with
+  /// the soles' (scenario perturbations' `ground_friction`).
+  bool friction_priority = false;
   std::vector<StoneSpec> stones;
   std::optional<PlatformSpec> platform;
   std::vector<PushSpec> pushes;
