@@ -15,6 +15,7 @@ packages=(
   coinor-libipopt-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev libpng-dev
   gnuplot-nox ffmpeg
+  slurm-wlm munge
 )
 
 missing=()
