@@ -253,11 +253,18 @@ nlohmann::json writeSweep(const ScenarioSpec& spec, const SweepOptions& options,
   if (!csv) {
     throw std::runtime_error("cannot write " + (options.out_dir / "sweep.csv").string());
   }
-  io::plotCsv(options.out_dir / "sweep.csv", options.out_dir / "sweep.png",
-              {.title = spec.name + ": largest impulse survived vs capture-point bound",
-               .x_column = "direction_rad",
-               .x_label = "push direction [rad]",
-               .y_columns = std::vector<std::string>(cols.begin() + 1, cols.end())});
+  // No plot when no job gave a result (gnuplot cannot draw all-NaN columns).
+  bool any = false;
+  for (const auto& o : outcomes) any = any || o.problem.empty();
+  std::error_code ec;
+  fs::remove(options.out_dir / "sweep.png", ec);
+  if (any) {
+    io::plotCsv(options.out_dir / "sweep.csv", options.out_dir / "sweep.png",
+                {.title = spec.name + ": largest impulse survived vs capture-point bound",
+                 .x_column = "direction_rad",
+                 .x_label = "push direction [rad]",
+                 .y_columns = std::vector<std::string>(cols.begin() + 1, cols.end())});
+  }
   const bool complete = failed_jobs.empty();
   const bool ok = complete && unpushed_ok && worst_ratio >= 0.5;
   m["success"] = ok;
