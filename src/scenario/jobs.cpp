@@ -234,9 +234,13 @@ std::string capture(const std::string& command, int* code) {
 std::string sbatch(const SlurmOptions& o, const std::vector<std::string>& args,
                    const fs::path& script, int* code) {
   std::string cmd = "sbatch --parsable";
-  for (const auto& a : args) cmd += " " + shellQuote(a);
-  for (const auto& a : o.sbatch_args) cmd += " " + shellQuote(a);
-  cmd += " " + shellQuote(script.string());
+  auto append = [&cmd](const std::string& a) {
+    cmd.push_back(' ');
+    cmd.append(shellQuote(a));
+  };
+  for (const auto& a : args) append(a);
+  for (const auto& a : o.sbatch_args) append(a);
+  append(script.string());
   int rc = 0;
   std::string out = capture(cmd, &rc);
   const std::string id = out.substr(0, out.find_first_of(";\n"));
