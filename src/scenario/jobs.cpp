@@ -116,7 +116,8 @@ nlohmann::json runEchoJob(const Job& job) {
 }  // namespace
 
 int runJob(const fs::path& job_dir) {
-  const fs::path dir = fs::absolute(job_dir);
+  fs::path dir = fs::absolute(job_dir).lexically_normal();
+  if (dir.filename().empty()) dir = dir.parent_path();  // "CACHE/<key>/"
   const JobCache cache(dir.parent_path());
   const std::string key = dir.filename().string();
   std::error_code ec;
