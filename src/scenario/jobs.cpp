@@ -1,13 +1,14 @@
 // Sweeps as jobs: the cache, one job in this process, the local process pool and Slurm arrays.
+#include <poll.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
 #include <ctime>
 #include <fstream>
-#include <map>
 #include <stdexcept>
 #include <thread>
 
@@ -155,54 +156,165 @@ int runJob(const fs::path& job_dir) {
   }
 }
 
+namespace {
+
+// A persistent worker: a child process that runs jobs one after another (as the sequential sweep
+// runs its trials in one process: a process's start-up and its heap's first page faults are paid
+// once per worker, not once per job). The parent sends a key (64 hex digits and a newline) per
+// job; the worker answers with one byte, runJob's exit code. End of file: it exits.
+struct Worker {
+  pid_t pid = -1;
+  int to = -1, from = -1;
+  std::string key;  ///< the job it runs ("" if idle)
+};
+
+bool readAll(int fd, char* buf, std::size_t n) {
+  std::size_t got = 0;
+  while (got < n) {
+    const ssize_t r = read(fd, buf + got, n - got);
+    if (r < 0 && errno == EINTR) continue;
+    if (r <= 0) return false;
+    got += static_cast<std::size_t>(r);
+  }
+  return true;
+}
+
+bool writeAll(int fd, const char* buf, std::size_t n) {
+  std::size_t put = 0;
+  while (put < n) {
+    const ssize_t r = write(fd, buf + put, n - put);
+    if (r < 0 && errno == EINTR) continue;
+    if (r <= 0) return false;
+    put += static_cast<std::size_t>(r);
+  }
+  return true;
+}
+
+Worker spawnWorker(const JobCache& cache, const std::vector<Worker>& pool) {
+  int down[2], up[2];
+  if (pipe(down) != 0 || pipe(up) != 0) throw std::runtime_error("pipe failed");
+  std::fflush(nullptr);
+  const pid_t pid = fork();
+  if (pid < 0) throw std::runtime_error("fork failed");
+  if (pid == 0) {
+    close(down[1]);
+    close(up[0]);
+    for (const Worker& w : pool) {  // the other workers' pipes: their ends of file are theirs
+      if (w.pid > 0) {
+        close(w.to);
+        close(w.from);
+      }
+    }
+    char line[65];
+    while (readAll(down[0], line, sizeof line)) {
+      const char code = static_cast<char>(runJob(cache.dir(std::string(line, 64))));
+      std::fflush(nullptr);
+      if (!writeAll(up[1], &code, 1)) break;
+    }
+    _exit(0);
+  }
+  close(down[0]);
+  close(up[1]);
+  return {.pid = pid, .to = down[1], .from = up[0], .key = ""};
+}
+
+// A worker that died (its pipe closed): reaped; the job it ran is recorded as failed unless it
+// left a result or a failure itself.
+void buryWorker(const JobCache& cache, Worker* w) {
+  close(w->to);
+  close(w->from);
+  int status = 0;
+  waitpid(w->pid, &status, 0);
+  if (!w->key.empty() && cache.state(w->key) != JobState::kDone &&
+      cache.state(w->key) != JobState::kFailed) {
+    cache.fail(w->key, WIFSIGNALED(status)
+                           ? "killed by signal " + std::to_string(WTERMSIG(status))
+                           : "its worker exited with code " +
+                                 std::to_string(WEXITSTATUS(status)) + " without a result");
+  }
+  *w = Worker{};
+}
+
+// Runs the keys on the pool (spawning workers up to its size); returns when all have ended.
+void runOnPool(const JobCache& cache, const std::vector<std::string>& todo,
+               std::vector<Worker>& pool, bool progress) {
+  std::size_t next = 0, finished = 0;
+  for (;;) {
+    for (Worker& w : pool) {
+      if (next >= todo.size() || !w.key.empty()) continue;
+      if (w.pid < 0) w = spawnWorker(cache, pool);
+      const std::string line = todo[next] + "\n";
+      w.key = todo[next++];
+      if (!writeAll(w.to, line.data(), line.size())) {
+        buryWorker(cache, &w);
+        ++finished;
+      }
+    }
+    std::vector<pollfd> fds;
+    std::vector<Worker*> busy;
+    for (Worker& w : pool) {
+      if (w.key.empty()) continue;
+      fds.push_back({.fd = w.from, .events = POLLIN, .revents = 0});
+      busy.push_back(&w);
+    }
+    if (fds.empty()) return;
+    if (poll(fds.data(), fds.size(), -1) < 0) {
+      if (errno == EINTR) continue;
+      throw std::runtime_error("poll failed");
+    }
+    for (std::size_t i = 0; i < fds.size(); ++i) {
+      if (fds[i].revents == 0) continue;
+      Worker& w = *busy[i];
+      const std::string key = w.key;
+      char code = 0;
+      if (readAll(w.from, &code, 1)) {
+        w.key.clear();
+      } else {
+        buryWorker(cache, &w);
+      }
+      ++finished;
+      if (progress) {
+        std::fprintf(stderr, "jobs: %zu / %zu of this stage ran (%s: %s)\n", finished,
+                     todo.size(), key.substr(0, 12).c_str(), jobStateName(cache.state(key)));
+      }
+    }
+  }
+}
+
+}  // namespace
+
 JobAccounting runLocal(const JobCache& cache, const JobStages& stages, int workers,
                        bool progress) {
-  if (workers <= 0) workers = std::max(1u, std::thread::hardware_concurrency());
+  if (workers <= 0) workers = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   JobAccounting acc;
+  // A worker that died leaves a closed pipe, not a SIGPIPE for the parent.
+  struct sigaction ignore{}, old{};
+  ignore.sa_handler = SIG_IGN;
+  sigaction(SIGPIPE, &ignore, &old);
+  std::vector<Worker> pool(static_cast<std::size_t>(workers));
   for (const auto& stage : stages) {
     std::vector<std::string> todo;
     for (const auto& job : stage) {
       ++acc.total;
       cache.put(job);
       const std::string key = job.key();
+      if (key.size() != 64) throw std::invalid_argument("a job key of " + key);
       if (cache.state(key) == JobState::kDone) {
         ++acc.cached;
       } else {
         todo.push_back(key);
       }
     }
-    std::map<pid_t, std::string> running;
-    std::size_t next = 0;
-    int finished = 0;
-    while (next < todo.size() || !running.empty()) {
-      while (next < todo.size() && static_cast<int>(running.size()) < workers) {
-        std::fflush(nullptr);
-        const pid_t pid = fork();
-        if (pid < 0) throw std::runtime_error("fork failed");
-        if (pid == 0) _exit(runJob(cache.dir(todo[next])));
-        running[pid] = todo[next++];
-      }
-      int status = 0;
-      const pid_t pid = waitpid(-1, &status, 0);
-      if (pid < 0) throw std::runtime_error("waitpid failed");
-      const auto it = running.find(pid);
-      if (it == running.end()) continue;
-      const std::string key = it->second;
-      running.erase(it);
-      ++acc.ran;
-      ++finished;
-      if (cache.state(key) != JobState::kDone && cache.state(key) != JobState::kFailed) {
-        cache.fail(key, WIFSIGNALED(status)
-                            ? "killed by signal " + std::to_string(WTERMSIG(status))
-                            : "exited with code " + std::to_string(WEXITSTATUS(status)) +
-                                  " without a result");
-      }
-      if (progress) {
-        std::fprintf(stderr, "jobs: %d / %zu of this stage ran (%s: %s)\n", finished,
-                     todo.size(), key.substr(0, 12).c_str(), jobStateName(cache.state(key)));
-      }
-    }
+    runOnPool(cache, todo, pool, progress);
+    acc.ran += static_cast<int>(todo.size());
   }
+  for (Worker& w : pool) {  // end of file: each worker exits
+    if (w.pid < 0) continue;
+    close(w.to);
+    close(w.from);
+    waitpid(w.pid, nullptr, 0);
+  }
+  sigaction(SIGPIPE, &old, nullptr);
   for (const auto& stage : stages) {
     for (const auto& job : stage) {
       if (cache.state(job.key()) != JobState::kDone) acc.not_done.push_back(job.key());

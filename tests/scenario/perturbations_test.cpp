@@ -105,6 +105,32 @@ TEST(Perturbations, BadKeysAndValuesAreInputErrors) {
               "perturbations.pushes[0].peak_n", "unknown key");
 }
 
+// The Monte-Carlo sweep's keys (docs/scenario.md "Monte-Carlo robustness").
+TEST(Perturbations, GroundFrictionAndSoleWrenchNoise) {
+  const ScenarioSpec spec = loadScenario(write(
+      "noise", scenario("walk-upright.yaml",
+                        "perturbations: {ground_friction: 0.7, sole_wrench_noise: "
+                        "{force_n: 5, torque_nm: 0.5, seed: 12345678901}}\n")));
+  const Perturbations& p = spec.perturbations;
+  ASSERT_TRUE(p.ground_friction.has_value());
+  EXPECT_EQ(*p.ground_friction, 0.7);
+  EXPECT_EQ(p.sole_wrench_noise.force_n, 5.0);
+  EXPECT_EQ(p.sole_wrench_noise.torque_nm, 0.5);
+  EXPECT_EQ(p.sole_wrench_noise.seed, 12345678901u);
+  EXPECT_TRUE(p.any());
+  expectError("friction0", scenario("walk-upright.yaml", "perturbations: {ground_friction: 0}\n"),
+              "perturbations.ground_friction", "");
+  expectError("noiseneg",
+              scenario("walk-upright.yaml", "perturbations: {sole_wrench_noise: {force_n: -1}}\n"),
+              "perturbations.sole_wrench_noise.force_n", "");
+  expectError("noiseseed",
+              scenario("walk-upright.yaml", "perturbations: {sole_wrench_noise: {seed: 1.5}}\n"),
+              "perturbations.sole_wrench_noise.seed", "integer");
+  expectError("noisekey",
+              scenario("walk-upright.yaml", "perturbations: {sole_wrench_noise: {sigma: 1}}\n"),
+              "perturbations.sole_wrench_noise.sigma", "unknown key");
+}
+
 TEST(Perturbations, TargetsThatDoNotExistAreInputErrorsOfTheRun) {
   const auto check = [](const std::string& name, const std::string& block, const std::string& field,
                         const std::string& in_message) {

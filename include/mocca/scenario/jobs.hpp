@@ -96,9 +96,11 @@ struct JobAccounting {
   std::vector<std::string> not_done;  ///< keys
 };
 
-/// Runs every job that is not done, stage by stage, each in a child process (fork) of this one,
-/// at most `workers` at a time (≤ 0: std::thread::hardware_concurrency()). A child that exits
-/// without a result (a crash, a signal) is recorded as failed. Progress on stderr if `progress`.
+/// Runs every job that is not done, stage by stage, on `workers` (≤ 0:
+/// std::thread::hardware_concurrency()) persistent child processes (fork) of this one, each
+/// running one job at a time, as many as it is given, in this process's image. A worker that dies
+/// during a job (a crash, a signal) has that job recorded as failed ("killed by signal N") and is
+/// replaced. Progress on stderr if `progress`.
 JobAccounting runLocal(const JobCache& cache, const JobStages& stages, int workers,
                        bool progress);
 
