@@ -41,7 +41,9 @@ void addJobOptions(CLI::App* app, JobCli& j) {
                 "dependent job (--dependency=afterany) that writes OUT");
   app->add_option("--sbatch-arg", j.sbatch_args,
                   "an extra sbatch option for every submitted job (repeatable), e.g. "
-                  "--sbatch-arg=--partition=batch");
+                  "--sbatch-arg=--partition=batch")
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   app->add_flag("--wait", j.wait, "with --slurm: wait for the merge job; its exit code");
   app->add_flag("--merge-only", j.merge_only,
                 "run nothing: merge what the cache holds (the Slurm merge job)");

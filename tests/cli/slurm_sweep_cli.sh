@@ -23,7 +23,8 @@ sed -e "s#robot: ../robots/humanoid.yaml#robot: $src/robots/humanoid.yaml#" \
     "$src/scenarios/push.yaml" >"$tmp/push.yaml"
 sweep=(push-sweep "$tmp/push.yaml" --directions 2 --bisections 2 --duration 1.5 --quiet)
 "$mocca" "${sweep[@]}" --out "$tmp/local" --jobs 2 >/dev/null 2>"$tmp/local.err"; lcode=$?
-"$mocca" "${sweep[@]}" --out "$tmp/slurm" --slurm --wait >/dev/null 2>"$tmp/slurm.err"; scode=$?
+"$mocca" "${sweep[@]}" --out "$tmp/slurm" --slurm --wait --sbatch-arg=--partition=test \
+    >/dev/null 2>"$tmp/slurm.err"; scode=$?
 cat "$tmp/slurm.err"
 check "local sweep exits 0 or 1 (got $lcode)" "[ $lcode -eq 0 ] || [ $lcode -eq 1 ]"
 check "Slurm sweep's merge job exits as the local one ($scode)" "[ $scode -eq $lcode ]"
