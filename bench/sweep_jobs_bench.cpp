@@ -34,7 +34,8 @@ double cpuSeconds() {
 void BM_PushSweep(benchmark::State& state) {
   const int workers = static_cast<int>(state.range(0));
   const ScenarioSpec spec = loadScenario(mocca::sourceDir() / "scenarios/push.yaml");
-  const fs::path dir = fs::temp_directory_path() / ("mocca_sweep_bench_" + std::to_string(getpid()));
+  const fs::path dir =
+      fs::temp_directory_path() / ("mocca_sweep_bench_" + std::to_string(getpid()));
   SweepOptions o;
   o.out_dir = dir / "out";
   o.directions = 4;
@@ -61,8 +62,14 @@ void BM_PushSweep(benchmark::State& state) {
   state.counters["trials"] = benchmark::Counter(trials, benchmark::Counter::kAvgIterations);
   state.counters["cpu_s_per_trial"] = cpu / trials;
 }
-BENCHMARK(BM_PushSweep)->ArgName("workers")->Arg(0)->Arg(1)->Arg(2)->UseRealTime()
-    ->Unit(benchmark::kSecond)->Iterations(1);
+BENCHMARK(BM_PushSweep)
+    ->ArgName("workers")
+    ->Arg(0)
+    ->Arg(1)
+    ->Arg(2)
+    ->UseRealTime()
+    ->Unit(benchmark::kSecond)
+    ->Iterations(1);
 
 }  // namespace
 

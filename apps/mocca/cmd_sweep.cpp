@@ -159,10 +159,11 @@ void registerPushSweep(CLI::App& app, Action& selected) {
       };
       if (j.jobs == 0 && !j.slurm && !j.merge_only) return print(scenario::pushSweep(spec, o));
       const scenario::JobStages stages = scenario::pushSweepJobs(spec, o);
-      std::vector<std::string> args = {"push-sweep", fs::absolute(file).string(), "--out",
-                                       fs::absolute(out).string(), "--directions",
-                                       std::to_string(directions), "--bisections",
-                                       std::to_string(bisections), "--bodies", bodies};
+      std::vector<std::string> args = {"push-sweep",   fs::absolute(file).string(),
+                                       "--out",        fs::absolute(out).string(),
+                                       "--directions", std::to_string(directions),
+                                       "--bisections", std::to_string(bisections),
+                                       "--bodies",     bodies};
       if (duration > 0.0) args.insert(args.end(), {"--duration", num(duration)});
       if (!controller.empty()) {
         args.insert(args.end(), {"--controller", fs::absolute(controller).string()});
@@ -190,11 +191,13 @@ void registerMonteCarlo(CLI::App& app, Action& selected) {
   mc->add_option("--runs", o.runs, "number of runs (default 100)")->check(CLI::PositiveNumber);
   mc->add_flag("--quick", quick, "20 runs (unless --runs is given)");
   mc->add_option("--seed", o.seed, "the sweep's seed (run i's: SplitMix64(seed + i))");
-  mc->add_option("--duration", o.duration_s, "simulated time of each run [s] (default: the "
-                                              "scenario's)")
+  mc->add_option("--duration", o.duration_s,
+                 "simulated time of each run [s] (default: the "
+                 "scenario's)")
       ->check(CLI::PositiveNumber);
-  mc->add_option("--controller", controller, "controller description YAML replacing the "
-                                             "scenario's");
+  mc->add_option("--controller", controller,
+                 "controller description YAML replacing the "
+                 "scenario's");
   mc->add_option("--mass-spread", o.mass_spread,
                  "controller_mass_scale ~ U[1 - s, 1 + s] (default 0.05)");
   mc->add_option("--com-offset", o.com_offset_m, "initial CoM offset x, y ~ U[-c, c] [m]");
@@ -211,23 +214,39 @@ void registerMonteCarlo(CLI::App& app, Action& selected) {
       o.out_dir = out;
       if (j.jobs == 0) j.jobs = 1;  // jobs always: one worker
       const scenario::JobStages stages = scenario::monteCarloJobs(spec, o);
-      std::vector<std::string> args = {
-          "monte-carlo", fs::absolute(file).string(), "--out", fs::absolute(out).string(),
-          "--runs", std::to_string(o.runs), "--seed", std::to_string(o.seed),
-          "--mass-spread", num(o.mass_spread), "--com-offset", num(o.com_offset_m),
-          "--friction-min", num(o.friction_min), "--friction-max", num(o.friction_max),
-          "--push-time-spread", num(o.push_time_spread_s), "--noise-force",
-          num(o.wrench_noise_force_n), "--noise-torque", num(o.wrench_noise_torque_nm)};
+      std::vector<std::string> args = {"monte-carlo",
+                                       fs::absolute(file).string(),
+                                       "--out",
+                                       fs::absolute(out).string(),
+                                       "--runs",
+                                       std::to_string(o.runs),
+                                       "--seed",
+                                       std::to_string(o.seed),
+                                       "--mass-spread",
+                                       num(o.mass_spread),
+                                       "--com-offset",
+                                       num(o.com_offset_m),
+                                       "--friction-min",
+                                       num(o.friction_min),
+                                       "--friction-max",
+                                       num(o.friction_max),
+                                       "--push-time-spread",
+                                       num(o.push_time_spread_s),
+                                       "--noise-force",
+                                       num(o.wrench_noise_force_n),
+                                       "--noise-torque",
+                                       num(o.wrench_noise_torque_nm)};
       if (o.duration_s > 0.0) args.insert(args.end(), {"--duration", num(o.duration_s)});
       if (!controller.empty()) {
         args.insert(args.end(), {"--controller", fs::absolute(controller).string()});
       }
       return execute(j, out, stages, args, [&] {
         const auto m = scenario::mergeMonteCarlo(spec, o, scenario::JobCache(cacheDir(j, out)));
-        std::fprintf(stderr, "monte-carlo %s: %d of %d runs succeeded (rate %.3f, 95 %% Wilson "
-                     "[%.3f, %.3f])\n", spec.name.c_str(), m["successes"].get<int>(),
-                     m["runs_with_result"].get<int>(), io::toDouble(m["success_rate"]),
-                     m["success_rate_wilson95_low"].get<double>(),
+        std::fprintf(stderr,
+                     "monte-carlo %s: %d of %d runs succeeded (rate %.3f, 95 %% Wilson "
+                     "[%.3f, %.3f])\n",
+                     spec.name.c_str(), m["successes"].get<int>(), m["runs_with_result"].get<int>(),
+                     io::toDouble(m["success_rate"]), m["success_rate_wilson95_low"].get<double>(),
                      m["success_rate_wilson95_high"].get<double>());
         nlohmann::json summary = m;
         summary.erase("run_results");
@@ -242,8 +261,9 @@ void registerJob(CLI::App& app, Action& selected) {
   auto* job = app.add_subcommand("job", "Sweep jobs (what local workers and Slurm tasks run)");
   job->require_subcommand(1);
   auto* run = job->add_subcommand(
-      "run", "Run one job of a cache (CACHE/<key>/job.json): writes result.json or failed.json; "
-             "exit 0 iff it succeeded");
+      "run",
+      "Run one job of a cache (CACHE/<key>/job.json): writes result.json or failed.json; "
+      "exit 0 iff it succeeded");
   static std::string dir;
   run->add_option("DIR", dir, "the job's cache directory")->required();
   run->callback([&selected] { selected = [] { return scenario::runJob(dir); }; });

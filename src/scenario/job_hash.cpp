@@ -93,8 +93,8 @@ std::string fileSha256(const fs::path& file) { return sha256Hex(readBytes(file))
 
 std::string treeSha256(const fs::path& dir) {
   std::vector<std::string> lines;
-  for (const auto& e : fs::recursive_directory_iterator(
-           dir, fs::directory_options::follow_directory_symlink)) {
+  for (const auto& e :
+       fs::recursive_directory_iterator(dir, fs::directory_options::follow_directory_symlink)) {
     if (!e.is_regular_file()) continue;
     lines.push_back(fs::relative(e.path(), dir).generic_string() + " " + fileSha256(e.path()));
   }

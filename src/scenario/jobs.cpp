@@ -22,10 +22,14 @@ namespace fs = std::filesystem;
 
 const char* jobStateName(JobState s) {
   switch (s) {
-    case JobState::kMissing: return "missing";
-    case JobState::kStarted: return "started";
-    case JobState::kFailed: return "failed";
-    case JobState::kDone: return "done";
+    case JobState::kMissing:
+      return "missing";
+    case JobState::kStarted:
+      return "started";
+    case JobState::kFailed:
+      return "failed";
+    case JobState::kDone:
+      return "done";
   }
   return "?";
 }
@@ -57,17 +61,19 @@ std::optional<nlohmann::json> JobCache::result(const std::string& key) const {
 std::string JobCache::problem(const std::string& key) const {
   const fs::path d = dir(key);
   switch (state(key)) {
-    case JobState::kDone: return "";
-    case JobState::kMissing: return "not run";
+    case JobState::kDone:
+      return "";
+    case JobState::kMissing:
+      return "not run";
     case JobState::kFailed: {
       const auto f = io::readJsonFile(d / "failed.json");
       return "failed: " + f.value("error", std::string("?"));
     }
     case JobState::kStarted: {
       const auto s = io::readJsonFile(d / "started.json");
-      return "killed or still running (started on " + s.value("host", std::string("?")) +
-             ", pid " + std::to_string(s.value("pid", 0)) + ", at " +
-             s.value("time", std::string("?")) + "; no result)";
+      return "killed or still running (started on " + s.value("host", std::string("?")) + ", pid " +
+             std::to_string(s.value("pid", 0)) + ", at " + s.value("time", std::string("?")) +
+             "; no result)";
     }
   }
   return "?";
@@ -229,8 +235,8 @@ void buryWorker(const JobCache& cache, Worker* w) {
       cache.state(w->key) != JobState::kFailed) {
     cache.fail(w->key, WIFSIGNALED(status)
                            ? "killed by signal " + std::to_string(WTERMSIG(status))
-                           : "its worker exited with code " +
-                                 std::to_string(WEXITSTATUS(status)) + " without a result");
+                           : "its worker exited with code " + std::to_string(WEXITSTATUS(status)) +
+                                 " without a result");
   }
   *w = Worker{};
 }
@@ -274,8 +280,8 @@ void runOnPool(const JobCache& cache, const std::vector<std::string>& todo,
       }
       ++finished;
       if (progress) {
-        std::fprintf(stderr, "jobs: %zu / %zu of this stage ran (%s: %s)\n", finished,
-                     todo.size(), key.substr(0, 12).c_str(), jobStateName(cache.state(key)));
+        std::fprintf(stderr, "jobs: %zu / %zu of this stage ran (%s: %s)\n", finished, todo.size(),
+                     key.substr(0, 12).c_str(), jobStateName(cache.state(key)));
       }
     }
   }
@@ -283,12 +289,12 @@ void runOnPool(const JobCache& cache, const std::vector<std::string>& todo,
 
 }  // namespace
 
-JobAccounting runLocal(const JobCache& cache, const JobStages& stages, int workers,
-                       bool progress) {
+JobAccounting runLocal(const JobCache& cache, const JobStages& stages, int workers, bool progress) {
   if (workers <= 0) workers = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   JobAccounting acc;
   // A worker that died leaves a closed pipe, not a SIGPIPE for the parent.
-  struct sigaction ignore{}, old{};
+  struct sigaction ignore {
+  }, old{};
   ignore.sa_handler = SIG_IGN;
   sigaction(SIGPIPE, &ignore, &old);
   std::vector<Worker> pool(static_cast<std::size_t>(workers));
@@ -394,7 +400,8 @@ int submitSlurm(const JobCache& cache, const JobStages& stages, const SlurmOptio
                             shellQuote(o.mocca.string()) + " job run \"$(sed -n \"$((" +
                             "SLURM_ARRAY_TASK_ID + 1))p\" " + shellQuote(list.string()) + ")\"\n");
     std::vector<std::string> args = {
-        "--array=0-" + std::to_string(todo.size() - 1), "--job-name=mocca-stage" + std::to_string(s),
+        "--array=0-" + std::to_string(todo.size() - 1),
+        "--job-name=mocca-stage" + std::to_string(s),
         "--output=" + (dir / ("stage" + std::to_string(s) + "_%A_%a.out")).string()};
     if (!previous.empty()) args.push_back("--dependency=afterany:" + previous);
     previous = sbatch(o, args, script, nullptr);

@@ -64,11 +64,12 @@ void checkOptions(const ScenarioSpec& spec, const MonteCarloOptions& o) {
   }
   if (o.runs < 1) throw InputError("", "--runs", "must be positive, got " + std::to_string(o.runs));
   if (!(o.mass_spread >= 0.0 && o.mass_spread < 1.0))
-    throw InputError("", "--mass-spread", "must be in [0, 1), got " + std::to_string(o.mass_spread));
+    throw InputError("", "--mass-spread",
+                     "must be in [0, 1), got " + std::to_string(o.mass_spread));
   if (!(o.friction_min > 0.0 && o.friction_min <= o.friction_max))
-    throw InputError("", "--friction", "needs 0 < min <= max, got " +
-                                           std::to_string(o.friction_min) + ", " +
-                                           std::to_string(o.friction_max));
+    throw InputError("", "--friction",
+                     "needs 0 < min <= max, got " + std::to_string(o.friction_min) + ", " +
+                         std::to_string(o.friction_max));
 }
 
 }  // namespace
@@ -160,7 +161,8 @@ nlohmann::json mergeMonteCarlo(const ScenarioSpec& spec, const MonteCarloOptions
       csv << (ok ? 1 : 0) << "\n";
     } else {
       rec["success"] = nullptr;
-      failed.push_back({{"key", job.key()}, {"kind", job.kind},
+      failed.push_back({{"key", job.key()},
+                        {"kind", job.kind},
                         {"what", "run " + std::to_string(job.params["run"].get<int>())},
                         {"problem", cache.problem(job.key())}});
       csv << "nan\n";
@@ -180,8 +182,8 @@ nlohmann::json mergeMonteCarlo(const ScenarioSpec& spec, const MonteCarloOptions
   m["runs"] = o.runs;
   m["runs_with_result"] = done;
   m["successes"] = successes;
-  m["success_rate"] = done > 0 ? static_cast<double>(successes) / done
-                               : std::numeric_limits<double>::quiet_NaN();
+  m["success_rate"] =
+      done > 0 ? static_cast<double>(successes) / done : std::numeric_limits<double>::quiet_NaN();
   m["success_rate_wilson95_low"] = w.low;
   m["success_rate_wilson95_high"] = w.high;
   m["seed"] = o.seed;

@@ -90,9 +90,9 @@ TEST(JobKey, ChangesWithEveryInputAndOnlyThen) {
   const nlohmann::json base = t.inputs();
   EXPECT_EQ(t.inputs(), base) << "stable when nothing changes";
   EXPECT_EQ(base["code"], codeVersion());
-  EXPECT_EQ(base["code"]["commit"].get<std::string>().size() == 40 ||
-                base["code"]["commit"] == "unknown",
-            true);
+  EXPECT_EQ(
+      base["code"]["commit"].get<std::string>().size() == 40 || base["code"]["commit"] == "unknown",
+      true);
   const Job job{.kind = "echo", .params = {{"value", 1}}, .inputs = base, .after = {}};
   const std::string key = job.key();
   EXPECT_EQ(key.size(), 64u);
@@ -204,8 +204,8 @@ TEST(JobCache, FailedAndKilledJobsAreReportedAsSuch) {
 // The bounds are the roots of (p̂ − p)² = z² p (1 − p) / n.
 TEST(Wilson, BoundsSolveTheScoreQuadratic) {
   const double z = 1.959963984540054;
-  for (const auto& [k, n] : std::vector<std::pair<int, int>>{{1, 10}, {5, 10}, {81, 263},
-                                                            {97, 100}, {20, 20}, {0, 20}}) {
+  for (const auto& [k, n] : std::vector<std::pair<int, int>>{
+           {1, 10}, {5, 10}, {81, 263}, {97, 100}, {20, 20}, {0, 20}}) {
     const WilsonInterval w = wilsonInterval(k, n);
     const double ph = double(k) / n;
     for (double p : {w.low, w.high}) {

@@ -101,13 +101,12 @@ struct JobAccounting {
 /// running one job at a time, as many as it is given, in this process's image. A worker that dies
 /// during a job (a crash, a signal) has that job recorded as failed ("killed by signal N") and is
 /// replaced. Progress on stderr if `progress`.
-JobAccounting runLocal(const JobCache& cache, const JobStages& stages, int workers,
-                       bool progress);
+JobAccounting runLocal(const JobCache& cache, const JobStages& stages, int workers, bool progress);
 
 struct SlurmOptions {
-  std::filesystem::path mocca;      ///< the mocca executable (absolute) the jobs run
-  std::filesystem::path work_dir;   ///< where the scripts, job lists and Slurm logs go
-  std::string merge_command;        ///< a shell command that merges (run after every stage)
+  std::filesystem::path mocca;           ///< the mocca executable (absolute) the jobs run
+  std::filesystem::path work_dir;        ///< where the scripts, job lists and Slurm logs go
+  std::string merge_command;             ///< a shell command that merges (run after every stage)
   std::vector<std::string> sbatch_args;  ///< extra sbatch options (e.g. --partition=P)
   bool wait = false;  ///< block until the merge job ends (sbatch --wait); its exit code returned
 };

@@ -18,15 +18,15 @@ namespace mocca::scenario {
 struct MonteCarloOptions {
   std::filesystem::path out_dir;
   int runs = 100;
-  std::uint64_t seed = 1;   ///< run i's seed: monteCarloSeed(seed, i)
-  double duration_s = 0.0;  ///< of each run [s]; 0: the scenario's
-  double mass_spread = 0.05;        ///< controller_mass_scale ~ U[1 − s, 1 + s]
-  double com_offset_m = 0.01;       ///< initial CoM offset x, y ~ U[−c, c] each [m]
-  double friction_min = 0.6;        ///< ground_friction ~ U[min, max] (acting alone)
+  std::uint64_t seed = 1;      ///< run i's seed: monteCarloSeed(seed, i)
+  double duration_s = 0.0;     ///< of each run [s]; 0: the scenario's
+  double mass_spread = 0.05;   ///< controller_mass_scale ~ U[1 − s, 1 + s]
+  double com_offset_m = 0.01;  ///< initial CoM offset x, y ~ U[−c, c] each [m]
+  double friction_min = 0.6;   ///< ground_friction ~ U[min, max] (acting alone)
   double friction_max = 1.0;
-  double push_time_spread_s = 0.1;  ///< the first push's start + U[−t, t] [s]
-  double wrench_noise_force_n = 5.0;   ///< σ of the sole forces' noise [N]
-  double wrench_noise_torque_nm = 0.5; ///< σ of the sole torques' noise [N·m]
+  double push_time_spread_s = 0.1;      ///< the first push's start + U[−t, t] [s]
+  double wrench_noise_force_n = 5.0;    ///< σ of the sole forces' noise [N]
+  double wrench_noise_torque_nm = 0.5;  ///< σ of the sole torques' noise [N·m]
 };
 
 /// The seed of run `i` (SplitMix64 of seed + i): independent streams for every run.
