@@ -26,6 +26,7 @@ find_package(mujoco 2.2 REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(OpenSSL REQUIRED COMPONENTS Crypto)  # SHA-256 of the sweep jobs' keys
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 pkg_check_modules(EGL REQUIRED IMPORTED_TARGET egl)
@@ -77,7 +78,7 @@ mocca_module(wbc DEPS mocca_feedback mocca_motion mocca_qp mocca_robot
              PRIVATE_DEPS mocca_common mocca_contact)
 mocca_module(sim DEPS mocca_contact mocca_robot PRIVATE_DEPS mocca_common)
 mocca_module(scenario DEPS mocca_centroidal mocca_common mocca_contact mocca_feedback mocca_io
-             mocca_motion mocca_robot mocca_sim mocca_wbc PRIVATE_DEPS mocca_video yaml-cpp)
+             mocca_motion mocca_robot mocca_sim mocca_wbc PRIVATE_DEPS mocca_video yaml-cpp OpenSSL::Crypto)
 # The code's version (commit + a hash of the uncommitted diff), regenerated at every build: the
 # sweep jobs' cache keys (src/scenario/code_version.cpp; docs/scenario.md "Sweeps as jobs").
 set(MOCCA_GENERATED_DIR "${CMAKE_BINARY_DIR}/generated")

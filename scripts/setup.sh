@@ -13,7 +13,7 @@ packages=(
   build-essential cmake pkg-config git
   libeigen3-dev libmujoco-dev libqhull-dev libgl-dev libegl-dev libgl1-mesa-dri libegl-mesa0
   coinor-libipopt-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
-  libgtest-dev libgmock-dev libbenchmark-dev libpng-dev
+  libgtest-dev libgmock-dev libbenchmark-dev libpng-dev libssl-dev
   gnuplot-nox ffmpeg
   slurm-wlm munge
 )
