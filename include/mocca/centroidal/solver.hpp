@@ -26,8 +26,6 @@ namespace mocca::centroidal {
 /// own (qp's kUnbounded and kBadInput have no counterpart here).
 enum class SolveStatus {
   kOptimal,         ///< KKT conditions met to tolerance
-  /// The former name of kOptimal, for branches written before the rename; use kOptimal.
-  kSolved [[deprecated("use SolveStatus::kOptimal")]] = kOptimal,
   kInfeasible,      ///< the constraints could not be met (locally: the problem is nonconvex)
   kMaxIterations,   ///< feasible to tolerance, but not optimal within the iteration limit
   kNumericalError,  ///< the linear algebra failed or produced non-finite numbers
