@@ -24,12 +24,13 @@ Cascade::Cascade(int n, int maxLevels, int maxEqRows, int maxIneqRows, const Hqp
       maxEq_(maxEqRows),
       maxIneq_(maxIneqRows),
       maxB_(std::max(maxEqRows, n) + maxIneqRows),
-      dual_(std::max(n, 1), std::max(maxIneqRows, 1)),
+      dualStart_(n, maxIneqRows),
       // Columns of N: a working set (≤ maxIneq rows) or a level's rows to eliminate (its
       // equality rows, a linear term and the inequality rows it fixes).
       ws_(std::max(n, 1), std::max({std::max(n, 1), maxEqRows + maxIneqRows + 1, 1}) + 1, maxB_,
           std::max(maxIneqRows, 1)),
-      basis_(n) {
+      basis_(n),
+      crash_(n) {
   const int nn = std::max(n, 1);
   AeT.setZero(nn, std::max(maxEq_, 1));
   be.setZero(std::max(maxEq_, 1));
@@ -55,11 +56,11 @@ Cascade::Cascade(int n, int maxLevels, int maxEqRows, int maxIneqRows, const Hqp
   rowValue_.setZero(mi);
   rowChange_.setZero(mi);
   rowProducts_.setZero(mi);
-  lo_.setZero(mi);
-  hi_.setZero(mi);
+  lower_.setZero(mi);
+  upper_.setZero(mi);
   lambda_.setZero(mi);
   state_.assign(mi, kFree);
-  fixed_.assign(mi, 0);
+  fixed_.assign(mi, kFree);
   fixList_.assign(mi, 0);
   fixLambda_.setZero(mi);
   warm_.assign(static_cast<size_t>(maxLevels_ + 1) * mi, kFree);
@@ -67,40 +68,29 @@ Cascade::Cascade(int n, int maxLevels, int maxEqRows, int maxIneqRows, const Hqp
   lastActive_.assign(mi, kFree);
   leftFreedom_.assign(maxLevels_ + 1, 0);
   consistent_.assign(maxLevels_ + 1, 0);
-  guessRow_.assign(mi, 0);
+  guessRow_.assign(mi, GuessRow{});
   guessStamp_.assign(mi, -1);
   blockedRecently_.assign(static_cast<size_t>(maxLevels_ + 1) * mi, 0);
-  Hd_.setZero(nn, nn);
-  Nd_.setZero(nn, mi);
-  gd_.setZero(nn);
-  cd_.setZero(mi);
-  lod_.setZero(mi);
-  hid_.setZero(mi);
-  tolD_.setZero(mi);
-  dualRow_.assign(mi, 0);
-  Hc_.setZero(nn, nn);
   xStart_.setZero(n);
-  xc_.setZero(nn);
-  lltC_ = Eigen::LLT<Eigen::MatrixXd>(nn);
-  sigEq_.assign(maxLevels_ + 2, -1);
-  sigIneq_.assign(maxLevels_ + 2, -1);
+  shapeEq_.assign(maxLevels_ + 2, -1);
+  shapeIneq_.assign(maxLevels_ + 2, -1);
 
   // Columns of ws_.N: a working set (≤ maxIneq rows) or a level's rows to eliminate (its equality
   // rows, a linear term and the inequality rows it fixes).
   const int wide = std::max({nn, maxEq_ + maxIneq_ + 1, 1}) + 1;
   eqQr_.setZero(nn, std::max(maxEq_, 1));
   eqTau_.setZero(std::max(maxEq_, 1));
-  rowv_.setZero(nn + 1);
+  linearQt_.setZero(nn + 1);
   B_.setZero(maxB_, nn);
-  K_.setZero(maxB_, nn);
-  Ksort_.setZero(maxB_, nn);
-  Yw_.setZero(nn, nn);
+  lsqMatrix_.setZero(maxB_, nn);
+  lsqSorted_.setZero(maxB_, nn);
+  guessColumns_.setZero(nn, nn);
   rowNorm_.setZero(maxB_);
   rowOrder_.assign(maxB_, 0);
   lsqTarget_.setZero(maxB_);
-  tauK_.setZero(nn);
-  tauZ_.setZero(nn);
-  norm2_.setZero(2 * std::max(wide, maxB_) + 2);
+  lsqTau_.setZero(nn);
+  rzTau_.setZero(nn);
+  columnNorms_.setZero(2 * std::max(wide, maxB_) + 2);
   lsqResidual_.setZero(maxB_);
   linearQ2_.setZero(nn);
   linearRz_.setZero(nn);
@@ -115,10 +105,10 @@ Cascade::Cascade(int n, int maxLevels, int maxEqRows, int maxIneqRows, const Hqp
   grad_.setZero(nn);
   linearZ_.setZero(nn);
   pendingGap_.setZero(nn);
-  permK_.assign(nn, 0);
-  S_.assign(mi, 0);
-  V_.assign(mi, 0);
-  kqV_.assign(mi, 0);
+  lsqPerm_.assign(nn, 0);
+  hardRows_.assign(mi, 0);
+  softRows_.assign(mi, 0);
+  trackedSoftRows_.assign(mi, 0);
   eqRow_.assign(std::max(maxEq_, 1), 0);
   pending_.assign(nn, 0);
   depEpoch_.assign(mi, -1);
@@ -153,16 +143,16 @@ void Cascade::run(HqpResult& result) {
   const int mI = ineqBegin[L];
 
   // Warm start survives only if the shape is unchanged.
-  bool same = (L == sigLevels_) && (linearLevel == sigLinear_);
+  bool same = (L == shapeLevels_) && (linearLevel == shapeLinear_);
   for (int k = 0; k <= L && same; ++k)
-    same = sigEq_[k] == eqBegin[k] && sigIneq_[k] == ineqBegin[k];
+    same = shapeEq_[k] == eqBegin[k] && shapeIneq_[k] == ineqBegin[k];
   if (!same || !options.warmStart) {
     resetWarm();
-    sigLevels_ = L;
-    sigLinear_ = linearLevel;
+    shapeLevels_ = L;
+    shapeLinear_ = linearLevel;
     for (int k = 0; k <= L; ++k) {
-      sigEq_[k] = eqBegin[k];
-      sigIneq_[k] = ineqBegin[k];
+      shapeEq_[k] = eqBegin[k];
+      shapeIneq_[k] = ineqBegin[k];
     }
   }
 
@@ -170,33 +160,15 @@ void Cascade::run(HqpResult& result) {
   // eliminations' reflectors may be pending on it, see "Deferred eliminations").
   basis_.identity = true;
   basis_.zOff = 0;
-  cvRows_ = 0;
+  valuedRows_ = 0;
   basis_.r = n_;
   basis_.rBase = n_;
   basis_.nPend = 0;
-  // From the previous solution (options.warmStartFromSolution): the cascade starts at its x, and
-  // every level's guess is its active set (lastActive_), instead of x = 0 and the level's own
-  // active set of the previous call.
-  fromSolution_ = options.warmStart && options.warmStartFromSolution && lastValid_;
-  if (!fromSolution_) x_.setZero();
-  // The crash start: computed on a cold solve; a warm solve after one that took it starts at
-  // the same point again (the levels' guesses were reached from there), computed afresh only
-  // when the last solve needed more than two iterations a level.
-  result.start = fromSolution_ ? StartPoint::kPreviousSolution : StartPoint::kZero;
-  if (!fromSolution_ && options.crashStart) {
-    const bool cold = !(options.warmStart && warmValid_[0]);
-    if (cold || (crashUsed_ && crashStale_)) {
-      crashUsed_ = crashStart(mE, mI);
-      if (crashUsed_) result.start = StartPoint::kCrash;
-    } else if (crashUsed_) {
-      x_.head(n_) = xc_.head(n_);
-      result.start = StartPoint::kCrashReused;
-    }
-  }
+  result.start = chooseStartPoint(mE, mI);
   xStart_ = x_.head(n_);
   if (mI > 0) lambda_.head(mI).setZero();
   std::fill(state_.begin(), state_.begin() + std::max(mI, 1), kFree);
-  std::fill(fixed_.begin(), fixed_.begin() + std::max(mI, 1), 0);
+  std::fill(fixed_.begin(), fixed_.begin() + std::max(mI, 1), kFree);
 
   result.status = SolveStatus::kOptimal;
   result.iterations = 0;
@@ -214,14 +186,14 @@ void Cascade::run(HqpResult& result) {
       break;
     }
     const auto tl = std::chrono::steady_clock::now();
-    SolveStatus st = solveStage(k, minNorm, rep, result);
+    SolveStatus st = solveStage(k, minNorm, rep);
     const int rows = minNorm ? mI : ineqBegin[k + 1];
     if (multiplierStage < 0 ? !rep.skipped : k == multiplierStage) {
       for (int j = 0; j < mI; ++j) {
         const bool used = j < rows && !rep.skipped;
-        const signed char side = fixed_[j] != 0 ? fixed_[j] : static_cast<signed char>(state_[j]);
-        result.active[j] = used ? (side > 0) - (side < 0) : 0;
-        result.lambda[j] = used ? (fixed_[j] != 0 ? fixLambda_[j] : lambda_[j]) : 0.0;
+        const RowState state = fixed_[j] != kFree ? fixed_[j] : state_[j];
+        result.active[j] = used ? sideOf(state) : 0;
+        result.lambda[j] = used ? (fixed_[j] != kFree ? fixLambda_[j] : lambda_[j]) : 0.0;
       }
     }
     if (st != SolveStatus::kOptimal && result.status == SolveStatus::kOptimal) result.status = st;
@@ -241,7 +213,7 @@ void Cascade::run(HqpResult& result) {
   result.x.head(n_) = x_;
   lastValid_ = result.status == SolveStatus::kOptimal && x_.allFinite();
   crashStale_ = result.iterations > 2 * L;
-  for (int j = 0; j < mI; ++j) lastActive_[j] = static_cast<RowState>(result.active[j]);
+  for (int j = 0; j < mI; ++j) lastActive_[j] = stateOfSide(result.active[j]);
   if (mE > 0) lsqResidual_.head(mE).noalias() = AeT.leftCols(mE).transpose() * x_;
   ineqValues(0, mI, x_.data(), rowProducts_.data());
   for (int k = 0; k < L; ++k) {
@@ -263,8 +235,7 @@ void Cascade::run(HqpResult& result) {
   result.timeUs = microsSince(t0);
 }
 
-SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult& result) {
-  (void)result;
+SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep) {
   Stage s;
   s.k = k;
   s.minNorm = minNorm;
@@ -272,9 +243,13 @@ SolveStatus Cascade::solveStage(int k, bool minNorm, LevelReport& rep, HqpResult
   ws_.reset();
   if (beginStage(s)) return SolveStatus::kOptimal;
   projectStage(s);
-  seedActiveSet(s);
-  directStep(s);
-  dualStart(s);
+  startStage(s);
+  // The level's start policies in turn (kLevelStarts): each that applies takes its start, until
+  // one solves the level.
+  for (const LevelStart& policy : kLevelStarts) {
+    if (s.status == SolveStatus::kOptimal) break;
+    if ((this->*policy.applies)(s)) (this->*policy.take)(s);
+  }
   iterate(s);
   finishStage(s);
   return s.status;
@@ -285,7 +260,7 @@ double Cascade::startExtra(int mEq, int iEnd, const RowState* guess) const {
   for (int i = 0; i < mEq; ++i) extra += basis_.pendingExtra(aeNnz_[eqRow_[i]]);
   if (guess != nullptr)
     for (int j = 0; j < iEnd; ++j)
-      if (guess[j] != 0 && fixed_[j] == 0) extra += basis_.pendingExtra(ciNnz_[j]);
+      if (guess[j] != kFree && fixed_[j] == kFree) extra += basis_.pendingExtra(ciNnz_[j]);
   return extra;
 }
 
@@ -298,7 +273,7 @@ void Cascade::eliminate(int k, LevelReport& rep) {
   // The inequality rows this level fixes are held at their side by the levels below.
   for (int f = 0; f < nFix_; ++f) {
     const int j = fixList_[f];
-    fixed_[j] = state_[j] > 0 ? 1 : -1;
+    fixed_[j] = isUpper(state_[j]) ? kAtUpper : kAtLower;
     fixLambda_[j] = lambda_[j];
   }
   if (fixesAll_ && k != linearLevel) {
@@ -340,7 +315,7 @@ void Cascade::eliminate(int k, LevelReport& rep) {
       ++cols;
     }
     rho = cols > 0 ? pivotedQr(ws_.N.data(), ldN, r, cols, 0.0, options.rankTol, ws_.perm.data(),
-                               ws_.tau.data(), norm2_.data())
+                               ws_.tau.data(), columnNorms_.data())
                    : 0;
   }
   // Z ← Z Q₂ (n × (r − ρ)), deferred: the ρ reflectors join the pending ones (acting on base

@@ -3,13 +3,13 @@
 // levels solved by nullspace elimination and a primal active-set method. The caller stages the
 // rows in the public buffers (sized at construction), then calls run(). See docs/qp.md.
 
-#include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
 #include <vector>
 
-#include "dual_qp.hpp"
+#include "crash_start.hpp"
+#include "dual_start.hpp"
 #include "mocca/qp/hqp_solver.hpp"
 #include "nullspace_basis.hpp"
 #include "working_set_qr.hpp"
@@ -20,8 +20,9 @@ namespace mocca::qp::detail {
 /// those while staging them).
 InputCheck checkProblem(const HqpProblem& problem, bool matrixEntries);
 
-/// The state of an inequality row in a stage (Cascade::state_) and in a level's guess (warm_).
-/// Its sign is the side: > 0 the upper bound, < 0 the lower.
+/// The state of an inequality row in a stage (Cascade::state_), in a level's guess (warm_), and of
+/// a row a higher level fixed (fixed_: kFree, kAtUpper or kAtLower). Its sign is the side: > 0
+/// the upper bound, < 0 the lower (use isUpper(), isLower()).
 enum RowState : signed char {
   kFree = 0,          ///< not in the working set nor in the objective
   kAtUpper = 1,       ///< a hard row in the working set at its upper bound; a soft row (of the
@@ -30,6 +31,9 @@ enum RowState : signed char {
   kHeldAtUpper = 2,   ///< a soft row held at its upper bound as a hard row of the working set
   kHeldAtLower = -2,  ///< the same at the lower bound
 };
+/// At (or held at) the upper bound; at (or held at) the lower bound.
+inline bool isUpper(RowState s) { return s == kAtUpper || s == kHeldAtUpper; }
+inline bool isLower(RowState s) { return s == kAtLower || s == kHeldAtLower; }
 /// kAtUpper for side > 0, else kAtLower.
 inline RowState atSide(int side) { return side > 0 ? kAtUpper : kAtLower; }
 /// kHeldAtUpper for side > 0, else kHeldAtLower.
@@ -38,7 +42,11 @@ inline bool isHeld(RowState s) { return s == kHeldAtUpper || s == kHeldAtLower; 
 /// At a bound and not held: a hard row in the working set, or a soft row in the objective.
 inline bool isAtBound(RowState s) { return s == kAtUpper || s == kAtLower; }
 /// A held soft row released into the objective at the same side.
-inline RowState unheld(RowState s) { return s > 0 ? kAtUpper : kAtLower; }
+inline RowState unheld(RowState s) { return isUpper(s) ? kAtUpper : kAtLower; }
+/// The side of a state as HqpResult::active reports it: +1 upper, −1 lower, 0 free.
+inline int sideOf(RowState s) { return isUpper(s) ? 1 : isLower(s) ? -1 : 0; }
+/// The state HqpResult::active's side gives (kAtUpper, kAtLower or kFree).
+inline RowState stateOfSide(int side) { return side > 0 ? kAtUpper : side < 0 ? kAtLower : kFree; }
 
 class Cascade {
  public:
@@ -98,11 +106,6 @@ class Cascade {
   int maxIneqRows() const { return maxIneq_; }
 
  private:
-  // ε of the dual start (dualStart()), relative to the largest diagonal entry of BᵀB: small
-  // enough that the strictly convex QP's active set is one of the level's optima (bench hqp),
-  // large enough that H's condition number, at most 1 + r · 1e8 (BᵀB's largest eigenvalue is at
-  // most its trace, r times its largest diagonal entry), leaves the dual method's factors accurate.
-  static constexpr double kDualRegularisation = 1e-8;
   static constexpr unsigned char kBlockMemory = 100;  // solves a blocking row stays in the guess
   static constexpr int kDirectGuess = 8;    // guess rows the direct step may hold (directStep())
   static constexpr int kPendingBlocks = 4;  // blocked steps before pending warm rows are dropped
@@ -119,41 +122,66 @@ class Cascade {
     int mEq = 0;             ///< the stage's non-zero equality rows (eqRow_), or n
     bool eqContiguous = false, hasLinear = false;
     double tolP = 0.0, xScale = 0.0;  ///< rowTol()'s primal tolerance and size of x
-    // Its projection and start (projectStage(), seedActiveSet(), directStep(), dualStart()).
+    // Its projection (projectStage()).
     long wOff = 0;           ///< offset of the level's rows in warm_ and blockedRecently_
     bool warm = false;       ///< the level starts from a guess
     double pendSpent = 0.0;  ///< flops spent on projections through pending reflectors
-    double linScale = 0.0;
-    bool startViolated = false, consistentGuess = false;
-    int nGuessed = 0, higherActive = 0;
-    int dualIterations = 0;
-    bool dualEligible = false, stepEnded = false;
-    int stepViolates = 0;
-    int ldN = 0;
-    SolveStatus status = SolveStatus::kMaxIterations;
-    int it = 0;
-    int lastReleased = -1;
-    bool emptyStart = false;
-    int nGuess = 0, nDepGuess = 0, guessRank = 0;
-    bool forgetGuess = false;
+    double linScale = 0.0;   ///< ‖Zᵀc‖∞ of the linear term (0 without one)
+    // Its start (startStage() and the start policies, kLevelStarts).
+    bool startViolated = false;    ///< a row of this level is outside its interval at the start
+    bool consistentGuess = false;  ///< the level's last solve was consistent (consistent_)
+    int nGuessed = 0;      ///< a consistent level's guess rows recorded in guessRow_
+    int higherActive = 0;  ///< rows active at the higher level's optimum (a cold level's seeds)
+    int dualIterations = 0;      ///< the dual start's iterations
+    bool dualEligible = false;   ///< the dual start may be taken (a cold level of equalities)
+    bool stepEnded = false;      ///< the direct step was computed and its end checked on every row
+    int stepViolates = 0;        ///< rows outside their intervals at the direct step's end
+    int ldN = 0;                 ///< leading dimension of ws_.N
+    SolveStatus status = SolveStatus::kMaxIterations;  ///< kOptimal once the stage is solved
+    int it = 0;                  ///< primal iterations (the direct step counts one)
+    int lastReleased = -1;       ///< the row the last multiplier check released (ratioTest())
+    bool emptyStart = false;     ///< the direct step is tried (directStepApplies())
+    int nGuess = 0;              ///< guess rows the direct step holds (guessRow_[0..nGuess))
+    int nDepGuess = 0;           ///< of them, dependent on the others
+    int guessRank = 0;           ///< of them, independent ones (directStepToGuess())
+    bool forgetGuess = false;    ///< the direct step met a consistent level's guess, freedom left
     // The active-set iterations (iterate()).
     int pendingBlocks = 0;    ///< blocked steps while warm rows were still pending
     bool lsqStale = false;    ///< a row joined the working set after the last least-squares solve
     int guessAdds = 0;        ///< rows a blocked warm guess was completed with (ratioTest())
     bool forgetWeak = false;  ///< the optimum is that of a consistent level (finishStage())
-    int t = 0, nV = 0;        ///< hard rows S_[0..t), soft rows in the objective V_[0..nV)
-    int ldQ = 0;
-    bool updates = false;  ///< options.factorizationUpdates
+    int t = 0;                ///< hard rows in the working set, hardRows_[0..t)
+    int nV = 0;               ///< soft rows in the objective, softRows_[0..nV)
+    int ldQ = 0;              ///< leading dimension of ws_.Q
+    bool updates = false;     ///< options.factorizationUpdates
     // One iteration's step and ratio test.
-    bool anyPending = false, ray = false, guessing = false;
-    int mB = 0;
-    double endViolation = 0.0, alpha = 0.0, pNorm = 0.0;
-    int endRow = -1, block = -1, worst = -1;
-    signed char endSide = 0, side = 0;
-    bool toObjective = false;
+    bool anyPending = false;  ///< working-set rows the point does not meet yet (pendingStep())
+    bool ray = false;         ///< the least-squares step is a descent ray (unbounded direction)
+    bool guessing = false;    ///< a blocked step completes the warm guess (ratioTest())
+    int mB = 0;               ///< rows of the least-squares matrix B (equality and soft rows)
+    double endViolation = 0.0;  ///< the largest violation at the step's end, in the row's scale
+    double alpha = 0.0;         ///< the step length the ratio test allows
+    double pNorm = 0.0;         ///< ‖p‖∞ of the step
+    int endRow = -1;            ///< the row violated most at the step's end (−1: none)
+    int block = -1;             ///< the blocking row (−1: none)
+    int worst = -1;             ///< the row the multiplier check releases (−1: optimal)
+    signed char endSide = 0, side = 0;  ///< endRow's and block's side (+1 upper, −1 lower)
+    bool toObjective = false;   ///< the worst is a held soft row asking to be violated
   };
-  SolveStatus solveStage(int k, bool minNormStage, LevelReport& report, HqpResult& result);
-  // The pieces of solveStage(), in their order (cascade_stage.cpp, cascade_iterate.cpp).
+  /// Solves stage k (the least-norm stage when minNormStage): its rows, the level's start
+  /// policies in turn, the iterations, its end.
+  SolveStatus solveStage(int k, bool minNormStage, LevelReport& report);
+  /// A start policy of a level (start_policies.cpp): whether it applies to the stage as the
+  /// policies before it left it (it may record what its start needs), and the start it takes:
+  /// an initial active set, or the level's optimum (Stage::status kOptimal, which ends the loop).
+  struct LevelStart {
+    const char* name;
+    bool (Cascade::*applies)(Stage&);
+    void (Cascade::*take)(Stage&);
+  };
+  static const LevelStart kLevelStarts[4];
+  // The pieces of solveStage(), in their order (cascade_stage.cpp, start_policies.cpp,
+  // cascade_iterate.cpp).
   /// The stage's rows; true if it is skipped (no freedom, or nothing to optimise).
   bool beginStage(Stage& s);
   /// Forms Z if the stage's rows would cost more through the pending reflectors; projects the
@@ -161,15 +189,27 @@ class Cascade {
   void projectStage(Stage& s);
   /// Projects inequality row j onto Z (once a stage); false if it is fixed by higher levels.
   bool ensureProjected(Stage& s, int j);
-  /// The initial active set: the warm guess or the higher level's, the rows the start violates.
-  void seedActiveSet(Stage& s);
-  /// The direct step from the QR of the level's equality rows (docs/qp.md, step 1).
+  /// The state of a stage's start before the policies (no step, no iteration, nothing solved).
+  void startStage(Stage& s);
+  /// Warm: the guess is the previous solution's active set or the level's own last one.
+  bool warmGuessApplies(Stage& s);
+  void warmGuess(Stage& s);
+  /// Cold: the guess is the higher level's active set (options.seedFromHigherLevel).
+  bool higherLevelApplies(Stage& s);
+  void higherLevelGuess(Stage& s);
+  /// After either guess: rows it cannot hold leave it, the rows the start violates join the
+  /// objective, a consistent level's guess is recorded for the direct step.
+  void admitStartRows(Stage& s);
+  /// The direct step from the QR of the level's equality rows (docs/qp.md, step 1): tried on a
+  /// level of equality rows with an empty initial working set (or a few guess rows to hold).
+  bool directStepApplies(Stage& s);
   void directStep(Stage& s);
   /// The direct step's guess rows put at their bounds (step_ += Q [0; y₂]); returns guessRank.
   void directStepToGuess(Stage& s, int rhoE);
   /// Whether the direct step's end (step_) holds every row it must; rowChange_ ← the rows' motion.
   bool directStepEnds(Stage& s, bool full);
-  /// The dual start of a cold level (Goldfarb–Idnani, dual_qp.hpp).
+  /// The dual start of a cold level (dual_start.hpp): where many rows are likely to be active.
+  bool dualStartApplies(Stage& s);
   void dualStart(Stage& s);
   /// The primal active-set iterations, and their pieces.
   void iterate(Stage& s);
@@ -196,21 +236,19 @@ class Cascade {
   double rowTol(const Stage& s, int j, double bnd) const {
     return s.tolP * std::max(std::abs(bnd), ciNorm_[j] * s.xScale);
   }
-  // guessRow_[g]: row j held at its upper bound as j + 1, at its lower as −(j + 1).
-  static int guessCode(int j, int side) { return side > 0 ? j + 1 : -(j + 1); }
-  int guessAt(int g) const { return std::abs(guessRow_[g]) - 1; }
+  int guessAt(int g) const { return guessRow_[g].row; }
   auto Q1(const Stage& s) { return ws_.Q.topLeftCorner(s.r, ws_.rank); }
   auto Q2(const Stage& s) { return ws_.Q.block(0, ws_.rank, s.r, s.r - ws_.rank); }
   bool minNormLsq(int mB, int kdim, bool hasLinear, double rayTol);
   void minNormLsqWide(int mB, int kdim);
   void eliminate(int k, LevelReport& report);
-  /// HqpOptions::crashStart: x_ ← the weighted least-squares point of the mE equality rows if
-  /// the mI inequality rows are violated less there than at x_ = 0. Returns whether it did.
-  bool crashStart(int mE, int mI);
+  /// The solve's start point x_ (and fromSolution_): the previous solution, the crash start's
+  /// point (crash_start.hpp: computed on a cold solve, reused by the warm solves after it) or 0.
+  StartPoint chooseStartPoint(int mE, int mI);
   void accumulateQ2(int r, int rho, Eigen::Ref<Eigen::MatrixXd, 0, Eigen::OuterStride<>> W);
 
   int n_, maxLevels_, maxEq_, maxIneq_, maxB_;
-  DualQp dual_;  // a cold level's starting active set (solveStage())
+  DualStart dualStart_;  // a cold level's starting active set (dualStart())
   /// The working set's QR (iterate()); its N, tau and perm are also the scratch of the QRs of a
   /// level's equality rows (directStep(), eliminate()).
   WorkingSetQr ws_;
@@ -226,16 +264,20 @@ class Cascade {
   std::vector<long long> sticky_;  // == stamp_: released and re-blocked at once in this stage
   long long stamp_ = 0;
   Eigen::VectorXd stepX_;  // the step in x-space, Z p (rowMotion())
-  Eigen::VectorXd czNorm_, ciNorm_, aeNorm_, lo_, hi_, lambda_;
+  Eigen::VectorXd czNorm_;  // ‖C_j Z‖ of the projected inequality rows (0: fixed by higher levels)
+  Eigen::VectorXd ciNorm_, aeNorm_;  // ‖C_j‖, ‖A_i‖ (staging)
+  Eigen::VectorXd lower_, upper_;    // the rows' bounds in this stage (relaxByViolation())
+  Eigen::VectorXd lambda_;           // the rows' multipliers
   Eigen::VectorXd rowValue_;   // C x of the inequality rows at the stage's start
   Eigen::VectorXd rowChange_;  // C Z z: their change since (accumulated step by step)
   Eigen::VectorXd
       rowProducts_;  // C v for a v: a step's motion of the rows (rowMotion()), or values
-  int cvRows_ = 0;   // rows [0, cvRows_) of rowValue_ hold C x at x_
+  int valuedRows_ = 0;  // rows [0, valuedRows_) of rowValue_ hold C x at x_
   std::vector<RowState> state_;
   // Rows fixed by a higher level's optimality (eliminated into Z with that level's equalities):
-  // ±1 the side they are held at, 0 free. fixList_[0..nFix_): the rows the current stage fixes.
-  std::vector<signed char> fixed_;
+  // kAtUpper / kAtLower the side they are held at, kFree not fixed. fixList_[0..nFix_): the rows
+  // the current stage fixes.
+  std::vector<RowState> fixed_;
   std::vector<int> fixList_;
   int nFix_ = 0;
   bool fixesAll_ = false;   // the stage's fixed rows and equality rows leave no freedom
@@ -253,9 +295,13 @@ class Cascade {
   /// Per level: its last solve ended optimal fixing no inequality row (no multiplier clearly
   /// non-zero, no soft row left violated), so its next warm guess is tried by the direct step.
   std::vector<char> consistent_;
-  /// The direct step's guess rows: j + 1 held at the upper bound, −(j + 1) at the lower;
-  /// guessStamp_[j] == stamp_ marks them.
-  std::vector<int> guessRow_;
+  /// The direct step's guess rows: the row and the side it is held at (isUpper(side): its
+  /// upper bound); guessStamp_[j] == stamp_ marks them.
+  struct GuessRow {
+    int row = 0;
+    RowState side = kFree;
+  };
+  std::vector<GuessRow> guessRow_;
   std::vector<long long> guessStamp_;
   Eigen::MatrixXd eqQr_;
   Eigen::VectorXd eqTau_;
@@ -269,25 +315,22 @@ class Cascade {
   /// Per level and row (as warm_): solves left during which the row, having blocked a step of
   /// that level, stays in its guess even when weakly active (see solveStage()).
   std::vector<unsigned char> blockedRecently_;
-  // The dual start's strictly convex QP (solveStage()): Hessian, gradient, the candidate rows'
-  // projected normals, values, bounds and tolerances, and which rows they are.
-  Eigen::MatrixXd Hd_, Nd_;
-  Eigen::VectorXd gd_, cd_, lod_, hid_, tolD_;
-  std::vector<int> dualRow_;
-  // The crash start's normal equations (crashStart()) and whether the last solve took it.
-  Eigen::MatrixXd Hc_;
-  Eigen::VectorXd xc_;
-  Eigen::LLT<Eigen::MatrixXd> lltC_;
+  // The crash start (chooseStartPoint()) and whether the last solve took it.
+  CrashStart crash_;
   bool crashUsed_ = false;
   Eigen::VectorXd xStart_;   // n: where the last run() started (startPoint())
   bool crashStale_ = false;  // the last solve took more than two iterations a level
-  std::vector<int> sigEq_, sigIneq_;
-  int sigLevels_ = -1, sigLinear_ = -2;
+  // The shape of the last problem (levels, their row offsets, the linear term's level): a warm
+  // start needs the same.
+  std::vector<int> shapeEq_, shapeIneq_;
+  int shapeLevels_ = -1, shapeLinear_ = -2;
   // Active-set iteration workspace.
-  Eigen::MatrixXd B_, K_, Ksort_;
-  std::vector<int> kqV_;  // the soft rows whose B rows ws_.K was formed with
-  Eigen::MatrixXd Yw_;    // scratch columns (the direct step's guess rows)
-  Eigen::VectorXd rowv_;
+  Eigen::MatrixXd B_;          // the least-squares rows B (weighted equality rows, then soft rows)
+  Eigen::MatrixXd lsqMatrix_;  // K = B Q₂, then its QR (minNormLsq()); also the direct step's
+  Eigen::MatrixXd lsqSorted_;  // K's rows in decreasing norm (or Kᵀ: minNormLsqWide())
+  std::vector<int> trackedSoftRows_;  // the soft rows whose B rows ws_.K was formed with
+  Eigen::MatrixXd guessColumns_;      // the direct step's guess rows, Qᵀ (W Z)ᵀ
+  Eigen::VectorXd linearQt_;          // Qᵀ Zᵀc: the linear term through the working set's Q
   Eigen::VectorXd rowNorm_;
   std::vector<int> rowOrder_;
   Eigen::VectorXd lsqTarget_;    // d: the least-squares rows' targets, B z ≈ d (rows of B_)
@@ -305,8 +348,10 @@ class Cascade {
   Eigen::VectorXd lsqSolution_;  // minNormLsq()'s solution before its permutation
   Eigen::VectorXd directRhs_;    // the direct step's right-hand sides (equality and guess rows)
   Eigen::VectorXd work_;         // scratch of the multipliers, R solves and sorting
-  Eigen::VectorXd tauK_, tauZ_, norm2_;  // the least-squares QR's and RZ's τ, column norms
-  std::vector<int> permK_, S_, V_;
+  Eigen::VectorXd lsqTau_, rzTau_;  // the least-squares QR's and RZ's τ
+  Eigen::VectorXd columnNorms_;     // the pivoted QRs' column norms (and B's row norms)
+  std::vector<int> lsqPerm_;        // the least-squares QR's column permutation
+  std::vector<int> hardRows_, softRows_;  // the working set's candidates and the objective's rows
   std::vector<char> pending_;
   // Rows found dependent on the working set since it last lost a row (depEpoch_[j] == epoch_)
   // do not block the ratio test.
@@ -333,7 +378,7 @@ class Cascade {
   /// The step step_ (in z) in x-space, stepX_ = Z p, and the motion of rows [0, end) along it,
   /// rowProducts_ = C px. Returns ‖px‖.
   double rowMotion(int end);
-  /// Bounds [lo_, hi_] of rows [begin, end) ← [l, u] shifted by their violation at x_ (rowProducts_
+  /// Bounds [lower_, upper_] of rows [begin, end) ← [l, u] shifted by their violation at x_ (rowProducts_
   /// gets their values): the rows hold for the levels below with their optimal slack. `values`: C x
   /// of the rows at x_ (nullptr: computed here).
   void relaxByViolation(int begin, int end, const double* values = nullptr);

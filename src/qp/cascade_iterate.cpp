@@ -56,21 +56,21 @@ void Cascade::formWorkingSet(Stage& stage) {
   nV = 0;
   // Soft rows of this level: kAtUpper/kAtLower in the objective (V), held (isHeld()) as hard rows.
   for (int j = iMid; j < iEnd; ++j)
-    if (isAtBound(state_[j])) V_[nV++] = j;
+    if (isAtBound(state_[j])) softRows_[nV++] = j;
 
   if (!fact) {
     for (int j = 0; j < iMid; ++j)
-      if (state_[j] != 0) S_[t++] = j;
+      if (state_[j] != kFree) hardRows_[t++] = j;
     for (int j = iMid; j < iEnd; ++j)
-      if (isHeld(state_[j])) S_[t++] = j;
+      if (isHeld(state_[j])) hardRows_[t++] = j;
     // Working set of hard rows: Nᵀ Π = Q R, rows scaled to unit norm.
-    for (int c = 0; c < t; ++c) ws_.N.col(c).head(r) = CZt_.col(S_[c]).head(r) / czNorm_[S_[c]];
+    for (int c = 0; c < t; ++c) ws_.N.col(c).head(r) = CZt_.col(hardRows_[c]).head(r) / czNorm_[hardRows_[c]];
     rho = ws_.factorise(r, t, options.rankTol);
     for (int c = rho; c < t; ++c) {  // dependent on the others
-      state_[S_[ws_.perm[c]]] = kFree;
-      depEpoch_[S_[ws_.perm[c]]] = epoch_;
+      state_[hardRows_[ws_.perm[c]]] = kFree;
+      depEpoch_[hardRows_[ws_.perm[c]]] = epoch_;
     }
-    for (int i = 0; i < rho; ++i) ws_.rows[i] = S_[ws_.perm[i]];
+    for (int i = 0; i < rho; ++i) ws_.rows[i] = hardRows_[ws_.perm[i]];
     fact = updates;
   }
 }
@@ -87,7 +87,7 @@ void Cascade::pendingStep(Stage& stage) {
   anyPending = false;
   for (int i = 0; i < rho; ++i) {
     const int j = ws_.rows[i];
-    const double bnd = state_[j] > 0 ? hi_[j] : lo_[j];
+    const double bnd = isUpper(state_[j]) ? upper_[j] : lower_[j];
     const double gap = bnd - (rowValue_[j] + rowChange_[j]);
     pending_[i] = std::abs(gap) > rowTol(stage, j, bnd);
     anyPending = anyPending || pending_[i];
@@ -128,11 +128,11 @@ bool Cascade::leastSquaresStep(Stage& stage) {
   const int kdim = r - rho;
   // Soft rows of this level join the least-squares matrix.
   for (int a = 0; a < nV; ++a) {
-    const int j = V_[a];
+    const int j = softRows_[a];
     // Violations count in the row's own scale: dist(C_j x, [l, u]) / ‖C_j‖ (docs/qp.md).
     const double s = std::sqrt(wi[j]) / ciNorm_[j];
     B_.row(mEq + a).head(r) = s * CZt_.col(j).head(r).transpose();
-    lsqTarget_[mEq + a] = s * ((state_[j] > 0 ? ui[j] : li[j]) - rowValue_[j]);
+    lsqTarget_[mEq + a] = s * ((isUpper(state_[j]) ? ui[j] : li[j]) - rowValue_[j]);
   }
   mB = mEq + nV;
   auto B = B_.topLeftCorner(mB, r);
@@ -144,7 +144,7 @@ bool Cascade::leastSquaresStep(Stage& stage) {
   const bool q2Formed =
       !explicitQ && rho > 0 && kdim > 0 && kdim * (4.0 * rho + 2.0 * mB) < 4.0 * mB * rho;
   const bool reuseK = kqValid && fact && mB == kqMB && nV == kqNV &&
-                      std::equal(V_.begin(), V_.begin() + nV, kqV_.begin());
+                      std::equal(softRows_.begin(), softRows_.begin() + nV, trackedSoftRows_.begin());
   if (q2Formed) {
     auto W = Q2(stage);
     W.setZero();
@@ -152,52 +152,52 @@ bool Cascade::leastSquaresStep(Stage& stage) {
     accumulateQ2(r, rho, W);
   }
   if (reuseK) {
-    K_.topLeftCorner(mB, kdim) = ws_.K.topLeftCorner(mB, kdim);
+    lsqMatrix_.topLeftCorner(mB, kdim) = ws_.K.topLeftCorner(mB, kdim);
   } else if (explicitQ || q2Formed) {
-    K_.topLeftCorner(mB, kdim).noalias() = B * Q2(stage);
+    lsqMatrix_.topLeftCorner(mB, kdim).noalias() = B * Q2(stage);
   } else if (rho == 0) {
-    K_.topLeftCorner(mB, r) = B;
+    lsqMatrix_.topLeftCorner(mB, r) = B;
   } else {
     // K = B Q₂: the reflectors applied from the right to all rows at once (column-wise), then
     // the columns ρ.. shifted to the front.
-    K_.topLeftCorner(mB, r) = B;
-    applyQtToRows(ws_.N.data(), ldN, r, rho, ws_.tau.data(), K_.data(), static_cast<int>(K_.rows()),
+    lsqMatrix_.topLeftCorner(mB, r) = B;
+    applyQtToRows(ws_.N.data(), ldN, r, rho, ws_.tau.data(), lsqMatrix_.data(), static_cast<int>(lsqMatrix_.rows()),
                   mB);
-    for (int c = 0; c < kdim; ++c) K_.col(c).head(mB) = K_.col(rho + c).head(mB);
+    for (int c = 0; c < kdim; ++c) lsqMatrix_.col(c).head(mB) = lsqMatrix_.col(rho + c).head(mB);
   }
   if (!reuseK && fact) {
-    ws_.K.topLeftCorner(mB, kdim) = K_.topLeftCorner(mB, kdim);
+    ws_.K.topLeftCorner(mB, kdim) = lsqMatrix_.topLeftCorner(mB, kdim);
     kqValid = true;
     kqMB = mB;
     kqNV = nV;
     kqUpdates = 0;
-    std::copy(V_.begin(), V_.begin() + nV, kqV_.begin());
+    std::copy(softRows_.begin(), softRows_.begin() + nV, trackedSoftRows_.begin());
   }
   if (hasLinear && (explicitQ || q2Formed)) {
     linearQ2_.head(kdim).noalias() = Q2(stage).transpose() * linearZ_.head(r);
   } else if (hasLinear) {
-    rowv_.head(r) = linearZ_.head(r);
-    applyQt(ws_.N.data(), ldN, r, rho, ws_.tau.data(), rowv_.data());
-    linearQ2_.head(kdim) = rowv_.segment(rho, kdim);
+    linearQt_.head(r) = linearZ_.head(r);
+    applyQt(ws_.N.data(), ldN, r, rho, ws_.tau.data(), linearQt_.data());
+    linearQ2_.head(kdim) = linearQt_.segment(rho, kdim);
   }
-  // Squared row norms of K (rowNorm_) and of B (norm2_), column by column (contiguous).
+  // Squared row norms of K (rowNorm_) and of B (columnNorms_), column by column (contiguous).
   const bool sortRows = mB > 1 && kdim > 0 && (hasLinear || mB >= kdim);  // see minNormLsqWide()
   if (rho > 0 || sortRows) {
     rowNorm_.head(mB).setZero();
-    for (int c = 0; c < kdim; ++c) rowNorm_.head(mB) += K_.col(c).head(mB).cwiseAbs2();
+    for (int c = 0; c < kdim; ++c) rowNorm_.head(mB) += lsqMatrix_.col(c).head(mB).cwiseAbs2();
   }
   // A row that the working set's nullspace annihilates (to rankTol of its own size: it depends
   // on the working set, e.g. a soft row parallel to a held one) cannot be moved by the step;
   // what is left of it is rounding, which the least squares would amplify into a huge step
   // (1e16 on an unsatisfiable level with opposite rows). It is zeroed.
   if (rho > 0) {
-    auto bNorm2 = norm2_.head(mB);
+    auto bNorm2 = columnNorms_.head(mB);
     bNorm2.setZero();
     for (int c = 0; c < r; ++c) bNorm2 += B_.col(c).head(mB).cwiseAbs2();
     const double tol2 = options.rankTol * options.rankTol;
     for (int i = 0; i < mB; ++i)
       if (rowNorm_[i] <= tol2 * bNorm2[i]) {
-        K_.row(i).head(kdim).setZero();
+        lsqMatrix_.row(i).head(kdim).setZero();
         rowNorm_[i] = 0.0;
       }
   }
@@ -207,14 +207,14 @@ bool Cascade::leastSquaresStep(Stage& stage) {
     for (int i = 0; i < mB; ++i) rowOrder_[i] = i;
     std::sort(rowOrder_.begin(), rowOrder_.begin() + mB,
               [&](int a, int b) { return rowNorm_[a] > rowNorm_[b]; });
-    const int ldK = static_cast<int>(K_.rows());
+    const int ldK = static_cast<int>(lsqMatrix_.rows());
     for (int c = 0; c < kdim; ++c) {
-      const double* src = K_.data() + static_cast<long>(c) * ldK;
-      double* dst = Ksort_.data() + static_cast<long>(c) * ldK;
+      const double* src = lsqMatrix_.data() + static_cast<long>(c) * ldK;
+      double* dst = lsqSorted_.data() + static_cast<long>(c) * ldK;
       for (int i = 0; i < mB; ++i) dst[i] = src[rowOrder_[i]];
     }
     for (int i = 0; i < mB; ++i) rowNorm_[i] = lsqResidual_[rowOrder_[i]];
-    K_.topLeftCorner(mB, kdim) = Ksort_.topLeftCorner(mB, kdim);
+    lsqMatrix_.topLeftCorner(mB, kdim) = lsqSorted_.topLeftCorner(mB, kdim);
     lsqResidual_.head(mB) = rowNorm_.head(mB);
   }
   ray = minNormLsq(mB, kdim, hasLinear, options.dualTol * linScale);
@@ -265,7 +265,7 @@ void Cascade::ratioTest(Stage& stage) {
   if (iEnd > 0 && pNorm > 0.0) {
     const double pxNorm = rowMotion(iEnd);
     for (int j = 0; j < iEnd; ++j) {
-      if (state_[j] != 0 || fixed_[j] != 0 || (czStamp_[j] == stamp_ && czNorm_[j] == 0.0))
+      if (state_[j] != kFree || fixed_[j] != kFree || (czStamp_[j] == stamp_ && czNorm_[j] == 0.0))
         continue;
       // Rows found dependent on the working set cannot block a step in its nullspace by more
       // than rounding; a step that also moves pending warm rows moves them too, so then they
@@ -275,28 +275,28 @@ void Cascade::ratioTest(Stage& stage) {
       const double s = rowProducts_[j];
       if (std::abs(s) <= 1e-13 * ciNorm_[j] * pxNorm) continue;
       const double val = rowValue_[j] + rowChange_[j];
-      if (s > 0.0 && hi_[j] < kInf) {
-        const double a = std::max(0.0, hi_[j] - val) / s;
+      if (s > 0.0 && upper_[j] < kInf) {
+        const double a = std::max(0.0, upper_[j] - val) / s;
         if (a < alpha) {
           alpha = a;
           block = j;
           side = 1;
         }
-        const double over = val + s - hi_[j];  // at the end of the step
-        if (guessing && over > rowTol(stage, j, hi_[j]) && over / ciNorm_[j] > endViolation) {
+        const double over = val + s - upper_[j];  // at the end of the step
+        if (guessing && over > rowTol(stage, j, upper_[j]) && over / ciNorm_[j] > endViolation) {
           endViolation = over / ciNorm_[j];
           endRow = j;
           endSide = 1;
         }
-      } else if (s < 0.0 && lo_[j] > -kInf) {
-        const double a = std::max(0.0, val - lo_[j]) / (-s);
+      } else if (s < 0.0 && lower_[j] > -kInf) {
+        const double a = std::max(0.0, val - lower_[j]) / (-s);
         if (a < alpha) {
           alpha = a;
           block = j;
           side = -1;
         }
-        const double under = lo_[j] - val - s;
-        if (guessing && under > rowTol(stage, j, lo_[j]) && under / ciNorm_[j] > endViolation) {
+        const double under = lower_[j] - val - s;
+        if (guessing && under > rowTol(stage, j, lower_[j]) && under / ciNorm_[j] > endViolation) {
           endViolation = under / ciNorm_[j];
           endRow = j;
           endSide = -1;
@@ -465,7 +465,7 @@ bool Cascade::checkMultipliers(Stage& stage) {
     const int j = ws_.rows[i];
     const double lamHat = work_[i];
     lambda_[j] = lamHat / czNorm_[j];
-    const double viol = state_[j] < 0 ? -lamHat : lamHat;
+    const double viol = isLower(state_[j]) ? -lamHat : lamHat;
     if (sticky_[j] == stamp_ && std::abs(viol) <= 1e3 * tolD) continue;
     if (viol > worstViol) {
       worstViol = viol;
@@ -478,14 +478,14 @@ bool Cascade::checkMultipliers(Stage& stage) {
     }
   }
   for (int a = 0; a < nV; ++a) {
-    const int j = V_[a];
-    const double bnd = state_[j] > 0 ? ui[j] : li[j];
+    const int j = softRows_[a];
+    const double bnd = isUpper(state_[j]) ? ui[j] : li[j];
     const double w = rowValue_[j] + rowChange_[j] - bnd;
     const double we = wi[j] / (ciNorm_[j] * ciNorm_[j]);
     lambda_[j] = -we * w;
     // A soft row's multiplier is its violation: its sign is judged in the row's own units
     // (scale-invariant), its size against the others in gradient units.
-    const double wrong = state_[j] > 0 ? -w : w;
+    const double wrong = isUpper(state_[j]) ? -w : w;
     const double gradTol = sticky_[j] == stamp_ ? 1e3 * tolD : tolD;
     const bool release = wrong > rowTol(stage, j, bnd) || we * wrong * czNorm_[j] > gradTol;
     if (release) {
@@ -510,14 +510,14 @@ bool Cascade::checkMultipliers(Stage& stage) {
       for (int i = 0; i < rho; ++i) {
         const int j = ws_.rows[i];
         if (j >= iMid) continue;  // held soft rows leave the working set on either sign
-        const double right = state_[j] < 0 ? work_[i] : -work_[i];
+        const double right = isLower(state_[j]) ? work_[i] : -work_[i];
         if (right > tolStrong) fixList_[nFix_++] = j;
       }
       for (int a = 0; a < nV; ++a) {
-        const int j = V_[a];
-        const double bnd = state_[j] > 0 ? ui[j] : li[j];
+        const int j = softRows_[a];
+        const double bnd = isUpper(state_[j]) ? ui[j] : li[j];
         const double w = rowValue_[j] + rowChange_[j] - bnd;
-        if ((state_[j] > 0 ? w : -w) > rowTol(stage, j, bnd)) fixList_[nFix_++] = j;
+        if ((isUpper(state_[j]) ? w : -w) > rowTol(stage, j, bnd)) fixList_[nFix_++] = j;
       }
       // Every multiplier of rounding size, no row left violated, and freedom left beside the
       // working set and the level's rows: the level is consistent and its optimum is not
@@ -554,8 +554,8 @@ void Cascade::releaseWorst(Stage& stage) {
     const double val = rowValue_[worst] + rowChange_[worst];
     const RowState was = state_[worst];
     state_[worst] = kFree;
-    if (was > 0 && val < li[worst]) state_[worst] = kAtLower;
-    if (was < 0 && val > ui[worst]) state_[worst] = kAtUpper;
+    if (isUpper(was) && val < li[worst]) state_[worst] = kAtLower;
+    if (isLower(was) && val > ui[worst]) state_[worst] = kAtUpper;
   } else {
     state_[worst] = kFree;
     ++epoch_;  // the working set lost a row: dependent rows may block again
@@ -582,7 +582,7 @@ void Cascade::dropPending(Stage& stage) {
   for (int i = 0; i < rho; ++i) {
     if (!pending_[i]) continue;
     const int j = ws_.rows[i];
-    const double bnd = state_[j] > 0 ? hi_[j] : lo_[j];
+    const double bnd = isUpper(state_[j]) ? upper_[j] : lower_[j];
     if (std::abs(bnd - (rowValue_[j] + rowChange_[j])) > rowTol(stage, j, bnd)) {
       state_[j] = kFree;
       fact = false;

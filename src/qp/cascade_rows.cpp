@@ -285,8 +285,8 @@ void Cascade::relaxByViolation(int begin, int end, const double* values) {
   for (int j = begin; j < end; ++j) {
     const double c = values[j];
     const double w = c - std::clamp(c, li[j], ui[j]);
-    lo_[j] = li[j] + w;
-    hi_[j] = ui[j] + w;
+    lower_[j] = li[j] + w;
+    upper_[j] = ui[j] + w;
   }
 }
 

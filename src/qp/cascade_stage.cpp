@@ -43,8 +43,8 @@ bool Cascade::beginStage(Stage& stage) {
 
   // Current-level rows start with their own bounds.
   for (int j = iMid; j < iEnd; ++j) {
-    lo_[j] = li[j];
-    hi_[j] = ui[j];
+    lower_[j] = li[j];
+    upper_[j] = ui[j];
   }
   nFix_ = 0;
   fixesAll_ = false;
@@ -148,8 +148,8 @@ void Cascade::projectStage(Stage& stage) {
   if (iEnd > 0) {
     // C x: the rows a higher stage already had are carried (rowValue_ + rowChange_ at its end,
     // below).
-    if (iEnd > cvRows_) ineqValues(cvRows_, iEnd, x_.data(), rowValue_.data());
-    cvRows_ = std::max(cvRows_, iEnd);
+    if (iEnd > valuedRows_) ineqValues(valuedRows_, iEnd, x_.data(), rowValue_.data());
+    valuedRows_ = std::max(valuedRows_, iEnd);
     rowChange_.head(iEnd).setZero();
     lambda_.head(iEnd).setZero();
   }
@@ -193,12 +193,12 @@ void Cascade::finishStage(Stage& stage) {
   const auto minNorm = stage.minNorm;
   // Rows not in a working set carry no multiplier.
   for (int j = 0; j < iEnd; ++j)
-    if (state_[j] == 0) lambda_[j] = 0.0;
+    if (state_[j] == kFree) lambda_[j] = 0.0;
 
   rep.iterations = it + dualIterations;
   rep.dualIterations = dualIterations;
   int active = 0;
-  for (int j = 0; j < iEnd; ++j) active += state_[j] != 0;
+  for (int j = 0; j < iEnd; ++j) active += state_[j] != kFree;
   rep.activeConstraints = active;
 
   basis_.applyZ(z_.data(), zInX_.data());
@@ -225,7 +225,7 @@ void Cascade::finishStage(Stage& stage) {
     std::copy(state_.begin(), state_.begin() + iEnd, warm_.begin() + wOff);
     bool forgotten = false;
     auto forgetIfWeak = [&](int j) {
-      if (!forgotten && j < iMid && blockedRecently_[wOff + j] == 0 && warm_[wOff + j] != 0) {
+      if (!forgotten && j < iMid && blockedRecently_[wOff + j] == 0 && warm_[wOff + j] != kFree) {
         warm_[wOff + j] = kFree;
         forgotten = true;
       }

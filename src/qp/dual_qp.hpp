@@ -45,18 +45,27 @@ class DualQp {
 
   /// The solution (first n entries).
   const Eigen::VectorXd& z() const { return z_; }
-  int numActive() const { return q_; }
+  int numActive() const { return numActive_; }
   /// Row of the i-th active constraint, i < numActive().
-  int activeRow(int i) const { return row_[i]; }
+  int activeRow(int i) const { return activeRow_[i]; }
   /// +1: held at its upper bound hi, −1: at its lower bound lo.
-  int activeSide(int i) const { return side_[i]; }
+  int activeSide(int i) const { return activeSide_[i]; }
   /// Multiplier of the i-th active constraint, ≥ 0 for the row oriented into its interval:
   /// ∇f(z) = Σ_i u_i σ_i N_row(i) with σ_i = −activeSide(i).
-  double multiplier(int i) const { return u_[i]; }
+  double multiplier(int i) const { return multipliers_[i]; }
   /// Row additions and drops of the last solve.
   int iterations() const { return iterations_; }
 
  private:
+  /// A row's part in the solve.
+  enum class RowPart : signed char {
+    kOpen,        ///< not taken (it may enter when violated)
+    kTaken,       ///< active
+    kPassedOver,  ///< violated, dependent on the rows taken, within kPassedOver tolerances
+  };
+  /// H = L Lᵀ and J = L⁻ᵀ; false if H is not positive definite (a pivot ≤ 1e-14 of H's
+  /// largest diagonal entry, or a non-finite one).
+  bool factorise(int n, const double* H, int ldH);
   // Removes active constraint l (R's column l, its row freed) and restores R's triangular form
   // with Givens rotations, which J's columns follow.
   void drop(int l, int n);
@@ -64,11 +73,18 @@ class DualQp {
   int maxN_, maxRows_;
   Eigen::MatrixXd J_;  // n × n: L⁻ᵀ Q
   Eigen::MatrixXd R_;  // q × q upper triangular
-  Eigen::VectorXd z_, d_, step_, r_, u_, value_, norm_, np_;
-  std::vector<int> row_;
-  std::vector<signed char> side_;
-  std::vector<signed char> active_;  // per row: 0 free, 1 taken, 2 passed over (dependent)
-  int q_ = 0, iterations_ = 0;
+  Eigen::VectorXd z_;               // the iterate
+  Eigen::VectorXd projected_;       // Jᵀ v of the entering row's normal (at the start: of g)
+  Eigen::VectorXd primalStep_;      // z's direction, J₂ d₂
+  Eigen::VectorXd multiplierStep_;  // how the active multipliers change, R⁻¹ d₁
+  Eigen::VectorXd multipliers_;     // the active rows' multipliers
+  Eigen::VectorXd rowValue_;        // c + Nᵀ z of every row
+  Eigen::VectorXd rowNorm_;         // ‖N_j‖
+  Eigen::VectorXd entering_;        // the entering row's normal, oriented into its interval
+  std::vector<int> activeRow_;           // per active constraint: its row
+  std::vector<signed char> activeSide_;  // per active constraint: +1 upper bound, −1 lower
+  std::vector<RowPart> rowPart_;         // per row
+  int numActive_ = 0, iterations_ = 0;
 };
 
 }  // namespace mocca::qp::detail

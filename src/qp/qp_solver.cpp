@@ -19,27 +19,89 @@ struct QpSolver::Work {
   Work(int n_, int maxEq_, int maxIneq_, const HqpOptions& opt)
       : n(n_), maxEq(maxEq_), maxIneq(maxIneq_), cascade(n_, 2, maxEq_ + n_, maxIneq_ + n_, opt) {
     cascade.prepareResult(res);
-    Hw.setZero(n, n);
-    L.setZero(n, n);
-    K.setZero(std::max(n, 1), std::max({n, maxEq, 1}));
-    perm.assign(std::max({n, maxEq, 1}) + 1, 0);
-    permK.assign(std::max({n, maxEq, 1}) + 1, 0);
+    schur.setZero(n, n);
+    lowerFactor.setZero(n, n);
+    lsqMatrix.setZero(std::max(n, 1), std::max({n, maxEq, 1}));
+    pivots.assign(std::max({n, maxEq, 1}) + 1, 0);
+    lsqPerm.assign(std::max({n, maxEq, 1}) + 1, 0);
     boundRow.assign(n, -1);
     const int big = std::max({n, maxEq, maxIneq, 1}) + 1;
-    tau.setZero(big);
-    tauZ.setZero(big);
-    norm2.setZero(2 * big);
-    tmp.setZero(big);
+    lsqTau.setZero(big);
+    rzTau.setZero(big);
+    columnNorms.setZero(2 * big);
+    scratch.setZero(big);
     rhs.setZero(big);
     sol.setZero(big);
     grad.setZero(n);
   }
+  /// H = RᵀR by Cholesky with symmetric pivoting (pivots), stopped at the numerical rank
+  /// (pivots ≤ 1e-13 n max diag H); R's rows in lowerFactor's columns. Returns the rank, or −1
+  /// when the Schur complement left does not vanish (H is not positive semi-definite).
+  int factoriseH(const Eigen::MatrixXd& H) {
+    schur = H;
+    for (int i = 0; i < n; ++i) pivots[i] = i;
+    const double dmax = n > 0 ? schur.diagonal().maxCoeff() : 0.0;
+    const double hTol = 1e-13 * std::max(dmax, 0.0) * n;
+    int rank = 0;
+    lowerFactor.setZero();
+    for (int j = 0; j < n; ++j) {
+      int best = j;
+      for (int i = j + 1; i < n; ++i)
+        if (schur(i, i) > schur(best, best)) best = i;
+      if (!(schur(best, best) > hTol)) break;
+      if (best != j) {
+        schur.row(j).swap(schur.row(best));
+        schur.col(j).swap(schur.col(best));
+        lowerFactor.row(j).swap(lowerFactor.row(best));
+        std::swap(pivots[j], pivots[best]);
+      }
+      const double piv = std::sqrt(schur(j, j));
+      lowerFactor(j, j) = piv;
+      for (int i = j + 1; i < n; ++i) lowerFactor(i, j) = schur(i, j) / piv;
+      for (int cc = j + 1; cc < n; ++cc)
+        for (int i = j + 1; i < n; ++i) schur(i, cc) -= lowerFactor(i, j) * lowerFactor(cc, j);
+      rank = j + 1;
+    }
+    // The Schur complement left over must vanish, else H is not positive semi-definite.
+    for (int cc = rank; cc < n; ++cc)
+      for (int i = rank; i < n; ++i)
+        if (std::abs(schur(i, cc)) > 1e-9 * std::max(dmax, 1e-300) + 1e-300 && dmax > 0.0)
+          return -1;
+    return rank;
+  }
+  /// Stages the bounds xl ≤ x ≤ xu of the bounded variables as unit inequality rows of the
+  /// cascade from row mI on (boundRow); returns mI + their number.
+  int stageBounds(const QpProblem& p, int mI) {
+    int mb = mI;
+    for (int i = 0; i < n; ++i) {
+      const double lo = p.xl.size() ? p.xl[i] : -kInf;
+      const double hi = p.xu.size() ? p.xu[i] : kInf;
+      if (lo == -kInf && hi == kInf) {
+        boundRow[i] = -1;
+        continue;
+      }
+      boundRow[i] = mb;
+      cascade.CiT.col(mb).setZero();
+      cascade.CiT(i, mb) = 1.0;
+      cascade.li[mb] = lo;
+      cascade.ui[mb] = hi;
+      ++mb;
+    }
+    return mb;
+  }
   int n, maxEq, maxIneq;
   detail::Cascade cascade;
   HqpResult res;
-  Eigen::MatrixXd Hw, L, K;
-  std::vector<int> perm, permK, boundRow;
-  Eigen::VectorXd tau, tauZ, norm2, tmp, rhs, sol, grad;
+  /// Its pivoted Cholesky factorisation H = RᵀR (factoriseH()): the Schur complement left,
+  /// L = Rᵀ (lower triangular), the symmetric pivots.
+  Eigen::MatrixXd schur, lowerFactor;
+  std::vector<int> pivots;
+  /// minNormSolve()'s matrix, column permutation, QR and RZ τ, column norms and scratch.
+  Eigen::MatrixXd lsqMatrix;
+  std::vector<int> lsqPerm;
+  Eigen::VectorXd lsqTau, rzTau, columnNorms, scratch;
+  std::vector<int> boundRow;  ///< per variable: its bound row in the cascade (−1: none)
+  Eigen::VectorXd rhs, sol, grad;
 };
 
 QpSolver::QpSolver(int n, int maxEq, int maxIneq, HqpOptions options)
@@ -129,42 +191,15 @@ const QpResult& QpSolver::solve(const QpProblem& p) {
   detail::Cascade& c = w.cascade;
 
   // H = RᵀR by Cholesky with symmetric pivoting, stopped at the numerical rank.
-  w.Hw = p.H;
-  for (int i = 0; i < n; ++i) w.perm[i] = i;
-  const double dmax = n > 0 ? w.Hw.diagonal().maxCoeff() : 0.0;
-  const double hTol = 1e-13 * std::max(dmax, 0.0) * n;
-  int rank = 0;
-  w.L.setZero();
-  for (int j = 0; j < n; ++j) {
-    int best = j;
-    for (int i = j + 1; i < n; ++i)
-      if (w.Hw(i, i) > w.Hw(best, best)) best = i;
-    if (!(w.Hw(best, best) > hTol)) break;
-    if (best != j) {
-      w.Hw.row(j).swap(w.Hw.row(best));
-      w.Hw.col(j).swap(w.Hw.col(best));
-      w.L.row(j).swap(w.L.row(best));
-      std::swap(w.perm[j], w.perm[best]);
-    }
-    const double piv = std::sqrt(w.Hw(j, j));
-    w.L(j, j) = piv;
-    for (int i = j + 1; i < n; ++i) w.L(i, j) = w.Hw(i, j) / piv;
-    for (int cc = j + 1; cc < n; ++cc)
-      for (int i = j + 1; i < n; ++i) w.Hw(i, cc) -= w.L(i, j) * w.L(cc, j);
-    rank = j + 1;
+  const int rank = w.factoriseH(p.H);
+  if (rank < 0) {
+    out.message = "H is not positive semi-definite";
+    out.status = SolveStatus::kBadInput;
+    out.x.setZero();
+    out.timeUs =
+        std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
+    return out;
   }
-  // The Schur complement left over must vanish, else H is not positive semi-definite.
-  for (int cc = rank; cc < n; ++cc)
-    for (int i = rank; i < n; ++i)
-      if (std::abs(w.Hw(i, cc)) > 1e-9 * std::max(dmax, 1e-300) + 1e-300 && dmax > 0.0) {
-        out.message = "H is not positive semi-definite";
-        out.status = SolveStatus::kBadInput;
-        out.x.setZero();
-        out.timeUs =
-            std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0)
-                .count();
-        return out;
-      }
   out.rankH = rank;
 
   // Stage 1: all constraints as least squares. Stage 2: the objective.
@@ -183,21 +218,7 @@ const QpResult& QpSolver::solve(const QpProblem& p) {
     c.li.head(mI) = p.l;
     c.ui.head(mI) = p.u;
   }
-  int mb = mI;
-  for (int i = 0; i < n; ++i) {
-    const double lo = p.xl.size() ? p.xl[i] : -kInf;
-    const double hi = p.xu.size() ? p.xu[i] : kInf;
-    if (lo == -kInf && hi == kInf) {
-      w.boundRow[i] = -1;
-      continue;
-    }
-    w.boundRow[i] = mb;
-    c.CiT.col(mb).setZero();
-    c.CiT(i, mb) = 1.0;
-    c.li[mb] = lo;
-    c.ui[mb] = hi;
-    ++mb;
-  }
+  const int mb = w.stageBounds(p, mI);
   c.analyseIneq(mI, mb - mI);
   c.wi.head(std::max(mb, 1)).setOnes();
   c.ineqBegin[1] = mb;
@@ -206,16 +227,16 @@ const QpResult& QpSolver::solve(const QpProblem& p) {
   for (int j = 0; j < rank; ++j) {
     auto row = c.AeT.col(mE + j);
     row.setZero();
-    for (int i = j; i < n; ++i) row[w.perm[i]] = w.L(i, j);
+    for (int i = j; i < n; ++i) row[w.pivots[i]] = w.lowerFactor(i, j);
   }
   c.analyseEq(mE, rank);
   c.linearLevel = -1;
   if (rank > 0) {
-    w.K.topLeftCorner(n, rank) = c.AeT.middleCols(mE, rank);
+    w.lsqMatrix.topLeftCorner(n, rank) = c.AeT.middleCols(mE, rank);
     w.rhs.head(n) = p.g;
-    detail::minNormSolve(w.K.data(), static_cast<int>(w.K.rows()), n, rank, 1e-14, w.rhs.data(),
-                         w.sol.data(), w.permK.data(), w.tau.data(), w.tauZ.data(), w.norm2.data(),
-                         w.tmp.data());
+    detail::minNormSolve(w.lsqMatrix.data(), static_cast<int>(w.lsqMatrix.rows()), n, rank, 1e-14, w.rhs.data(),
+                         w.sol.data(), w.lsqPerm.data(), w.lsqTau.data(), w.rzTau.data(), w.columnNorms.data(),
+                         w.scratch.data());
     c.be.segment(mE, rank) = -w.sol.head(rank);
     // A product and a sign flip: Eigen evaluates a negated product into a heap temporary.
     c.linear.head(n).noalias() = c.AeT.middleCols(mE, rank) * w.sol.head(rank);
@@ -276,10 +297,10 @@ const QpResult& QpSolver::solve(const QpProblem& p) {
     w.rhs.head(n) = w.grad;
     if (mI > 0) w.rhs.head(n).noalias() -= p.C.transpose() * out.lambdaC.head(mI);
     w.rhs.head(n) -= out.lambdaX;
-    w.K.topLeftCorner(n, mE) = p.A.transpose();
-    detail::minNormSolve(w.K.data(), static_cast<int>(w.K.rows()), n, mE, 1e-12, w.rhs.data(),
-                         out.y.data(), w.permK.data(), w.tau.data(), w.tauZ.data(), w.norm2.data(),
-                         w.tmp.data());
+    w.lsqMatrix.topLeftCorner(n, mE) = p.A.transpose();
+    detail::minNormSolve(w.lsqMatrix.data(), static_cast<int>(w.lsqMatrix.rows()), n, mE, 1e-12, w.rhs.data(),
+                         out.y.data(), w.lsqPerm.data(), w.lsqTau.data(), w.rzTau.data(), w.columnNorms.data(),
+                         w.scratch.data());
   }
   out.timeUs =
       std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();

@@ -14,84 +14,88 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 }  // namespace
 
-void Cascade::seedActiveSet(Stage& stage) {
+// The level's start policies, in the order solveStage() tries them: one of the two guesses
+// (the warm one or the higher level's), then the direct step, then the dual start. A policy that
+// solves the level (status kOptimal) ends the loop.
+const Cascade::LevelStart Cascade::kLevelStarts[] = {
+    {"warm guess", &Cascade::warmGuessApplies, &Cascade::warmGuess},
+    {"higher level's active set", &Cascade::higherLevelApplies, &Cascade::higherLevelGuess},
+    {"direct step", &Cascade::directStepApplies, &Cascade::directStep},
+    {"dual start", &Cascade::dualStartApplies, &Cascade::dualStart},
+};
+
+void Cascade::startStage(Stage& s) {
+  s.dualIterations = 0;
+  s.dualEligible = !s.warm && options.dualStart && !s.minNorm && !s.hasLinear && s.mEq > 0 &&
+                   s.iMid == s.iEnd && s.iMid > 0;
+  s.stepEnded = false;
+  s.stepViolates = 0;
+  z_.head(s.r).setZero();
+  s.ldN = static_cast<int>(ws_.N.rows());
+  s.status = SolveStatus::kMaxIterations;
+  s.it = 0;
+  s.lastReleased = -1;
+  s.startViolated = false;
+  s.nGuessed = 0;
+  s.higherActive = 0;
+  s.consistentGuess = s.warm && !fromSolution_ && consistent_[s.k] != 0;
+}
+
+bool Cascade::warmGuessApplies(Stage& s) { return s.warm; }
+
+void Cascade::warmGuess(Stage& s) {
+  // The previous solution's active set (warmStartFromSolution), or the level's own of the last
+  // solve.
+  for (int j = 0; j < s.iEnd; ++j) state_[j] = fromSolution_ ? lastActive_[j] : warm_[s.wOff + j];
+  admitStartRows(s);
+}
+
+bool Cascade::higherLevelApplies(Stage& s) { return !s.warm; }
+
+void Cascade::higherLevelGuess(Stage& s) {
+  // The higher levels' rows keep the states the higher level's optimum left them in
+  // (options.seedFromHigherLevel; else none), the level's own rows start free.
+  for (int j = 0; j < s.iEnd; ++j) {
+    if (j < s.iMid && state_[j] != kFree && fixed_[j] == kFree) ++s.higherActive;
+    if (j >= s.iMid || !options.seedFromHigherLevel) state_[j] = kFree;
+  }
+  admitStartRows(s);
+}
+
+void Cascade::admitStartRows(Stage& stage) {
   const auto iMid = stage.iMid;
   const auto iEnd = stage.iEnd;
-  const auto wOff = stage.wOff;
-  const auto warm = stage.warm;
   auto& startViolated = stage.startViolated;
-  auto& consistentGuess = stage.consistentGuess;
+  const auto consistentGuess = stage.consistentGuess;
   auto& nGuessed = stage.nGuessed;
-  auto& higherActive = stage.higherActive;
-  const auto k = stage.k;
-  // Initial active sets: the warm guess (or the higher level's active set), then the rows that the
-  // start point violates must be soft-active.
-  startViolated = false;  // a row of this level is outside its interval at the start
-  // The guess of a consistent level (see the direct step below): its rows and sides, before the
-  // rows the start violates are put in the objective.
-  consistentGuess = warm && !fromSolution_ && consistent_[k] != 0;
-  nGuessed = 0;
-  higherActive = 0;  // rows active at the higher level's optimum (a cold level's seeds)
+  // The guess loses the rows it cannot hold (constant, fixed by a higher level, at an infinite
+  // bound); the level's rows that the start point violates must be soft-active. The guess of a
+  // consistent level (see the direct step): its rows and sides, before the rows the start
+  // violates are put in the objective.
   for (int j = 0; j < iEnd; ++j) {
-    if (!warm && j < iMid && state_[j] != 0 && fixed_[j] == 0) ++higherActive;
-    if (warm) state_[j] = fromSolution_ ? lastActive_[j] : warm_[wOff + j];
-    if (!warm && (j >= iMid || !options.seedFromHigherLevel)) state_[j] = kFree;
-    if (ciNorm_[j] == 0.0 || fixed_[j] != 0) {
+    if (ciNorm_[j] == 0.0 || fixed_[j] != kFree) {
       state_[j] = kFree;
       continue;
     }
-    if ((state_[j] > 0 && hi_[j] == kInf) || (state_[j] < 0 && lo_[j] == -kInf)) state_[j] = kFree;
+    if ((isUpper(state_[j]) && upper_[j] == kInf) || (isLower(state_[j]) && lower_[j] == -kInf))
+      state_[j] = kFree;
     const RowState guessed = state_[j];
     if (j >= iMid) {
       const double c = rowValue_[j];
-      if (c > hi_[j] + rowTol(stage, j, hi_[j]))
+      if (c > upper_[j] + rowTol(stage, j, upper_[j]))
         state_[j] = kAtUpper, startViolated = true;
-      else if (c < lo_[j] - rowTol(stage, j, lo_[j]))
+      else if (c < lower_[j] - rowTol(stage, j, lower_[j]))
         state_[j] = kAtLower, startViolated = true;
     }
-    if (state_[j] != 0 && !ensureProjected(stage, j)) {  // fixed by higher levels
+    if (state_[j] != kFree && !ensureProjected(stage, j)) {  // fixed by higher levels
       state_[j] = kFree;
       continue;
     }
-    if (consistentGuess && guessed != 0) guessRow_[nGuessed++] = guessCode(j, guessed);
+    if (consistentGuess && guessed != kFree) guessRow_[nGuessed++] = {j, guessed};
   }
 }
 
-void Cascade::directStep(Stage& stage) {
-  const auto r = stage.r;
-  const auto iMid = stage.iMid;
-  const auto iEnd = stage.iEnd;
-  const auto mEq = stage.mEq;
-  const auto hasLinear = stage.hasLinear;
-  const auto warm = stage.warm;
-  const auto startViolated = stage.startViolated;
-  const auto consistentGuess = stage.consistentGuess;
-  const auto nGuessed = stage.nGuessed;
-  auto& dualIterations = stage.dualIterations;
-  auto& dualEligible = stage.dualEligible;
-  auto& stepEnded = stage.stepEnded;
-  auto& stepViolates = stage.stepViolates;
-  auto& ldN = stage.ldN;
-  auto& status = stage.status;
-  auto& it = stage.it;
-  auto& lastReleased = stage.lastReleased;
-  auto& emptyStart = stage.emptyStart;
-  auto& nGuess = stage.nGuess;
-  auto& nDepGuess = stage.nDepGuess;
-  auto& guessRank = stage.guessRank;
-  auto& forgetGuess = stage.forgetGuess;
-  const auto k = stage.k;
-  const auto minNorm = stage.minNorm;
-  dualIterations = 0;
-  dualEligible =
-      !warm && options.dualStart && !minNorm && !hasLinear && mEq > 0 && iMid == iEnd && iMid > 0;
-  stepEnded = false;  // the direct step was computed and its end checked on every row
-  stepViolates = 0;   // rows outside their intervals at its end
-  z_.head(r).setZero();
-  ldN = static_cast<int>(ws_.N.rows());
-  status = SolveStatus::kMaxIterations;
-  it = 0;
-  lastReleased = -1;  // the row the last multiplier check released (see the ratio test)
+bool Cascade::directStepApplies(Stage& s) {
   // A level whose equality rows are independent, with no linear term and an empty initial working
   // set (no guess, no row violated at the start), e.g. Newton–Euler first: its least-squares
   // optimum meets the rows exactly, and its least-norm step is z = Q [R⁻ᵀ Πᵀ d̂; 0] from the QR of
@@ -119,19 +123,35 @@ void Cascade::directStep(Stage& stage) {
   // others are left to them and must end within rowTol of their bound, and the step's end is
   // checked instead of its path (every other row inside its interval, those violated at the
   // start included): the objective is zero there and every higher row holds.
-  emptyStart = !minNorm && !hasLinear && mEq > 0 && (iEnd == 0 || mEq < r || leftFreedom_[k] != 0);
-  nGuess = 0, nDepGuess = 0, guessRank = 0;
-  forgetGuess = false;  // the direct step met a consistent level's guess, with freedom left
-  if (emptyStart && consistentGuess) {
-    nGuess = nGuessed;
+  auto& emptyStart = s.emptyStart;
+  auto& nGuess = s.nGuess;
+  emptyStart = !s.minNorm && !s.hasLinear && s.mEq > 0 &&
+               (s.iEnd == 0 || s.mEq < s.r || leftFreedom_[s.k] != 0);
+  nGuess = 0, s.nDepGuess = 0, s.guessRank = 0;
+  s.forgetGuess = false;  // the direct step met a consistent level's guess, with freedom left
+  if (emptyStart && s.consistentGuess) {
+    nGuess = s.nGuessed;
   } else if (emptyStart) {
-    for (int j = 0; j < iEnd; ++j)
-      if (state_[j] != 0) guessRow_[nGuess++] = guessCode(j, state_[j]);
-    if (nGuess > 0 && !(fromSolution_ && !startViolated && nGuess <= kDirectGuess))
+    for (int j = 0; j < s.iEnd; ++j)
+      if (state_[j] != kFree) guessRow_[nGuess++] = {j, state_[j]};
+    if (nGuess > 0 && !(fromSolution_ && !s.startViolated && nGuess <= kDirectGuess))
       emptyStart = false;
   }
   for (int g = 0; g < nGuess && emptyStart; ++g) guessStamp_[guessAt(g)] = stamp_;
-  if (!emptyStart) return;
+  return emptyStart;
+}
+
+void Cascade::directStep(Stage& stage) {
+  const auto r = stage.r;
+  const auto iMid = stage.iMid;
+  const auto iEnd = stage.iEnd;
+  const auto mEq = stage.mEq;
+  const auto ldN = stage.ldN;
+  auto& status = stage.status;
+  auto& it = stage.it;
+  const auto nGuess = stage.nGuess;
+  const auto& guessRank = stage.guessRank;
+  auto& forgetGuess = stage.forgetGuess;
   int cols = 0;
   for (int i = 0; i < mEq; ++i) {
     const int e = eqRow_[i];
@@ -141,7 +161,7 @@ void Cascade::directStep(Stage& stage) {
     ++cols;
   }
   const int rhoE = pivotedQr(ws_.N.data(), ldN, r, cols, 0.0, options.rankTol, ws_.perm.data(),
-                             ws_.tau.data(), norm2_.data());
+                             ws_.tau.data(), columnNorms_.data());
   bool full = rhoE == cols;
   if (full) {
     step_.head(r).setZero();
@@ -149,8 +169,8 @@ void Cascade::directStep(Stage& stage) {
     solveUpperT(ws_.N.data(), ldN, rhoE, step_.data());
     applyQ(ws_.N.data(), ldN, r, rhoE, ws_.tau.data(), step_.data());
   } else if (rhoE > 0 && nGuess == 0) {
-    double* M = K_.data();
-    const int ldK = static_cast<int>(K_.rows());
+    double* M = lsqMatrix_.data();
+    const int ldK = static_cast<int>(lsqMatrix_.rows());
     for (int c = 0; c < cols; ++c) {
       const int e = eqRow_[ws_.perm[c]];
       const double sigma = sqrtWe[e] * aeNorm_[e];
@@ -160,9 +180,9 @@ void Cascade::directStep(Stage& stage) {
       work_[c] = lsqTarget_[ws_.perm[c]];
     }
     const int rm =
-        pivotedQr(M, ldK, cols, rhoE, 0.0, 0.0, rowOrder_.data(), tauZ_.data(), norm2_.data());
+        pivotedQr(M, ldK, cols, rhoE, 0.0, 0.0, rowOrder_.data(), rzTau_.data(), columnNorms_.data());
     if (rm == rhoE) {
-      applyQt(M, ldK, cols, rm, tauZ_.data(), work_.data());
+      applyQt(M, ldK, cols, rm, rzTau_.data(), work_.data());
       solveUpper(M, ldK, rm, work_.data());
       step_.head(r).setZero();
       for (int q = 0; q < rm; ++q) step_[rowOrder_[q]] = work_[q];
@@ -170,7 +190,7 @@ void Cascade::directStep(Stage& stage) {
       full = true;
     }
   }
-  // More guess rows than freedom (at most n columns fit in Yw_): the iterations instead.
+  // More guess rows than freedom (at most n columns fit in guessColumns_): the iterations instead.
   if (nGuess > r - rhoE) full = false;
   if (full && nGuess > 0) directStepToGuess(stage, rhoE);
   full = directStepEnds(stage, full);
@@ -180,9 +200,9 @@ void Cascade::directStep(Stage& stage) {
     for (int j = 0; j < iEnd; ++j) state_[j] = kFree;
     for (int g = 0; g < nGuess; ++g) {
       const int j = guessAt(g);
-      const signed char side = guessRow_[g] > 0 ? 1 : -1;
+      const int side = isUpper(guessRow_[g].side) ? 1 : -1;
       if (guessStamp_[j] != stamp_) {  // dependent: active if it ended at its bound
-        const double bnd = side > 0 ? hi_[j] : lo_[j];
+        const double bnd = side > 0 ? upper_[j] : lower_[j];
         if (std::abs(rowValue_[j] + rowChange_[j] - bnd) > rowTol(stage, j, bnd)) continue;
       }
       state_[j] = j >= iMid && options.holdSoftRows ? heldAtSide(side) : atSide(side);
@@ -207,30 +227,30 @@ void Cascade::directStepToGuess(Stage& stage, int rhoE) {
   auto& nDepGuess = stage.nDepGuess;
   auto& guessRank = stage.guessRank;
   const int keep = r - rhoE;
-  // Qᵀ (W Z)ᵀ with W's rows unit-scaled, all columns at once (Yw_ is scratch here); its
+  // Qᵀ (W Z)ᵀ with W's rows unit-scaled, all columns at once (guessColumns_ is scratch here); its
   // rows ρ.. are G = (W Q₂)ᵀ.
-  const int ldG = static_cast<int>(Yw_.rows());
+  const int ldG = static_cast<int>(guessColumns_.rows());
   int nW = 0;
   for (int g = 0; g < nGuess; ++g) {
     const int j = guessAt(g);
     const double sc = 1.0 / czNorm_[j];
-    Yw_.col(nW).head(r) = CZt_.col(j).head(r) * sc;  // projected when the guess was taken
-    const double bnd = guessRow_[g] > 0 ? hi_[j] : lo_[j];
+    guessColumns_.col(nW).head(r) = CZt_.col(j).head(r) * sc;  // projected when the guess was taken
+    const double bnd = isUpper(guessRow_[g].side) ? upper_[j] : lower_[j];
     directRhs_[nW] = (bnd - rowValue_[j] - CZt_.col(j).head(r).dot(step_.head(r))) * sc;
     ++nW;
   }
-  applyQtToColumns(ws_.N.data(), ldN, r, rhoE, ws_.tau.data(), Yw_.data(), ldG, nW);
-  double* G = Yw_.data() + rhoE;
-  const int rw = deferredQr(G, ldG, keep, nW, options.rankTol, permK_.data(), tauK_.data());
+  applyQtToColumns(ws_.N.data(), ldN, r, rhoE, ws_.tau.data(), guessColumns_.data(), ldG, nW);
+  double* G = guessColumns_.data() + rhoE;
+  const int rw = deferredQr(G, ldG, keep, nW, options.rankTol, lsqPerm_.data(), lsqTau_.data());
   // Guess rows that depend on the others (the rw taken first are independent), e.g. a
   // wrench cone's rows at its vertex, are left to the others and checked at the end.
   nDepGuess = nW - rw;
   guessRank = rw;
-  for (int c = rw; c < nW; ++c) guessStamp_[guessAt(permK_[c])] = -stamp_ - 1;
+  for (int c = rw; c < nW; ++c) guessStamp_[guessAt(lsqPerm_[c])] = -stamp_ - 1;
   stepQ2_.head(keep).setZero();
-  for (int c = 0; c < rw; ++c) stepQ2_[c] = directRhs_[permK_[c]];
+  for (int c = 0; c < rw; ++c) stepQ2_[c] = directRhs_[lsqPerm_[c]];
   solveUpperT(G, ldG, rw, stepQ2_.data());
-  applyQ(G, ldG, keep, rw, tauK_.data(), stepQ2_.data());
+  applyQ(G, ldG, keep, rw, lsqTau_.data(), stepQ2_.data());
   work_.head(rhoE).setZero();
   work_.segment(rhoE, keep) = stepQ2_.head(keep);
   applyQ(ws_.N.data(), ldN, r, rhoE, ws_.tau.data(), work_.data());
@@ -252,47 +272,37 @@ bool Cascade::directStepEnds(Stage& stage, bool full) {
     if (dualEligible && nGuess == 0) {
       stepEnded = true;
       for (int j = 0; j < iEnd; ++j) {
-        if (fixed_[j] != 0 || ciNorm_[j] == 0.0) continue;
+        if (fixed_[j] != kFree || ciNorm_[j] == 0.0) continue;
         const double end = rowValue_[j] + rowProducts_[j];
         stepViolates +=
-            end > hi_[j] + rowTol(stage, j, hi_[j]) || end < lo_[j] - rowTol(stage, j, lo_[j]);
+            end > upper_[j] + rowTol(stage, j, upper_[j]) || end < lower_[j] - rowTol(stage, j, lower_[j]);
       }
     }
     for (int j = 0; j < iEnd && full; ++j) {
-      if (fixed_[j] != 0 || ciNorm_[j] == 0.0 || guessStamp_[j] == stamp_) continue;
+      if (fixed_[j] != kFree || ciNorm_[j] == 0.0 || guessStamp_[j] == stamp_) continue;
       const double sj = rowProducts_[j];
       const double end = rowValue_[j] + sj;
       if (guessStamp_[j] == -stamp_ - 1) {  // a dependent guess row: met to rounding
-        full = end <= hi_[j] + rowTol(stage, j, hi_[j]) && end >= lo_[j] - rowTol(stage, j, lo_[j]);
+        full = end <= upper_[j] + rowTol(stage, j, upper_[j]) && end >= lower_[j] - rowTol(stage, j, lower_[j]);
         continue;
       }
-      if (state_[j] != 0) {  // outside its interval at the start: inside at the end
-        full = end <= hi_[j] && end >= lo_[j];
+      if (state_[j] != kFree) {  // outside its interval at the start: inside at the end
+        full = end <= upper_[j] && end >= lower_[j];
         continue;
       }
       if (std::abs(sj) <= 1e-13 * ciNorm_[j] * pxNorm) continue;
-      full = sj > 0.0 ? end <= hi_[j] : end >= lo_[j];
+      full = sj > 0.0 ? end <= upper_[j] : end >= lower_[j];
     }
     if (full) rowChange_.head(iEnd) = rowProducts_.head(iEnd);
   }
   return full;
 }
 
-void Cascade::dualStart(Stage& stage) {
-  const auto r = stage.r;
-  const auto iMid = stage.iMid;
-  const auto mEq = stage.mEq;
-  const auto wOff = stage.wOff;
-  const auto higherActive = stage.higherActive;
-  auto& dualIterations = stage.dualIterations;
-  const auto dualEligible = stage.dualEligible;
-  auto& stepEnded = stage.stepEnded;
-  auto& stepViolates = stage.stepViolates;
-  const auto status = stage.status;
+bool Cascade::dualStartApplies(Stage& s) {
   // A cold level whose objective is its equality tasks alone, under the higher levels' rows,
   // starts from the active set of the same QP made strictly convex, min ½‖B z − d‖² + ½ε‖z‖²
-  // (ε = kDualRegularisation × the largest diagonal entry of BᵀB), solved by the Goldfarb–Idnani
-  // dual method (dual_qp.hpp). On the saturated bench hqp's momentum level it takes as many
+  // (ε = DualStart::kRegularisation × the largest diagonal entry of BᵀB), solved by the Goldfarb–Idnani
+  // dual method (dual_start.hpp). On the saturated bench hqp's momentum level it takes as many
   // iterations as the primal ones from the higher level's active set (77 for 31 active rows,
   // 1.5–3.3 per row on seeds 1–5), each about 2.6 µs against 6.7, and leaves the primal
   // iterations one. The guess only decides where the primal iterations below start; they make
@@ -308,48 +318,32 @@ void Cascade::dualStart(Stage& stage) {
   // the dual solver's factorisation: ≈ 25–50 µs a level on bench hqp, whose balancing regime's
   // cold momentum and posture levels meet 0–4 rows; the saturated regime's momentum level
   // starts from 11–16 seeded rows and ends on ≈ 31).
-  if (dualEligible && status != SolveStatus::kOptimal &&
-      (stepEnded ? stepViolates : higherActive) > options.dualStartRows) {
-    int mc = 0;
-    for (int j = 0; j < iMid; ++j) {
-      if (fixed_[j] != 0 || ciNorm_[j] == 0.0 || (lo_[j] == -kInf && hi_[j] == kInf)) continue;
-      if (!ensureProjected(stage, j)) continue;
-      dualRow_[mc] = j;
-      Nd_.col(mc).head(r) = CZt_.col(j).head(r);
-      cd_[mc] = rowValue_[j];
-      lod_[mc] = lo_[j];
-      hid_[mc] = hi_[j];
-      tolD_[mc] = rowTol(stage, j,
-                         std::max(lo_[j] == -kInf ? 0.0 : std::abs(lo_[j]),
-                                  hi_[j] == kInf ? 0.0 : std::abs(hi_[j])));
-      ++mc;
-    }
-    auto B = B_.topLeftCorner(mEq, r);
-    auto H = Hd_.topLeftCorner(r, r);
-    H.noalias() = B.transpose() * B;
-    const double hMax = H.diagonal().maxCoeff();
-    if (mc > 0 && hMax > 0.0) {
-      H.diagonal().array() += kDualRegularisation * hMax;
-      // −Bᵀd as a product and a sign flip: Eigen evaluates a negated product into a temporary
-      // on the heap, noalias() or not (tests/qp/alloc_test.cpp sees it).
-      gd_.head(r).noalias() = B.transpose() * lsqTarget_.head(mEq);
-      gd_.head(r) = -gd_.head(r);
-      const SolveStatus ds =
-          dual_.solve(r, mc, Hd_.data(), static_cast<int>(Hd_.rows()), gd_.data(), Nd_.data(),
-                      static_cast<int>(Nd_.rows()), cd_.data(), lod_.data(), hid_.data(),
-                      tolD_.data(), options.maxIterations / 2);
-      dualIterations = dual_.iterations();
-      if (ds == SolveStatus::kOptimal) {
-        for (int c = 0; c < mc; ++c) state_[dualRow_[c]] = kFree;
-        // The rows it holds are the ones the level's least-norm preference pushes against, as a
-        // row blocking a primal step is: remembered alike (see the next tick's guess, below).
-        for (int a = 0; a < dual_.numActive(); ++a) {
-          const int j = dualRow_[dual_.activeRow(a)];
-          state_[j] = static_cast<RowState>(dual_.activeSide(a));
-          blockedRecently_[wOff + j] = kBlockMemory;
-        }
-      }
-    }
+  return s.dualEligible && s.status != SolveStatus::kOptimal &&
+         (s.stepEnded ? s.stepViolates : s.higherActive) > options.dualStartRows;
+}
+
+void Cascade::dualStart(Stage& s) {
+  const int r = s.r;
+  dualStart_.clear(r);
+  for (int j = 0; j < s.iMid; ++j) {
+    if (fixed_[j] != kFree || ciNorm_[j] == 0.0 || (lower_[j] == -kInf && upper_[j] == kInf)) continue;
+    if (!ensureProjected(s, j)) continue;
+    dualStart_.addRow(j, CZt_.col(j).data(), rowValue_[j], lower_[j], upper_[j],
+                      rowTol(s, j,
+                             std::max(lower_[j] == -kInf ? 0.0 : std::abs(lower_[j]),
+                                      upper_[j] == kInf ? 0.0 : std::abs(upper_[j]))));
+  }
+  const bool solved = dualStart_.solve(B_.data(), static_cast<int>(B_.rows()), s.mEq,
+                                       lsqTarget_.data(), options.maxIterations / 2);
+  s.dualIterations = dualStart_.iterations();
+  if (!solved) return;
+  for (int c = 0; c < dualStart_.numRows(); ++c) state_[dualStart_.row(c)] = kFree;
+  // The rows it holds are the ones the level's least-norm preference pushes against, as a row
+  // blocking a primal step is: remembered alike (see the next tick's guess, finishStage()).
+  for (int a = 0; a < dualStart_.numActive(); ++a) {
+    const int j = dualStart_.activeRow(a);
+    state_[j] = atSide(dualStart_.activeSide(a));
+    blockedRecently_[s.wOff + j] = kBlockMemory;
   }
 }
 
