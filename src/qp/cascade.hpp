@@ -130,21 +130,21 @@ class Cascade {
     // Its start (startStage() and the start policies, kLevelStarts).
     bool startViolated = false;    ///< a row of this level is outside its interval at the start
     bool consistentGuess = false;  ///< the level's last solve was consistent (consistent_)
-    int nGuessed = 0;      ///< a consistent level's guess rows recorded in guessRow_
-    int higherActive = 0;  ///< rows active at the higher level's optimum (a cold level's seeds)
-    int dualIterations = 0;      ///< the dual start's iterations
-    bool dualEligible = false;   ///< the dual start may be taken (a cold level of equalities)
-    bool stepEnded = false;      ///< the direct step was computed and its end checked on every row
-    int stepViolates = 0;        ///< rows outside their intervals at the direct step's end
-    int ldN = 0;                 ///< leading dimension of ws_.N
+    int nGuessed = 0;              ///< a consistent level's guess rows recorded in guessRow_
+    int higherActive = 0;    ///< rows active at the higher level's optimum (a cold level's seeds)
+    int dualIterations = 0;  ///< the dual start's iterations
+    bool dualEligible = false;  ///< the dual start may be taken (a cold level of equalities)
+    bool stepEnded = false;     ///< the direct step was computed and its end checked on every row
+    int stepViolates = 0;       ///< rows outside their intervals at the direct step's end
+    int ldN = 0;                ///< leading dimension of ws_.N
     SolveStatus status = SolveStatus::kMaxIterations;  ///< kOptimal once the stage is solved
-    int it = 0;                  ///< primal iterations (the direct step counts one)
-    int lastReleased = -1;       ///< the row the last multiplier check released (ratioTest())
-    bool emptyStart = false;     ///< the direct step is tried (directStepApplies())
-    int nGuess = 0;              ///< guess rows the direct step holds (guessRow_[0..nGuess))
-    int nDepGuess = 0;           ///< of them, dependent on the others
-    int guessRank = 0;           ///< of them, independent ones (directStepToGuess())
-    bool forgetGuess = false;    ///< the direct step met a consistent level's guess, freedom left
+    int it = 0;                ///< primal iterations (the direct step counts one)
+    int lastReleased = -1;     ///< the row the last multiplier check released (ratioTest())
+    bool emptyStart = false;   ///< the direct step is tried (directStepApplies())
+    int nGuess = 0;            ///< guess rows the direct step holds (guessRow_[0..nGuess))
+    int nDepGuess = 0;         ///< of them, dependent on the others
+    int guessRank = 0;         ///< of them, independent ones (directStepToGuess())
+    bool forgetGuess = false;  ///< the direct step met a consistent level's guess, freedom left
     // The active-set iterations (iterate()).
     int pendingBlocks = 0;    ///< blocked steps while warm rows were still pending
     bool lsqStale = false;    ///< a row joined the working set after the last least-squares solve
@@ -155,10 +155,10 @@ class Cascade {
     int ldQ = 0;              ///< leading dimension of ws_.Q
     bool updates = false;     ///< options.factorizationUpdates
     // One iteration's step and ratio test.
-    bool anyPending = false;  ///< working-set rows the point does not meet yet (pendingStep())
-    bool ray = false;         ///< the least-squares step is a descent ray (unbounded direction)
-    bool guessing = false;    ///< a blocked step completes the warm guess (ratioTest())
-    int mB = 0;               ///< rows of the least-squares matrix B (equality and soft rows)
+    bool anyPending = false;    ///< working-set rows the point does not meet yet (pendingStep())
+    bool ray = false;           ///< the least-squares step is a descent ray (unbounded direction)
+    bool guessing = false;      ///< a blocked step completes the warm guess (ratioTest())
+    int mB = 0;                 ///< rows of the least-squares matrix B (equality and soft rows)
     double endViolation = 0.0;  ///< the largest violation at the step's end, in the row's scale
     double alpha = 0.0;         ///< the step length the ratio test allows
     double pNorm = 0.0;         ///< ‖p‖∞ of the step
@@ -166,7 +166,7 @@ class Cascade {
     int block = -1;             ///< the blocking row (−1: none)
     int worst = -1;             ///< the row the multiplier check releases (−1: optimal)
     signed char endSide = 0, side = 0;  ///< endRow's and block's side (+1 upper, −1 lower)
-    bool toObjective = false;   ///< the worst is a held soft row asking to be violated
+    bool toObjective = false;           ///< the worst is a held soft row asking to be violated
   };
   /// Solves stage k (the least-norm stage when minNormStage): its rows, the level's start
   /// policies in turn, the iterations, its end.
@@ -268,10 +268,10 @@ class Cascade {
   Eigen::VectorXd ciNorm_, aeNorm_;  // ‖C_j‖, ‖A_i‖ (staging)
   Eigen::VectorXd lower_, upper_;    // the rows' bounds in this stage (relaxByViolation())
   Eigen::VectorXd lambda_;           // the rows' multipliers
-  Eigen::VectorXd rowValue_;   // C x of the inequality rows at the stage's start
-  Eigen::VectorXd rowChange_;  // C Z z: their change since (accumulated step by step)
+  Eigen::VectorXd rowValue_;         // C x of the inequality rows at the stage's start
+  Eigen::VectorXd rowChange_;        // C Z z: their change since (accumulated step by step)
   Eigen::VectorXd
-      rowProducts_;  // C v for a v: a step's motion of the rows (rowMotion()), or values
+      rowProducts_;     // C v for a v: a step's motion of the rows (rowMotion()), or values
   int valuedRows_ = 0;  // rows [0, valuedRows_) of rowValue_ hold C x at x_
   std::vector<RowState> state_;
   // Rows fixed by a higher level's optimality (eliminated into Z with that level's equalities):
@@ -333,21 +333,21 @@ class Cascade {
   Eigen::VectorXd linearQt_;          // Qᵀ Zᵀc: the linear term through the working set's Q
   Eigen::VectorXd rowNorm_;
   std::vector<int> rowOrder_;
-  Eigen::VectorXd lsqTarget_;    // d: the least-squares rows' targets, B z ≈ d (rows of B_)
-  Eigen::VectorXd lsqResidual_;  // e = B z − d (then Qᵀe inside minNormLsq())
-  Eigen::VectorXd stepQ2_;       // the least-squares step in Q₂'s coordinates (minNormLsq())
-  Eigen::VectorXd linearQ2_;     // Q₂ᵀ c: the linear term on the working set's nullspace
-  Eigen::VectorXd linearRz_;     // linearQ2_ permuted and through the RZ reflectors
-  Eigen::VectorXd linearZ_;      // Zᵀ c: the linear term projected
-  Eigen::VectorXd z_;            // the stage's point in z (x = x* + Z z)
-  Eigen::VectorXd step_;         // the step p in z (the direct step, or an iteration's)
-  Eigen::VectorXd guessStep_;    // p₀: the step onto the pending warm rows (pendingStep())
-  Eigen::VectorXd pendingGap_;   // the working set's rows' gaps to their bounds, unit-scaled
-  Eigen::VectorXd grad_;         // Bᵀe (+ c): the gradient at a full step
-  Eigen::VectorXd termSize_;     // |d| + |B||z|: the gradient's terms' size (checkMultipliers())
-  Eigen::VectorXd lsqSolution_;  // minNormLsq()'s solution before its permutation
-  Eigen::VectorXd directRhs_;    // the direct step's right-hand sides (equality and guess rows)
-  Eigen::VectorXd work_;         // scratch of the multipliers, R solves and sorting
+  Eigen::VectorXd lsqTarget_;       // d: the least-squares rows' targets, B z ≈ d (rows of B_)
+  Eigen::VectorXd lsqResidual_;     // e = B z − d (then Qᵀe inside minNormLsq())
+  Eigen::VectorXd stepQ2_;          // the least-squares step in Q₂'s coordinates (minNormLsq())
+  Eigen::VectorXd linearQ2_;        // Q₂ᵀ c: the linear term on the working set's nullspace
+  Eigen::VectorXd linearRz_;        // linearQ2_ permuted and through the RZ reflectors
+  Eigen::VectorXd linearZ_;         // Zᵀ c: the linear term projected
+  Eigen::VectorXd z_;               // the stage's point in z (x = x* + Z z)
+  Eigen::VectorXd step_;            // the step p in z (the direct step, or an iteration's)
+  Eigen::VectorXd guessStep_;       // p₀: the step onto the pending warm rows (pendingStep())
+  Eigen::VectorXd pendingGap_;      // the working set's rows' gaps to their bounds, unit-scaled
+  Eigen::VectorXd grad_;            // Bᵀe (+ c): the gradient at a full step
+  Eigen::VectorXd termSize_;        // |d| + |B||z|: the gradient's terms' size (checkMultipliers())
+  Eigen::VectorXd lsqSolution_;     // minNormLsq()'s solution before its permutation
+  Eigen::VectorXd directRhs_;       // the direct step's right-hand sides (equality and guess rows)
+  Eigen::VectorXd work_;            // scratch of the multipliers, R solves and sorting
   Eigen::VectorXd lsqTau_, rzTau_;  // the least-squares QR's and RZ's τ
   Eigen::VectorXd columnNorms_;     // the pivoted QRs' column norms (and B's row norms)
   std::vector<int> lsqPerm_;        // the least-squares QR's column permutation
@@ -378,9 +378,9 @@ class Cascade {
   /// The step step_ (in z) in x-space, stepX_ = Z p, and the motion of rows [0, end) along it,
   /// rowProducts_ = C px. Returns ‖px‖.
   double rowMotion(int end);
-  /// Bounds [lower_, upper_] of rows [begin, end) ← [l, u] shifted by their violation at x_ (rowProducts_
-  /// gets their values): the rows hold for the levels below with their optimal slack. `values`: C x
-  /// of the rows at x_ (nullptr: computed here).
+  /// Bounds [lower_, upper_] of rows [begin, end) ← [l, u] shifted by their violation at x_
+  /// (rowProducts_ gets their values): the rows hold for the levels below with their optimal slack.
+  /// `values`: C x of the rows at x_ (nullptr: computed here).
   void relaxByViolation(int begin, int end, const double* values = nullptr);
   /// pendingExtra() summed over a stage's mEq equality rows (eqRow_) and the inequality rows
   /// of its initial guess (`guess`: warm_ or lastActive_ from row 0, or nullptr).

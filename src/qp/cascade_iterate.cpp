@@ -64,7 +64,8 @@ void Cascade::formWorkingSet(Stage& stage) {
     for (int j = iMid; j < iEnd; ++j)
       if (isHeld(state_[j])) hardRows_[t++] = j;
     // Working set of hard rows: Nᵀ Π = Q R, rows scaled to unit norm.
-    for (int c = 0; c < t; ++c) ws_.N.col(c).head(r) = CZt_.col(hardRows_[c]).head(r) / czNorm_[hardRows_[c]];
+    for (int c = 0; c < t; ++c)
+      ws_.N.col(c).head(r) = CZt_.col(hardRows_[c]).head(r) / czNorm_[hardRows_[c]];
     rho = ws_.factorise(r, t, options.rankTol);
     for (int c = rho; c < t; ++c) {  // dependent on the others
       state_[hardRows_[ws_.perm[c]]] = kFree;
@@ -143,8 +144,9 @@ bool Cascade::leastSquaresStep(Stage& stage) {
   // than applying the ρ reflectors to the mB rows of B (4 mB r ρ): little freedom left.
   const bool q2Formed =
       !explicitQ && rho > 0 && kdim > 0 && kdim * (4.0 * rho + 2.0 * mB) < 4.0 * mB * rho;
-  const bool reuseK = kqValid && fact && mB == kqMB && nV == kqNV &&
-                      std::equal(softRows_.begin(), softRows_.begin() + nV, trackedSoftRows_.begin());
+  const bool reuseK =
+      kqValid && fact && mB == kqMB && nV == kqNV &&
+      std::equal(softRows_.begin(), softRows_.begin() + nV, trackedSoftRows_.begin());
   if (q2Formed) {
     auto W = Q2(stage);
     W.setZero();
@@ -161,8 +163,8 @@ bool Cascade::leastSquaresStep(Stage& stage) {
     // K = B Q₂: the reflectors applied from the right to all rows at once (column-wise), then
     // the columns ρ.. shifted to the front.
     lsqMatrix_.topLeftCorner(mB, r) = B;
-    applyQtToRows(ws_.N.data(), ldN, r, rho, ws_.tau.data(), lsqMatrix_.data(), static_cast<int>(lsqMatrix_.rows()),
-                  mB);
+    applyQtToRows(ws_.N.data(), ldN, r, rho, ws_.tau.data(), lsqMatrix_.data(),
+                  static_cast<int>(lsqMatrix_.rows()), mB);
     for (int c = 0; c < kdim; ++c) lsqMatrix_.col(c).head(mB) = lsqMatrix_.col(rho + c).head(mB);
   }
   if (!reuseK && fact) {

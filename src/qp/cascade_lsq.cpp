@@ -17,8 +17,8 @@ void Cascade::minNormLsqWide(int mB, int kdim) {
   const int ldS = static_cast<int>(lsqSorted_.rows());
   double* Kt = lsqSorted_.data();
   lsqSorted_.topLeftCorner(kdim, mB) = lsqMatrix_.topLeftCorner(mB, kdim).transpose();
-  const int rho = pivotedQr(Kt, ldS, kdim, mB, options.lsqRankTol, 0.0, lsqPerm_.data(), lsqTau_.data(),
-                            columnNorms_.data());
+  const int rho = pivotedQr(Kt, ldS, kdim, mB, options.lsqRankTol, 0.0, lsqPerm_.data(),
+                            lsqTau_.data(), columnNorms_.data());
   lsqRank_ = rho;
   double* y = lsqSolution_.data();
   for (int i = 0; i < mB; ++i) work_[i] = -lsqResidual_[lsqPerm_[i]];  // −Πᵀe

@@ -198,8 +198,8 @@ SolveStatus DualQp::solve(int n, int m, const double* H, int ldH, const double* 
         // Row p enters: a reflector H maps d₂ onto β e₀, and J₂ ← J₂ H keeps Jᵀ N_A = [R; 0]
         // with R's new column (d₁, β) (fewer flops than a sweep of Givens rotations).
         const double tau = makeReflector(projected_.data() + q, n - q);
-        applyReflectorToRows(projected_.data() + q, tau, J_.data() + static_cast<long>(q) * J_.rows(),
-                             J_.rows(), n, n - q);
+        applyReflectorToRows(projected_.data() + q, tau,
+                             J_.data() + static_cast<long>(q) * J_.rows(), J_.rows(), n, n - q);
         R_.col(q).head(q + 1) = projected_.head(q + 1);
         activeRow_[q] = p;
         activeSide_[q] = pSide;

@@ -71,16 +71,16 @@ class DualQp {
   void drop(int l, int n);
 
   int maxN_, maxRows_;
-  Eigen::MatrixXd J_;  // n × n: L⁻ᵀ Q
-  Eigen::MatrixXd R_;  // q × q upper triangular
-  Eigen::VectorXd z_;               // the iterate
-  Eigen::VectorXd projected_;       // Jᵀ v of the entering row's normal (at the start: of g)
-  Eigen::VectorXd primalStep_;      // z's direction, J₂ d₂
-  Eigen::VectorXd multiplierStep_;  // how the active multipliers change, R⁻¹ d₁
-  Eigen::VectorXd multipliers_;     // the active rows' multipliers
-  Eigen::VectorXd rowValue_;        // c + Nᵀ z of every row
-  Eigen::VectorXd rowNorm_;         // ‖N_j‖
-  Eigen::VectorXd entering_;        // the entering row's normal, oriented into its interval
+  Eigen::MatrixXd J_;                    // n × n: L⁻ᵀ Q
+  Eigen::MatrixXd R_;                    // q × q upper triangular
+  Eigen::VectorXd z_;                    // the iterate
+  Eigen::VectorXd projected_;            // Jᵀ v of the entering row's normal (at the start: of g)
+  Eigen::VectorXd primalStep_;           // z's direction, J₂ d₂
+  Eigen::VectorXd multiplierStep_;       // how the active multipliers change, R⁻¹ d₁
+  Eigen::VectorXd multipliers_;          // the active rows' multipliers
+  Eigen::VectorXd rowValue_;             // c + Nᵀ z of every row
+  Eigen::VectorXd rowNorm_;              // ‖N_j‖
+  Eigen::VectorXd entering_;             // the entering row's normal, oriented into its interval
   std::vector<int> activeRow_;           // per active constraint: its row
   std::vector<signed char> activeSide_;  // per active constraint: +1 upper bound, −1 lower
   std::vector<RowPart> rowPart_;         // per row

@@ -43,9 +43,9 @@ bool DualStart::solve(const double* Bdata, int ldB, int mB, const double* d, int
   gradient_.head(r).noalias() = B.transpose() * Eigen::Map<const Eigen::VectorXd>(d, mB);
   gradient_.head(r) = -gradient_.head(r);
   const SolveStatus status =
-      dual_.solve(r, numRows_, hessian_.data(), static_cast<int>(hessian_.rows()),
-                  gradient_.data(), normals_.data(), static_cast<int>(normals_.rows()),
-                  values_.data(), lower_.data(), upper_.data(), tolerance_.data(), maxIterations);
+      dual_.solve(r, numRows_, hessian_.data(), static_cast<int>(hessian_.rows()), gradient_.data(),
+                  normals_.data(), static_cast<int>(normals_.rows()), values_.data(), lower_.data(),
+                  upper_.data(), tolerance_.data(), maxIterations);
   iterations_ = dual_.iterations();
   return status == SolveStatus::kOptimal;
 }

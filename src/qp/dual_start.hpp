@@ -54,11 +54,11 @@ class DualStart {
  private:
   DualQp dual_;
   int r_ = 0, numRows_ = 0, iterations_ = 0;
-  Eigen::MatrixXd hessian_;   // BᵀB + ε I (r × r)
-  Eigen::MatrixXd normals_;   // column c: candidate c's normal
-  Eigen::VectorXd gradient_;  // −Bᵀd
+  Eigen::MatrixXd hessian_;                             // BᵀB + ε I (r × r)
+  Eigen::MatrixXd normals_;                             // column c: candidate c's normal
+  Eigen::VectorXd gradient_;                            // −Bᵀd
   Eigen::VectorXd values_, lower_, upper_, tolerance_;  // per candidate
-  std::vector<int> rows_;     // per candidate: the caller's row index
+  std::vector<int> rows_;                               // per candidate: the caller's row index
 };
 
 }  // namespace mocca::qp::detail

@@ -234,9 +234,9 @@ const QpResult& QpSolver::solve(const QpProblem& p) {
   if (rank > 0) {
     w.lsqMatrix.topLeftCorner(n, rank) = c.AeT.middleCols(mE, rank);
     w.rhs.head(n) = p.g;
-    detail::minNormSolve(w.lsqMatrix.data(), static_cast<int>(w.lsqMatrix.rows()), n, rank, 1e-14, w.rhs.data(),
-                         w.sol.data(), w.lsqPerm.data(), w.lsqTau.data(), w.rzTau.data(), w.columnNorms.data(),
-                         w.scratch.data());
+    detail::minNormSolve(w.lsqMatrix.data(), static_cast<int>(w.lsqMatrix.rows()), n, rank, 1e-14,
+                         w.rhs.data(), w.sol.data(), w.lsqPerm.data(), w.lsqTau.data(),
+                         w.rzTau.data(), w.columnNorms.data(), w.scratch.data());
     c.be.segment(mE, rank) = -w.sol.head(rank);
     // A product and a sign flip: Eigen evaluates a negated product into a heap temporary.
     c.linear.head(n).noalias() = c.AeT.middleCols(mE, rank) * w.sol.head(rank);
@@ -298,9 +298,9 @@ const QpResult& QpSolver::solve(const QpProblem& p) {
     if (mI > 0) w.rhs.head(n).noalias() -= p.C.transpose() * out.lambdaC.head(mI);
     w.rhs.head(n) -= out.lambdaX;
     w.lsqMatrix.topLeftCorner(n, mE) = p.A.transpose();
-    detail::minNormSolve(w.lsqMatrix.data(), static_cast<int>(w.lsqMatrix.rows()), n, mE, 1e-12, w.rhs.data(),
-                         out.y.data(), w.lsqPerm.data(), w.lsqTau.data(), w.rzTau.data(), w.columnNorms.data(),
-                         w.scratch.data());
+    detail::minNormSolve(w.lsqMatrix.data(), static_cast<int>(w.lsqMatrix.rows()), n, mE, 1e-12,
+                         w.rhs.data(), out.y.data(), w.lsqPerm.data(), w.lsqTau.data(),
+                         w.rzTau.data(), w.columnNorms.data(), w.scratch.data());
   }
   out.timeUs =
       std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();

@@ -179,8 +179,8 @@ void Cascade::directStep(Stage& stage) {
         M[c + static_cast<long>(q) * ldK] = q <= c ? sigma * rc[q] : 0.0;
       work_[c] = lsqTarget_[ws_.perm[c]];
     }
-    const int rm =
-        pivotedQr(M, ldK, cols, rhoE, 0.0, 0.0, rowOrder_.data(), rzTau_.data(), columnNorms_.data());
+    const int rm = pivotedQr(M, ldK, cols, rhoE, 0.0, 0.0, rowOrder_.data(), rzTau_.data(),
+                             columnNorms_.data());
     if (rm == rhoE) {
       applyQt(M, ldK, cols, rm, rzTau_.data(), work_.data());
       solveUpper(M, ldK, rm, work_.data());
@@ -274,8 +274,8 @@ bool Cascade::directStepEnds(Stage& stage, bool full) {
       for (int j = 0; j < iEnd; ++j) {
         if (fixed_[j] != kFree || ciNorm_[j] == 0.0) continue;
         const double end = rowValue_[j] + rowProducts_[j];
-        stepViolates +=
-            end > upper_[j] + rowTol(stage, j, upper_[j]) || end < lower_[j] - rowTol(stage, j, lower_[j]);
+        stepViolates += end > upper_[j] + rowTol(stage, j, upper_[j]) ||
+                        end < lower_[j] - rowTol(stage, j, lower_[j]);
       }
     }
     for (int j = 0; j < iEnd && full; ++j) {
@@ -283,7 +283,8 @@ bool Cascade::directStepEnds(Stage& stage, bool full) {
       const double sj = rowProducts_[j];
       const double end = rowValue_[j] + sj;
       if (guessStamp_[j] == -stamp_ - 1) {  // a dependent guess row: met to rounding
-        full = end <= upper_[j] + rowTol(stage, j, upper_[j]) && end >= lower_[j] - rowTol(stage, j, lower_[j]);
+        full = end <= upper_[j] + rowTol(stage, j, upper_[j]) &&
+               end >= lower_[j] - rowTol(stage, j, lower_[j]);
         continue;
       }
       if (state_[j] != kFree) {  // outside its interval at the start: inside at the end
@@ -301,13 +302,13 @@ bool Cascade::directStepEnds(Stage& stage, bool full) {
 bool Cascade::dualStartApplies(Stage& s) {
   // A cold level whose objective is its equality tasks alone, under the higher levels' rows,
   // starts from the active set of the same QP made strictly convex, min ½‖B z − d‖² + ½ε‖z‖²
-  // (ε = DualStart::kRegularisation × the largest diagonal entry of BᵀB), solved by the Goldfarb–Idnani
-  // dual method (dual_start.hpp). On the saturated bench hqp's momentum level it takes as many
-  // iterations as the primal ones from the higher level's active set (77 for 31 active rows,
-  // 1.5–3.3 per row on seeds 1–5), each about 2.6 µs against 6.7, and leaves the primal
-  // iterations one. The guess only decides where the primal iterations below start; they make
-  // the point the level's exact optimum (ε does not enter it). If the dual solve stops short (its
-  // own limit, half of maxIterations; rounding), the usual start is kept, with the primal
+  // (ε = DualStart::kRegularisation × the largest diagonal entry of BᵀB), solved by the
+  // Goldfarb–Idnani dual method (dual_start.hpp). On the saturated bench hqp's momentum level it
+  // takes as many iterations as the primal ones from the higher level's active set (77 for 31
+  // active rows, 1.5–3.3 per row on seeds 1–5), each about 2.6 µs against 6.7, and leaves the
+  // primal iterations one. The guess only decides where the primal iterations below start; they
+  // make the point the level's exact optimum (ε does not enter it). If the dual solve stops short
+  // (its own limit, half of maxIterations; rounding), the usual start is kept, with the primal
   // iterations' whole limit.
   //
   // It comes after the direct step, and only where many rows are likely to be active: more than
@@ -326,7 +327,8 @@ void Cascade::dualStart(Stage& s) {
   const int r = s.r;
   dualStart_.clear(r);
   for (int j = 0; j < s.iMid; ++j) {
-    if (fixed_[j] != kFree || ciNorm_[j] == 0.0 || (lower_[j] == -kInf && upper_[j] == kInf)) continue;
+    if (fixed_[j] != kFree || ciNorm_[j] == 0.0 || (lower_[j] == -kInf && upper_[j] == kInf))
+      continue;
     if (!ensureProjected(s, j)) continue;
     dualStart_.addRow(j, CZt_.col(j).data(), rowValue_[j], lower_[j], upper_[j],
                       rowTol(s, j,
