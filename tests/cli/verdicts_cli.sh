@@ -25,6 +25,22 @@ print(next("pass" if c["pass"] else "fail" for c in m["criteria"] if c["name"] =
       "$1/metrics.json" "$2"
 }
 
+# humanoid_case NAME DURATION WORLD: runs $tmp/NAME.yaml, the humanoid with the default controller
+# for DURATION s in the world whose YAML lines (indented by two) are WORLD; its exit code.
+humanoid_case() {
+  cat >"$tmp/$1.yaml" <<EOF
+name: $1
+robot: $src/robots/humanoid.yaml
+duration_s: $2
+world:
+$3
+controller:
+  type: wbc
+  description: $src/controllers/default.yaml
+EOF
+  "$mocca" sim "$tmp/$1.yaml" --out "$tmp/$1" >/dev/null 2>&1
+}
+
 # 1. A push far beyond the bound (150 N·s where the forward bound is ~ 25 N·s): a fall.
 paths -e 's/^duration_s: .*/duration_s: 2.0/' -e 's/peak_n: 150.0/peak_n: 1500.0/' \
     "$src/scenarios/push.yaml" >"$tmp/far.yaml"
@@ -38,19 +54,9 @@ check "far push: success false" "grep -q '\"success\": false' \"$tmp/far/metrics
 # 2. Slip: the robot stands on a stone tilted 0.01 rad; with friction 0.002 (the stone's own,
 #    by geom priority) its soles slide, with friction 1 they hold.
 slip_case() {  # NAME FRICTION
-  cat >"$tmp/$1.yaml" <<EOF
-name: $1
-robot: $src/robots/humanoid.yaml
-duration_s: 1.0
-world:
-  ground: false
+  humanoid_case "$1" 1.0 "  ground: false
   stones:
-    - {top_center_m: [0.0, 0.0, 0.0], half_extents_m: [1.0, 1.0, 0.1], rpy_rad: [0.0, 0.01, 0.0], friction: $2}
-controller:
-  type: wbc
-  description: $src/controllers/default.yaml
-EOF
-  "$mocca" sim "$tmp/$1.yaml" --out "$tmp/$1" >/dev/null 2>&1
+    - {top_center_m: [0.0, 0.0, 0.0], half_extents_m: [1.0, 1.0, 0.1], rpy_rad: [0.0, 0.01, 0.0], friction: $2}"
 }
 slip_case slippery 0.002; code=$?
 check "slip: exit 1 (got $code)" "[ $code -eq 1 ]"
@@ -82,18 +88,8 @@ check "fallback control (default hierarchy): fallback_ticks passes" \
 
 # 4. A twisted end posture: 30 N sideways on the left forearm from 0.3 s until after the end.
 twist_case() {  # NAME PEAK
-  cat >"$tmp/$1.yaml" <<EOF
-name: $1
-robot: $src/robots/humanoid.yaml
-duration_s: 1.5
-world:
-  pushes:
-    - {body: left_forearm, direction: [0.0, 1.0, 0.0], shape: rectangular, peak_n: $2, start_s: 0.3, duration_s: 2.0}
-controller:
-  type: wbc
-  description: $src/controllers/default.yaml
-EOF
-  "$mocca" sim "$tmp/$1.yaml" --out "$tmp/$1" >/dev/null 2>&1
+  humanoid_case "$1" 1.5 "  pushes:
+    - {body: left_forearm, direction: [0.0, 1.0, 0.0], shape: rectangular, peak_n: $2, start_s: 0.3, duration_s: 2.0}"
 }
 twist_case twisted 30.0; code=$?
 check "twisted: exit 1 (got $code)" "[ $code -eq 1 ]"

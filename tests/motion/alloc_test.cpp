@@ -20,6 +20,7 @@
 #include "mocca/motion/swing_trajectory.hpp"
 #include "mocca/robot/robot_data.hpp"
 #include "support/alloc_counter.hpp"
+#include "support/walk_plan.hpp"
 
 namespace mocca::motion {
 namespace {
@@ -86,15 +87,12 @@ TEST(MotionAllocation, ContactTrackerAndClockAllocateNothing) {
 // PlanFollower::update() over plans/walk.yaml's first right step, synthetic wrenches: double
 // support, lift-off (the swing is planned inside update()), swing, touchdown.
 TEST(MotionAllocation, PlanFollowerUpdateAllocatesNothing) {
-  const auto model = robot::RobotModel::fromYaml(mocca::sourceDir() / "robots/humanoid.yaml");
-  robot::RobotData data(model);
-  data.update(model.nominalConfiguration(), Eigen::VectorXd::Zero(model.nv()));
-  const auto rp = centroidal::planForRobot(
-      contact::loadContactPlan(mocca::sourceDir() / "plans/walk.yaml"), model, &data);
-  const auto result = centroidal::planMomentum(rp.plan, rp.params);
-  ASSERT_TRUE(result.success);
-  const ContactSlots slots = ContactSlots::of(model, model.feet());
-  PlanFollower f(model, slots, rp.plan, result.trajectory, {groundBox()}, data);
+  test::WalkPlan walk;  // tests/support/walk_plan.hpp
+  ASSERT_TRUE(walk.result.success);
+  const robot::RobotModel& model = walk.model;
+  robot::RobotData& data = walk.data;
+  const ContactSlots& slots = walk.slots;
+  PlanFollower f = walk.follower();
   MotionOutput out = f.makeOutput();
   robot::SensorSnapshot snap(model);
   const std::vector<SupportMotion> support(2);
@@ -130,21 +128,18 @@ TEST(MotionAllocation, PlanFollowerUpdateAllocatesNothing) {
 // PlanFollower::update and applyFeedback, allocate nothing on the control thread (the worker
 // thread's solves allocate, off the path: counted on this thread only).
 TEST(MotionAllocation, ReplanRequestAndInstallAllocateNothing) {
-  const auto model = robot::RobotModel::fromYaml(mocca::sourceDir() / "robots/humanoid.yaml");
-  robot::RobotData data(model);
-  data.update(model.nominalConfiguration(), Eigen::VectorXd::Zero(model.nv()));
-  const auto rp = centroidal::planForRobot(
-      contact::loadContactPlan(mocca::sourceDir() / "plans/walk.yaml"), model, &data);
-  const auto result = centroidal::planMomentum(rp.plan, rp.params);
-  ASSERT_TRUE(result.success);
-  const ContactSlots slots = ContactSlots::of(model, model.feet());
-  PlanFollower f(model, slots, rp.plan, result.trajectory, {groundBox()}, data);
+  test::WalkPlan walk;  // tests/support/walk_plan.hpp
+  ASSERT_TRUE(walk.result.success);
+  const robot::RobotModel& model = walk.model;
+  robot::RobotData& data = walk.data;
+  const centroidal::PlanResult& result = walk.result;
+  PlanFollower f = walk.follower();
   const feedback::LqrCost cost;
   std::unique_ptr<feedback::MomentumFeedback> law =
       std::make_unique<feedback::TimeVaryingLqr>(result.trajectory, cost);
   ReplanParams p;
   p.rate_hz = 4.0;
-  Replanner rep(rp.plan, rp.params, p, cost);
+  Replanner rep(walk.rp.plan, walk.rp.params, p, cost);
   MotionOutput out = f.makeOutput();
   feedback::FeedbackOutput fb;
   robot::SensorSnapshot snap(model);

@@ -21,45 +21,15 @@
 #include "mocca/robot/robot_data.hpp"
 #include "mocca/robot/robot_model.hpp"
 #include "support/robots.hpp"
+#include "support/walk_plan.hpp"
 
 namespace mocca::motion {
 namespace {
 
 using Eigen::Vector3d;
 
-using mocca::test::humanoid;
-
-// The walk planned for the humanoid at rest in its nominal posture.
-struct Walk {
-  const robot::RobotModel& model = humanoid();
-  robot::RobotData data{model};
-  centroidal::RobotPlan rp;
-  centroidal::PlanResult result;
-  ContactSlots slots;
-  robot::SensorSnapshot snap{model};
-  double weight = 0.0;
-  int left = -1, right = -1;  // slots
-
-  Walk() {
-    data.update(model.nominalConfiguration(), Eigen::VectorXd::Zero(model.nv()));
-    rp = centroidal::planForRobot(contact::loadContactPlan(mocca::sourceDir() / "plans/walk.yaml"),
-                                  model, &data);
-    result = centroidal::planMomentum(rp.plan, rp.params);
-    slots = ContactSlots::of(model, model.feet());
-    for (int s = 0; s < slots.size(); ++s) {
-      const std::string& n = model.frames()[slots.frame[s]].name;
-      (n == "left_foot" ? left : right) = s;
-    }
-    snap.q = model.nominalConfiguration();
-    weight = model.totalMass() * -model.gravity().z();
-  }
-  PlanFollower follower() const {
-    return PlanFollower(model, slots, rp.plan, result.trajectory, {groundBox()}, data);
-  }
-  void setForce(int slot, double fz) {
-    snap.feet[slots.foot[slot]].wrench_S.setZero();
-    snap.feet[slots.foot[slot]].wrench_S[2] = fz;
-  }
+// The walk planned for the humanoid at rest in its nominal posture (tests/support/walk_plan.hpp).
+struct Walk : mocca::test::WalkPlan {
   // One tick at time t with the base shifted by dx along x.
   void tick(PlanFollower& f, MotionOutput& out, double t, double dx = 0.0) {
     snap.time = t;
@@ -68,7 +38,6 @@ struct Walk {
     data.update(snap.q, snap.v);
     f.update(snap, data, support, &out);
   }
-  std::vector<SupportMotion> support = std::vector<SupportMotion>(2);
 };
 
 TEST(PlanFollower, MomentumReferenceIsThePlansStateRateAndWrenches) {

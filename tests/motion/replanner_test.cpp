@@ -17,37 +17,19 @@
 #include "mocca/robot/robot_data.hpp"
 #include "mocca/robot/robot_model.hpp"
 #include "support/robots.hpp"
+#include "support/walk_plan.hpp"
 
 namespace mocca::motion {
 namespace {
 
-using mocca::test::humanoid;
-
-// plans/walk.yaml for the humanoid; its first 2 s are double support.
-struct Walk {
-  const robot::RobotModel& model = humanoid();
-  robot::RobotData data{model};
-  centroidal::RobotPlan rp;
-  centroidal::PlanResult result;
-  ContactSlots slots;
-  robot::SensorSnapshot snap{model};
-  std::vector<SupportMotion> support = std::vector<SupportMotion>(2);
-
+// plans/walk.yaml for the humanoid (tests/support/walk_plan.hpp), each foot carrying half the
+// weight; its first 2 s are double support.
+struct Walk : mocca::test::WalkPlan {
   Walk() {
-    data.update(model.nominalConfiguration(), Eigen::VectorXd::Zero(model.nv()));
-    rp = centroidal::planForRobot(contact::loadContactPlan(mocca::sourceDir() / "plans/walk.yaml"),
-                                  model, &data);
-    result = centroidal::planMomentum(rp.plan, rp.params);
-    slots = ContactSlots::of(model, model.feet());
-    snap.q = model.nominalConfiguration();
-    const double weight = model.totalMass() * -model.gravity().z();
     for (auto& f : snap.feet) {
       f.wrench_S.setZero();
       f.wrench_S[2] = 0.5 * weight;
     }
-  }
-  PlanFollower follower() const {
-    return PlanFollower(model, slots, rp.plan, result.trajectory, {groundBox()}, data);
   }
 };
 

@@ -45,18 +45,25 @@ struct RigidCarry {
   }
 };
 
-TEST(SupportEstimator, IntegratesARigidCarryOfTheSolesToItsClosedForm) {
-  const auto& m = fixture::humanoid();
-  fixture::StandingState st(300.0);
+// The humanoid standing still with 300 N on each sole, an estimator of both soles at 1 kHz, both
+// contacts planned on, and the estimates (m, st, slots, dt, est, refs, support, q0).
+class SupportEstimatorOnTheHumanoid : public ::testing::Test {
+ protected:
+  SupportEstimatorOnTheHumanoid() { refs.contacts.resize(2); }
+  const robot::RobotModel& m = fixture::humanoid();
+  fixture::StandingState st{300.0};
   const ContactSlots slots = ContactSlots::of(m, fixture::footFrames({0, 1}));
   const double dt = 0.001;
-  SupportEstimator est(slots, dt);
+  motion::SupportEstimator est{slots, dt};
   References refs;
-  refs.contacts.resize(2);
+  std::vector<SupportMotion> support = std::vector<SupportMotion>(2);
+  const Eigen::VectorXd q0 = m.nominalConfiguration();
+};
+
+TEST_F(SupportEstimatorOnTheHumanoid, IntegratesARigidCarryOfTheSolesToItsClosedForm) {
   // A board tilting at 0.2 rad/s about an axis through a point below the feet while it slides.
   const RigidCarry carry{Vector3d(0.1, 0.0, -0.05), Vector3d(0.2, -0.1, 0.0),
                          Vector3d(0.05, 0.2, 0.0), m.nominalConfiguration()};
-  std::vector<SupportMotion> support(2);
   std::vector<Vector3d> p0;
   for (int s = 0; s < 2; ++s) p0.push_back(st.data.position(slots.frame[s]));
   Eigen::VectorXd q, v;
@@ -89,18 +96,9 @@ TEST(SupportEstimator, IntegratesARigidCarryOfTheSolesToItsClosedForm) {
   EXPECT_LT(err_V, 1e-9);
 }
 
-TEST(SupportEstimator, AccelerationIsTheFilteredDifferenceOfTheTwist) {
+TEST_F(SupportEstimatorOnTheHumanoid, AccelerationIsTheFilteredDifferenceOfTheTwist) {
   // A board accelerating uniformly along x: after the filter's transient the estimate's
   // acceleration is the board's, exactly (the difference of a linear velocity is constant).
-  const auto& m = fixture::humanoid();
-  fixture::StandingState st(300.0);
-  const ContactSlots slots = ContactSlots::of(m, fixture::footFrames({0, 1}));
-  const double dt = 0.001;
-  SupportEstimator est(slots, dt);
-  References refs;
-  refs.contacts.resize(2);
-  std::vector<SupportMotion> support(2);
-  const Eigen::VectorXd q0 = m.nominalConfiguration();
   const Vector3d a(0.8, -0.3, 0.0);
   double at_20ms = 0.0;
   for (int k = 0; k <= 500; ++k) {
@@ -121,18 +119,9 @@ TEST(SupportEstimator, AccelerationIsTheFilteredDifferenceOfTheTwist) {
   }
 }
 
-TEST(SupportEstimator, AnUnloadedSoleHoldsItsEstimate) {
+TEST_F(SupportEstimatorOnTheHumanoid, AnUnloadedSoleHoldsItsEstimate) {
   // A sole that is released (or reports no contact) is no witness of the surface: its estimate
   // holds while the robot moves, with zero twist and acceleration; the loaded one follows.
-  const auto& m = fixture::humanoid();
-  fixture::StandingState st(300.0);
-  const ContactSlots slots = ContactSlots::of(m, fixture::footFrames({0, 1}));
-  const double dt = 0.001;
-  SupportEstimator est(slots, dt);
-  References refs;
-  refs.contacts.resize(2);
-  std::vector<SupportMotion> support(2);
-  const Eigen::VectorXd q0 = m.nominalConfiguration();
   const Vector3d u(0.1, 0.0, 0.0);
   for (int k = 0; k <= 200; ++k) {
     const double t = k * dt;
