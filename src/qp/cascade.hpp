@@ -106,6 +106,9 @@ class Cascade {
   int maxIneqRows() const { return maxIneq_; }
 
  private:
+  /// The unit tests of the pieces that work on the cascade's own buffers
+  /// (tests/qp/cascade_lsq_test.cpp: the least-squares step).
+  friend struct CascadeTestAccess;
   static constexpr unsigned char kBlockMemory = 100;  // solves a blocking row stays in the guess
   static constexpr int kDirectGuess = 8;    // guess rows the direct step may hold (directStep())
   static constexpr int kPendingBlocks = 4;  // blocked steps before pending warm rows are dropped
