@@ -13,8 +13,8 @@ NullspaceBasis::NullspaceBasis(int dim) : n(dim) {
   const int nn = std::max(dim, 1);
   Z.setZero(nn, nn);
   V.setZero(nn, nn);
-  Wm_.setZero(nn, nn);
-  Pm_.setZero(nn, nn);
+  pendingQ_.setZero(nn, nn);
+  newBase_.setZero(nn, nn);
   tau.setZero(nn);
   baseCoords_.setZero(nn);
   reset();
@@ -120,8 +120,8 @@ void NullspaceBasis::materialise() {
   if (r > 0) {
     // W = Q[:, S:] = H_0 ⋯ H_{S−1} [0; I] (R₀ × r), by backward accumulation; with the identity
     // base it is Z, formed in Z's columns [S, S + r).
-    double* W = identity ? Z.data() + static_cast<long>(S) * Z.rows() : Wm_.data();
-    const long ldW = identity ? Z.rows() : Wm_.rows();
+    double* W = identity ? Z.data() + static_cast<long>(S) * Z.rows() : pendingQ_.data();
+    const long ldW = identity ? Z.rows() : pendingQ_.rows();
     for (int c = 0; c < r; ++c) {
       double* w = W + c * ldW;
       std::fill(w, w + R0, 0.0);
@@ -131,8 +131,9 @@ void NullspaceBasis::materialise() {
     if (identity) {
       zOff = S;
     } else {
-      Pm_.topLeftCorner(n, r).noalias() = Z.middleCols(zOff, R0) * Wm_.topLeftCorner(R0, r);
-      Z.middleCols(zOff + S, r) = Pm_.topLeftCorner(n, r);
+      newBase_.topLeftCorner(n, r).noalias() =
+          Z.middleCols(zOff, R0) * pendingQ_.topLeftCorner(R0, r);
+      Z.middleCols(zOff + S, r) = newBase_.topLeftCorner(n, r);
       zOff += S;
     }
   }

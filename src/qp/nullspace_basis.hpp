@@ -59,7 +59,8 @@ class NullspaceBasis {
   void eliminate(const double* N, int ldN, const double* tauN, int rho);
 
  private:
-  Eigen::MatrixXd Wm_, Pm_;     // materialise()'s scratch
+  Eigen::MatrixXd pendingQ_;    // materialise(): Q[:, S:] of the pending reflectors (R₀ × r)
+  Eigen::MatrixXd newBase_;     // materialise(): Zb Q[:, S:], the new base before it is copied
   Eigen::VectorXd baseCoords_;  // applyZ()'s base coordinates Q [0; z]
 };
 
