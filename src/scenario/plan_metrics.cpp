@@ -1,5 +1,6 @@
 #include "mocca/scenario/plan_metrics.hpp"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 
@@ -34,6 +35,55 @@ Placement placement(const std::vector<std::vector<motion::ContactOutcome>>& outc
 
 }  // namespace
 
+bool PlanMetrics::inPushWindow(double t) const {
+  for (std::size_t p = 0; p < criteria_.pushes.size(); ++p) {
+    const PushInterval& w = criteria_.pushes[p];
+    const double until =
+        std::isnan(recovered_[p]) ? w.end_s + criteria_.push_recovery_s : recovered_[p];
+    if (w.start_s <= t && t < until) return true;
+  }
+  return false;
+}
+
+// Touchdowns (a slot entering kLoaded from a state out of contact) end the push windows whose
+// pushes have ended; so does the recovery time. Sole rotation from the touchdown pose.
+void PlanMetrics::trackPushes(const PlanTick& tick) {
+  using S = motion::ContactPhaseState;
+  if (tracks_.size() < tick.slots.size()) tracks_.resize(tick.slots.size());
+  bool touchdown = false;
+  for (std::size_t i = 0; i < tick.slots.size(); ++i) {
+    const PlanSlotTick& s = tick.slots[i];
+    SlotTrack& tr = tracks_[i];
+    const bool loaded = s.state == S::kLoaded || s.state == S::kUnloading;
+    if (tr.seen && !tr.loaded && s.state == S::kLoaded) touchdown = true;
+    if (!loaded) {
+      tr.has_reference = false;
+    } else if (tick.t_s >= criteria_.judge_from_s) {
+      if (!tr.has_reference) {
+        tr.R_touchdown = s.R_WS;
+        tr.has_reference = true;
+      }
+      const double angle = Eigen::AngleAxisd(tr.R_touchdown.transpose() * s.R_WS).angle();
+      if (angle > max_rotation_) {
+        max_rotation_ = angle;
+        t_rotation_ = tick.t_s;
+      }
+    }
+    tr.seen = true;
+    tr.loaded = loaded;
+  }
+  for (std::size_t p = 0; p < criteria_.pushes.size(); ++p) {
+    if (!std::isnan(recovered_[p])) continue;
+    const PushInterval& w = criteria_.pushes[p];
+    if (touchdown && tick.t_s >= w.end_s) {
+      recovered_[p] = tick.t_s;
+      recovered_by_touchdown_[p] = true;
+    } else if (tick.t_s >= w.end_s + criteria_.push_recovery_s) {
+      recovered_[p] = w.end_s + criteria_.push_recovery_s;
+    }
+  }
+}
+
 void PlanMetrics::observe(const PlanTick& tick) {
   ++ticks_;
   if (!tick.controller_ok) ++fallback_ticks_;
@@ -46,6 +96,8 @@ void PlanMetrics::observe(const PlanTick& tick) {
   sum_l2_ += (tick.h - tick.h_ref).head<3>().squaredNorm();
   sum_k2_ += (tick.h - tick.h_ref).tail<3>().squaredNorm();
   max_hold_s_ = std::max(max_hold_s_, tick.t_s - tick.t_plan_s);
+  trackPushes(tick);
+  const bool push_window = inPushWindow(tick.t_s);
   const double f_min = criteria_.min_judged_force_fraction * weight_;
   if (tick.t_s < criteria_.judge_from_s) return;
   for (const auto& s : tick.slots) {
@@ -60,7 +112,12 @@ void PlanMetrics::observe(const PlanTick& tick) {
     }
     if (s.state == S::kUnloading) continue;  // the CoP leaves the sole's centre as it unloads
     const double margin = contact::copMargin(s.wrench_S, s.half_extents);
-    if (margin < min_cop_margin_) {
+    if (push_window) {  // for information: not judged (PlanCriteria::pushes)
+      if (margin < push_cop_margin_) {
+        push_cop_margin_ = margin;
+        t_push_cop_ = tick.t_s;
+      }
+    } else if (margin < min_cop_margin_) {
       min_cop_margin_ = margin;
       t_cop_ = tick.t_s;
     }
@@ -116,6 +173,11 @@ nlohmann::json PlanMetrics::toJson(const std::vector<std::vector<motion::Contact
                 max_friction_ <= criteria_.max_friction_fraction);
   c["min_stance_cop_margin_m"] =
       criterion(cop, criteria_.min_cop_margin_m, cop >= criteria_.min_cop_margin_m);
+  if (!criteria_.pushes.empty()) {
+    c["max_stance_sole_rotation_rad"] =
+        criterion(max_rotation_, criteria_.max_sole_rotation_rad,
+                  max_rotation_ < criteria_.max_sole_rotation_rad);
+  }
   c["fallback_ticks"] = criterion(fallback_ticks_, 0, fallback_ticks_ == 0);
   c["non_foot_contact_ticks"] = criterion(other_ticks_, 0, other_ticks_ == 0);
   c["motion_failure"] = {{"value", failure_.empty() ? "none" : failure_},
@@ -123,6 +185,18 @@ nlohmann::json PlanMetrics::toJson(const std::vector<std::vector<motion::Contact
                          {"verdict", failure_.empty() ? "pass" : "fail"}};
   bool pass = true;
   for (const auto& [key, v] : c.items()) pass = pass && v.at("verdict") == "pass";
+  nlohmann::json windows = nlohmann::json::array();
+  for (std::size_t k = 0; k < criteria_.pushes.size(); ++k) {
+    const bool open = std::isnan(recovered_[k]);
+    windows.push_back(
+        {{"start_s", criteria_.pushes[k].start_s},
+         {"end_s", criteria_.pushes[k].end_s},
+         {"recovered_s", open ? criteria_.pushes[k].end_s + criteria_.push_recovery_s
+                              : recovered_[k]},
+         {"recovered_by", open ? "end of run" : recovered_by_touchdown_[k] ? "touchdown"
+                                                                            : "timeout"}});
+  }
+  const bool any_push_margin = push_cop_margin_ < 1e8;
   return {{"criteria", c},
           {"passed", pass},
           {"linear_momentum_rms_error_ns", rmsLinearMomentumError()},
@@ -131,6 +205,13 @@ nlohmann::json PlanMetrics::toJson(const std::vector<std::vector<motion::Contact
           {"max_com_error_t_s", t_com_},
           {"max_friction_ratio_t_s", t_friction_},
           {"min_stance_cop_margin_t_s", t_cop_},
+          {"push_windows", windows},
+          {"push_window_min_stance_cop_margin_m",
+           any_push_margin ? push_cop_margin_ : std::numeric_limits<double>::quiet_NaN()},
+          {"push_window_min_stance_cop_margin_t_s",
+           any_push_margin ? t_push_cop_ : std::numeric_limits<double>::quiet_NaN()},
+          {"max_stance_sole_rotation_rad", max_rotation_},
+          {"max_stance_sole_rotation_t_s", t_rotation_},
           {"contacts_planned", p.planned},
           {"contacts_reached", p.reached},
           {"contacts", contacts},

@@ -148,7 +148,14 @@ std::unique_ptr<motion::PlanFollower> makePlanStack(const robot::RobotModel& mod
     stack->replanner = std::make_unique<motion::Replanner>(
         stack->robot_plan.plan, stack->robot_plan.params, *spec.replan, cost);
   }
-  stack->metrics = std::make_unique<PlanMetrics>(model.totalMass() * -model.gravity().z());
+  // The pushes open the stance CoP margin's exemption windows (PlanCriteria::pushes).
+  PlanCriteria criteria;
+  for (const auto& p : spec.world.pushes)
+    criteria.pushes.push_back({.start_s = p.start_s, .end_s = p.start_s + p.duration_s});
+  for (const auto& p : spec.perturbations.pushes)
+    criteria.pushes.push_back({.start_s = p.start_s, .end_s = p.start_s + p.duration_s});
+  stack->metrics =
+      std::make_unique<PlanMetrics>(model.totalMass() * -model.gravity().z(), criteria);
   return follower;
 }
 
@@ -169,6 +176,7 @@ void observePlanTick(const motion::PlanFollower& follower, const motion::MotionO
     st.state = follower.tracker(s).state();
     st.wrench_S = sensors.feet[slots.foot[s]].wrench_S;
     st.half_extents = model.frames()[slots.frame[s]].half_extents;
+    st.R_WS = data.rotation(slots.frame[s]);
     // μ of the surface: the plan's contact the tracker is on (its stone's friction).
     const auto& contacts = follower.plan().effectors[follower.effectorOf(s)].contacts;
     const int k = follower.tracker(s).contact();

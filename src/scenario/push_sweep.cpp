@@ -77,8 +77,8 @@ struct Sweep {
 
   // "Survived": the trial's run passed the scenario's criteria; on a plan also without a motion
   // failure (a stumble, a missed step, a late touchdown end the run early, without a fall), a
-  // fallback tick or a non-foot contact (the plan's other criteria, the CoM error to the plan
-  // among them, are for unpushed runs).
+  // fallback tick or a non-foot contact, and with the stance sole's rotation below its bound
+  // (the plan's other criteria, the CoM error to the plan among them, are for unpushed runs).
   bool survived(const RunResult& r) const {
     if (!sweepTrialSurvived(r.metrics)) return false;
     if (!r.json.contains("plan")) return true;
@@ -86,7 +86,9 @@ struct Sweep {
     for (const char* k : {"motion_failure", "fallback_ticks", "non_foot_contact_ticks"}) {
       if (!c.contains(k) || c[k]["verdict"] != "pass") return false;
     }
-    return true;
+    // The push criterion of a plan (issue 21 item 1): the stance sole's rotation.
+    const char* rotation = "max_stance_sole_rotation_rad";
+    return !c.contains(rotation) || c[rotation]["verdict"] == "pass";
   }
 
   // The unpushed run (the push with zero force): whether it survives (and got to the push's

@@ -1,10 +1,11 @@
 // Scenarios with a plan: the `plan:` key (duration from the plan, the robot must be the plan's,
 // the controller must be the whole-body one) and PlanMetrics on synthetic ticks (CoP margin,
-// friction ratio, the unloading exemption, fallback and non-foot contact counts, per-contact
-// placement, verdicts).
+// friction ratio, the unloading exemption, the push windows' CoP exemption and the sole rotation,
+// fallback and non-foot contact counts, per-contact placement, verdicts).
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
 #include <fstream>
 
 #include "mocca/common/error.hpp"
@@ -155,6 +156,111 @@ TEST(PlanMetrics, AQuietRunPasses) {
   EXPECT_TRUE(m.passed(outcomes));
   m.fail("stumble");
   EXPECT_FALSE(m.passed(outcomes));
+}
+
+
+// Two slots: the stance sole (slot 0, loaded, its CoP at cop_x) and the other foot (slot 1) in
+// `other` (kSwing, or kLoaded once it has touched down).
+PlanTick twoFeet(double t, double cop_x, motion::ContactPhaseState other) {
+  PlanTick tick = stance(700.0, cop_x, 0.0);
+  tick.t_s = t;
+  tick.slots.resize(2);
+  tick.slots[1] = tick.slots[0];
+  tick.slots[1].state = other;
+  tick.slots[1].wrench_S.setZero();
+  return tick;
+}
+
+const std::vector<std::vector<motion::ContactOutcome>> kReached{{motion::ContactOutcome{
+    .reached = true}}};
+
+PlanCriteria pushAt(double start_s, double end_s) {
+  PlanCriteria c;
+  c.pushes = {{.start_s = start_s, .end_s = end_s}};
+  return c;
+}
+
+TEST(PlanMetrics, APushExemptsTheCopMarginUntilTheFirstTouchdownAfterIt) {
+  using S = motion::ContactPhaseState;
+  PlanMetrics m(700.0, pushAt(1.0, 1.1));
+  m.observe(twoFeet(0.9, 0.0, S::kSwing));     // centred: margin 0.05 m, judged
+  m.observe(twoFeet(1.05, 0.0995, S::kSwing));  // 0.5 mm from the toe, during the push: exempt
+  m.observe(twoFeet(1.2, 0.099, S::kSwing));    // after the push, before the touchdown: exempt
+  m.observe(twoFeet(1.3, 0.0, S::kTouchingDown));
+  EXPECT_TRUE(std::isnan(m.pushRecoveredAt(0)));
+  EXPECT_NEAR(m.minCopMargin(), 0.05, 1e-12);  // the first tick's, centred (half-width 0.05)
+  EXPECT_NEAR(m.minPushWindowCopMargin(), 0.0005, 1e-12);
+  EXPECT_TRUE(m.passed(kReached));  // the margin violations lie in the push's window
+  nlohmann::json j = m.toJson(kReached, {});
+  EXPECT_NEAR(j.at("push_window_min_stance_cop_margin_m").get<double>(), 0.0005, 1e-12);
+  EXPECT_DOUBLE_EQ(j.at("push_window_min_stance_cop_margin_t_s").get<double>(), 1.05);
+  EXPECT_EQ(j.at("criteria").at("max_stance_sole_rotation_rad").at("verdict"), "pass");
+
+  m.observe(twoFeet(1.31, 0.0, S::kLoaded));  // the touchdown: the robot has recovered
+  EXPECT_DOUBLE_EQ(m.pushRecoveredAt(0), 1.31);
+  m.observe(twoFeet(1.32, 0.098, S::kLoaded));  // 2 mm from the toe: judged, and fails
+  EXPECT_NEAR(m.minCopMargin(), 0.002, 1e-12);
+  EXPECT_NEAR(m.minPushWindowCopMargin(), 0.0005, 1e-12);
+  j = m.toJson(kReached, {});
+  EXPECT_EQ(j.at("criteria").at("min_stance_cop_margin_m").at("verdict"), "fail");
+  EXPECT_FALSE(j.at("passed").get<bool>());
+  EXPECT_DOUBLE_EQ(j.at("push_windows")[0].at("recovered_s").get<double>(), 1.31);
+  EXPECT_EQ(j.at("push_windows")[0].at("recovered_by"), "touchdown");
+}
+
+TEST(PlanMetrics, APushWindowWithoutATouchdownEndsOneSecondAfterThePush) {
+  using S = motion::ContactPhaseState;
+  PlanMetrics m(700.0, pushAt(1.0, 1.1));
+  m.observe(twoFeet(0.9, 0.0, S::kSwing));
+  m.observe(twoFeet(2.09, 0.0999, S::kSwing));  // exempt: 0.99 s after the push's end
+  EXPECT_TRUE(m.passed(kReached));
+  m.observe(twoFeet(2.1, 0.099, S::kSwing));  // 1 s after: judged
+  EXPECT_DOUBLE_EQ(m.pushRecoveredAt(0), 2.1);
+  EXPECT_NEAR(m.minCopMargin(), 0.001, 1e-12);
+  const nlohmann::json j = m.toJson(kReached, {});
+  EXPECT_EQ(j.at("criteria").at("min_stance_cop_margin_m").at("verdict"), "fail");
+  EXPECT_EQ(j.at("push_windows")[0].at("recovered_by"), "timeout");
+}
+
+TEST(PlanMetrics, AStanceSoleThatTurnsUnderAPushFailsTheRotation) {
+  using S = motion::ContactPhaseState;
+  PlanMetrics m(700.0, pushAt(1.0, 1.1));
+  const Eigen::Matrix3d R0 = Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  PlanTick t = twoFeet(0.9, 0.0, S::kSwing);
+  t.slots[0].R_WS = R0;  // its touchdown pose (here its first judged tick): a 0.3 rad stone
+  m.observe(t);
+  t = twoFeet(1.05, 0.1, S::kSwing);  // on its edge (exempt), and turning about it by 0.06 rad
+  t.slots[0].R_WS = R0 * Eigen::AngleAxisd(0.06, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  m.observe(t);
+  EXPECT_NEAR(m.maxSoleRotation(), 0.06, 1e-9);
+  const nlohmann::json j = m.toJson(kReached, {});
+  const auto& c = j.at("criteria");
+  EXPECT_EQ(c.at("min_stance_cop_margin_m").at("verdict"), "pass");
+  EXPECT_EQ(c.at("max_stance_sole_rotation_rad").at("verdict"), "fail");
+  EXPECT_NEAR(c.at("max_stance_sole_rotation_rad").at("value").get<double>(), 0.06, 1e-9);
+  EXPECT_FALSE(j.at("passed").get<bool>());
+  // A sole that lands turned is judged from the pose it landed at.
+  PlanMetrics n(700.0, pushAt(1.0, 1.1));
+  t = twoFeet(0.9, 0.0, S::kSwing);
+  n.observe(t);
+  t.slots[0].state = S::kSwing;  // lifts off, lands turned by 0.2 rad
+  n.observe(t);
+  t.slots[0].state = S::kLoaded;
+  t.slots[0].R_WS = Eigen::AngleAxisd(0.2, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  n.observe(t);
+  EXPECT_NEAR(n.maxSoleRotation(), 0.0, 1e-7);
+}
+
+TEST(PlanMetrics, WithoutPushesTheRotationIsNoCriterion) {
+  PlanMetrics m(700.0);
+  PlanTick t = stance(700.0, 0.0, 0.0);
+  m.observe(t);
+  t.slots[0].R_WS = Eigen::AngleAxisd(0.1, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  m.observe(t);
+  const nlohmann::json j = m.toJson(kReached, {});
+  EXPECT_FALSE(j.at("criteria").contains("max_stance_sole_rotation_rad"));
+  EXPECT_NEAR(j.at("max_stance_sole_rotation_rad").get<double>(), 0.1, 1e-9);
+  EXPECT_TRUE(j.at("push_windows").empty());
 }
 
 }  // namespace

@@ -7,12 +7,19 @@
 #include <nlohmann/json.hpp>
 
 #include <Eigen/Core>
+#include <limits>
 #include <string>
 #include <vector>
 
 #include "mocca/motion/plan_follower.hpp"
 
 namespace mocca::scenario {
+
+/// A push's time window [s] (controller time).
+struct PushInterval {
+  double start_s = 0.0;
+  double end_s = 0.0;
+};
 
 /// The thresholds of a plan-following run (issue 19, item 8).
 struct PlanCriteria {
@@ -27,6 +34,16 @@ struct PlanCriteria {
   /// Friction and CoP are judged from this time on [s]: before, the wrenches answer the initial
   /// placement (TALOS's soles start on their edge for 3 ms; as the run's cop_margin_m criterion).
   double judge_from_s = 0.01;
+  /// The run's pushes (the scenario's and the perturbations'). Under a push the controller's
+  /// cone lets the stance CoP reach its edge by design (issue 21 item 1): the stance CoP margin
+  /// is not judged from a push's start until the robot has recovered from it, i.e. until the
+  /// first touchdown detected after the push's end or push_recovery_s after its end, whichever
+  /// comes first; the sole rotation (max_sole_rotation_rad) is judged instead, throughout.
+  std::vector<PushInterval> pushes;
+  double push_recovery_s = 1.0;
+  /// With pushes: a loaded sole's rotation from its pose at its touchdown (the pose its contact
+  /// was made at; t = 0 contacts: their first judged tick) must stay below this [rad].
+  double max_sole_rotation_rad = 0.05;
 };
 
 /// One slot at one tick.
@@ -35,6 +52,7 @@ struct PlanSlotTick {
   Eigen::Matrix<double, 6, 1> wrench_S = Eigen::Matrix<double, 6, 1>::Zero();  ///< measured
   Eigen::Vector2d half_extents = Eigen::Vector2d::Zero();                      ///< sole [m]
   double friction = 0.7;
+  Eigen::Matrix3d R_WS = Eigen::Matrix3d::Identity();  ///< measured sole orientation
 };
 
 /// One tick.
@@ -52,7 +70,10 @@ struct PlanTick {
 class PlanMetrics {
  public:
   PlanMetrics(double weight_n, const PlanCriteria& criteria = {})
-      : weight_(weight_n), criteria_(criteria) {}
+      : weight_(weight_n),
+        criteria_(criteria),
+        recovered_(criteria.pushes.size(), std::numeric_limits<double>::quiet_NaN()),
+        recovered_by_touchdown_(criteria.pushes.size(), false) {}
   void observe(const PlanTick& tick);
   /// A failure reported by the motion layer (the first one is kept).
   void fail(const std::string& reason) {
@@ -66,7 +87,14 @@ class PlanMetrics {
 
   double maxComError() const { return max_com_error_; }
   double maxFrictionFraction() const { return max_friction_; }
+  /// The least stance CoP margin judged (outside the push windows) [m] (1e9: none yet).
   double minCopMargin() const { return min_cop_margin_; }
+  /// The least stance CoP margin inside the push windows, not judged (1e9: none) [m].
+  double minPushWindowCopMargin() const { return push_cop_margin_; }
+  /// The largest loaded sole rotation from its touchdown pose [rad].
+  double maxSoleRotation() const { return max_rotation_; }
+  /// When push p's window ends (its recovery) [s]; NaN while not determined yet.
+  double pushRecoveredAt(std::size_t p) const { return recovered_[p]; }
   int fallbackTicks() const { return fallback_ticks_; }
   int nonFootContactTicks() const { return other_ticks_; }
   double rmsLinearMomentumError() const;
@@ -81,6 +109,20 @@ class PlanMetrics {
   double max_hold_s_ = 0.0;
   double t_friction_ = 0.0, t_cop_ = 0.0, t_com_ = 0.0;  // when the extremes occurred [s]
   std::string failure_;
+  // Per slot: the previous tick's state and the sole's orientation at its touchdown.
+  struct SlotTrack {
+    bool seen = false, loaded = false;  ///< observed before; kLoaded or kUnloading then
+    bool has_reference = false;         ///< R_touchdown set in this loaded phase
+    Eigen::Matrix3d R_touchdown = Eigen::Matrix3d::Identity();
+  };
+  std::vector<SlotTrack> tracks_;
+  // Per push: when the exemption ends [s] (NaN: not yet), and whether by a touchdown.
+  std::vector<double> recovered_;
+  std::vector<bool> recovered_by_touchdown_;
+  double push_cop_margin_ = 1e9, t_push_cop_ = 0.0;
+  double max_rotation_ = 0.0, t_rotation_ = 0.0;
+  bool inPushWindow(double t) const;
+  void trackPushes(const PlanTick& tick);
 };
 
 }  // namespace mocca::scenario
