@@ -41,7 +41,15 @@ void Replanner::solve(Job* job) const {
   job->result = centroidal::PlanResult{};  // frees the previous job's (the replaced plan's)
   job->law.reset();
   job->lqr_ms = 0.0;
-  const contact::ContactPlan cut = centroidal::cutPlan(plan_, job->t_cut);
+  contact::ContactPlan cut = centroidal::cutPlan(plan_, job->t_cut);
+  // The soles shrunk by the controller's CoP margin (ReplanParams::cop_margin_m; at least a
+  // quarter of each half-extent is kept).
+  for (auto& e : cut.effectors) {
+    for (auto& c : e.contacts) {
+      const Eigen::Array2d half = c.surface.half_extents.array();
+      c.surface.half_extents = (half - replan_.cop_margin_m).max(0.25 * half).matrix();
+    }
+  }
   centroidal::PlannerParameters p = params_;
   p.initial.state = job->x0;
   p.initial.soft = replan_.soft_initial_state;

@@ -4,7 +4,8 @@
 // exactly t_k + Δ with the trajectory planned on the plan cut at t_p + Δ; the reference does not
 // jump at the install; the threaded and the in-thread solves give bit-identical references; a
 // failed re-plan keeps the previous plan and is counted; a trajectory whose phases are not the
-// cut plan's is refused (no allocation per tick: alloc_test.cpp).
+// cut plan's is refused; a re-plan from a pushed state keeps its CoP inside the soles shrunk by
+// the controller's CoP margin (no allocation per tick: alloc_test.cpp).
 
 #include <gtest/gtest.h>
 
@@ -180,6 +181,41 @@ TEST(Replanner, ReplaceTrajectoryRefusesPhasesThatAreNotTheCutPlans) {
   EXPECT_DOUBLE_EQ(f.trajectory().duration(), T);
   EXPECT_DOUBLE_EQ(c.duration(), w.result.trajectory.duration());
   EXPECT_DOUBLE_EQ(f.duration(), w.result.trajectory.duration());
+}
+
+
+// The largest |CoP| along x of the trajectory's surface phases over [0, T] [m] (contact frame).
+double maxCopX(const centroidal::MomentumTrajectory& t, double T) {
+  double worst = 0.0;
+  for (std::size_t j = 0; j < t.phases().size(); ++j) {
+    const auto& ph = t.phases()[j];
+    for (double s = std::max(0.0, ph.t_start); s <= std::min(T, ph.t_end); s += 1e-3) {
+      const Eigen::Matrix<double, 6, 1> w = t.wrench(static_cast<int>(j), s);
+      if (w[2] > 10.0) worst = std::max(worst, std::abs(-w[4] / w[2]));  // p_x = −τ_y / f_z
+    }
+  }
+  return worst;
+}
+
+TEST(Replanner, APushedReplanKeepsItsCopTheControllersMarginInsideTheSoles) {
+  Walk w;
+  const double m = w.result.trajectory.mass();
+  const double half_x = w.rp.plan.effectors[0].contacts[0].surface.half_extents.x();
+  const Eigen::Vector3d push(-0.4 * m, 0.0, 0.0);  // 0.4 m/s backwards in double support
+  for (const double margin : {0.0, 0.01}) {
+    PlanFollower f = w.follower();
+    ReplanParams p = rateOnly(4.0, false);  // a request at 0.25 s, installed at 0.3 s
+    p.cop_margin_m = margin;
+    Replanner rep(w.rp.plan, w.rp.params, p);
+    run(w, f, rep, 320, 0.2, push);
+    ASSERT_EQ(rep.stats().installed, 1) << "failed " << rep.stats().failed << " at margin " << margin;
+    const double cop = maxCopX(f.trajectory(), 1.0);
+    // On the full soles the planner takes the heel edge; on the shrunk ones it stays inside.
+    if (margin == 0.0) {
+      EXPECT_GT(cop, half_x - 0.005);
+    }
+    EXPECT_LE(cop, half_x - margin + 1e-6) << margin;
+  }
 }
 
 }  // namespace

@@ -17,7 +17,8 @@
 // The new plan's initial state: the prediction as a weighted penalty (InitialStateOptions::soft,
 // so that a pushed state still gives a feasible problem) or as a hard equality. Contacts in
 // progress at τ start at t = 0 of the cut plan from the current plan's wrenches at τ (a weighted
-// penalty, InitialStateOptions::wrenches); the re-plan tracks the full plan's reference from τ on
+// penalty, InitialStateOptions::wrenches), on soles shrunk by the controller's CoP margin
+// (ReplanParams::cop_margin_m); the re-plan tracks the full plan's reference from τ on
 // (PlannerParameters::reference), and is warm-started from the current plan. On failure
 // (the solver's or a cut plan that does not match the follower) the previous plan is kept and the
 // failure counted (stats(): metrics.json "plan.replan").
@@ -64,6 +65,12 @@ struct ReplanParams {
   /// (a push's angular momentum is the plan's to spend, as the swing leg's is not).
   double error_velocity_mps = 0.0;
   double min_remaining_s = 1.0;  ///< no re-plan leaving less of the plan than this [s]
+  /// The re-plan's soles are the plan's shrunk by this on every side [m] (≥ 0; at least a
+  /// quarter of each half-extent is kept): the controller keeps each CoP this far inside its
+  /// sole (PlanFollowerParams::cop_margin), so a re-plan after a push, whose CoP goes to the
+  /// edge, plans a CoP the controller can realise. The initial plan keeps the full soles (its
+  /// CoP stays well inside: the walk's stance margin is ≥ 13.9 mm).
+  double cop_margin_m = 0.01;
   /// true: solve on a worker thread; false: solve in the caller's thread at the install tick
   /// (the same results; allocates on the 1 kHz path: for tests).
   bool threaded = true;
