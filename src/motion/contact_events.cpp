@@ -104,7 +104,7 @@ ContactStatus ContactTracker::update(double t, double t_plan, const Vector6& wre
         if (on_target) {
           record(ContactEvent::kTouchdown);
           out.touchdown_offset = t_plan - planned.t_start;
-          state_ = S::kLoaded;
+          state_ = params_.landing ? S::kLanding : S::kLoaded;
           t_touchdown_ = t;
           ramped_ = false;
         } else {
@@ -114,6 +114,7 @@ ContactStatus ContactTracker::update(double t, double t_plan, const Vector6& wre
       }
       break;
     case S::kLoaded:
+    case S::kLanding:
     case S::kUnloading:
       if (t_plan >= planned.t_end - params_.fade_s) state_ = S::kUnloading;
       if (state_ == S::kUnloading && t_plan >= planned.t_end) {
@@ -132,7 +133,8 @@ ContactStatus ContactTracker::update(double t, double t_plan, const Vector6& wre
       break;
   }
 
-  const bool support = state_ == S::kLoaded || state_ == S::kUnloading;
+  const bool support =
+      state_ == S::kLoaded || state_ == S::kLanding || state_ == S::kUnloading;
   out.state = state_;
   out.active = active_ = support && t_plan < planned.t_end;
   bound_ = out.active ? supportBound(t, t_plan, planned) : 0.0;
@@ -141,6 +143,117 @@ ContactStatus ContactTracker::update(double t, double t_plan, const Vector6& wre
   out.awaiting = awaitingTouchdown() && out.event != ContactEvent::kLiftoff && planned.exists &&
                  t_plan >= planned.t_start;
   return out;
+}
+
+void SoleConformer::start(double t, const Eigen::Vector3d& p_WS, const Eigen::Matrix3d& R_WS,
+                          const Eigen::Vector2d& half_extents) {
+  stop();
+  if (!params_.enabled || !std::isfinite(t) || !p_WS.allFinite() || !R_WS.allFinite()) return;
+  conforming_ = true;
+  t0_ = t_last_ = t;
+  half_ = half_extents;
+  p0_ = pivot_ = p_WS;
+  R0_ = R_WS;
+}
+
+void SoleConformer::finish(const Eigen::Vector3d& p_WS, const Eigen::Matrix3d& R_WS) {
+  if (!conforming_) return;
+  Eigen::Isometry3d X_meas = Eigen::Isometry3d::Identity(), X0 = Eigen::Isometry3d::Identity();
+  X_meas.linear() = R_WS;
+  X_meas.translation() = p_WS;
+  X0.linear() = R0_;
+  X0.translation() = p0_;
+  D_ = X_meas * X0.inverse();
+  w_.setZero();
+  w_latch_S_.setZero();
+  v_press_ = 0.0;
+  V_.setZero();
+  A_.setZero();
+  conforming_ = false;
+}
+
+void SoleConformer::stop() {
+  conforming_ = false;
+  settled_ = 0;
+  w_.setZero();
+  w_latch_S_.setZero();
+  v_press_ = press_ = 0.0;
+  D_.setIdentity();
+  V_.setZero();
+  A_.setZero();
+}
+
+bool SoleConformer::update(double t, const Vector6& wrench_S, const Eigen::Vector3d& p_WS,
+                           const Eigen::Matrix3d& R_WS, const Vector6& V_WS) {
+  if (!conforming_) return false;
+  if (!std::isfinite(t) || !wrench_S.allFinite() || !p_WS.allFinite() || !R_WS.allFinite() ||
+      !V_WS.allFinite())
+    return false;
+  const double dt = std::max(0.0, t - t_last_);
+  t_last_ = t;
+  const double fz = wrench_S(2);
+  const double band = params_.edge_band;
+  // The turn rate in the sole frame: the CoP within `band` of an edge turns the sole about the
+  // CoP so that the opposite edge comes down (heel bearing, p_x < 0: toes down, ω_y > 0; the
+  // +y edge bearing: ω_x > 0), proportionally to how far into the band the CoP is.
+  Eigen::Vector3d w_S = Eigen::Vector3d::Zero();
+  bool on_edge = false;
+  if (fz > params_.min_force_fraction * weight_) {
+    const double px = std::clamp(-wrench_S(4) / fz, -half_.x(), half_.x());
+    const double py = std::clamp(wrench_S(3) / fz, -half_.y(), half_.y());
+    auto into_band = [band](double c, double h) {
+      const double e = std::abs(c) - (h - band);
+      return e > 0.0 ? std::copysign(std::min(1.0, e / band), c) : 0.0;
+    };
+    const double ex = into_band(px, half_.x()), ey = into_band(py, half_.y());
+    on_edge = ex != 0.0 || ey != 0.0;
+    w_S << ey * params_.max_rate, -ex * params_.max_rate, 0.0;
+    pivot_ = p_WS + R_WS * Eigen::Vector3d(px, py, 0.0);
+    w_latch_S_ = w_S;
+  } else {
+    // Unloaded (the sole bounced off its edge, or the plan's contact has not started and the
+    // bound is still 0): keep turning the way the last loaded edge said, about that edge, so
+    // that the other side comes down to the surface.
+    w_S = w_latch_S_;
+  }
+  if (logSO3(D_.linear()).norm() >= params_.max_angle) w_S.setZero();
+  const Eigen::Vector3d w_prev = w_;
+  const double a = dt / (params_.filter_s + dt);
+  w_ += a * (R_WS * w_S - w_);
+  const Eigen::Vector3d alpha = dt > 0.0 ? Eigen::Vector3d((w_ - w_prev) / dt)
+                                         : Eigen::Vector3d::Zero();
+  // Unloaded: press the sole gently along its normal (at most max_press below the landing pose)
+  // so that it stays on the surface instead of hovering after a bounce.
+  const double v_cmd = fz > params_.min_force_fraction * weight_ || press_ >= params_.max_press
+                           ? 0.0
+                           : params_.press_speed;
+  const double v_prev = v_press_;
+  v_press_ += a * (v_cmd - v_press_);
+  const double a_press = dt > 0.0 ? (v_press_ - v_prev) / dt : 0.0;
+  const Eigen::Vector3d n = targetRotation().col(2);
+  const double dpress = std::min(v_press_ * dt, params_.max_press - press_);
+  if (dpress > 0.0) {
+    press_ += dpress;
+    D_.pretranslate(-dpress * n);
+  }
+  const double turn = w_.norm() * dt;
+  if (turn > 0.0) {
+    Eigen::Isometry3d step = Eigen::Isometry3d::Identity();
+    step.linear() = Eigen::AngleAxisd(turn, w_.normalized()).toRotationMatrix();
+    step.translation() = pivot_ - step.linear() * pivot_;
+    D_ = step * D_;
+  }
+  const Eigen::Vector3d r = targetPosition() - pivot_;
+  V_ << w_.cross(r) - v_press_ * n, w_;
+  A_ << alpha.cross(r) + w_.cross(w_.cross(r)) - a_press * n, alpha;
+  const bool flat = fz > params_.settle_fraction * weight_ && !on_edge &&
+                    V_WS.head<3>().norm() <= params_.rest_speed &&
+                    V_WS.tail<3>().norm() <= params_.rest_rate;
+  settled_ = flat ? settled_ + 1 : 0;
+  if (settled_ < params_.settle_ticks && t - t0_ < params_.max_duration_s) return false;
+  // Settled (or out of time): the measured pose becomes the contact's target, at rest.
+  finish(p_WS, R_WS);
+  return true;
 }
 
 }  // namespace mocca::motion

@@ -39,6 +39,7 @@ PlanFollower::PlanFollower(const robot::RobotModel& model, ContactSlots slots,
   const std::string file = plan.file.string();
   if (params_.events.weight <= 0.0)
     params_.events.weight = model.totalMass() * -model.gravity().z();
+  params_.events.landing = params_.conform.enabled;
   const int n = slots_.size();
   // Slots ↔ effectors by name: every slot needs an effector and every effector a slot.
   effector_.assign(n, -1);
@@ -85,6 +86,7 @@ PlanFollower::PlanFollower(const robot::RobotModel& model, ContactSlots slots,
     SwingParams sp = params_.swing;
     sp.sole_half_extents = model.frames()[slots_.frame[s]].half_extents;
     swings_.emplace_back(sp, obstacles);
+    conformers_.emplace_back(params_.conform, params_.events.weight);
     state_.push_back(SlotState{});
     const auto& eff = plan.effectors[effector_[s]];
     const bool standing = !eff.contacts.empty() && eff.contacts[0].t_start <= 0.0;
@@ -202,6 +204,8 @@ void PlanFollower::handleEvent(int slot, const ContactStatus& st, double t, doub
       }
       ss.swing_planned = false;
       ss.holding = false;
+      conformers_[slot].start(t, st.p_event, st.R_event,
+                              model_.frames()[slots_.frame[slot]].half_extents);
       break;
     }
     case ContactEvent::kNone:
@@ -248,6 +252,45 @@ void PlanFollower::swingReference(int slot, const ContactStatus& st, const robot
   cr.R_swing = ss.R_hold;
 }
 
+// The compliant touchdown of an active slot: the conformer turns the contact's target (composed
+// into the surface motion) until the sole settles; the settled pose is the contact's outcome.
+void PlanFollower::conform(int slot, const ContactStatus& st, const Vector6& wrench_S,
+                           const robot::RobotData& data, double t, MotionOutput* out) {
+  SoleConformer& c = conformers_[slot];
+  if (!st.active) {
+    c.stop();
+    return;
+  }
+  const int f = slots_.frame[slot];
+  bool settled = false;
+  if (c.conforming() && st.state == ContactPhaseState::kUnloading) {
+    // The contact fades out before the sole settled: it holds where it is.
+    c.finish(data.position(f), data.rotation(f));
+    settled = true;
+  } else if (c.conforming() && st.event != ContactEvent::kTouchdown) {
+    settled = c.update(t, wrench_S, data.position(f), data.rotation(f), data.twist(f));
+  }
+  if (settled) {
+    trackers_[slot].settle();
+    const int k = trackers_[slot].contact();
+    if (k >= 0 && k < static_cast<int>(outcomes_[slot].size())) {
+      const contact::ContactSurface& cs = plan_.effectors[effector_[slot]].contacts[k].surface;
+      ContactOutcome& o = outcomes_[slot][k];
+      const Eigen::Matrix3d R = c.targetRotation();
+      o.p_C = cs.R_WC.transpose() * (c.targetPosition() - cs.p_WC);
+      o.rotation_C = logSO3(cs.R_WC.transpose() * R);
+      o.position_error_m = (c.targetPosition() - cs.p_WC).norm();
+      o.angle_error_rad = angleOf(cs.R_WC.transpose() * R);
+      o.t_settled = t;
+      o.conform_angle_rad = logSO3(c.displacement().linear()).norm();
+    }
+  }
+  auto& cr = out->refs.contacts[slot];
+  cr.X_surface = c.displacement() * cr.X_surface;
+  cr.V_surface += c.twist();
+  cr.A_surface += c.acceleration();
+}
+
 void PlanFollower::update(const robot::SensorSnapshot& sensors, const robot::RobotData& data,
                           std::span<const SupportMotion> support, MotionOutput* out) {
   const double t = sensors.time;
@@ -285,6 +328,7 @@ void PlanFollower::update(const robot::SensorSnapshot& sensors, const robot::Rob
                                 plan_.effectors[effector_[s]].contacts[kc].surface.friction
                           : 0.0;
     cr.cop_margin = params_.cop_margin;
+    conform(s, st, wrench, data, t, out);
     swingReference(s, st, data, t, out);
   }
   detail::measureContacts(model_, slots_, data, out);

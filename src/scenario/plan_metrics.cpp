@@ -50,7 +50,7 @@ void PlanMetrics::observe(const PlanTick& tick) {
   if (tick.t_s < criteria_.judge_from_s) return;
   for (const auto& s : tick.slots) {
     using S = motion::ContactPhaseState;
-    if (s.state != S::kLoaded && s.state != S::kUnloading) continue;
+    if (s.state != S::kLoaded && s.state != S::kLanding && s.state != S::kUnloading) continue;
     const double fz = s.wrench_S[2];
     if (!(fz > f_min)) continue;
     const double ratio = std::hypot(s.wrench_S[0], s.wrench_S[1]) / fz / s.friction;
@@ -59,6 +59,9 @@ void PlanMetrics::observe(const PlanTick& tick) {
       t_friction_ = tick.t_s;
     }
     if (s.state == S::kUnloading) continue;  // the CoP leaves the sole's centre as it unloads
+    // Landing: the sole conforms to its surface, first on an edge when the surface is off the
+    // plan (docs/scenario.md "Perturbations"); the stance starts once it has settled.
+    if (s.state == S::kLanding) continue;
     const double margin = contact::copMargin(s.wrench_S, s.half_extents);
     if (margin < min_cop_margin_) {
       min_cop_margin_ = margin;
@@ -92,6 +95,8 @@ nlohmann::json PlanMetrics::toJson(const std::vector<std::vector<motion::Contact
                           {"reached", o.reached},
                           {"t_touchdown_s", o.t_touchdown},
                           {"touchdown_offset_s", o.offset_s},
+                          {"t_settled_s", o.t_settled},
+                          {"conform_angle_rad", o.conform_angle_rad},
                           {"position_error_m", o.position_error_m},
                           {"angle_error_rad", o.angle_error_rad},
                           {"stumbled", o.stumbled},

@@ -83,6 +83,28 @@ TEST(MotionAllocation, ContactTrackerAndClockAllocateNothing) {
   EXPECT_EQ(count, 0);
 }
 
+TEST(MotionAllocation, SoleConformerAllocatesNothing) {
+  SoleConformer c(ConformParams{}, 700.0);
+  Vector6 w = Vector6::Zero();
+  double sum = 0.0;
+  long count = 0;
+  {
+    test::AllocationCounter counter;
+    c.start(0.0, Vector3d::Zero(), Matrix3d::Identity(), Eigen::Vector2d(0.11, 0.06));
+    for (int k = 1; k < 500; ++k) {
+      // The heel edge loaded for 50 ms, then unloaded (turning and pressing), then flat.
+      w(2) = k < 50 ? 35.0 : (k < 300 ? 0.0 : 200.0);
+      w(4) = k < 50 ? 0.11 * w(2) : 0.0;
+      c.update(0.001 * k, w, c.targetPosition(), c.targetRotation(), Vector6::Zero());
+      sum += c.twist().sum() + c.acceleration().sum() + c.displacement().matrix().sum();
+    }
+    count = counter.count();
+  }
+  EXPECT_TRUE(std::isfinite(sum));
+  EXPECT_FALSE(c.conforming());  // settled
+  EXPECT_EQ(count, 0);
+}
+
 // PlanFollower::update() over plans/walk.yaml's first right step, synthetic wrenches: double
 // support, lift-off (the swing is planned inside update()), swing, touchdown.
 TEST(MotionAllocation, PlanFollowerUpdateAllocatesNothing) {

@@ -1,6 +1,7 @@
 // Contact events and the normal-force schedule, on synthetic wrench and pose sequences at 1 kHz:
 // on-time, early and late touchdown (and the 0.2 s clock-hold limit), stumbles, bound ramps
-// without jumps, a single detection under chattering force, lift-off detection.
+// without jumps, a single detection under chattering force, lift-off detection; the landing
+// state and the compliant touchdown (SoleConformer) on a slope the plan does not know.
 
 #include "mocca/motion/contact_events.hpp"
 
@@ -455,6 +456,161 @@ TEST(ContactTracker, RejectsBadParameters) {
   } catch (const InputError& e) {
     EXPECT_EQ(e.field(), "contact_events.touchdown_fraction");
   }
+}
+
+TEST(ContactTracker, LandingIsActiveAsLoadedUntilSettled) {
+  ContactEventParams p = defaults();
+  p.landing = true;
+  Harness landing(stepForce(1.0, 1.4), p), loaded(stepForce(1.0, 1.4));
+  onStoneFrom(landing, 1.4);
+  onStoneFrom(loaded, 1.4);
+  landing.run(1.6);
+  loaded.run(1.6);
+  EXPECT_EQ(landing.events(ContactEvent::kTouchdown).size(), 1u);
+  for (double t = 1.404; t < 1.6; t += kDt) {
+    // The same schedule: active, the same bound; the state says the sole has not settled.
+    EXPECT_EQ(landing.at(t).st.state, S::kLanding) << t;
+    EXPECT_EQ(landing.at(t).st.active, loaded.at(t).st.active) << t;
+    EXPECT_EQ(landing.at(t).st.max_normal_force, loaded.at(t).st.max_normal_force) << t;
+  }
+  landing.tracker.settle();
+  EXPECT_EQ(landing.tracker.state(), S::kLoaded);
+  landing.tracker.settle();  // no-op outside kLanding
+  EXPECT_EQ(landing.tracker.state(), S::kLoaded);
+}
+
+TEST(ContactTracker, LandingGoesOnToUnloadingAtTheContactsFade) {
+  ContactEventParams p = defaults();
+  p.landing = true;
+  Harness r(stepForce(1.0, 1.4), p);
+  onStoneFrom(r, 1.4);
+  r.run(2.95);  // contact 1 ends at 3.0: unloading from 2.9, never settled
+  EXPECT_EQ(r.at(2.89).st.state, S::kLanding);
+  EXPECT_EQ(r.at(2.91).st.state, S::kUnloading);
+}
+
+// A sole landing level on a surface pitched by `slope` (toes down) about the sole's heel edge:
+// the sole follows the conformer's target exactly (ideal tracking). Contact model: the heel edge
+// alone carries 5 % W until the toe is within 0.5 mrad of the surface, then 20 % W at the centre.
+struct SlopeLanding {
+  double slope = 0.0873;
+  double half_x = 0.11, half_y = 0.06;
+  Vector3d p0 = Vector3d(0.0, 0.0, 0.0);
+  SoleConformer conformer{ConformParams{}, kWeight};
+  bool heel_only_unloaded = false;  // the heel force drops to 0 after 30 ms (a bounce)
+  // The surface plane through the heel edge (x = −half_x) with normal R_y(slope)·e_z.
+  Vector3d normal() const { return Vector3d(std::sin(slope), 0.0, std::cos(slope)); }
+  Vector3d heel() const { return p0 + Vector3d(-half_x, 0.0, 0.0); }
+  Vector6 wrench(const Matrix3d& R, double t_since) const {
+    const Vector3d toe = R * Vector3d(half_x, 0.0, 0.0), back = R * Vector3d(-half_x, 0.0, 0.0);
+    const double gap = normal().dot(toe - back);  // toe height above the surface [m]
+    Vector6 w = Vector6::Zero();
+    if (gap < 0.5e-3 * 2.0 * half_x) {
+      w(2) = 0.2 * kWeight;
+      return w;
+    }
+    if (heel_only_unloaded && t_since > 0.03) return w;
+    w(2) = 0.05 * kWeight;
+    w(4) = half_x * w(2);  // CoP x = −τ_y/f_z = −half_x
+    return w;
+  }
+  // Runs from touchdown at t = 1; returns the settle time (−1: none within 1 s).
+  double run(double* largest_rate, double* largest_accel_step) {
+    conformer.start(1.0, p0, Matrix3d::Identity(), Eigen::Vector2d(half_x, half_y));
+    Vector6 A_prev = Vector6::Zero();
+    *largest_rate = *largest_accel_step = 0.0;
+    for (int k = 1; k <= 1000; ++k) {
+      const double t = 1.0 + k * kDt;
+      const Vector3d p = conformer.targetPosition();
+      const Matrix3d R = conformer.targetRotation();
+      const Vector6 V = conformer.twist();
+      const bool done = conformer.update(t, wrench(R, t - 1.0), p, R, V);
+      *largest_rate = std::max(*largest_rate, conformer.twist().tail<3>().norm());
+      *largest_accel_step =
+          std::max(*largest_accel_step, (conformer.acceleration() - A_prev).norm());
+      A_prev = conformer.acceleration();
+      if (done) return t;
+    }
+    return -1.0;
+  }
+};
+
+TEST(SoleConformer, HeelOnASlopeTurnsTheSoleOntoItAboutTheHeel) {
+  SlopeLanding l;
+  double rate = 0.0, step = 0.0;
+  const double t_settled = l.run(&rate, &step);
+  ASSERT_GT(t_settled, 0.0);
+  // 5° at ≤ 0.3 rad/s takes ≥ 0.29 s; settled well within max_duration_s (0.4 s) ...
+  EXPECT_GT(t_settled - 1.0, 0.0873 / 0.3);
+  EXPECT_LT(t_settled - 1.0, 0.4);
+  // ... flat on the slope (the target's sole normal is the surface's; the ideal tracking here
+  // lets the filtered rate carry the target ≈ max_rate·filter_s = 3 mrad past the surface, which
+  // a real surface stops), the heel kept on it.
+  const Matrix3d R = l.conformer.targetRotation();
+  EXPECT_LT(std::acos(std::min(1.0, R.col(2).dot(l.normal()))), 4e-3);
+  const Vector3d heel = l.conformer.targetPosition() + R * Vector3d(-l.half_x, 0.0, 0.0);
+  EXPECT_LT((heel - l.heel()).norm(), 1e-3);
+  // Turned about the sole's y axis only, toes down, never faster than max_rate; the target's
+  // acceleration changes smoothly (first-order filtered rate: no step above 0.3/0.01 rad/s²·r).
+  const Eigen::Vector3d phi = logSO3(l.conformer.displacement().linear());
+  EXPECT_GT(phi.y(), 0.08);
+  EXPECT_LT(std::abs(phi.x()) + std::abs(phi.z()), 1e-9);
+  EXPECT_LE(rate, ConformParams{}.max_rate + 1e-12);
+  EXPECT_LT(step, 2.0 * 0.3 / 0.01);
+  // Settled: the target is at rest at the measured pose.
+  EXPECT_FALSE(l.conformer.conforming());
+  EXPECT_EQ(l.conformer.twist().norm(), 0.0);
+}
+
+TEST(SoleConformer, KeepsTurningAndPressesWhenTheEdgeBouncesOff) {
+  SlopeLanding l;
+  l.heel_only_unloaded = true;
+  double rate = 0.0, step = 0.0;
+  const double t_settled = l.run(&rate, &step);
+  ASSERT_GT(t_settled, 0.0);
+  const Matrix3d R = l.conformer.targetRotation();
+  EXPECT_LT(std::acos(std::min(1.0, R.col(2).dot(l.normal()))), 4e-3);
+  // Unloaded, the target pressed along the sole's normal, at most max_press below the heel.
+  const Vector3d heel = l.conformer.targetPosition() + R * Vector3d(-l.half_x, 0.0, 0.0);
+  const double depth = l.normal().dot(l.heel() - heel);
+  EXPECT_GT(depth, 1e-3);
+  EXPECT_LE(depth, ConformParams{}.max_press + 1e-6);
+}
+
+TEST(SoleConformer, FlatLoadedSoleSettlesWhereItIs) {
+  SoleConformer c(ConformParams{}, kWeight);
+  const Vector3d p(0.3, -0.1, 0.02);
+  const Matrix3d R = contact::rotationFromRpy(0.05, -0.02, 0.3);
+  c.start(0.0, p, R, Eigen::Vector2d(0.11, 0.06));
+  Vector6 w = Vector6::Zero();
+  w(2) = 0.3 * kWeight;
+  w(3) = 0.02 * w(2);  // CoP y = 2 cm: inside the edge bands
+  int settled_at = -1;
+  for (int k = 1; k <= 100 && settled_at < 0; ++k)
+    if (c.update(k * kDt, w, p, R, Vector6::Zero())) settled_at = k;
+  EXPECT_EQ(settled_at, ConformParams{}.settle_ticks);
+  EXPECT_LT((c.targetPosition() - p).norm(), 1e-12);
+  EXPECT_LT((c.targetRotation() - R).norm(), 1e-12);
+  // A moving sole does not settle; the time limit then ends the landing where the sole is.
+  SoleConformer m(ConformParams{}, kWeight);
+  m.start(0.0, p, R, Eigen::Vector2d(0.11, 0.06));
+  Vector6 V = Vector6::Zero();
+  V(2) = -0.05;
+  int ended = -1;
+  for (int k = 1; k <= 1000 && ended < 0; ++k)
+    if (m.update(k * kDt, w, p, R, V)) ended = k;
+  EXPECT_NEAR(ended, 400, 1);  // max_duration_s
+}
+
+TEST(SoleConformer, NonFiniteInputChangesNothing) {
+  SoleConformer c(ConformParams{}, kWeight);
+  c.start(0.0, Vector3d::Zero(), Matrix3d::Identity(), Eigen::Vector2d(0.11, 0.06));
+  Vector6 w = Vector6::Zero();
+  w(2) = std::nan("");
+  EXPECT_FALSE(c.update(0.001, w, Vector3d::Zero(), Matrix3d::Identity(), Vector6::Zero()));
+  EXPECT_TRUE(c.conforming());
+  EXPECT_TRUE(c.displacement().matrix().isIdentity(0.0));
+  EXPECT_TRUE(c.twist().allFinite());
 }
 
 TEST(PlanClock, HoldsAndResumes) {

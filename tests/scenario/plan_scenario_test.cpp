@@ -135,6 +135,19 @@ TEST(PlanMetrics, CopMarginFrictionAndTheUnloadingExemption) {
   EXPECT_EQ(m.toJson(outcomes, {}).at("criteria").at("all_contacts_reached").at("verdict"), "fail");
 }
 
+TEST(PlanMetrics, LandingCopIsNotJudgedItsFrictionIs) {
+  PlanMetrics m(700.0);
+  m.observe(stance(700.0, 0.08, 140.0));  // margin 0.02 m; friction 0.4
+  PlanTick landing = stance(200.0, -0.1, 60.0);  // on the heel edge: margin 0; friction 0.6
+  landing.slots[0].state = motion::ContactPhaseState::kLanding;
+  m.observe(landing);
+  EXPECT_NEAR(m.minCopMargin(), 0.02, 1e-12);
+  EXPECT_NEAR(m.maxFrictionFraction(), 0.6, 1e-12);
+  // Settled (kLoaded): the same wrench is judged.
+  m.observe(stance(200.0, -0.1, 0.0));
+  EXPECT_NEAR(m.minCopMargin(), 0.0, 1e-12);
+}
+
 TEST(PlanMetrics, TheFirstTenMillisecondsAreNotJudged) {
   PlanMetrics m(700.0);
   PlanTick t = stance(700.0, 0.1, 600.0);  // on the edge, sliding

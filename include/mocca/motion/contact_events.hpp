@@ -6,7 +6,8 @@
 // normal force. PlanClock holds the plan's time while a late touchdown is awaited.
 //
 // States (t_p: plan time; mg: the robot's weight):
-//   kSwing ──f_z > 3 % mg──► kTouchingDown ──3rd tick, on target──► kLoaded
+//   kSwing ──f_z > 3 % mg──► kTouchingDown ──3rd tick, on target──► kLoaded (or kLanding, which
+//   settle() ends in kLoaded; both kLoaded and kLanding go on to kUnloading)
 //   kLoaded ──t_p ≥ t_end − fade_s──► kUnloading
 //   kUnloading ──t_p ≥ t_end and f_z < 1 % mg for 3 ticks──► kLifted ──rearm_s──► kSwing
 //   kTouchingDown ──3rd tick, off target──► kStumbled (terminal); f_z back below → kSwing.
@@ -15,6 +16,7 @@
 // `rearm_s` after a lift-off: one touchdown and one lift-off per planned contact.
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <limits>
 
 namespace mocca::motion {
@@ -34,9 +36,22 @@ struct ContactEventParams {
   double margin = 0.0;                 ///< bound above the plan's f_z* in support [N] (0: weight)
   double fade_s = 0.1;                 ///< the margin fades over the last fade_s of the contact [s]
   double rearm_s = 0.1;                ///< touchdown detection off this long after lift-off [s]
+  /// true: a touchdown leads to kLanding, which settle() (or the contact's fade) ends; false: to
+  /// kLoaded at once.
+  bool landing = false;
 };
 
-enum class ContactPhaseState { kSwing, kTouchingDown, kLoaded, kUnloading, kLifted, kStumbled };
+/// kLanding (only with ContactEventParams::landing): active as kLoaded, from the touchdown until
+/// the sole has settled on the surface (settle(); SoleConformer) — not yet a stance.
+enum class ContactPhaseState {
+  kSwing,
+  kTouchingDown,
+  kLoaded,
+  kUnloading,
+  kLifted,
+  kStumbled,
+  kLanding
+};
 enum class ContactEvent { kNone, kTouchdown, kLiftoff, kStumble };
 
 /// The plan's numbers for the contact the tracker is on (kLoaded, kUnloading) or heading to
@@ -85,6 +100,11 @@ class ContactTracker {
   ContactStatus update(double t, double t_plan, const Vector6& wrench_S,
                        const Eigen::Vector3d& p_WS, const Eigen::Matrix3d& R_WS,
                        const PlannedContact& planned);
+
+  /// kLanding → kLoaded: the sole has settled on the surface (no-op in any other state).
+  void settle() {
+    if (state_ == ContactPhaseState::kLanding) state_ = ContactPhaseState::kLoaded;
+  }
 
   ContactPhaseState state() const { return state_; }
   /// The plan contact index (of this effector) the tracker is on or heading to; it advances by
@@ -152,6 +172,81 @@ class PlanClock {
   double hold_ = 0.0;
   bool held_ = false;
   bool replan_ = false;
+};
+
+/// Compliant touchdown (docs/motion.md "Conforming to the surface"): after a detected touchdown
+/// the contact is active at the pose the sole had then, which on a surface off the plan (a tile
+/// tilted or raised against the plan) is a sole resting on one edge. The conformer turns the
+/// contact's target about the measured centre of pressure while it sits within `edge_band` of a
+/// sole edge — heel bearing: toes down, an outer edge bearing: roll inwards — at up to
+/// `max_rate`, until the CoP shows a flat, loaded sole (f_z > `settle_fraction`·weight, the CoP
+/// out of every edge band, the sole at rest, for `settle_ticks` ticks) or `max_duration_s` passes; the contact then
+/// holds the *measured* settled pose. Its output is a rigid displacement D of the contact's target
+/// (world frame: target = D · pose at landing) with the target's twist and acceleration, which
+/// the plan follower composes into the contact's surface motion (ContactReference::X_surface).
+/// Allocation-free, no exceptions; non-finite input turns nothing.
+struct ConformParams {
+  bool enabled = true;
+  double max_rate = 0.3;           ///< turn rate with the CoP on an edge [rad/s]
+  double edge_band = 0.02;         ///< the CoP this close to an edge turns the sole [m]
+  double min_force_fraction = 0.03;  ///< below f_z = this·weight the CoP is not used
+  double settle_fraction = 0.03;   ///< settled: f_z above this·weight ...
+  int settle_ticks = 10;           ///< ... with the CoP off the edges and the sole at rest
+                                   ///< (rest_speed, rest_rate), this many ticks
+  double rest_speed = 0.01;        ///< at rest: sole speed ≤ this [m/s] ...
+  double rest_rate = 0.05;         ///< ... and its angular speed ≤ this [rad/s]
+  double max_duration_s = 0.4;     ///< conforming ends this long after the touchdown [s]
+  double max_angle = 0.2;          ///< the turn stops at this angle from the landing pose [rad]
+  double filter_s = 0.01;          ///< first-order filter on the turn rate [s]
+  double press_speed = 0.03;       ///< unloaded: the target presses along −n this fast [m/s] ...
+  double max_press = 0.005;        ///< ... at most this far below the landing pose [m]
+};
+
+class SoleConformer {
+ public:
+  explicit SoleConformer(const ConformParams& params = {}, double weight = 1.0)
+      : params_(params), weight_(weight) {}
+
+  /// Starts conforming at the touchdown: t [s], the sole's pose then (the contact's landing
+  /// pose), its half-extents [m].
+  void start(double t, const Eigen::Vector3d& p_WS, const Eigen::Matrix3d& R_WS,
+             const Eigen::Vector2d& half_extents);
+  /// Ends conforming now: the target jumps to the measured pose (p_WS, R_WS) and stays there.
+  void finish(const Eigen::Vector3d& p_WS, const Eigen::Matrix3d& R_WS);
+  /// Ends it (lift-off): identity displacement, not conforming.
+  void stop();
+  /// One tick while the contact is active: the sole's measured wrench, pose and twist
+  /// (world-aligned [v; ω], from the joint encoders). Returns true on
+  /// the tick the sole settled (or the time ran out): the displacement then jumps to the one that
+  /// puts the target at the measured pose, and stays.
+  bool update(double t, const Vector6& wrench_S, const Eigen::Vector3d& p_WS,
+              const Eigen::Matrix3d& R_WS, const Vector6& V_WS);
+
+  bool conforming() const { return conforming_; }
+  /// The displacement of the target since the landing (world frame).
+  const Eigen::Isometry3d& displacement() const { return D_; }
+  /// The target's twist and acceleration at the sole centre, world-aligned [v; ω], [a; α].
+  const Vector6& twist() const { return V_; }
+  const Vector6& acceleration() const { return A_; }
+  /// The target pose (D · landing pose).
+  Eigen::Vector3d targetPosition() const { return D_ * p0_; }
+  Eigen::Matrix3d targetRotation() const { return D_.linear() * R0_; }
+
+ private:
+  ConformParams params_;
+  double weight_;
+  bool conforming_ = false;
+  double t0_ = 0.0, t_last_ = 0.0;
+  int settled_ = 0;
+  Eigen::Vector2d half_ = Eigen::Vector2d::Zero();
+  Eigen::Vector3d p0_ = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d R0_ = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d pivot_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d w_ = Eigen::Vector3d::Zero();  // filtered turn rate (world) [rad/s]
+  Eigen::Vector3d w_latch_S_ = Eigen::Vector3d::Zero();  // last loaded turn rate (sole) [rad/s]
+  double v_press_ = 0.0, press_ = 0.0;  // press speed (filtered) [m/s], depth so far [m]
+  Eigen::Isometry3d D_ = Eigen::Isometry3d::Identity();
+  Vector6 V_ = Vector6::Zero(), A_ = Vector6::Zero();
 };
 
 }  // namespace mocca::motion

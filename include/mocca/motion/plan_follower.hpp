@@ -10,7 +10,9 @@
 //     schedule (active, normal-force bound) and its events; at each lift-off a SwingTrajectory is
 //     planned from the measured lift-off pose to the next contact's frame, touchdown at its
 //     planned start, and evaluated every tick into the slot's swing references; a stumble or a
-//     missed step sets MotionOutput::failure;
+//     missed step sets MotionOutput::failure; after each touchdown a SoleConformer lets the
+//     sole conform to the surface it found (the contact's target turned about the loaded edge,
+//     composed into ContactReference::X_surface) until it settles, the tracker in kLanding;
 //   - the momentum reference is the trajectory's state and rate at t_p, and per active slot the
 //     planned wrench u* (the plan's contact-frame wrench rotated into the measured sole frame,
 //     R_WSᵀ R_WC), which is also the slot's preferred wrench;
@@ -37,6 +39,8 @@ struct PlanFollowerParams {
   SwingParams swing;
   /// Contact-event parameters; weight 0 means m g of the model.
   ContactEventParams events;
+  /// The compliant touchdown after each detected touchdown (SoleConformer).
+  ConformParams conform;
   double max_hold_s = 0.2;  ///< longest hold of the plan clock for a late touchdown [s]
   /// The controller's wrench cone on a contact uses this fraction of the planned surface's μ
   /// (ContactReference::friction): the measured ratio must stay ≤ 0.9 μ, and the sole's own μ
@@ -55,10 +59,14 @@ struct ContactOutcome {
   double position_error_m = 0.0;  ///< |p_touchdown − p_WC| [m]
   double angle_error_rad = 0.0;   ///< angle of R_WCᵀ R_touchdown [rad]
   bool stumbled = false;          ///< the force came off target (the run failed)
-  /// The measured sole at the touchdown (or stumble) in the contact frame C: position [m] and
-  /// rotation vector log(R_WCᵀ R) [rad].
+  /// The measured sole in the contact frame C: position [m] and rotation vector log(R_WCᵀ R)
+  /// [rad]. At the touchdown (or stumble), then replaced by the settled pose once the sole has
+  /// conformed to the surface (SoleConformer): placement is judged where the foot came to rest.
+  /// position_error_m and angle_error_rad follow them.
   Eigen::Vector3d p_C = Eigen::Vector3d::Zero();
   Eigen::Vector3d rotation_C = Eigen::Vector3d::Zero();
+  double t_settled = -1.0;        ///< when the sole settled [s] (−1: not yet, or t = 0 contact)
+  double conform_angle_rad = 0.0;  ///< the turn from the touchdown pose to the settled one [rad]
 };
 
 class PlanFollower : public MotionGenerator {
@@ -132,6 +140,8 @@ class PlanFollower : public MotionGenerator {
   void handleEvent(int slot, const ContactStatus& st, double t, double tp, MotionOutput* out);
   void swingReference(int slot, const ContactStatus& st, const robot::RobotData& data, double t,
                       MotionOutput* out);
+  void conform(int slot, const ContactStatus& st, const Vector6& wrench_S,
+               const robot::RobotData& data, double t, MotionOutput* out);
 
   const robot::RobotModel& model_;
   ContactSlots slots_;
@@ -142,6 +152,7 @@ class PlanFollower : public MotionGenerator {
   std::vector<std::vector<int>> phase_of_;  ///< per slot, per contact: trajectory phase
   std::vector<ContactTracker> trackers_;
   std::vector<SwingTrajectory> swings_;
+  std::vector<SoleConformer> conformers_;
   std::vector<SlotState> state_;
   std::vector<std::vector<ContactOutcome>> outcomes_;
   PlanClock clock_;
