@@ -222,9 +222,12 @@ bool SoleConformer::update(double t, const Vector6& wrench_S, const Eigen::Vecto
   w_ += a * (R_WS * w_S - w_);
   const Eigen::Vector3d alpha = dt > 0.0 ? Eigen::Vector3d((w_ - w_prev) / dt)
                                          : Eigen::Vector3d::Zero();
-  // Unloaded: press the sole gently along its normal (at most max_press below the landing pose)
-  // so that it stays on the surface instead of hovering after a bounce.
-  const double v_cmd = fz > params_.min_force_fraction * weight_ || press_ >= params_.max_press
+  // Off the surface (no force at all: it bounced): press the sole gently along its normal (at
+  // most max_press below the landing pose) so that it comes back instead of hovering. A sole
+  // that rests on the surface lightly (an early touchdown, the plan's bound still 0) is not
+  // pressed: pressing it would only build up a tracking error for the load to release.
+  constexpr double kOffSurfaceFraction = 0.002;  // of the weight: ≈ 1.4 N on the humanoid
+  const double v_cmd = fz > kOffSurfaceFraction * weight_ || press_ >= params_.max_press
                            ? 0.0
                            : params_.press_speed;
   const double v_prev = v_press_;

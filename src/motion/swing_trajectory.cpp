@@ -64,7 +64,7 @@ double signedDistance(const ObstacleBox& box, const Eigen::Vector3d& p_W) {
 }
 
 SwingTrajectory::SwingTrajectory(const SwingParams& p, std::vector<ObstacleBox> obstacles)
-    : params_(p), obstacles_(std::move(obstacles)) {
+    : params_(p), obstacles_(std::move(obstacles)), sunk_(obstacles_.size(), 0.0) {
   check(p.sole_half_extents.minCoeff() > 0.0, "sole_half_extents", p.sole_half_extents.minCoeff(),
         "must be positive");
   check(p.clearance >= 0.0, "clearance", p.clearance, "must be >= 0");
@@ -89,6 +89,22 @@ SwingTrajectory::SwingTrajectory(const SwingParams& p, std::vector<ObstacleBox> 
 
 void SwingTrajectory::setObstacles(std::vector<ObstacleBox> obstacles) {
   obstacles_ = std::move(obstacles);
+  sunk_.assign(obstacles_.size(), 0.0);
+}
+
+// A box whose top face the lift-off sole centre lies below (within its footprint) by more than
+// kSunkTolerance is lower than the obstacle says: the foot stood on it there. For this swing it
+// is taken as lowered along its own z axis until its top passes through the sole centre.
+void SwingTrajectory::measureLiftOffSurface(const Eigen::Vector3d& p0) {
+  constexpr double kSunkTolerance = 0.005;  // the soft contact's sinking is ≈ 1 mm [m]
+  for (std::size_t i = 0; i < obstacles_.size(); ++i) {
+    const ObstacleBox& b = obstacles_[i];
+    const Eigen::Vector3d q = b.X_WB.linear().transpose() * (p0 - b.X_WB.translation());
+    const Eigen::Vector3d& h = b.half_extents;
+    const bool inside = std::abs(q.x()) <= h.x() && std::abs(q.y()) <= h.y() && std::abs(q.z()) <= h.z();
+    const double depth = h.z() - q.z();
+    sunk_[i] = inside && depth > kSunkTolerance ? depth : 0.0;
+  }
 }
 
 void SwingTrajectory::lift(double t, double& u, double& du, double& ddu) const {
@@ -220,8 +236,12 @@ double SwingTrajectory::windowClearance(double* worst_deficit) const {
     for (int c = 0; c < 4; ++c) {
       const Eigen::Vector3d corner =
           s.p_W + s.R_W * Eigen::Vector3d((c & 1) ? hx : -hx, (c & 2) ? hy : -hy, 0.0);
-      for (const ObstacleBox& b : obstacles_) {
-        const double d = signedDistance(b, corner);
+      for (std::size_t i = 0; i < obstacles_.size(); ++i) {
+        const ObstacleBox& b = obstacles_[i];
+        // A lowered box (measureLiftOffSurface): the corner seen that much higher above it.
+        const double d =
+            sunk_[i] > 0.0 ? signedDistance(b, corner + sunk_[i] * b.X_WB.linear().col(2))
+                           : signedDistance(b, corner);
         least = std::min(least, d);
         deficit = std::max(deficit, P.clearance + slack - d);
       }
@@ -246,6 +266,7 @@ SwingTrajectory::Status SwingTrajectory::plan(double t0, const Eigen::Vector3d& 
   if (!finite || !(t1 > t0)) return status_;
   n0_ = R0.col(2).normalized();
   n1_ = R1.col(2).normalized();
+  measureLiftOffSurface(p0);
   if (n0_.z() < kMinNormalZ || n1_.z() < kMinNormalZ) return status_;
   p1_ = p1;
   phi_ = logSO3(R0.transpose() * R1);

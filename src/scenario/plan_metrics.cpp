@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include <Eigen/Geometry>
+
 #include "mocca/contact/wrench_cone.hpp"
 
 namespace mocca::scenario {
@@ -34,6 +36,46 @@ Placement placement(const std::vector<std::vector<motion::ContactOutcome>>& outc
 
 }  // namespace
 
+bool PlanMetrics::trackLanding(const PlanSlotTick& s, double t, SlotTrack* track) {
+  using S = motion::ContactPhaseState;
+  const bool support = s.state == S::kLoaded || s.state == S::kLanding || s.state == S::kUnloading;
+  if (!support) {  // the stance is over (lift-off) or not started
+    *track = SlotTrack{};
+    return false;
+  }
+  if (s.state == S::kLanding) {
+    if (!track->landing) {
+      track->landing = true;
+      track->settled = false;
+      track->t_land = t;
+    }
+    const double d = t - track->t_land;
+    if (d > max_landing_) {
+      max_landing_ = d;
+      t_landing_ = t;
+    }
+    return d <= criteria_.max_landing_s + 1e-9;
+  }
+  if (track->landing) {  // the landing ended at this tick: the settled pose
+    track->landing = false;
+    track->settled = true;
+    track->R_settled = s.R_WS;
+    const double d = t - track->t_land;
+    if (d > max_landing_) {
+      max_landing_ = d;
+      t_landing_ = t;
+    }
+  }
+  if (track->settled) {
+    const double angle = Eigen::AngleAxisd(track->R_settled.transpose() * s.R_WS).angle();
+    if (angle > max_settled_rot_) {
+      max_settled_rot_ = angle;
+      t_settled_rot_ = t;
+    }
+  }
+  return false;
+}
+
 void PlanMetrics::observe(const PlanTick& tick) {
   ++ticks_;
   if (!tick.controller_ok) ++fallback_ticks_;
@@ -46,10 +88,15 @@ void PlanMetrics::observe(const PlanTick& tick) {
   sum_l2_ += (tick.h - tick.h_ref).head<3>().squaredNorm();
   sum_k2_ += (tick.h - tick.h_ref).tail<3>().squaredNorm();
   max_hold_s_ = std::max(max_hold_s_, tick.t_s - tick.t_plan_s);
+  if (tracks_.size() < tick.slots.size()) tracks_.resize(tick.slots.size());
   const double f_min = criteria_.min_judged_force_fraction * weight_;
-  if (tick.t_s < criteria_.judge_from_s) return;
-  for (const auto& s : tick.slots) {
+  for (std::size_t i = 0; i < tick.slots.size(); ++i) {
+    const auto& s = tick.slots[i];
     using S = motion::ContactPhaseState;
+    // The landing's own criteria are kept from the first tick on (its duration, the settled
+    // sole's rotation); friction and CoP from judge_from_s.
+    const bool landing_exempt = trackLanding(s, tick.t_s, &tracks_[i]);
+    if (tick.t_s < criteria_.judge_from_s) continue;
     if (s.state != S::kLoaded && s.state != S::kLanding && s.state != S::kUnloading) continue;
     const double fz = s.wrench_S[2];
     if (!(fz > f_min)) continue;
@@ -59,10 +106,16 @@ void PlanMetrics::observe(const PlanTick& tick) {
       t_friction_ = tick.t_s;
     }
     if (s.state == S::kUnloading) continue;  // the CoP leaves the sole's centre as it unloads
-    // Landing: the sole conforms to its surface, first on an edge when the surface is off the
-    // plan (docs/scenario.md "Perturbations"); the stance starts once it has settled.
-    if (s.state == S::kLanding) continue;
     const double margin = contact::copMargin(s.wrench_S, s.half_extents);
+    // Landing, within its bound: the sole conforms to its surface, first on an edge when the
+    // surface is off the plan (docs/scenario.md "Landing"); reported, not judged.
+    if (landing_exempt) {
+      if (margin < min_landing_cop_) {
+        min_landing_cop_ = margin;
+        t_landing_cop_ = tick.t_s;
+      }
+      continue;
+    }
     if (margin < min_cop_margin_) {
       min_cop_margin_ = margin;
       t_cop_ = tick.t_s;
@@ -121,6 +174,12 @@ nlohmann::json PlanMetrics::toJson(const std::vector<std::vector<motion::Contact
                 max_friction_ <= criteria_.max_friction_fraction);
   c["min_stance_cop_margin_m"] =
       criterion(cop, criteria_.min_cop_margin_m, cop >= criteria_.min_cop_margin_m);
+  c["max_landing_duration_s"] =
+      criterion(max_landing_, criteria_.max_landing_s,
+                max_landing_ <= criteria_.max_landing_s + 1e-9);
+  c["max_settled_sole_rotation_rad"] =
+      criterion(max_settled_rot_, criteria_.max_settled_rotation_rad,
+                max_settled_rot_ < criteria_.max_settled_rotation_rad);
   c["fallback_ticks"] = criterion(fallback_ticks_, 0, fallback_ticks_ == 0);
   c["non_foot_contact_ticks"] = criterion(other_ticks_, 0, other_ticks_ == 0);
   c["motion_failure"] = {{"value", failure_.empty() ? "none" : failure_},
@@ -136,6 +195,11 @@ nlohmann::json PlanMetrics::toJson(const std::vector<std::vector<motion::Contact
           {"max_com_error_t_s", t_com_},
           {"max_friction_ratio_t_s", t_friction_},
           {"min_stance_cop_margin_t_s", t_cop_},
+          {"min_landing_cop_margin_m", min_landing_cop_ < 1e8 ? nlohmann::json(min_landing_cop_)
+                                                              : nlohmann::json(nullptr)},
+          {"min_landing_cop_margin_t_s", t_landing_cop_},
+          {"max_landing_duration_t_s", t_landing_},
+          {"max_settled_sole_rotation_t_s", t_settled_rot_},
           {"contacts_planned", p.planned},
           {"contacts_reached", p.reached},
           {"contacts", contacts},

@@ -169,6 +169,7 @@ void observePlanTick(const motion::PlanFollower& follower, const motion::MotionO
     st.state = follower.tracker(s).state();
     st.wrench_S = sensors.feet[slots.foot[s]].wrench_S;
     st.half_extents = model.frames()[slots.frame[s]].half_extents;
+    st.R_WS = data.rotation(slots.frame[s]);
     // μ of the surface: the plan's contact the tracker is on (its stone's friction).
     const auto& contacts = follower.plan().effectors[follower.effectorOf(s)].contacts;
     const int k = follower.tracker(s).contact();

@@ -540,14 +540,16 @@ TEST(SoleConformer, HeelOnASlopeTurnsTheSoleOntoItAboutTheHeel) {
   double rate = 0.0, step = 0.0;
   const double t_settled = l.run(&rate, &step);
   ASSERT_GT(t_settled, 0.0);
-  // 5° at ≤ 0.3 rad/s takes ≥ 0.29 s; settled well within max_duration_s (0.4 s) ...
-  EXPECT_GT(t_settled - 1.0, 0.0873 / 0.3);
-  EXPECT_LT(t_settled - 1.0, 0.4);
+  // 5° at ≤ max_rate (1 rad/s) takes ≥ 0.087 s; settled (not timed out) within
+  // max_duration_s (0.15 s, the plan metrics' landing bound) ...
+  const ConformParams P;
+  EXPECT_GT(t_settled - 1.0, 0.0873 / P.max_rate);
+  EXPECT_LT(t_settled - 1.0, P.max_duration_s - 1e-3);
   // ... flat on the slope (the target's sole normal is the surface's; the ideal tracking here
-  // lets the filtered rate carry the target ≈ max_rate·filter_s = 3 mrad past the surface, which
+  // lets the filtered rate carry the target ≈ max_rate·filter_s = 10 mrad past the surface, which
   // a real surface stops), the heel kept on it.
   const Matrix3d R = l.conformer.targetRotation();
-  EXPECT_LT(std::acos(std::min(1.0, R.col(2).dot(l.normal()))), 4e-3);
+  EXPECT_LT(std::acos(std::min(1.0, R.col(2).dot(l.normal()))), 1.25 * P.max_rate * P.filter_s);
   const Vector3d heel = l.conformer.targetPosition() + R * Vector3d(-l.half_x, 0.0, 0.0);
   EXPECT_LT((heel - l.heel()).norm(), 1e-3);
   // Turned about the sole's y axis only, toes down, never faster than max_rate; the target's
@@ -555,8 +557,8 @@ TEST(SoleConformer, HeelOnASlopeTurnsTheSoleOntoItAboutTheHeel) {
   const Eigen::Vector3d phi = logSO3(l.conformer.displacement().linear());
   EXPECT_GT(phi.y(), 0.08);
   EXPECT_LT(std::abs(phi.x()) + std::abs(phi.z()), 1e-9);
-  EXPECT_LE(rate, ConformParams{}.max_rate + 1e-12);
-  EXPECT_LT(step, 2.0 * 0.3 / 0.01);
+  EXPECT_LE(rate, P.max_rate + 1e-12);
+  EXPECT_LT(step, 2.0 * P.max_rate / P.filter_s);
   // Settled: the target is at rest at the measured pose.
   EXPECT_FALSE(l.conformer.conforming());
   EXPECT_EQ(l.conformer.twist().norm(), 0.0);
@@ -569,7 +571,7 @@ TEST(SoleConformer, KeepsTurningAndPressesWhenTheEdgeBouncesOff) {
   const double t_settled = l.run(&rate, &step);
   ASSERT_GT(t_settled, 0.0);
   const Matrix3d R = l.conformer.targetRotation();
-  EXPECT_LT(std::acos(std::min(1.0, R.col(2).dot(l.normal()))), 4e-3);
+  EXPECT_LT(std::acos(std::min(1.0, R.col(2).dot(l.normal()))), 1.25 * ConformParams{}.max_rate * ConformParams{}.filter_s);
   // Unloaded, the target pressed along the sole's normal, at most max_press below the heel.
   const Vector3d heel = l.conformer.targetPosition() + R * Vector3d(-l.half_x, 0.0, 0.0);
   const double depth = l.normal().dot(l.heel() - heel);
@@ -599,7 +601,7 @@ TEST(SoleConformer, FlatLoadedSoleSettlesWhereItIs) {
   int ended = -1;
   for (int k = 1; k <= 1000 && ended < 0; ++k)
     if (m.update(k * kDt, w, p, R, V)) ended = k;
-  EXPECT_NEAR(ended, 400, 1);  // max_duration_s
+  EXPECT_NEAR(ended, 150, 1);  // max_duration_s
 }
 
 TEST(SoleConformer, NonFiniteInputChangesNothing) {

@@ -9,6 +9,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 
@@ -97,7 +98,17 @@ TEST(PlanFollower, MomentumReferenceIsThePlansStateRateAndWrenches) {
       EXPECT_TRUE(out.refs.contacts[s].active);
       EXPECT_FALSE(out.refs.contacts[s].has_swing);
       ASSERT_TRUE(out.refs.contacts[s].has_preferred);
-      EXPECT_EQ(out.refs.contacts[s].preferred, out.momentum.wrench_C[s]);
+      // The preferred wrench is the plan's, its CoP kept preferred_cop_margin inside the sole.
+      const auto& pref = out.refs.contacts[s].preferred;
+      const auto& u = out.momentum.wrench_C[s];
+      EXPECT_EQ(pref.head<3>(), u.head<3>());
+      EXPECT_EQ(pref(5), u(5));
+      const Eigen::Vector2d he = w.model.frames()[w.slots.frame[s]].half_extents;
+      const double inset = PlanFollowerParams{}.preferred_cop_margin;
+      EXPECT_NEAR(pref(3), std::clamp(u(3), -(he.y() - inset) * u(2), (he.y() - inset) * u(2)),
+                  1e-12);
+      EXPECT_NEAR(pref(4), std::clamp(u(4), -(he.x() - inset) * u(2), (he.x() - inset) * u(2)),
+                  1e-12);
       const auto& c = out.contacts[s].surface;
       const Vector3d f_W = c.R_WC * out.momentum.wrench_C[s].head<3>();
       h.head<3>() += f_W;
@@ -203,6 +214,57 @@ TEST(PlanFollower, NoTouchdownHoldsThePlanThenFails) {
   EXPECT_NE(std::strstr(failure, "late touchdown"), nullptr) << failure;
   EXPECT_NEAR(tp_max, 3.0, 1e-9);  // held at the awaited contact's start
   EXPECT_NEAR(t_fail, 3.2, 2e-3);  // after max_hold_s
+}
+
+// A late touchdown: while the clock is held at the awaited contact's start t_h = 3 s, the CoM
+// reference goes on with the plan's velocity and acceleration at t_h; after the touchdown the
+// offset returns to zero over hold_recovery_s, continuously (r and l).
+TEST(PlanFollower, AHeldClockMovesTheComReferenceOnThenBackToThePlan) {
+  Walk w;
+  PlanFollower f = w.follower();
+  MotionOutput out = f.makeOutput();
+  const auto& traj = w.result.trajectory;
+  const double m = traj.mass();
+  const auto x_h = traj.state(3.0);
+  const Vector3d a_h = traj.rate(3.0).l_dot / m;
+  const double T = PlanFollowerParams{}.hold_recovery_s;
+  const double t_touch = 3.1;  // force on target from here: the hold ends at once
+  Vector3d r_prev = Vector3d::Zero(), l_prev = Vector3d::Zero();
+  double max_r_step = 0.0, max_l_step = 0.0, t_first_late = -1.0;
+  for (int k = 0; k <= 3800; ++k) {
+    const double t = 1e-3 * k;
+    const bool on_target = t >= t_touch;
+    const double fz_right = t < 2.0 ? 0.4 * w.weight : (on_target ? 0.2 * w.weight : 0.0);
+    w.setForce(w.right, fz_right);
+    w.setForce(w.left, w.weight - fz_right);
+    w.tick(f, out, t, on_target ? 0.25 : 0.0);
+    ASSERT_EQ(out.failure, nullptr) << t;
+    const auto& ref = out.momentum.state;
+    if (f.clockHeld()) {
+      if (t_first_late < 0.0) t_first_late = t;
+      const double tau = t - 3.0;  // the plan reached 3.0 s at t = 3.0 (no earlier hold)
+      EXPECT_NEAR(f.planTime(), 3.0, 1e-9);
+      EXPECT_LT((ref.r - (x_h.r + x_h.l / m * tau + 0.5 * a_h * tau * tau)).norm(), 1e-9) << t;
+      EXPECT_LT((ref.l - (x_h.l + m * a_h * tau)).norm(), 1e-9) << t;
+    }
+    if (k > 2900) {
+      max_r_step = std::max(max_r_step, (ref.r - r_prev).norm());
+      max_l_step = std::max(max_l_step, (ref.l - l_prev).norm());
+    }
+    r_prev = ref.r;
+    l_prev = ref.l;
+  }
+  EXPECT_NEAR(t_first_late, 3.001, 1.5e-3);
+  // Back on the plan (its clock 0.1 s behind) once the return is over.
+  const auto x_end = traj.state(f.planTime());
+  EXPECT_LT((out.momentum.state.r - x_end.r).norm(), 1e-9);
+  EXPECT_LT((out.momentum.state.l - x_end.l).norm(), 1e-9);
+  EXPECT_GT(3.8 - t_touch, T);
+  // No jump at the hold's start or end (a jump back to the plan would be the offset itself,
+  // |v| · 0.1 s ≈ cm in r and m |a| · 0.1 s in l): per 1 ms r moves < 1 mm, l < 1 N·s.
+  EXPECT_GT((x_h.l / m * 0.1).norm(), 5e-3);
+  EXPECT_LT(max_r_step, 1e-3);
+  EXPECT_LT(max_l_step, 1.0);
 }
 
 TEST(PlanFollower, EffectorsMustBeTheControllersContacts) {

@@ -355,6 +355,47 @@ TEST(SwingTrajectory, StartsFromAMeasuredPoseOffTheSurface) {
   EXPECT_TRUE(traj.evaluate(std::nan("")).p_W.allFinite());
 }
 
+// A stone 2 cm lower than its box (the scenario's stone-down perturbation): the foot lifts off
+// 2 cm inside the box. The box is taken as lowered to the sole for that swing: the swing is
+// planned with its full clearance above the surface the foot left (without that, no apex met
+// the clearance at the window's start, where the sole is only 1.5 cm above the box's top).
+TEST(SwingTrajectory, LiftOffBelowItsStonesBoxLowersThatBox) {
+  Swing s = swingsOf("stepping-stones.yaml")[2];
+  const Vector3d n0 = s.R0.col(2);
+  const double sunk = 0.02;
+  s.p0 -= sunk * n0;
+  SwingTrajectory traj({}, s.boxes);
+  ASSERT_EQ(traj.plan(s.t0, s.p0, s.R0, s.t1, s.p1, s.R1), SwingTrajectory::Status::kOk);
+  // Clearance held against the lowered box (its top through the sole), not the given one.
+  const SwingParams params;
+  double least_lowered = 1e9, least_given = 1e9;
+  for (double t = traj.clearanceWindowStart(); t <= traj.clearanceWindowEnd(); t += 1e-3) {
+    const auto x = traj.evaluate(t);
+    for (int c = 0; c < 4; ++c) {
+      const Vector3d corner =
+          x.p_W + x.R_W * Vector3d(c & 1 ? 0.11 : -0.11, c & 2 ? 0.06 : -0.06, 0);
+      for (const auto& b : s.boxes) {
+        const bool own = signedDistance(b, s.p0 + sunk * n0) > -2e-3 &&
+                         signedDistance(b, s.p0 + sunk * n0) < 2e-3;
+        const Vector3d lift = own ? Vector3d(sunk * b.X_WB.linear().col(2)) : Vector3d::Zero();
+        const double d = signedDistance(b, corner + lift);
+        least_lowered = std::min(least_lowered, d);
+        least_given = std::min(least_given, signedDistance(b, corner));
+      }
+    }
+  }
+  EXPECT_GE(least_lowered, params.clearance - 1e-3);
+  EXPECT_LT(least_given, params.clearance);  // the given box is closer: it is not the stone
+  // A sole within 5 mm of its box's top (the soft contact's sinking) changes nothing.
+  Swing shallow = swingsOf("stepping-stones.yaml")[2];
+  SwingTrajectory a({}, shallow.boxes), b({}, shallow.boxes);
+  a.plan(shallow.t0, shallow.p0, shallow.R0, shallow.t1, shallow.p1, shallow.R1);
+  shallow.p0 -= 0.003 * n0;
+  b.plan(shallow.t0, shallow.p0, shallow.R0, shallow.t1, shallow.p1, shallow.R1);
+  EXPECT_NEAR(a.apexHeight(), b.apexHeight(), 0.01);
+  EXPECT_GE(b.minClearance(), params.clearance);
+}
+
 TEST(SwingTrajectory, RejectsBadParameters) {
   SwingParams p;
   p.descent_speed = 0.0;

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
 #include <fstream>
 
 #include "mocca/common/error.hpp"
@@ -135,17 +136,72 @@ TEST(PlanMetrics, CopMarginFrictionAndTheUnloadingExemption) {
   EXPECT_EQ(m.toJson(outcomes, {}).at("criteria").at("all_contacts_reached").at("verdict"), "fail");
 }
 
-TEST(PlanMetrics, LandingCopIsNotJudgedItsFrictionIs) {
+PlanTick at(double t, PlanTick tick, motion::ContactPhaseState state,
+            const Eigen::Matrix3d& R = Eigen::Matrix3d::Identity()) {
+  tick.t_s = t;
+  tick.slots[0].state = state;
+  tick.slots[0].R_WS = R;
+  return tick;
+}
+
+// The landing exemption (docs/scenario.md "Landing"): a landing sole's CoP is not judged for
+// max_landing_s (0.15 s) from its touchdown, its friction is; the worst margin is reported.
+TEST(PlanMetrics, LandingCopIsNotJudgedWithinItsBoundItsFrictionIs) {
+  using S = motion::ContactPhaseState;
   PlanMetrics m(700.0);
-  m.observe(stance(700.0, 0.08, 140.0));  // margin 0.02 m; friction 0.4
-  PlanTick landing = stance(200.0, -0.1, 60.0);  // on the heel edge: margin 0; friction 0.6
-  landing.slots[0].state = motion::ContactPhaseState::kLanding;
-  m.observe(landing);
+  m.observe(at(1.0, stance(700.0, 0.08, 140.0), S::kLoaded));  // margin 0.02 m; friction 0.4
+  m.observe(at(1.5, stance(0.0, 0.0, 0.0), S::kSwing));
+  const PlanTick edge = stance(200.0, -0.1, 60.0);  // on the heel edge: margin 0; friction 0.6
+  for (int k = 0; k <= 150; ++k) m.observe(at(2.0 + 1e-3 * k, edge, S::kLanding));
   EXPECT_NEAR(m.minCopMargin(), 0.02, 1e-12);
+  EXPECT_NEAR(m.minLandingCopMargin(), 0.0, 1e-12);
   EXPECT_NEAR(m.maxFrictionFraction(), 0.6, 1e-12);
-  // Settled (kLoaded): the same wrench is judged.
-  m.observe(stance(200.0, -0.1, 0.0));
+  EXPECT_NEAR(m.maxLandingDuration(), 0.15, 1e-9);
+  // Settled (kLoaded): the same wrench is judged; the landing lasted its bound, no longer.
+  m.observe(at(2.151, stance(200.0, -0.1, 0.0), S::kLoaded));
   EXPECT_NEAR(m.minCopMargin(), 0.0, 1e-12);
+  const nlohmann::json c = m.toJson({}, {}).at("criteria");
+  EXPECT_EQ(c.at("max_landing_duration_s").at("verdict"), "fail");  // 0.151 s > 0.15 s
+  EXPECT_NEAR(c.at("max_landing_duration_s").at("value").get<double>(), 0.151, 1e-9);
+}
+
+// Past 0.15 s a landing that has not settled is judged again (and fails its duration).
+TEST(PlanMetrics, TheLandingExemptionEndsAtItsBound) {
+  using S = motion::ContactPhaseState;
+  PlanMetrics m(700.0);
+  const PlanTick edge = stance(200.0, -0.1, 0.0);
+  for (int k = 0; k <= 150; ++k) m.observe(at(1.0 + 1e-3 * k, edge, S::kLanding));
+  EXPECT_GT(m.minCopMargin(), 1e8);  // nothing judged yet
+  m.observe(at(1.152, edge, S::kLanding));
+  EXPECT_NEAR(m.minCopMargin(), 0.0, 1e-12);
+  EXPECT_NEAR(m.maxLandingDuration(), 0.152, 1e-9);
+  const nlohmann::json j = m.toJson({}, {});
+  EXPECT_EQ(j.at("criteria").at("max_landing_duration_s").at("verdict"), "fail");
+  EXPECT_EQ(j.at("criteria").at("min_stance_cop_margin_m").at("verdict"), "fail");
+  EXPECT_NEAR(j.at("min_landing_cop_margin_m").get<double>(), 0.0, 1e-12);
+}
+
+// After the landing the sole must stay within 0.05 rad of its settled pose until it lifts off.
+TEST(PlanMetrics, ASoleThatTurnsAfterItsLandingFails) {
+  using S = motion::ContactPhaseState;
+  const PlanTick flat = stance(700.0, 0.0, 0.0);
+  auto run = [&](double angle) {
+    PlanMetrics m(700.0);
+    const Eigen::Matrix3d R0 = Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitY()).toRotationMatrix();
+    for (int k = 0; k < 50; ++k) m.observe(at(1.0 + 1e-3 * k, flat, S::kLanding, Eigen::Matrix3d::Identity()));
+    m.observe(at(1.05, flat, S::kLoaded, R0));  // settled here, 0.3 rad from the touchdown pose
+    const Eigen::Matrix3d R =
+        Eigen::AngleAxisd(angle, Eigen::Vector3d::UnitX()).toRotationMatrix() * R0;
+    m.observe(at(1.5, flat, S::kLoaded, R));
+    m.observe(at(1.9, flat, S::kUnloading, R0));
+    // Lifted: the swing's rotation is not the stance's.
+    m.observe(at(2.0, stance(0.0, 0.0, 0.0), S::kLifted, Eigen::Matrix3d::Identity()));
+    EXPECT_NEAR(m.maxSettledRotation(), angle, 1e-9);
+    EXPECT_NEAR(m.maxLandingDuration(), 0.05, 1e-9);
+    return m.toJson({}, {}).at("criteria").at("max_settled_sole_rotation_rad").at("verdict");
+  };
+  EXPECT_EQ(run(0.01), "pass");
+  EXPECT_EQ(run(0.06), "fail");
 }
 
 TEST(PlanMetrics, TheFirstTenMillisecondsAreNotJudged) {

@@ -187,7 +187,7 @@ class PlanClock {
 /// Allocation-free, no exceptions; non-finite input turns nothing.
 struct ConformParams {
   bool enabled = true;
-  double max_rate = 0.3;           ///< turn rate with the CoP on an edge [rad/s]
+  double max_rate = 1.0;           ///< turn rate with the CoP on an edge [rad/s]
   double edge_band = 0.02;         ///< the CoP this close to an edge turns the sole [m]
   double min_force_fraction = 0.03;  ///< below f_z = this·weight the CoP is not used
   double settle_fraction = 0.03;   ///< settled: f_z above this·weight ...
@@ -195,7 +195,9 @@ struct ConformParams {
                                    ///< (rest_speed, rest_rate), this many ticks
   double rest_speed = 0.01;        ///< at rest: sole speed ≤ this [m/s] ...
   double rest_rate = 0.05;         ///< ... and its angular speed ≤ this [rad/s]
-  double max_duration_s = 0.4;     ///< conforming ends this long after the touchdown [s]
+  /// Conforming ends this long after the touchdown [s]: the plan metrics' landing bound
+  /// (scenario::PlanCriteria::max_landing_s), past which the stance CoP margin is judged again.
+  double max_duration_s = 0.15;
   double max_angle = 0.2;          ///< the turn stops at this angle from the landing pose [rad]
   double filter_s = 0.01;          ///< first-order filter on the turn rate [s]
   double press_speed = 0.03;       ///< unloaded: the target presses along −n this fast [m/s] ...

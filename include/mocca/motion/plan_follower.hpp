@@ -13,7 +13,10 @@
 //     missed step sets MotionOutput::failure; after each touchdown a SoleConformer lets the
 //     sole conform to the surface it found (the contact's target turned about the loaded edge,
 //     composed into ContactReference::X_surface) until it settles, the tracker in kLanding;
-//   - the momentum reference is the trajectory's state and rate at t_p, and per active slot the
+//   - the momentum reference is the trajectory's state and rate at t_p (while the clock is held
+//     for a late touchdown, the CoM reference goes on at the plan's velocity and acceleration at
+//     the held time, the robot's own motion, instead of stopping; that offset returns to zero over
+//     hold_recovery_s after the touchdown), and per active slot the
 //     planned wrench u* (the plan's contact-frame wrench rotated into the measured sole frame,
 //     R_WSᵀ R_WC), which is also the slot's preferred wrench;
 //   - the base orientation reference is the initial base orientation turned by the change of the
@@ -42,6 +45,10 @@ struct PlanFollowerParams {
   /// The compliant touchdown after each detected touchdown (SoleConformer).
   ConformParams conform;
   double max_hold_s = 0.2;  ///< longest hold of the plan clock for a late touchdown [s]
+  /// After a hold of the plan clock, the CoM reference's offset from the plan (see
+  /// PlanFollower: the plan's motion continued through the hold) returns to zero over this long
+  /// (a C² quintic in r, so l and l̇ continuous) [s].
+  double hold_recovery_s = 0.5;
   /// The controller's wrench cone on a contact uses this fraction of the planned surface's μ
   /// (ContactReference::friction): the measured ratio must stay ≤ 0.9 μ, and the sole's own μ
   /// (the robot description's) may be higher than the surface's.
@@ -49,6 +56,11 @@ struct PlanFollowerParams {
   /// The controller keeps each sole's CoP this far inside its edges
   /// (ContactReference::cop_margin) [m]: the stance margin must stay ≥ 5 mm.
   double cop_margin = 0.01;
+  /// The slot's preferred wrench (the plan's) has its CoP kept at least this far inside the
+  /// sole's edges [m] (its torque clipped; the plan's wrench is unchanged in the momentum
+  /// reference): the planner may put a lightly loaded contact's CoP on the sole's corner, which a
+  /// sole that is not pressed by an impact (an early touchdown) then bears on its edge.
+  double preferred_cop_margin = 0.02;
 };
 
 /// One planned contact reached (or not) by a slot: what the tracker measured at its touchdown.
@@ -136,7 +148,10 @@ class PlanFollower : public MotionGenerator {
   PlannedContact planned(int slot, int contact, double tp) const;
   /// The phase index in trajectory_.phases() of the slot's contact k, or −1.
   int phaseOf(int slot, int k) const;
-  void momentumReference(double tp, MotionOutput* out) const;
+  void momentumReference(double tp, double t, MotionOutput* out);
+  /// The CoM reference's offset from the plan at controller time t: r, ṙ, r̈ [m, m/s, m/s²].
+  void holdOffset(double t, const centroidal::MomentumState& x, const Eigen::Vector3d& a,
+                  Eigen::Vector3d* dr, Eigen::Vector3d* dv, Eigen::Vector3d* da);
   void handleEvent(int slot, const ContactStatus& st, double t, double tp, MotionOutput* out);
   void swingReference(int slot, const ContactStatus& st, const robot::RobotData& data, double t,
                       MotionOutput* out);
@@ -161,6 +176,14 @@ class PlanFollower : public MotionGenerator {
   Eigen::VectorXd q_posture_;
   double t_plan_ = 0.0;
   double t_traj0_ = 0.0;              ///< plan time of trajectory_'s t = 0 [s]
+  // The hold's offset (momentumReference): while the clock is held, the CoM reference goes on
+  // with the plan's velocity and acceleration at the held time; after it, that offset (x0, v0,
+  // a0 at t_off0_) returns to zero over hold_recovery_s.
+  bool was_held_ = false;
+  Eigen::Vector3d off_x0_ = Eigen::Vector3d::Zero(), off_v0_ = Eigen::Vector3d::Zero(),
+                  off_a0_ = Eigen::Vector3d::Zero();
+  double t_off0_ = -1.0;  ///< start of the offset's return (−1: none) [s]
+  double mass_ = 0.0;
   std::vector<ContactEvent> events_;  ///< per slot, of the last update
   int retimed_ = 0, clearance_short_ = 0;
 };

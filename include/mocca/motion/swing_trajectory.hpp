@@ -88,7 +88,10 @@ class SwingTrajectory {
   const SwingParams& params() const { return params_; }
 
   /// Plans the swing from the lift-off pose (p0, R0) at t0 [s] to the landing pose (p1, R1) with
-  /// planned touchdown t1 [s] (R1's z axis: the landing normal). Allocation-free, no exceptions;
+  /// planned touchdown t1 [s] (R1's z axis: the landing normal). An obstacle box whose top face
+  /// the lift-off sole centre lies more than 5 mm below (within the box's footprint: the foot
+  /// stood on a stone lower than the box says) is taken for this swing as lowered along its own
+  /// z axis to the sole, so that the clearance is measured from the surface the foot left. Allocation-free, no exceptions;
   /// its cost is about (t1 − t0)/check_dt · 4 · obstacles point-box distances per apex tried.
   Status plan(double t0, const Eigen::Vector3d& p0, const Eigen::Matrix3d& R0, double t1,
               const Eigen::Vector3d& p1, const Eigen::Matrix3d& R1);
@@ -130,12 +133,16 @@ class SwingTrajectory {
     double T = 1.0;
   };
   void build();
+  void measureLiftOffSurface(const Eigen::Vector3d& p0);
   double windowClearance(double* worst_deficit) const;
   void lift(double t, double& u, double& du, double& ddu) const;
   void descend(double t, double& w, double& dw, double& ddw) const;
 
   SwingParams params_;
   std::vector<ObstacleBox> obstacles_;
+  /// Per obstacle: how far it is taken as lowered for the current swing [m] (0: as given): a
+  /// box the lift-off sole stood below the top of (the stone lower than planned).
+  std::vector<double> sunk_;
   Status status_ = Status::kInvalid;
   Eigen::Vector3d p0_ = Eigen::Vector3d::Zero(), p1_ = Eigen::Vector3d::Zero();
   Eigen::Matrix3d R0_ = Eigen::Matrix3d::Identity();

@@ -20,7 +20,15 @@ struct PlanCriteria {
   double max_angle_error_rad = 0.03;
   double max_com_error_m = 0.03;       ///< |r − r*(t_p)|
   double max_friction_fraction = 0.9;  ///< |f_t| / f_z ≤ this · μ
-  double min_cop_margin_m = 0.005;     ///< stance CoP margin, except while unloading
+  double min_cop_margin_m = 0.005;     ///< stance CoP margin, except while unloading or landing
+  /// The landing exemption (docs/scenario.md "Landing"): while a contact is landing
+  /// (motion::ContactPhaseState::kLanding, the sole conforming to its surface) its CoP margin is
+  /// not judged for at most this long after the detected touchdown [s]; past it, it is judged
+  /// again, and a landing that lasts longer fails `max_landing_duration_s`.
+  double max_landing_s = 0.15;
+  /// After the landing, for the rest of the stance, the sole may turn at most this far from its
+  /// settled pose [rad] (less than): a sole that had not settled rocks or slaps onto the surface.
+  double max_settled_rotation_rad = 0.05;
   /// Force below which a sole's friction ratio and CoP are not judged (fraction of m g): the
   /// touchdown detection's threshold.
   double min_judged_force_fraction = 0.03;
@@ -35,6 +43,7 @@ struct PlanSlotTick {
   Eigen::Matrix<double, 6, 1> wrench_S = Eigen::Matrix<double, 6, 1>::Zero();  ///< measured
   Eigen::Vector2d half_extents = Eigen::Vector2d::Zero();                      ///< sole [m]
   double friction = 0.7;
+  Eigen::Matrix3d R_WS = Eigen::Matrix3d::Identity();  ///< measured sole orientation
 };
 
 /// One tick.
@@ -71,14 +80,35 @@ class PlanMetrics {
   int nonFootContactTicks() const { return other_ticks_; }
   double rmsLinearMomentumError() const;
   double rmsAngularMomentumError() const;
+  /// The longest landing so far (detected touchdown to settled) [s]; a landing still going on
+  /// counts with its duration so far.
+  double maxLandingDuration() const { return max_landing_; }
+  /// The worst CoP margin of a landing sole within the exemption (for information) [m]; 1e9
+  /// when none was seen.
+  double minLandingCopMargin() const { return min_landing_cop_; }
+  /// The largest rotation of a sole from its settled pose, after its landing [rad].
+  double maxSettledRotation() const { return max_settled_rot_; }
 
  private:
+  /// Per slot: the landing in progress or the settled pose of the stance after it.
+  struct SlotTrack {
+    bool landing = false;  ///< in kLanding since t_land
+    double t_land = 0.0;   ///< the detected touchdown [s]
+    bool settled = false;  ///< R_settled holds for the rest of the stance
+    Eigen::Matrix3d R_settled = Eigen::Matrix3d::Identity();
+  };
+  /// Updates the slot's landing bookkeeping; true if its CoP is exempt at this tick.
+  bool trackLanding(const PlanSlotTick& s, double t, SlotTrack* track);
+
   double weight_;
   PlanCriteria criteria_;
   int ticks_ = 0, fallback_ticks_ = 0, other_ticks_ = 0;
   double max_com_error_ = 0.0, max_friction_ = 0.0, min_cop_margin_ = 1e9;
   double sum_l2_ = 0.0, sum_k2_ = 0.0;
   double max_hold_s_ = 0.0;
+  std::vector<SlotTrack> tracks_;
+  double max_landing_ = 0.0, min_landing_cop_ = 1e9, max_settled_rot_ = 0.0;
+  double t_landing_ = 0.0, t_landing_cop_ = 0.0, t_settled_rot_ = 0.0;  // when [s]
   double t_friction_ = 0.0, t_cop_ = 0.0, t_com_ = 0.0;  // when the extremes occurred [s]
   std::string failure_;
 };
