@@ -35,11 +35,16 @@ PlanFollower::PlanFollower(const robot::RobotModel& model, ContactSlots slots,
       params_(params),
       clock_(params.max_hold_s),
       R_base0_(d0.rotation(model.baseFrame())),
-      q_posture_(nominalPosture(model)) {
+      q_posture_(nominalPosture(model)),
+      mass_(model.totalMass()) {
   const std::string file = plan.file.string();
   if (params_.events.weight <= 0.0)
     params_.events.weight = model.totalMass() * -model.gravity().z();
   params_.events.landing = params_.conform.enabled;
+  if (!(params_.hold_recovery_s > 0.0) || !std::isfinite(params_.hold_recovery_s)) {
+    throw InputError(file, "hold_recovery_s",
+                     std::to_string(params_.hold_recovery_s) + ": must be positive");
+  }
   const int n = slots_.size();
   // Slots ↔ effectors by name: every slot needs an effector and every effector a slot.
   effector_.assign(n, -1);
@@ -138,13 +143,18 @@ PlannedContact PlanFollower::planned(int slot, int k, double tp) const {
 // x* and ḣ* at tp (clamped to the plan), and u* per measured-active slot: the plan's wrench of
 // the slot's active phase, rotated from its contact frame into the measured sole frame; it is
 // also the slot's preferred wrench.
-void PlanFollower::momentumReference(double tp, MotionOutput* out) const {
+void PlanFollower::momentumReference(double tp, double t, MotionOutput* out) {
   const double tq = std::clamp(tp - t_traj0_, 0.0, trajectory_.duration());
   auto& ref = out->momentum;
   ref.state = trajectory_.state(tq);
   const centroidal::MomentumRate rate = trajectory_.rate(tq, ref.state);
   const auto& phases = trajectory_.phases();
   ref.rate << rate.l_dot, rate.kappa_dot;
+  Eigen::Vector3d dr, dv, da;
+  holdOffset(t, ref.state, rate.l_dot / mass_, &dr, &dv, &da);
+  ref.state.r += dr;
+  ref.state.l += mass_ * dv;
+  ref.rate.head<3>() += mass_ * da;
   for (auto& u : ref.wrench_C) u.setZero();
   for (int s = 0; s < slots_.size(); ++s) {
     auto& cr = out->refs.contacts[s];
@@ -159,7 +169,72 @@ void PlanFollower::momentumReference(double tp, MotionOutput* out) const {
     ref.wrench_C[s].tail<3>() = R_SC * w.tail<3>();
     cr.preferred = ref.wrench_C[s];
     cr.has_preferred = true;
+    // The preferred CoP (p_x = −τ_y/f_z, p_y = τ_x/f_z) kept preferred_cop_margin inside the sole.
+    const Eigen::Vector2d& h = model_.frames()[slots_.frame[s]].half_extents;
+    const double fz = std::max(0.0, cr.preferred(2));
+    const double ty = std::max(0.0, h.x() - params_.preferred_cop_margin) * fz;
+    const double tx = std::max(0.0, h.y() - params_.preferred_cop_margin) * fz;
+    cr.preferred(3) = std::clamp(cr.preferred(3), -tx, tx);
+    cr.preferred(4) = std::clamp(cr.preferred(4), -ty, ty);
   }
+}
+
+namespace {
+
+// The quintic from (x0, v0, a0) at s = 0 to rest at zero at s = T: value, first and second
+// derivative at s (clamped to [0, T]).
+void quinticToRest(const Eigen::Vector3d& x0, const Eigen::Vector3d& v0,
+                   const Eigen::Vector3d& a0, double T, double s, Eigen::Vector3d* x,
+                   Eigen::Vector3d* v, Eigen::Vector3d* a) {
+  s = std::clamp(s, 0.0, T);
+  const Eigen::Vector3d c2 = 0.5 * a0;
+  const Eigen::Vector3d c3 = (-10.0 * x0 - 6.0 * T * v0 - 1.5 * T * T * a0) / (T * T * T);
+  const Eigen::Vector3d c4 = (15.0 * x0 + 8.0 * T * v0 + 1.5 * T * T * a0) / (T * T * T * T);
+  const Eigen::Vector3d c5 = (-6.0 * x0 - 3.0 * T * v0 - 0.5 * T * T * a0) / (T * T * T * T * T);
+  *x = x0 + s * (v0 + s * (c2 + s * (c3 + s * (c4 + s * c5))));
+  *v = v0 + s * (2.0 * c2 + s * (3.0 * c3 + s * (4.0 * c4 + s * 5.0 * c5)));
+  *a = 2.0 * c2 + s * (6.0 * c3 + s * (12.0 * c4 + s * 20.0 * c5));
+}
+
+}  // namespace
+
+// While the plan clock is held (a late touchdown awaited), the plan stands still at its held
+// time t_h but the robot does not: it goes on with the plan's velocity there, its stance foot
+// pushing as planned at t_h. The CoM reference follows that motion, r*(t_h) + v* τ + a* τ²/2
+// (τ the hold so far, v*, a* the plan's at t_h), rather than a point the CoM has passed. Once the
+// foot has touched down the plan goes on from t_h and the offset returns to zero over
+// hold_recovery_s (C², from its value, rate and acceleration then).
+void PlanFollower::holdOffset(double t, const centroidal::MomentumState& x,
+                              const Eigen::Vector3d& a, Eigen::Vector3d* dr, Eigen::Vector3d* dv,
+                              Eigen::Vector3d* da) {
+  const double T = params_.hold_recovery_s;
+  Eigen::Vector3d rx = Eigen::Vector3d::Zero(), rv = Eigen::Vector3d::Zero(),
+                  ra = Eigen::Vector3d::Zero();
+  if (t_off0_ >= 0.0) {
+    quinticToRest(off_x0_, off_v0_, off_a0_, T, t - t_off0_, &rx, &rv, &ra);
+    if (t - t_off0_ >= T) t_off0_ = -1.0;
+  }
+  if (clock_.held()) {
+    const double tau = clock_.holdDuration();
+    const Eigen::Vector3d v = x.l / mass_;
+    *dr = rx + v * tau + 0.5 * a * tau * tau;
+    *dv = rv + a * tau;
+    *da = ra;
+    was_held_ = true;
+    // The offset at this tick, where its return starts once the hold ends.
+    off_x0_ = *dr;
+    off_v0_ = *dv;
+    off_a0_ = *da;
+    return;
+  }
+  if (was_held_) {  // the hold ended at this tick: the offset starts its return
+    was_held_ = false;
+    t_off0_ = t;
+    quinticToRest(off_x0_, off_v0_, off_a0_, T, 0.0, &rx, &rv, &ra);
+  }
+  *dr = rx;
+  *dv = rv;
+  *da = ra;
 }
 
 void PlanFollower::handleEvent(int slot, const ContactStatus& st, double t, double tp,
@@ -332,7 +407,7 @@ void PlanFollower::update(const robot::SensorSnapshot& sensors, const robot::Rob
     swingReference(s, st, data, t, out);
   }
   detail::measureContacts(model_, slots_, data, out);
-  momentumReference(tp, out);
+  momentumReference(tp, t, out);
   const double yaw = centroidal::supportYaw(trajectory_.phases(),
                                             std::clamp(tp - t_traj0_, 0.0, trajectory_.duration()));
   out->refs.R_base =

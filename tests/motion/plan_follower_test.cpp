@@ -221,13 +221,15 @@ TEST(PlanFollower, NoTouchdownHoldsThePlanThenFails) {
 // offset returns to zero over hold_recovery_s, continuously (r and l).
 TEST(PlanFollower, AHeldClockMovesTheComReferenceOnThenBackToThePlan) {
   Walk w;
-  PlanFollower f = w.follower();
+  PlanFollowerParams params;
+  params.hold_recovery_s = 0.5;  // over before the left foot's next lift-off
+  PlanFollower f(w.model, w.slots, w.rp.plan, w.result.trajectory, {groundBox()}, w.data, params);
   MotionOutput out = f.makeOutput();
   const auto& traj = w.result.trajectory;
   const double m = traj.mass();
   const auto x_h = traj.state(3.0);
   const Vector3d a_h = traj.rate(3.0).l_dot / m;
-  const double T = PlanFollowerParams{}.hold_recovery_s;
+  const double T = params.hold_recovery_s;
   const double t_touch = 3.1;  // force on target from here: the hold ends at once
   Vector3d r_prev = Vector3d::Zero(), l_prev = Vector3d::Zero();
   double max_r_step = 0.0, max_l_step = 0.0, t_first_late = -1.0;

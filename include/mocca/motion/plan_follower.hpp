@@ -48,7 +48,7 @@ struct PlanFollowerParams {
   /// After a hold of the plan clock, the CoM reference's offset from the plan (see
   /// PlanFollower: the plan's motion continued through the hold) returns to zero over this long
   /// (a C² quintic in r, so l and l̇ continuous) [s].
-  double hold_recovery_s = 0.5;
+  double hold_recovery_s = 1.5;
   /// The controller's wrench cone on a contact uses this fraction of the planned surface's μ
   /// (ContactReference::friction): the measured ratio must stay ≤ 0.9 μ, and the sole's own μ
   /// (the robot description's) may be higher than the surface's.
