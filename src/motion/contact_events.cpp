@@ -253,7 +253,9 @@ bool SoleConformer::update(double t, const Vector6& wrench_S, const Eigen::Vecto
                     V_WS.head<3>().norm() <= params_.rest_speed &&
                     V_WS.tail<3>().norm() <= params_.rest_rate;
   settled_ = flat ? settled_ + 1 : 0;
-  if (settled_ < params_.settle_ticks && t - t0_ < params_.max_duration_s) return false;
+  // (1 ns: t − t0 summed from 1 ms ticks may fall short of max_duration_s by rounding, which
+  // would let the landing last a tick beyond its bound.)
+  if (settled_ < params_.settle_ticks && t - t0_ < params_.max_duration_s - 1e-9) return false;
   // Settled (or out of time): the measured pose becomes the contact's target, at rest.
   finish(p_WS, R_WS);
   return true;
