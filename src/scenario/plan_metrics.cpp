@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include <Eigen/Geometry>
+
 #include "mocca/contact/wrench_cone.hpp"
 
 namespace mocca::scenario {
@@ -45,15 +47,55 @@ bool PlanMetrics::inPushWindow(double t) const {
   return false;
 }
 
+bool PlanMetrics::trackLanding(const PlanSlotTick& s, double t, SlotTrack* track) {
+  using S = motion::ContactPhaseState;
+  const bool support = s.state == S::kLoaded || s.state == S::kLanding || s.state == S::kUnloading;
+  if (!support) {  // the stance is over (lift-off) or not started
+    *track = SlotTrack{};
+    return false;
+  }
+  if (s.state == S::kLanding) {
+    if (!track->landing) {
+      track->landing = true;
+      track->settled = false;
+      track->t_land = t;
+    }
+    const double d = t - track->t_land;
+    if (d > max_landing_) {
+      max_landing_ = d;
+      t_landing_ = t;
+    }
+    return d <= criteria_.max_landing_s + 1e-9;
+  }
+  if (track->landing) {  // the landing ended at this tick: the settled pose
+    track->landing = false;
+    track->settled = true;
+    track->R_settled = s.R_WS;
+    const double d = t - track->t_land;
+    if (d > max_landing_) {
+      max_landing_ = d;
+      t_landing_ = t;
+    }
+  }
+  if (track->settled) {
+    const double angle = Eigen::AngleAxisd(track->R_settled.transpose() * s.R_WS).angle();
+    if (angle > max_settled_rot_) {
+      max_settled_rot_ = angle;
+      t_settled_rot_ = t;
+    }
+  }
+  return false;
+}
+
 // Touchdowns (a slot entering kLoaded from a state out of contact) end the push windows whose
 // pushes have ended; so does the recovery time. Sole rotation from the touchdown pose.
 void PlanMetrics::trackPushes(const PlanTick& tick) {
   using S = motion::ContactPhaseState;
-  if (tracks_.size() < tick.slots.size()) tracks_.resize(tick.slots.size());
+  if (push_tracks_.size() < tick.slots.size()) push_tracks_.resize(tick.slots.size());
   bool touchdown = false;
   for (std::size_t i = 0; i < tick.slots.size(); ++i) {
     const PlanSlotTick& s = tick.slots[i];
-    SlotTrack& tr = tracks_[i];
+    PushTrack& tr = push_tracks_[i];
     const bool loaded = s.state == S::kLoaded || s.state == S::kUnloading;
     if (tr.seen && !tr.loaded && s.state == S::kLoaded) touchdown = true;
     if (!loaded) {
@@ -98,11 +140,16 @@ void PlanMetrics::observe(const PlanTick& tick) {
   max_hold_s_ = std::max(max_hold_s_, tick.t_s - tick.t_plan_s);
   trackPushes(tick);
   const bool push_window = inPushWindow(tick.t_s);
+  if (tracks_.size() < tick.slots.size()) tracks_.resize(tick.slots.size());
   const double f_min = criteria_.min_judged_force_fraction * weight_;
-  if (tick.t_s < criteria_.judge_from_s) return;
-  for (const auto& s : tick.slots) {
+  for (std::size_t i = 0; i < tick.slots.size(); ++i) {
+    const auto& s = tick.slots[i];
     using S = motion::ContactPhaseState;
-    if (s.state != S::kLoaded && s.state != S::kUnloading) continue;
+    // The landing's own criteria are kept from the first tick on (its duration, the settled
+    // sole's rotation); friction and CoP from judge_from_s.
+    const bool landing_exempt = trackLanding(s, tick.t_s, &tracks_[i]);
+    if (tick.t_s < criteria_.judge_from_s) continue;
+    if (s.state != S::kLoaded && s.state != S::kLanding && s.state != S::kUnloading) continue;
     const double fz = s.wrench_S[2];
     if (!(fz > f_min)) continue;
     const double ratio = std::hypot(s.wrench_S[0], s.wrench_S[1]) / fz / s.friction;
@@ -112,6 +159,15 @@ void PlanMetrics::observe(const PlanTick& tick) {
     }
     if (s.state == S::kUnloading) continue;  // the CoP leaves the sole's centre as it unloads
     const double margin = contact::copMargin(s.wrench_S, s.half_extents);
+    // Landing, within its bound: the sole conforms to its surface, first on an edge when the
+    // surface is off the plan (docs/scenario.md "Landing"); reported, not judged.
+    if (landing_exempt) {
+      if (margin < min_landing_cop_) {
+        min_landing_cop_ = margin;
+        t_landing_cop_ = tick.t_s;
+      }
+      continue;
+    }
     if (push_window) {  // for information: not judged (PlanCriteria::pushes)
       if (margin < push_cop_margin_) {
         push_cop_margin_ = margin;
@@ -149,6 +205,8 @@ nlohmann::json PlanMetrics::toJson(const std::vector<std::vector<motion::Contact
                           {"reached", o.reached},
                           {"t_touchdown_s", o.t_touchdown},
                           {"touchdown_offset_s", o.offset_s},
+                          {"t_settled_s", o.t_settled},
+                          {"conform_angle_rad", o.conform_angle_rad},
                           {"position_error_m", o.position_error_m},
                           {"angle_error_rad", o.angle_error_rad},
                           {"stumbled", o.stumbled},
@@ -178,6 +236,12 @@ nlohmann::json PlanMetrics::toJson(const std::vector<std::vector<motion::Contact
         criterion(max_rotation_, criteria_.max_sole_rotation_rad,
                   max_rotation_ < criteria_.max_sole_rotation_rad);
   }
+  c["max_landing_duration_s"] =
+      criterion(max_landing_, criteria_.max_landing_s,
+                max_landing_ <= criteria_.max_landing_s + 1e-9);
+  c["max_settled_sole_rotation_rad"] =
+      criterion(max_settled_rot_, criteria_.max_settled_rotation_rad,
+                max_settled_rot_ < criteria_.max_settled_rotation_rad);
   c["fallback_ticks"] = criterion(fallback_ticks_, 0, fallback_ticks_ == 0);
   c["non_foot_contact_ticks"] = criterion(other_ticks_, 0, other_ticks_ == 0);
   c["motion_failure"] = {{"value", failure_.empty() ? "none" : failure_},
@@ -212,6 +276,11 @@ nlohmann::json PlanMetrics::toJson(const std::vector<std::vector<motion::Contact
            any_push_margin ? t_push_cop_ : std::numeric_limits<double>::quiet_NaN()},
           {"max_stance_sole_rotation_rad", max_rotation_},
           {"max_stance_sole_rotation_t_s", t_rotation_},
+          {"min_landing_cop_margin_m", min_landing_cop_ < 1e8 ? nlohmann::json(min_landing_cop_)
+                                                              : nlohmann::json(nullptr)},
+          {"min_landing_cop_margin_t_s", t_landing_cop_},
+          {"max_landing_duration_t_s", t_landing_},
+          {"max_settled_sole_rotation_t_s", t_settled_rot_},
           {"contacts_planned", p.planned},
           {"contacts_reached", p.reached},
           {"contacts", contacts},

@@ -10,8 +10,13 @@
 //     schedule (active, normal-force bound) and its events; at each lift-off a SwingTrajectory is
 //     planned from the measured lift-off pose to the next contact's frame, touchdown at its
 //     planned start, and evaluated every tick into the slot's swing references; a stumble or a
-//     missed step sets MotionOutput::failure;
-//   - the momentum reference is the trajectory's state and rate at t_p, and per active slot the
+//     missed step sets MotionOutput::failure; after each touchdown a SoleConformer lets the
+//     sole conform to the surface it found (the contact's target turned about the loaded edge,
+//     composed into ContactReference::X_surface) until it settles, the tracker in kLanding;
+//   - the momentum reference is the trajectory's state and rate at t_p (while the clock is held
+//     for a late touchdown, the CoM reference goes on at the plan's velocity and acceleration at
+//     the held time, the robot's own motion, instead of stopping; that offset returns to zero over
+//     hold_recovery_s after the touchdown), and per active slot the
 //     planned wrench u* (the plan's contact-frame wrench rotated into the measured sole frame,
 //     R_WSᵀ R_WC), which is also the slot's preferred wrench;
 //   - the base orientation reference is the initial base orientation turned by the change of the
@@ -37,7 +42,13 @@ struct PlanFollowerParams {
   SwingParams swing;
   /// Contact-event parameters; weight 0 means m g of the model.
   ContactEventParams events;
+  /// The compliant touchdown after each detected touchdown (SoleConformer).
+  ConformParams conform;
   double max_hold_s = 0.2;  ///< longest hold of the plan clock for a late touchdown [s]
+  /// After a hold of the plan clock, the CoM reference's offset from the plan (see
+  /// PlanFollower: the plan's motion continued through the hold) returns to zero over this long
+  /// (a C² quintic in r, so l and l̇ continuous) [s].
+  double hold_recovery_s = 1.5;
   /// The controller's wrench cone on a contact uses this fraction of the planned surface's μ
   /// (ContactReference::friction): the measured ratio must stay ≤ 0.9 μ, and the sole's own μ
   /// (the robot description's) may be higher than the surface's.
@@ -45,6 +56,11 @@ struct PlanFollowerParams {
   /// The controller keeps each sole's CoP this far inside its edges
   /// (ContactReference::cop_margin) [m]: the stance margin must stay ≥ 5 mm.
   double cop_margin = 0.01;
+  /// The slot's preferred wrench (the plan's) has its CoP kept at least this far inside the
+  /// sole's edges [m] (its torque clipped; the plan's wrench is unchanged in the momentum
+  /// reference): the planner may put a lightly loaded contact's CoP on the sole's corner, which a
+  /// sole that is not pressed by an impact (an early touchdown) then bears on its edge.
+  double preferred_cop_margin = 0.02;
 };
 
 /// One planned contact reached (or not) by a slot: what the tracker measured at its touchdown.
@@ -55,10 +71,14 @@ struct ContactOutcome {
   double position_error_m = 0.0;  ///< |p_touchdown − p_WC| [m]
   double angle_error_rad = 0.0;   ///< angle of R_WCᵀ R_touchdown [rad]
   bool stumbled = false;          ///< the force came off target (the run failed)
-  /// The measured sole at the touchdown (or stumble) in the contact frame C: position [m] and
-  /// rotation vector log(R_WCᵀ R) [rad].
+  /// The measured sole in the contact frame C: position [m] and rotation vector log(R_WCᵀ R)
+  /// [rad]. At the touchdown (or stumble), then replaced by the settled pose once the sole has
+  /// conformed to the surface (SoleConformer): placement is judged where the foot came to rest.
+  /// position_error_m and angle_error_rad follow them.
   Eigen::Vector3d p_C = Eigen::Vector3d::Zero();
   Eigen::Vector3d rotation_C = Eigen::Vector3d::Zero();
+  double t_settled = -1.0;        ///< when the sole settled [s] (−1: not yet, or t = 0 contact)
+  double conform_angle_rad = 0.0;  ///< the turn from the touchdown pose to the settled one [rad]
 };
 
 class PlanFollower : public MotionGenerator {
@@ -128,10 +148,15 @@ class PlanFollower : public MotionGenerator {
   PlannedContact planned(int slot, int contact, double tp) const;
   /// The phase index in trajectory_.phases() of the slot's contact k, or −1.
   int phaseOf(int slot, int k) const;
-  void momentumReference(double tp, MotionOutput* out) const;
+  void momentumReference(double tp, double t, MotionOutput* out);
+  /// The CoM reference's offset from the plan at controller time t: r, ṙ, r̈ [m, m/s, m/s²].
+  void holdOffset(double t, const centroidal::MomentumState& x, const Eigen::Vector3d& a,
+                  Eigen::Vector3d* dr, Eigen::Vector3d* dv, Eigen::Vector3d* da);
   void handleEvent(int slot, const ContactStatus& st, double t, double tp, MotionOutput* out);
   void swingReference(int slot, const ContactStatus& st, const robot::RobotData& data, double t,
                       MotionOutput* out);
+  void conform(int slot, const ContactStatus& st, const Vector6& wrench_S,
+               const robot::RobotData& data, double t, MotionOutput* out);
 
   const robot::RobotModel& model_;
   ContactSlots slots_;
@@ -142,6 +167,7 @@ class PlanFollower : public MotionGenerator {
   std::vector<std::vector<int>> phase_of_;  ///< per slot, per contact: trajectory phase
   std::vector<ContactTracker> trackers_;
   std::vector<SwingTrajectory> swings_;
+  std::vector<SoleConformer> conformers_;
   std::vector<SlotState> state_;
   std::vector<std::vector<ContactOutcome>> outcomes_;
   PlanClock clock_;
@@ -150,6 +176,14 @@ class PlanFollower : public MotionGenerator {
   Eigen::VectorXd q_posture_;
   double t_plan_ = 0.0;
   double t_traj0_ = 0.0;              ///< plan time of trajectory_'s t = 0 [s]
+  // The hold's offset (momentumReference): while the clock is held, the CoM reference goes on
+  // with the plan's velocity and acceleration at the held time; after it, that offset (x0, v0,
+  // a0 at t_off0_) returns to zero over hold_recovery_s.
+  bool was_held_ = false;
+  Eigen::Vector3d off_x0_ = Eigen::Vector3d::Zero(), off_v0_ = Eigen::Vector3d::Zero(),
+                  off_a0_ = Eigen::Vector3d::Zero();
+  double t_off0_ = -1.0;  ///< start of the offset's return (−1: none) [s]
+  double mass_ = 0.0;
   std::vector<ContactEvent> events_;  ///< per slot, of the last update
   int retimed_ = 0, clearance_short_ = 0;
 };
