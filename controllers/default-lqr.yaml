@@ -25,7 +25,18 @@ contacts: [left_foot, right_foot]
 #     "The angular-momentum weight");
 #   f/m tangential: 4 m/s² (half the friction limit μ g, μ = 0.8) → 0.0625 s⁴/m²;
 #   f/m normal: 4.9 m/s² (half the weight) → 0.042 s⁴/m²;
-#   τ/m: 0.5 m²/s² (the CoP 5 cm off the sole centre under the full weight) → 4 s⁴/m⁴.
+#   τ/m: 0.5 m²/s² (the CoP 5 cm off the sole centre under the full weight) → 4 s⁴/m⁴;
+#   T/m, the total moment about the CoM (≈ κ̇/m): 0.71 m²/s² (52 N·m on the humanoid) → 2 s⁴/m⁴,
+#     the dearest κ̇ with which every stance set of the shipped plans keeps its closed-loop poles
+#     at Re ≤ −2 s⁻¹ (issue 20's bound: −2.04 s⁻¹; 3 gives −1.91, 4 −1.80; 0 −2.41).
+#     With the κ̇ rows at level 4 the body does not give the κ̇ that a sole force's moment asks
+#     of it for free: at 0 (κ̇ priced only through the sole wrenches) the LQR answered a sideways
+#     push on one foot (single-leg, 10 s) with l̇_y = +216 N and κ̇_x = +183 N·m (≈ h·F_y), the
+#     body delivered ~30 N·m less κ̇_x for 0.2 s, the sole torque made up the rest, and the stance
+#     CoP sat on the sole's edge (foot rotation 0.059 rad); on TALOS's stepping stones the start
+#     settle (κ_x −0.7 N·m·s from the soles' landing) got κ̇_x +27 N·m, 20 N·m of it not
+#     delivered, and both CoPs stayed on the sole edge until 11 ms. docs/controller.md "The price
+#     of κ̇".
 momentum_feedback:
   type: lqr
   lqr:
@@ -34,6 +45,7 @@ momentum_feedback:
     q_angular: [30.0, 30.0, 30.0]
     r_force: [0.0625, 0.042]
     r_torque: [4.0, 4.0]
+    r_angular_rate: [2.0, 2.0, 2.0]
 levels:
   - name: dynamics
     tasks:

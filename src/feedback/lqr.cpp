@@ -42,6 +42,16 @@ Vector6 LqrCost::inputWeights(contact::ContactType type) const {
   return w;
 }
 
+Eigen::Matrix<double, 6, 6> angularRateMix(const Eigen::Matrix<double, 6, 6>& M,
+                                           const LqrCost& cost) {
+  using Mat6 = Eigen::Matrix<double, 6, 6>;
+  if (!(cost.r_angular_rate.maxCoeff() > 0.0)) return Mat6::Identity();
+  Mat6 IEM = Mat6::Identity();
+  IEM.bottomRows<3>() += cost.r_angular_rate.asDiagonal() * M.bottomRows<3>();
+  // I + E M is similar to I + E^½ M E^½ ≻ 0: invertible for any M ⪰ 0.
+  return IEM.partialPivLu().inverse();
+}
+
 ScaledModel scaledModel(const OperatingPoint& op, const LqrCost& cost) {
   ScaledModel s;
   const double m = op.mass, g = op.gravity_W.norm();
@@ -59,7 +69,10 @@ ScaledModel scaledModel(const OperatingPoint& op, const LqrCost& cost) {
     addContact(lc.p_WC, lc.R_WC, op.state.r, lc.w_inv, &M);
     s.flight = false;
   }
-  s.S.bottomRightCorner<6, 6>() = M;
+  s.M = M;
+  s.mix = angularRateMix(M, cost);
+  const Eigen::Matrix<double, 6, 6> N = M * s.mix;
+  s.S.bottomRightCorner<6, 6>() = 0.5 * (N + N.transpose());
   return s;
 }
 
@@ -67,6 +80,7 @@ LawGains lawGains(double mass, const Matrix9& P, const ScaledModel& model) {
   LawGains g;
   g.Y = P.bottomRows<6>();
   g.Y.rightCols<6>() /= mass;  // S_x = diag(I, I/m, I/m)
+  g.Y = (model.mix * g.Y).eval();
   g.contacts = model.contacts;
   if (model.flight) g.Y.setZero();
   return g;
@@ -74,13 +88,13 @@ LawGains lawGains(double mass, const Matrix9& P, const ScaledModel& model) {
 
 Eigen::Matrix<double, 6, 9> totalWrenchGain(double mass, const Matrix9& P, const ScaledModel& m) {
   const LawGains g = lawGains(mass, P, m);
-  return mass * m.S.bottomRightCorner<6, 6>() * g.Y;
+  return mass * m.M * g.Y;  // W̃ = −M̃ (I + E M̃)⁻¹ y = −N y
 }
 
 CareResult solveStationary(const ScaledModel& model, const LqrCost& cost) {
   if (model.flight) return {};
   Matrix9 S = model.S;
-  const Eigen::Matrix<double, 6, 6> M = S.bottomRightCorner<6, 6>();
+  const Eigen::Matrix<double, 6, 6> M = model.M;
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>> es(M, Eigen::EigenvaluesOnly);
   const double top = es.eigenvalues().maxCoeff();
   if (es.eigenvalues().minCoeff() < 1e-9 * top) {
@@ -104,7 +118,10 @@ struct RhsModel {
 
 TimeVaryingLqr::TimeVaryingLqr(const centroidal::MomentumTrajectory& trajectory,
                                const LqrCost& cost, const TimeVaryingOptions& options)
-    : cost_(cost), mass_(trajectory.mass()), gravity_(trajectory.gravity()) {
+    : cost_(cost),
+      mass_(trajectory.mass()),
+      gravity_(trajectory.gravity()),
+      angular_rate_cost_(cost.r_angular_rate.maxCoeff() > 0.0) {
   const auto& phases = trajectory.phases();
   const double T = trajectory.duration();
   for (const auto& ph : phases) {
@@ -163,7 +180,8 @@ TimeVaryingLqr::TimeVaryingLqr(const centroidal::MomentumTrajectory& trajectory,
                  &M);
     }
     rm.A.block<3, 3>(6, 0) = skew(F / mass_);
-    rm.S.bottomRightCorner<6, 6>() = M;
+    const Eigen::Matrix<double, 6, 6> N = M * angularRateMix(M, cost);
+    rm.S.bottomRightCorner<6, 6>() = 0.5 * (N + N.transpose());
     return rm;
   };
   auto rhs = [&](const RhsModel& m, const Matrix9& P) -> Matrix9 {
@@ -217,6 +235,7 @@ LawGains TimeVaryingLqr::gains(double t, const MomentumReference& ref) const {
   g.Y = P.bottomRows<6>();
   g.Y.rightCols<6>() /= mass_;
   const double grav = gravity_.norm();
+  Eigen::Matrix<double, 6, 6> M = Eigen::Matrix<double, 6, 6>::Zero();
   for (int slot = 0; slot < slots_; ++slot) {
     if (s.phase[slot] < 0) continue;
     LawGains::Contact& c = g.contacts[slot];
@@ -224,7 +243,9 @@ LawGains TimeVaryingLqr::gains(double t, const MomentumReference& ref) const {
     c.p_WC = surfaces_[s.phase[slot]].p_WC;
     c.R_WC = surfaces_[s.phase[slot]].R_WC;
     c.w_inv = loadFraction(ref.wrench_C[slot], mass_, grav, cost_.min_load) * r_inv_[slot];
+    if (angular_rate_cost_) addContact(c.p_WC, c.R_WC, ref.state.r, c.w_inv, &M);
   }
+  if (angular_rate_cost_) g.Y = (angularRateMix(M, cost_) * g.Y).eval();
   return g;
 }
 

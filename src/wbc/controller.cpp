@@ -62,26 +62,30 @@ std::unique_ptr<Task> makeTask(const TaskSpec& s) {
   return t;
 }
 
-// Positive finite weights, exactly `size` of them.
-Eigen::VectorXd positiveWeights(const YamlNode& n, int size) {
+// Positive (or, with allow_zero, non-negative) finite weights, exactly `size` of them.
+Eigen::VectorXd positiveWeights(const YamlNode& n, int size, bool allow_zero = false) {
   const Eigen::VectorXd w = n.asVector(size);
   const auto items = n.elements();
   for (int i = 0; i < w.size(); ++i) {
-    if (!(w[i] > 0.0) || !std::isfinite(w[i])) {
-      items[i].fail("weights must be positive, got " + items[i].asString());
+    const bool ok = allow_zero ? w[i] >= 0.0 : w[i] > 0.0;
+    if (!ok || !std::isfinite(w[i])) {
+      items[i].fail(std::string("weights must be ") + (allow_zero ? "non-negative" : "positive") +
+                    ", got " + items[i].asString());
     }
   }
   return w;
 }
 
 feedback::LqrCost loadLqrCost(const YamlNode& n) {
-  n.allowOnly({"q_com", "q_com_velocity", "q_angular", "r_force", "r_torque", "min_load"});
+  n.allowOnly({"q_com", "q_com_velocity", "q_angular", "r_force", "r_torque", "r_angular_rate",
+               "min_load"});
   feedback::LqrCost c;
   if (const auto q = n.optional("q_com")) c.q_com = positiveWeights(*q, 3);
   if (const auto q = n.optional("q_com_velocity")) c.q_com_velocity = positiveWeights(*q, 3);
   if (const auto q = n.optional("q_angular")) c.q_angular = positiveWeights(*q, 3);
   if (const auto r = n.optional("r_force")) c.r_force = positiveWeights(*r, 2);
   if (const auto r = n.optional("r_torque")) c.r_torque = positiveWeights(*r, 2);
+  if (const auto r = n.optional("r_angular_rate")) c.r_angular_rate = positiveWeights(*r, 3, true);
   if (const auto l = n.optional("min_load")) {
     c.min_load = l->asPositive();
     if (c.min_load > 1.0) l->fail("min_load is a load fraction in (0, 1], got " + l->asString());

@@ -11,6 +11,7 @@
 #include "fixtures.hpp"
 #include "support/alloc_counter.hpp"
 
+#include <Eigen/Dense>
 #include <Eigen/Eigenvalues>
 #include <cmath>
 #include <limits>
@@ -143,7 +144,104 @@ TEST(Lqr, ShippedCostClosedLoopPolesOfEveryStanceSetOfTheShippedPlans) {
   cost.r_force = v2("r_force");
   cost.r_torque = v2("r_torque");
   if (n["min_load"]) cost.min_load = n["min_load"].as<double>();
+  if (n["r_angular_rate"]) cost.r_angular_rate = v3("r_angular_rate");
   expectStablePoles(cost);
+}
+
+// The price of κ̇ (LqrCost::r_angular_rate) is exactly an LQR on the stacked sole wrenches with
+// the input cost Σ ũ_iᵀ(R̃_i/load_i)ũ_i + T̃ᵀ E T̃, T̃ = the moment rows of Σ G*_i ũ_i (an
+// independent CARE on the 9 × 12 input, general solver): same P̃, and the law's per-contact
+// corrections equal −m R_u⁻¹ B̃ᵀ P̃ S_x δx. With E = 0 the mix is the identity.
+TEST(Lqr, AngularRateCostIsTheLqrOnTheStackedWrenches) {
+  contact::ContactSurface left, right;
+  left.p_WC = {0.01, 0.1, 0.0};
+  left.half_extents = {0.11, 0.06};
+  right = left;
+  right.p_WC = {-0.03, -0.1, 0.02};
+  right.R_WC = Eigen::AngleAxisd(0.2, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  const double m = fixtures::kMass;
+  const OperatingPoint op = staticEquilibrium(m, {0.02, 0.03, 0.8}, {{0, left}, {1, right}});
+  LqrCost cost;
+  cost.r_force = {0.0625, 0.042};
+  cost.r_torque = {4.0, 4.0};
+  cost.r_angular_rate = {4.0, 2.0, 1.0};
+  const ScaledModel sm = scaledModel(op, cost);
+  EXPECT_LT((sm.S - sm.S.transpose()).norm(), 1e-12 * sm.S.norm());
+  const CareResult st = solveStationary(sm, cost);
+  ASSERT_TRUE(st.converged);
+
+  // The stacked problem: z = (r, l/m, κ/m), ũ = u/m (12), ż = Ã z + [0; G̃] ũ.
+  Eigen::MatrixXd G(6, 12), Ru = Eigen::MatrixXd::Zero(12, 12);
+  for (int i = 0; i < 2; ++i) {
+    const LinearContact& c = op.contacts[i];
+    G.middleCols<6>(6 * i) = wrenchMap(c.surface.p_WC, c.surface.R_WC, op.state.r);
+    const double load = std::max(cost.min_load, c.wrench_C(2) / (m * 9.81));
+    Ru.block<6, 6>(6 * i, 6 * i) = (cost.inputWeights(c.surface.type) / load).asDiagonal();
+  }
+  Ru += G.bottomRows<3>().transpose() * cost.r_angular_rate.asDiagonal() * G.bottomRows<3>();
+  Eigen::MatrixXd B = Eigen::MatrixXd::Zero(9, 12);
+  B.bottomRows<6>() = G;
+  const Eigen::MatrixXd Su = B * Ru.ldlt().solve(B.transpose());
+  const CareResult ref = solveCare(sm.A, Su, cost.Q());
+  ASSERT_TRUE(ref.converged);
+  EXPECT_LT((st.P - ref.P).norm(), 1e-8 * ref.P.norm());
+
+  // The law's corrections against K_u = R_u⁻¹ B̃ᵀ P̃ on S_x δx.
+  MomentumReference r;
+  r.state = op.state;
+  std::vector<ContactMeasurement> contacts(2);
+  for (int i = 0; i < 2; ++i) {
+    r.wrench_C[i] = op.contacts[i].wrench_C;
+    contacts[i] = {true, op.contacts[i].surface};
+  }
+  Vector9 dx;
+  dx << 0.01, -0.02, 0.005, 1.5, -2.0, 0.7, 0.9, -1.1, 0.3;
+  MomentumState x = r.state;
+  x.r += dx.head<3>();
+  x.l += dx.segment<3>(3);
+  x.kappa += dx.tail<3>();
+  Vector9 z = dx;
+  z.tail<6>() /= m;
+  const Eigen::VectorXd du = -m * Ru.ldlt().solve(B.transpose() * ref.P * z);
+  FeedbackOutput out;
+  evaluateLaw(m, op.gravity_W, x, r, contacts, lawGains(m, st.P, sm), &out);
+  for (int i = 0; i < 2; ++i) {
+    const Vector6 d = out.preferred[i] - r.wrench_C[i];
+    EXPECT_LT((d - du.segment<6>(6 * i)).norm(), 1e-7 * du.norm()) << "contact " << i;
+  }
+  // The total-wrench gain is that of the stacked law.
+  const Eigen::Matrix<double, 6, 9> Kw = totalWrenchGain(m, st.P, sm);
+  Eigen::Matrix<double, 9, 9> Sx = Eigen::Matrix<double, 9, 9>::Identity();
+  Sx.bottomRightCorner<6, 6>() /= m;
+  const Eigen::MatrixXd Kw_ref = m * G * Ru.ldlt().solve(B.transpose() * ref.P * Sx);
+  EXPECT_LT((Kw - Kw_ref).norm(), 1e-7 * Kw_ref.norm());
+  // No price: the mix is the identity.
+  LqrCost free = cost;
+  free.r_angular_rate.setZero();
+  EXPECT_EQ(scaledModel(op, free).mix, (Eigen::Matrix<double, 6, 6>::Identity()));
+}
+
+// The time-varying LQR prices κ̇ the same way: far from the horizon's end of a static plan its
+// gains are the stationary ones of the same cost (the (I + E M̃)⁻¹ factor evaluated per tick).
+TEST(TimeVaryingLqr, AngularRateCostGainsConvergeToTheStationaryOnes) {
+  const auto traj = fixtures::staticTrajectory(6.0);
+  LqrCost cost;
+  cost.r_angular_rate = {4.0, 4.0, 4.0};
+  const TimeVaryingLqr tv(traj, cost, {.max_step = 0.01, .stationary_terminal = false});
+  const ScaledModel sm = scaledModel(operatingPoint(traj, 0.0), cost);
+  const CareResult st = solveStationary(sm, cost);
+  ASSERT_TRUE(st.converged);
+  MomentumReference ref;
+  std::vector<ContactMeasurement> contacts(2);
+  referenceAt(traj, 0.5, &ref, &contacts);
+  const LawGains g = tv.gains(0.5, ref);
+  const LawGains gs = lawGains(traj.mass(), st.P, sm);
+  EXPECT_LT((g.Y - gs.Y).norm(), 1e-4 * gs.Y.norm());
+  // and the price matters: without it the gains differ by far more than that.
+  LqrCost free = cost;
+  free.r_angular_rate.setZero();
+  const TimeVaryingLqr tv0(traj, free, {.max_step = 0.01, .stationary_terminal = false});
+  EXPECT_GT((tv0.gains(0.5, ref).Y - gs.Y).norm(), 0.05 * gs.Y.norm());
 }
 
 TEST(Lqr, CoMToAngularMomentumCouplingHasTheDerivedSign) {

@@ -37,22 +37,36 @@ struct LqrCost {
   Eigen::Vector2d r_force{1.0, 1.0};  ///< on f/m, sole axes: tangential (x, y), normal (z) [s⁴/m²]
   Eigen::Vector2d r_torque{1.0, 1.0};  ///< on τ/m: tangential (x, y), normal (z) [s⁴/m⁴]
   double min_load = 0.02;              ///< floor of the load fraction f_z/(m|g|) [-]
+  /// On the total moment T/m about the planned CoM (≈ κ̇/m), world axes [s⁴/m⁴]; ≥ 0. It prices
+  /// the angular-momentum rate that the contacts' moment demands of the body: in a layout whose
+  /// κ̇ rows are traded against the posture, κ̇ is not free (docs/controller.md "The price of
+  /// κ̇"). 0: κ̇ costs nothing beyond the sole wrenches that make it.
+  Eigen::Vector3d r_angular_rate{0.0, 0.0, 0.0};
   Matrix9 Q() const;
   /// diag(R̃_i) for a contact (torque entries +∞ for points: they take no torque).
   Vector6 inputWeights(contact::ContactType type) const;
 };
 
+/// With the cost on T̃ = T/m, E = diag(0, r_angular_rate): the total-wrench input W̃ costs
+/// W̃ᵀ(M̃⁻¹ + E)W̃, so S̃ = [0; I] N [0 I] with N = M̃ (I + E M̃)⁻¹ (no inverse of M̃), and the
+/// per-contact gains gain the factor (I + E M̃)⁻¹ (`mix`): ũ_i = −R̃_i⁻¹ G*_iᵀ (I + E M̃)⁻¹ [0 I] P̃ z.
+/// @return (I + E M̃)⁻¹ (the identity when E = 0). Allocates nothing.
+Eigen::Matrix<double, 6, 6> angularRateMix(const Eigen::Matrix<double, 6, 6>& M,
+                                           const LqrCost& cost);
+
 /// The scaled model at an operating point: Ã, S̃ and the per-contact law data.
 struct ScaledModel {
   Matrix9 A = Matrix9::Zero();
   Matrix9 S = Matrix9::Zero();
+  Eigen::Matrix<double, 6, 6> M = Eigen::Matrix<double, 6, 6>::Zero();  ///< Σ G̃*R̃⁻¹G̃*ᵀ
+  Eigen::Matrix<double, 6, 6> mix = Eigen::Matrix<double, 6, 6>::Identity();  ///< (I + E M̃)⁻¹
   std::array<LawGains::Contact, kMaxContacts> contacts{};
   bool flight = true;  ///< no contact: the input does nothing (K = 0)
 };
 /// @pre contact slots < kMaxContacts
 ScaledModel scaledModel(const OperatingPoint& op, const LqrCost& cost);
 
-/// The law's gains for P̃ and a scaled model (Y = [0 I] P̃ S_x).
+/// The law's gains for P̃ and a scaled model (Y = (I + E M̃)⁻¹ [0 I] P̃ S_x).
 LawGains lawGains(double mass, const Matrix9& P, const ScaledModel& model);
 
 /// The physical total-wrench gain K_W (6 × 9): W − W* = −K_W (x − x*), W about r* [N, N·m].
@@ -104,6 +118,7 @@ class TimeVaryingLqr : public MomentumFeedback {
   LqrCost cost_;
   double mass_;
   Eigen::Vector3d gravity_;
+  bool angular_rate_cost_ = false;  ///< r_angular_rate > 0: the gains need (I + E M̃)⁻¹ at t
   int slots_ = 0;
   std::vector<Segment> segments_;
   std::vector<Matrix9> P_;
