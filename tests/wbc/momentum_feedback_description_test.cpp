@@ -59,7 +59,8 @@ TEST(MomentumFeedbackDescription, LqrBlockIsParsed) {
   const auto d = load("lqr",
                       "momentum_feedback:\n  type: lqr\n  lqr:\n    q_com: [100, 200, 300]\n"
                       "    q_com_velocity: [1, 2, 3]\n    q_angular: [7, 8, 9]\n"
-                      "    r_force: [0.5, 0.25]\n    r_torque: [2, 3]\n    min_load: 0.05\n");
+                      "    r_force: [0.5, 0.25]\n    r_torque: [2, 3]\n    min_load: 0.05\n"
+                      "    r_angular_rate: [0, 1.5, 2]\n");
   EXPECT_EQ(d.feedback_type, MomentumFeedbackType::kLqr);
   EXPECT_EQ(d.lqr.q_com, Eigen::Vector3d(100, 200, 300));
   EXPECT_EQ(d.lqr.q_com_velocity, Eigen::Vector3d(1, 2, 3));
@@ -67,10 +68,12 @@ TEST(MomentumFeedbackDescription, LqrBlockIsParsed) {
   EXPECT_EQ(d.lqr.r_force, Eigen::Vector2d(0.5, 0.25));
   EXPECT_EQ(d.lqr.r_torque, Eigen::Vector2d(2, 3));
   EXPECT_EQ(d.lqr.min_load, 0.05);
+  EXPECT_EQ(d.lqr.r_angular_rate, Eigen::Vector3d(0, 1.5, 2));  // 0 allowed: κ̇ free
   // Type lqr without a block: the default cost.
   const auto e = load("lqr_default", "momentum_feedback: {type: lqr}\n");
   EXPECT_EQ(e.feedback_type, MomentumFeedbackType::kLqr);
   EXPECT_EQ(e.lqr.q_com, mocca::feedback::LqrCost{}.q_com);
+  EXPECT_EQ(e.lqr.r_angular_rate, Eigen::Vector3d::Zero());
 }
 
 TEST(MomentumFeedbackDescription, BadLqrKeysFailAtLoad) {
@@ -84,6 +87,10 @@ TEST(MomentumFeedbackDescription, BadLqrKeysFailAtLoad) {
             "expected 3 numbers, got 2");
   expectBad("size2", lqr + "    r_torque: [1, 2, 3]\n", "momentum_feedback.lqr.r_torque",
             "expected 2 numbers, got 3");
+  expectBad("rate", lqr + "    r_angular_rate: [1, -2, 1]\n",
+            "momentum_feedback.lqr.r_angular_rate[1]", "must be non-negative, got -2");
+  expectBad("rate_size", lqr + "    r_angular_rate: [1, 1]\n",
+            "momentum_feedback.lqr.r_angular_rate", "expected 3 numbers, got 2");
   expectBad("load", lqr + "    min_load: 1.5\n", "momentum_feedback.lqr.min_load", "1.5");
   expectBad("load0", lqr + "    min_load: 0\n", "momentum_feedback.lqr.min_load", "0");
   expectBad("key", lqr + "    q_kappa: [1, 1, 1]\n", "momentum_feedback.lqr.q_kappa",
