@@ -4,6 +4,7 @@
 
 #include <benchmark/benchmark.h>
 
+#include <cstdint>
 #include <map>
 #include <string>
 #include <vector>
@@ -29,9 +30,16 @@ const centroidal::MomentumTrajectory& trajectory(const std::string& name) {
   return cache.emplace(name, centroidal::planMomentum(plan, params).trajectory).first->second;
 }
 
+// Arg 1: with the price of κ̇ (r_angular_rate 2, as controllers/default-lqr.yaml), 0: without.
+feedback::LqrCost benchCost(std::int64_t priced) {
+  feedback::LqrCost cost;
+  if (priced != 0) cost.r_angular_rate.setConstant(2.0);
+  return cost;
+}
+
 void BM_TimeVaryingGains(benchmark::State& state, const std::string& name) {
   const auto& traj = trajectory(name);
-  const feedback::LqrCost cost;
+  const feedback::LqrCost cost = benchCost(state.range(0));
   int nodes = 0;
   for (auto _ : state) {
     const feedback::TimeVaryingLqr lqr(traj, cost);
@@ -42,14 +50,16 @@ void BM_TimeVaryingGains(benchmark::State& state, const std::string& name) {
   state.counters["duration_s"] = traj.duration();
 }
 BENCHMARK_CAPTURE(BM_TimeVaryingGains, stepping_stones, "stepping-stones")
+    ->Arg(0)
+    ->Arg(1)
     ->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_TimeVaryingGains, walk, "walk")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_TimeVaryingGains, walk, "walk")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 // One tick: P̃(t) interpolated, the gains at the reference's loads, the law (ḣ_des and the
 // preferred wrenches). The references are prepared outside the timed loop, 1 ms apart.
 void BM_EvaluateTimeVarying(benchmark::State& state) {
   const auto& traj = trajectory("stepping-stones");
-  const feedback::TimeVaryingLqr lqr(traj, feedback::LqrCost{});
+  const feedback::TimeVaryingLqr lqr(traj, benchCost(state.range(0)));
   const int n = 2000;
   std::vector<feedback::MomentumReference> refs(n);
   std::vector<std::vector<feedback::ContactMeasurement>> contacts(
@@ -73,7 +83,7 @@ void BM_EvaluateTimeVarying(benchmark::State& state) {
     k = (k + 1) % n;
   }
 }
-BENCHMARK(BM_EvaluateTimeVarying)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_EvaluateTimeVarying)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
 void BM_EvaluateStationary(benchmark::State& state) {
   contact::ContactSurface left, right;

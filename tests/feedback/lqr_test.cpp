@@ -237,6 +237,18 @@ TEST(TimeVaryingLqr, AngularRateCostGainsConvergeToTheStationaryOnes) {
   const LawGains g = tv.gains(0.5, ref);
   const LawGains gs = lawGains(traj.mass(), st.P, sm);
   EXPECT_LT((g.Y - gs.Y).norm(), 1e-4 * gs.Y.norm());
+  // The per-tick factor allocates nothing.
+  MomentumState x = ref.state;
+  x.r.x() += 0.01;
+  FeedbackOutput out;
+  long allocations = 0;
+  {
+    mocca::test::AllocationCounter counter;
+    tv.evaluate(0.5, x, ref, contacts, &out);
+    allocations = counter.count();
+  }
+  EXPECT_EQ(allocations, 0);
+  EXPECT_TRUE(out.momentum_rate.allFinite());
   // and the price matters: without it the gains differ by far more than that.
   LqrCost free = cost;
   free.r_angular_rate.setZero();
