@@ -11,13 +11,13 @@
 #include "fixtures.hpp"
 #include "support/alloc_counter.hpp"
 
+#include <yaml-cpp/yaml.h>
 #include <Eigen/Dense>
 #include <Eigen/Eigenvalues>
 #include <cmath>
 #include <limits>
 #include <string>
 #include <vector>
-#include <yaml-cpp/yaml.h>
 
 #include "mocca/feedback/lqr.hpp"
 
