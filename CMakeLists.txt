@@ -15,10 +15,18 @@ endif()
 option(MOCCA_BUILD_TESTS "Build the test suite" ON)
 option(MOCCA_BUILD_BENCH "Build the benchmarks" ON)
 option(MOCCA_WERROR "Treat warnings as errors" OFF)
+# AddressSanitizer + UndefinedBehaviorSanitizer (gcc or clang), for the unit tests
+# (scripts/setup.sh test builds them so in build-asan; docs/conventions.md, "Checks in CI").
+option(MOCCA_SANITIZE "Build with -fsanitize=address,undefined" OFF)
 
 add_compile_options(-Wall -Wextra)
 if(MOCCA_WERROR)
   add_compile_options(-Werror)
+endif()
+if(MOCCA_SANITIZE)
+  set(sanitize -fsanitize=address,undefined -fno-sanitize-recover=undefined)
+  add_compile_options(${sanitize} -fno-omit-frame-pointer)
+  add_link_options(${sanitize})
 endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -89,9 +97,15 @@ if(MOCCA_BUILD_TESTS)
   # libpng (test only): the plot tests decode the PNGs they draw.
   find_package(PNG REQUIRED)
   include(GoogleTest)
-  # One test executable per module: tests/NAME/*_test.cpp.
+  # One test executable per module: tests/NAME/*_test.cpp. Its tests carry the ctest label LABEL
+  # (default unit; closed_loop for the scenario runs, which the sanitizer build does not run):
+  # `ctest -L unit` runs the unit tests, and the target unit_tests builds their executables.
+  add_custom_target(unit_tests)
   function(mocca_tests name)
-    cmake_parse_arguments(T "" "" "DEPS" ${ARGN})
+    cmake_parse_arguments(T "" "LABEL" "DEPS" ${ARGN})
+    if(NOT T_LABEL)
+      set(T_LABEL unit)
+    endif()
     file(GLOB srcs CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/tests/${name}/*.cpp")
     if(NOT srcs)
       return()
@@ -101,14 +115,17 @@ if(MOCCA_BUILD_TESTS)
     target_include_directories(test_${name} PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/tests")
     target_compile_definitions(test_${name} PRIVATE MOCCA_SOURCE_DIR="${MOCCA_SOURCE_DIR}"
                                MOCCA_BINARY_DIR="${CMAKE_BINARY_DIR}")
-    gtest_discover_tests(test_${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+    gtest_discover_tests(test_${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS ${T_LABEL})
+    if(T_LABEL STREQUAL "unit")
+      add_dependencies(unit_tests test_${name})
+    endif()
   endfunction()
   mocca_tests(common DEPS mocca_common)
   # The dependency check: CMake's link graph = the #include graph = DESIGN.md's layering.
   find_package(Python3 REQUIRED COMPONENTS Interpreter)
   add_test(NAME deps.check COMMAND Python3::Interpreter ${MOCCA_SOURCE_DIR}/scripts/check_deps.py
                                    --root ${MOCCA_SOURCE_DIR})
-  set_tests_properties(deps.check PROPERTIES SKIP_RETURN_CODE 77)
+  set_tests_properties(deps.check PROPERTIES SKIP_RETURN_CODE 77 LABELS check)
   mocca_tests(qp DEPS mocca_qp mocca_qpfile mocca_testing mocca_io PkgConfig::IPOPT)
   # The allocation tests count malloc, calloc and realloc too (tests/support/alloc_counter.hpp):
   # Eigen's temporaries come from std::malloc, not operator new.
@@ -129,12 +146,13 @@ if(MOCCA_BUILD_TESTS)
   target_link_options(test_wbc PRIVATE ${alloc_wrap})
   mocca_tests(sim DEPS mocca_sim mocca_robot)
   target_link_options(test_sim PRIVATE ${alloc_wrap})
-  mocca_tests(scenario DEPS mocca_scenario)
+  mocca_tests(scenario DEPS mocca_scenario LABEL closed_loop)
   # The command-line tool, end to end (exit codes, outputs).
   file(GLOB cli_tests CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/tests/cli/*.sh")
   foreach(t ${cli_tests})
     get_filename_component(tname ${t} NAME_WE)
     add_test(NAME cli.${tname} COMMAND bash ${t} $<TARGET_FILE:mocca> ${MOCCA_SOURCE_DIR})
+    set_tests_properties(cli.${tname} PROPERTIES LABELS cli)
   endforeach()
 endif()
 
