@@ -7,7 +7,8 @@
 #   bash scripts/tidy.sh [-p BUILD] --all       every translation unit of compile_commands.json
 #   bash scripts/tidy.sh [-p BUILD] --base REV  the change since REV
 # The base is the merge base with origin/main when HEAD is not on it, else HEAD~1 (on main, the
-# last commit). Exits 1 on any finding (WarningsAsErrors) or clang-tidy error.
+# last commit); with neither (one commit, a shallow clone) every unit is checked.
+# Exits 1 on any finding (WarningsAsErrors) or clang-tidy error.
 # CLANG_TIDY=path picks another binary (default clang-tidy-14, else clang-tidy).
 set -euo pipefail
 cd "$(dirname "$(readlink -f "$0")")/.."
@@ -45,20 +46,20 @@ for e in json.load(open(db)):
 PY
 )
 
+if [ "$mode" = changed ] && [ -z "$base" ]; then
+  if git rev-parse -q --verify origin/main >/dev/null &&
+     [ "$(git merge-base HEAD origin/main)" != "$(git rev-parse HEAD)" ]; then
+    base="$(git merge-base HEAD origin/main)"
+  elif git rev-parse -q --verify HEAD~1 >/dev/null; then
+    base=HEAD~1
+  else
+    echo "tidy: no base to compare with (a single commit, or a shallow clone): checking every unit" >&2
+    mode=all
+  fi
+fi
 if [ "$mode" = all ]; then
   files=("${units[@]}")
 else
-  if [ -z "$base" ]; then
-    if git rev-parse -q --verify origin/main >/dev/null &&
-       [ "$(git merge-base HEAD origin/main)" != "$(git rev-parse HEAD)" ]; then
-      base="$(git merge-base HEAD origin/main)"
-    elif git rev-parse -q --verify HEAD~1 >/dev/null; then
-      base=HEAD~1
-    else
-      echo "tidy: no base to compare with (a single commit): nothing to check; use --all" >&2
-      exit 0
-    fi
-  fi
   mapfile -t changed < <(git diff --name-only --diff-filter=d "$base" -- src include apps tests bench |
                          grep -E '\.(cpp|hpp|h)$' || true)
   declare -A pick=()
