@@ -246,7 +246,8 @@ std::vector<double> TimeVaryingLqr::switchTimes() const {
 
 StationaryLqr::StationaryLqr(double mass, const Eigen::Vector3d& com_W,
                              std::span<const contact::ContactSurface> contacts, const LqrCost& cost,
-                             std::vector<double> unload_samples, const Eigen::Vector3d& gravity_W)
+                             const std::vector<double>& unload_samples,
+                             const Eigen::Vector3d& gravity_W)
     : mass_(mass), gravity_(gravity_W), cost_(cost), slots_(static_cast<int>(contacts.size())) {
   const int n = slots_;
   if (n > kMaxContacts) throw std::length_error("more contacts than feedback::kMaxContacts");

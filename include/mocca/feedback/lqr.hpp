@@ -122,7 +122,7 @@ class StationaryLqr : public MomentumFeedback {
  public:
   StationaryLqr(double mass, const Eigen::Vector3d& com_W,
                 std::span<const contact::ContactSurface> contacts, const LqrCost& cost,
-                std::vector<double> unload_samples = {0.25, 0.1, 0.05, 0.02},
+                const std::vector<double>& unload_samples = {0.25, 0.1, 0.05, 0.02},
                 const Eigen::Vector3d& gravity_W = centroidal::kGravity_W);
 
   void evaluate(double t, const MomentumState& x, const MomentumReference& ref,
