@@ -26,7 +26,7 @@ double angleOf(const Eigen::Matrix3d& R) {
 PlanFollower::PlanFollower(const robot::RobotModel& model, ContactSlots slots,
                            const contact::ContactPlan& plan,
                            const centroidal::MomentumTrajectory& trajectory,
-                           std::vector<ObstacleBox> obstacles, const robot::RobotData& d0,
+                           const std::vector<ObstacleBox>& obstacles, const robot::RobotData& d0,
                            const PlanFollowerParams& params)
     : model_(model),
       slots_(std::move(slots)),

@@ -71,8 +71,9 @@ class PlanFollower : public MotionGenerator {
   ///         its frame's name or an effector names no slot, or when the trajectory's phases are
   ///         not the plan's contacts
   PlanFollower(const robot::RobotModel& model, ContactSlots slots, const contact::ContactPlan& plan,
-               const centroidal::MomentumTrajectory& trajectory, std::vector<ObstacleBox> obstacles,
-               const robot::RobotData& d0, const PlanFollowerParams& params = {});
+               const centroidal::MomentumTrajectory& trajectory,
+               const std::vector<ObstacleBox>& obstacles, const robot::RobotData& d0,
+               const PlanFollowerParams& params = {});
 
   MotionOutput makeOutput() const override;
   void update(const robot::SensorSnapshot& sensors, const robot::RobotData& data,
