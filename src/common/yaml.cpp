@@ -30,8 +30,8 @@ YamlNode YamlNode::loadString(const std::string& text, const std::string& file) 
   }
 }
 
-YamlNode::YamlNode(YAML::Node node, std::string file, std::string path)
-    : node_(std::move(node)), file_(std::move(file)), path_(std::move(path)) {}
+YamlNode::YamlNode(const YAML::Node& node, std::string file, std::string path)
+    : node_(node), file_(std::move(file)), path_(std::move(path)) {}
 
 bool YamlNode::has(const std::string& key) const { return node_.IsMap() && node_[key]; }
 

@@ -20,7 +20,8 @@ class YamlNode {
   /// Parses a string (for tests); `file` is the name used in error messages.
   static YamlNode loadString(const std::string& text, const std::string& file);
 
-  YamlNode(YAML::Node node, std::string file, std::string path);
+  /// `node` is a handle into its document (yaml-cpp nodes share it; YAML::Node has no move).
+  YamlNode(const YAML::Node& node, std::string file, std::string path);
 
   const std::string& file() const { return file_; }
   /// The key path of this node, e.g. "feet[1].half_extents".
