@@ -23,7 +23,7 @@ packages=(
   gnuplot-nox ffmpeg
 )
 # The checks of `test` only (the sanitizer runtimes come with gcc).
-[ "$what" = test ] && packages+=(python3 clang-format clang-tidy)
+if [ "$what" = test ]; then packages+=(python3 clang-format clang-tidy); fi
 
 missing=()
 for p in "${packages[@]}"; do
