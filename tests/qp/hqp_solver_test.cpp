@@ -82,7 +82,7 @@ TEST(TalosLikeGenerator, BalancingRegimeObeysMomentumBalance) {
         // Its linear rows, independently of baseInertia(): l = m (v_b + ω × c), i.e.
         // [m I, −m[c]×], up to the couplings' share (≈ 4 here; a sign error adds ≈ 23).
         const double m = TalosLikeGenerator::mass();
-        const Eigen::Vector3d c = gen.com();
+        const Eigen::Vector3d& c = gen.com();
         Eigen::Matrix<double, 3, 6> linear = Eigen::Matrix<double, 3, 6>::Zero();
         linear.leftCols<3>() = m * Eigen::Matrix3d::Identity();
         linear.rightCols<3>() << 0, m * c.z(), -m * c.y(), -m * c.z(), 0, m * c.x(), m * c.y(),
