@@ -19,7 +19,7 @@ Replanner::Replanner(contact::ContactPlan plan, centroidal::PlannerParameters pa
     : plan_(std::move(plan)),
       params_(std::move(params)),
       replan_(replan),
-      lqr_(lqr),
+      lqr_(std::move(lqr)),
       reference_(std::make_shared<const centroidal::CentroidalReference>(
           plan_, params_.mass, params_.nominal_com_height, params_.reference_smoothing)) {
   next_rate_t_ = replan_.rate_hz > 0.0 ? 1.0 / replan_.rate_hz : 0.0;
