@@ -41,6 +41,9 @@ inline void countAllocation() {
 }
 }  // namespace mocca::test
 
+// The replacements below are definitions in a header by design (one translation unit includes it)
+// and carry the names the linker's --wrap and the C++ standard reserve for them.
+// NOLINTBEGIN(bugprone-reserved-identifier, misc-definitions-in-headers)
 extern "C" {
 void* __real_malloc(std::size_t size);
 void* __real_calloc(std::size_t count, std::size_t size);
@@ -78,3 +81,4 @@ void* operator new[](std::size_t size, const std::nothrow_t& t) noexcept {
 [[gnu::noinline]] void operator delete[](void* p) noexcept { std::free(p); }
 [[gnu::noinline]] void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 [[gnu::noinline]] void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+// NOLINTEND(bugprone-reserved-identifier, misc-definitions-in-headers)
