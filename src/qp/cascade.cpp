@@ -81,7 +81,9 @@ Cascade::Cascade(int n, int maxLevels, int maxEqRows, int maxIneqRows, const Hqp
   Hc_.setZero(nn, nn);
   xStart_.setZero(n);
   xc_.setZero(nn);
-  lltC_ = Eigen::LLT<Eigen::MatrixXd>(nn);
+  // Sizes the factor's storage. Not `lltC_ = LLT(nn)`: Eigen 3.4's LLT(size) leaves info()
+  // unset, and the move assignment reads it (undefined behaviour; UBSan reports it).
+  lltC_.compute(Eigen::MatrixXd::Identity(nn, nn));
   sigEq_.assign(maxLevels_ + 2, -1);
   sigIneq_.assign(maxLevels_ + 2, -1);
 
