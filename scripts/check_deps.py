@@ -12,7 +12,7 @@ Reads three graphs and fails (exit 1, one line per difference) unless they agree
    PRIVATE_DEPS private ones.
 2. Included: every `#include "mocca/X/..."` of include/mocca/NAME/ (the module's public headers)
    and src/NAME/ (its sources and private headers), and every external header of a known package
-   (<mujoco/...>, <EGL/...>, <coin/...>, <yaml-cpp/...>, <nlohmann/...>, <Eigen/...>).
+   (<mujoco/...>, <EGL/...>, <coin/...>, <yaml-cpp/...>, <nlohmann/...>, <Eigen/...>, <openssl/...>).
 3. Layering: DESIGN.md's rule "a module may include only modules below it in this data flow
    (robot and contact at the bottom, scenario and apps at the top)", with the data flow of its
    diagram (contact plan -> centroidal planner -> feedback -> motion -> whole-body controller ->
@@ -45,6 +45,7 @@ PACKAGES = {
     "yaml-cpp/": "yaml-cpp",
     "nlohmann/": "nlohmann_json::nlohmann_json",
     "Eigen/": "Eigen3::Eigen",
+    "openssl/": "OpenSSL::Crypto",
 }
 
 # The layers of DESIGN.md's data flow, bottom first: a module may include modules of lower layers

@@ -12,7 +12,9 @@ CrashStart::CrashStart(int n) : n_(n) {
   const int nn = std::max(n, 1);
   normalMatrix_.setZero(nn, nn);
   point_.setZero(nn);
-  cholesky_ = Eigen::LLT<Eigen::MatrixXd>(nn);
+  // Sizes the factor's storage. Not `cholesky_ = LLT(nn)`: Eigen 3.4's LLT(size) leaves info()
+  // unset, and the move assignment reads it (undefined behaviour; UBSan reports it).
+  cholesky_.compute(Eigen::MatrixXd::Identity(nn, nn));
 }
 
 bool CrashStart::compute(const Cascade& rows, int mE, int mI, double* rowScratch) {
