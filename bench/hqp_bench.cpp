@@ -59,10 +59,10 @@ void BM_HqpTalosWarm(benchmark::State& state) {
 }
 BENCHMARK(BM_HqpTalosWarm)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
-// The dual start's QP at the saturated bench hqp's momentum level: 38 free directions, a least-squares
-// objective of rank 12 made strictly convex by ε = 1e-8 of its largest diagonal entry, 86 two-sided
-// random rows that z = 0 meets, a target outside them: 35 rows end active after 115 iterations
-// (more than the momentum level's 31 and 77: random normals make more rows matter).
+// The dual start's QP at the saturated bench hqp's momentum level: 38 free directions, a
+// least-squares objective of rank 12 made strictly convex by ε = 1e-8 of its largest diagonal
+// entry, 86 two-sided random rows that z = 0 meets, a target outside them: 35 rows end active after
+// 115 iterations (more than the momentum level's 31 and 77: random normals make more rows matter).
 void BM_DualQpMomentumLevelShape(benchmark::State& state) {
   const int n = 38, m = 86, mB = 12;
   std::mt19937_64 rng(7);

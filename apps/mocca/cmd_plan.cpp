@@ -70,8 +70,8 @@ void writeCsv(const fs::path& path, const contact::ContactPlan& plan, const Plan
   std::vector<std::string> cols{"t_s"};
   // The momentum columns are named as in the simulated runs' logs (scenario::LogSchema):
   // l, κ and their rates l̇ (ldot), κ̇ (kdot).
-  for (const char* q : {"com_%c_m", "com_ref_%c_m", "l_%c_ns", "kappa_%c_nms", "ldot_%c_n",
-                        "kdot_%c_nm"}) {
+  for (const char* q :
+       {"com_%c_m", "com_ref_%c_m", "l_%c_ns", "kappa_%c_nms", "ldot_%c_n", "kdot_%c_nm"}) {
     for (char a : {'x', 'y', 'z'}) {
       char buf[64];
       std::snprintf(buf, sizeof buf, q, a);
@@ -124,10 +124,8 @@ void writePlots(const fs::path& csv, const fs::path& dir, const contact::Contact
   }
   io::plotCsvPanels(csv, dir / "com.png", com);
   io::MultiPlotSpec mom{"Momentum", "t_s", "", {}, 1000, 300};
-  mom.panels.push_back({"linear momentum",
-                        {"l_x_ns", "l_y_ns", "l_z_ns"},
-                        "[N·s]",
-                        {"x", "y", "z"}});
+  mom.panels.push_back(
+      {"linear momentum", {"l_x_ns", "l_y_ns", "l_z_ns"}, "[N·s]", {"x", "y", "z"}});
   mom.panels.push_back({"angular momentum about the CoM",
                         {"kappa_x_nms", "kappa_y_nms", "kappa_z_nms"},
                         "[N·m·s]",

@@ -16,13 +16,13 @@ using Action = std::function<int()>;
 void registerModel(CLI::App& app, Action& selected);  // mocca model info ROBOT.yaml
 void registerSim(CLI::App& app, Action& selected);    // mocca sim SCENARIO.yaml --out DIR
 void registerPushSweep(CLI::App& app,
-                       Action& selected);            // mocca push-sweep SCENARIO.yaml --out DIR
+                       Action& selected);  // mocca push-sweep SCENARIO.yaml --out DIR
 void registerMonteCarlo(CLI::App& app, Action& selected);  // mocca monte-carlo SCENARIO --out DIR
 void registerJob(CLI::App& app, Action& selected);         // mocca job run DIR
 void registerCompareFeedback(CLI::App& app,
-                             Action& selected);  // mocca compare-feedback --out DIR
-void registerQp(CLI::App& app, Action& selected);    // mocca qp solve FILE
-void registerPlan(CLI::App& app, Action& selected);  // mocca plan PLAN.yaml --out DIR
+                             Action& selected);              // mocca compare-feedback --out DIR
+void registerQp(CLI::App& app, Action& selected);            // mocca qp solve FILE
+void registerPlan(CLI::App& app, Action& selected);          // mocca plan PLAN.yaml --out DIR
 void registerBenchPlan(CLI::App& bench, Action& selected);   // mocca bench plan
 void registerBenchHqp(CLI::App& bench, Action& selected);    // mocca bench hqp
 void registerBenchModel(CLI::App& bench, Action& selected);  // mocca bench model

@@ -47,7 +47,8 @@ MomentumTrajectory::MomentumTrajectory(double mass, const Eigen::Vector3d& gravi
       phases_(std::move(phases)),
       wrenches_(std::move(wrenches_C)) {
   constexpr const char* kWhere = "MomentumTrajectory";
-  if (!(mass_ > 0.0)) throwInvalidArgument(kWhere, "mass must be > 0, got " + std::to_string(mass_));
+  if (!(mass_ > 0.0))
+    throwInvalidArgument(kWhere, "mass must be > 0, got " + std::to_string(mass_));
   if (knots_.size() < 2) {
     throwInvalidArgument(kWhere, "needs at least 2 knots, got " + std::to_string(knots_.size()));
   }

@@ -334,26 +334,25 @@ std::vector<std::vector<double>> readCsvColumns(const std::filesystem::path& pat
     std::size_t col = 0;
     const char* cell = p;
     while (true) {
-      const char* q = static_cast<const char*>(
-          std::memchr(cell, ',', static_cast<std::size_t>(eol - cell)));
+      const char* q =
+          static_cast<const char*>(std::memchr(cell, ',', static_cast<std::size_t>(eol - cell)));
       if (q == nullptr) q = eol;
       if (col >= n_cols) {
         throw InputError(path.string(), "line " + std::to_string(line_no),
                          "more cells than the " + std::to_string(n_cols) + " header columns");
       }
       if (slot[col] >= 0) {
-        row[static_cast<std::size_t>(slot[col])] =
-            parseCell(std::string_view(cell, static_cast<std::size_t>(q - cell)), path, line_no,
-                      names[col]);
+        row[static_cast<std::size_t>(slot[col])] = parseCell(
+            std::string_view(cell, static_cast<std::size_t>(q - cell)), path, line_no, names[col]);
       }
       ++col;
       if (q == eol) break;
       cell = q + 1;
     }
     if (col != n_cols) {
-      throw InputError(path.string(), "line " + std::to_string(line_no),
-                       std::to_string(col) + " cells, the header has " + std::to_string(n_cols) +
-                           " columns");
+      throw InputError(
+          path.string(), "line " + std::to_string(line_no),
+          std::to_string(col) + " cells, the header has " + std::to_string(n_cols) + " columns");
     }
     for (std::size_t k = 0; k < cols.size(); ++k) cols[k].push_back(row[k]);
     p = next;

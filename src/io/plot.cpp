@@ -7,8 +7,8 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <fstream>
 #include <cstring>
+#include <fstream>
 #include <limits>
 #include <mutex>
 #include <optional>
@@ -204,8 +204,7 @@ std::vector<PanelLayout> parseLayouts(const std::string& output) {
   while ((at = output.find("mocca_layout ", at)) != std::string::npos) {
     PanelLayout l;
     if (std::sscanf(output.c_str() + at, "mocca_layout %lf %lf %lf %lf %lf %lf", &l.h_char,
-                    &l.term_per_px, &l.area_left_px, &l.area_right_px, &l.x_min,
-                    &l.x_max) == 6) {
+                    &l.term_per_px, &l.area_left_px, &l.area_right_px, &l.x_min, &l.x_max) == 6) {
       out.push_back(l);
     }
     at += 13;
@@ -330,8 +329,7 @@ void plotCsvPanels(const std::filesystem::path& csv_path, const std::filesystem:
       maps[p].reset();
       if (metrics.valid && x_range[p].first < x_range[p].second) {
         maps[p] = XPixelMap{x_range[p].first, x_range[p].second, termLeft(metrics),
-                            termRight(metrics, spec.width_px, right_margin),
-                            metrics.term_per_px};
+                            termRight(metrics, spec.width_px, right_margin), metrics.term_per_px};
       }
       for (std::size_t c : panel_cols[p]) {
         const std::vector<double>& ys = values[c];
@@ -451,8 +449,8 @@ void plotCsvPanels(const std::filesystem::path& csv_path, const std::filesystem:
   if (!layouts.empty() && layouts.front().h_char > 0 && layouts.front().term_per_px > 0) {
     measured = TermMetrics{true, layouts.front().h_char, layouts.front().term_per_px};
   }
-  if (measured.valid && (measured.h_char != used.h_char ||
-                         measured.term_per_px != used.term_per_px)) {
+  if (measured.valid &&
+      (measured.h_char != used.h_char || measured.term_per_px != used.term_per_px)) {
     storeMetrics(measured);
     if (layoutMatches(parseLayouts(draw(measured).output))) return;
   }

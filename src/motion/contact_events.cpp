@@ -133,8 +133,7 @@ ContactStatus ContactTracker::update(double t, double t_plan, const Vector6& wre
       break;
   }
 
-  const bool support =
-      state_ == S::kLoaded || state_ == S::kLanding || state_ == S::kUnloading;
+  const bool support = state_ == S::kLoaded || state_ == S::kLanding || state_ == S::kUnloading;
   out.state = state_;
   out.active = active_ = support && t_plan < planned.t_end;
   bound_ = out.active ? supportBound(t, t_plan, planned) : 0.0;
@@ -220,16 +219,15 @@ bool SoleConformer::update(double t, const Vector6& wrench_S, const Eigen::Vecto
   const Eigen::Vector3d w_prev = w_;
   const double a = dt / (params_.filter_s + dt);
   w_ += a * (R_WS * w_S - w_);
-  const Eigen::Vector3d alpha = dt > 0.0 ? Eigen::Vector3d((w_ - w_prev) / dt)
-                                         : Eigen::Vector3d::Zero();
+  const Eigen::Vector3d alpha =
+      dt > 0.0 ? Eigen::Vector3d((w_ - w_prev) / dt) : Eigen::Vector3d::Zero();
   // Off the surface (no force at all: it bounced): press the sole gently along its normal (at
   // most max_press below the landing pose) so that it comes back instead of hovering. A sole
   // that rests on the surface lightly (an early touchdown, the plan's bound still 0) is not
   // pressed: pressing it would only build up a tracking error for the load to release.
   constexpr double kOffSurfaceFraction = 0.002;  // of the weight: ≈ 1.4 N on the humanoid
-  const double v_cmd = fz > kOffSurfaceFraction * weight_ || press_ >= params_.max_press
-                           ? 0.0
-                           : params_.press_speed;
+  const double v_cmd =
+      fz > kOffSurfaceFraction * weight_ || press_ >= params_.max_press ? 0.0 : params_.press_speed;
   const double v_prev = v_press_;
   v_press_ += a * (v_cmd - v_press_);
   const double a_press = dt > 0.0 ? (v_press_ - v_prev) / dt : 0.0;

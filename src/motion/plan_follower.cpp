@@ -183,9 +183,8 @@ namespace {
 
 // The quintic from (x0, v0, a0) at s = 0 to rest at zero at s = T: value, first and second
 // derivative at s (clamped to [0, T]).
-void quinticToRest(const Eigen::Vector3d& x0, const Eigen::Vector3d& v0,
-                   const Eigen::Vector3d& a0, double T, double s, Eigen::Vector3d* x,
-                   Eigen::Vector3d* v, Eigen::Vector3d* a) {
+void quinticToRest(const Eigen::Vector3d& x0, const Eigen::Vector3d& v0, const Eigen::Vector3d& a0,
+                   double T, double s, Eigen::Vector3d* x, Eigen::Vector3d* v, Eigen::Vector3d* a) {
   s = std::clamp(s, 0.0, T);
   const Eigen::Vector3d c2 = 0.5 * a0;
   const Eigen::Vector3d c3 = (-10.0 * x0 - 6.0 * T * v0 - 1.5 * T * T * a0) / (T * T * T);

@@ -101,7 +101,8 @@ void SwingTrajectory::measureLiftOffSurface(const Eigen::Vector3d& p0) {
     const ObstacleBox& b = obstacles_[i];
     const Eigen::Vector3d q = b.X_WB.linear().transpose() * (p0 - b.X_WB.translation());
     const Eigen::Vector3d& h = b.half_extents;
-    const bool inside = std::abs(q.x()) <= h.x() && std::abs(q.y()) <= h.y() && std::abs(q.z()) <= h.z();
+    const bool inside =
+        std::abs(q.x()) <= h.x() && std::abs(q.y()) <= h.y() && std::abs(q.z()) <= h.z();
     const double depth = h.z() - q.z();
     sunk_[i] = inside && depth > kSunkTolerance ? depth : 0.0;
   }
@@ -239,9 +240,9 @@ double SwingTrajectory::windowClearance(double* worst_deficit) const {
       for (std::size_t i = 0; i < obstacles_.size(); ++i) {
         const ObstacleBox& b = obstacles_[i];
         // A lowered box (measureLiftOffSurface): the corner seen that much higher above it.
-        const double d =
-            sunk_[i] > 0.0 ? signedDistance(b, corner + sunk_[i] * b.X_WB.linear().col(2))
-                           : signedDistance(b, corner);
+        const double d = sunk_[i] > 0.0
+                             ? signedDistance(b, corner + sunk_[i] * b.X_WB.linear().col(2))
+                             : signedDistance(b, corner);
         least = std::min(least, d);
         deficit = std::max(deficit, P.clearance + slack - d);
       }

@@ -196,8 +196,8 @@ inline void applyTwoReflectorsToRows(const double* v1, double tau1, const double
     for (int c = 2; c < len; ++c) {
       double* xc = x0 + c * ldx;
       const __m128d e1 = _mm_set1_pd(v1[c]), e2 = _mm_set1_pd(v2[c - 1]);
-      _mm_storeu_pd(xc, _mm_sub_pd(_mm_loadu_pd(xc),
-                                   _mm_add_pd(_mm_mul_pd(p0, e1), _mm_mul_pd(q0, e2))));
+      _mm_storeu_pd(
+          xc, _mm_sub_pd(_mm_loadu_pd(xc), _mm_add_pd(_mm_mul_pd(p0, e1), _mm_mul_pd(q0, e2))));
       _mm_storeu_pd(xc + 2, _mm_sub_pd(_mm_loadu_pd(xc + 2),
                                        _mm_add_pd(_mm_mul_pd(p1, e1), _mm_mul_pd(q1, e2))));
     }
@@ -332,10 +332,10 @@ inline void applyTwoReflectorsToColumns(const double* v1, double tau1, const dou
     i = 2;
     for (; i + 2 <= len; i += 2) {
       const __m128d p = _mm_loadu_pd(v1 + i), q = _mm_loadu_pd(w2 + i);
-      _mm_storeu_pd(a + i, _mm_sub_pd(_mm_loadu_pd(a + i),
-                                      _mm_add_pd(_mm_mul_pd(A1, p), _mm_mul_pd(A2, q))));
-      _mm_storeu_pd(b + i, _mm_sub_pd(_mm_loadu_pd(b + i),
-                                      _mm_add_pd(_mm_mul_pd(B1, p), _mm_mul_pd(B2, q))));
+      _mm_storeu_pd(
+          a + i, _mm_sub_pd(_mm_loadu_pd(a + i), _mm_add_pd(_mm_mul_pd(A1, p), _mm_mul_pd(A2, q))));
+      _mm_storeu_pd(
+          b + i, _mm_sub_pd(_mm_loadu_pd(b + i), _mm_add_pd(_mm_mul_pd(B1, p), _mm_mul_pd(B2, q))));
     }
     for (; i < len; ++i) {
       a[i] -= ea1 * v1[i] + ea2 * w2[i];

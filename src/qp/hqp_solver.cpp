@@ -99,8 +99,7 @@ const Eigen::VectorXd& HqpSolver::startPoint() const { return cascade_->startPoi
 void HqpSolver::setOptions(const HqpOptions& options) { cascade_->options = options; }
 void HqpSolver::resetWarmStart() { cascade_->resetWarm(); }
 
-const HqpResult& HqpSolver::fail(const InputCheck& why,
-                                 std::chrono::steady_clock::time_point t0) {
+const HqpResult& HqpSolver::fail(const InputCheck& why, std::chrono::steady_clock::time_point t0) {
   result_.input = why;
   result_.numLevels = 0;
   result_.numIneqRows = 0;

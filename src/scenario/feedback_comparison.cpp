@@ -336,13 +336,12 @@ void halfBoundJob(const ScenarioSpec& spec, const std::vector<double>& bounds,
   unpushed.world.pushes[0].peak_n = 0.0;
   const RunResult r0 = runRecorded(unpushed, dir / "trial", &ref);
   json out;
-  out["unpushed"] = {
-      {"survived", sweepTrialSurvived(r0.metrics)},
-      {"rms_linear_rate_error_n", r0.metrics.rms_linear_rate_error_n},
-      {"max_linear_rate_error_n", r0.metrics.max_linear_rate_error_n},
-      {"rms_angular_rate_error_nm", r0.metrics.rms_angular_rate_error_nm},
-      {"max_angular_rate_error_nm", r0.metrics.max_angular_rate_error_nm},
-      {"max_com_error_m", r0.metrics.max_com_error_m}};
+  out["unpushed"] = {{"survived", sweepTrialSurvived(r0.metrics)},
+                     {"rms_linear_rate_error_n", r0.metrics.rms_linear_rate_error_n},
+                     {"max_linear_rate_error_n", r0.metrics.max_linear_rate_error_n},
+                     {"rms_angular_rate_error_nm", r0.metrics.rms_angular_rate_error_nm},
+                     {"max_angular_rate_error_nm", r0.metrics.max_angular_rate_error_nm},
+                     {"max_com_error_m", r0.metrics.max_com_error_m}};
   out["directions"] = json::array();
   const int nd = static_cast<int>(bounds.size());
   for (int i = 0; i < nd; ++i) {

@@ -1,5 +1,5 @@
-// The jobs' keys: SHA-256 (FIPS 180-4, OpenSSL's libcrypto), of files, file trees and jobs; the code's version; the
-// Wilson interval of the Monte-Carlo success rate.
+// The jobs' keys: SHA-256 (FIPS 180-4, OpenSSL's libcrypto), of files, file trees and jobs; the
+// code's version; the Wilson interval of the Monte-Carlo success rate.
 #include <algorithm>
 #include <array>
 #include <cmath>

@@ -232,13 +232,11 @@ nlohmann::json PlanMetrics::toJson(const std::vector<std::vector<motion::Contact
   c["min_stance_cop_margin_m"] =
       criterion(cop, criteria_.min_cop_margin_m, cop >= criteria_.min_cop_margin_m);
   if (!criteria_.pushes.empty()) {
-    c["max_stance_sole_rotation_rad"] =
-        criterion(max_rotation_, criteria_.max_sole_rotation_rad,
-                  max_rotation_ < criteria_.max_sole_rotation_rad);
+    c["max_stance_sole_rotation_rad"] = criterion(max_rotation_, criteria_.max_sole_rotation_rad,
+                                                  max_rotation_ < criteria_.max_sole_rotation_rad);
   }
-  c["max_landing_duration_s"] =
-      criterion(max_landing_, criteria_.max_landing_s,
-                max_landing_ <= criteria_.max_landing_s + 1e-9);
+  c["max_landing_duration_s"] = criterion(max_landing_, criteria_.max_landing_s,
+                                          max_landing_ <= criteria_.max_landing_s + 1e-9);
   c["max_settled_sole_rotation_rad"] =
       criterion(max_settled_rot_, criteria_.max_settled_rotation_rad,
                 max_settled_rot_ < criteria_.max_settled_rotation_rad);
@@ -252,13 +250,13 @@ nlohmann::json PlanMetrics::toJson(const std::vector<std::vector<motion::Contact
   nlohmann::json windows = nlohmann::json::array();
   for (std::size_t k = 0; k < criteria_.pushes.size(); ++k) {
     const bool open = std::isnan(recovered_[k]);
-    windows.push_back(
-        {{"start_s", criteria_.pushes[k].start_s},
-         {"end_s", criteria_.pushes[k].end_s},
-         {"recovered_s", open ? criteria_.pushes[k].end_s + criteria_.push_recovery_s
-                              : recovered_[k]},
-         {"recovered_by", open ? "end of run" : recovered_by_touchdown_[k] ? "touchdown"
-                                                                            : "timeout"}});
+    windows.push_back({{"start_s", criteria_.pushes[k].start_s},
+                       {"end_s", criteria_.pushes[k].end_s},
+                       {"recovered_s", open ? criteria_.pushes[k].end_s + criteria_.push_recovery_s
+                                            : recovered_[k]},
+                       {"recovered_by", open                         ? "end of run"
+                                        : recovered_by_touchdown_[k] ? "touchdown"
+                                                                     : "timeout"}});
   }
   const bool any_push_margin = push_cop_margin_ < 1e8;
   return {{"criteria", c},
@@ -276,8 +274,8 @@ nlohmann::json PlanMetrics::toJson(const std::vector<std::vector<motion::Contact
            any_push_margin ? t_push_cop_ : std::numeric_limits<double>::quiet_NaN()},
           {"max_stance_sole_rotation_rad", max_rotation_},
           {"max_stance_sole_rotation_t_s", t_rotation_},
-          {"min_landing_cop_margin_m", min_landing_cop_ < 1e8 ? nlohmann::json(min_landing_cop_)
-                                                              : nlohmann::json(nullptr)},
+          {"min_landing_cop_margin_m",
+           min_landing_cop_ < 1e8 ? nlohmann::json(min_landing_cop_) : nlohmann::json(nullptr)},
           {"min_landing_cop_margin_t_s", t_landing_cop_},
           {"max_landing_duration_t_s", t_landing_},
           {"max_settled_sole_rotation_t_s", t_settled_rot_},

@@ -39,8 +39,7 @@ contact::ContactPlan alignedPlan(const ScenarioSpec& spec) {
   // t = 0 contacts set onto the measured soles: a sole a fraction of a degree off level at the
   // nominal posture (TALOS) would otherwise get a stone under it.
   contact::ContactPlan moved = plan;
-  const Eigen::Matrix3d Rz =
-      Eigen::AngleAxisd(rp.yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const Eigen::Matrix3d Rz = Eigen::AngleAxisd(rp.yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   for (auto& e : moved.effectors) {
     for (auto& c : e.contacts) {
       c.surface.p_WC = Rz * c.surface.p_WC + rp.translation;

@@ -6,6 +6,7 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "jobs_detail.hpp"
 #include "mocca/common/error.hpp"
 #include "mocca/contact/contact_plan.hpp"
 #include "mocca/io/json.hpp"
@@ -14,7 +15,6 @@
 #include "mocca/scenario/capture_point.hpp"
 #include "mocca/scenario/push_sweep_jobs.hpp"
 #include "mocca/scenario/scenario.hpp"
-#include "jobs_detail.hpp"
 
 namespace mocca::scenario {
 
@@ -376,7 +376,9 @@ nlohmann::json mergePushSweep(const ScenarioSpec& spec, const SweepOptions& opti
   clearOutputs(options.out_dir);
   nlohmann::json failed = nlohmann::json::array();
   auto problem = [&](const Job& job, const std::string& what) {
-    failed.push_back({{"key", job.key()}, {"kind", job.kind}, {"what", what},
+    failed.push_back({{"key", job.key()},
+                      {"kind", job.kind},
+                      {"what", what},
                       {"problem", cache.problem(job.key())}});
   };
   const Job& unpushed = stages[0][0];
@@ -441,8 +443,8 @@ nlohmann::json runPushDirectionJob(const Job& job, const fs::path& dir, const Jo
   robot::RobotData data(setup.model);
   const bool have_state = (*u)["have_state"].get<bool>();
   if (have_state) data.update(jsonVector((*u)["q"]), jsonVector((*u)["v"]));
-  const double angle = directionAngle(job.params["direction_index"].get<int>(),
-                                      job.params["directions"].get<int>());
+  const double angle =
+      directionAngle(job.params["direction_index"].get<int>(), job.params["directions"].get<int>());
   const double bound =
       have_state ? capturePointBound(setup.model, data, angle, setup.support) : 0.0;
   Sweep sweep{.spec = spec,
@@ -451,12 +453,14 @@ nlohmann::json runPushDirectionJob(const Job& job, const fs::path& dir, const Jo
               .duration = setup.duration,
               .trial_dir = dir / "trial",
               .trials = 0};
-  const DirectionOutcome o = bisect(sweep, job.params["body"].get<std::string>(), angle, bound,
-                                    (*u)["survived"].get<bool>(),
-                                    job.params["bisections"].get<int>());
+  const DirectionOutcome o =
+      bisect(sweep, job.params["body"].get<std::string>(), angle, bound,
+             (*u)["survived"].get<bool>(), job.params["bisections"].get<int>());
   std::error_code ec;
   fs::remove_all(sweep.trial_dir, ec);
-  return {{"survived_ns", o.lo}, {"failed_ns", o.hi}, {"capture_point_bound_ns", o.bound},
+  return {{"survived_ns", o.lo},
+          {"failed_ns", o.hi},
+          {"capture_point_bound_ns", o.bound},
           {"trials", sweep.trials}};
 }
 

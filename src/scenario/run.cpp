@@ -17,7 +17,6 @@
 #include "mocca/common/error.hpp"
 #include "mocca/feedback/lqr.hpp"
 #include "mocca/io/json.hpp"
-#include "mocca/video/video.hpp"
 #include "mocca/motion/single_leg.hpp"
 #include "mocca/motion/standing.hpp"
 #include "mocca/motion/support_estimator.hpp"
@@ -26,6 +25,7 @@
 #include "mocca/scenario/log_schema.hpp"
 #include "mocca/scenario/metrics.hpp"
 #include "mocca/scenario/scenario.hpp"
+#include "mocca/video/video.hpp"
 #include "mocca/wbc/controller.hpp"
 #include "perturbation_run.hpp"
 #include "plan_run.hpp"
@@ -74,8 +74,7 @@ ModelAndWorld buildWorld(const ScenarioSpec& spec) {
   // The world checks names against the model; its errors belong to this scenario file.
   try {
     // The simulated world: the scenario's, perturbed (stones, capture pushes).
-    const sim::WorldSpec world_spec =
-        spec.perturbations.any() ? simulatedWorld(spec) : spec.world;
+    const sim::WorldSpec world_spec = spec.perturbations.any() ? simulatedWorld(spec) : spec.world;
     if (spec.world.platform) {
       mw.model = std::make_unique<robot::RobotModel>(robot::loadRobotDescription(spec.robot_file));
       mw.world = std::make_unique<sim::World>(*mw.model, world_spec);
@@ -114,8 +113,8 @@ void clearRunDirectory(const fs::path& out) {
 }
 
 std::unique_ptr<video::VideoRecorder> openVideo(const ScenarioSpec& spec, const RunOptions& options,
-                                             const robot::RobotModel& model,
-                                             const sim::World& world) {
+                                                const robot::RobotModel& model,
+                                                const sim::World& world) {
   if (!options.video) return nullptr;
   video::VideoOptions vo;
   vo.path = options.out_dir / "video.mp4";
@@ -588,7 +587,7 @@ class ScenarioRun {
   ModelAndWorld mw_;
   const robot::RobotModel& model_;
   sim::World& world_;
-  robot::RobotData data_;  ///< the true model's, for the metrics
+  robot::RobotData data_;            ///< the true model's, for the metrics
   const robot::RobotModel& cmodel_;  ///< the controller's model (model_ unless perturbed)
   std::unique_ptr<robot::RobotData> cdata_own_;
   robot::RobotData* cdata_;  ///< the controller's model data (&data_ unless perturbed)

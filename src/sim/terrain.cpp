@@ -78,7 +78,8 @@ Box keepOut(const Site& s, const TerrainOptions& o) {
 
 void checkOptions(const contact::ContactPlan& plan, const TerrainOptions& o) {
   const std::string file = plan.file.string();
-  if (!(o.margin >= 0.0)) throw InputError(file, "terrain.margin", "must be >= 0, got " + str(o.margin));
+  if (!(o.margin >= 0.0))
+    throw InputError(file, "terrain.margin", "must be >= 0, got " + str(o.margin));
   if (!(o.depth_below_ground > 0.0)) {
     throw InputError(file, "terrain.depth_below_ground",
                      "must be > 0, got " + str(o.depth_below_ground));

@@ -189,7 +189,8 @@ std::shared_ptr<mjModel> World::compileModel(const robot::RobotDescription& robo
   const TempFolder dir{tmpl};
   const fs::path robot_file = robot.simulation_model_file;
   // A platform adds a joint and an actuator: the robot's keyframes would not fit the world.
-  mirrorModelFolder(robot_file.parent_path(), dir.dir, /*strip_keyframes=*/spec.platform.has_value());
+  mirrorModelFolder(robot_file.parent_path(), dir.dir,
+                    /*strip_keyframes=*/spec.platform.has_value());
   const fs::path world_file = dir.dir / "mocca_world.xml";
 
   std::ostringstream x;
@@ -226,7 +227,8 @@ std::shared_ptr<mjModel> World::compileModel(const robot::RobotDescription& robo
     const Eigen::Matrix3d R = rotationFromRpy(s.rpy);
     const Eigen::Vector3d centre = s.top_center - R * Eigen::Vector3d(0, 0, s.half_extents.z());
     x << "    <geom name=\"mocca_stone_" << i << "\" type=\"box\" size=\"" << vec(s.half_extents)
-      << "\" pos=\"" << vec(centre) << "\" quat=\"" << quat(R) << "\" rgba=\"0.55 0.5 0.45 1\" "
+      << "\" pos=\"" << vec(centre) << "\" quat=\"" << quat(R)
+      << "\" rgba=\"0.55 0.5 0.45 1\" "
       // A stone's own friction must be the one that acts: MuJoCo combines two geoms' friction by
       // the maximum (the soles' may be higher) unless one has the higher priority.
       << (s.friction ? contactWith(*s.friction) + " priority=\"1\"" : contact) << "/>\n";
@@ -479,8 +481,9 @@ void World::step(const Eigen::VectorXd& tau) {
 
 void World::setPushPeak(std::size_t i, double peak_n) {
   if (i >= spec_.pushes.size()) {
-    throw InputError("", "pushes", "no push " + std::to_string(i) + " (the world has " +
-                                       std::to_string(spec_.pushes.size()) + ")");
+    throw InputError("", "pushes",
+                     "no push " + std::to_string(i) + " (the world has " +
+                         std::to_string(spec_.pushes.size()) + ")");
   }
   if (!(std::isfinite(peak_n) && peak_n >= 0.0)) {
     throw InputError("", "pushes[" + std::to_string(i) + "].peak_n",
@@ -578,8 +581,8 @@ void World::senseContacts() {
   // The accelerometer, from the same constraint solve as the wrenches: a free joint's qvel[0:3] is
   // its body origin's velocity in the world, so qacc[0:3] is that origin's acceleration a_WB.
   // Expressed in the base frame of these kinematics (the step's start), as the wrenches are.
-  const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> R_WB(
-      d->xmat + 9 * robot_->baseBody());
+  const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> R_WB(d->xmat +
+                                                                            9 * robot_->baseBody());
   const Eigen::Map<const Eigen::Vector3d> a_WB(d->qacc + base_dof_);
   const Eigen::Map<const Eigen::Vector3d> g_W(m->opt.gravity);
   sensors_.imu.specific_force_B.noalias() = R_WB.transpose() * (a_WB - g_W);

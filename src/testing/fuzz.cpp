@@ -125,8 +125,8 @@ nlohmann::json fuzzHierarchies(const FuzzOptions& a) {
       ++wrong;
       nlohmann::json w = {{"trial", trial}, {"tick", t}, {"why", why}};
       if (!a.failDir.empty() && static_cast<int>(saved.size()) < kMaxSaved) {
-        const std::string f = a.failDir + "/fuzz-" + std::to_string(trial) + "-" +
-                              std::to_string(t) + ".json";
+        const std::string f =
+            a.failDir + "/fuzz-" + std::to_string(trial) + "-" + std::to_string(t) + ".json";
         writeHqpFile(f, p);
         w["file"] = f;
       }

@@ -126,8 +126,7 @@ void TalosLikeGenerator::sampleBalancing() {
   for (int j = 0; j < 12; ++j)
     for (int i = 0; i < nv; ++i) G(i, j) = 0.4 * gauss();
   M_ = G * G.transpose();
-  Ic_ = Eigen::Vector3d(10.0 + std::abs(gauss()), 9.0 + std::abs(gauss()),
-                        3.0 + std::abs(gauss()));
+  Ic_ = Eigen::Vector3d(10.0 + std::abs(gauss()), 9.0 + std::abs(gauss()), 3.0 + std::abs(gauss()));
   M_.topLeftCorner<6, 6>() += baseInertia();
   for (int i = 6; i < nv; ++i) M_(i, i) += 0.05 + 0.5 * std::abs(gauss());
   // The base rows' velocity terms (small: the robot moves slowly); gravity is added in write().

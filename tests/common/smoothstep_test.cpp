@@ -32,10 +32,13 @@ TEST(SmoothRamp, IsTheQuinticOverTimeWithFlatEndsAndMatchingDerivatives) {
   EXPECT_EQ(mocca::smoothRamp(2.0, 2.0, 2.0).x, 1.0);  // a step at t_a
   for (double t : {1.2, 1.9, 2.6, 2.95}) {
     const auto r = mocca::smoothRamp(t, ta, tb);
-    EXPECT_NEAR(r.dx, (mocca::smoothRamp(t + h, ta, tb).x - mocca::smoothRamp(t - h, ta, tb).x) /
-                          (2 * h), 1e-8);
-    EXPECT_NEAR(r.ddx, (mocca::smoothRamp(t + h, ta, tb).dx -
-                        mocca::smoothRamp(t - h, ta, tb).dx) / (2 * h), 1e-6);
+    EXPECT_NEAR(r.dx,
+                (mocca::smoothRamp(t + h, ta, tb).x - mocca::smoothRamp(t - h, ta, tb).x) / (2 * h),
+                1e-8);
+    EXPECT_NEAR(
+        r.ddx,
+        (mocca::smoothRamp(t + h, ta, tb).dx - mocca::smoothRamp(t - h, ta, tb).dx) / (2 * h),
+        1e-6);
   }
   // C²: slope and curvature vanish at both ends.
   EXPECT_NEAR(mocca::smoothRamp(ta + 1e-9, ta, tb).dx, 0.0, 1e-12);

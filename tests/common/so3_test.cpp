@@ -22,8 +22,8 @@ TEST(So3, LogInvertsExpWithTheAngleInZeroPi) {
     const Eigen::Vector3d back = mocca::logSO3(mocca::expSO3(phi));
     EXPECT_LT((back - phi).norm(), 1e-9) << angle;
     // A rotation by 2π − θ about −axis is the same rotation: log gives θ about axis.
-    const Eigen::Vector3d other = mocca::logSO3(
-        Eigen::AngleAxisd(2 * std::numbers::pi - angle, -axis).toRotationMatrix());
+    const Eigen::Vector3d other =
+        mocca::logSO3(Eigen::AngleAxisd(2 * std::numbers::pi - angle, -axis).toRotationMatrix());
     EXPECT_LT((other - phi).norm(), 1e-9) << angle;
   }
   EXPECT_LT(mocca::logSO3(Eigen::Matrix3d::Identity()).norm(), 1e-15);

@@ -142,7 +142,7 @@ TEST(CenterOfPressure, FollowsTheSignConvention) {
 TEST(CopMargin, IsTheDistanceToTheNearestSoleEdge) {
   const Eigen::Vector2d half(0.10, 0.06);
   Wrench w = Wrench::Zero();
-  w << 0.0, 0.0, 200.0, 4.0, -10.0, 0.0;  // CoP (0.05, 0.02)
+  w << 0.0, 0.0, 200.0, 4.0, -10.0, 0.0;       // CoP (0.05, 0.02)
   EXPECT_DOUBLE_EQ(copMargin(w, half), 0.04);  // min(0.10 − 0.05, 0.06 − 0.02)
   w(3) = -10.0;                                // CoP (0.05, −0.05): the side edge is nearer
   EXPECT_DOUBLE_EQ(copMargin(w, half), 0.06 - 0.05);

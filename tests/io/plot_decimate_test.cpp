@@ -66,7 +66,9 @@ std::vector<std::vector<bool>> rasterise(const std::vector<double>& x, const std
     for (long c = ca; c <= cb; ++c) {
       const double lo = std::max(xa, static_cast<double>(c));
       const double hi = std::min(xb, static_cast<double>(c + 1));
-      const auto at = [&](double xv) { return xb == xa ? ya : ya + (yb - ya) * (xv - xa) / (xb - xa); };
+      const auto at = [&](double xv) {
+        return xb == xa ? ya : ya + (yb - ya) * (xv - xa) / (xb - xa);
+      };
       if (c == ca && c == cb) {
         mark(c, ya, yb);
       } else {
@@ -96,12 +98,14 @@ void spikySeries(std::size_t n, unsigned seed, std::vector<double>& x, std::vect
     v += step(rng);
     y[i] = v + 0.05 * std::sin(40.0 * x[i]);
     const double r = u(rng);
-    if (r < 0.002) y[i] += 3.0;          // spike up
-    else if (r < 0.004) y[i] -= 2.5;     // spike down
+    if (r < 0.002)
+      y[i] += 3.0;  // spike up
+    else if (r < 0.004)
+      y[i] -= 2.5;  // spike down
   }
   for (std::size_t i = n / 3; i < n / 3 + 40; ++i) y[i] = kNaN;  // a gap of 40 samples
-  y[n / 2] = kNaN;                                                // a one-sample gap
-  y[n / 2 + 7] = kNaN;                                            // two close ones
+  y[n / 2] = kNaN;                                               // a one-sample gap
+  y[n / 2 + 7] = kNaN;                                           // two close ones
   y[n / 2 + 9] = kNaN;
   x[2 * n / 3] = kNaN;  // a non-finite x breaks the line too
 }
@@ -164,8 +168,8 @@ TEST(EnvelopeDecimate, KeepsEveryGap) {
       ++streaks;
       std::size_t end = i;
       while (end < y.size() && !finite(end)) ++end;
-      const auto inside = std::count_if(kept.begin(), kept.end(),
-                                        [&](std::size_t k) { return k >= i && k < end; });
+      const auto inside =
+          std::count_if(kept.begin(), kept.end(), [&](std::size_t k) { return k >= i && k < end; });
       EXPECT_EQ(inside, 1) << "gap at " << i;
     }
   }
@@ -207,7 +211,7 @@ TEST(EnvelopeDecimate, ColumnsFollowGnuplotsRounding) {
   const XPixelMap map = mapFor(0.0, 10.0, 700);
   EXPECT_EQ(map.column(0.0), 96);
   EXPECT_EQ(map.column(10.0), 96 + 699);  // the right edge is the last terminal unit of a column
-  EXPECT_EQ(map.column(5.0), 96 + 350);  // 19200 + 5 * 13999.9 + 0.5 = 89200: pixel 446
+  EXPECT_EQ(map.column(5.0), 96 + 350);   // 19200 + 5 * 13999.9 + 0.5 = 89200: pixel 446
 }
 
 // RGB pixels of a PNG through libpng's simplified API. Returns false when the file cannot be read.
@@ -232,7 +236,8 @@ bool haveGnuplot() { return std::system("gnuplot --version > /dev/null 2>&1") ==
 // Through gnuplot and cairo (anti-aliased 1.5 px lines): the decimated plot must show the same
 // lines as the full one, spikes and gaps included, up to anti-aliasing shades.
 TEST(EnvelopeDecimate, PngMatchesTheFullPlot) {
-  ASSERT_TRUE(haveGnuplot()) << "gnuplot not installed (bash scripts/setup.sh installs gnuplot-nox)";
+  ASSERT_TRUE(haveGnuplot())
+      << "gnuplot not installed (bash scripts/setup.sh installs gnuplot-nox)";
   const auto dir = testing::freshDir("plot");
   const auto csv = dir / "log.csv";
   {
@@ -297,12 +302,15 @@ TEST(EnvelopeDecimate, PngMatchesTheFullPlot) {
     }
   }
   EXPECT_GT(strong, 10000u);
-  EXPECT_EQ(unmatched(full, dec), 0u) << "line pixels of the full plot missing in the decimated one";
-  EXPECT_EQ(unmatched(dec, full), 0u) << "line pixels of the decimated plot absent from the full one";
+  EXPECT_EQ(unmatched(full, dec), 0u)
+      << "line pixels of the full plot missing in the decimated one";
+  EXPECT_EQ(unmatched(dec, full), 0u)
+      << "line pixels of the decimated plot absent from the full one";
   // Exact equality is impossible with anti-aliasing: a dense zig-zag inside one pixel column
   // covers the column's full width, its envelope does not, so edge shades differ (about a quarter
   // of the strong pixels here; dropping the min/max samples or mis-binning makes it over half).
-  EXPECT_LT(strong_differ, strong / 2) << strong_differ << " of " << strong << " line pixels differ";
+  EXPECT_LT(strong_differ, strong / 2)
+      << strong_differ << " of " << strong << " line pixels differ";
 }
 
 }  // namespace

@@ -572,7 +572,8 @@ TEST(SoleConformer, KeepsTurningAndPressesWhenTheEdgeBouncesOff) {
   const double t_settled = l.run(&rate, &step);
   ASSERT_GT(t_settled, 0.0);
   const Matrix3d R = l.conformer.targetRotation();
-  EXPECT_LT(std::acos(std::min(1.0, R.col(2).dot(l.normal()))), 1.25 * ConformParams{}.max_rate * ConformParams{}.filter_s);
+  EXPECT_LT(std::acos(std::min(1.0, R.col(2).dot(l.normal()))),
+            1.25 * ConformParams{}.max_rate * ConformParams{}.filter_s);
   // Unloaded, the target pressed along the sole's normal, at most max_press below the heel.
   const Vector3d heel = l.conformer.targetPosition() + R * Vector3d(-l.half_x, 0.0, 0.0);
   const double depth = l.normal().dot(l.heel() - heel);

@@ -165,7 +165,6 @@ TEST(Replanner, ReplaceTrajectoryRefusesPhasesThatAreNotTheCutPlans) {
   EXPECT_DOUBLE_EQ(f.duration(), w.result.trajectory.duration());
 }
 
-
 // The largest |CoP| along x of the trajectory's surface phases over [0, T] [m] (contact frame).
 double maxCopX(const centroidal::MomentumTrajectory& t, double T) {
   double worst = 0.0;
@@ -190,7 +189,8 @@ TEST(Replanner, APushedReplanKeepsItsCopTheControllersMarginInsideTheSoles) {
     p.cop_margin_m = margin;
     Replanner rep(w.rp.plan, w.rp.params, p);
     run(w, f, rep, 320, 0.2, push);
-    ASSERT_EQ(rep.stats().installed, 1) << "failed " << rep.stats().failed << " at margin " << margin;
+    ASSERT_EQ(rep.stats().installed, 1)
+        << "failed " << rep.stats().failed << " at margin " << margin;
     const double cop = maxCopX(f.trajectory(), 1.0);
     // On the full soles the planner takes the heel edge; on the shrunk ones it stays inside.
     if (margin == 0.0) {

@@ -158,7 +158,8 @@ TEST(Householder, DeferredQrLeavesOutTheColumnsWithinTheToleranceOfTheOnesTaken)
         // still have had every reflector (its entries in R's rows depend on that by more than
         // rounding).
         if (noisy)
-          A.col(c) += 1e-11 * A.col(c).norm() * Eigen::VectorXd::NullaryExpr(m, [&] { return n(rng); });
+          A.col(c) +=
+              1e-11 * A.col(c).norm() * Eigen::VectorXd::NullaryExpr(m, [&] { return n(rng); });
       }
       if (A.col(c).norm() > 0) A.col(c).normalize();
     }
@@ -179,8 +180,8 @@ TEST(Householder, DeferredQrLeavesOutTheColumnsWithinTheToleranceOfTheOnesTaken)
     // then stay above the tolerance: the rank is the one the order decides, as for rows entering
     // a working set one by one.)
     if (!noisy) {
-      ASSERT_EQ(rho, pivotedQr(P.data(), ld, m, cols, 0.0, tol, permP.data(), tauP.data(),
-                               norm2.data()))
+      ASSERT_EQ(rho,
+                pivotedQr(P.data(), ld, m, cols, 0.0, tol, permP.data(), tauP.data(), norm2.data()))
           << "trial " << trial;
     }
     for (int c = 0; c < rho; ++c) ASSERT_GT(std::abs(W(c, c)), tol);
@@ -204,8 +205,8 @@ TEST(Householder, DeferredQrLeavesOutTheColumnsWithinTheToleranceOfTheOnesTaken)
 TEST(Householder, PivotedQrReconstructsAndRevealsRank) {
   std::mt19937 rng(4);
   std::normal_distribution<double> n(0.0, 1.0);
-  for (auto [m, cols, rank] : {std::tuple{9, 5, 5}, {5, 9, 5}, {12, 8, 3}, {7, 7, 7}, {31, 38, 31},
-                               {38, 31, 20}}) {
+  for (auto [m, cols, rank] :
+       {std::tuple{9, 5, 5}, {5, 9, 5}, {12, 8, 3}, {7, 7, 7}, {31, 38, 31}, {38, 31, 20}}) {
     Eigen::MatrixXd A = Eigen::MatrixXd::NullaryExpr(m, rank, [&] { return n(rng); }) *
                         Eigen::MatrixXd::NullaryExpr(rank, cols, [&] { return n(rng); });
     const int ld = m + 2;
@@ -213,8 +214,8 @@ TEST(Householder, PivotedQrReconstructsAndRevealsRank) {
     W.topRows(m) = A;
     std::vector<int> perm(cols);
     std::vector<double> tau(cols), norm2(2 * cols);
-    const int rho = pivotedQr(W.data(), ld, m, cols, 1e-10, 0.0, perm.data(), tau.data(),
-                              norm2.data());
+    const int rho =
+        pivotedQr(W.data(), ld, m, cols, 1e-10, 0.0, perm.data(), tau.data(), norm2.data());
     EXPECT_EQ(rho, rank) << m << " × " << cols;
     // Q [R; 0] rebuilt column by column from the stored reflectors equals A Π on the first ρ
     // columns; the trailing block's remaining norm is at the rank tolerance.
@@ -227,7 +228,8 @@ TEST(Householder, PivotedQrReconstructsAndRevealsRank) {
     Eigen::MatrixXd AP(m, cols);
     for (int c = 0; c < cols; ++c) AP.col(c) = A.col(perm[c]);
     EXPECT_LT((QR - AP).norm(), 1e-12 * A.norm()) << m << " × " << cols;
-    for (int i = 1; i < rho; ++i) EXPECT_LE(std::abs(W(i, i)), std::abs(W(i - 1, i - 1)) * (1 + 1e-12));
+    for (int i = 1; i < rho; ++i)
+      EXPECT_LE(std::abs(W(i, i)), std::abs(W(i - 1, i - 1)) * (1 + 1e-12));
   }
 }
 

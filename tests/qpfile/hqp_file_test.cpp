@@ -5,8 +5,8 @@
 #include <fstream>
 
 #include "mocca/common/error.hpp"
-#include "mocca/qpfile/hqp_file.hpp"
 #include "mocca/qp/hqp_solver.hpp"
+#include "mocca/qpfile/hqp_file.hpp"
 #include "mocca/testing/random_problems.hpp"
 
 namespace mocca::qp {

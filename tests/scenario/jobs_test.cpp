@@ -1,7 +1,7 @@
-// Sweeps as jobs: SHA-256 (libcrypto) against sha256sum and FIPS 180-4's vectors, job keys that change with
-// every input and only then, the cache (only missing jobs run), failed and killed jobs reported,
-// the Wilson interval against its defining quadratic, the push sweep's merge identical to the
-// sequential sweep, and the Monte-Carlo draws.
+// Sweeps as jobs: SHA-256 (libcrypto) against sha256sum and FIPS 180-4's vectors, job keys that
+// change with every input and only then, the cache (only missing jobs run), failed and killed jobs
+// reported, the Wilson interval against its defining quadratic, the push sweep's merge identical to
+// the sequential sweep, and the Monte-Carlo draws.
 
 #include <gtest/gtest.h>
 

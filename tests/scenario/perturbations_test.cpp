@@ -107,10 +107,10 @@ TEST(Perturbations, BadKeysAndValuesAreInputErrors) {
 
 // The Monte-Carlo sweep's keys (docs/scenario.md "Monte-Carlo robustness").
 TEST(Perturbations, GroundFrictionAndSoleWrenchNoise) {
-  const ScenarioSpec spec = loadScenario(write(
-      "noise", scenario("walk-upright.yaml",
-                        "perturbations: {ground_friction: 0.7, sole_wrench_noise: "
-                        "{force_n: 5, torque_nm: 0.5, seed: 12345678901}}\n")));
+  const ScenarioSpec spec = loadScenario(
+      write("noise", scenario("walk-upright.yaml",
+                              "perturbations: {ground_friction: 0.7, sole_wrench_noise: "
+                              "{force_n: 5, torque_nm: 0.5, seed: 12345678901}}\n")));
   const Perturbations& p = spec.perturbations;
   ASSERT_TRUE(p.ground_friction.has_value());
   EXPECT_EQ(*p.ground_friction, 0.7);

@@ -188,7 +188,8 @@ TEST(PlanMetrics, ASoleThatTurnsAfterItsLandingFails) {
   auto run = [&](double angle) {
     PlanMetrics m(700.0);
     const Eigen::Matrix3d R0 = Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitY()).toRotationMatrix();
-    for (int k = 0; k < 50; ++k) m.observe(at(1.0 + 1e-3 * k, flat, S::kLanding, Eigen::Matrix3d::Identity()));
+    for (int k = 0; k < 50; ++k)
+      m.observe(at(1.0 + 1e-3 * k, flat, S::kLanding, Eigen::Matrix3d::Identity()));
     m.observe(at(1.05, flat, S::kLoaded, R0));  // settled here, 0.3 rad from the touchdown pose
     const Eigen::Matrix3d R =
         Eigen::AngleAxisd(angle, Eigen::Vector3d::UnitX()).toRotationMatrix() * R0;
@@ -226,7 +227,6 @@ TEST(PlanMetrics, AQuietRunPasses) {
   EXPECT_FALSE(m.passed(outcomes));
 }
 
-
 // Two slots: the stance sole (slot 0, loaded, its CoP at cop_x) and the other foot (slot 1) in
 // `other` (kSwing, or kLoaded once it has touched down).
 PlanTick twoFeet(double t, double cop_x, motion::ContactPhaseState other) {
@@ -239,8 +239,8 @@ PlanTick twoFeet(double t, double cop_x, motion::ContactPhaseState other) {
   return tick;
 }
 
-const std::vector<std::vector<motion::ContactOutcome>> kReached{{motion::ContactOutcome{
-    .reached = true}}};
+const std::vector<std::vector<motion::ContactOutcome>> kReached{
+    {motion::ContactOutcome{.reached = true}}};
 
 PlanCriteria pushAt(double start_s, double end_s) {
   PlanCriteria c;
@@ -251,7 +251,7 @@ PlanCriteria pushAt(double start_s, double end_s) {
 TEST(PlanMetrics, APushExemptsTheCopMarginUntilTheFirstTouchdownAfterIt) {
   using S = motion::ContactPhaseState;
   PlanMetrics m(700.0, pushAt(1.0, 1.1));
-  m.observe(twoFeet(0.9, 0.0, S::kSwing));     // centred: margin 0.05 m, judged
+  m.observe(twoFeet(0.9, 0.0, S::kSwing));      // centred: margin 0.05 m, judged
   m.observe(twoFeet(1.05, 0.0995, S::kSwing));  // 0.5 mm from the toe, during the push: exempt
   m.observe(twoFeet(1.2, 0.099, S::kSwing));    // after the push, before the touchdown: exempt
   m.observe(twoFeet(1.3, 0.0, S::kTouchingDown));

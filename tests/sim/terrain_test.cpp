@@ -108,8 +108,8 @@ TEST(Terrain, SteppingStonesPlanContactsLieOnTheirStones) {
     const Eigen::Quaterniond q(m->geom_quat[4 * g], m->geom_quat[4 * g + 1],
                                m->geom_quat[4 * g + 2], m->geom_quat[4 * g + 3]);
     const Eigen::Matrix3d R = q.toRotationMatrix();
-    const Eigen::Vector3d top = Eigen::Map<const Eigen::Vector3d>(m->geom_pos + 3 * g) +
-                                R.col(2) * m->geom_size[3 * g + 2];
+    const Eigen::Vector3d top =
+        Eigen::Map<const Eigen::Vector3d>(m->geom_pos + 3 * g) + R.col(2) * m->geom_size[3 * g + 2];
     EXPECT_LT((top - stones[k].top_center).norm(), 1e-9);
     EXPECT_LT((R - mocca::sim::rotationFromRpy(stones[k].rpy)).norm(), 1e-9);
   }
@@ -123,8 +123,7 @@ TEST(Terrain, StoneDepthReachesBelowTheGroundForAnyTilt) {
   mocca::sim::TerrainOptions o;
   o.ground_height = 0.2;
   o.depth_below_ground = 0.1;
-  const auto stones = stonesFromPlan(
-      planWith({surface({0, 0, 0.5}, {0.6, -0.8, 0.3})}), o);
+  const auto stones = stonesFromPlan(planWith({surface({0, 0, 0.5}, {0.6, -0.8, 0.3})}), o);
   ASSERT_EQ(stones.size(), 1u);
   std::vector<double> z;
   for (const auto& p : corners(stones[0])) z.push_back(p.z());
@@ -164,13 +163,12 @@ void expectInputError(const ContactPlan& plan, const std::vector<std::string>& p
 
 TEST(Terrain, ConflictsAndOverlapsAreInputErrors) {
   // The same stone stepped on with another friction.
-  expectInputError(planWith({surface({0.5, 0, 0.1}, {0, 0, 0}, 0.7),
-                             surface({0.5, 0, 0.1}, {0, 0, 0}, 0.5)}),
-                   {"test-plan.yaml", "effectors[0].contacts[1]", "friction 0.5"});
+  expectInputError(
+      planWith({surface({0.5, 0, 0.1}, {0, 0, 0}, 0.7), surface({0.5, 0, 0.1}, {0, 0, 0}, 0.5)}),
+      {"test-plan.yaml", "effectors[0].contacts[1]", "friction 0.5"});
   // Two stones 0.2 m apart at different heights: the higher one covers part of the lower one's
   // sole area (each is 0.28 m long).
-  expectInputError(planWith({surface({0.5, 0, 0.1}, {0, 0, 0}),
-                             surface({0.7, 0, 0.2}, {0, 0, 0})}),
+  expectInputError(planWith({surface({0.5, 0, 0.1}, {0, 0, 0}), surface({0.7, 0, 0.2}, {0, 0, 0})}),
                    {"effectors[0].contacts[", "overlap"});
   // A stone next to a ground contact, reaching into the space above its sole.
   expectInputError(planWith({surface({0, 0, 0}, {0, 0, 0}), surface({0.25, 0, 0.1}, {0, 0, 0})}),
@@ -186,8 +184,8 @@ TEST(Terrain, ConflictsAndOverlapsAreInputErrors) {
 }
 
 TEST(Terrain, RpyFromRotationInvertsRotationFromRpy) {
-  for (const Eigen::Vector3d& rpy : {Eigen::Vector3d(0.3, -0.2, 1.0), Eigen::Vector3d(-1, 1.2, -3),
-                                    Eigen::Vector3d(0, 0, 0)}) {
+  for (const Eigen::Vector3d& rpy :
+       {Eigen::Vector3d(0.3, -0.2, 1.0), Eigen::Vector3d(-1, 1.2, -3), Eigen::Vector3d(0, 0, 0)}) {
     EXPECT_LT((mocca::sim::rpyFromRotation(mocca::sim::rotationFromRpy(rpy)) - rpy).norm(), 1e-12);
   }
 }

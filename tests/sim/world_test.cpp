@@ -74,9 +74,10 @@ TEST(World, NewtonEulerHoldsForSensedWrenchesAndPushes) {
     // The state the step starts from: configuration, soles and the torso's pose.
     const Eigen::VectorXd q = world.q(), v = world.v();
     const mocca::sim::FootContact start[2] = {world.foot(0), world.foot(1)};
-    const Eigen::Vector3d torso_p = Eigen::Map<const Eigen::Vector3d>(world.mjData_()->xpos + 3 * torso);
-    const Eigen::Matrix3d torso_R =
-        Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(world.mjData_()->xmat + 9 * torso);
+    const Eigen::Vector3d torso_p =
+        Eigen::Map<const Eigen::Vector3d>(world.mjData_()->xpos + 3 * torso);
+    const Eigen::Matrix3d torso_R = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(
+        world.mjData_()->xmat + 9 * torso);
     world.step(ctrl(q, v));
     data.update(q, v);
     const Eigen::VectorXd vdot =
@@ -485,7 +486,8 @@ TEST(World, TalosCollisionPrefilterKeepsEveryContact) {
   mjcb_contactfilter = before;
   int touching = 0;
   for (int c : selfA) touching += c > 0;
-  EXPECT_GT(touching, kSteps / 20) << touching << " steps with self-contacts: too few for this test";
+  EXPECT_GT(touching, kSteps / 20)
+      << touching << " steps with self-contacts: too few for this test";
   EXPECT_EQ(selfA, selfB);
   EXPECT_EQ(selfA, selfC);
   EXPECT_EQ(qA, qB);

@@ -22,14 +22,14 @@ inline ::testing::AssertionResult containsAll(const std::string& what,
 
 }  // namespace mocca::test
 
-#define EXPECT_THROW_WITH(statement, Exception, ...)                                    \
-  do {                                                                                  \
-    bool thrown_ = false;                                                               \
-    try {                                                                               \
-      statement;                                                                        \
-    } catch (const Exception& e_) {                                                     \
-      thrown_ = true;                                                                   \
-      EXPECT_TRUE(::mocca::test::containsAll(e_.what(), {__VA_ARGS__}));                \
-    }                                                                                   \
-    EXPECT_TRUE(thrown_) << #statement " did not throw " #Exception;                    \
+#define EXPECT_THROW_WITH(statement, Exception, ...)                     \
+  do {                                                                   \
+    bool thrown_ = false;                                                \
+    try {                                                                \
+      statement;                                                         \
+    } catch (const Exception& e_) {                                      \
+      thrown_ = true;                                                    \
+      EXPECT_TRUE(::mocca::test::containsAll(e_.what(), {__VA_ARGS__})); \
+    }                                                                    \
+    EXPECT_TRUE(thrown_) << #statement " did not throw " #Exception;     \
   } while (false)

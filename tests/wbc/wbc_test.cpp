@@ -244,9 +244,9 @@ TEST(Wbc, PostureSkipsOnlyTheJointsOfLegsWhoseSoleIsConstrained) {
   };
   auto isLeg = [&](int a, const std::string& side) {
     const std::string& n = model.actuatedJointNames()[a];
-    return n.rfind(side, 0) == 0 && (n.find("hip") != std::string::npos ||
-                                     n.find("knee") != std::string::npos ||
-                                     n.find("ankle") != std::string::npos);
+    return n.rfind(side, 0) == 0 &&
+           (n.find("hip") != std::string::npos || n.find("knee") != std::string::npos ||
+            n.find("ankle") != std::string::npos);
   };
   refs.contacts[0].active = true;  // left stance, right neither active nor swinging
   refs.contacts[1].active = false;

@@ -3,9 +3,9 @@
 // centre of the active support (the mean of the active surface contacts' origins, or of the
 // active point contacts when no surface is active) at a nominal height above it, interpolated
 // linearly through phases without support, then smoothed by two passes of a centred moving average;
-// l_ref = m r_ref', kappa_ref = 0. With a given initial CoM (plan.initial_com, e.g. the robot's), the
-// reference starts there and reaches the support-based one linearly at the first contact event (a
-// contact starting or ending after t = 0), before the smoothing. It need not be dynamically
+// l_ref = m r_ref', kappa_ref = 0. With a given initial CoM (plan.initial_com, e.g. the robot's),
+// the reference starts there and reaches the support-based one linearly at the first contact event
+// (a contact starting or ending after t = 0), before the smoothing. It need not be dynamically
 // feasible.
 
 #include <Eigen/Core>

@@ -70,11 +70,11 @@ std::string unitOfColumn(std::string_view column);
 /// X = (long)(term_left + (x - x_min) * (term_right - term_left) / (x_max - x_min) + 0.5), i.e.
 /// on pixel column floor(X / term_per_px).
 struct XPixelMap {
-  double x_min = 0.0;         ///< data value at the left edge of the plot area
-  double x_max = 1.0;         ///< data value at the right edge (> x_min)
-  double term_left = 0.0;     ///< left edge of the plot area [terminal units]
-  double term_right = 1.0;    ///< right edge of the plot area [terminal units]
-  double term_per_px = 1.0;   ///< terminal units per pixel (> 0)
+  double x_min = 0.0;        ///< data value at the left edge of the plot area
+  double x_max = 1.0;        ///< data value at the right edge (> x_min)
+  double term_left = 0.0;    ///< left edge of the plot area [terminal units]
+  double term_right = 1.0;   ///< right edge of the plot area [terminal units]
+  double term_per_px = 1.0;  ///< terminal units per pixel (> 0)
   /// The pixel column of x (any finite x; values outside [x_min, x_max] give columns outside).
   long column(double x) const;
 };

@@ -180,28 +180,28 @@ class PlanClock {
 /// contact's target about the measured centre of pressure while it sits within `edge_band` of a
 /// sole edge — heel bearing: toes down, an outer edge bearing: roll inwards — at up to
 /// `max_rate`, until the CoP shows a flat, loaded sole (f_z > `settle_fraction`·weight, the CoP
-/// out of every edge band, the sole at rest, for `settle_ticks` ticks) or `max_duration_s` passes; the contact then
-/// holds the *measured* settled pose. Its output is a rigid displacement D of the contact's target
-/// (world frame: target = D · pose at landing) with the target's twist and acceleration, which
-/// the plan follower composes into the contact's surface motion (ContactReference::X_surface).
-/// Allocation-free, no exceptions; non-finite input turns nothing.
+/// out of every edge band, the sole at rest, for `settle_ticks` ticks) or `max_duration_s` passes;
+/// the contact then holds the *measured* settled pose. Its output is a rigid displacement D of the
+/// contact's target (world frame: target = D · pose at landing) with the target's twist and
+/// acceleration, which the plan follower composes into the contact's surface motion
+/// (ContactReference::X_surface). Allocation-free, no exceptions; non-finite input turns nothing.
 struct ConformParams {
   bool enabled = true;
-  double max_rate = 1.0;           ///< turn rate with the CoP on an edge [rad/s]
-  double edge_band = 0.02;         ///< the CoP this close to an edge turns the sole [m]
+  double max_rate = 1.0;             ///< turn rate with the CoP on an edge [rad/s]
+  double edge_band = 0.02;           ///< the CoP this close to an edge turns the sole [m]
   double min_force_fraction = 0.03;  ///< below f_z = this·weight the CoP is not used
-  double settle_fraction = 0.03;   ///< settled: f_z above this·weight ...
-  int settle_ticks = 10;           ///< ... with the CoP off the edges and the sole at rest
-                                   ///< (rest_speed, rest_rate), this many ticks
-  double rest_speed = 0.01;        ///< at rest: sole speed ≤ this [m/s] ...
-  double rest_rate = 0.05;         ///< ... and its angular speed ≤ this [rad/s]
+  double settle_fraction = 0.03;     ///< settled: f_z above this·weight ...
+  int settle_ticks = 10;             ///< ... with the CoP off the edges and the sole at rest
+                                     ///< (rest_speed, rest_rate), this many ticks
+  double rest_speed = 0.01;          ///< at rest: sole speed ≤ this [m/s] ...
+  double rest_rate = 0.05;           ///< ... and its angular speed ≤ this [rad/s]
   /// Conforming ends this long after the touchdown [s]: the plan metrics' landing bound
   /// (scenario::PlanCriteria::max_landing_s), past which the stance CoP margin is judged again.
   double max_duration_s = 0.15;
-  double max_angle = 0.2;          ///< the turn stops at this angle from the landing pose [rad]
-  double filter_s = 0.01;          ///< first-order filter on the turn rate [s]
-  double press_speed = 0.03;       ///< unloaded: the target presses along −n this fast [m/s] ...
-  double max_press = 0.005;        ///< ... at most this far below the landing pose [m]
+  double max_angle = 0.2;     ///< the turn stops at this angle from the landing pose [rad]
+  double filter_s = 0.01;     ///< first-order filter on the turn rate [s]
+  double press_speed = 0.03;  ///< unloaded: the target presses along −n this fast [m/s] ...
+  double max_press = 0.005;   ///< ... at most this far below the landing pose [m]
 };
 
 class SoleConformer {
@@ -244,7 +244,7 @@ class SoleConformer {
   Eigen::Vector3d p0_ = Eigen::Vector3d::Zero();
   Eigen::Matrix3d R0_ = Eigen::Matrix3d::Identity();
   Eigen::Vector3d pivot_ = Eigen::Vector3d::Zero();
-  Eigen::Vector3d w_ = Eigen::Vector3d::Zero();  // filtered turn rate (world) [rad/s]
+  Eigen::Vector3d w_ = Eigen::Vector3d::Zero();          // filtered turn rate (world) [rad/s]
   Eigen::Vector3d w_latch_S_ = Eigen::Vector3d::Zero();  // last loaded turn rate (sole) [rad/s]
   double v_press_ = 0.0, press_ = 0.0;  // press speed (filtered) [m/s], depth so far [m]
   Eigen::Isometry3d D_ = Eigen::Isometry3d::Identity();

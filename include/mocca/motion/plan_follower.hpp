@@ -77,7 +77,7 @@ struct ContactOutcome {
   /// position_error_m and angle_error_rad follow them.
   Eigen::Vector3d p_C = Eigen::Vector3d::Zero();
   Eigen::Vector3d rotation_C = Eigen::Vector3d::Zero();
-  double t_settled = -1.0;        ///< when the sole settled [s] (−1: not yet, or t = 0 contact)
+  double t_settled = -1.0;         ///< when the sole settled [s] (−1: not yet, or t = 0 contact)
   double conform_angle_rad = 0.0;  ///< the turn from the touchdown pose to the settled one [rad]
 };
 
@@ -176,7 +176,7 @@ class PlanFollower : public MotionGenerator {
   double yaw0_ = 0.0;
   Eigen::VectorXd q_posture_;
   double t_plan_ = 0.0;
-  double t_traj0_ = 0.0;              ///< plan time of trajectory_'s t = 0 [s]
+  double t_traj0_ = 0.0;  ///< plan time of trajectory_'s t = 0 [s]
   // The hold's offset (momentumReference): while the clock is held, the CoM reference goes on
   // with the plan's velocity and acceleration at the held time; after it, that offset (x0, v0,
   // a0 at t_off0_) returns to zero over hold_recovery_s.

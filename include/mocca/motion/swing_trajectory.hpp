@@ -91,8 +91,9 @@ class SwingTrajectory {
   /// planned touchdown t1 [s] (R1's z axis: the landing normal). An obstacle box whose top face
   /// the lift-off sole centre lies more than 5 mm below (within the box's footprint: the foot
   /// stood on a stone lower than the box says) is taken for this swing as lowered along its own
-  /// z axis to the sole, so that the clearance is measured from the surface the foot left. Allocation-free, no exceptions;
-  /// its cost is about (t1 − t0)/check_dt · 4 · obstacles point-box distances per apex tried.
+  /// z axis to the sole, so that the clearance is measured from the surface the foot left.
+  /// Allocation-free, no exceptions; its cost is about (t1 − t0)/check_dt · 4 · obstacles point-box
+  /// distances per apex tried.
   Status plan(double t0, const Eigen::Vector3d& p0, const Eigen::Matrix3d& R0, double t1,
               const Eigen::Vector3d& p1, const Eigen::Matrix3d& R1);
 

@@ -7,8 +7,8 @@
 // is solved by a primal active-set method with rank-revealing Householder factorisations (the
 // working set's factors updated by Givens rotations as rows enter and leave); its
 // equality tasks, and the inequality rows that every optimum of the level holds at a bound
-// (non-zero multiplier) or violates, then shrink Z. The active sets of each level are kept for the next call (warm
-// start). All buffers are sized at construction: solve() does not allocate.
+// (non-zero multiplier) or violates, then shrink Z. The active sets of each level are kept for the
+// next call (warm start). All buffers are sized at construction: solve() does not allocate.
 
 #include <Eigen/Core>
 #include <chrono>
@@ -28,7 +28,7 @@ struct HqpOptions {
   /// Primal active-set iterations per level (a dual start, dualStart, has its own limit of half
   /// as many).
   int maxIterations = 500;
-  double rankTol = 1e-9;    ///< rank decisions on rows scaled to unit norm (dimensionless)
+  double rankTol = 1e-9;  ///< rank decisions on rows scaled to unit norm (dimensionless)
   /// Rank of a level's least-squares matrix, relative to its largest column (to its largest row
   /// when it has fewer rows than columns).
   double lsqRankTol = 1e-12;
@@ -81,7 +81,7 @@ struct HqpOptions {
 
 /// What happened at one level.
 struct LevelReport {
-  int freedom = 0;            ///< dimension of z on entry (remaining degrees of freedom)
+  int freedom = 0;  ///< dimension of z on entry (remaining degrees of freedom)
   int rank = 0;  ///< freedom consumed by this level (equality tasks and the inequalities it fixes)
   double residualNorm = 0.0;  ///< ‖A x − b‖₂ at the returned x (unweighted, task units)
   double slackNorm = 0.0;     ///< ‖C x − clamp(C x, l, u)‖₂ at the returned x (violation)
@@ -110,7 +110,7 @@ struct HqpResult {
   LevelReport minimalNorm;  ///< the final least-norm stage (skipped if disabled or no freedom)
   int iterations = 0;       ///< total active-set iterations
   StartPoint start = StartPoint::kZero;  ///< where the cascade started (HqpOptions::crashStart)
-  double timeUs = 0.0;      ///< wall time of solve(), µs
+  double timeUs = 0.0;                   ///< wall time of solve(), µs
   /// Capacity max rows; entries [0, numIneqRows) are used. Per inequality row, all levels stacked:
   /// −1 at its lower bound, +1 at its upper bound, 0 inactive, at the end of the last stage that
   /// optimised something.

@@ -93,7 +93,7 @@ class RobotData {
   Eigen::VectorXd sub_mass_;
   Eigen::Matrix<double, 3, Eigen::Dynamic> sub_first_;  // Σ m_k (c_k − G)
   std::vector<Eigen::Matrix3d> sub_inertia_;            // Σ I_k + m_k [d_k]ₓᵀ[d_k]ₓ
-  Eigen::Matrix<double, 6, Eigen::Dynamic> cacc_;  // body accelerations at v̇ = 0 (com-based)
+  Eigen::Matrix<double, 6, Eigen::Dynamic> cacc_;       // body accelerations at v̇ = 0 (com-based)
 };
 
 }  // namespace mocca::robot

@@ -213,10 +213,10 @@ class World {
   std::vector<int> push_bodies_;
   int platform_joint_ = -1, platform_actuator_ = -1;
   double platform_kp_ = 0.0, platform_kv_ = 0.0;
-  robot::SensorSnapshot sensors_;  ///< q, v live here (q(), v())
+  robot::SensorSnapshot sensors_;     ///< q, v live here (q(), v())
   int base_qpos_ = 0, base_dof_ = 0;  ///< the base free joint's first qpos and dof
   std::vector<FootContact> feet_;
-  std::vector<int> foot_of_body_;  ///< world body id → foot index or -1
+  std::vector<int> foot_of_body_;                          ///< world body id → foot index or -1
   std::unique_ptr<detail::CollisionPrefilter> prefilter_;  ///< spec.collision_prefilter
   int other_contacts_ = 0;
   int self_contacts_ = 0;

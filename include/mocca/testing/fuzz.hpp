@@ -25,12 +25,12 @@ struct FuzzOptions {
 // solved warm and cold. A tick is wrong when a solve is not optimal, x is not finite, a level's
 // objective differs between the warm and the cold solve by more than 1e-8 (relative, at least
 // absolute), the least-norm x differs between them by more than 1e-7 of its size, or, every
-// `oracleEvery` ticks, the cold x is not of the reference cascade's size (within 10×, with minimalNorm) or is off its
-// lexicographic optimum by more than 1e-7, or the reference's dense QPs fail. The reference is
-// solved with the same engine, in the full space with explicit optimality constraints instead of a
-// nullspace (tests/qp compares with Ipopt); ticks whose reference optimum is beyond 1e3
-// (ill-conditioned) are compared but reported apart. The first wrong ticks' problems are written to
-// failDir as hierarchy files, to replay with `mocca qp solve`.
+// `oracleEvery` ticks, the cold x is not of the reference cascade's size (within 10×, with
+// minimalNorm) or is off its lexicographic optimum by more than 1e-7, or the reference's dense QPs
+// fail. The reference is solved with the same engine, in the full space with explicit optimality
+// constraints instead of a nullspace (tests/qp compares with Ipopt); ticks whose reference optimum
+// is beyond 1e3 (ill-conditioned) are compared but reported apart. The first wrong ticks' problems
+// are written to failDir as hierarchy files, to replay with `mocca qp solve`.
 // @return the report `mocca qp fuzz` prints (wrong_ticks, the largest differences, first_wrong)
 // @throws mocca::InputError for options out of range or a fail directory it cannot create
 nlohmann::json fuzzHierarchies(const FuzzOptions& a);
