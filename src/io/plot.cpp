@@ -245,17 +245,16 @@ void appendPoint(std::string& out, double x, double y) {
   out += '\n';
 }
 
-}  // namespace
+// The CSV columns a multi-panel plot reads: x first, then each distinct y column; per series its
+// position in that list; the right margin its longest legend label needs.
+struct PanelColumns {
+  std::vector<std::size_t> indices;
+  std::vector<std::vector<std::size_t>> panel_cols;
+  int right_margin = 0;
+};
 
-void plotCsvPanels(const std::filesystem::path& csv_path, const std::filesystem::path& png_path,
-                   const MultiPlotSpec& spec) {
-  const std::string where = "plot " + png_path.string();
-  if (spec.panels.empty()) throw std::invalid_argument(where + ": no panels");
-  if (spec.width_px <= 0 || spec.panel_height_px <= 0) {
-    throw std::invalid_argument(where + ": size must be positive, got " +
-                                std::to_string(spec.width_px) + "x" +
-                                std::to_string(spec.panel_height_px));
-  }
+PanelColumns panelColumns(const std::filesystem::path& csv_path, const MultiPlotSpec& spec,
+                          const std::string& where) {
   const std::vector<std::string> header = readCsvHeader(csv_path);
   const auto columnIndex = [&](const std::string& name, const std::string& field) {
     for (std::size_t i = 0; i < header.size(); ++i) {
@@ -292,8 +291,102 @@ void plotCsvPanels(const std::filesystem::path& csv_path, const std::filesystem:
     }
     panel_cols.push_back(std::move(cols));
   }
-  const int right_margin = rightMarginChars(longest_label);
+  return {std::move(indices), std::move(panel_cols), rightMarginChars(longest_label)};
+}
 
+// The gnuplot script of a multi-panel plot whose series are the blocks of the data file.
+std::string panelScript(const MultiPlotSpec& spec, const std::filesystem::path& png_path,
+                        const std::filesystem::path& data_path, int right_margin,
+                        const std::string& x_label) {
+  const int n = static_cast<int>(spec.panels.size());
+  const int title_px = spec.title.empty() ? 0 : 30;
+  std::string s;
+  s += terminalLine(spec.width_px, spec.panel_height_px * n + title_px) + "\n";
+  s += "set output " + quote(png_path.string()) + "\n";
+  s += "set grid xtics ytics mxtics mytics lt 1 lw 0.8 lc rgb '#b0b0b0', lt 1 lw 0.4 lc rgb "
+       "'#e4e4e4'\n";
+  s += "set mxtics\nset mytics\n";
+  s += "set key outside right top vertical Left reverse\n";
+  s += "set lmargin " + std::to_string(kLeftMarginChars) + "\nset rmargin " +
+       std::to_string(right_margin) + "\n";
+  s += "set autoscale xfixmin\nset autoscale xfixmax\n";
+  // A little room above and below the data, so that a plateau at the extreme of a panel (a
+  // rectangular push, a saturated torque) is not hidden under the frame.
+  s += "set offsets 0, 0, graph 0.05, graph 0.05\n";
+  s += "set multiplot layout " + std::to_string(n) + ",1";
+  if (!spec.title.empty()) s += " title " + quote(spec.title) + " font 'Sans,12'";
+  s += "\n";
+  std::size_t block = 0;
+  for (int p = 0; p < n; ++p) {
+    const PlotPanel& panel = spec.panels[static_cast<std::size_t>(p)];
+    s += "set title " + quote(panel.title) + "\n";
+    const std::string y_label =
+        panel.y_label.empty() ? defaultYLabel(panel.y_columns) : panel.y_label;
+    s += "set ylabel " + quote(y_label) + "\n";
+    s += "set xlabel " + quote(p == n - 1 ? x_label : std::string()) + "\n";
+    s += "plot ";
+    for (std::size_t k = 0; k < panel.y_columns.size(); ++k) {
+      if (k > 0) s += ", \\\n     ";
+      const std::string& label = panel.legend.empty() ? panel.y_columns[k] : panel.legend[k];
+      // gnuplot's line types cycle through 8 colours: series 9 … 16 of a panel (the 12 leg
+      // torques) reuse them dashed, 17 … dotted, so that no two legend entries look the same.
+      const std::string style = "lt " + std::to_string(k % 8 + 1) + " dt " +
+                                std::to_string(std::min<std::size_t>(k / 8, 2) + 1);
+      s += (k == 0 ? quote(data_path.string()) : std::string("''")) + " index " +
+           std::to_string(block++) + " using 1:2 with lines " + style + " title " + quote(label);
+    }
+    s += "\n";
+    // The layout gnuplot used (checked against the decimation's assumptions below).
+    s += "print sprintf('mocca_layout %.17g %.17g %.17g %.17g %.17g %.17g', GPVAL_TERM_HCHAR, "
+         "GPVAL_TERM_SCALE, GPVAL_TERM_XMIN, GPVAL_TERM_XMAX, GPVAL_X_MIN, GPVAL_X_MAX)\n";
+  }
+  s += "unset multiplot\nset output\n";
+  return s;
+}
+
+// Runs a gnuplot script that writes png_path; errors name the plot (`where`).
+detail::ProcessResult runGnuplot(const std::string& s, const std::filesystem::path& png_path,
+                                 const std::string& where) {
+  std::error_code ec;
+  std::filesystem::remove(png_path, ec);  // so that a stale image never passes for a new one
+  TempFile script(png_path, ".gp");
+  {
+    std::ofstream out(script.path());
+    out << s;
+    if (!out) throw std::runtime_error(where + ": cannot write " + script.path().string());
+  }
+  detail::ProcessResult r;
+  try {
+    r = detail::runProcess({"gnuplot", script.path().string()}, "install gnuplot-nox");
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error(where + ": " + e.what());
+  }
+  if (r.exit_code != 0) {
+    throw std::runtime_error(where + ": gnuplot failed (exit " + std::to_string(r.exit_code) +
+                             (r.signal != 0 ? ", signal " + std::to_string(r.signal) : "") +
+                             "): " + r.output);
+  }
+  if (!std::filesystem::exists(png_path, ec) || std::filesystem::file_size(png_path, ec) == 0) {
+    throw std::runtime_error(where + ": gnuplot wrote no image: " + r.output);
+  }
+  return r;
+}
+
+}  // namespace
+
+void plotCsvPanels(const std::filesystem::path& csv_path, const std::filesystem::path& png_path,
+                   const MultiPlotSpec& spec) {
+  const std::string where = "plot " + png_path.string();
+  if (spec.panels.empty()) throw std::invalid_argument(where + ": no panels");
+  if (spec.width_px <= 0 || spec.panel_height_px <= 0) {
+    throw std::invalid_argument(where + ": size must be positive, got " +
+                                std::to_string(spec.width_px) + "x" +
+                                std::to_string(spec.panel_height_px));
+  }
+  PanelColumns columns = panelColumns(csv_path, spec, where);
+  const std::vector<std::size_t>& indices = columns.indices;
+  const std::vector<std::vector<std::size_t>>& panel_cols = columns.panel_cols;
+  const int right_margin = columns.right_margin;
   const std::vector<std::vector<double>> values = readColumns(csv_path, indices);
   const std::vector<double>& xs = values.front();
   const std::size_t n_panels = spec.panels.size();
@@ -314,8 +407,6 @@ void plotCsvPanels(const std::filesystem::path& csv_path, const std::filesystem:
     x_range[p] = {lo, hi};
   }
 
-  const int n = static_cast<int>(n_panels);
-  const int title_px = spec.title.empty() ? 0 : 30;
   const std::string x_label = spec.x_label.empty() ? defaultXLabel(spec.x_column) : spec.x_label;
 
   // Draws the plot, each series decimated to the pixel columns that `metrics` predict (not at
@@ -352,71 +443,8 @@ void plotCsvPanels(const std::filesystem::path& csv_path, const std::filesystem:
       }
     }
 
-    std::string s;
-    s += terminalLine(spec.width_px, spec.panel_height_px * n + title_px) + "\n";
-    s += "set output " + quote(png_path.string()) + "\n";
-    s += "set grid xtics ytics mxtics mytics lt 1 lw 0.8 lc rgb '#b0b0b0', lt 1 lw 0.4 lc rgb "
-         "'#e4e4e4'\n";
-    s += "set mxtics\nset mytics\n";
-    s += "set key outside right top vertical Left reverse\n";
-    s += "set lmargin " + std::to_string(kLeftMarginChars) + "\nset rmargin " +
-         std::to_string(right_margin) + "\n";
-    s += "set autoscale xfixmin\nset autoscale xfixmax\n";
-    // A little room above and below the data, so that a plateau at the extreme of a panel (a
-    // rectangular push, a saturated torque) is not hidden under the frame.
-    s += "set offsets 0, 0, graph 0.05, graph 0.05\n";
-    s += "set multiplot layout " + std::to_string(n) + ",1";
-    if (!spec.title.empty()) s += " title " + quote(spec.title) + " font 'Sans,12'";
-    s += "\n";
-    std::size_t block = 0;
-    for (int p = 0; p < n; ++p) {
-      const PlotPanel& panel = spec.panels[static_cast<std::size_t>(p)];
-      s += "set title " + quote(panel.title) + "\n";
-      const std::string y_label =
-          panel.y_label.empty() ? defaultYLabel(panel.y_columns) : panel.y_label;
-      s += "set ylabel " + quote(y_label) + "\n";
-      s += "set xlabel " + quote(p == n - 1 ? x_label : std::string()) + "\n";
-      s += "plot ";
-      for (std::size_t k = 0; k < panel.y_columns.size(); ++k) {
-        if (k > 0) s += ", \\\n     ";
-        const std::string& label = panel.legend.empty() ? panel.y_columns[k] : panel.legend[k];
-        // gnuplot's line types cycle through 8 colours: series 9 … 16 of a panel (the 12 leg
-        // torques) reuse them dashed, 17 … dotted, so that no two legend entries look the same.
-        const std::string style = "lt " + std::to_string(k % 8 + 1) + " dt " +
-                                  std::to_string(std::min<std::size_t>(k / 8, 2) + 1);
-        s += (k == 0 ? quote(data.path().string()) : std::string("''")) + " index " +
-             std::to_string(block++) + " using 1:2 with lines " + style + " title " + quote(label);
-      }
-      s += "\n";
-      // The layout gnuplot used (checked against the decimation's assumptions below).
-      s += "print sprintf('mocca_layout %.17g %.17g %.17g %.17g %.17g %.17g', GPVAL_TERM_HCHAR, "
-           "GPVAL_TERM_SCALE, GPVAL_TERM_XMIN, GPVAL_TERM_XMAX, GPVAL_X_MIN, GPVAL_X_MAX)\n";
-    }
-    s += "unset multiplot\nset output\n";
-
-    std::error_code ec;
-    std::filesystem::remove(png_path, ec);  // so that a stale image never passes for a new one
-    TempFile script(png_path, ".gp");
-    {
-      std::ofstream out(script.path());
-      out << s;
-      if (!out) throw std::runtime_error(where + ": cannot write " + script.path().string());
-    }
-    detail::ProcessResult r;
-    try {
-      r = detail::runProcess({"gnuplot", script.path().string()}, "install gnuplot-nox");
-    } catch (const std::runtime_error& e) {
-      throw std::runtime_error(where + ": " + e.what());
-    }
-    if (r.exit_code != 0) {
-      throw std::runtime_error(where + ": gnuplot failed (exit " + std::to_string(r.exit_code) +
-                               (r.signal != 0 ? ", signal " + std::to_string(r.signal) : "") +
-                               "): " + r.output);
-    }
-    if (!std::filesystem::exists(png_path, ec) || std::filesystem::file_size(png_path, ec) == 0) {
-      throw std::runtime_error(where + ": gnuplot wrote no image: " + r.output);
-    }
-    return r;
+    const std::string s = panelScript(spec, png_path, data.path(), right_margin, x_label);
+    return runGnuplot(s, png_path, where);
   };
 
   // Did every decimated panel land on the pixel columns it was decimated for?
