@@ -48,6 +48,7 @@ TEST(LqrScenario, ShippedSingleLegPassesWithTheLqr) {
 }
 
 TEST(LqrScenario, SteppingStonesTalosStartSettleKeepsTheCopOffTheSoleEdges) {
+  if (!mocca::sharedDir()) GTEST_SKIP() << "TALOS needs ../shared";
   auto spec = withLqr("stepping-stones-talos.yaml");
   spec.duration_s = 0.1;
   const auto m = runQuietly(spec, mocca::test::tempDir() / "lqr_stones_talos_start");
