@@ -53,7 +53,12 @@ sanitizer_tests() (
   cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g" \
     -DMOCCA_SANITIZE=ON -DMOCCA_BUILD_BENCH=OFF >/dev/null &&
     cmake --build build-asan -j"$jobs" --target unit_tests &&
-    ctest --test-dir build-asan -L '^unit$' --output-on-failure -j"$jobs"
+    ctest --test-dir build-asan -L '^unit$' -E '^Video[.]' --output-on-failure -j"$jobs" &&
+    # The video tests with ASan and UBSan but without LeakSanitizer: Mesa's EGL driver (dlopen'ed)
+    # leaves 112 bytes in 2 allocations whose stacks LSan cannot symbolise past its own calloc
+    # (only libasan frames), so no suppression can name them without hiding every leak.
+    ASAN_OPTIONS="detect_leaks=0:halt_on_error=1" \
+      ctest --test-dir build-asan -L '^unit$' -R '^Video[.]' --output-on-failure -j"$jobs"
 )
 
 setup_s=$SECONDS
