@@ -187,6 +187,17 @@ SweepSetup prepareSweep(const ScenarioSpec& spec, const SweepOptions& options) {
   return s;
 }
 
+// The trial runner of a prepared sweep; its trials write into trial_dir.
+Sweep makeSweep(const ScenarioSpec& spec, const SweepSetup& setup, bool progress,
+                fs::path trial_dir) {
+  return Sweep{.spec = spec,
+               .progress = progress,
+               .base_push = setup.base_push,
+               .duration = setup.duration,
+               .trial_dir = std::move(trial_dir),
+               .trials = 0};
+}
+
 double directionAngle(int i, int directions) { return 2.0 * std::numbers::pi * i / directions; }
 
 // One (direction, body) of the sweep: the bisection's bracket and the bound; `problem` says why a
@@ -323,12 +334,7 @@ SweepOptions jobSweepOptions(const nlohmann::json& params) {
 nlohmann::json pushSweep(const ScenarioSpec& spec, const SweepOptions& options) {
   const SweepSetup setup = prepareSweep(spec, options);
   clearOutputs(options.out_dir);
-  Sweep sweep{.spec = spec,
-              .progress = options.progress,
-              .base_push = setup.base_push,
-              .duration = setup.duration,
-              .trial_dir = options.out_dir / "trial",
-              .trials = 0};
+  Sweep sweep = makeSweep(spec, setup, options.progress, options.out_dir / "trial");
   robot::RobotData data(setup.model);
   bool have_state = false;
   const bool unpushed_ok = sweep.unpushedRun(&data, &have_state);
@@ -414,12 +420,7 @@ namespace detail {
 nlohmann::json runPushUnpushedJob(const Job& job, const fs::path& dir) {
   const ScenarioSpec spec = jobScenario(job.params);
   const SweepSetup setup = prepareSweep(spec, jobSweepOptions(job.params));
-  Sweep sweep{.spec = spec,
-              .progress = false,
-              .base_push = setup.base_push,
-              .duration = setup.duration,
-              .trial_dir = dir / "trial",
-              .trials = 0};
+  Sweep sweep = makeSweep(spec, setup, false, dir / "trial");
   robot::RobotData data(setup.model);
   bool have_state = false;
   const bool ok = sweep.unpushedRun(&data, &have_state);
@@ -447,12 +448,7 @@ nlohmann::json runPushDirectionJob(const Job& job, const fs::path& dir, const Jo
       directionAngle(job.params["direction_index"].get<int>(), job.params["directions"].get<int>());
   const double bound =
       have_state ? capturePointBound(setup.model, data, angle, setup.support) : 0.0;
-  Sweep sweep{.spec = spec,
-              .progress = false,
-              .base_push = setup.base_push,
-              .duration = setup.duration,
-              .trial_dir = dir / "trial",
-              .trials = 0};
+  Sweep sweep = makeSweep(spec, setup, false, dir / "trial");
   const DirectionOutcome o =
       bisect(sweep, job.params["body"].get<std::string>(), angle, bound,
              (*u)["survived"].get<bool>(), job.params["bisections"].get<int>());
