@@ -1,10 +1,11 @@
-// The push sweep as jobs (docs/scenario.md "Sweeps as jobs"): scenarios/push.yaml, 4 directions ×
-// 3 bisections, 3 s trials (13 runs: the unpushed one, then 4 direction jobs of 3 trials), with a
+// The push sweep as jobs (docs/scenario.md "Sweeps as jobs"): scenarios/push.yaml, the default 8
+// directions × 6 bisections, 3 s trials (49 runs: the unpushed one, then 8 direction jobs of 6
+// trials), with a
 // fresh cache every iteration: today's sequential sweep in this process (workers 0), and the
 // local pool with 1 and 2 workers. Wall time (UseRealTime) and CPU time of the whole process tree
 // (getrusage of this process and its reaped children); counters per trial. Issue 23: on 2 idle
-// cores, 2 workers ≥ 1.8× faster than 1 (the serial unpushed run bounds it at 13/7 = 1.86× here),
-// CPU per trial unchanged. Run alone: `build/sweep_jobs_bench --benchmark_min_time=1x`.
+// cores, 2 workers ≥ 1.8× faster than 1 (the serial unpushed run bounds it at 49/25 = 1.96× here),
+// CPU per trial unchanged. Run alone: `build/sweep_jobs_bench` (one iteration each).
 
 #include <benchmark/benchmark.h>
 #include <sys/resource.h>
@@ -38,8 +39,8 @@ void BM_PushSweep(benchmark::State& state) {
       fs::temp_directory_path() / ("mocca_sweep_bench_" + std::to_string(getpid()));
   SweepOptions o;
   o.out_dir = dir / "out";
-  o.directions = 4;
-  o.bisections = 3;
+  o.directions = 8;
+  o.bisections = 6;
   o.duration_s = 3.0;
   o.progress = false;
   int trials = 0;
