@@ -21,6 +21,7 @@ void registerMonteCarlo(CLI::App& app, Action& selected);  // mocca monte-carlo 
 void registerJob(CLI::App& app, Action& selected);         // mocca job run DIR
 void registerCompareFeedback(CLI::App& app,
                              Action& selected);              // mocca compare-feedback --out DIR
+void registerReport(CLI::App& app, Action& selected);        // mocca report --out DIR
 void registerQp(CLI::App& app, Action& selected);            // mocca qp solve FILE
 void registerPlan(CLI::App& app, Action& selected);          // mocca plan PLAN.yaml --out DIR
 void registerBenchPlan(CLI::App& bench, Action& selected);   // mocca bench plan

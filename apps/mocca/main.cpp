@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
   mocca::cli::registerMonteCarlo(app, selected);
   mocca::cli::registerJob(app, selected);
   mocca::cli::registerCompareFeedback(app, selected);
+  mocca::cli::registerReport(app, selected);
   mocca::cli::registerQp(app, selected);
   mocca::cli::registerPlan(app, selected);
   CLI::App* bench = app.add_subcommand("bench", "Benchmarks that print JSON timings");

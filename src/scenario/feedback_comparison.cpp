@@ -370,6 +370,13 @@ void halfBoundJob(const ScenarioSpec& spec, const std::vector<double>& bounds,
 
 }  // namespace
 
+namespace detail {
+void halfBoundRun(const ScenarioSpec& spec, const std::vector<double>& bounds,
+                  const fs::path& dir) {
+  halfBoundJob(spec, bounds, dir);
+}
+}  // namespace detail
+
 json compareFeedback(const FeedbackComparisonOptions& options) {
   FeedbackComparisonOptions o = options;
   if (o.robots.empty())

@@ -24,4 +24,10 @@ struct Group {
 nlohmann::json summarise(const std::vector<Group>& groups, const FeedbackComparisonOptions& o,
                          int dirs, int bisections);
 
+/// The half-bound pushes of one group: the unpushed run, then one push at the base at half of
+/// `bounds[i]` from direction i (of bounds.size(), evenly spaced); writes dir/result.json (the
+/// response per direction: peak CoM deviation, recovery time, ...). Also `mocca report`'s.
+void halfBoundRun(const ScenarioSpec& spec, const std::vector<double>& bounds,
+                  const std::filesystem::path& dir);
+
 }  // namespace mocca::scenario::detail

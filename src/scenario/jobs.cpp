@@ -145,6 +145,8 @@ int runJob(const fs::path& job_dir) {
       result = detail::runPushDirectionJob(job, dir, cache);
     } else if (job.kind == "monte_carlo_run") {
       result = detail::runMonteCarloJob(job, dir);
+    } else if (job.kind.starts_with("report_")) {
+      result = detail::runReportJob(job, dir, cache);
     } else if (job.kind == "echo") {
       result = runEchoJob(job);
     } else {

@@ -19,6 +19,11 @@ nlohmann::json runPushDirectionJob(const Job& job, const std::filesystem::path& 
 /// "monte_carlo_run": one randomised run (monte_carlo.cpp).
 nlohmann::json runMonteCarloJob(const Job& job, const std::filesystem::path& dir);
 
+/// "report_sim", "report_plan", "report_half_bound", "report_gains": the report's
+/// (report_jobs.cpp).
+nlohmann::json runReportJob(const Job& job, const std::filesystem::path& dir,
+                            const JobCache& cache);
+
 /// The scenario a job names: params "scenario" (absolute) and, for wbc, "controller" (absolute).
 ScenarioSpec jobScenario(const nlohmann::json& params);
 /// The params that jobScenario reads back.
