@@ -54,7 +54,7 @@ void registerReport(CLI::App& app, Action& selected) {
       }
       const auto res = scenario::runReport(o);
       int counts[6] = {0, 0, 0, 0, 0, 0};
-      const char* names[6] = {scenario::kPass,   scenario::kFail,  scenario::kPartly,
+      const char* names[6] = {scenario::kPass,   scenario::kFail,   scenario::kPartly,
                               scenario::kNotRun, scenario::kNotYet, scenario::kIncomplete};
       for (const auto& r : res.rows) {
         for (int i = 0; i < 6; ++i) counts[i] += r.verdict == names[i];

@@ -264,10 +264,10 @@ class ProgressBar {
     const std::size_t n = keys_.size();
     const std::size_t fill = n ? (done + failed) * 30 / n : 30;
     char line[160];
-    const int len = std::snprintf(
-        line, sizeof line, "\rreport: [%-30.*s] %zu/%zu jobs%s, %dm%02ds", static_cast<int>(fill),
-        "##############################", done + failed, n, failed ? " (some failed)" : "",
-        static_cast<int>(el) / 60, static_cast<int>(el) % 60);
+    const int len = std::snprintf(line, sizeof line, "\rreport: [%-30.*s] %zu/%zu jobs%s, %dm%02ds",
+                                  static_cast<int>(fill), "##############################",
+                                  done + failed, n, failed ? " (some failed)" : "",
+                                  static_cast<int>(el) / 60, static_cast<int>(el) % 60);
     if (len <= 0 || last_ == line) return;  // redrawn when the count or the second changes
     last_ = line;
     (void)!write(2, line, static_cast<std::size_t>(len));
@@ -362,14 +362,13 @@ struct Merge {
           rows.push_back(incomplete(r, s->job));
           continue;
         }
-        r.measured = res["plan"].get<std::string>() + ": " + res["status"].get<std::string>() +
-                     " in " +
-                     fmt(res["setup_time_ms"].get<double>() + res["solve_time_ms"].get<double>(),
-                         "%.1f") +
-                     " ms (setup " + fmt(res["setup_time_ms"].get<double>(), "%.1f") +
-                     " + solve " + fmt(res["solve_time_ms"].get<double>(), "%.1f") + "), " +
-                     std::to_string(res["iterations"].get<int>()) + " iterations, " +
-                     fmt(res["duration_s"].get<double>(), "%.1f") + " s horizon";
+        r.measured =
+            res["plan"].get<std::string>() + ": " + res["status"].get<std::string>() + " in " +
+            fmt(res["setup_time_ms"].get<double>() + res["solve_time_ms"].get<double>(), "%.1f") +
+            " ms (setup " + fmt(res["setup_time_ms"].get<double>(), "%.1f") + " + solve " +
+            fmt(res["solve_time_ms"].get<double>(), "%.1f") + "), " +
+            std::to_string(res["iterations"].get<int>()) + " iterations, " +
+            fmt(res["duration_s"].get<double>(), "%.1f") + " s horizon";
         r.verdict = planVerdict(res, kPlanLimitMs);
         rows.push_back(r);
       }
@@ -523,12 +522,12 @@ void Merge::stones() {
     std::string why_l, why_d;
     runVerdict(ml, &why_l);
     r.verdict = steppingStonesVerdict(ml, md);
-    r.measured = "LQR " + std::string(ml.value("success", false) ? "passes" : "fails") + " (" +
-                 why_l + ")";
+    r.measured =
+        "LQR " + std::string(ml.value("success", false) ? "passes" : "fails") + " (" + why_l + ")";
     if (d) {
       runVerdict(md, &why_d);
-      r.measured += "; PD " + std::string(md.value("success", false) ? "passes" : "fails") +
-                    " (" + why_d + ")";
+      r.measured += "; PD " + std::string(md.value("success", false) ? "passes" : "fails") + " (" +
+                    why_d + ")";
     } else {
       r.measured += "; PD not run (--quick)";
     }
@@ -541,15 +540,16 @@ void Merge::stones() {
     rows.push_back(r);
     // The off-diagonal gains.
     const Single* g = p.single(robot, "gains", "lqr");
-    ClaimRow gr{"The LQR's gains along the stepping-stones plan have off-diagonal terms (CoM "
-                "error → angular-momentum rate)",
-                robot,
-                "time-varying gains with off-diagonal terms that change the angular momentum to "
-                "correct CoM errors",
-                "",
-                "max |−K_W[τ, r]| (x, y) over the plan ≥ 1 N·m/m (the PD's is 0)",
-                "",
-                {}};
+    ClaimRow gr{
+        "The LQR's gains along the stepping-stones plan have off-diagonal terms (CoM "
+        "error → angular-momentum rate)",
+        robot,
+        "time-varying gains with off-diagonal terms that change the angular momentum to "
+        "correct CoM errors",
+        "",
+        "max |−K_W[τ, r]| (x, y) over the plan ≥ 1 N·m/m (the PD's is 0)",
+        "",
+        {}};
     const json mg = g ? resultOr(cache, g->job) : json();
     if (mg.is_null()) {
       rows.push_back(incomplete(gr, g->job));
@@ -563,8 +563,8 @@ void Merge::stones() {
         fmt(mg["max_feedback_torque_cross_nm_per_m"].get<double>(), "%.1f") + ")";
     const fs::path png = p.o.out_dir / "figures" / ("gains-" + robot + ".png");
     std::error_code ec;
-    fs::copy_file(cache.dir(g->job.key()) / "gains.png", png,
-                  fs::copy_options::overwrite_existing, ec);
+    fs::copy_file(cache.dir(g->job.key()) / "gains.png", png, fs::copy_options::overwrite_existing,
+                  ec);
     if (!ec) gr.figures.push_back(fs::relative(png, p.o.out_dir).string());
     rows.push_back(gr);
   }
@@ -601,8 +601,8 @@ ReportResult runReport(const ReportOptions& options) {
   if (options.out_dir.empty()) throw InputError("", "--out", "missing");
   const Plan p = buildPlan(options);
   fs::create_directories(p.o.out_dir);
-  const JobCache cache(fs::absolute(options.cache_dir.empty() ? p.o.out_dir / "cache"
-                                                              : options.cache_dir));
+  const JobCache cache(
+      fs::absolute(options.cache_dir.empty() ? p.o.out_dir / "cache" : options.cache_dir));
   ReportResult res;
   {
     ProgressBar bar(cache, p.stages, options.progress);
@@ -610,8 +610,13 @@ ReportResult runReport(const ReportOptions& options) {
   }
   Merge m{p, cache, {}, {}};
   for (const auto& a : p.absent) {
-    m.rows.push_back({"Every claim on this robot", a, "", "not run: ../shared absent",
-                      "TALOS's model is in ../shared (robots/talos.yaml)", kNotRun, {}});
+    m.rows.push_back({"Every claim on this robot",
+                      a,
+                      "",
+                      "not run: ../shared absent",
+                      "TALOS's model is in ../shared (robots/talos.yaml)",
+                      kNotRun,
+                      {}});
   }
   m.plans();
   m.pushes();

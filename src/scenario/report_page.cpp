@@ -51,10 +51,10 @@ std::string header(const json& s) {
   std::ostringstream o;
   o << (s.value("quick", false) ? "Reduced set (`--quick`)" : "Full set") << ": robots ";
   for (const auto& r : s["robots"]) o << robotLabel(r.get<std::string>()) << " ";
-  o << "· pushes " << s["directions"].get<int>() << " directions × "
-    << s["bisections"].get<int>() << " bisections · Monte-Carlo " << s["monte_carlo_runs"].get<int>()
-    << " runs · jobs " << s["jobs_total"].get<int>() << " (" << s["jobs_cached"].get<int>()
-    << " cached, " << s["jobs_ran"].get<int>() << " ran, " << s["jobs_not_done"].get<int>()
+  o << "· pushes " << s["directions"].get<int>() << " directions × " << s["bisections"].get<int>()
+    << " bisections · Monte-Carlo " << s["monte_carlo_runs"].get<int>() << " runs · jobs "
+    << s["jobs_total"].get<int>() << " (" << s["jobs_cached"].get<int>() << " cached, "
+    << s["jobs_ran"].get<int>() << " ran, " << s["jobs_not_done"].get<int>()
     << " without a result) · ";
   char b[64];
   std::snprintf(b, sizeof b, "%.1f s", s["wall_time_s"].get<double>());
@@ -82,8 +82,7 @@ std::string reportMarkdown(const std::vector<ClaimRow>& rows, const json& summar
   o << "\n## Figures\n";
   for (std::size_t i = 0; i < rows.size(); ++i) {
     if (rows[i].figures.empty()) continue;
-    o << "\n### " << i + 1 << ". " << rows[i].claim << " (" << robotLabel(rows[i].robot)
-      << ")\n\n";
+    o << "\n### " << i + 1 << ". " << rows[i].claim << " (" << robotLabel(rows[i].robot) << ")\n\n";
     for (const auto& f : rows[i].figures) {
       if (isVideo(f)) {
         o << "[video: " << f << "](" << f << ")\n\n";
@@ -178,8 +177,12 @@ void plotPolar(const fs::path& png, const std::string& title,
   }
   s << data.str() << "set rrange [0:" << (rmax > 0.0 ? 1.1 * rmax : 1.0) << "]\nplot ";
   for (std::size_t k = 0; k < series.size(); ++k) {
-    s << (k ? ", " : "") << "$s" << k << " using 1:2 with linespoints lw 2 pt 7 ps 0.8 title \""
-      << series[k].title << "\"";
+    // The bound grey and dashed, then distinct colours (PD red, LQR blue).
+    static const char* const kStyle[] = {"lc rgb '#777777' dt 2 lw 2 pt 6",
+                                         "lc rgb '#d62728' lw 2 pt 7", "lc rgb '#1f77b4' lw 2 pt 5",
+                                         "lc rgb '#2ca02c' lw 2 pt 9"};
+    s << (k ? ", " : "") << "$s" << k << " using 1:2 with linespoints " << kStyle[k % 4]
+      << " ps 0.9 title \"" << series[k].title << "\"";
   }
   s << "\nset output\n";
   const fs::path script = png.string() + ".gp";

@@ -80,12 +80,9 @@ json lqrAcceptance(const json& lqr_sweep, const json& pd_sweep, const json& lqr_
     }
   }
   const bool ok = dirs > 0 && misses == 0 && compared == static_cast<int>(dirs) && better >= need;
-  return {{"survive_misses", misses},
-          {"directions", dirs},
-          {"directions_better", better},
-          {"directions_needed", need},
-          {"directions_compared", compared},
-          {"ok", ok}};
+  return {{"survive_misses", misses},        {"directions", dirs},
+          {"directions_better", better},     {"directions_needed", need},
+          {"directions_compared", compared}, {"ok", ok}};
 }
 
 std::string planVerdict(const json& plan, double limit_ms) {

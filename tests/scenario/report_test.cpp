@@ -30,9 +30,15 @@ json half(std::vector<double> peak, std::vector<double> recovery) {
 TEST(ReportRules, RunVerdictFollowsTheScenarioCriteria) {
   json m = {{"success", false},
             {"criteria",
-             {{{"name", "fell"}, {"comparison", "<="}, {"value", 1.0}, {"threshold", 0.0},
+             {{{"name", "fell"},
+               {"comparison", "<="},
+               {"value", 1.0},
+               {"threshold", 0.0},
                {"pass", false}},
-              {{"name", "rest_time_s"}, {"comparison", "<="}, {"value", 1.0}, {"threshold", 3.0},
+              {{"name", "rest_time_s"},
+               {"comparison", "<="},
+               {"value", 1.0},
+               {"threshold", 3.0},
                {"pass", true}}}}};
   std::string why;
   EXPECT_EQ(runVerdict(m, &why), kFail);
@@ -103,10 +109,10 @@ TEST(ReportRules, PlanVerdict) {
   EXPECT_EQ(planVerdict({{"status", "solved"}, {"setup_time_ms", 10.0}, {"solve_time_ms", 991.0}},
                         1000.0),
             kFail);
-  EXPECT_EQ(planVerdict({{"status", "max_iterations"}, {"setup_time_ms", 1.0},
-                         {"solve_time_ms", 1.0}},
-                        1000.0),
-            kFail);
+  EXPECT_EQ(
+      planVerdict({{"status", "max_iterations"}, {"setup_time_ms", 1.0}, {"solve_time_ms", 1.0}},
+                  1000.0),
+      kFail);
 }
 
 TEST(ReportRules, SteppingStonesVerdict) {
@@ -123,19 +129,26 @@ TEST(ReportRules, OffDiagonalAndMonteCarlo) {
   EXPECT_EQ(offDiagonalVerdict(0.99), kFail);
   EXPECT_EQ(monteCarloVerdict({{"success_rate_wilson95_low", 0.81}}, 0.8), kPass);
   EXPECT_EQ(monteCarloVerdict({{"success_rate_wilson95_low", 0.79}}, 0.8), kFail);
-  EXPECT_EQ(monteCarloVerdict({{"success_rate_wilson95_low", 0.9}, {"failed_jobs", json::array()}},
-                              0.8),
-            kIncomplete);
+  EXPECT_EQ(
+      monteCarloVerdict({{"success_rate_wilson95_low", 0.9}, {"failed_jobs", json::array()}}, 0.8),
+      kIncomplete);
 }
 
 TEST(ReportPage, TableHasEveryRowWithItsVerdictAndRelativeFigures) {
   std::vector<ClaimRow> rows = {
       {"Claim A", "talos", "paper a", "measured a", "rule a", kPass, {"figures/a.png"}},
       {"Claim <B>", "humanoid", "p", "m", "r", kFail, {"runs/x/video.mp4"}}};
-  const json s = {{"quick", true},          {"robots", {"talos"}},  {"directions", 4},
-                  {"bisections", 4},        {"monte_carlo_runs", 20}, {"jobs_total", 3},
-                  {"jobs_cached", 1},       {"jobs_ran", 2},        {"jobs_not_done", 0},
-                  {"wall_time_s", 1.0},     {"code_version", {{"commit", "abc"}}}};
+  const json s = {{"quick", true},
+                  {"robots", {"talos"}},
+                  {"directions", 4},
+                  {"bisections", 4},
+                  {"monte_carlo_runs", 20},
+                  {"jobs_total", 3},
+                  {"jobs_cached", 1},
+                  {"jobs_ran", 2},
+                  {"jobs_not_done", 0},
+                  {"wall_time_s", 1.0},
+                  {"code_version", {{"commit", "abc"}}}};
   const std::string md = reportMarkdown(rows, s), html = reportHtml(rows, s);
   EXPECT_NE(md.find("| 1 | Claim A | TALOS |"), std::string::npos);
   EXPECT_NE(md.find("**fail**"), std::string::npos);

@@ -37,12 +37,12 @@ struct ReportOptions {
 
 /// One row of the claims table.
 struct ClaimRow {
-  std::string claim;     ///< the paper's claim, short
-  std::string robot;     ///< "talos", "humanoid", "light" or "" (all)
-  std::string paper;     ///< what the paper reports
-  std::string measured;  ///< what we measured
-  std::string rule;      ///< the rule the verdict follows
-  std::string verdict;   ///< kPass, kFail, kPartly, kNotRun, kNotYet or kIncomplete
+  std::string claim;                 ///< the paper's claim, short
+  std::string robot;                 ///< "talos", "humanoid", "light" or "" (all)
+  std::string paper;                 ///< what the paper reports
+  std::string measured;              ///< what we measured
+  std::string rule;                  ///< the rule the verdict follows
+  std::string verdict;               ///< kPass, kFail, kPartly, kNotRun, kNotYet or kIncomplete
   std::vector<std::string> figures;  ///< paths relative to out_dir (PNG, MP4)
 };
 
@@ -91,7 +91,8 @@ std::string planVerdict(const nlohmann::json& plan, double limit_ms);
 
 /// Stepping stones, "LQR succeeds where PD does not": kPass iff the LQR run passes and the PD run
 /// fails; kPartly if both pass (the LQR succeeds, the contrast is not reproduced); kFail if the
-/// LQR run fails. `pd` null: kPass/kFail from the LQR run alone is not enough, kPartly if it passes.
+/// LQR run fails. `pd` null: kPass/kFail from the LQR run alone is not enough, kPartly if it
+/// passes.
 std::string steppingStonesVerdict(const nlohmann::json& lqr, const nlohmann::json& pd);
 
 /// The time-varying LQR couples CoM errors into the angular-momentum rate (the off-diagonal
