@@ -38,8 +38,9 @@ cp "$tmp/r/report.md" "$tmp/first.md"
 t2=$(date +%s.%N)
 check "warm re-run exits 0 (got $code)" "[ $code -eq 0 ]"
 check "warm re-run runs no job" "grep -q ', 0 ran,' \"$tmp/2.err\""
-check "warm re-run much faster ($(echo "$t1 - $t0" | bc) s, then $(echo "$t2 - $t1" | bc) s)" \
-  "[ \$(echo \"($t2 - $t1) * 4 < ($t1 - $t0)\" | bc) -eq 1 ]"
+cold=$(awk "BEGIN{print $t1 - $t0}"); warm=$(awk "BEGIN{print $t2 - $t1}")
+check "warm re-run much faster (cold $cold s, warm $warm s)" \
+  "awk 'BEGIN{exit !($warm * 4 < $cold)}'"
 check "same verdicts from the cache" "diff <(grep -o '\\*\\*[a-z ]*\\*\\*' \"$tmp/first.md\") \
   <(grep -o '\\*\\*[a-z ]*\\*\\*' \"$tmp/r/report.md\")"
 
