@@ -44,6 +44,13 @@ check "warm re-run much faster (cold $cold s, warm $warm s)" \
 check "same verdicts from the cache" "diff <(grep -o '\\*\\*[a-z ]*\\*\\*' \"$tmp/first.md\") \
   <(grep -o '\\*\\*[a-z ]*\\*\\*' \"$tmp/r/report.md\")"
 
+# Without ../shared the TALOS rows read "not run: ../shared absent" (nothing runs).
+MOCCA_SHARED_DIR="$tmp/no-shared" "$mocca" report --robots talos --quiet --out "$tmp/t" \
+  >/dev/null 2>"$tmp/t.err"; code=$?
+check "TALOS absent: exits 0 (got $code)" "[ $code -eq 0 ]"
+check "TALOS absent: its row says so" \
+  "grep -F 'not run: ../shared absent' \"$tmp/t/report.md\" | grep -q '\\*\\*not run\\*\\*'"
+
 "$mocca" report --robots nobody --out "$tmp/bad" >/dev/null 2>"$tmp/bad.err"; code=$?
 check "unknown robot exits 2 (got $code)" "[ $code -eq 2 ]"
 check "the error names the option" "grep -q -- '--robots' \"$tmp/bad.err\""
