@@ -137,8 +137,9 @@ std::unique_ptr<motion::PlanFollower> makePlanStack(const robot::RobotModel& mod
     stack->law = std::make_unique<feedback::TimeVaryingLqr>(stack->result.trajectory, desc.lqr);
     stack->law_name = "tv_lqr";
   } else {
-    stack->law = std::make_unique<feedback::MomentumPd>(model.totalMass(), desc.kp_com, desc.kd_com,
-                                                        desc.kd_kappa);
+    stack->law =
+        std::make_unique<feedback::MomentumPd>(model.totalMass(), desc.kp_com, desc.kd_com,
+                                               desc.kd_kappa, desc.cop_bound, model.gravity());
     stack->law_name = "pd";
   }
   if (spec.replan) {

@@ -178,7 +178,8 @@ std::unique_ptr<feedback::MomentumFeedback> makeFeedbackLaw(const robot::RobotMo
                                                             const robot::RobotData& d0) {
   if (w.desc.feedback_type == wbc::MomentumFeedbackType::kPd) {
     return std::make_unique<feedback::MomentumPd>(model.totalMass(), w.desc.kp_com, w.desc.kd_com,
-                                                  w.desc.kd_kappa);
+                                                  w.desc.kd_kappa, w.desc.cop_bound,
+                                                  model.gravity());
   }
   std::vector<contact::ContactSurface> soles;
   for (int s = 0; s < w.slots.size(); ++s) {

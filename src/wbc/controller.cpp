@@ -138,7 +138,8 @@ ControllerDescription loadControllerDescription(const std::filesystem::path& fil
     d.contacts.push_back(name);
   }
   if (const auto mf = root.optional("momentum_feedback")) {
-    mf->allowOnly({"type", "kp_com", "kd_com", "kd_kappa", "lqr"});
+    mf->allowOnly(
+        {"type", "kp_com", "kd_com", "kd_kappa", "lqr", "cop_bound", "cop_bound_margin_m"});
     if (const auto t = mf->optional("type")) {
       const std::string type = t->asString();
       if (type == "lqr") {
@@ -161,6 +162,9 @@ ControllerDescription loadControllerDescription(const std::filesystem::path& fil
     if (const auto g = mf->optional("kp_com")) d.kp_com = gain3(*g);
     if (const auto g = mf->optional("kd_com")) d.kd_com = gain3(*g);
     if (const auto g = mf->optional("kd_kappa")) d.kd_kappa = gain3(*g);
+    if (const auto b = mf->optional("cop_bound")) d.cop_bound.enabled = b->asBool();
+    if (const auto b = mf->optional("cop_bound_margin_m"))
+      d.cop_bound.margin_m = b->asNonNegative();
   }
   if (const auto jf = root.optional("joint_friction")) {
     jf->allowOnly({"compensate", "lookahead_s", "velocity_scale"});

@@ -58,21 +58,59 @@ class MomentumFeedback {
                         FeedbackOutput* out) const = 0;
 };
 
+/// The CoP bound on a law's desired linear-momentum rate (docs/controller.md "The CoP bound").
+/// The horizontal l̇ a law asks for implies, with f = l̇ − m g the total contact force and the
+/// moment about the CoM left to κ̇ = 0, a ZMP on the plane z = z_s of the active soles:
+/// p = r_xy − (r_z − z_s) f_xy / f_z. boundRateByCop() scales the horizontal feedback part of the
+/// rate (l̇_xy − l̇*_xy, its direction kept) so that p stays inside the active soles' support
+/// polygon shrunk by margin_m: a capture-point-style saturation at the support's edge.
+struct CopBound {
+  bool enabled = false;    ///< `momentum_feedback.cop_bound` (off: the rate is not touched)
+  double margin_m = 0.02;  ///< `momentum_feedback.cop_bound_margin_m`: the polygon's shrink [m]
+};
+
+/// Bounds rate->head<2>() (l̇_xy [N]) in place; ref_rate is the plan's ḣ* (its l̇*_xy is kept).
+/// The support polygon: the convex hull, projected on the horizontal plane, of each active slot's
+/// sole corners (half-extents less margin_m, at least half of each; a point contact's point);
+/// z_s the mean height of the active slots. Unchanged, bit for bit, when the implied ZMP is
+/// already inside, when f_z ≤ 0, the CoM not above the soles, fewer than 3 hull vertices, or a
+/// non-finite input. If the plan's own ZMP p* (the rate at the reference) lies outside, the
+/// whole l̇_xy is scaled from the CoM's ground point instead (and nothing if that is outside too).
+/// Gravity is taken along −z of W. No allocation, no exception.
+/// @return the scale applied to the bounded part, in [0, 1] (1: unchanged)
+double boundRateByCop(double mass, const Eigen::Vector3d& gravity_W, const Eigen::Vector3d& r_W,
+                      std::span<const ContactMeasurement> contacts, double margin_m,
+                      const Vector6& ref_rate, Vector6* rate);
+
+/// The ZMP [m] (x, y in W) that a linear-momentum rate l̇ [N] implies about the CoM r_W on the
+/// plane z = z_s (κ̇ = 0): r_xy − (r_z − z_s)(l̇_xy − m g_xy)/(l̇_z − m g_z).
+Eigen::Vector2d impliedZmp(double mass, const Eigen::Vector3d& gravity_W,
+                           const Eigen::Vector3d& r_W, double z_s, const Eigen::Vector3d& ldot);
+
 /// Diagonal PD: l̇ = l̇* + m Kp (r* − r) + Kd (l* − l), κ̇ = κ̇* + Kκ (κ* − κ). Kp [1/s²] and
 /// Kd [1/s] per axis act on the CoM (so the gains are mass-independent). It prefers no wrench.
+/// With a CopBound enabled, l̇_xy is then bounded by boundRateByCop() (gravity_W [m/s²]).
 class MomentumPd : public MomentumFeedback {
  public:
   MomentumPd(double mass, const Eigen::Vector3d& kp_com, const Eigen::Vector3d& kd_com,
-             const Eigen::Vector3d& kd_kappa)
-      : mass_(mass), kp_(kp_com), kd_(kd_com), kk_(kd_kappa) {}
+             const Eigen::Vector3d& kd_kappa, const CopBound& cop_bound = {},
+             const Eigen::Vector3d& gravity_W = Eigen::Vector3d(0.0, 0.0, -9.81))
+      : mass_(mass),
+        kp_(kp_com),
+        kd_(kd_com),
+        kk_(kd_kappa),
+        bound_(cop_bound),
+        gravity_(gravity_W) {}
   void evaluate(double t, const MomentumState& x, const MomentumReference& ref,
                 std::span<const ContactMeasurement> contacts, FeedbackOutput* out) const override {
     (void)t;
-    (void)contacts;
     Vector6 rate = ref.rate;
     rate.head<3>() +=
         mass_ * kp_.cwiseProduct(ref.state.r - x.r) + kd_.cwiseProduct(ref.state.l - x.l);
     rate.tail<3>() += kk_.cwiseProduct(ref.state.kappa - x.kappa);
+    if (bound_.enabled) {
+      boundRateByCop(mass_, gravity_, x.r, contacts, bound_.margin_m, ref.rate, &rate);
+    }
     out->momentum_rate = rate;
     out->has_preferred.fill(false);
   }
@@ -80,6 +118,8 @@ class MomentumPd : public MomentumFeedback {
  private:
   double mass_;
   Eigen::Vector3d kp_, kd_, kk_;
+  CopBound bound_;
+  Eigen::Vector3d gravity_;
 };
 
 /// The gains of an LQR at one time, as the law needs them (no allocation).

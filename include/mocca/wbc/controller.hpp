@@ -58,6 +58,9 @@ struct ControllerDescription {
   /// `momentum_feedback.type` (default pd) and the LQR's cost (`momentum_feedback.lqr`).
   MomentumFeedbackType feedback_type = MomentumFeedbackType::kPd;
   feedback::LqrCost lqr;
+  /// `momentum_feedback.cop_bound`, `cop_bound_margin_m`: the PD's l̇_xy bounded by the CoP
+  /// (feedback::boundRateByCop; docs/controller.md "The CoP bound").
+  feedback::CopBound cop_bound;
   FrictionCompensation joint_friction;
 };
 
