@@ -23,6 +23,10 @@ momentum_feedback:
   kp_com: [40.0, 40.0, 40.0]     # CoM stiffness [1/s²]
   kd_com: [12.0, 12.0, 12.0]     # linear momentum damping [1/s]
   kd_kappa: [4.0, 4.0, 4.0]      # angular momentum damping [1/s]
+  # l̇_xy bounded so that its ZMP stays 20 mm inside the soles' support polygon (docs/controller.md
+  # "The CoP bound"): the humanoid's weakest push direction 0.438 → 0.844 of the capture-point bound.
+  cop_bound: true
+  cop_bound_margin_m: 0.02
 joint_friction:
   compensate: true
   lookahead_s: 0.05              # T [s]
