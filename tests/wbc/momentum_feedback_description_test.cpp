@@ -99,4 +99,20 @@ TEST(MomentumFeedbackDescription, BadLqrKeysFailAtLoad) {
             "momentum_feedback.lqr", "needs momentum_feedback.type: lqr");
 }
 
+TEST(MomentumFeedbackDescription, CopBoundKeys) {
+  const auto off = load("cb_off", "");
+  EXPECT_FALSE(off.cop_bound.enabled);
+  const auto on =
+      load("cb_on", "momentum_feedback:\n  cop_bound: true\n  cop_bound_margin_m: 0.015\n");
+  EXPECT_TRUE(on.cop_bound.enabled);
+  EXPECT_EQ(on.cop_bound.margin_m, 0.015);
+  expectBad("cb_neg", "momentum_feedback:\n  cop_bound_margin_m: -0.01\n",
+            "momentum_feedback.cop_bound_margin_m", "-0.01");
+  // The shipped default hierarchy has the bound on.
+  const auto d = mocca::wbc::loadControllerDescription(
+      mocca::sourceDir() / "controllers/default.yaml", robot());
+  EXPECT_TRUE(d.cop_bound.enabled);
+  EXPECT_EQ(d.cop_bound.margin_m, 0.02);
+}
+
 }  // namespace
