@@ -26,8 +26,8 @@ void registerCompareFeedback(CLI::App& app, Action& selected) {
   auto* c = app.add_subcommand("compare-feedback",
                                "PD (shipped, matched bandwidth) vs LQR momentum feedback: push "
                                "sweeps and half-bound pushes");
-  static std::string out, robots, layouts;
-  static bool quick = false, gains_only = false, summary_only = false;
+  static std::string out, robots, layouts, supports, laws;
+  static bool quick = false, gains_only = false, summary_only = false, resume = false;
   static int workers = 2, directions = 0, bisections = 0;
   c->add_option("--out", out, "output directory (summary.json, summary.md, *.csv, *.png, runs/)")
       ->required();
@@ -35,6 +35,10 @@ void registerCompareFeedback(CLI::App& app, Action& selected) {
   c->add_option("--robots", robots,
                 "comma-separated: humanoid,talos (default: both; quick: humanoid)");
   c->add_option("--layouts", layouts, "comma-separated: default,level3 (default: both)");
+  c->add_option("--supports", supports, "comma-separated: double,single (default: both)");
+  c->add_option("--laws", laws,
+                "comma-separated laws to run: pd,pd_matched,lqr (default: all; the others are "
+                "summarised from what --out already holds)");
   c->add_option("--directions", directions, "push directions (default 8, quick 4)")
       ->check(CLI::PositiveNumber);
   c->add_option("--bisections", bisections, "bisection steps (default 7, quick 4)")
@@ -44,6 +48,8 @@ void registerCompareFeedback(CLI::App& app, Action& selected) {
               "stepping-stones plan (gains-ROBOT-stepping-stones.{csv,png}) only");
   c->add_flag("--summary-only", summary_only,
               "run nothing: summarise the runs already in --out (same options as the run)");
+  c->add_flag("--resume", resume,
+              "skip the runs whose results --out already holds (continue an interrupted run)");
   c->add_option("--workers", workers, "worker processes (default 2)")->check(CLI::PositiveNumber);
   c->callback([&selected] {
     selected = [] {
@@ -52,11 +58,14 @@ void registerCompareFeedback(CLI::App& app, Action& selected) {
       o.quick = quick;
       o.robots = splitList(robots);
       o.layouts = splitList(layouts);
+      o.supports = splitList(supports);
+      o.laws = splitList(laws);
       o.directions = directions;
       o.bisections = bisections;
       o.workers = workers;
       o.gains_only = gains_only;
       o.summary_only = summary_only;
+      o.resume = resume;
       const auto s = scenario::compareFeedback(o);
       nlohmann::json brief;
       for (const auto& cs : s["cases"]) {

@@ -381,6 +381,21 @@ json compareFeedback(const FeedbackComparisonOptions& options) {
       throw InputError("", "--layouts", "unknown layout '" + l + "' (default, level3)");
     }
   }
+  if (o.supports.empty()) o.supports = {kSupports.begin(), kSupports.end()};
+  for (const auto& x : o.supports) {
+    if (std::find(kSupports.begin(), kSupports.end(), x) == kSupports.end()) {
+      throw InputError("", "--supports", "unknown support '" + x + "' (double, single)");
+    }
+  }
+  if (o.laws.empty()) o.laws = {kLaws.begin(), kLaws.end()};
+  for (const auto& x : o.laws) {
+    if (std::find(kLaws.begin(), kLaws.end(), x) == kLaws.end()) {
+      throw InputError("", "--laws", "unknown law '" + x + "' (pd, pd_matched, lqr)");
+    }
+  }
+  const auto runs = [&o](const std::string& law) {
+    return std::find(o.laws.begin(), o.laws.end(), law) != o.laws.end();
+  };
   const int dirs = o.directions > 0 ? o.directions : (o.quick ? 4 : 8);
   const int bisections = o.bisections > 0 ? o.bisections : (o.quick ? 4 : 7);
   const auto wall0 = std::chrono::steady_clock::now();
@@ -419,13 +434,13 @@ json compareFeedback(const FeedbackComparisonOptions& options) {
                       "time-varying LQR gains, " + ps.plan_file.filename().string() + " on the " +
                           key + " (controllers/default-lqr.yaml)");
     for (const auto& layout : o.layouts) {
-      for (const char* support : kSupports) {
+      for (const std::string& support : o.supports) {
         for (const char* law : kLaws) {
           detail::Group g{key, layout, support, law, {}, {}, rc.torso};
           const fs::path ctrl =
               writeComparisonController(o.out_dir / "controllers", key, law, layout, m);
           g.dir = o.out_dir / "runs" / key / layout / support / law;
-          g.spec = scenarioFor(rc, std::string(support) == "single", ctrl);
+          g.spec = scenarioFor(rc, support == "single", ctrl);
           groups.push_back(g);
         }
       }
@@ -441,8 +456,10 @@ json compareFeedback(const FeedbackComparisonOptions& options) {
   // Phase 1: the sweeps, one job per group and body.
   std::vector<Job> jobs;
   for (const auto& g : groups) {
+    if (!runs(g.law)) continue;
     for (const std::string& body : {std::string("base"), g.torso}) {
       const std::string tag = body == "base" ? "pelvis" : "torso";
+      if (o.resume && fs::exists(g.dir / ("sweep-" + tag) / "metrics.json")) continue;
       jobs.push_back({g.robot + "/" + g.layout + "/" + g.support + "/" + g.law + " sweep " + tag,
                       [&g, body, tag, dirs, bisections] {
                         SweepOptions so;
@@ -468,6 +485,8 @@ json compareFeedback(const FeedbackComparisonOptions& options) {
   // Phase 2: half the bound of the shipped PD's pelvis sweep, per direction, at the base.
   jobs.clear();
   for (const auto& g : groups) {
+    if (!runs(g.law)) continue;
+    if (o.resume && fs::exists(g.dir / "half" / "result.json")) continue;
     const bool have_default =
         std::find(o.layouts.begin(), o.layouts.end(), "default") != o.layouts.end();
     const fs::path pd_sweep = o.out_dir / "runs" / g.robot / (have_default ? "default" : g.layout) /

@@ -228,4 +228,19 @@ TEST(CompareFeedback, SmallestRunWritesEverySummaryPart) {
       mocca::InputError);
 }
 
+// --supports and --laws take only the names the comparison knows (checked before any run).
+TEST(CompareFeedback, UnknownSupportOrLawIsAnInputError) {
+  mocca::scenario::FeedbackComparisonOptions o;
+  o.out_dir = tempDir("names");
+  o.robots = {"humanoid"};
+  o.layouts = {"default"};
+  o.progress = false;
+  auto bad_support = o;
+  bad_support.supports = {"double", "triple"};
+  EXPECT_THROW(mocca::scenario::compareFeedback(bad_support), mocca::InputError);
+  auto bad_law = o;
+  bad_law.laws = {"lqr", "mpc"};
+  EXPECT_THROW(mocca::scenario::compareFeedback(bad_law), mocca::InputError);
+}
+
 }  // namespace

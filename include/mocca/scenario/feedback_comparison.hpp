@@ -113,18 +113,27 @@ struct FeedbackComparisonOptions {
   bool quick = false;
   std::vector<std::string> robots;   ///< "humanoid", "talos"; empty: both (quick: humanoid)
   std::vector<std::string> layouts;  ///< "default", "level3"; empty: both
-  int directions = 0;                ///< 0: 8 (quick 4)
-  int bisections = 0;                ///< 0: 7 (quick 4)
-  int workers = 2;                   ///< worker processes
+  /// "double", "single": the supports run and summarised; empty: both
+  std::vector<std::string> supports;
+  /// "pd", "pd_matched", "lqr": the laws whose runs are made; empty: all three. The others are
+  /// still summarised from what out_dir holds (missing: "–"), so a partial comparison can be
+  /// completed later into the same out_dir. The half-bound pushes need the pd pelvis sweep.
+  std::vector<std::string> laws;
+  int directions = 0;  ///< 0: 8 (quick 4)
+  int bisections = 0;  ///< 0: 7 (quick 4)
+  int workers = 2;     ///< worker processes
   /// write the controllers, matched_pd.json and the K(t) schedules (gains-ROBOT-stepping-stones.*)
   /// only (no runs)
   bool gains_only = false;
   bool summary_only = false;  ///< no runs: summarise the runs already in out_dir
+  /// skip the runs whose results out_dir already holds (a sweep's metrics.json, a half-bound
+  /// result.json): an interrupted comparison continues where it stopped
+  bool resume = false;
   bool progress = true;
 };
 
 /// Runs the comparison and writes its outputs into out_dir; returns summary.json's document.
-/// @throws InputError for an unknown robot or layout name
+/// @throws InputError for an unknown robot, layout, support or law name
 nlohmann::json compareFeedback(const FeedbackComparisonOptions& options);
 
 }  // namespace mocca::scenario
