@@ -34,6 +34,8 @@ ContactTracker::ContactTracker(const ContactEventParams& p) : params_(p) {
   check(p.margin >= 0.0, "margin", p.margin, "must be >= 0");
   check(p.fade_s > 0.0, "fade_s", p.fade_s, "must be positive");
   check(p.rearm_s >= 0.0, "rearm_s", p.rearm_s, "must be >= 0");
+  check(p.early_floor_fraction >= 0.0 && p.early_floor_fraction < 1.0, "early_floor_fraction",
+        p.early_floor_fraction, "must be in [0, 1)");
 }
 
 void ContactTracker::reset(ContactPhaseState state, int contact) {
@@ -42,17 +44,24 @@ void ContactTracker::reset(ContactPhaseState state, int contact) {
   count_ = 0;
   ramped_ = state == ContactPhaseState::kLoaded || state == ContactPhaseState::kUnloading;
   t_touchdown_ = t_liftoff_ = -std::numeric_limits<double>::infinity();
-  bound_ = 0.0;
+  bound_ = floor_ = 0.0;
+  early_ = false;
   active_ = false;
 }
 
-double ContactTracker::supportBound(double t, double t_plan, const PlannedContact& c) const {
+double ContactTracker::supportBound(double t, double t_plan, const PlannedContact& c) {
   const double fz = std::isfinite(c.fz) ? std::max(0.0, c.fz) : 0.0;
   const double margin = params_.margin > 0.0 ? params_.margin : params_.weight;
   const double rise = ramped_ ? 1.0 : smoothRamp(t_plan, c.t_start, c.t_start + params_.ramp_s).x;
   const double fade = 1.0 - smoothRamp(t_plan, c.t_end - params_.fade_s, c.t_end).x;
   const double ramp = ramped_ ? 1.0 : smoothRamp(t, t_touchdown_, t_touchdown_ + params_.ramp_s).x;
-  return ramp * (fz + margin * std::min(rise, fade));
+  // An early touchdown: the sole carries a small load from its touchdown on (ramped as the
+  // bound), so that it stays on the surface until the plan loads it; it fades with the contact.
+  // The plan's load (f_z* may start above 0 at t_start) then ramps in over ramp_s from the plan's
+  // t_start as it would from an on-time touchdown: the touchdown ramp is over by then.
+  floor_ = early_ ? ramp * fade * params_.early_floor_fraction * params_.weight : 0.0;
+  const double start = early_ ? rise : 1.0;
+  return std::max(floor_, ramp * start * (fz + margin * std::min(rise, fade)));
 }
 
 ContactStatus ContactTracker::update(double t, double t_plan, const Vector6& wrench_S,
@@ -107,6 +116,7 @@ ContactStatus ContactTracker::update(double t, double t_plan, const Vector6& wre
           state_ = params_.landing ? S::kLanding : S::kLoaded;
           t_touchdown_ = t;
           ramped_ = false;
+          early_ = t_plan < planned.t_start;
         } else {
           record(ContactEvent::kStumble);
           state_ = S::kStumbled;
@@ -136,6 +146,7 @@ ContactStatus ContactTracker::update(double t, double t_plan, const Vector6& wre
   const bool support = state_ == S::kLoaded || state_ == S::kLanding || state_ == S::kUnloading;
   out.state = state_;
   out.active = active_ = support && t_plan < planned.t_end;
+  floor_ = 0.0;
   bound_ = out.active ? supportBound(t, t_plan, planned) : 0.0;
   out.max_normal_force = bound_;
   // On the lift-off tick `planned` still describes the contact just left.

@@ -162,7 +162,16 @@ void PlanFollower::momentumReference(double tp, double t, MotionOutput* out) {
     cr.preferred.setZero();
     if (!out->contacts[s].active) continue;
     const int j = trajectory_.activePhase(effector_[s], tq);
-    if (j < 0) continue;
+    // An early touchdown's floor (ContactTracker::lastFloor): the sole is preferred to carry at
+    // least that, the extra force at the sole centre.
+    const double floor = trackers_[s].lastFloor();
+    if (j < 0) {
+      if (floor > 0.0) {
+        cr.preferred(2) = floor;
+        cr.has_preferred = true;
+      }
+      continue;
+    }
     const Eigen::Matrix3d R_SC = out->contacts[s].surface.R_WC.transpose() * phases[j].surface.R_WC;
     const Vector6 w = trajectory_.wrench(j, tq);
     ref.wrench_C[s].head<3>() = R_SC * w.head<3>();
@@ -176,6 +185,7 @@ void PlanFollower::momentumReference(double tp, double t, MotionOutput* out) {
     const double tx = std::max(0.0, h.y() - params_.preferred_cop_margin) * fz;
     cr.preferred(3) = std::clamp(cr.preferred(3), -tx, tx);
     cr.preferred(4) = std::clamp(cr.preferred(4), -ty, ty);
+    cr.preferred(2) = std::max(cr.preferred(2), floor);
   }
 }
 
@@ -404,6 +414,16 @@ void PlanFollower::update(const robot::SensorSnapshot& sensors, const robot::Rob
     cr.cop_margin = params_.cop_margin;
     conform(s, st, wrench, data, t, out);
     swingReference(s, st, data, t, out);
+  }
+  // Double support: the stance soles' CoP kept further inside.
+  int active = 0;
+  for (int s = 0; s < n; ++s) active += out->refs.contacts[s].active ? 1 : 0;
+  if (active >= 2) {
+    for (int s = 0; s < n; ++s) {
+      if (trackers_[s].state() != ContactPhaseState::kLoaded) continue;
+      auto& cr = out->refs.contacts[s];
+      cr.cop_margin = std::max(cr.cop_margin, params_.double_support_cop_margin);
+    }
   }
   detail::measureContacts(model_, slots_, data, out);
   momentumReference(tp, t, out);

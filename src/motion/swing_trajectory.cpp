@@ -92,18 +92,27 @@ void SwingTrajectory::setObstacles(std::vector<ObstacleBox> obstacles) {
   sunk_.assign(obstacles_.size(), 0.0);
 }
 
-// A box whose top face the lift-off sole centre lies below (within its footprint) by more than
-// kSunkTolerance is lower than the obstacle says: the foot stood on it there. For this swing it
-// is taken as lowered along its own z axis until its top passes through the sole centre.
-void SwingTrajectory::measureLiftOffSurface(const Eigen::Vector3d& p0) {
+// A box whose top face the lift-off sole centre lies below (within its footprint), or whose top
+// a corner of the lift-off sole lies below (a surface tilted against the plan: the sole turned
+// onto it while landing), by more than kSunkTolerance is lower than the obstacle says there: the
+// foot stood on it. For this swing it is taken as lowered along its own z axis until its top
+// passes through the deepest of the sole's centre and corners.
+void SwingTrajectory::measureLiftOffSurface(const Eigen::Vector3d& p0, const Eigen::Matrix3d& R0) {
   constexpr double kSunkTolerance = 0.005;  // the soft contact's sinking is ≈ 1 mm [m]
+  const double hx = params_.sole_half_extents.x(), hy = params_.sole_half_extents.y();
   for (std::size_t i = 0; i < obstacles_.size(); ++i) {
     const ObstacleBox& b = obstacles_[i];
-    const Eigen::Vector3d q = b.X_WB.linear().transpose() * (p0 - b.X_WB.translation());
+    const Eigen::Matrix3d R_BW = b.X_WB.linear().transpose();
+    const Eigen::Vector3d q = R_BW * (p0 - b.X_WB.translation());
     const Eigen::Vector3d& h = b.half_extents;
     const bool inside =
         std::abs(q.x()) <= h.x() && std::abs(q.y()) <= h.y() && std::abs(q.z()) <= h.z();
-    const double depth = h.z() - q.z();
+    double depth = h.z() - q.z();
+    for (int c = 0; c < 4; ++c) {
+      const Eigen::Vector3d corner =
+          R_BW * R0 * Eigen::Vector3d((c & 1) ? hx : -hx, (c & 2) ? hy : -hy, 0.0);
+      depth = std::max(depth, h.z() - (q.z() + corner.z()));
+    }
     sunk_[i] = inside && depth > kSunkTolerance ? depth : 0.0;
   }
 }
@@ -267,7 +276,7 @@ SwingTrajectory::Status SwingTrajectory::plan(double t0, const Eigen::Vector3d& 
   if (!finite || !(t1 > t0)) return status_;
   n0_ = R0.col(2).normalized();
   n1_ = R1.col(2).normalized();
-  measureLiftOffSurface(p0);
+  measureLiftOffSurface(p0, R0);
   if (n0_.z() < kMinNormalZ || n1_.z() < kMinNormalZ) return status_;
   p1_ = p1;
   phi_ = logSO3(R0.transpose() * R1);

@@ -183,8 +183,10 @@ TEST(ContactTracker, OnTimeTouchdownAndLiftOff) {
   EXPECT_EQ(r.tracker.contact(), 1);
 }
 
-TEST(ContactTracker, EarlyTouchdownKeepsTheBoundAtThePlansForce) {
-  Harness r(stepForce(1.0, 1.4));
+TEST(ContactTracker, EarlyTouchdownWithoutFloorKeepsTheBoundAtThePlansForce) {
+  ContactEventParams p = defaults();
+  p.early_floor_fraction = 0.0;
+  Harness r(stepForce(1.0, 1.4), p);
   onStoneFrom(r, 1.4);
   r.run(2.0);
   const auto td = r.events(ContactEvent::kTouchdown);
@@ -194,14 +196,57 @@ TEST(ContactTracker, EarlyTouchdownKeepsTheBoundAtThePlansForce) {
   for (double t = 1.404; t < 1.5; t += kDt) {
     EXPECT_TRUE(r.at(t).st.active) << t;
     EXPECT_EQ(r.at(t).st.max_normal_force, 0.0) << t;
+    EXPECT_EQ(r.tracker.lastFloor(), 0.0);
   }
-  // ... and rises with it after: never above f_z* + margin·S((t − t_start)/ramp).
+  // ... and ramps in from the plan's contact start as from an on-time touchdown:
+  // S·(f_z* + margin·S), S = S((t − t_start)/ramp).
   for (double t = 1.5; t < 2.0; t += kDt) {
     const double fz = r.plan.at(1, t).fz;
     const double rise = smoothRamp(t, 1.5, 1.55).x;
-    EXPECT_NEAR(r.at(t).st.max_normal_force, fz + kWeight * rise, 1e-9) << t;
+    EXPECT_NEAR(r.at(t).st.max_normal_force, rise * (fz + kWeight * rise), 1e-9) << t;
   }
   EXPECT_LT(r.largestStep(), kMaxStep);
+}
+
+TEST(ContactTracker, EarlyTouchdownCarriesTheFloorUntilThePlanLoadsIt) {
+  const ContactEventParams p = defaults();  // early_floor_fraction 0.05: 35 N
+  const double floor = p.early_floor_fraction * kWeight;
+  ASSERT_GT(floor, 0.0);
+  Harness r(stepForce(1.0, 1.4), p);
+  onStoneFrom(r, 1.4);
+  r.run(3.2);
+  const auto td = r.events(ContactEvent::kTouchdown);
+  ASSERT_EQ(td.size(), 1u);
+  EXPECT_NEAR(td[0].t, 1.404, 1e-9);
+  // From the detected touchdown the bound ramps to the floor over ramp_s (no jump) ...
+  for (double t = 1.404; t < 1.5; t += kDt) {
+    EXPECT_TRUE(r.at(t).st.active) << t;
+    EXPECT_NEAR(r.at(t).st.max_normal_force, floor * smoothRamp(t, 1.404, 1.454).x, 1e-9) << t;
+  }
+  // ... stays at least the floor once the plan's contact has started, the plan's load ramping in
+  // from t_start ...
+  for (double t = 1.5; t < 2.9 - 1e-9; t += kDt) {
+    const double fz = r.plan.at(1, t).fz;
+    const double rise = smoothRamp(t, 1.5, 1.55).x;
+    EXPECT_NEAR(r.at(t).st.max_normal_force, std::max(floor, rise * (fz + kWeight * rise)), 1e-9)
+        << t;
+  }
+  // ... and fades with the contact's margin over its last fade_s: 0 at t_end, inactive after.
+  for (double t = 2.9; t < 3.0 - 1e-9; t += kDt) {
+    const double fade = 1.0 - smoothRamp(t, 2.9, 3.0).x;
+    EXPECT_NEAR(r.at(t).st.max_normal_force,
+                std::max(floor * fade, r.plan.at(1, t).fz + kWeight * fade), 1e-9)
+        << t;
+  }
+  EXPECT_LT(r.at(2.999).st.max_normal_force, 0.01 * kWeight);
+  EXPECT_FALSE(r.at(3.0).st.active);
+  EXPECT_LT(r.largestStep(), kMaxStep);
+  // An on-time touchdown has no floor.
+  Harness on(stepForce(1.0, 1.5), p);
+  onStoneFrom(on, 1.5);
+  on.run(1.6);
+  EXPECT_EQ(on.tracker.lastFloor(), 0.0);
+  EXPECT_NEAR(on.at(1.6).st.max_normal_force, on.plan.at(1, on.at(1.6).tp).fz + kWeight, 1e-9);
 }
 
 TEST(ContactTracker, LateTouchdownHoldsThePlanClock) {

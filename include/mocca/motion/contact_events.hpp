@@ -36,6 +36,11 @@ struct ContactEventParams {
   double margin = 0.0;                 ///< bound above the plan's f_z* in support [N] (0: weight)
   double fade_s = 0.1;                 ///< the margin fades over the last fade_s of the contact [s]
   double rearm_s = 0.1;                ///< touchdown detection off this long after lift-off [s]
+  /// An early touchdown (before the plan's t_start) carries at least this · weight [N] from the
+  /// touchdown (ramped over ramp_s) until the contact's fade: the bound's floor and the force the
+  /// motion layer prefers there (docs/motion.md "Early touchdown"). 0: the plan's f_z* alone
+  /// (which is 0 until t_start: a sole resting unloaded on a surface higher than planned).
+  double early_floor_fraction = 0.05;
   /// true: a touchdown leads to kLanding, which settle() (or the contact's fade) ends; false: to
   /// kLoaded at once.
   bool landing = false;
@@ -117,10 +122,13 @@ class ContactTracker {
     return state_ == ContactPhaseState::kSwing || state_ == ContactPhaseState::kLifted;
   }
   double lastBound() const { return bound_; }  ///< [N]
+  /// The early touchdown's force floor at the last update [N] (0 unless the touchdown came before
+  /// the plan's t_start): the bound is at least this, and the preferred f_z should be too.
+  double lastFloor() const { return floor_; }
   const ContactEventParams& params() const { return params_; }
 
  private:
-  double supportBound(double t, double t_plan, const PlannedContact& c) const;
+  double supportBound(double t, double t_plan, const PlannedContact& c);
 
   ContactEventParams params_;
   ContactPhaseState state_ = ContactPhaseState::kSwing;
@@ -130,6 +138,8 @@ class ContactTracker {
   double t_liftoff_ = 0.0;    // detected lift-off [s]
   bool ramped_ = false;       // kLoaded from reset(): no touchdown ramp, no rise
   double bound_ = 0.0;
+  double floor_ = 0.0;
+  bool early_ = false;  // the current contact's touchdown came before its planned t_start
   bool active_ = false;
 };
 

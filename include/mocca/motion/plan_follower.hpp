@@ -56,6 +56,11 @@ struct PlanFollowerParams {
   /// The controller keeps each sole's CoP this far inside its edges
   /// (ContactReference::cop_margin) [m]: the stance margin must stay ≥ 5 mm.
   double cop_margin = 0.01;
+  /// In double support (another slot active too), a stance sole (kLoaded: not landing, not
+  /// unloading) keeps its CoP this far inside its edges instead [m]: with two soles the momentum
+  /// task can spare the room, and a trailing sole commanded to cop_margin rolls onto its edge
+  /// for single ticks (docs/motion.md "Early touchdown"). ≤ cop_margin: no change.
+  double double_support_cop_margin = 0.015;
   /// The slot's preferred wrench (the plan's) has its CoP kept at least this far inside the
   /// sole's edges [m] (its torque clipped; the plan's wrench is unchanged in the momentum
   /// reference): the planner may put a lightly loaded contact's CoP on the sole's corner, which a

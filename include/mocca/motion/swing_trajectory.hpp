@@ -134,7 +134,7 @@ class SwingTrajectory {
     double T = 1.0;
   };
   void build();
-  void measureLiftOffSurface(const Eigen::Vector3d& p0);
+  void measureLiftOffSurface(const Eigen::Vector3d& p0, const Eigen::Matrix3d& R0);
   double windowClearance(double* worst_deficit) const;
   void lift(double t, double& u, double& du, double& ddu) const;
   void descend(double t, double& w, double& dw, double& ddw) const;
