@@ -353,6 +353,20 @@ void PlanFollower::conform(int slot, const ContactStatus& st, const Vector6& wre
     settled = true;
   } else if (c.conforming() && st.event != ContactEvent::kTouchdown) {
     settled = c.update(t, wrench_S, data.position(f), data.rotation(f), data.twist(f));
+    // An early touchdown (ContactEventParams::early_floor_fraction): the sole has rested on the
+    // surface at the floor's force since its touchdown, its CoP where the controller put it (the
+    // plan's corner), not where the surface tilts it. At rest once the plan's contact starts, it
+    // has settled: turning it on that CoP would rock it as the plan loads it.
+    const int k = trackers_[slot].contact();
+    const auto& contacts = plan_.effectors[effector_[slot]].contacts;
+    const Vector6 V = data.twist(f);
+    if (!settled && k >= 0 && k < static_cast<int>(contacts.size()) &&
+        outcomes_[slot][k].offset_s < 0.0 && t_plan_ >= contacts[k].t_start &&
+        V.head<3>().norm() <= params_.conform.rest_speed &&
+        V.tail<3>().norm() <= params_.conform.rest_rate) {
+      c.finish(data.position(f), data.rotation(f));
+      settled = true;
+    }
   }
   if (settled) {
     trackers_[slot].settle();
