@@ -396,6 +396,20 @@ TEST(SwingTrajectory, LiftOffBelowItsStonesBoxLowersThatBox) {
   EXPECT_GE(b.minClearance(), params.clearance);
 }
 
+// A lift-off sole turned 5° against its box (the stone tilted more than planned: the sole turned
+// onto it while landing) has its centre on the box's top and its toe ≈ 1 cm inside: the box is
+// lowered by that deepest corner, and the swing clears it with an apex near the untilted one's
+// (before, the window lacked clearance at its start and the apex went to max_apex).
+TEST(SwingTrajectory, LiftOffSoleTiltedIntoItsBoxLowersThatBox) {
+  const Swing s = swingsOf("stepping-stones.yaml")[2];
+  SwingTrajectory flat({}, s.boxes), tilted({}, s.boxes);
+  ASSERT_EQ(flat.plan(s.t0, s.p0, s.R0, s.t1, s.p1, s.R1), SwingTrajectory::Status::kOk);
+  const Eigen::Matrix3d R0 = s.R0 * Eigen::AngleAxisd(0.0873, Vector3d::UnitY()).toRotationMatrix();
+  EXPECT_EQ(tilted.plan(s.t0, s.p0, R0, s.t1, s.p1, s.R1), SwingTrajectory::Status::kOk);
+  EXPECT_NEAR(tilted.apexHeight(), flat.apexHeight(), 0.03);
+  EXPECT_GE(tilted.minClearance(), SwingParams{}.clearance - 0.011);  // against the given box
+}
+
 TEST(SwingTrajectory, RejectsBadParameters) {
   SwingParams p;
   p.descent_speed = 0.0;
