@@ -6,7 +6,10 @@
 #include "commands.hpp"
 #include "mocca/common/error.hpp"
 
-int main(int argc, char** argv) {
+namespace {
+
+// The command line parsed and the selected command run; its errors propagate to main().
+int run(int argc, char** argv) {
   CLI::App app{"mocca: momentum-centred planning and control for torque-controlled humanoids"};
   app.set_version_flag("--version", MOCCA_VERSION);
   app.require_subcommand(1);
@@ -37,13 +40,24 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "mocca: no command given (see mocca --help)\n");
     return 2;
   }
+  return selected();
+}
+
+}  // namespace
+
+// Every exception ends here (bad input: exit 2, anything else: 1), the set-up's included: none
+// escapes main().
+int main(int argc, char** argv) {
   try {
-    return selected();
+    return run(argc, argv);
   } catch (const mocca::InputError& e) {
     std::fprintf(stderr, "mocca: error: %s\n", e.what());
     return 2;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "mocca: error: %s\n", e.what());
+    return 1;
+  } catch (...) {
+    std::fprintf(stderr, "mocca: error: an exception of unknown type\n");
     return 1;
   }
 }
