@@ -25,7 +25,8 @@ nlohmann::json timeCase(const robot::RobotModel& model, const wbc::ControllerDes
     refs.contacts[1].has_swing = true;
   }
   robot::RobotData data(model);
-  Eigen::VectorXd q = model.nominalConfiguration(), v = Eigen::VectorXd::Zero(model.nv());
+  const Eigen::VectorXd& q = model.nominalConfiguration();
+  Eigen::VectorXd v = Eigen::VectorXd::Zero(model.nv());
   data.update(q, v);
   if (single_support) {
     const int f = ctrl.contacts()[1].frame;

@@ -135,8 +135,8 @@ RobotPlan planForRobot(const contact::ContactPlan& plan, const robot::RobotModel
   for (const Pair& q : pairs) {
     contact::ContactSurface& s = p.effectors[q.e].contacts[q.c].surface;
     const std::string cf = effectorField(p, q.e) + ".contacts[" + std::to_string(q.c) + "]";
-    const Eigen::Vector3d p_meas = measured->position(q.frame);
-    const Eigen::Matrix3d R_meas = measured->rotation(q.frame);
+    const Eigen::Vector3d& p_meas = measured->position(q.frame);
+    const Eigen::Matrix3d& R_meas = measured->rotation(q.frame);
     const double dist = (s.p_WC - p_meas).norm();
     if (dist > options.position_tolerance) {
       throw InputError(plan.file.string(), cf + ".position_m",
