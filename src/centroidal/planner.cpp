@@ -33,7 +33,8 @@ PlannerParameters plannerParameters(const contact::ContactPlan& plan, double mas
   p.max_contact_distance = max_contact_distance;
   p.nominal_com_height = nominal_com_height;
   const std::string file = plan.file.string();
-  const YAML::Node& node = plan.planner;
+  if (!plan.planner) return p;
+  const YAML::Node& node = *plan.planner;
   if (!node || node.IsNull()) return p;
   for (const auto& kv : node) {
     const std::string key = kv.first.as<std::string>();

@@ -194,7 +194,7 @@ ContactPlan parseContactPlan(const std::string& yaml_text, const std::string& na
   }
   if (root["planner"]) {
     if (!root["planner"].IsMap()) rd.fail("planner", "expected a mapping");
-    plan.planner = root["planner"];
+    plan.planner = std::make_shared<const YAML::Node>(root["planner"]);
   }
   const YAML::Node effs = root["effectors"];
   if (!effs) rd.fail("effectors", "missing (a list of end-effectors)");

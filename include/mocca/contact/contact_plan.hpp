@@ -8,6 +8,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <filesystem>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -45,8 +46,10 @@ struct ContactPlan {
   /// Optional initial CoM position [m] (absent: the planner's reference at t = 0). The initial
   /// momentum is zero.
   std::optional<Eigen::Vector3d> initial_com;
-  /// The `planner:` section, left to the planner to read and validate (null if absent).
-  YAML::Node planner;
+  /// The `planner:` section, left to the planner to read and validate (null if absent). Held
+  /// through a pointer, shared and read-only: YAML::Node's assignment can throw (and rebinds the
+  /// node it is assigned to, which copies of the plan share), so a plan's moves could throw.
+  std::shared_ptr<const YAML::Node> planner;
 
   /// Number of contacts over all effectors.
   int numContacts() const;
