@@ -47,17 +47,38 @@ bool PlanMetrics::inPushWindow(double t) const {
   return false;
 }
 
-bool PlanMetrics::trackLanding(const PlanSlotTick& s, double t, SlotTrack* track) {
+void PlanMetrics::SoleRotation::resize(std::size_t slots) {
+  has_reference.resize(slots, false);
+  R_reference.resize(slots, Eigen::Matrix3d::Identity());
+}
+
+void PlanMetrics::SoleRotation::reference(std::size_t slot, const Eigen::Matrix3d& R_WS) {
+  R_reference[slot] = R_WS;
+  has_reference[slot] = true;
+}
+
+void PlanMetrics::SoleRotation::observe(std::size_t slot, const Eigen::Matrix3d& R_WS, double t) {
+  if (!has_reference[slot]) return;
+  const double angle = Eigen::AngleAxisd(R_reference[slot].transpose() * R_WS).angle();
+  if (angle > max_rad) {
+    max_rad = angle;
+    t_max_s = t;
+  }
+}
+
+bool PlanMetrics::trackLanding(std::size_t i, const PlanSlotTick& s, double t) {
   using S = motion::ContactPhaseState;
+  SlotTrack* track = &tracks_[i];
   const bool support = s.state == S::kLoaded || s.state == S::kLanding || s.state == S::kUnloading;
   if (!support) {  // the stance is over (lift-off) or not started
-    *track = SlotTrack{};
+    track->landing = false;
+    settled_rotation_.drop(i);
     return false;
   }
   if (s.state == S::kLanding) {
     if (!track->landing) {
       track->landing = true;
-      track->settled = false;
+      settled_rotation_.drop(i);
       track->t_land = t;
     }
     const double d = t - track->t_land;
@@ -69,21 +90,14 @@ bool PlanMetrics::trackLanding(const PlanSlotTick& s, double t, SlotTrack* track
   }
   if (track->landing) {  // the landing ended at this tick: the settled pose
     track->landing = false;
-    track->settled = true;
-    track->R_settled = s.R_WS;
+    settled_rotation_.reference(i, s.R_WS);
     const double d = t - track->t_land;
     if (d > max_landing_) {
       max_landing_ = d;
       t_landing_ = t;
     }
   }
-  if (track->settled) {
-    const double angle = Eigen::AngleAxisd(track->R_settled.transpose() * s.R_WS).angle();
-    if (angle > max_settled_rot_) {
-      max_settled_rot_ = angle;
-      t_settled_rot_ = t;
-    }
-  }
+  settled_rotation_.observe(i, s.R_WS, t);
   return false;
 }
 
@@ -91,25 +105,17 @@ bool PlanMetrics::trackLanding(const PlanSlotTick& s, double t, SlotTrack* track
 // pushes have ended; so does the recovery time. Sole rotation from the touchdown pose.
 void PlanMetrics::trackPushes(const PlanTick& tick) {
   using S = motion::ContactPhaseState;
-  if (push_tracks_.size() < tick.slots.size()) push_tracks_.resize(tick.slots.size());
   bool touchdown = false;
   for (std::size_t i = 0; i < tick.slots.size(); ++i) {
     const PlanSlotTick& s = tick.slots[i];
-    PushTrack& tr = push_tracks_[i];
+    SlotTrack& tr = tracks_[i];
     const bool loaded = s.state == S::kLoaded || s.state == S::kUnloading;
     if (tr.seen && !tr.loaded && s.state == S::kLoaded) touchdown = true;
     if (!loaded) {
-      tr.has_reference = false;
+      stance_rotation_.drop(i);
     } else if (tick.t_s >= criteria_.judge_from_s) {
-      if (!tr.has_reference) {
-        tr.R_touchdown = s.R_WS;
-        tr.has_reference = true;
-      }
-      const double angle = Eigen::AngleAxisd(tr.R_touchdown.transpose() * s.R_WS).angle();
-      if (angle > max_rotation_) {
-        max_rotation_ = angle;
-        t_rotation_ = tick.t_s;
-      }
+      if (!stance_rotation_.has_reference[i]) stance_rotation_.reference(i, s.R_WS);
+      stance_rotation_.observe(i, s.R_WS, tick.t_s);
     }
     tr.seen = true;
     tr.loaded = loaded;
@@ -138,16 +144,20 @@ void PlanMetrics::observe(const PlanTick& tick) {
   sum_l2_ += (tick.h - tick.h_ref).head<3>().squaredNorm();
   sum_k2_ += (tick.h - tick.h_ref).tail<3>().squaredNorm();
   max_hold_s_ = std::max(max_hold_s_, tick.t_s - tick.t_plan_s);
+  if (tracks_.size() < tick.slots.size()) {
+    tracks_.resize(tick.slots.size());
+    settled_rotation_.resize(tick.slots.size());
+    stance_rotation_.resize(tick.slots.size());
+  }
   trackPushes(tick);
   const bool push_window = inPushWindow(tick.t_s);
-  if (tracks_.size() < tick.slots.size()) tracks_.resize(tick.slots.size());
   const double f_min = criteria_.min_judged_force_fraction * weight_;
   for (std::size_t i = 0; i < tick.slots.size(); ++i) {
     const auto& s = tick.slots[i];
     using S = motion::ContactPhaseState;
     // The landing's own criteria are kept from the first tick on (its duration, the settled
     // sole's rotation); friction and CoP from judge_from_s.
-    const bool landing_exempt = trackLanding(s, tick.t_s, &tracks_[i]);
+    const bool landing_exempt = trackLanding(i, s, tick.t_s);
     if (tick.t_s < criteria_.judge_from_s) continue;
     if (s.state != S::kLoaded && s.state != S::kLanding && s.state != S::kUnloading) continue;
     const double fz = s.wrench_S[2];
@@ -232,14 +242,15 @@ nlohmann::json PlanMetrics::toJson(const std::vector<std::vector<motion::Contact
   c["min_stance_cop_margin_m"] =
       criterion(cop, criteria_.min_cop_margin_m, cop >= criteria_.min_cop_margin_m);
   if (!criteria_.pushes.empty()) {
-    c["max_stance_sole_rotation_rad"] = criterion(max_rotation_, criteria_.max_sole_rotation_rad,
-                                                  max_rotation_ < criteria_.max_sole_rotation_rad);
+    c["max_stance_sole_rotation_rad"] =
+        criterion(stance_rotation_.max_rad, criteria_.max_sole_rotation_rad,
+                  stance_rotation_.max_rad < criteria_.max_sole_rotation_rad);
   }
   c["max_landing_duration_s"] = criterion(max_landing_, criteria_.max_landing_s,
                                           max_landing_ <= criteria_.max_landing_s + 1e-9);
   c["max_settled_sole_rotation_rad"] =
-      criterion(max_settled_rot_, criteria_.max_settled_rotation_rad,
-                max_settled_rot_ < criteria_.max_settled_rotation_rad);
+      criterion(settled_rotation_.max_rad, criteria_.max_settled_rotation_rad,
+                settled_rotation_.max_rad < criteria_.max_settled_rotation_rad);
   c["fallback_ticks"] = criterion(fallback_ticks_, 0, fallback_ticks_ == 0);
   c["non_foot_contact_ticks"] = criterion(other_ticks_, 0, other_ticks_ == 0);
   c["motion_failure"] = {{"value", failure_.empty() ? "none" : failure_},
@@ -272,13 +283,13 @@ nlohmann::json PlanMetrics::toJson(const std::vector<std::vector<motion::Contact
            any_push_margin ? push_cop_margin_ : std::numeric_limits<double>::quiet_NaN()},
           {"push_window_min_stance_cop_margin_t_s",
            any_push_margin ? t_push_cop_ : std::numeric_limits<double>::quiet_NaN()},
-          {"max_stance_sole_rotation_rad", max_rotation_},
-          {"max_stance_sole_rotation_t_s", t_rotation_},
+          {"max_stance_sole_rotation_rad", stance_rotation_.max_rad},
+          {"max_stance_sole_rotation_t_s", stance_rotation_.t_max_s},
           {"min_landing_cop_margin_m",
            min_landing_cop_ < 1e8 ? nlohmann::json(min_landing_cop_) : nlohmann::json(nullptr)},
           {"min_landing_cop_margin_t_s", t_landing_cop_},
           {"max_landing_duration_t_s", t_landing_},
-          {"max_settled_sole_rotation_t_s", t_settled_rot_},
+          {"max_settled_sole_rotation_t_s", settled_rotation_.t_max_s},
           {"contacts_planned", p.planned},
           {"contacts_reached", p.reached},
           {"contacts", contacts},

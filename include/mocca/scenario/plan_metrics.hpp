@@ -100,7 +100,7 @@ class PlanMetrics {
   /// The least stance CoP margin inside the push windows, not judged (1e9: none) [m].
   double minPushWindowCopMargin() const { return push_cop_margin_; }
   /// The largest loaded sole rotation from its touchdown pose [rad].
-  double maxSoleRotation() const { return max_rotation_; }
+  double maxSoleRotation() const { return stance_rotation_.max_rad; }
   /// When push p's window ends (its recovery) [s]; NaN while not determined yet.
   double pushRecoveredAt(std::size_t p) const { return recovered_[p]; }
   int fallbackTicks() const { return fallback_ticks_; }
@@ -114,18 +114,29 @@ class PlanMetrics {
   /// when none was seen.
   double minLandingCopMargin() const { return min_landing_cop_; }
   /// The largest rotation of a sole from its settled pose, after its landing [rad].
-  double maxSettledRotation() const { return max_settled_rot_; }
+  double maxSettledRotation() const { return settled_rotation_.max_rad; }
 
  private:
-  /// Per slot: the landing in progress or the settled pose of the stance after it.
+  /// Per slot: the landing in progress, and the previous tick's state (touchdowns).
   struct SlotTrack {
-    bool landing = false;  ///< in kLanding since t_land
-    double t_land = 0.0;   ///< the detected touchdown [s]
-    bool settled = false;  ///< R_settled holds for the rest of the stance
-    Eigen::Matrix3d R_settled = Eigen::Matrix3d::Identity();
+    bool landing = false;               ///< in kLanding since t_land
+    double t_land = 0.0;                ///< the detected touchdown [s]
+    bool seen = false, loaded = false;  ///< observed before; kLoaded or kUnloading then
   };
-  /// Updates the slot's landing bookkeeping; true if its CoP is exempt at this tick.
-  bool trackLanding(const PlanSlotTick& s, double t, SlotTrack* track);
+  /// The soles' rotation from a reference pose each holds (per slot, from reference() until
+  /// drop()), and the largest one over the slots and when it occurred.
+  struct SoleRotation {
+    std::vector<bool> has_reference;
+    std::vector<Eigen::Matrix3d> R_reference;
+    double max_rad = 0.0, t_max_s = 0.0;
+    void resize(std::size_t slots);
+    void reference(std::size_t slot, const Eigen::Matrix3d& R_WS);
+    void drop(std::size_t slot) { has_reference[slot] = false; }
+    /// The sole's rotation from its reference at time t [s], if it holds one.
+    void observe(std::size_t slot, const Eigen::Matrix3d& R_WS, double t);
+  };
+  /// Updates slot i's landing bookkeeping; true if its CoP is exempt at this tick.
+  bool trackLanding(std::size_t i, const PlanSlotTick& s, double t);
 
   double weight_;
   PlanCriteria criteria_;
@@ -134,22 +145,17 @@ class PlanMetrics {
   double sum_l2_ = 0.0, sum_k2_ = 0.0;
   double max_hold_s_ = 0.0;
   std::vector<SlotTrack> tracks_;
-  double max_landing_ = 0.0, min_landing_cop_ = 1e9, max_settled_rot_ = 0.0;
-  double t_landing_ = 0.0, t_landing_cop_ = 0.0, t_settled_rot_ = 0.0;  // when [s]
+  double max_landing_ = 0.0, min_landing_cop_ = 1e9;
+  double t_landing_ = 0.0, t_landing_cop_ = 0.0;  // when [s]
+  SoleRotation settled_rotation_;  ///< from the pose a landing settled in, for its stance
   double t_friction_ = 0.0, t_cop_ = 0.0, t_com_ = 0.0;  // when the extremes occurred [s]
   std::string failure_;
-  // Per slot: the previous tick's state and the sole's orientation at its touchdown.
-  struct PushTrack {
-    bool seen = false, loaded = false;  ///< observed before; kLoaded or kUnloading then
-    bool has_reference = false;         ///< R_touchdown set in this loaded phase
-    Eigen::Matrix3d R_touchdown = Eigen::Matrix3d::Identity();
-  };
-  std::vector<PushTrack> push_tracks_;
+  /// From the pose of a loaded sole's first judged tick (its touchdown), for its stance.
+  SoleRotation stance_rotation_;
   // Per push: when the exemption ends [s] (NaN: not yet), and whether by a touchdown.
   std::vector<double> recovered_;
   std::vector<bool> recovered_by_touchdown_;
   double push_cop_margin_ = 1e9, t_push_cop_ = 0.0;
-  double max_rotation_ = 0.0, t_rotation_ = 0.0;
   bool inPushWindow(double t) const;
   void trackPushes(const PlanTick& tick);
 };
