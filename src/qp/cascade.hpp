@@ -240,6 +240,23 @@ class Cascade {
     return s.tolP * std::max(std::abs(bnd), ciNorm_[j] * s.xScale);
   }
   int guessAt(int g) const { return guessRow_[g].row; }
+  /// Row j takes no part in a stage: constant (zero norm) or fixed by a higher level.
+  bool inert(int j) const { return fixed_[j] != kFree || ciNorm_[j] == 0.0; }
+  /// Value c of row j above its upper bound (below its lower one) by more than rowTol().
+  bool aboveUpper(const Stage& s, int j, double c) const {
+    return c > upper_[j] + rowTol(s, j, upper_[j]);
+  }
+  bool belowLower(const Stage& s, int j, double c) const {
+    return c < lower_[j] - rowTol(s, j, lower_[j]);
+  }
+  /// The direct step's column c of M (first r entries) and right-hand side directRhs_[c]: a row's
+  /// coefficients and target, both times scale (the row unit-scaled).
+  template <class Coefficients>
+  void scaledColumn(Eigen::MatrixXd& M, int c, int r, const Coefficients& a, double target,
+                    double scale) {
+    M.col(c).head(r) = a * scale;
+    directRhs_[c] = target * scale;
+  }
   auto Q1(const Stage& s) { return ws_.Q.topLeftCorner(s.r, ws_.rank); }
   auto Q2(const Stage& s) { return ws_.Q.block(0, ws_.rank, s.r, s.r - ws_.rank); }
   bool minNormLsq(int mB, int kdim, bool hasLinear, double rayTol);

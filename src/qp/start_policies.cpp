@@ -73,7 +73,7 @@ void Cascade::admitStartRows(Stage& stage) {
   // consistent level (see the direct step): its rows and sides, before the rows the start
   // violates are put in the objective.
   for (int j = 0; j < iEnd; ++j) {
-    if (ciNorm_[j] == 0.0 || fixed_[j] != kFree) {
+    if (inert(j)) {
       state_[j] = kFree;
       continue;
     }
@@ -82,9 +82,9 @@ void Cascade::admitStartRows(Stage& stage) {
     const RowState guessed = state_[j];
     if (j >= iMid) {
       const double c = rowValue_[j];
-      if (c > upper_[j] + rowTol(stage, j, upper_[j]))
+      if (aboveUpper(stage, j, c))
         state_[j] = kAtUpper, startViolated = true;
-      else if (c < lower_[j] - rowTol(stage, j, lower_[j]))
+      else if (belowLower(stage, j, c))
         state_[j] = kAtLower, startViolated = true;
     }
     if (state_[j] != kFree && !ensureProjected(stage, j)) {  // fixed by higher levels
@@ -155,10 +155,8 @@ void Cascade::directStep(Stage& stage) {
   int cols = 0;
   for (int i = 0; i < mEq; ++i) {
     const int e = eqRow_[i];
-    const double scale = 1.0 / (sqrtWe[e] * aeNorm_[e]);
-    ws_.N.col(cols).head(r) = B_.row(i).head(r).transpose() * scale;
-    directRhs_[cols] = lsqTarget_[i] * scale;
-    ++cols;
+    scaledColumn(ws_.N, cols++, r, B_.row(i).head(r).transpose(), lsqTarget_[i],
+                 1.0 / (sqrtWe[e] * aeNorm_[e]));
   }
   const int rhoE = pivotedQr(ws_.N.data(), ldN, r, cols, 0.0, options.rankTol, ws_.perm.data(),
                              ws_.tau.data(), columnNorms_.data());
@@ -233,11 +231,10 @@ void Cascade::directStepToGuess(Stage& stage, int rhoE) {
   int nW = 0;
   for (int g = 0; g < nGuess; ++g) {
     const int j = guessAt(g);
-    const double sc = 1.0 / czNorm_[j];
-    guessColumns_.col(nW).head(r) = CZt_.col(j).head(r) * sc;  // projected when the guess was taken
     const double bnd = isUpper(guessRow_[g].side) ? upper_[j] : lower_[j];
-    directRhs_[nW] = (bnd - rowValue_[j] - CZt_.col(j).head(r).dot(step_.head(r))) * sc;
-    ++nW;
+    // CZt_ projected when the guess was taken.
+    scaledColumn(guessColumns_, nW++, r, CZt_.col(j).head(r),
+                 bnd - rowValue_[j] - CZt_.col(j).head(r).dot(step_.head(r)), 1.0 / czNorm_[j]);
   }
   applyQtToColumns(ws_.N.data(), ldN, r, rhoE, ws_.tau.data(), guessColumns_.data(), ldG, nW);
   double* G = guessColumns_.data() + rhoE;
@@ -272,14 +269,13 @@ bool Cascade::directStepEnds(Stage& stage, bool full) {
     if (dualEligible && nGuess == 0) {
       stepEnded = true;
       for (int j = 0; j < iEnd; ++j) {
-        if (fixed_[j] != kFree || ciNorm_[j] == 0.0) continue;
+        if (inert(j)) continue;
         const double end = rowValue_[j] + rowProducts_[j];
-        stepViolates += end > upper_[j] + rowTol(stage, j, upper_[j]) ||
-                        end < lower_[j] - rowTol(stage, j, lower_[j]);
+        stepViolates += aboveUpper(stage, j, end) || belowLower(stage, j, end);
       }
     }
     for (int j = 0; j < iEnd && full; ++j) {
-      if (fixed_[j] != kFree || ciNorm_[j] == 0.0 || guessStamp_[j] == stamp_) continue;
+      if (inert(j) || guessStamp_[j] == stamp_) continue;
       const double sj = rowProducts_[j];
       const double end = rowValue_[j] + sj;
       if (guessStamp_[j] == -stamp_ - 1) {  // a dependent guess row: met to rounding
@@ -327,8 +323,7 @@ void Cascade::dualStart(Stage& s) {
   const int r = s.r;
   dualStart_.clear(r);
   for (int j = 0; j < s.iMid; ++j) {
-    if (fixed_[j] != kFree || ciNorm_[j] == 0.0 || (lower_[j] == -kInf && upper_[j] == kInf))
-      continue;
+    if (inert(j) || (lower_[j] == -kInf && upper_[j] == kInf)) continue;
     if (!ensureProjected(s, j)) continue;
     dualStart_.addRow(j, CZt_.col(j).data(), rowValue_[j], lower_[j], upper_[j],
                       rowTol(s, j,
