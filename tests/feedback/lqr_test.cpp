@@ -52,14 +52,42 @@ int numEffectors(const centroidal::MomentumTrajectory& traj) {
   return n;
 }
 
+// A humanoid sole (0.11 m × 0.06 m half-extents) at p_WC, turned by R_WC.
+contact::ContactSurface sole(const Eigen::Vector3d& p_WC,
+                             const Eigen::Matrix3d& R_WC = Eigen::Matrix3d::Identity()) {
+  contact::ContactSurface s;
+  s.p_WC = p_WC;
+  s.R_WC = R_WC;
+  s.half_extents = {0.11, 0.06};
+  return s;
+}
+
+// The scaled model and the stationary Riccati solution at a trajectory's operating point at t.
+struct Stationary {
+  ScaledModel model;
+  CareResult care;
+};
+Stationary stationaryAt(const centroidal::MomentumTrajectory& traj, double t, const LqrCost& cost) {
+  Stationary st{scaledModel(operatingPoint(traj, t), cost), {}};
+  st.care = solveStationary(st.model, cost);
+  return st;
+}
+
+// How many heap allocations f() makes.
+template <class F>
+long allocationsOf(F&& f) {
+  mocca::test::AllocationCounter counter;
+  f();
+  return counter.count();
+}
+
 TEST(TimeVaryingLqr, FiniteHorizonGainsConvergeToTheStationaryOnes) {
   const auto traj = fixtures::staticTrajectory(6.0);
   const LqrCost cost;
   const TimeVaryingLqr tv(traj, cost, {.max_step = 0.01, .stationary_terminal = false});
-  const ScaledModel m = scaledModel(operatingPoint(traj, 0.0), cost);
-  const CareResult st = solveStationary(m, cost);
-  ASSERT_TRUE(st.converged);
-  const Matrix9 Pst = st.P;
+  const Stationary st = stationaryAt(traj, 0.0, cost);
+  ASSERT_TRUE(st.care.converged);
+  const Matrix9 Pst = st.care.P;
   // At the horizon's end P = 0; 5 s before it (many closed-loop time constants) P = P_stationary.
   EXPECT_EQ(tv.riccati(traj.duration()).norm(), 0.0);
   EXPECT_GT((tv.riccati(traj.duration() - 0.05) - Pst).norm(), 0.1 * Pst.norm());
@@ -153,12 +181,9 @@ TEST(Lqr, ShippedCostClosedLoopPolesOfEveryStanceSetOfTheShippedPlans) {
 // independent CARE on the 9 × 12 input, general solver): same P̃, and the law's per-contact
 // corrections equal −m R_u⁻¹ B̃ᵀ P̃ S_x δx. With E = 0 the mix is the identity.
 TEST(Lqr, AngularRateCostIsTheLqrOnTheStackedWrenches) {
-  contact::ContactSurface left, right;
-  left.p_WC = {0.01, 0.1, 0.0};
-  left.half_extents = {0.11, 0.06};
-  right = left;
-  right.p_WC = {-0.03, -0.1, 0.02};
-  right.R_WC = Eigen::AngleAxisd(0.2, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  const contact::ContactSurface left = sole({0.01, 0.1, 0.0});
+  const contact::ContactSurface right = sole(
+      {-0.03, -0.1, 0.02}, Eigen::AngleAxisd(0.2, Eigen::Vector3d::UnitY()).toRotationMatrix());
   const double m = fixtures::kMass;
   const OperatingPoint op = staticEquilibrium(m, {0.02, 0.03, 0.8}, {{0, left}, {1, right}});
   LqrCost cost;
@@ -228,26 +253,19 @@ TEST(TimeVaryingLqr, AngularRateCostGainsConvergeToTheStationaryOnes) {
   LqrCost cost;
   cost.r_angular_rate = {4.0, 4.0, 4.0};
   const TimeVaryingLqr tv(traj, cost, {.max_step = 0.01, .stationary_terminal = false});
-  const ScaledModel sm = scaledModel(operatingPoint(traj, 0.0), cost);
-  const CareResult st = solveStationary(sm, cost);
-  ASSERT_TRUE(st.converged);
+  const Stationary st = stationaryAt(traj, 0.0, cost);
+  ASSERT_TRUE(st.care.converged);
   MomentumReference ref;
   std::vector<ContactMeasurement> contacts(2);
   referenceAt(traj, 0.5, &ref, &contacts);
   const LawGains g = tv.gains(0.5, ref);
-  const LawGains gs = lawGains(traj.mass(), st.P, sm);
+  const LawGains gs = lawGains(traj.mass(), st.care.P, st.model);
   EXPECT_LT((g.Y - gs.Y).norm(), 1e-4 * gs.Y.norm());
   // The per-tick factor allocates nothing.
   MomentumState x = ref.state;
   x.r.x() += 0.01;
   FeedbackOutput out;
-  long allocations = 0;
-  {
-    mocca::test::AllocationCounter counter;
-    tv.evaluate(0.5, x, ref, contacts, &out);
-    allocations = counter.count();
-  }
-  EXPECT_EQ(allocations, 0);
+  EXPECT_EQ(allocationsOf([&] { tv.evaluate(0.5, x, ref, contacts, &out); }), 0);
   EXPECT_TRUE(out.momentum_rate.allFinite());
   // and the price matters: without it the gains differ by far more than that.
   LqrCost free = cost;
@@ -266,12 +284,12 @@ TEST(Lqr, CoMToAngularMomentumCouplingHasTheDerivedSign) {
   // cancelling it with ankle torques would cost the push-back force.
   const auto traj = fixtures::staticTrajectory(3.0);
   const LqrCost cost;
-  const ScaledModel m = scaledModel(operatingPoint(traj, 0.0), cost);
+  const Stationary st = stationaryAt(traj, 0.0, cost);
+  const ScaledModel& m = st.model;
   EXPECT_NEAR(m.A(7, 0), 9.81, 1e-6);
   EXPECT_NEAR(m.A(6, 1), -9.81, 1e-6);
-  const CareResult st = solveStationary(m, cost);
-  ASSERT_TRUE(st.converged);
-  const Matrix9 P = st.P;
+  ASSERT_TRUE(st.care.converged);
+  const Matrix9 P = st.care.P;
   const Eigen::Matrix<double, 6, 9> K = totalWrenchGain(traj.mass(), P, m);
   EXPECT_GT(K(0, 0), 0.0);  // δF_x = −K δr_x < 0: push back
   EXPECT_GT(K(1, 1), 0.0);
@@ -399,13 +417,10 @@ TEST(Lqr, LawIsExactAtTheReferenceAndAllocatesNothing) {
   referenceAt(traj, 3.0, &ref, &contacts);
   MomentumState x = ref.state;
   x.r.x() += 0.01;
-  long allocations = 0;
-  {
-    mocca::test::AllocationCounter counter;
-    for (int k = 0; k < 100; ++k) tv.evaluate(3.0 + 1e-3 * k, x, ref, contacts, &out);
-    allocations = counter.count();
-  }
-  EXPECT_EQ(allocations, 0);
+  EXPECT_EQ(allocationsOf([&] {
+              for (int k = 0; k < 100; ++k) tv.evaluate(3.0 + 1e-3 * k, x, ref, contacts, &out);
+            }),
+            0);
   EXPECT_TRUE(out.momentum_rate.allFinite());
   // A bad measurement: no NaN out, the feed-forward wrenches.
   x.r.x() = std::numeric_limits<double>::quiet_NaN();
@@ -421,11 +436,7 @@ TEST(Lqr, LawIsExactAtTheReferenceAndAllocatesNothing) {
 }
 
 TEST(StationaryLqr, TableFollowsAnUnloadingFootAndAllocatesNothing) {
-  contact::ContactSurface left, right;
-  left.p_WC = {0.0, 0.1, 0.0};
-  left.half_extents = {0.11, 0.06};
-  right = left;
-  right.p_WC = {0.0, -0.1, 0.0};
+  const contact::ContactSurface left = sole({0.0, 0.1, 0.0}), right = sole({0.0, -0.1, 0.0});
   const std::vector<contact::ContactSurface> feet{left, right};
   const double m = fixtures::kMass, mg = m * 9.81;
   const StationaryLqr lqr(m, {0.0, 0.0, 0.8}, feet, LqrCost{});
@@ -456,13 +467,7 @@ TEST(StationaryLqr, TableFollowsAnUnloadingFootAndAllocatesNothing) {
   MomentumState x = ref.state;
   x.r.x() += 0.02;
   FeedbackOutput out;
-  long allocations = 0;
-  {
-    mocca::test::AllocationCounter counter;
-    lqr.evaluate(0.0, x, ref, contacts, &out);
-    allocations = counter.count();
-  }
-  EXPECT_EQ(allocations, 0);
+  EXPECT_EQ(allocationsOf([&] { lqr.evaluate(0.0, x, ref, contacts, &out); }), 0);
   const double d0 = (out.preferred[0] - ref.wrench_C[0]).head<3>().norm();
   const double d1 = (out.preferred[1] - ref.wrench_C[1]).head<3>().norm();
   EXPECT_GT(d1, 0.0);
@@ -470,13 +475,6 @@ TEST(StationaryLqr, TableFollowsAnUnloadingFootAndAllocatesNothing) {
   // A forward CoM error: the law pushes back.
   EXPECT_LT(out.momentum_rate(0), 0.0);
 }
-
-}  // namespace
-
-namespace {
-
-using namespace mocca;
-using namespace mocca::feedback;
 
 TEST(TimeVaryingLqr, FlightHasNoGainAndPropagatesTheFreeDynamics) {
   const auto& traj = fixtures::plannedTrajectory("jump");
