@@ -255,26 +255,18 @@ void Cascade::directStepToGuess(Stage& stage, int rhoE) {
 }
 
 bool Cascade::directStepEnds(Stage& stage, bool full) {
-  const auto r = stage.r;
-  const auto iEnd = stage.iEnd;
-  const auto startViolated = stage.startViolated;
-  const auto dualEligible = stage.dualEligible;
-  auto& stepEnded = stage.stepEnded;
-  auto& stepViolates = stage.stepViolates;
-  const auto nGuess = stage.nGuess;
-  auto& nDepGuess = stage.nDepGuess;
-  const double pNorm = full ? step_.head(r).cwiseAbs().maxCoeff() : 0.0;
-  if (full && iEnd > 0 && (pNorm > 0.0 || startViolated || nDepGuess > 0)) {
-    const double pxNorm = rowMotion(iEnd);
-    if (dualEligible && nGuess == 0) {
-      stepEnded = true;
-      for (int j = 0; j < iEnd; ++j) {
+  const double pNorm = full ? step_.head(stage.r).cwiseAbs().maxCoeff() : 0.0;
+  if (full && stage.iEnd > 0 && (pNorm > 0.0 || stage.startViolated || stage.nDepGuess > 0)) {
+    const double pxNorm = rowMotion(stage.iEnd);
+    if (stage.dualEligible && stage.nGuess == 0) {
+      stage.stepEnded = true;
+      for (int j = 0; j < stage.iEnd; ++j) {
         if (inert(j)) continue;
         const double end = rowValue_[j] + rowProducts_[j];
-        stepViolates += aboveUpper(stage, j, end) || belowLower(stage, j, end);
+        stage.stepViolates += aboveUpper(stage, j, end) || belowLower(stage, j, end);
       }
     }
-    for (int j = 0; j < iEnd && full; ++j) {
+    for (int j = 0; j < stage.iEnd && full; ++j) {
       if (inert(j) || guessStamp_[j] == stamp_) continue;
       const double sj = rowProducts_[j];
       const double end = rowValue_[j] + sj;
@@ -290,7 +282,7 @@ bool Cascade::directStepEnds(Stage& stage, bool full) {
       if (std::abs(sj) <= 1e-13 * ciNorm_[j] * pxNorm) continue;
       full = sj > 0.0 ? end <= upper_[j] : end >= lower_[j];
     }
-    if (full) rowChange_.head(iEnd) = rowProducts_.head(iEnd);
+    if (full) rowChange_.head(stage.iEnd) = rowProducts_.head(stage.iEnd);
   }
   return full;
 }
