@@ -13,7 +13,7 @@ std::vector<LegGeometry> legGeometry(const RobotModel& model, const RobotData& d
   const mjModel* m = model.mj();
   const mjData* d = data.mj();
   const int base = model.baseBody();
-  const Eigen::Matrix3d R_WB = data.rotation(model.baseFrame());
+  const Eigen::Matrix3d& R_WB = data.rotation(model.baseFrame());
   const Eigen::Matrix3d R_WY = Eigen::AngleAxisd(yawOf(R_WB), Eigen::Vector3d::UnitZ()).matrix();
   std::vector<LegGeometry> out;
   for (std::size_t i = 0; i < model.feet().size(); ++i) {
