@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <iterator>
 
 #include "mocca/common/error.hpp"
 #include "mocca/common/paths.hpp"
@@ -263,10 +264,18 @@ TEST(Scenario, SingleLegCountsSwingFootContactsOnceLifted) {
   // release: the ticks after the lift time count; before that (a support, then lifting) nothing.
   // (The release comes at the detected lift-off, here at the unloading's start, 0.6 s; pressed
   // 2 cm down from there the foot tilted the robot until it left the ground at 0.92 s.)
+  // The controller is the shipped one without the CoP bound on l̇: with the bound, the rate it
+  // clips tilts the robot the other way and the pressed foot leaves the ground at once, which
+  // is not the counting this test is about.
+  std::ifstream shipped(mocca::sourceDir() / "controllers/default.yaml");
+  std::string controller((std::istreambuf_iterator<char>(shipped)), std::istreambuf_iterator<char>());
+  const std::string on = "cop_bound: true";
+  ASSERT_NE(controller.find(on), std::string::npos);
+  controller.replace(controller.find(on), on.size(), "cop_bound: false");
+  const fs::path description = writeScenario("flat_swing_controller", controller);
   const std::string text =
       "name: t\nrobot: " + (mocca::sourceDir() / "robots/humanoid.yaml").string() +
-      "\nduration_s: 1.1\ncontroller:\n  type: wbc\n  description: " +
-      (mocca::sourceDir() / "controllers/default.yaml").string() +
+      "\nduration_s: 1.1\ncontroller:\n  type: wbc\n  description: " + description.string() +
       "\nsingle_leg:\n  support: left_foot\n  shift_start_s: 0.1\n"
       "  shift_duration_s: 0.5\n  unload_duration_s: 0.1\n"
       "  lift_height_m: -0.01\n  lift_duration_s: 0.2\n"
