@@ -268,7 +268,8 @@ TEST(Scenario, SingleLegCountsSwingFootContactsOnceLifted) {
   // clips tilts the robot the other way and the pressed foot leaves the ground at once, which
   // is not the counting this test is about.
   std::ifstream shipped(mocca::sourceDir() / "controllers/default.yaml");
-  std::string controller((std::istreambuf_iterator<char>(shipped)), std::istreambuf_iterator<char>());
+  std::string controller((std::istreambuf_iterator<char>(shipped)),
+                         std::istreambuf_iterator<char>());
   const std::string on = "cop_bound: true";
   ASSERT_NE(controller.find(on), std::string::npos);
   controller.replace(controller.find(on), on.size(), "cop_bound: false");
