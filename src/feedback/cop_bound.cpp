@@ -56,27 +56,19 @@ double rayExit(const Points& hull, int m, const Eigen::Vector2d& p0, const Eigen
   return s;
 }
 
-}  // namespace
-
-Eigen::Vector2d impliedZmp(double mass, const Eigen::Vector3d& gravity_W,
-                           const Eigen::Vector3d& r_W, double z_s, const Eigen::Vector3d& ldot) {
-  const Eigen::Vector3d f = ldot - mass * gravity_W;
-  return r_W.head<2>() - (r_W.z() - z_s) * f.head<2>() / f.z();
-}
-
-double boundRateByCop(double mass, const Eigen::Vector3d& gravity_W, const Eigen::Vector3d& r_W,
-                      std::span<const ContactMeasurement> contacts, double margin_m,
-                      const Vector6& ref_rate, Vector6* rate) {
-  if (!rate->allFinite() || !ref_rate.allFinite() || !r_W.allFinite()) return 1.0;
-  Points pts, hull;
+// The active soles' support polygon shrunk by margin_m (hull, m vertices) and their mean height
+// z_s. false: no active slot (hull and z_s untouched).
+bool supportPolygon(std::span<const ContactMeasurement> contacts, double margin_m, Points* hull,
+                    int* m, double* z_s) {
+  Points pts;
   int n = 0, active = 0;
-  double z_s = 0.0;
+  double z = 0.0;
   const int nc = std::min(static_cast<int>(contacts.size()), kMaxContacts);
   for (int i = 0; i < nc; ++i) {
     const contact::ContactSurface& c = contacts[i].surface;
     if (!contacts[i].active || !c.p_WC.allFinite() || !c.R_WC.allFinite()) continue;
     ++active;
-    z_s += c.p_WC.z();
+    z += c.p_WC.z();
     if (c.type == contact::ContactType::kPoint) {
       pts[n++] = c.p_WC.head<2>();
       continue;
@@ -90,9 +82,28 @@ double boundRateByCop(double mass, const Eigen::Vector3d& gravity_W, const Eigen
       }
     }
   }
-  if (active == 0) return 1.0;
-  z_s /= active;
-  const int m = convexHull(pts, n, &hull);
+  if (active == 0) return false;
+  *z_s = z / active;
+  *m = convexHull(pts, n, hull);
+  return true;
+}
+
+}  // namespace
+
+Eigen::Vector2d impliedZmp(double mass, const Eigen::Vector3d& gravity_W,
+                           const Eigen::Vector3d& r_W, double z_s, const Eigen::Vector3d& ldot) {
+  const Eigen::Vector3d f = ldot - mass * gravity_W;
+  return r_W.head<2>() - (r_W.z() - z_s) * f.head<2>() / f.z();
+}
+
+double boundRateByCop(double mass, const Eigen::Vector3d& gravity_W, const Eigen::Vector3d& r_W,
+                      std::span<const ContactMeasurement> contacts, double margin_m,
+                      const Vector6& ref_rate, Vector6* rate) {
+  if (!rate->allFinite() || !ref_rate.allFinite() || !r_W.allFinite()) return 1.0;
+  Points hull;
+  int m = 0;
+  double z_s = 0.0;
+  if (!supportPolygon(contacts, margin_m, &hull, &m, &z_s)) return 1.0;
   const Eigen::Vector3d ldot = rate->head<3>();
   const double f_z = ldot.z() - mass * gravity_W.z();
   if (m < 3 || !(r_W.z() - z_s > 0.0) || !(f_z > 0.0)) return 1.0;
@@ -109,6 +120,27 @@ double boundRateByCop(double mass, const Eigen::Vector3d& gravity_W, const Eigen
   const double s = rayExit(hull, m, p0, p1 - p0);
   rate->head<2>() = anchor + s * (rate->head<2>() - anchor);
   return s;
+}
+
+double copFeedbackScale(double mass, const Eigen::Vector3d& gravity_W, const Eigen::Vector3d& r_W,
+                        std::span<const ContactMeasurement> contacts, double margin_m,
+                        const Eigen::Vector3d& ldot_ff, const Eigen::Vector3d& ldot) {
+  if (!ldot.allFinite() || !ldot_ff.allFinite() || !r_W.allFinite()) return 1.0;
+  Points hull;
+  int m = 0;
+  double z_s = 0.0;
+  if (!supportPolygon(contacts, margin_m, &hull, &m, &z_s)) return 1.0;
+  const double f1 = ldot.z() - mass * gravity_W.z(), f0 = ldot_ff.z() - mass * gravity_W.z();
+  if (m < 3 || !(r_W.z() - z_s > 0.0) || !(f1 > 0.0) || !(f0 > 0.0)) return 1.0;
+  const Eigen::Vector2d p1 = impliedZmp(mass, gravity_W, r_W, z_s, ldot);
+  if (inside(hull, m, p1)) return 1.0;
+  const Eigen::Vector2d p0 = impliedZmp(mass, gravity_W, r_W, z_s, ldot_ff);
+  if (!inside(hull, m, p0)) return 1.0;
+  // l̇(α) = l̇_ff + α (l̇ − l̇_ff) puts the ZMP at p0 + s (p1 − p0) with
+  // s = α f1 / ((1 − α) f0 + α f1) (f0, f1 > 0: a segment); inverted at the polygon's exit s.
+  const double s = rayExit(hull, m, p0, p1 - p0);
+  const double den = s * f0 + (1.0 - s) * f1;
+  return den > 0.0 ? std::clamp(s * f0 / den, 0.0, 1.0) : 0.0;
 }
 
 }  // namespace mocca::feedback

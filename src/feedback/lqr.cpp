@@ -119,6 +119,7 @@ struct RhsModel {
 TimeVaryingLqr::TimeVaryingLqr(const centroidal::MomentumTrajectory& trajectory,
                                const LqrCost& cost, const TimeVaryingOptions& options)
     : cost_(cost),
+      bound_(options.cop_bound),
       mass_(trajectory.mass()),
       gravity_(trajectory.gravity()),
       angular_rate_cost_(cost.r_angular_rate.maxCoeff() > 0.0) {
@@ -253,7 +254,7 @@ void TimeVaryingLqr::evaluate(double t, const MomentumState& x, const MomentumRe
                               std::span<const ContactMeasurement> contacts,
                               FeedbackOutput* out) const {
   const LawGains g = gains(t, ref);
-  evaluateLaw(mass_, gravity_, x, ref, contacts, g, out);
+  evaluateLaw(mass_, gravity_, x, ref, contacts, g, out, bound_);
 }
 
 std::vector<double> TimeVaryingLqr::switchTimes() const {
@@ -268,8 +269,12 @@ std::vector<double> TimeVaryingLqr::switchTimes() const {
 StationaryLqr::StationaryLqr(double mass, const Eigen::Vector3d& com_W,
                              std::span<const contact::ContactSurface> contacts, const LqrCost& cost,
                              const std::vector<double>& unload_samples,
-                             const Eigen::Vector3d& gravity_W)
-    : mass_(mass), gravity_(gravity_W), cost_(cost), slots_(static_cast<int>(contacts.size())) {
+                             const Eigen::Vector3d& gravity_W, const CopBound& cop_bound)
+    : mass_(mass),
+      gravity_(gravity_W),
+      cost_(cost),
+      bound_(cop_bound),
+      slots_(static_cast<int>(contacts.size())) {
   const int n = slots_;
   if (n > kMaxContacts) throw std::length_error("more contacts than feedback::kMaxContacts");
   const double g = gravity_W.norm();
@@ -353,7 +358,7 @@ void StationaryLqr::evaluate(double t, const MomentumState& x, const MomentumRef
   for (int i = 0; i < n; ++i) load[i] = shares ? load[i] / total : -1.0;
   const Entry* e = mask != 0 ? select(mask, load) : nullptr;
   const LawGains gains = e != nullptr ? lawGains(mass_, e->P, e->model) : LawGains{};
-  evaluateLaw(mass_, gravity_, x, ref, contacts, gains, out);
+  evaluateLaw(mass_, gravity_, x, ref, contacts, gains, out, bound_);
 }
 
 }  // namespace mocca::feedback

@@ -15,11 +15,13 @@ double msSince(std::chrono::steady_clock::time_point t0) {
 }  // namespace
 
 Replanner::Replanner(contact::ContactPlan plan, centroidal::PlannerParameters params,
-                     const ReplanParams& replan, std::optional<feedback::LqrCost> lqr)
+                     const ReplanParams& replan, std::optional<feedback::LqrCost> lqr,
+                     const feedback::TimeVaryingOptions& lqr_options)
     : plan_(std::move(plan)),
       params_(std::move(params)),
       replan_(replan),
       lqr_(std::move(lqr)),
+      lqr_options_(lqr_options),
       reference_(std::make_shared<const centroidal::CentroidalReference>(
           plan_, params_.mass, params_.nominal_com_height, params_.reference_smoothing)) {
   next_rate_t_ = replan_.rate_hz > 0.0 ? 1.0 / replan_.rate_hz : 0.0;
@@ -72,7 +74,8 @@ void Replanner::solve(Job* job) const {
   job->result = centroidal::planMomentum(cut, p, opt);
   if (job->result.success && lqr_) {
     const auto t0 = std::chrono::steady_clock::now();
-    job->law = std::make_unique<feedback::TimeVaryingLqr>(job->result.trajectory, *lqr_);
+    job->law =
+        std::make_unique<feedback::TimeVaryingLqr>(job->result.trajectory, *lqr_, lqr_options_);
     job->lqr_ms = msSince(t0);
   }
 }

@@ -195,7 +195,7 @@ std::unique_ptr<feedback::MomentumFeedback> makeFeedbackLaw(const robot::RobotMo
   }
   return std::make_unique<feedback::StationaryLqr>(model.totalMass(), d0.com(), soles, w.desc.lqr,
                                                    std::vector<double>{0.25, 0.1, 0.05, 0.02},
-                                                   model.gravity());
+                                                   model.gravity(), w.desc.cop_bound);
 }
 
 // @param d0 the model data at the initial state. @throws InputError (the scenario's file) for a

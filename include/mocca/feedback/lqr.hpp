@@ -85,6 +85,9 @@ struct TimeVaryingOptions {
   double max_step = 0.01;  ///< largest RK4 step inside a phase [s]
   /// true: terminal P̃ = the final set's stationary solution; false: P̃(T) = 0 (finite horizon).
   bool stationary_terminal = true;
+  /// The CoP bound on the whole feedback term (evaluateLaw; docs/controller.md "The CoP bound
+  /// for the LQR"); off by default.
+  CopBound cop_bound;
 };
 
 class TimeVaryingLqr : public MomentumFeedback {
@@ -116,6 +119,7 @@ class TimeVaryingLqr : public MomentumFeedback {
   int segmentAt(double t) const;
 
   LqrCost cost_;
+  CopBound bound_;
   double mass_;
   Eigen::Vector3d gravity_;
   bool angular_rate_cost_ = false;  ///< r_angular_rate > 0: the gains need (I + E M̃)⁻¹ at t
@@ -132,13 +136,15 @@ class TimeVaryingLqr : public MomentumFeedback {
 /// at each sample of `unload_samples` (its load fraction; the others share the rest). evaluate()
 /// selects by the measured active set and the shares of the reference's planned normal forces
 /// f*_z,i / Σ f*_z (nearest in log; the equilibrium's entry when none is planned).
-/// Sets whose CARE fails (not stabilisable) get K = 0. Slot i is contacts[i].
+/// Sets whose CARE fails (not stabilisable) get K = 0. Slot i is contacts[i]. With cop_bound
+/// enabled the feedback term is scaled by the CoP bound (evaluateLaw).
 class StationaryLqr : public MomentumFeedback {
  public:
   StationaryLqr(double mass, const Eigen::Vector3d& com_W,
                 std::span<const contact::ContactSurface> contacts, const LqrCost& cost,
                 const std::vector<double>& unload_samples = {0.25, 0.1, 0.05, 0.02},
-                const Eigen::Vector3d& gravity_W = centroidal::kGravity_W);
+                const Eigen::Vector3d& gravity_W = centroidal::kGravity_W,
+                const CopBound& cop_bound = {});
 
   void evaluate(double t, const MomentumState& x, const MomentumReference& ref,
                 std::span<const ContactMeasurement> contacts, FeedbackOutput* out) const override;
@@ -160,6 +166,7 @@ class StationaryLqr : public MomentumFeedback {
   double mass_;
   Eigen::Vector3d gravity_;
   LqrCost cost_;
+  CopBound bound_;
   int slots_ = 0;
   std::vector<Entry> table_;
 };

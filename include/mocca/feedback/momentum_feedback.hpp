@@ -82,6 +82,21 @@ double boundRateByCop(double mass, const Eigen::Vector3d& gravity_W, const Eigen
                       std::span<const ContactMeasurement> contacts, double margin_m,
                       const Vector6& ref_rate, Vector6* rate);
 
+/// The CoP bound for a law whose rate is the plan's part plus a feedback part,
+/// l̇(α) = l̇_ff + α (l̇ − l̇_ff) (the LQR: ḣ_des = [m g; 0] + G (u* − α K δx), docs/controller.md
+/// "The CoP bound for the LQR"). As α goes from 0 to 1 the implied ZMP (κ̇ = 0, as in
+/// boundRateByCop) moves along the segment from p(l̇_ff) to p(l̇): the largest α whose ZMP is in
+/// the support polygon (shrunk by margin_m; built as in boundRateByCop) is the segment's exit,
+/// s = rayExit, mapped back through α = s f_ff,z / (s f_ff,z + (1 − s) f_z) (closed form).
+/// @param ldot_ff the law's l̇ without its feedback term (α = 0) [N]
+/// @param ldot the law's l̇ with it (α = 1) [N]
+/// @return α in [0, 1]; exactly 1 when p(l̇) is inside, when either f_z ≤ 0, the CoM is not above
+///         the soles, fewer than 3 hull vertices, p(l̇_ff) is outside (nothing to scale towards),
+///         or an input is not finite. No allocation, no exception.
+double copFeedbackScale(double mass, const Eigen::Vector3d& gravity_W, const Eigen::Vector3d& r_W,
+                        std::span<const ContactMeasurement> contacts, double margin_m,
+                        const Eigen::Vector3d& ldot_ff, const Eigen::Vector3d& ldot);
+
 /// The ZMP [m] (x, y in W) that a linear-momentum rate l̇ [N] implies about the CoM r_W on the
 /// plane z = z_s (κ̇ = 0): r_xy − (r_z − z_s)(l̇_xy − m g_xy)/(l̇_z − m g_z).
 Eigen::Vector2d impliedZmp(double mass, const Eigen::Vector3d& gravity_W,
@@ -143,8 +158,12 @@ struct LawGains {
 /// ḣ_des = [m g; 0] + Σ_i G(r_meas, p_meas,i) u_i, G the map of a sole-frame wrench at the
 /// *measured* contact pose to the momentum rate about the *measured* CoM x.r. A non-finite state
 /// gets no feedback term (and moments about r* if x.r is not finite): the output stays finite.
-void evaluateLaw(double mass, const Eigen::Vector3d& gravity_W, const MomentumState& x,
-                 const MomentumReference& ref, std::span<const ContactMeasurement> contacts,
-                 const LawGains& gains, FeedbackOutput* out);
+/// With `bound` enabled the whole feedback term is scaled, u_i = u*_i − α m δũ_i for every slot
+/// with α = copFeedbackScale() about x.r, and ḣ_des re-summed from these u_i: rate and preferred
+/// wrenches stay one wrench set. In bound (α = 1) the output is bit for bit the unbounded one.
+/// @return α (1 without a bound)
+double evaluateLaw(double mass, const Eigen::Vector3d& gravity_W, const MomentumState& x,
+                   const MomentumReference& ref, std::span<const ContactMeasurement> contacts,
+                   const LawGains& gains, FeedbackOutput* out, const CopBound& bound = {});
 
 }  // namespace mocca::feedback

@@ -59,7 +59,8 @@ struct ControllerDescription {
   MomentumFeedbackType feedback_type = MomentumFeedbackType::kPd;
   feedback::LqrCost lqr;
   /// `momentum_feedback.cop_bound`, `cop_bound_margin_m`: the PD's l̇_xy bounded by the CoP
-  /// (feedback::boundRateByCop; docs/controller.md "The CoP bound").
+  /// (feedback::boundRateByCop; docs/controller.md "The CoP bound"), the LQR's whole feedback
+  /// term scaled by it (feedback::evaluateLaw; "The CoP bound for the LQR").
   feedback::CopBound cop_bound;
   FrictionCompensation joint_friction;
 };
