@@ -117,9 +117,10 @@ struct RhsModel {
 }  // namespace
 
 TimeVaryingLqr::TimeVaryingLqr(const centroidal::MomentumTrajectory& trajectory,
-                               const LqrCost& cost, const TimeVaryingOptions& options)
+                               const LqrCost& cost, const TimeVaryingOptions& options,
+                               const CopBound& cop_bound)
     : cost_(cost),
-      bound_(options.cop_bound),
+      bound_(cop_bound),
       mass_(trajectory.mass()),
       gravity_(trajectory.gravity()),
       angular_rate_cost_(cost.r_angular_rate.maxCoeff() > 0.0) {

@@ -16,12 +16,12 @@ double msSince(std::chrono::steady_clock::time_point t0) {
 
 Replanner::Replanner(contact::ContactPlan plan, centroidal::PlannerParameters params,
                      const ReplanParams& replan, std::optional<feedback::LqrCost> lqr,
-                     const feedback::TimeVaryingOptions& lqr_options)
+                     const feedback::CopBound& lqr_cop_bound)
     : plan_(std::move(plan)),
       params_(std::move(params)),
       replan_(replan),
       lqr_(std::move(lqr)),
-      lqr_options_(lqr_options),
+      lqr_cop_bound_(lqr_cop_bound),
       reference_(std::make_shared<const centroidal::CentroidalReference>(
           plan_, params_.mass, params_.nominal_com_height, params_.reference_smoothing)) {
   next_rate_t_ = replan_.rate_hz > 0.0 ? 1.0 / replan_.rate_hz : 0.0;
@@ -74,8 +74,8 @@ void Replanner::solve(Job* job) const {
   job->result = centroidal::planMomentum(cut, p, opt);
   if (job->result.success && lqr_) {
     const auto t0 = std::chrono::steady_clock::now();
-    job->law =
-        std::make_unique<feedback::TimeVaryingLqr>(job->result.trajectory, *lqr_, lqr_options_);
+    job->law = std::make_unique<feedback::TimeVaryingLqr>(
+        job->result.trajectory, *lqr_, feedback::TimeVaryingOptions{}, lqr_cop_bound_);
     job->lqr_ms = msSince(t0);
   }
 }

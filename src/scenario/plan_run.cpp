@@ -134,10 +134,8 @@ std::unique_ptr<motion::PlanFollower> makePlanStack(const robot::RobotModel& mod
                                                          stack->result.trajectory, boxes, d0);
   stack->follower = follower.get();
   if (desc.feedback_type == wbc::MomentumFeedbackType::kLqr) {
-    feedback::TimeVaryingOptions lqr_options;
-    lqr_options.cop_bound = desc.cop_bound;
-    stack->law =
-        std::make_unique<feedback::TimeVaryingLqr>(stack->result.trajectory, desc.lqr, lqr_options);
+    stack->law = std::make_unique<feedback::TimeVaryingLqr>(
+        stack->result.trajectory, desc.lqr, feedback::TimeVaryingOptions{}, desc.cop_bound);
     stack->law_name = "tv_lqr";
   } else {
     stack->law =
@@ -148,10 +146,8 @@ std::unique_ptr<motion::PlanFollower> makePlanStack(const robot::RobotModel& mod
   if (spec.replan) {
     std::optional<feedback::LqrCost> cost;
     if (desc.feedback_type == wbc::MomentumFeedbackType::kLqr) cost = desc.lqr;
-    feedback::TimeVaryingOptions lqr_options;
-    lqr_options.cop_bound = desc.cop_bound;
     stack->replanner = std::make_unique<motion::Replanner>(
-        stack->robot_plan.plan, stack->robot_plan.params, *spec.replan, cost, lqr_options);
+        stack->robot_plan.plan, stack->robot_plan.params, *spec.replan, cost, desc.cop_bound);
   }
   // The pushes open the stance CoP margin's exemption windows (PlanCriteria::pushes).
   PlanCriteria criteria;

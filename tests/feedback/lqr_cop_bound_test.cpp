@@ -64,6 +64,14 @@ Vector6 rateOf(const FeedbackOutput& out, const std::vector<ContactMeasurement>&
   return h;
 }
 
+CopBound bounded(bool kappa_dot = false) {
+  CopBound b;
+  b.enabled = true;
+  b.margin_m = kMargin;
+  b.kappa_dot = kappa_dot;
+  return b;
+}
+
 class LqrCopBound : public ::testing::Test {
  protected:
   LqrCopBound()
@@ -74,7 +82,7 @@ class LqrCopBound : public ::testing::Test {
   const StationaryLqr::Entry* entry_;
   LawGains gains_;
   const std::vector<ContactMeasurement> contacts_ = measured();
-  const CopBound bound_{.enabled = true, .margin_m = kMargin};
+  const CopBound bound_ = bounded();
 };
 
 TEST_F(LqrCopBound, ForwardRunawayIsScaledOntoTheEdgeWithConsistentWrenches) {
@@ -190,9 +198,7 @@ TEST_F(LqrCopBound, DegenerateInputsAreNotBounded) {
 
 TEST(LqrCopBoundTimeVarying, InBoundIsBitForBitAndOutOfBoundEndsOnTheEdge) {
   const auto traj = fixtures::staticTrajectory(2.0);
-  TimeVaryingOptions with;
-  with.cop_bound = {.enabled = true, .margin_m = kMargin};
-  const TimeVaryingLqr free(traj, LqrCost{}), bounded(traj, LqrCost{}, with);
+  const TimeVaryingLqr free(traj, LqrCost{}), law(traj, LqrCost{}, {}, bounded());
   const auto contacts = measured();
   MomentumReference ref;
   const double t = 1.0;
@@ -205,10 +211,11 @@ TEST(LqrCopBoundTimeVarying, InBoundIsBitForBitAndOutOfBoundEndsOnTheEdge) {
     x.l += kMass * Eigen::Vector3d(v, 0.5 * v, 0.0);
     FeedbackOutput a, b;
     free.evaluate(t, x, ref, contacts, &a);
-    bounded.evaluate(t, x, ref, contacts, &b);
+    law.evaluate(t, x, ref, contacts, &b);
     const double n_free =
         rectangleNorm(impliedZmp(kMass, kGravity, x.r, 0.0, a.momentum_rate.head<3>()));
-    const double n = rectangleNorm(impliedZmp(kMass, kGravity, x.r, 0.0, b.momentum_rate.head<3>()));
+    const double n =
+        rectangleNorm(impliedZmp(kMass, kGravity, x.r, 0.0, b.momentum_rate.head<3>()));
     if (v < 0.1) {
       ASSERT_LT(n_free, 1.0);
       for (int k = 0; k < 6; ++k) EXPECT_EQ(a.momentum_rate[k], b.momentum_rate[k]);

@@ -85,15 +85,14 @@ struct TimeVaryingOptions {
   double max_step = 0.01;  ///< largest RK4 step inside a phase [s]
   /// true: terminal P̃ = the final set's stationary solution; false: P̃(T) = 0 (finite horizon).
   bool stationary_terminal = true;
-  /// The CoP bound on the whole feedback term (evaluateLaw; docs/controller.md "The CoP bound
-  /// for the LQR"); off by default.
-  CopBound cop_bound;
 };
 
 class TimeVaryingLqr : public MomentumFeedback {
  public:
+  /// @param cop_bound the CoP bound on the whole feedback term (evaluateLaw; docs/controller.md
+  ///        "The CoP bound for the LQR"); off by default
   TimeVaryingLqr(const centroidal::MomentumTrajectory& trajectory, const LqrCost& cost,
-                 const TimeVaryingOptions& options = {});
+                 const TimeVaryingOptions& options = {}, const CopBound& cop_bound = {});
 
   void evaluate(double t, const MomentumState& x, const MomentumReference& ref,
                 std::span<const ContactMeasurement> contacts, FeedbackOutput* out) const override;

@@ -100,10 +100,10 @@ class Replanner {
   /// @param params its planner parameters (centroidal::planForRobot)
   /// @param lqr the time-varying LQR's cost when the feedback law is one (its gains are
   ///        recomputed per plan), nullopt for a law without a plan of its own (the PD)
-  /// @param lqr_options the options of those LQRs (their CoP bound)
+  /// @param lqr_cop_bound those LQRs' CoP bound (feedback::TimeVaryingLqr)
   Replanner(contact::ContactPlan plan, centroidal::PlannerParameters params,
             const ReplanParams& replan, std::optional<feedback::LqrCost> lqr = std::nullopt,
-            const feedback::TimeVaryingOptions& lqr_options = {});
+            const feedback::CopBound& lqr_cop_bound = {});
   ~Replanner();
   Replanner(const Replanner&) = delete;
   Replanner& operator=(const Replanner&) = delete;
@@ -142,7 +142,7 @@ class Replanner {
   const centroidal::PlannerParameters params_;
   const ReplanParams replan_;
   const std::optional<feedback::LqrCost> lqr_;
-  const feedback::TimeVaryingOptions lqr_options_;
+  const feedback::CopBound lqr_cop_bound_;
   /// The full plan's reference, tracked by every re-plan from its cut on.
   const std::shared_ptr<const centroidal::CentroidalReference> reference_;
   Job job_;
