@@ -39,6 +39,12 @@ contacts: [left_foot, right_foot]
 #     of κ̇".
 momentum_feedback:
   type: lqr
+  # The CoP bound on the whole feedback term (rate and preferred wrenches scaled by one α;
+  # docs/controller.md "The CoP bound for the LQR"): the weakest push direction of
+  # push-sweep --directions 8 --bisections 7 goes 0.41 → 0.81 of the capture-point bound on
+  # TALOS and 0.50 → 0.83 on the humanoid (fore-aft on the humanoid 1.44 → 0.88).
+  cop_bound: true
+  cop_bound_margin_m: 0.02
   lqr:
     q_com: [400.0, 400.0, 400.0]
     q_com_velocity: [33.0, 33.0, 33.0]

@@ -124,23 +124,17 @@ double boundRateByCop(double mass, const Eigen::Vector3d& gravity_W, const Eigen
 
 double copFeedbackScale(double mass, const Eigen::Vector3d& gravity_W, const Eigen::Vector3d& r_W,
                         std::span<const ContactMeasurement> contacts, double margin_m,
-                        const Eigen::Vector3d& ldot_ff, const Eigen::Vector3d& ldot,
-                        const Eigen::Vector3d& kdot_ff, const Eigen::Vector3d& kdot) {
-  if (!ldot.allFinite() || !ldot_ff.allFinite() || !r_W.allFinite() || !kdot_ff.allFinite() ||
-      !kdot.allFinite())
-    return 1.0;
+                        const Eigen::Vector3d& ldot_ff, const Eigen::Vector3d& ldot) {
+  if (!ldot.allFinite() || !ldot_ff.allFinite() || !r_W.allFinite()) return 1.0;
   Points hull;
   int m = 0;
   double z_s = 0.0;
   if (!supportPolygon(contacts, margin_m, &hull, &m, &z_s)) return 1.0;
   const double f1 = ldot.z() - mass * gravity_W.z(), f0 = ldot_ff.z() - mass * gravity_W.z();
   if (m < 3 || !(r_W.z() - z_s > 0.0) || !(f1 > 0.0) || !(f0 > 0.0)) return 1.0;
-  // The moment about the CoM moves the ZMP by (−κ̇_y, κ̇_x)/f_z (zero: impliedZmp's).
-  const Eigen::Vector2d p1 =
-      impliedZmp(mass, gravity_W, r_W, z_s, ldot) + Eigen::Vector2d(-kdot.y(), kdot.x()) / f1;
+  const Eigen::Vector2d p1 = impliedZmp(mass, gravity_W, r_W, z_s, ldot);
   if (inside(hull, m, p1)) return 1.0;
-  const Eigen::Vector2d p0 = impliedZmp(mass, gravity_W, r_W, z_s, ldot_ff) +
-                             Eigen::Vector2d(-kdot_ff.y(), kdot_ff.x()) / f0;
+  const Eigen::Vector2d p0 = impliedZmp(mass, gravity_W, r_W, z_s, ldot_ff);
   if (!inside(hull, m, p0)) return 1.0;
   // l̇(α) = l̇_ff + α (l̇ − l̇_ff) puts the ZMP at p0 + s (p1 − p0) with
   // s = α f1 / ((1 − α) f0 + α f1) (f0, f1 > 0: a segment); inverted at the polygon's exit s.

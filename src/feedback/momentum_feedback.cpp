@@ -63,11 +63,8 @@ double evaluateLaw(double mass, const Eigen::Vector3d& gravity_W, const Momentum
   if (!bound.enabled) return 1.0;
   Vector6 rate_ff;
   sumRate(mass, gravity_W, r_meas, contacts, ff, &rate_ff);
-  const double alpha = copFeedbackScale(
-      mass, gravity_W, r_meas, contacts, bound.margin_m, rate_ff.head<3>(),
-      out->momentum_rate.head<3>(),
-      bound.kappa_dot ? Eigen::Vector3d(rate_ff.tail<3>()) : Eigen::Vector3d::Zero(),
-      bound.kappa_dot ? Eigen::Vector3d(out->momentum_rate.tail<3>()) : Eigen::Vector3d::Zero());
+  const double alpha = copFeedbackScale(mass, gravity_W, r_meas, contacts, bound.margin_m,
+                                        rate_ff.head<3>(), out->momentum_rate.head<3>());
   if (alpha == 1.0) return 1.0;
   for (int i = 0; i < n; ++i) {
     if (!out->has_preferred[i]) continue;

@@ -64,11 +64,10 @@ Vector6 rateOf(const FeedbackOutput& out, const std::vector<ContactMeasurement>&
   return h;
 }
 
-CopBound bounded(bool kappa_dot = false) {
+CopBound bounded() {
   CopBound b;
   b.enabled = true;
   b.margin_m = kMargin;
-  b.kappa_dot = kappa_dot;
   return b;
 }
 

@@ -67,9 +67,6 @@ class MomentumFeedback {
 struct CopBound {
   bool enabled = false;    ///< `momentum_feedback.cop_bound` (off: the rate is not touched)
   double margin_m = 0.02;  ///< `momentum_feedback.cop_bound_margin_m`: the polygon's shrink [m]
-  /// `momentum_feedback.cop_bound_kappa_dot` (the LQR only): the bounded ZMP is the CoP of the
-  /// law's whole wrench, its κ̇ included, rather than the κ̇ = 0 ZMP
-  bool kappa_dot = false;
 };
 
 /// Bounds rate->head<2>() (l̇_xy [N]) in place; ref_rate is the plan's ḣ* (its l̇*_xy is kept).
@@ -93,16 +90,12 @@ double boundRateByCop(double mass, const Eigen::Vector3d& gravity_W, const Eigen
 /// s = rayExit, mapped back through α = s f_ff,z / (s f_ff,z + (1 − s) f_z) (closed form).
 /// @param ldot_ff the law's l̇ without its feedback term (α = 0) [N]
 /// @param ldot the law's l̇ with it (α = 1) [N]
-/// @param kdot_ff, kdot the same for κ̇ [N·m]: the ZMP is then the CoP of the whole wrench,
-///        p(l̇) + (−κ̇_y, κ̇_x)/f_z (still a segment in α); zero: the κ̇ = 0 ZMP
 /// @return α in [0, 1]; exactly 1 when p(l̇) is inside, when either f_z ≤ 0, the CoM is not above
 ///         the soles, fewer than 3 hull vertices, p(l̇_ff) is outside (nothing to scale towards),
 ///         or an input is not finite. No allocation, no exception.
 double copFeedbackScale(double mass, const Eigen::Vector3d& gravity_W, const Eigen::Vector3d& r_W,
                         std::span<const ContactMeasurement> contacts, double margin_m,
-                        const Eigen::Vector3d& ldot_ff, const Eigen::Vector3d& ldot,
-                        const Eigen::Vector3d& kdot_ff = Eigen::Vector3d::Zero(),
-                        const Eigen::Vector3d& kdot = Eigen::Vector3d::Zero());
+                        const Eigen::Vector3d& ldot_ff, const Eigen::Vector3d& ldot);
 
 /// The ZMP [m] (x, y in W) that a linear-momentum rate l̇ [N] implies about the CoM r_W on the
 /// plane z = z_s (κ̇ = 0): r_xy − (r_z − z_s)(l̇_xy − m g_xy)/(l̇_z − m g_z).
