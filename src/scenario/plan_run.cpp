@@ -134,7 +134,8 @@ std::unique_ptr<motion::PlanFollower> makePlanStack(const robot::RobotModel& mod
                                                          stack->result.trajectory, boxes, d0);
   stack->follower = follower.get();
   if (desc.feedback_type == wbc::MomentumFeedbackType::kLqr) {
-    stack->law = std::make_unique<feedback::TimeVaryingLqr>(stack->result.trajectory, desc.lqr);
+    stack->law = std::make_unique<feedback::TimeVaryingLqr>(
+        stack->result.trajectory, desc.lqr, feedback::TimeVaryingOptions{}, desc.cop_bound);
     stack->law_name = "tv_lqr";
   } else {
     stack->law =
@@ -146,7 +147,7 @@ std::unique_ptr<motion::PlanFollower> makePlanStack(const robot::RobotModel& mod
     std::optional<feedback::LqrCost> cost;
     if (desc.feedback_type == wbc::MomentumFeedbackType::kLqr) cost = desc.lqr;
     stack->replanner = std::make_unique<motion::Replanner>(
-        stack->robot_plan.plan, stack->robot_plan.params, *spec.replan, cost);
+        stack->robot_plan.plan, stack->robot_plan.params, *spec.replan, cost, desc.cop_bound);
   }
   // The pushes open the stance CoP margin's exemption windows (PlanCriteria::pushes).
   PlanCriteria criteria;
