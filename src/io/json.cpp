@@ -60,6 +60,13 @@ double toDouble(const json& j) {
   throw std::invalid_argument("expected a number or \"inf\", \"-inf\", \"nan\", got " + j.dump());
 }
 
+double numberOr(const json& j, const char* key, double fallback) {
+  if (!j.is_object()) return fallback;
+  const auto it = j.find(key);
+  if (it == j.end() || it->is_null()) return fallback;
+  return toDouble(*it);
+}
+
 Eigen::VectorXd toVector(const json& j) {
   if (!j.is_array()) throw std::invalid_argument("expected an array of numbers, got " + j.dump());
   Eigen::VectorXd v(static_cast<Eigen::Index>(j.size()));

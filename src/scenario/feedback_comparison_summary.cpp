@@ -39,14 +39,6 @@ json readOr(const fs::path& file) {
   }
 }
 
-double num(const json& j, const char* key) {
-  if (j.is_null() || !j.contains(key)) return kNaN;
-  return io::toDouble(j[key]);
-}
-
-// NaN (not recovered / not settled) compares as +∞.
-double orInf(double x) { return std::isnan(x) ? std::numeric_limits<double>::infinity() : x; }
-
 struct LawData {
   json sweep[2];  ///< pelvis, torso metrics.json (null if missing)
   json half;      ///< half/result.json
@@ -60,58 +52,13 @@ std::string fmt(double x, const char* f = "%.2f") {
   return b;
 }
 
-// The acceptance of issue 20 for `law` against `base`: survives ≥ base's impulse − one bisection
-// step everywhere; at half the bound, peak CoM deviation and recovery time ≤ base's in ≥ 3/4 of
-// the directions.
-json acceptance(const LawData& dl, const LawData& db, const std::string& base, int dirs,
-                int bisections) {
-  int survive_fail = 0, better = 0, peak_le = 0, recovery_le = 0, compared = 0;
-  json misses = json::array();
-  for (int b = 0; b < 2; ++b) {
-    const json& sl = dl.sweep[b];
-    const json& sb = db.sweep[b];
-    if (sl.is_null() || sb.is_null()) continue;
-    for (int i = 0; i < dirs; ++i) {
-      const double bound = num(sb["directions"][i], "capture_point_bound_ns");
-      const double step = 2.0 * bound / std::pow(2.0, bisections);
-      const double jl = num(sl["directions"][i], "survived_ns");
-      const double jb = num(sb["directions"][i], "survived_ns");
-      if (jl < jb - step - 1e-9) {
-        ++survive_fail;
-        misses.push_back({{"body", kBodies[b]},
-                          {"direction_deg", 360.0 * i / dirs},
-                          {"survived_ns", jl},
-                          {"base_survived_ns", jb},
-                          {"step_ns", step}});
-      }
-    }
-  }
-  const json& hl = dl.half;
-  const json& hb = db.half;
-  if (!hl.is_null() && !hb.is_null()) {
-    for (int i = 0; i < dirs; ++i) {
-      const json& a = hl["directions"][i];
-      const json& c = hb["directions"][i];
-      const bool p = num(a, "peak_com_deviation_m") <= num(c, "peak_com_deviation_m");
-      const bool r = orInf(num(a, "recovery_time_s")) <= orInf(num(c, "recovery_time_s"));
-      peak_le += p;
-      recovery_le += r;
-      better += p && r;
-      ++compared;
-    }
-  }
-  const int need = (3 * dirs + 3) / 4;  // 6 of 8, 3 of 4
-  return {{"against", base},
-          {"survive_misses", survive_fail},
-          {"survive_miss_list", misses},
-          {"survive_ok", survive_fail == 0},
-          {"directions_peak_and_recovery_le", better},
-          {"directions_peak_le", peak_le},
-          {"directions_recovery_le", recovery_le},
-          {"directions_compared", compared},
-          {"directions_needed", need},
-          {"half_bound_ok", compared == dirs && better >= need},
-          {"ok", survive_fail == 0 && compared == dirs && better >= need}};
+// Issue 20's acceptance of the LQR (`dl`) against `base` (`db`), both pushed bodies.
+json acceptance(const LawData& dl, const LawData& db, const std::string& base, int bisections) {
+  std::vector<SweepPair> sweeps;
+  for (int b = 0; b < 2; ++b) sweeps.push_back({kBodies[b], dl.sweep[b], db.sweep[b]});
+  json a = feedbackAcceptance(sweeps, dl.half, db.half, bisections);
+  a["against"] = base;
+  return a;
 }
 
 void writeCaseCsvAndPlots(const fs::path& out, const std::string& tag, const std::string& title,
@@ -127,11 +74,11 @@ void writeCaseCsvAndPlots(const fs::path& out, const std::string& tag, const std
       csv.add(i);
       csv.add(360.0 * i / dirs);
       const json& s0 = d.at("pd").sweep[0];
-      csv.add(s0.is_null() ? kNaN : num(s0["directions"][i], "capture_point_bound_ns"));
+      csv.add(s0.is_null() ? kNaN : io::numberOr(s0["directions"][i], "capture_point_bound_ns"));
       for (int b = 0; b < 2; ++b) {
         for (const char* law : kLaws) {
           const json& s = d.at(law).sweep[b];
-          csv.add(s.is_null() ? kNaN : num(s["directions"][i], "survived_ns"));
+          csv.add(s.is_null() ? kNaN : io::numberOr(s["directions"][i], "survived_ns"));
         }
       }
       csv.endRow();
@@ -160,7 +107,7 @@ void writeCaseCsvAndPlots(const fs::path& out, const std::string& tag, const std
       for (const char* k : keys) {
         for (const char* law : kLaws) {
           const json& h = d.at(law).half;
-          csv.add(h.is_null() ? kNaN : num(h["directions"][i], k));
+          csv.add(h.is_null() ? kNaN : io::numberOr(h["directions"][i], k));
         }
       }
       csv.endRow();
@@ -194,11 +141,13 @@ void markdownCase(std::ostream& md, const std::string& title,
   for (int i = 0; i < dirs; ++i) {
     const json& s0 = d.at("pd").sweep[0];
     md << "| " << fmt(360.0 * i / dirs, "%.0f") << " | "
-       << fmt(s0.is_null() ? kNaN : num(s0["directions"][i], "capture_point_bound_ns"), "%.1f");
+       << fmt(s0.is_null() ? kNaN : io::numberOr(s0["directions"][i], "capture_point_bound_ns"),
+              "%.1f");
     for (int b = 0; b < 2; ++b) {
       for (const char* law : kLaws) {
         const json& s = d.at(law).sweep[b];
-        md << " | " << fmt(s.is_null() ? kNaN : num(s["directions"][i], "survived_ns"), "%.1f");
+        md << " | "
+           << fmt(s.is_null() ? kNaN : io::numberOr(s["directions"][i], "survived_ns"), "%.1f");
       }
     }
     md << " |\n";
@@ -213,14 +162,14 @@ void markdownCase(std::ostream& md, const std::string& title,
     for (const char* law : kLaws) {
       const json& h = d.at(law).half;
       if (!s.empty()) s += " / ";
-      s += fmt(h.is_null() ? kNaN : scale * num(h["directions"][i], key), f);
+      s += fmt(h.is_null() ? kNaN : scale * io::numberOr(h["directions"][i], key), f);
     }
     return s;
   };
   for (int i = 0; i < dirs; ++i) {
     const json& h = d.at("pd").half;
     md << "| " << fmt(360.0 * i / dirs, "%.0f") << " | "
-       << fmt(h.is_null() ? kNaN : num(h["directions"][i], "impulse_ns"), "%.1f") << " | "
+       << fmt(h.is_null() ? kNaN : io::numberOr(h["directions"][i], "impulse_ns"), "%.1f") << " | "
        << triple(i, "peak_com_deviation_m", 1e3, "%.1f") << " | "
        << triple(i, "recovery_time_s", 1.0, "%.2f") << " | "
        << triple(i, "linear_settling_time_s", 1.0, "%.2f") << " | "
@@ -230,19 +179,18 @@ void markdownCase(std::ostream& md, const std::string& title,
   for (const char* law : kLaws) {
     const json& h = d.at(law).half;
     const json u = h.is_null() ? json(nullptr) : h["unpushed"];
-    md << law << " linear " << fmt(num(u, "rms_linear_rate_error_n"), "%.2g") << " N ("
-       << fmt(num(u, "max_linear_rate_error_n"), "%.2g") << "), angular "
-       << fmt(num(u, "rms_angular_rate_error_nm"), "%.2g") << " N·m ("
-       << fmt(num(u, "max_angular_rate_error_nm"), "%.2g") << "); ";
+    md << law << " linear " << fmt(io::numberOr(u, "rms_linear_rate_error_n"), "%.2g") << " N ("
+       << fmt(io::numberOr(u, "max_linear_rate_error_n"), "%.2g") << "), angular "
+       << fmt(io::numberOr(u, "rms_angular_rate_error_nm"), "%.2g") << " N·m ("
+       << fmt(io::numberOr(u, "max_angular_rate_error_nm"), "%.2g") << "); ";
   }
   md << "\n\n";
   for (const auto& a : acc) {
     md << "Acceptance, LQR against " << a["against"].get<std::string>() << ": survives ≥ its "
        << "impulse − one step in every direction and body: "
        << (a["survive_ok"].get<bool>() ? "yes" : "**no**") << " (" << a["survive_misses"].get<int>()
-       << " misses); peak deviation and recovery ≤ in "
-       << a["directions_peak_and_recovery_le"].get<int>() << " of "
-       << a["directions_compared"].get<int>() << " directions (peak alone "
+       << " misses); peak deviation and recovery ≤ in " << a["directions_better"].get<int>()
+       << " of " << a["directions_compared"].get<int>() << " directions (peak alone "
        << a["directions_peak_le"].get<int>() << ", recovery alone "
        << a["directions_recovery_le"].get<int>() << "; needed " << a["directions_needed"].get<int>()
        << ": " << (a["half_bound_ok"].get<bool>() ? "met" : "not met")
@@ -282,13 +230,13 @@ json summarise(const std::vector<Group>& groups, const FeedbackComparisonOptions
     const Group& g = *first[tag];
     const auto& d = cases[tag];
     json acc = json::array();
-    acc.push_back(acceptance(d.at("lqr"), d.at("pd"), "pd", dirs, bisections));
-    acc.push_back(acceptance(d.at("lqr"), d.at("pd_matched"), "pd_matched", dirs, bisections));
+    acc.push_back(acceptance(d.at("lqr"), d.at("pd"), "pd", bisections));
+    acc.push_back(acceptance(d.at("lqr"), d.at("pd_matched"), "pd_matched", bisections));
     // The shipped pair: default-lqr.yaml's layout (level 3) against default.yaml's PD.
     const std::string dflt = g.robot + "-default-" + g.support;
     if (g.layout == "level3" && cases.count(dflt)) {
-      acc.push_back(acceptance(d.at("lqr"), cases.at(dflt).at("pd"), "pd (shipped layout)", dirs,
-                               bisections));
+      acc.push_back(
+          acceptance(d.at("lqr"), cases.at(dflt).at("pd"), "pd (shipped layout)", bisections));
     }
     json c = {{"robot", g.robot}, {"layout", g.layout}, {"support", g.support}};
     c["acceptance"] = acc;

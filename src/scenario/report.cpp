@@ -21,6 +21,7 @@
 #include "mocca/common/paths.hpp"
 #include "mocca/io/json.hpp"
 #include "mocca/robot/description.hpp"
+#include "mocca/scenario/feedback_comparison.hpp"
 #include "mocca/scenario/monte_carlo.hpp"
 #include "mocca/scenario/push_sweep_jobs.hpp"
 
@@ -452,7 +453,8 @@ void Merge::lqrVsPd() {
       rows.push_back(incomplete(r, hp.is_null() ? pd.job : lqr.job));
       continue;
     }
-    const json a = lqrAcceptance(sweeps[tag + "/lqr"], sweeps[tag + "/pd"], hl, hp, p.bisections);
+    const json a = feedbackAcceptance({{"pelvis", sweeps[tag + "/lqr"], sweeps[tag + "/pd"]}}, hl,
+                                      hp, p.bisections);
     r.verdict = a["ok"].get<bool>() ? kPass : kFail;
     r.measured = "survive misses " + std::to_string(a["survive_misses"].get<int>()) + " of " +
                  std::to_string(a["directions"].get<int>()) + "; better at half the bound in " +

@@ -57,6 +57,18 @@ TEST(Json, NonFiniteRoundTrip) {
   EXPECT_EQ(text.find("Infinity"), std::string::npos) << text;
 }
 
+TEST(Json, NumberOrFallsBackOnlyForAbsentValues) {
+  const json j = {{"a_m", 1.5}, {"b_m", "inf"}, {"c_m", nullptr}, {"d", "text"}};
+  EXPECT_EQ(numberOr(j, "a_m"), 1.5);
+  EXPECT_EQ(numberOr(j, "b_m"), kInf);
+  EXPECT_TRUE(std::isnan(numberOr(j, "c_m")));       // null: absent
+  EXPECT_TRUE(std::isnan(numberOr(j, "missing")));   // no key
+  EXPECT_EQ(numberOr(j, "missing", -1.0), -1.0);     // the given fallback
+  EXPECT_TRUE(std::isnan(numberOr(json(), "a_m")));  // not an object
+  EXPECT_TRUE(std::isnan(numberOr(json::array({1.0}), "a_m")));
+  EXPECT_THROW(numberOr(j, "d"), std::invalid_argument);  // present but not a number
+}
+
 TEST(Json, AtomicWriteReplacesAndLeavesNoTemporary) {
   const auto dir = testing::freshDir("json");
   const auto path = dir / "metrics.json";

@@ -2,30 +2,12 @@
 // that pass, fail and sit at the rule's edge.
 #include <gtest/gtest.h>
 
-#include <cmath>
-#include <limits>
-
 #include "mocca/scenario/report.hpp"
 
 namespace mocca::scenario {
 namespace {
 
 using nlohmann::json;
-
-json sweep(std::vector<double> survived, double bound) {
-  json d = json::array();
-  for (double s : survived) d.push_back({{"survived_ns", s}, {"capture_point_bound_ns", bound}});
-  return {{"directions", d}, {"success", true}};
-}
-
-json half(std::vector<double> peak, std::vector<double> recovery) {
-  json d = json::array();
-  for (std::size_t i = 0; i < peak.size(); ++i) {
-    d.push_back({{"peak_com_deviation_m", peak[i]},
-                 {"recovery_time_s", std::isnan(recovery[i]) ? json() : json(recovery[i])}});
-  }
-  return {{"directions", d}};
-}
 
 TEST(ReportRules, RunVerdictFollowsTheScenarioCriteria) {
   json m = {{"success", false},
@@ -54,52 +36,6 @@ TEST(ReportRules, SweepVerdict) {
   EXPECT_EQ(sweepVerdict({{"success", true}}), kPass);
   EXPECT_EQ(sweepVerdict({{"success", false}}), kFail);
   EXPECT_EQ(sweepVerdict({{"success", true}, {"failed_jobs", json::array({1})}}), kIncomplete);
-}
-
-TEST(ReportRules, LqrAcceptanceSurvivalAllowsOneBisectionStep) {
-  // bound 10, 4 bisections: step 2 × 10 / 16 = 1.25 N·s.
-  const json pd = sweep({10, 10, 10, 10}, 10.0);
-  const json good = half({0.01, 0.01, 0.01, 0.01}, {0.5, 0.5, 0.5, 0.5});
-  const json worse = half({0.02, 0.02, 0.02, 0.02}, {0.6, 0.6, 0.6, 0.6});
-  auto a = lqrAcceptance(sweep({8.75, 10, 10, 10}, 10.0), pd, good, worse, 4);
-  EXPECT_EQ(a["survive_misses"], 0);
-  EXPECT_TRUE(a["ok"].get<bool>());
-  a = lqrAcceptance(sweep({8.7, 10, 10, 10}, 10.0), pd, good, worse, 4);
-  EXPECT_EQ(a["survive_misses"], 1);
-  EXPECT_FALSE(a["ok"].get<bool>());
-  // A direction without a result (NaN) is a miss.
-  a = lqrAcceptance(sweep({std::numeric_limits<double>::quiet_NaN(), 10, 10, 10}, 10.0), pd, good,
-                    worse, 4);
-  EXPECT_EQ(a["survive_misses"], 1);
-}
-
-TEST(ReportRules, LqrAcceptanceNeedsThreeQuartersOfTheDirections) {
-  const json s = sweep({10, 10, 10, 10}, 10.0);
-  const json pd = half({0.02, 0.02, 0.02, 0.02}, {0.6, 0.6, 0.6, 0.6});
-  // Better (peak and recovery) in 3 of 4: needed 3.
-  auto a = lqrAcceptance(s, s, half({0.01, 0.01, 0.01, 0.03}, {0.5, 0.5, 0.5, 0.5}), pd, 4);
-  EXPECT_EQ(a["directions_better"], 3);
-  EXPECT_EQ(a["directions_needed"], 3);
-  EXPECT_TRUE(a["ok"].get<bool>());
-  // 2 of 4: not enough; a lower peak with a later recovery does not count.
-  a = lqrAcceptance(s, s, half({0.01, 0.01, 0.01, 0.03}, {0.5, 0.5, 0.7, 0.5}), pd, 4);
-  EXPECT_EQ(a["directions_better"], 2);
-  EXPECT_FALSE(a["ok"].get<bool>());
-  // Never recovering (NaN) is worse than any recovery time, and equal to the PD's never.
-  const double nan = std::numeric_limits<double>::quiet_NaN();
-  a = lqrAcceptance(s, s, half({0.01, 0.01, 0.01, 0.01}, {nan, nan, 0.5, 0.5}), pd, 4);
-  EXPECT_EQ(a["directions_better"], 2);
-  a = lqrAcceptance(s, s, half({0.01, 0.01, 0.01, 0.01}, {nan, nan, 0.5, 0.5}),
-                    half({0.02, 0.02, 0.02, 0.02}, {nan, nan, 0.6, 0.6}), 4);
-  EXPECT_EQ(a["directions_better"], 4);
-  // 8 directions need 6.
-  const json s8 = sweep(std::vector<double>(8, 10.0), 10.0);
-  a = lqrAcceptance(s8, s8, half(std::vector<double>(8, 0.01), std::vector<double>(8, 0.5)),
-                    half(std::vector<double>(8, 0.02), std::vector<double>(8, 0.6)), 7);
-  EXPECT_EQ(a["directions_needed"], 6);
-  // Without half-bound results the half-bound part fails.
-  a = lqrAcceptance(s, s, json(), pd, 4);
-  EXPECT_FALSE(a["ok"].get<bool>());
 }
 
 TEST(ReportRules, PlanVerdict) {

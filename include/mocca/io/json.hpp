@@ -4,6 +4,7 @@
 // back with toDouble(). Files are written atomically: a reader never sees a half-written file.
 
 #include <filesystem>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -25,6 +26,12 @@ nlohmann::json encodeNonFinite(const nlohmann::json& j);
 /// The double held by `j`: a JSON number, or one of the strings "inf", "-inf", "nan" (also
 /// "+inf"). @throws std::invalid_argument for anything else (the message shows the value)
 double toDouble(const nlohmann::json& j);
+
+/// The double at `j[key]` (as by toDouble()) if `j` is an object holding `key` with a non-null
+/// value, else `fallback` (NaN unless given): a result file's optional number.
+/// @throws std::invalid_argument if the value is neither a number nor one of the three strings
+double numberOr(const nlohmann::json& j, const char* key,
+                double fallback = std::numeric_limits<double>::quiet_NaN());
 
 /// An array of numbers (or the three strings) as a vector, each entry as by toDouble().
 /// @throws std::invalid_argument if `j` is not such an array

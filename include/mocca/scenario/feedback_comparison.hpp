@@ -107,6 +107,33 @@ std::vector<std::string> gainScheduleColumns(const std::vector<std::string>& eff
 void writeGainSchedule(const GainSchedule& s, const std::filesystem::path& csv,
                        const std::filesystem::path& png, const std::string& title);
 
+/// One pushed body's two push sweeps for feedbackAcceptance: the law's and the base's
+/// mergePushSweep metrics ({"directions": [{direction_rad, capture_point_bound_ns, survived_ns}]}),
+/// null where the sweep has no result.
+struct SweepPair {
+  std::string body;  ///< e.g. "pelvis", "torso" (for the miss list)
+  nlohmann::json law, base;
+};
+
+/// Issue 20's acceptance of a feedback law against a base law, the one rule of compare-feedback's
+/// summary and `mocca report`:
+/// - **survival**: in every pushed body and every direction of the base's sweep, the law survives
+///   at least the base's impulse minus one bisection step (2 × bound / 2^bisections). A missing
+///   result (the law's sweep, its direction or its survived_ns absent or NaN) is a miss; a
+///   missing base sweep fails the rule (`sweeps_missing`).
+/// - **at half the bound** (`*_half`: the half-bound jobs' result.json, {"directions":
+///   [{peak_com_deviation_m, recovery_time_s}]}, null if missing): the law's peak CoM deviation
+///   and recovery time (NaN: never recovered, compared as +∞) are both ≤ the base's in ≥ ⌈3/4⌉
+///   of the directions (6 of 8, 3 of 4); a direction missing on either side is not compared, and
+///   every direction must be compared.
+/// Returns {survive_misses, survive_miss_list [{body, direction_rad, survived_ns,
+/// base_survived_ns, step_ns}], sweeps_missing, survive_ok, directions, directions_better,
+/// directions_peak_le, directions_recovery_le, directions_compared, directions_needed,
+/// half_bound_ok, ok}; `directions` is the first base sweep's count (0: ok is false).
+nlohmann::json feedbackAcceptance(const std::vector<SweepPair>& sweeps,
+                                  const nlohmann::json& law_half, const nlohmann::json& base_half,
+                                  int bisections);
+
 struct FeedbackComparisonOptions {
   std::filesystem::path out_dir;
   /// 4 directions × 4 bisections on the humanoid only (unless `robots` is given).

@@ -76,16 +76,6 @@ std::string runVerdict(const nlohmann::json& metrics, std::string* measured);
 /// bound), else kFail.
 std::string sweepVerdict(const nlohmann::json& sweep);
 
-/// Issue 20's acceptance of the LQR against the PD (as compare-feedback states it): the LQR
-/// survives at least the PD's impulse minus one bisection step (2 × bound / 2^bisections) in every
-/// direction, and at half the bound its peak CoM deviation and recovery time (NaN: never, +∞) are
-/// both ≤ the PD's in ≥ ⌈3/4⌉ of the directions (6 of 8, 3 of 4). `*_half`: the half-bound job's
-/// result ({"directions": [{peak_com_deviation_m, recovery_time_s}]}). Returns {survive_misses,
-/// directions_better, directions_needed, directions_compared, ok}.
-nlohmann::json lqrAcceptance(const nlohmann::json& lqr_sweep, const nlohmann::json& pd_sweep,
-                             const nlohmann::json& lqr_half, const nlohmann::json& pd_half,
-                             int bisections);
-
 /// A plan from the naive start: kPass iff it solved and setup + solve ≤ limit_ms.
 std::string planVerdict(const nlohmann::json& plan, double limit_ms);
 
