@@ -50,14 +50,14 @@ json feedbackAcceptance(const std::vector<SweepPair>& sweeps, const json& law_ha
       const double jl = io::numberOr(l, "survived_ns");
       if (jl >= jb - step - 1e-9) continue;  // false for NaN: a missing result is a miss
       ++misses;
-      miss_list.push_back({{"body", s.body},
-                           {"direction_rad", io::numberOr(b, "direction_rad",
-                                                          2.0 * std::numbers::pi *
-                                                              static_cast<double>(i) /
-                                                              static_cast<double>(n))},
-                           {"survived_ns", io::toJson(jl)},
-                           {"base_survived_ns", io::toJson(jb)},
-                           {"step_ns", io::toJson(step)}});
+      miss_list.push_back(
+          {{"body", s.body},
+           {"direction_rad",
+            io::numberOr(b, "direction_rad",
+                         2.0 * std::numbers::pi * static_cast<double>(i) / static_cast<double>(n))},
+           {"survived_ns", io::toJson(jl)},
+           {"base_survived_ns", io::toJson(jb)},
+           {"step_ns", io::toJson(step)}});
     }
   }
   int better = 0, peak_le = 0, recovery_le = 0, compared = 0;
@@ -65,7 +65,8 @@ json feedbackAcceptance(const std::vector<SweepPair>& sweeps, const json& law_ha
     const json a = directionAt(law_half, i);
     const json c = directionAt(base_half, i);
     if (a.is_null() || c.is_null()) continue;
-    const bool p = io::numberOr(a, "peak_com_deviation_m") <= io::numberOr(c, "peak_com_deviation_m");
+    const bool p =
+        io::numberOr(a, "peak_com_deviation_m") <= io::numberOr(c, "peak_com_deviation_m");
     const bool r =
         orInf(io::numberOr(a, "recovery_time_s")) <= orInf(io::numberOr(c, "recovery_time_s"));
     peak_le += p;

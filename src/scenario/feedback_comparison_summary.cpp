@@ -232,7 +232,7 @@ json summarise(const std::vector<Group>& groups, const FeedbackComparisonOptions
     json acc = json::array();
     acc.push_back(acceptance(d.at("lqr"), d.at("pd"), "pd", bisections));
     acc.push_back(acceptance(d.at("lqr"), d.at("pd_matched"), "pd_matched", bisections));
-    // The shipped pair: default-lqr.yaml's layout (level 3) against default.yaml's PD.
+    // The paper layout's LQR (all momentum rows at level 3) against the shipped PD (κ̇ at level 4).
     const std::string dflt = g.robot + "-default-" + g.support;
     if (g.layout == "level3" && cases.count(dflt)) {
       acc.push_back(

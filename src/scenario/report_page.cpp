@@ -80,11 +80,14 @@ std::string reportMarkdown(const std::vector<ClaimRow>& rows, const json& summar
       << r.verdict << "** |\n";
   }
   o << "\n## Figures\n";
+  std::set<std::string> shown;  // a figure shared by rows (the polar plot) once
   for (std::size_t i = 0; i < rows.size(); ++i) {
     if (rows[i].figures.empty()) continue;
     o << "\n### " << i + 1 << ". " << rows[i].claim << " (" << robotLabel(rows[i].robot) << ")\n\n";
     for (const auto& f : rows[i].figures) {
-      if (isVideo(f)) {
+      if (!shown.insert(f).second) {
+        o << "See [" << f << "](" << f << ") above.\n\n";
+      } else if (isVideo(f)) {
         o << "[video: " << f << "](" << f << ")\n\n";
       } else {
         o << "![" << f << "](" << f << ")\n\n";

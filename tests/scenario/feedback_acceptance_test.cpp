@@ -79,8 +79,8 @@ TEST(FeedbackAcceptance, AMissingResultIsAMiss) {
 
 TEST(FeedbackAcceptance, EveryBodyCounts) {
   const json pd = sweep({10, 10, 10, 10}, 10.0);
-  const auto a = feedbackAcceptance({{"pelvis", pd, pd}, {"torso", sweep({10, 10, 5, 10}, 10.0), pd}},
-                                    kGood, kWorse, 4);
+  const auto a = feedbackAcceptance(
+      {{"pelvis", pd, pd}, {"torso", sweep({10, 10, 5, 10}, 10.0), pd}}, kGood, kWorse, 4);
   EXPECT_EQ(a["survive_misses"], 1);
   EXPECT_EQ(a["survive_miss_list"][0]["body"], "torso");
   // direction 2 of 4: π rad (no direction_rad in the file: evenly spaced)

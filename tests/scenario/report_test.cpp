@@ -95,5 +95,34 @@ TEST(ReportPage, TableHasEveryRowWithItsVerdictAndRelativeFigures) {
   EXPECT_NE(html.find("class=\"v pass\""), std::string::npos);
 }
 
+std::size_t count(const std::string& text, const std::string& what) {
+  std::size_t n = 0;
+  for (auto p = text.find(what); p != std::string::npos; p = text.find(what, p + 1)) ++n;
+  return n;
+}
+
+TEST(ReportPage, AFigureSharedByRowsIsShownOnce) {
+  const std::vector<ClaimRow> rows = {
+      {"LQR pushes", "talos", "p", "m", "r", kFail, {"figures/polar.png"}},
+      {"LQR better", "talos", "p", "m", "r", kFail, {"figures/polar.png", "figures/b.png"}}};
+  const json s = {{"quick", true},
+                  {"robots", {"talos"}},
+                  {"directions", 4},
+                  {"bisections", 4},
+                  {"monte_carlo_runs", 20},
+                  {"jobs_total", 1},
+                  {"jobs_cached", 0},
+                  {"jobs_ran", 1},
+                  {"jobs_not_done", 0},
+                  {"wall_time_s", 1.0},
+                  {"code_version", {{"commit", "abc"}}}};
+  const std::string md = reportMarkdown(rows, s), html = reportHtml(rows, s);
+  EXPECT_EQ(count(md, "![figures/polar.png]"), 1u);
+  EXPECT_EQ(count(md, "See [figures/polar.png](figures/polar.png) above."), 1u);
+  EXPECT_EQ(count(md, "![figures/b.png]"), 1u);
+  EXPECT_EQ(count(html, "<img src=\"figures/polar.png\""), 1u);
+  EXPECT_EQ(count(html, "See <a href=\"figures/polar.png\">"), 1u);
+}
+
 }  // namespace
 }  // namespace mocca::scenario
