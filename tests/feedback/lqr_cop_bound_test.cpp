@@ -64,6 +64,21 @@ Vector6 rateOf(const FeedbackOutput& out, const std::vector<ContactMeasurement>&
   return h;
 }
 
+// The bounded output is one scale of the free one's feedback term: its rate is the rate of its
+// preferred wrenches (by hand), and rate − feed-forward = α (free rate − feed-forward).
+void expectOneScale(const FeedbackOutput& bounded, const FeedbackOutput& free,
+                    const FeedbackOutput& ff, double alpha,
+                    const std::vector<ContactMeasurement>& c, const Eigen::Vector3d& r,
+                    double tol) {
+  const Vector6 by_hand = rateOf(bounded, c, r);
+  for (int k = 0; k < 6; ++k) {
+    EXPECT_NEAR(bounded.momentum_rate[k], by_hand[k], tol) << k;
+    EXPECT_NEAR(bounded.momentum_rate[k] - ff.momentum_rate[k],
+                alpha * (free.momentum_rate[k] - ff.momentum_rate[k]), tol)
+        << k;
+  }
+}
+
 CopBound bounded() {
   CopBound b;
   b.enabled = true;
@@ -99,14 +114,7 @@ TEST_F(LqrCopBound, ForwardRunawayIsScaledOntoTheEdgeWithConsistentWrenches) {
   const Eigen::Vector2d p = impliedZmp(kMass, kGravity, x.r, 0.0, bounded.momentum_rate.head<3>());
   EXPECT_NEAR(p.x(), 0.09, 1e-9);  // the front edge: the law brakes the forward velocity
   EXPECT_NEAR(p.y(), 0.0, 1e-9);
-  const Vector6 by_hand = rateOf(bounded, contacts_, x.r);
-  for (int k = 0; k < 6; ++k) {
-    EXPECT_NEAR(bounded.momentum_rate[k], by_hand[k], 1e-9) << k;
-    // One α for the whole term, κ̇ included.
-    EXPECT_NEAR(bounded.momentum_rate[k] - ff.momentum_rate[k],
-                alpha * (free.momentum_rate[k] - ff.momentum_rate[k]), 1e-9)
-        << k;
-  }
+  expectOneScale(bounded, free, ff, alpha, contacts_, x.r, 1e-9);  // one α, κ̇ included
   for (int i = 0; i < 2; ++i) {
     EXPECT_TRUE(bounded.has_preferred[i]);
     for (int k = 0; k < 6; ++k) {
@@ -156,13 +164,8 @@ TEST_F(LqrCopBound, RandomErrorsEndOnTheEdgeOrAreUntouchedBitForBit) {
     const double n =
         rectangleNorm(impliedZmp(kMass, kGravity, x.r, 0.0, bounded.momentum_rate.head<3>()));
     EXPECT_NEAR(n, 1.0, 1e-9) << trial;  // on the edge: the largest α inside
-    const Vector6 by_hand = rateOf(bounded, contacts_, x.r);
-    for (int k = 0; k < 6; ++k) {
-      EXPECT_NEAR(bounded.momentum_rate[k], by_hand[k], 1e-8) << trial;
-      EXPECT_NEAR(bounded.momentum_rate[k] - ff.momentum_rate[k],
-                  alpha * (free.momentum_rate[k] - ff.momentum_rate[k]), 1e-8)
-          << trial;
-    }
+    SCOPED_TRACE(trial);
+    expectOneScale(bounded, free, ff, alpha, contacts_, x.r, 1e-8);
   }
   EXPECT_GT(clipped, 100);
   EXPECT_GT(untouched, 100);

@@ -70,21 +70,26 @@ TEST(ReportRules, OffDiagonalAndMonteCarlo) {
       kIncomplete);
 }
 
+// report.json's summary of a quick report (the page's header line).
+json quickSummary() {
+  return {{"quick", true},
+          {"robots", {"talos"}},
+          {"directions", 4},
+          {"bisections", 4},
+          {"monte_carlo_runs", 20},
+          {"jobs_total", 3},
+          {"jobs_cached", 1},
+          {"jobs_ran", 2},
+          {"jobs_not_done", 0},
+          {"wall_time_s", 1.0},
+          {"code_version", {{"commit", "abc"}}}};
+}
+
 TEST(ReportPage, TableHasEveryRowWithItsVerdictAndRelativeFigures) {
   std::vector<ClaimRow> rows = {
       {"Claim A", "talos", "paper a", "measured a", "rule a", kPass, {"figures/a.png"}},
       {"Claim <B>", "humanoid", "p", "m", "r", kFail, {"runs/x/video.mp4"}}};
-  const json s = {{"quick", true},
-                  {"robots", {"talos"}},
-                  {"directions", 4},
-                  {"bisections", 4},
-                  {"monte_carlo_runs", 20},
-                  {"jobs_total", 3},
-                  {"jobs_cached", 1},
-                  {"jobs_ran", 2},
-                  {"jobs_not_done", 0},
-                  {"wall_time_s", 1.0},
-                  {"code_version", {{"commit", "abc"}}}};
+  const json s = quickSummary();
   const std::string md = reportMarkdown(rows, s), html = reportHtml(rows, s);
   EXPECT_NE(md.find("| 1 | Claim A | TALOS |"), std::string::npos);
   EXPECT_NE(md.find("**fail**"), std::string::npos);
@@ -105,17 +110,7 @@ TEST(ReportPage, AFigureSharedByRowsIsShownOnce) {
   const std::vector<ClaimRow> rows = {
       {"LQR pushes", "talos", "p", "m", "r", kFail, {"figures/polar.png"}},
       {"LQR better", "talos", "p", "m", "r", kFail, {"figures/polar.png", "figures/b.png"}}};
-  const json s = {{"quick", true},
-                  {"robots", {"talos"}},
-                  {"directions", 4},
-                  {"bisections", 4},
-                  {"monte_carlo_runs", 20},
-                  {"jobs_total", 1},
-                  {"jobs_cached", 0},
-                  {"jobs_ran", 1},
-                  {"jobs_not_done", 0},
-                  {"wall_time_s", 1.0},
-                  {"code_version", {{"commit", "abc"}}}};
+  const json s = quickSummary();
   const std::string md = reportMarkdown(rows, s), html = reportHtml(rows, s);
   EXPECT_EQ(count(md, "![figures/polar.png]"), 1u);
   EXPECT_EQ(count(md, "See [figures/polar.png](figures/polar.png) above."), 1u);
