@@ -186,6 +186,11 @@ void markdownCase(std::ostream& md, const std::string& title,
   }
   md << "\n\n";
   for (const auto& a : acc) {
+    if (a["sweeps_missing"].get<int>() > 0) {
+      md << "Acceptance, LQR against " << a["against"].get<std::string>() << ": **not judged** ("
+         << a["sweeps_missing"].get<int>() << " of its sweeps have no result).\n\n";
+      continue;
+    }
     md << "Acceptance, LQR against " << a["against"].get<std::string>() << ": survives ≥ its "
        << "impulse − one step in every direction and body: "
        << (a["survive_ok"].get<bool>() ? "yes" : "**no**") << " (" << a["survive_misses"].get<int>()
