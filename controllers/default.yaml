@@ -27,6 +27,10 @@ momentum_feedback:
   # "The CoP bound"): the humanoid's weakest push direction 0.438 → 0.844 of the capture-point bound.
   cop_bound: true
   cop_bound_margin_m: 0.02
+  # ... unless the capture point is nearer the edge than that: then the shrink leaves 5 mm beyond
+  # it, down to 5 mm from the edge (feedback::captureMargin; "The capture margin"): single support
+  # 0.672 → 0.875 (humanoid), 0.703 → 0.906 (TALOS).
+  cop_bound_min_margin_m: 0.005
 joint_friction:
   compensate: true
   lookahead_s: 0.05              # T [s]

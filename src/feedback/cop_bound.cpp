@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <limits>
 
 #include "mocca/feedback/momentum_feedback.hpp"
@@ -54,6 +55,20 @@ double rayExit(const Points& hull, int m, const Eigen::Vector2d& p0, const Eigen
     s = std::min(s, std::max(0.0, n.dot(hull[i] - p0) / nd));
   }
   return s;
+}
+
+// The signed distance [m] of p to the nearest edge line of the counter-clockwise hull (m ≥ 3
+// vertices): positive inside, negative outside.
+double depth(const Points& hull, int m, const Eigen::Vector2d& p) {
+  double d = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < m; ++i) {
+    const Eigen::Vector2d e = hull[(i + 1) % m] - hull[i];
+    const double len = e.norm();
+    if (!(len > 0.0)) continue;
+    const Eigen::Vector2d n(e.y() / len, -e.x() / len);  // outward unit normal
+    d = std::min(d, n.dot(hull[i] - p));
+  }
+  return d;
 }
 
 // The active soles' support polygon shrunk by margin_m (hull, m vertices) and their mean height
@@ -120,6 +135,32 @@ double boundRateByCop(double mass, const Eigen::Vector3d& gravity_W, const Eigen
   const double s = rayExit(hull, m, p0, p1 - p0);
   rate->head<2>() = anchor + s * (rate->head<2>() - anchor);
   return s;
+}
+
+double captureMargin(double mass, const Eigen::Vector3d& gravity_W, const Eigen::Vector3d& r_W,
+                     const Eigen::Vector3d& l_W, std::span<const ContactMeasurement> contacts,
+                     const CopBound& bound) {
+  const double margin = bound.margin_m, least = bound.min_margin_m;
+  if (!(least > 0.0) || !(least < margin)) return margin;
+  if (!r_W.allFinite() || !l_W.allFinite() || !(mass > 0.0) || !(gravity_W.z() < 0.0)) {
+    return margin;
+  }
+  Points hull;
+  int m = 0;
+  double z_s = 0.0;
+  if (!supportPolygon(contacts, 0.0, &hull, &m, &z_s) || m < 3) return margin;
+  const double h = r_W.z() - z_s;
+  if (!(h > 0.0)) return margin;
+  const double omega = std::sqrt(-gravity_W.z() / h);
+  const Eigen::Vector2d xi = r_W.head<2>() + l_W.head<2>() / (mass * omega);
+  return std::clamp(depth(hull, m, xi) - least, least, margin);
+}
+
+double boundRateByCop(double mass, const Eigen::Vector3d& gravity_W, const Eigen::Vector3d& r_W,
+                      const Eigen::Vector3d& l_W, std::span<const ContactMeasurement> contacts,
+                      const CopBound& bound, const Vector6& ref_rate, Vector6* rate) {
+  const double margin = captureMargin(mass, gravity_W, r_W, l_W, contacts, bound);
+  return boundRateByCop(mass, gravity_W, r_W, contacts, margin, ref_rate, rate);
 }
 
 double copFeedbackScale(double mass, const Eigen::Vector3d& gravity_W, const Eigen::Vector3d& r_W,

@@ -138,8 +138,8 @@ ControllerDescription loadControllerDescription(const std::filesystem::path& fil
     d.contacts.push_back(name);
   }
   if (const auto mf = root.optional("momentum_feedback")) {
-    mf->allowOnly(
-        {"type", "kp_com", "kd_com", "kd_kappa", "lqr", "cop_bound", "cop_bound_margin_m"});
+    mf->allowOnly({"type", "kp_com", "kd_com", "kd_kappa", "lqr", "cop_bound", "cop_bound_margin_m",
+                   "cop_bound_min_margin_m"});
     if (const auto t = mf->optional("type")) {
       const std::string type = t->asString();
       if (type == "lqr") {
@@ -165,6 +165,8 @@ ControllerDescription loadControllerDescription(const std::filesystem::path& fil
     if (const auto b = mf->optional("cop_bound")) d.cop_bound.enabled = b->asBool();
     if (const auto b = mf->optional("cop_bound_margin_m"))
       d.cop_bound.margin_m = b->asNonNegative();
+    if (const auto b = mf->optional("cop_bound_min_margin_m"))
+      d.cop_bound.min_margin_m = b->asNonNegative();
   }
   if (const auto jf = root.optional("joint_friction")) {
     jf->allowOnly({"compensate", "lookahead_s", "velocity_scale"});

@@ -64,10 +64,28 @@ class MomentumFeedback {
 /// p = r_xy − (r_z − z_s) f_xy / f_z. boundRateByCop() scales the horizontal feedback part of the
 /// rate (l̇_xy − l̇*_xy, its direction kept) so that p stays inside the active soles' support
 /// polygon shrunk by margin_m: a capture-point-style saturation at the support's edge.
+/// With min_margin_m in (0, margin_m) the shrink yields to the capture point (captureMargin()).
 struct CopBound {
   bool enabled = false;    ///< `momentum_feedback.cop_bound` (off: the rate is not touched)
   double margin_m = 0.02;  ///< `momentum_feedback.cop_bound_margin_m`: the polygon's shrink [m]
+  /// `momentum_feedback.cop_bound_min_margin_m`: the least shrink [m] when the capture point
+  /// claims the room (0: the shrink is margin_m always).
+  double min_margin_m = 0.0;
 };
+
+/// The shrink [m] the PD's CoP bound uses: margin_m, unless the instantaneous capture point
+/// ξ = r_xy + l_xy / (m ω), ω = √(g / (r_z − z_s)), lies less than margin_m + min_margin_m inside
+/// the unshrunk support polygon (depth d, the distance to its nearest edge line, negative
+/// outside): then d − min_margin_m, and never less than min_margin_m. The LIP can stop ξ only
+/// with the ZMP at or beyond it, so a shrink that leaves ξ outside the bounded region makes the
+/// fall certain; this one keeps min_margin_m of room beyond ξ (ξ then moves back inside at
+/// ≥ ω min_margin_m) and min_margin_m from the sole's edge. margin_m (bit for bit) when
+/// min_margin_m ∉ (0, margin_m), with no active slot, fewer than 3 hull vertices, the CoM not
+/// above the soles, gravity not along −z, or a non-finite input. No allocation, no exception.
+/// @param l_W the measured linear momentum [N·s]
+double captureMargin(double mass, const Eigen::Vector3d& gravity_W, const Eigen::Vector3d& r_W,
+                     const Eigen::Vector3d& l_W, std::span<const ContactMeasurement> contacts,
+                     const CopBound& bound);
 
 /// Bounds rate->head<2>() (l̇_xy [N]) in place; ref_rate is the plan's ḣ* (its l̇*_xy is kept).
 /// The support polygon: the convex hull, projected on the horizontal plane, of each active slot's
@@ -81,6 +99,11 @@ struct CopBound {
 double boundRateByCop(double mass, const Eigen::Vector3d& gravity_W, const Eigen::Vector3d& r_W,
                       std::span<const ContactMeasurement> contacts, double margin_m,
                       const Vector6& ref_rate, Vector6* rate);
+
+/// boundRateByCop() with the shrink captureMargin() (what MomentumPd calls).
+double boundRateByCop(double mass, const Eigen::Vector3d& gravity_W, const Eigen::Vector3d& r_W,
+                      const Eigen::Vector3d& l_W, std::span<const ContactMeasurement> contacts,
+                      const CopBound& bound, const Vector6& ref_rate, Vector6* rate);
 
 /// The CoP bound for a law whose rate is the plan's part plus a feedback part,
 /// l̇(α) = l̇_ff + α (l̇ − l̇_ff) (the LQR: ḣ_des = [m g; 0] + G (u* − α K δx), docs/controller.md
@@ -104,7 +127,8 @@ Eigen::Vector2d impliedZmp(double mass, const Eigen::Vector3d& gravity_W,
 
 /// Diagonal PD: l̇ = l̇* + m Kp (r* − r) + Kd (l* − l), κ̇ = κ̇* + Kκ (κ* − κ). Kp [1/s²] and
 /// Kd [1/s] per axis act on the CoM (so the gains are mass-independent). It prefers no wrench.
-/// With a CopBound enabled, l̇_xy is then bounded by boundRateByCop() (gravity_W [m/s²]).
+/// With a CopBound enabled, l̇_xy is then bounded by boundRateByCop() with the shrink
+/// captureMargin() (gravity_W [m/s²]).
 class MomentumPd : public MomentumFeedback {
  public:
   MomentumPd(double mass, const Eigen::Vector3d& kp_com, const Eigen::Vector3d& kd_com,
@@ -124,7 +148,7 @@ class MomentumPd : public MomentumFeedback {
         mass_ * kp_.cwiseProduct(ref.state.r - x.r) + kd_.cwiseProduct(ref.state.l - x.l);
     rate.tail<3>() += kk_.cwiseProduct(ref.state.kappa - x.kappa);
     if (bound_.enabled) {
-      boundRateByCop(mass_, gravity_, x.r, contacts, bound_.margin_m, ref.rate, &rate);
+      boundRateByCop(mass_, gravity_, x.r, x.l, contacts, bound_, ref.rate, &rate);
     }
     out->momentum_rate = rate;
     out->has_preferred.fill(false);
