@@ -31,7 +31,9 @@ std::unique_ptr<Task> makeTask(const TaskSpec& s) {
     gains(c.get());
     t = std::move(c);
   } else if (s.type == "wrench_cone") {
-    t = std::make_unique<WrenchConeTask>(s.facets);
+    auto w = std::make_unique<WrenchConeTask>(s.facets);
+    w->min_normal_fraction = s.min_normal_fraction;
+    t = std::move(w);
   } else if (s.type == "torque_limits") {
     t = std::make_unique<TorqueLimitTask>();
   } else if (s.type == "joint_limits") {
@@ -185,7 +187,7 @@ ControllerDescription loadControllerDescription(const std::filesystem::path& fil
     for (const auto& t : tasks.elements()) {
       t.allowOnly({"type", "weight", "kp", "kd", "facets", "max_deceleration", "axis_weights",
                    "skip_constrained_chains", "posture_return", "posture_return_damping",
-                   "swing_damping"});
+                   "swing_damping", "min_normal_fraction"});
       TaskSpec s;
       const auto type = t.required("type");
       s.type = type.asString();
@@ -208,6 +210,10 @@ ControllerDescription loadControllerDescription(const std::filesystem::path& fil
         if (s.facets < 3) f->fail("a friction pyramid needs at least 3 facets");
       }
       if (const auto a = t.optional("max_deceleration")) s.max_deceleration = a->asNonNegative();
+      if (const auto k = t.optional("min_normal_fraction")) {
+        if (s.type != "wrench_cone") k->fail("min_normal_fraction is a wrench_cone task key");
+        s.min_normal_fraction = k->asNonNegative();
+      }
       if (const auto k = t.optional("skip_constrained_chains")) {
         if (s.type != "posture") k->fail("skip_constrained_chains is a posture task key");
         s.skip_constrained_chains = k->asBool();

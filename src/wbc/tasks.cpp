@@ -66,8 +66,13 @@ int WrenchConeTask::inequalityRows(const Context& ctx) const {
   return (contact::surfaceWrenchConeRows(facets) + 1) * numContacts(ctx);
 }
 
-void WrenchConeTask::inequalities(const Context& ctx, RowBlock C, VecBlock, VecBlock u) const {
+void WrenchConeTask::inequalities(const Context& ctx, RowBlock C, VecBlock l, VecBlock u) const {
   const int rows = contact::surfaceWrenchConeRows(facets);
+  int active = 0;
+  for (const auto& ref : ctx.refs->contacts) active += ref.active ? 1 : 0;
+  const double least =
+      active > 0 ? -min_normal_fraction * ctx.model->totalMass() * ctx.model->gravity().z() / active
+                 : 0.0;
   for (int c = 0; c < numContacts(ctx); ++c) {
     const auto& st = (*ctx.contacts)[c];
     const auto& ref = ctx.refs->contacts[c];
@@ -87,6 +92,7 @@ void WrenchConeTask::inequalities(const Context& ctx, RowBlock C, VecBlock, VecB
     // The normal force bound: 0 for an inactive contact (the cone then forces λ_c = 0).
     C(r0 + rows, col + 2) = 1.0;
     u[r0 + rows] = ref.active ? std::max(0.0, ref.max_normal_force) : 0.0;
+    if (ref.active && least > 0.0) l[r0 + rows] = std::min(least, u[r0 + rows]);
   }
 }
 

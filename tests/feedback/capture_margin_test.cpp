@@ -153,8 +153,8 @@ TEST(CaptureMargin, MomentumPdUsesTheCaptureMargin) {
   EXPECT_NEAR(captureMargin(kMass, kGravity, x.r, x.l, sole, kBound), m_eff, 1e-12);
   pd.evaluate(0.0, x, ref, sole, &a);
   fixed.evaluate(0.0, x, ref, sole, &b);
-  EXPECT_NEAR(impliedZmp(kMass, kGravity, x.r, 0.0, a.momentum_rate.head<3>()).y(),
-              -(0.06 - m_eff), 1e-12);
+  EXPECT_NEAR(impliedZmp(kMass, kGravity, x.r, 0.0, a.momentum_rate.head<3>()).y(), -(0.06 - m_eff),
+              1e-12);
   EXPECT_NEAR(impliedZmp(kMass, kGravity, x.r, 0.0, b.momentum_rate.head<3>()).y(), -0.04, 1e-12);
 }
 

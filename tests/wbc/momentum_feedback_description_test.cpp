@@ -113,6 +113,12 @@ TEST(MomentumFeedbackDescription, CopBoundKeys) {
       mocca::sourceDir() / "controllers/default.yaml", robot());
   EXPECT_TRUE(d.cop_bound.enabled);
   EXPECT_EQ(d.cop_bound.margin_m, 0.02);
+  EXPECT_EQ(d.cop_bound.min_margin_m, 0.005);
+  EXPECT_EQ(off.cop_bound.min_margin_m, 0.0);  // off unless asked for
+  const auto least = load("cb_min", "momentum_feedback:\n  cop_bound_min_margin_m: 0.004\n");
+  EXPECT_EQ(least.cop_bound.min_margin_m, 0.004);
+  expectBad("cb_min_neg", "momentum_feedback:\n  cop_bound_min_margin_m: -0.001\n",
+            "momentum_feedback.cop_bound_min_margin_m", "-0.001");
 }
 
 }  // namespace

@@ -118,6 +118,48 @@ Eigen::MatrixXd secondConeRows(const WholeBodyController& ctrl, int level) {
   return ctrl.problem().levels[level].C.middleRows(rows, rows);
 }
 
+// The wrench cone's least normal force (default.yaml: min_normal_fraction 0.1): the normal row's
+// lower bound is 0.1 m g / (active contacts), capped by the contact's max_normal_force, and the
+// solution respects it.
+TEST(Wbc, ConeKeepsTheLeastNormalForceCappedByTheBound) {
+  const auto& model = humanoid();
+  const auto desc = description("default");
+  WholeBodyController ctrl(model, desc);
+  const int rows = mocca::contact::surfaceWrenchConeRows(4) + 1;
+  const double weight = model.totalMass() * 9.81;
+  auto refs = ctrl.makeReferences();
+  const Eigen::VectorXd q = model.nominalConfiguration(), v = Eigen::VectorXd::Zero(model.nv());
+  ctrl.update(q, v, refs);
+  ASSERT_TRUE(ctrl.report().ok) << ctrl.report().reason;
+  const auto& L = ctrl.problem().levels[1];
+  for (int c = 0; c < 2; ++c) {
+    EXPECT_NEAR(L.l[rows * c + rows - 1], 0.1 * weight / 2, 1e-9 * weight);
+    EXPECT_EQ(L.C(rows * c + rows - 1, model.nv() + 6 * c + 2), 1.0);  // the row is f_z
+  }
+  // Contact 1's bound ramped to 5 N: its least force follows; the solution keeps both.
+  refs.contacts[1].max_normal_force = 5.0;
+  ctrl.update(q, v, refs);
+  ASSERT_TRUE(ctrl.report().ok) << ctrl.report().reason;
+  EXPECT_EQ(ctrl.problem().levels[1].l[2 * rows - 1], 5.0);
+  EXPECT_NEAR(ctrl.solution()[model.nv() + 6 + 2], 5.0, 1e-6);
+  EXPECT_GE(ctrl.solution()[model.nv() + 2], 0.1 * weight / 2 - 1e-6);
+  // Contact 1 inactive: contact 0 alone keeps 0.1 m g; contact 1's rows carry no bound.
+  refs.contacts[1].active = false;
+  ctrl.update(q, v, refs);
+  ASSERT_TRUE(ctrl.report().ok) << ctrl.report().reason;
+  EXPECT_NEAR(ctrl.problem().levels[1].l[rows - 1], 0.1 * weight, 1e-9 * weight);
+  EXPECT_FALSE(std::isfinite(ctrl.problem().levels[1].l[2 * rows - 1]));
+  // Without the key the row is f_z ≥ −∞ (the cone's own rows give f_z ≥ 0).
+  auto plain = desc;
+  for (auto& level : plain.levels) {
+    for (auto& t : level.tasks) t.min_normal_fraction = 0.0;
+  }
+  WholeBodyController off(model, plain);
+  auto refs0 = off.makeReferences();
+  off.update(q, v, refs0);
+  EXPECT_FALSE(std::isfinite(off.problem().levels[1].l[rows - 1]));
+}
+
 TEST(Wbc, InactiveConeIsDroppedOnlyWhereTheContactTaskFixesTheWrench) {
   const auto& model = humanoid();
   // Default: the contact task shares the cone's level and says λ_c = 0, so the inactive contact's

@@ -20,6 +20,7 @@ struct TaskSpec {
   double weight = 1.0;
   double kp = -1.0, kd = -1.0;  ///< < 0: the task's default
   int facets = 4;
+  double min_normal_fraction = 0.0;  ///< wrench_cone: WrenchConeTask::min_normal_fraction
   double max_deceleration = 20.0;
   bool skip_constrained_chains = false;  ///< posture: PostureTask::skip_constrained_chains
   double posture_return = 0.0;           ///< momentum: MomentumTask::posture_return [1/s²]

@@ -67,6 +67,9 @@ class WrenchConeTask : public Task {
   int inequalityRows(const Context& ctx) const override;
   void inequalities(const Context& ctx, RowBlock C, VecBlock l, VecBlock u) const override;
   int facets;
+  /// `min_normal_fraction`: an active contact's normal force f_z ≥ this × m g / (active
+  /// contacts), capped by the contact's max_normal_force (0: f_z ≥ 0 only).
+  double min_normal_fraction = 0.0;
   /// A contact task at this level or above makes an inactive contact's λ_c = 0 an equality
   /// (the controller sets this): the inactive contact's cone rows are then zero rows. Otherwise
   /// its cone with f_z ≤ 0 is what keeps λ_c = 0.
