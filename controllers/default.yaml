@@ -46,11 +46,6 @@ levels:
         kd: 12.0
       - type: wrench_cone
         facets: 4
-        # Every active sole keeps f_z >= 10 % of its weight share (capped by the motion layer's
-        # normal-force bound, which ramps to 0 before a lift-off): under a sideways push the far
-        # sole no longer unloads and lifts (docs/controller.md "The least normal force"): the light
-        # robot's weakest push direction 0.547 -> 0.703 of the capture-point bound.
-        min_normal_fraction: 0.1
       - type: torque_limits
       - type: joint_limits
         max_deceleration: 20.0

@@ -118,12 +118,22 @@ Eigen::MatrixXd secondConeRows(const WholeBodyController& ctrl, int level) {
   return ctrl.problem().levels[level].C.middleRows(rows, rows);
 }
 
-// The wrench cone's least normal force (default.yaml: min_normal_fraction 0.1): the normal row's
-// lower bound is 0.1 m g / (active contacts), capped by the contact's max_normal_force, and the
-// solution respects it.
+// The wrench cone's least normal force (min_normal_fraction 0.1 on default.yaml's cone): the
+// normal row's lower bound is 0.1 m g / (active contacts), capped by the contact's
+// max_normal_force, and the solution respects it.
 TEST(Wbc, ConeKeepsTheLeastNormalForceCappedByTheBound) {
   const auto& model = humanoid();
-  const auto desc = description("default");
+  const auto plain = description("default");
+  auto desc = plain;
+  int cones = 0;
+  for (auto& level : desc.levels) {
+    for (auto& t : level.tasks) {
+      if (t.type != "wrench_cone") continue;
+      t.min_normal_fraction = 0.1;
+      ++cones;
+    }
+  }
+  ASSERT_EQ(cones, 1);
   WholeBodyController ctrl(model, desc);
   const int rows = mocca::contact::surfaceWrenchConeRows(4) + 1;
   const double weight = model.totalMass() * 9.81;
@@ -149,11 +159,7 @@ TEST(Wbc, ConeKeepsTheLeastNormalForceCappedByTheBound) {
   ASSERT_TRUE(ctrl.report().ok) << ctrl.report().reason;
   EXPECT_NEAR(ctrl.problem().levels[1].l[rows - 1], 0.1 * weight, 1e-9 * weight);
   EXPECT_FALSE(std::isfinite(ctrl.problem().levels[1].l[2 * rows - 1]));
-  // Without the key the row is f_z ≥ −∞ (the cone's own rows give f_z ≥ 0).
-  auto plain = desc;
-  for (auto& level : plain.levels) {
-    for (auto& t : level.tasks) t.min_normal_fraction = 0.0;
-  }
+  // Without the key (default.yaml) the row is f_z ≥ −∞ (the cone's own rows give f_z ≥ 0).
   WholeBodyController off(model, plain);
   auto refs0 = off.makeReferences();
   off.update(q, v, refs0);
