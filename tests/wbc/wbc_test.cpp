@@ -541,6 +541,20 @@ TEST(Wbc, BadDescriptionsFailAtLoad) {
             head + "levels:\n  - name: a\n    tasks:\n      - type: contact\n" +
                 "        skip_constrained_chains: true\n",
             "a posture task key");
+  expectBad("least_normal",
+            head + "levels:\n  - name: a\n    tasks:\n      - type: contact\n" +
+                "        min_normal_fraction: 0.1\n",
+            "a wrench_cone task key");
+  expectBad("least_normal_negative",
+            head + "levels:\n  - name: a\n    tasks:\n      - type: wrench_cone\n" +
+                "        min_normal_fraction: -0.1\n",
+            "levels[0].tasks[0].min_normal_fraction");
+  // Parsed into the cone's spec.
+  const fs::path p = mocca::test::writeYaml(
+      "least_normal_ok", head + "levels:\n  - name: a\n    tasks:\n      - type: wrench_cone\n" +
+                             "        min_normal_fraction: 0.25\n");
+  const auto d = mocca::wbc::loadControllerDescription(p, humanoid());
+  EXPECT_EQ(d.levels[0].tasks[0].min_normal_fraction, 0.25);
 }
 
 }  // namespace
