@@ -31,7 +31,9 @@ std::unique_ptr<Task> makeTask(const TaskSpec& s) {
     gains(c.get());
     t = std::move(c);
   } else if (s.type == "wrench_cone") {
-    t = std::make_unique<WrenchConeTask>(s.facets);
+    auto w = std::make_unique<WrenchConeTask>(s.facets);
+    w->min_normal_fraction = s.min_normal_fraction;
+    t = std::move(w);
   } else if (s.type == "torque_limits") {
     t = std::make_unique<TorqueLimitTask>();
   } else if (s.type == "joint_limits") {
@@ -138,8 +140,8 @@ ControllerDescription loadControllerDescription(const std::filesystem::path& fil
     d.contacts.push_back(name);
   }
   if (const auto mf = root.optional("momentum_feedback")) {
-    mf->allowOnly(
-        {"type", "kp_com", "kd_com", "kd_kappa", "lqr", "cop_bound", "cop_bound_margin_m"});
+    mf->allowOnly({"type", "kp_com", "kd_com", "kd_kappa", "lqr", "cop_bound", "cop_bound_margin_m",
+                   "cop_bound_min_margin_m"});
     if (const auto t = mf->optional("type")) {
       const std::string type = t->asString();
       if (type == "lqr") {
@@ -165,6 +167,8 @@ ControllerDescription loadControllerDescription(const std::filesystem::path& fil
     if (const auto b = mf->optional("cop_bound")) d.cop_bound.enabled = b->asBool();
     if (const auto b = mf->optional("cop_bound_margin_m"))
       d.cop_bound.margin_m = b->asNonNegative();
+    if (const auto b = mf->optional("cop_bound_min_margin_m"))
+      d.cop_bound.min_margin_m = b->asNonNegative();
   }
   if (const auto jf = root.optional("joint_friction")) {
     jf->allowOnly({"compensate", "lookahead_s", "velocity_scale"});
@@ -183,7 +187,7 @@ ControllerDescription loadControllerDescription(const std::filesystem::path& fil
     for (const auto& t : tasks.elements()) {
       t.allowOnly({"type", "weight", "kp", "kd", "facets", "max_deceleration", "axis_weights",
                    "skip_constrained_chains", "posture_return", "posture_return_damping",
-                   "swing_damping"});
+                   "swing_damping", "min_normal_fraction"});
       TaskSpec s;
       const auto type = t.required("type");
       s.type = type.asString();
@@ -206,6 +210,10 @@ ControllerDescription loadControllerDescription(const std::filesystem::path& fil
         if (s.facets < 3) f->fail("a friction pyramid needs at least 3 facets");
       }
       if (const auto a = t.optional("max_deceleration")) s.max_deceleration = a->asNonNegative();
+      if (const auto k = t.optional("min_normal_fraction")) {
+        if (s.type != "wrench_cone") k->fail("min_normal_fraction is a wrench_cone task key");
+        s.min_normal_fraction = k->asNonNegative();
+      }
       if (const auto k = t.optional("skip_constrained_chains")) {
         if (s.type != "posture") k->fail("skip_constrained_chains is a posture task key");
         s.skip_constrained_chains = k->asBool();

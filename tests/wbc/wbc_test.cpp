@@ -39,7 +39,8 @@ TEST(Wbc, SolutionSatisfiesDynamicsConesAndLimitsAndMomentumRowsAgreeWithAG) {
   WholeBodyController ctrl(model, description("default"));
   auto refs = ctrl.makeReferences();
   refs.momentum_rate << 5.0, -3.0, 2.0, 0.5, -0.4, 0.2;
-  Eigen::VectorXd q = model.nominalConfiguration(), v = Eigen::VectorXd::Zero(model.nv());
+  const Eigen::VectorXd& q = model.nominalConfiguration();
+  Eigen::VectorXd v = Eigen::VectorXd::Zero(model.nv());
   std::mt19937 rng(3);
   std::normal_distribution<double> n(0.0, 0.05);
   for (int i = 6; i < model.nv(); ++i) v[i] = n(rng);
@@ -116,6 +117,55 @@ TEST(Wbc, InactiveContactCarriesNoWrench) {
 Eigen::MatrixXd secondConeRows(const WholeBodyController& ctrl, int level) {
   const int rows = mocca::contact::surfaceWrenchConeRows(4) + 1;
   return ctrl.problem().levels[level].C.middleRows(rows, rows);
+}
+
+// The wrench cone's least normal force (min_normal_fraction 0.1 on default.yaml's cone): the
+// normal row's lower bound is 0.1 m g / (active contacts), capped by the contact's
+// max_normal_force, and the solution respects it.
+TEST(Wbc, ConeKeepsTheLeastNormalForceCappedByTheBound) {
+  const auto& model = humanoid();
+  const auto plain = description("default");
+  auto desc = plain;
+  int cones = 0;
+  for (auto& level : desc.levels) {
+    for (auto& t : level.tasks) {
+      if (t.type != "wrench_cone") continue;
+      t.min_normal_fraction = 0.1;
+      ++cones;
+    }
+  }
+  ASSERT_EQ(cones, 1);
+  WholeBodyController ctrl(model, desc);
+  const int rows = mocca::contact::surfaceWrenchConeRows(4) + 1;
+  const double weight = model.totalMass() * 9.81;
+  auto refs = ctrl.makeReferences();
+  const Eigen::VectorXd& q = model.nominalConfiguration();
+  const Eigen::VectorXd v = Eigen::VectorXd::Zero(model.nv());
+  ctrl.update(q, v, refs);
+  ASSERT_TRUE(ctrl.report().ok) << ctrl.report().reason;
+  const auto& L = ctrl.problem().levels[1];
+  for (int c = 0; c < 2; ++c) {
+    EXPECT_NEAR(L.l[rows * c + rows - 1], 0.1 * weight / 2, 1e-9 * weight);
+    EXPECT_EQ(L.C(rows * c + rows - 1, model.nv() + 6 * c + 2), 1.0);  // the row is f_z
+  }
+  // Contact 1's bound ramped to 5 N: its least force follows; the solution keeps both.
+  refs.contacts[1].max_normal_force = 5.0;
+  ctrl.update(q, v, refs);
+  ASSERT_TRUE(ctrl.report().ok) << ctrl.report().reason;
+  EXPECT_EQ(ctrl.problem().levels[1].l[2 * rows - 1], 5.0);
+  EXPECT_NEAR(ctrl.solution()[model.nv() + 6 + 2], 5.0, 1e-6);
+  EXPECT_GE(ctrl.solution()[model.nv() + 2], 0.1 * weight / 2 - 1e-6);
+  // Contact 1 inactive: contact 0 alone keeps 0.1 m g; contact 1's rows carry no bound.
+  refs.contacts[1].active = false;
+  ctrl.update(q, v, refs);
+  ASSERT_TRUE(ctrl.report().ok) << ctrl.report().reason;
+  EXPECT_NEAR(ctrl.problem().levels[1].l[rows - 1], 0.1 * weight, 1e-9 * weight);
+  EXPECT_FALSE(std::isfinite(ctrl.problem().levels[1].l[2 * rows - 1]));
+  // Without the key (default.yaml) the row is f_z ≥ −∞ (the cone's own rows give f_z ≥ 0).
+  WholeBodyController off(model, plain);
+  auto refs0 = off.makeReferences();
+  off.update(q, v, refs0);
+  EXPECT_FALSE(std::isfinite(off.problem().levels[1].l[rows - 1]));
 }
 
 TEST(Wbc, InactiveConeIsDroppedOnlyWhereTheContactTaskFixesTheWrench) {
@@ -366,7 +416,8 @@ TEST(Wbc, ReportsTheTorqueRatioBeforeClamping) {
   const auto& model = humanoid();
   WholeBodyController free_ctrl(model, description("default"));
   auto refs = free_ctrl.makeReferences();
-  const Eigen::VectorXd q = model.nominalConfiguration(), v = Eigen::VectorXd::Zero(model.nv());
+  const Eigen::VectorXd& q = model.nominalConfiguration();
+  const Eigen::VectorXd v = Eigen::VectorXd::Zero(model.nv());
   const Eigen::VectorXd tau = free_ctrl.update(q, v, refs);
   ASSERT_TRUE(free_ctrl.report().ok);
   Eigen::Index worst = 0;
@@ -490,6 +541,20 @@ TEST(Wbc, BadDescriptionsFailAtLoad) {
             head + "levels:\n  - name: a\n    tasks:\n      - type: contact\n" +
                 "        skip_constrained_chains: true\n",
             "a posture task key");
+  expectBad("least_normal",
+            head + "levels:\n  - name: a\n    tasks:\n      - type: contact\n" +
+                "        min_normal_fraction: 0.1\n",
+            "a wrench_cone task key");
+  expectBad("least_normal_negative",
+            head + "levels:\n  - name: a\n    tasks:\n      - type: wrench_cone\n" +
+                "        min_normal_fraction: -0.1\n",
+            "levels[0].tasks[0].min_normal_fraction");
+  // Parsed into the cone's spec.
+  const fs::path p = mocca::test::writeYaml(
+      "least_normal_ok", head + "levels:\n  - name: a\n    tasks:\n      - type: wrench_cone\n" +
+                             "        min_normal_fraction: 0.25\n");
+  const auto d = mocca::wbc::loadControllerDescription(p, humanoid());
+  EXPECT_EQ(d.levels[0].tasks[0].min_normal_fraction, 0.25);
 }
 
 }  // namespace
@@ -502,7 +567,8 @@ TEST(Wbc, WrongSizesAreAFallbackNamingThem) {
   const auto& model = humanoid();
   WholeBodyController ctrl(model, description("default"));
   const auto good_refs = ctrl.makeReferences();
-  const Eigen::VectorXd q = model.nominalConfiguration(), v = Eigen::VectorXd::Zero(model.nv());
+  const Eigen::VectorXd& q = model.nominalConfiguration();
+  const Eigen::VectorXd v = Eigen::VectorXd::Zero(model.nv());
   const Eigen::VectorXd good = ctrl.update(q, v, good_refs);
   ASSERT_TRUE(ctrl.report().ok);
   auto short_posture = good_refs;
