@@ -59,7 +59,7 @@ CareResult solveCare(const Eigen::MatrixXd& A, const Eigen::MatrixXd& S, const E
   bool done = false;
   for (int k = 0; k < max_iterations && !done; ++k) {
     const Eigen::PartialPivLU<Eigen::MatrixXd> lu(Z);
-    const Eigen::MatrixXd U = lu.matrixLU();
+    const Eigen::MatrixXd& U = lu.matrixLU();
     double log_det = 0.0;
     for (Eigen::Index i = 0; i < 2 * n; ++i) log_det += std::log(std::abs(U(i, i)));
     if (!std::isfinite(log_det)) return out;  // singular: eigenvalue at 0

@@ -359,7 +359,7 @@ void PlanFollower::conform(int slot, const ContactStatus& st, const Vector6& wre
     // has settled: turning it on that CoP would rock it as the plan loads it.
     const int k = trackers_[slot].contact();
     const auto& contacts = plan_.effectors[effector_[slot]].contacts;
-    const Vector6 V = data.twist(f);
+    const Vector6& V = data.twist(f);
     if (!settled && k >= 0 && k < static_cast<int>(contacts.size()) &&
         outcomes_[slot][k].offset_s < 0.0 && t_plan_ >= contacts[k].t_start &&
         V.head<3>().norm() <= params_.conform.rest_speed &&

@@ -55,7 +55,7 @@ StanceLoad SingleLeg::estimateStanceLoad(const robot::RobotData& d0) const {
   const int hip_body = m->jnt_bodyid[stance->joints.front()];
   const int swing_root =
       swing != nullptr && !swing->joints.empty() ? m->jnt_bodyid[swing->joints.front()] : -1;
-  const Eigen::Vector3d p_sole = d0.position(slots_.frame[support_]);
+  const Eigen::Vector3d& p_sole = d0.position(slots_.frame[support_]);
   const double z_hip = d->xanchor[3 * stance->joints.front() + 2];
   auto scale = [&](double z) {
     return z_hip - p_sole.z() > 1e-6 ? std::clamp((z - p_sole.z()) / (z_hip - p_sole.z()), 0.0, 1.0)
@@ -162,8 +162,8 @@ double SingleLeg::preferDistribution(double t, const robot::RobotData& data, dou
                                      References* refs) const {
   Eigen::Vector3d r, rd, rdd;
   comReference(t, &r, &rd, &rdd);
-  const Eigen::Vector3d ps = data.position(slots_.frame[support_]);
-  const Eigen::Vector3d pw = data.position(slots_.frame[swing_]);
+  const Eigen::Vector3d& ps = data.position(slots_.frame[support_]);
+  const Eigen::Vector3d& pw = data.position(slots_.frame[swing_]);
   const Eigen::Vector2d d = (ps - pw).head<2>();
   const double share = d.squaredNorm() > 0.0
                            ? std::clamp((r - pw).head<2>().dot(d) / d.squaredNorm(), 0.0, 1.0)

@@ -28,7 +28,7 @@ TEST(MassScaling, UniformScaleScalesMassAndMassMatrixButNotTheCom) {
     const RobotModel scaled(truth.description(), m);
     EXPECT_NEAR(scaled.totalMass(), 0.95 * truth.totalMass(), 1e-9 * truth.totalMass());
     RobotData a(truth), b(scaled);
-    const Eigen::VectorXd q = truth.nominalConfiguration();
+    const Eigen::VectorXd& q = truth.nominalConfiguration();
     const Eigen::VectorXd v = Eigen::VectorXd::Zero(truth.nv());
     a.update(q, v);
     b.update(q, v);

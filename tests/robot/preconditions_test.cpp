@@ -16,7 +16,7 @@ using mocca::robot::RobotModel;
 TEST(RobotPreconditions, WrongSizesThrowNamingTheArgument) {
   const RobotModel model = RobotModel::fromYaml(mocca::test::robotYaml("humanoid"));
   RobotData data(model);
-  const Eigen::VectorXd q = model.nominalConfiguration();
+  const Eigen::VectorXd& q = model.nominalConfiguration();
   const Eigen::VectorXd v = Eigen::VectorXd::Zero(model.nv());
   const Eigen::VectorXd short_q = q.head(model.nq() - 1);
   const Eigen::VectorXd long_v = Eigen::VectorXd::Zero(model.nv() + 2);

@@ -57,7 +57,8 @@ TEST(CapturePoint, BoundOfOneSoleIsItsEdgeFromTheCapturePoint) {
   const int left = model.frameIndex("left_foot");
   ASSERT_GE(left, 0);
   mocca::robot::RobotData data(model);
-  Eigen::VectorXd q = model.nominalConfiguration(), v = Eigen::VectorXd::Zero(model.nv());
+  const Eigen::VectorXd& q = model.nominalConfiguration();
+  Eigen::VectorXd v = Eigen::VectorXd::Zero(model.nv());
   data.update(q, v);
   ASSERT_LT((data.rotation(left) - Eigen::Matrix3d::Identity()).norm(), 1e-6);  // axis-aligned
   const double m = model.totalMass();

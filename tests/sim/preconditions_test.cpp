@@ -18,7 +18,7 @@ using mocca::sim::WorldSpec;
 TEST(WorldPreconditions, WrongSizesThrowNamingTheArgument) {
   const RobotModel model = RobotModel::fromYaml(mocca::test::robotYaml("humanoid"));
   World world(model, WorldSpec{});
-  const Eigen::VectorXd q = model.nominalConfiguration();
+  const Eigen::VectorXd& q = model.nominalConfiguration();
   const Eigen::VectorXd v = Eigen::VectorXd::Zero(model.nv());
   EXPECT_THROW_WITH(world.step(Eigen::VectorXd::Zero(model.na() - 1)), std::invalid_argument,
                     "World::step", "tau (na)", ("expected " + std::to_string(model.na())).c_str());

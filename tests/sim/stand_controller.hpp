@@ -13,7 +13,7 @@ namespace mocca::test {
 class StandController {
  public:
   explicit StandController(const robot::RobotModel& model) : model_(model), data_(model) {
-    const Eigen::VectorXd q0 = model.nominalConfiguration();
+    const Eigen::VectorXd& q0 = model.nominalConfiguration();
     data_.update(q0, Eigen::VectorXd::Zero(model.nv()));
     Eigen::VectorXd g = data_.nonlinearEffects();
     const double fz = model.totalMass() * -model.gravity().z() / model.feet().size();

@@ -36,7 +36,7 @@ void expectFeedForward(const RobotModel& model, bool has_friction) {
   WholeBodyController off(model, defaultDescription(model, false));
   auto refs = on.makeReferences();
   refs.momentum_rate << 3.0, -2.0, 1.0, 0.2, -0.1, 0.1;
-  const Eigen::VectorXd q = model.nominalConfiguration();
+  const Eigen::VectorXd& q = model.nominalConfiguration();
   Eigen::VectorXd v = Eigen::VectorXd::Zero(model.nv());
   std::mt19937 rng(7);
   std::normal_distribution<double> n(0.0, 0.1);
@@ -95,7 +95,7 @@ double wristErrorAfterStep(const RobotModel& model, bool compensate) {
   EXPECT_GE(wrist, 0);
   refs.q_posture[wrist] += 0.1;
   const int qi = model.actuatedQposIndices()[wrist];
-  const Eigen::VectorXd q0 = model.nominalConfiguration();
+  const Eigen::VectorXd& q0 = model.nominalConfiguration();
   world.reset(q0, Eigen::VectorXd::Zero(model.nv()));
   const double m = model.totalMass();
   Eigen::Vector3d r0 = Eigen::Vector3d::Zero();

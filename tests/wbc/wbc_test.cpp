@@ -39,7 +39,8 @@ TEST(Wbc, SolutionSatisfiesDynamicsConesAndLimitsAndMomentumRowsAgreeWithAG) {
   WholeBodyController ctrl(model, description("default"));
   auto refs = ctrl.makeReferences();
   refs.momentum_rate << 5.0, -3.0, 2.0, 0.5, -0.4, 0.2;
-  Eigen::VectorXd q = model.nominalConfiguration(), v = Eigen::VectorXd::Zero(model.nv());
+  const Eigen::VectorXd& q = model.nominalConfiguration();
+  Eigen::VectorXd v = Eigen::VectorXd::Zero(model.nv());
   std::mt19937 rng(3);
   std::normal_distribution<double> n(0.0, 0.05);
   for (int i = 6; i < model.nv(); ++i) v[i] = n(rng);
@@ -366,7 +367,8 @@ TEST(Wbc, ReportsTheTorqueRatioBeforeClamping) {
   const auto& model = humanoid();
   WholeBodyController free_ctrl(model, description("default"));
   auto refs = free_ctrl.makeReferences();
-  const Eigen::VectorXd q = model.nominalConfiguration(), v = Eigen::VectorXd::Zero(model.nv());
+  const Eigen::VectorXd& q = model.nominalConfiguration();
+  const Eigen::VectorXd v = Eigen::VectorXd::Zero(model.nv());
   const Eigen::VectorXd tau = free_ctrl.update(q, v, refs);
   ASSERT_TRUE(free_ctrl.report().ok);
   Eigen::Index worst = 0;
@@ -502,7 +504,8 @@ TEST(Wbc, WrongSizesAreAFallbackNamingThem) {
   const auto& model = humanoid();
   WholeBodyController ctrl(model, description("default"));
   const auto good_refs = ctrl.makeReferences();
-  const Eigen::VectorXd q = model.nominalConfiguration(), v = Eigen::VectorXd::Zero(model.nv());
+  const Eigen::VectorXd& q = model.nominalConfiguration();
+  const Eigen::VectorXd v = Eigen::VectorXd::Zero(model.nv());
   const Eigen::VectorXd good = ctrl.update(q, v, good_refs);
   ASSERT_TRUE(ctrl.report().ok);
   auto short_posture = good_refs;
