@@ -34,7 +34,7 @@ const char* jobStateName(JobState s) {
   return "?";
 }
 
-JobCache::JobCache(fs::path dir) : root_(fs::absolute(std::move(dir))) {
+JobCache::JobCache(const fs::path& dir) : root_(fs::absolute(dir)) {
   fs::create_directories(root_);
 }
 

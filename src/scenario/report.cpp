@@ -128,7 +128,8 @@ struct Plan {
   JobStages stages = JobStages(3);
 
   void addSingle(const std::string& robot, const std::string& what, const std::string& law,
-                 const std::string& kind, const ScenarioSpec& spec, json extra = json::object()) {
+                 const std::string& kind, const ScenarioSpec& spec,
+                 const json& extra = json::object()) {
     json p = detail::scenarioParams(spec);
     p.update(extra);
     Job j{.kind = kind, .params = p, .inputs = scenarioInputs(spec), .after = {}};

@@ -143,7 +143,7 @@ TEST(JobKey, ChangesWithEveryInputAndOnlyThen) {
   EXPECT_EQ(Job::fromJson(job.toJson()).key(), key);
 }
 
-Job echo(int value, nlohmann::json extra = nlohmann::json::object()) {
+Job echo(int value, const nlohmann::json& extra = nlohmann::json::object()) {
   Job j{.kind = "echo", .params = {{"value", value}}, .inputs = {}, .after = {}};
   j.params.update(extra);
   return j;

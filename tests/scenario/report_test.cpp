@@ -12,7 +12,7 @@ namespace {
 
 using nlohmann::json;
 
-json sweep(std::vector<double> survived, double bound) {
+json sweep(const std::vector<double>& survived, double bound) {
   json d = json::array();
   for (double s : survived) d.push_back({{"survived_ns", s}, {"capture_point_bound_ns", bound}});
   return {{"directions", d}, {"success", true}};

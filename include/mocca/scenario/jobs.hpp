@@ -69,7 +69,7 @@ const char* jobStateName(JobState s);
 /// (host, pid, time), then result.json (written atomically) or failed.json ({"error"}).
 class JobCache {
  public:
-  explicit JobCache(std::filesystem::path dir);
+  explicit JobCache(const std::filesystem::path& dir);
   const std::filesystem::path& root() const { return root_; }
   std::filesystem::path dir(const std::string& key) const { return root_ / key; }
   /// Writes the job's job.json (unless there).
