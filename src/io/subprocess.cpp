@@ -46,6 +46,7 @@ pid_t spawn(const std::vector<std::string>& argv, int stdin_fd, int output_fd,
             const std::string& install_hint) {
   if (argv.empty()) throw std::invalid_argument("spawn: empty argv");
   std::vector<char*> args;
+  args.reserve(argv.size() + 1);
   for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
   args.push_back(nullptr);
   posix_spawn_file_actions_t actions;

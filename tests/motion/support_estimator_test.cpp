@@ -65,6 +65,7 @@ TEST_F(SupportEstimatorOnTheHumanoid, IntegratesARigidCarryOfTheSolesToItsClosed
   const RigidCarry carry{Vector3d(0.1, 0.0, -0.05), Vector3d(0.2, -0.1, 0.0),
                          Vector3d(0.05, 0.2, 0.0), m.nominalConfiguration()};
   std::vector<Vector3d> p0;
+  p0.reserve(2);
   for (int s = 0; s < 2; ++s) p0.push_back(st.data.position(slots.frame[s]));
   Eigen::VectorXd q, v;
   double err_p = 0.0, err_R = 0.0, err_V = 0.0;

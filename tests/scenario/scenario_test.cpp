@@ -66,6 +66,7 @@ TEST(Scenario, KindsAndTheirDefaultCriteria) {
   EXPECT_EQ(load("single-leg.yaml").kind, ScenarioKind::kSingleLeg);
   const auto b = load("balance.yaml").criteria;
   std::vector<std::string> names;
+  names.reserve(b.size());
   for (const auto& c : b) names.push_back(c.name);
   EXPECT_EQ(names, (std::vector<std::string>{"fell", "fallback_ticks", "com_drift_m", "foot_slip_m",
                                              "cop_margin_m"}));

@@ -56,6 +56,7 @@ EstimateErrors rideOnTheEstimate(const char* file, double duration_s) {
   mocca::feedback::FeedbackOutput scratch;
   std::vector<SupportMotion> support(slots.size());
   std::vector<Eigen::Vector3d> p0;
+  p0.reserve(static_cast<std::size_t>(slots.size()));
   for (int s = 0; s < slots.size(); ++s) p0.push_back(data.position(slots.frame[s]));
   const double z0 = world.q()[2];
 
