@@ -10,7 +10,6 @@ namespace mocca::qp {
 using io::readJsonFile;
 using io::toDouble;
 using io::toJson;
-using io::toVector;
 using io::writeJsonFile;
 
 namespace {

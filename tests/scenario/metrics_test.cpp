@@ -16,7 +16,6 @@
 
 namespace {
 
-using mocca::scenario::FootTick;
 using mocca::scenario::MetricsSetup;
 using mocca::scenario::RunFigures;
 using mocca::scenario::RunMetrics;
@@ -385,7 +384,6 @@ TEST(RunMetrics, JointPdTorqueRatioFromTheCommand) {
 }
 
 using mocca::scenario::Comparison;
-using mocca::scenario::Criterion;
 
 TEST(RunMetrics, SuccessIsTheConjunctionOfTheCriteriaAndStatusNamesTheFailures) {
   MetricsSetup s = setup();

@@ -15,7 +15,6 @@
 
 namespace {
 
-using mocca::robot::RobotModel;
 using mocca::robot::SensorSnapshot;
 using mocca::sim::World;
 using mocca::sim::WorldSpec;
