@@ -47,10 +47,21 @@ double num(const json& j, const char* key) {
 // NaN (not recovered / not settled) compares as +∞.
 double orInf(double x) { return std::isnan(x) ? std::numeric_limits<double>::infinity() : x; }
 
+// Built whole from its files (readLaw), never default-constructed: the implicit default
+// constructor would be noexcept and default-construct json, whose noexcept basic_json(nullptr)
+// clang-tidy's bugprone-exception-escape follows into an unreachable JSON_THROW of
+// json_value(value_t) (nlohmann marks its own constructor NOLINT for that).
 struct LawData {
   json sweep[2];  ///< pelvis, torso metrics.json (null if missing)
   json half;      ///< half/result.json
 };
+
+// A run group's results (each null if missing or unreadable).
+LawData readLaw(const fs::path& dir) {
+  return LawData{
+      {readOr(dir / "sweep-pelvis" / "metrics.json"), readOr(dir / "sweep-torso" / "metrics.json")},
+      readOr(dir / "half" / "result.json")};
+}
 
 std::string fmt(double x, const char* f = "%.2f") {
   if (std::isnan(x)) return "–";
@@ -264,10 +275,7 @@ json summarise(const std::vector<Group>& groups, const FeedbackComparisonOptions
       order.push_back(tag);
       first[tag] = &g;
     }
-    LawData& ld = cases[tag][g.law];
-    ld.sweep[0] = readOr(g.dir / "sweep-pelvis" / "metrics.json");
-    ld.sweep[1] = readOr(g.dir / "sweep-torso" / "metrics.json");
-    ld.half = readOr(g.dir / "half" / "result.json");
+    cases[tag].insert_or_assign(g.law, readLaw(g.dir));
   }
   json summary;
   summary["directions"] = dirs;
