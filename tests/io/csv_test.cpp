@@ -61,7 +61,7 @@ TEST(CsvWriter, FirstColumnMustBeTime) {
   EXPECT_THROW(CsvWriter(dir / "a.csv", {"time", "x_m"}), std::invalid_argument);
   EXPECT_THROW(CsvWriter(dir / "b.csv", {}), std::invalid_argument);
   try {
-    CsvWriter(dir / "c.csv", {"x_m", "t_s"});
+    const CsvWriter w(dir / "c.csv", {"x_m", "t_s"});
     FAIL() << "expected std::invalid_argument";
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("t_s"), std::string::npos) << e.what();
