@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <functional>
 #include <random>
@@ -365,26 +366,25 @@ TEST(ContactTracker, PoseToleranceDecidesTouchdownOrStumble) {
 TEST(ContactTracker, ChatteringForceGivesOneTouchdownAndOneLiftOffPerContact) {
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> noise(-1.0, 1.0);
+  // The force profile without noise: from each piece's start time [s], a fraction of the weight.
+  struct Piece {
+    double t_start_s, weight_fraction;
+  };
+  const std::array<Piece, 7> profile = {{
+      {0.0, 0.5},    // loaded: half the weight
+      {1.0, 0.0},    // in the air
+      {1.45, 0.03},  // grazing: around the touchdown threshold
+      {1.5, 0.5},    // loaded
+      {2.9, 0.01},   // around the lift-off threshold
+      {3.1, 0.017},  // between the thresholds (a sensor offset in the air)
+      {3.45, 0.5},   // loaded
+  }};
   std::vector<double> f(5200);
   for (std::size_t k = 0; k < f.size(); ++k) {
     const double t = k * kDt;
-    double base;
-    if (t < 1.0) {
-      base = 0.5 * kWeight;
-    } else if (t < 1.45) {
-      base = 0.0;
-    } else if (t < 1.5) {
-      base = 0.03 * kWeight;  // grazing: around the touchdown threshold
-    } else if (t < 2.9) {
-      base = 0.5 * kWeight;
-    } else if (t < 3.1) {
-      base = 0.01 * kWeight;  // around the lift-off threshold
-    } else if (t < 3.45) {
-      base = 0.017 * kWeight;  // between the thresholds (a sensor offset in the air)
-    } else {
-      base = 0.5 * kWeight;
-    }
-    f[k] = base + 0.012 * kWeight * noise(rng);
+    std::size_t i = 0;
+    while (i + 1 < profile.size() && t >= profile[i + 1].t_start_s) ++i;
+    f[k] = profile[i].weight_fraction * kWeight + 0.012 * kWeight * noise(rng);
   }
   Harness r([&f](double t) { return f[static_cast<std::size_t>(std::lround(t / kDt))]; });
   r.position = [](double t) {
