@@ -56,7 +56,8 @@ inline HqpProblem randomHierarchy(std::mt19937_64& rng, int n, int levels, bool 
   const Eigen::VectorXd x0 = randomMatrix(rng, n, 1);
   for (int k = 0; k < levels; ++k) {
     HqpLevel L;
-    const int mA = static_cast<int>(uniform(rng, 0, static_cast<double>(n / 2) + 1.999));
+    const int half_n = n / 2;  // ⌊n/2⌋ (integer): mA uniform in 0..⌊n/2⌋ + 1
+    const int mA = static_cast<int>(uniform(rng, 0, static_cast<double>(half_n) + 1.999));
     const int mC = static_cast<int>(uniform(rng, 0, n + 0.999));
     if (mA > 1 && uniform(rng, 0, 1) < 0.3)
       L.A = randomMatrix(rng, mA, 1) * randomMatrix(rng, 1, n);  // rank 1
