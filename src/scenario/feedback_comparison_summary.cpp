@@ -1,6 +1,7 @@
 // The PD-vs-LQR comparison's summary: reads each run group's sweep and half-bound results and
 // writes summary.md, one sweep and one half-bound CSV and plot per case (robot, layout, support),
 // and the acceptance checks of issue 20 (docs/outputs.md "compare-feedback").
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -50,10 +51,12 @@ double orInf(double x) { return std::isnan(x) ? std::numeric_limits<double>::inf
 // Built whole from its files (readLaw), never default-constructed: the implicit default
 // constructor would be noexcept and default-construct json, whose noexcept basic_json(nullptr)
 // clang-tidy's bugprone-exception-escape follows into an unreachable JSON_THROW of
-// json_value(value_t) (nlohmann marks its own constructor NOLINT for that).
+// json_value(value_t) (nlohmann marks its own constructor NOLINT for that). std::array, not a
+// C array: the implicit move constructor's array loop index (__i0) trips
+// bugprone-reserved-identifier.
 struct LawData {
-  json sweep[2];  ///< pelvis, torso metrics.json (null if missing)
-  json half;      ///< half/result.json
+  std::array<json, 2> sweep;  ///< pelvis, torso metrics.json (null if missing)
+  json half;                  ///< half/result.json
 };
 
 // A run group's results (each null if missing or unreadable).
