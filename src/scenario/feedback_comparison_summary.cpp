@@ -1,6 +1,7 @@
 // The PD-vs-LQR comparison's summary: reads each run group's sweep and half-bound results and
 // writes summary.md, one sweep and one half-bound CSV and plot per case (robot, layout, support),
 // and the acceptance checks of issue 20 (docs/outputs.md "compare-feedback").
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -39,10 +40,23 @@ json readOr(const fs::path& file) {
   }
 }
 
+// Built whole from its files (readLaw), never default-constructed: the implicit default
+// constructor would be noexcept and default-construct json, whose noexcept basic_json(nullptr)
+// clang-tidy's bugprone-exception-escape follows into an unreachable JSON_THROW of
+// json_value(value_t) (nlohmann marks its own constructor NOLINT for that). std::array, not a
+// C array: the implicit move constructor's array loop index (__i0) trips
+// bugprone-reserved-identifier.
 struct LawData {
-  json sweep[2];  ///< pelvis, torso metrics.json (null if missing)
-  json half;      ///< half/result.json
+  std::array<json, 2> sweep;  ///< pelvis, torso metrics.json (null if missing)
+  json half;                  ///< half/result.json
 };
+
+// A run group's results (each null if missing or unreadable).
+LawData readLaw(const fs::path& dir) {
+  return LawData{
+      {readOr(dir / "sweep-pelvis" / "metrics.json"), readOr(dir / "sweep-torso" / "metrics.json")},
+      readOr(dir / "half" / "result.json")};
+}
 
 std::string fmt(double x, const char* f = "%.2f") {
   if (std::isnan(x)) return "–";
@@ -217,10 +231,7 @@ json summarise(const std::vector<Group>& groups, const FeedbackComparisonOptions
       order.push_back(tag);
       first[tag] = &g;
     }
-    LawData& ld = cases[tag][g.law];
-    ld.sweep[0] = readOr(g.dir / "sweep-pelvis" / "metrics.json");
-    ld.sweep[1] = readOr(g.dir / "sweep-torso" / "metrics.json");
-    ld.half = readOr(g.dir / "half" / "result.json");
+    cases[tag].insert_or_assign(g.law, readLaw(g.dir));
   }
   json summary;
   summary["directions"] = dirs;
