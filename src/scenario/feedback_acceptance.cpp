@@ -4,6 +4,7 @@
 #include <limits>
 #include <numbers>
 
+#include "feedback_comparison_detail.hpp"
 #include "mocca/io/json.hpp"
 #include "mocca/scenario/feedback_comparison.hpp"
 
@@ -29,6 +30,14 @@ std::size_t directionCount(const json& j) {
 }
 
 }  // namespace
+
+namespace detail {
+
+double directionNumber(const json& result, std::size_t i, const char* key) {
+  return io::numberOr(directionAt(result, i), key);
+}
+
+}  // namespace detail
 
 json feedbackAcceptance(const std::vector<SweepPair>& sweeps, const json& law_half,
                         const json& base_half, int bisections) {

@@ -19,6 +19,10 @@ struct Group {
   std::string torso;                        ///< the torso body pushed
 };
 
+/// The number `key` of direction i in a sweep's or half-bound run's result ({"directions": [...]}),
+/// NaN where the result, its direction i or the key is missing (feedback_acceptance.cpp).
+double directionNumber(const nlohmann::json& result, std::size_t i, const char* key);
+
 /// Reads every group's results; writes summary.md, the per-case CSVs and plots; returns
 /// summary.json's document (without the matched PD and timings).
 nlohmann::json summarise(const std::vector<Group>& groups, const FeedbackComparisonOptions& o,

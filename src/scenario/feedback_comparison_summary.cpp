@@ -5,7 +5,6 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
-#include <limits>
 #include <map>
 #include <numbers>
 #include <sstream>
@@ -26,7 +25,6 @@ namespace detail {
 
 namespace {
 
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 const std::array<const char*, 3> kLaws = {"pd", "pd_matched", "lqr"};
 const std::array<const char*, 2> kBodies = {"pelvis", "torso"};
 
@@ -68,8 +66,8 @@ std::string fmt(double x, const char* f = "%.2f") {
 
 // Issue 20's acceptance of the LQR (`dl`) against `base` (`db`), both pushed bodies.
 json acceptance(const LawData& dl, const LawData& db, const std::string& base, int bisections) {
-  std::vector<SweepPair> sweeps;
-  for (int b = 0; b < 2; ++b) sweeps.push_back({kBodies[b], dl.sweep[b], db.sweep[b]});
+  const std::vector<SweepPair> sweeps = {{kBodies[0], dl.sweep[0], db.sweep[0]},
+                                         {kBodies[1], dl.sweep[1], db.sweep[1]}};
   json a = feedbackAcceptance(sweeps, dl.half, db.half, bisections);
   a["against"] = base;
   return a;
@@ -88,11 +86,11 @@ void writeCaseCsvAndPlots(const fs::path& out, const std::string& tag, const std
       csv.add(i);
       csv.add(360.0 * i / dirs);
       const json& s0 = d.at("pd").sweep[0];
-      csv.add(s0.is_null() ? kNaN : io::numberOr(s0["directions"][i], "capture_point_bound_ns"));
+      csv.add(directionNumber(s0, i, "capture_point_bound_ns"));
       for (int b = 0; b < 2; ++b) {
         for (const char* law : kLaws) {
           const json& s = d.at(law).sweep[b];
-          csv.add(s.is_null() ? kNaN : io::numberOr(s["directions"][i], "survived_ns"));
+          csv.add(directionNumber(s, i, "survived_ns"));
         }
       }
       csv.endRow();
@@ -121,7 +119,7 @@ void writeCaseCsvAndPlots(const fs::path& out, const std::string& tag, const std
       for (const char* k : keys) {
         for (const char* law : kLaws) {
           const json& h = d.at(law).half;
-          csv.add(h.is_null() ? kNaN : io::numberOr(h["directions"][i], k));
+          csv.add(directionNumber(h, i, k));
         }
       }
       csv.endRow();
@@ -155,13 +153,11 @@ void markdownCase(std::ostream& md, const std::string& title,
   for (int i = 0; i < dirs; ++i) {
     const json& s0 = d.at("pd").sweep[0];
     md << "| " << fmt(360.0 * i / dirs, "%.0f") << " | "
-       << fmt(s0.is_null() ? kNaN : io::numberOr(s0["directions"][i], "capture_point_bound_ns"),
-              "%.1f");
+       << fmt(directionNumber(s0, i, "capture_point_bound_ns"), "%.1f");
     for (int b = 0; b < 2; ++b) {
       for (const char* law : kLaws) {
         const json& s = d.at(law).sweep[b];
-        md << " | "
-           << fmt(s.is_null() ? kNaN : io::numberOr(s["directions"][i], "survived_ns"), "%.1f");
+        md << " | " << fmt(directionNumber(s, i, "survived_ns"), "%.1f");
       }
     }
     md << " |\n";
@@ -176,14 +172,14 @@ void markdownCase(std::ostream& md, const std::string& title,
     for (const char* law : kLaws) {
       const json& h = d.at(law).half;
       if (!s.empty()) s += " / ";
-      s += fmt(h.is_null() ? kNaN : scale * io::numberOr(h["directions"][i], key), f);
+      s += fmt(scale * directionNumber(h, i, key), f);
     }
     return s;
   };
   for (int i = 0; i < dirs; ++i) {
     const json& h = d.at("pd").half;
     md << "| " << fmt(360.0 * i / dirs, "%.0f") << " | "
-       << fmt(h.is_null() ? kNaN : io::numberOr(h["directions"][i], "impulse_ns"), "%.1f") << " | "
+       << fmt(directionNumber(h, i, "impulse_ns"), "%.1f") << " | "
        << triple(i, "peak_com_deviation_m", 1e3, "%.1f") << " | "
        << triple(i, "recovery_time_s", 1.0, "%.2f") << " | "
        << triple(i, "linear_settling_time_s", 1.0, "%.2f") << " | "
