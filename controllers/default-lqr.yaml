@@ -45,6 +45,8 @@ momentum_feedback:
   # TALOS and 0.50 → 0.83 on the humanoid (fore-aft on the humanoid 1.44 → 0.88).
   cop_bound: true
   cop_bound_margin_m: 0.02
+  # ... unless the capture point is nearer the edge (feedback::captureMargin, as in default.yaml).
+  cop_bound_min_margin_m: 0.005
   lqr:
     q_com: [400.0, 400.0, 400.0]
     q_com_velocity: [33.0, 33.0, 33.0]

@@ -63,7 +63,10 @@ double evaluateLaw(double mass, const Eigen::Vector3d& gravity_W, const Momentum
   if (!bound.enabled) return 1.0;
   Vector6 rate_ff;
   sumRate(mass, gravity_W, r_meas, contacts, ff, &rate_ff);
-  const double alpha = copFeedbackScale(mass, gravity_W, r_meas, contacts, bound.margin_m,
+  // The shrink yields to the capture point as in MomentumPd (captureMargin()).
+  const Eigen::Vector3d l_meas = x.l.allFinite() ? x.l : ref.state.l;
+  const double margin = captureMargin(mass, gravity_W, r_meas, l_meas, contacts, bound);
+  const double alpha = copFeedbackScale(mass, gravity_W, r_meas, contacts, margin,
                                         rate_ff.head<3>(), out->momentum_rate.head<3>());
   if (alpha == 1.0) return 1.0;
   for (int i = 0; i < n; ++i) {

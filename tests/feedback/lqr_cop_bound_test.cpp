@@ -198,6 +198,35 @@ TEST_F(LqrCopBound, DegenerateInputsAreNotBounded) {
   EXPECT_NEAR(copFeedbackScale(kMass, kGravity, kCom, contacts_, kMargin, ff, side), 0.5, 1e-12);
 }
 
+// With min_margin_m the LQR's polygon shrinks by captureMargin(), as the PD's: a capture point
+// deep inside keeps the fixed margin bit for bit; one beyond the toes (0.8 m/s forward, ξ_x ≈ 0.23)
+// leaves min_margin_m, so the bounded ZMP reaches x = 0.11 − 0.005 instead of 0.09.
+TEST_F(LqrCopBound, CaptureMarginWidensTheBoundWhenTheCapturePointNeedsIt) {
+  CopBound capture = bound_;
+  capture.min_margin_m = 0.005;
+  const MomentumReference ref = standing();
+  MomentumState x = ref.state;
+  x.l = kMass * Eigen::Vector3d(0.8, 0.0, 0.0);
+  ASSERT_EQ(captureMargin(kMass, kGravity, x.r, x.l, contacts_, capture), 0.005);
+  FeedbackOutput fixed, wide, ff;
+  evaluateLaw(kMass, kGravity, x, ref, contacts_, gains_, &fixed, bound_);
+  const double alpha = evaluateLaw(kMass, kGravity, x, ref, contacts_, gains_, &wide, capture);
+  evaluateLaw(kMass, kGravity, x, ref, contacts_, LawGains{}, &ff);
+  ASSERT_LT(alpha, 1.0);
+  EXPECT_NEAR(impliedZmp(kMass, kGravity, x.r, 0.0, fixed.momentum_rate.head<3>()).x(), 0.09, 1e-9);
+  EXPECT_NEAR(impliedZmp(kMass, kGravity, x.r, 0.0, wide.momentum_rate.head<3>()).x(), 0.105, 1e-9);
+  FeedbackOutput free;
+  evaluateLaw(kMass, kGravity, x, ref, contacts_, gains_, &free);
+  expectOneScale(wide, free, ff, alpha, contacts_, x.r, 1e-9);
+  // A small forward velocity, the CoM 3 cm back: ξ well inside, the output is the fixed bound's.
+  x.l = kMass * Eigen::Vector3d(0.05, 0.0, 0.0);
+  x.r.x() = -0.03;
+  ASSERT_EQ(captureMargin(kMass, kGravity, x.r, x.l, contacts_, capture), kMargin);
+  evaluateLaw(kMass, kGravity, x, ref, contacts_, gains_, &fixed, bound_);
+  evaluateLaw(kMass, kGravity, x, ref, contacts_, gains_, &wide, capture);
+  for (int k = 0; k < 6; ++k) EXPECT_EQ(fixed.momentum_rate[k], wide.momentum_rate[k]);
+}
+
 TEST(LqrCopBoundTimeVarying, InBoundIsBitForBitAndOutOfBoundEndsOnTheEdge) {
   const auto traj = fixtures::staticTrajectory(2.0);
   const TimeVaryingLqr free(traj, LqrCost{}), law(traj, LqrCost{}, {}, bounded());
