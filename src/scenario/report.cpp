@@ -39,6 +39,7 @@ struct RobotSet {
   std::string key, label;
   fs::path robot_file;
   std::string push, single, rolling, tilting, stones, walk;  ///< scenario files ("" if none)
+  std::string torso;  ///< the upper-body point pushed besides the pelvis (a body of the model)
 };
 
 RobotSet robotSet(const std::string& key) {
@@ -51,7 +52,8 @@ RobotSet robotSet(const std::string& key) {
             "rolling-platform-talos.yaml",
             "tilting-platform-talos.yaml",
             "stepping-stones-talos.yaml",
-            "walk-talos.yaml"};
+            "walk-talos.yaml",
+            "torso_2_link"};
   }
   if (key == "humanoid") {
     return {key,
@@ -62,7 +64,8 @@ RobotSet robotSet(const std::string& key) {
             "rolling-platform.yaml",
             "tilting-platform.yaml",
             "stepping-stones.yaml",
-            "walk.yaml"};
+            "walk.yaml",
+            "torso"};
   }
   if (key == "light") {
     return {key,
@@ -73,7 +76,8 @@ RobotSet robotSet(const std::string& key) {
             "rolling-platform-light.yaml",
             "tilting-platform-light.yaml",
             "",
-            ""};
+            "",
+            "torso"};
   }
   throw InputError("", "--robots", "unknown robot '" + key + "' (talos, humanoid, light)");
 }
@@ -102,6 +106,7 @@ ScenarioSpec specWith(const std::string& scenario, const std::string& law) {
 // The pieces of the report and where their results land.
 struct Sweep {
   std::string robot, support, law;
+  std::string point;  ///< "pelvis" (the base) or "torso" (RobotSet::torso)
   ScenarioSpec spec;
   SweepOptions options;
   JobStages stages;
@@ -149,23 +154,29 @@ struct Plan {
 void addSweeps(Plan& p, const RobotSet& rs, const std::string& support) {
   const bool single = support == "single";
   std::vector<std::string> pd_dirs;
-  for (const std::string law : {"pd", "lqr"}) {
-    Sweep s{rs.key, support, law, specWith(single ? rs.single : rs.push, law), {}, {}};
-    s.spec.world.pushes.resize(1);
-    s.options.directions = p.dirs;
-    s.options.bisections = p.bisections;
-    s.options.bodies = {"base"};
-    s.options.duration_s = single ? 7.0 : 0.0;  // compare-feedback's: the push at 4 s, 3 s after
-    s.options.progress = false;
-    s.options.out_dir =
-        p.o.out_dir / "sweeps" / (rs.key + "-" + support + "-" + law);  // merged here
-    s.stages = pushSweepJobs(s.spec, s.options);
-    for (const auto& j : s.stages[0]) p.stages[0].push_back(j);
-    for (const auto& j : s.stages[1]) p.stages[1].push_back(j);
-    if (law == "pd") {
-      for (const auto& j : s.stages[1]) pd_dirs.push_back(j.key());
+  // The pelvis always; the torso too in the full report ("pushes at several points").
+  std::vector<std::string> points = {"pelvis"};
+  if (!p.o.quick) points.push_back("torso");
+  for (const std::string& point : points) {
+    for (const std::string law : {"pd", "lqr"}) {
+      Sweep s{rs.key, support, law, point, specWith(single ? rs.single : rs.push, law), {}, {}};
+      s.spec.world.pushes.resize(1);
+      s.options.directions = p.dirs;
+      s.options.bisections = p.bisections;
+      s.options.bodies = {point == "pelvis" ? std::string("base") : rs.torso};
+      s.options.duration_s = single ? 7.0 : 0.0;  // compare-feedback's: the push at 4 s, 3 s after
+      s.options.progress = false;
+      const std::string suffix = point == "pelvis" ? "" : "-" + point;  // pelvis: as before
+      s.options.out_dir =
+          p.o.out_dir / "sweeps" / (rs.key + "-" + support + "-" + law + suffix);  // merged here
+      s.stages = pushSweepJobs(s.spec, s.options);
+      for (const auto& j : s.stages[0]) p.stages[0].push_back(j);
+      for (const auto& j : s.stages[1]) p.stages[1].push_back(j);
+      if (law == "pd" && point == "pelvis") {
+        for (const auto& j : s.stages[1]) pd_dirs.push_back(j.key());
+      }
+      p.sweeps.push_back(std::move(s));
     }
-    p.sweeps.push_back(std::move(s));
   }
   // The half-bound pushes of issue 20, both laws at half the PD's bound.
   for (const std::string law : {"pd", "lqr"}) {
@@ -296,6 +307,13 @@ class ProgressBar {
 // ---------------------------------------------------------------------------------------------
 // The merge
 
+// figures/<this>: the polar plot of one robot, support and push point (the pelvis's name as
+// before the torso sweeps existed).
+std::string polarName(const std::string& robot, const std::string& support,
+                      const std::string& point) {
+  return "polar-" + robot + "-" + support + (point == "pelvis" ? "" : "-" + point) + ".png";
+}
+
 std::string fmt(double x, const char* f = "%.2f") {
   if (!std::isfinite(x)) return "–";
   char b[64];
@@ -337,7 +355,7 @@ struct Merge {
   const Plan& p;
   const JobCache& cache;
   std::vector<ClaimRow> rows;
-  std::map<std::string, json> sweeps;  ///< robot/support/law → merged metrics
+  std::map<std::string, json> sweeps;  ///< robot/support/point/law → merged metrics
 
   std::string label(const std::string& robot) const { return robotSet(robot).label; }
   ClaimRow incomplete(ClaimRow r, const Job& j) const {
@@ -385,12 +403,13 @@ struct Merge {
 };
 
 void Merge::pushes() {
-  std::map<std::string, std::vector<PolarSeries>> polar;
+  std::map<std::string, std::vector<PolarSeries>> polar;  // PD and LQR per robot/support/point
+  std::map<std::string, const Sweep*> first;
   for (const auto& s : p.sweeps) {
     const json m = mergePushSweep(s.spec, s.options, cache);
-    const std::string tag = s.robot + "/" + s.support;
+    const std::string tag = s.robot + "/" + s.support + "/" + s.point;
     sweeps[tag + "/" + s.law] = m;
-    ClaimRow r{"Pushes at the pelvis, " + s.support + " support, " +
+    ClaimRow r{"Pushes at the " + s.point + ", " + s.support + " support, " +
                    (s.law == "pd" ? std::string("PD") : std::string("LQR")) +
                    ", as ratios to the capture-point bound",
                s.robot,
@@ -416,18 +435,20 @@ void Merge::pushes() {
     r.measured = "survived " + fmt(lo) + "–" + fmt(hi) + " × the bound; largest " + fmt(jmax) +
                  " N·s; " + m.value("status", std::string());
     auto& v = polar[tag];
+    first.emplace(tag, &s);
     if (v.empty()) v.push_back(bound);
     v.push_back(ps);
-    const fs::path png = p.o.out_dir / "figures" / ("polar-" + s.robot + "-" + s.support + ".png");
+    const fs::path png = p.o.out_dir / "figures" / polarName(s.robot, s.support, s.point);
     r.figures.push_back(fs::relative(png, p.o.out_dir).string());
     rows.push_back(r);
   }
   fs::create_directories(p.o.out_dir / "figures");
   for (const auto& [tag, series] : polar) {
-    const std::string robot = tag.substr(0, tag.find('/')), support = tag.substr(tag.find('/') + 1);
+    const Sweep& s = *first.at(tag);
     try {
-      plotPolar(p.o.out_dir / "figures" / ("polar-" + robot + "-" + support + ".png"),
-                label(robot) + ", " + support + " support: impulse survived per direction [N·s]",
+      plotPolar(p.o.out_dir / "figures" / polarName(s.robot, s.support, s.point),
+                label(s.robot) + ", " + s.support + " support, pushed at the " + s.point +
+                    ": impulse survived per direction [N·s]",
                 series);
     } catch (const std::exception& e) {
       std::fprintf(stderr, "report: polar plot %s: %s\n", tag.c_str(), e.what());
@@ -444,7 +465,8 @@ void Merge::lqrVsPd() {
                pd.robot,
                "with the LQR gains a significant improvement in recovering the CoG, pushed harder",
                "",
-               "issue 20: LQR survives ≥ PD's impulse − one bisection step in every direction, "
+               "issue 20: LQR survives ≥ PD's impulse − one bisection step in every direction and "
+               "push point, "
                "and at half the bound its peak CoM deviation and recovery time are ≤ PD's in ≥ "
                "3/4 of the directions",
                "",
@@ -454,15 +476,25 @@ void Merge::lqrVsPd() {
       rows.push_back(incomplete(r, hp.is_null() ? pd.job : lqr.job));
       continue;
     }
-    const json a = feedbackAcceptance({{"pelvis", sweeps[tag + "/lqr"], sweeps[tag + "/pd"]}}, hl,
-                                      hp, p.bisections);
+    std::vector<SweepPair> pairs;  // the pelvis, and the torso where it was swept
+    for (const std::string point : {"pelvis", "torso"}) {
+      const std::string k = tag + "/" + point;
+      if (point == "pelvis" || sweeps.count(k + "/pd")) {
+        pairs.push_back({point, sweeps[k + "/lqr"], sweeps[k + "/pd"]});
+      }
+    }
+    const json a = feedbackAcceptance(pairs, hl, hp, p.bisections);
     r.verdict = a["ok"].get<bool>() ? kPass : kFail;
     r.measured = "survive misses " + std::to_string(a["survive_misses"].get<int>()) + " of " +
-                 std::to_string(a["directions"].get<int>()) + "; better at half the bound in " +
+                 std::to_string(a["directions"].get<int>() * static_cast<int>(pairs.size())) +
+                 (pairs.size() > 1 ? " (pelvis and torso)" : " (pelvis)") +
+                 "; better at half the bound in " +
                  std::to_string(a["directions_better"].get<int>()) + " of " +
                  std::to_string(a["directions_compared"].get<int>()) + " (need " +
                  std::to_string(a["directions_needed"].get<int>()) + ")";
-    r.figures.push_back("figures/polar-" + pd.robot + "-" + pd.support + ".png");
+    r.figures.push_back("figures/" + polarName(pd.robot, pd.support, "pelvis"));
+    if (pairs.size() > 1)
+      r.figures.push_back("figures/" + polarName(pd.robot, pd.support, "torso"));
     rows.push_back(r);
   }
 }
