@@ -27,6 +27,35 @@ double loadFraction(const Vector6& wrench_C, double mass, double g, double min_l
   return std::isfinite(load) ? std::max(min_load, load) : 1.0;
 }
 
+// Every wrench of the equilibrium admissible: f_z > 0, and a sole's CoP inside its rectangle.
+bool admissible(const OperatingPoint& op) {
+  for (const LinearContact& c : op.contacts) {
+    const Vector6& w = c.wrench_C;
+    if (!(w(2) > 0.0)) return false;
+    if (c.surface.type == contact::ContactType::kPoint) continue;
+    const double tol = 1e-9 + 1e-12 * w(2);
+    if (std::abs(w(4)) > c.surface.half_extents.x() * w(2) + tol) return false;  // p_x = −τ_y/f_z
+    if (std::abs(w(3)) > c.surface.half_extents.y() * w(2) + tol) return false;  // p_y = τ_x/f_z
+  }
+  return true;
+}
+
+// The static equilibrium a contact set's gains are designed about: at com_W when the set can
+// hold that CoM (admissible()), else with the CoM moved, along the plane normal to gravity, over
+// the mean of the set's contact points: the one-foot sets of a robot standing on two feet, whose
+// equilibrium at the two-foot CoM would put the CoP outside the sole and couple f_z to κ̇ through
+// a lever the robot never has (the CoM is over the stance sole when that set is active).
+OperatingPoint balancedEquilibrium(double mass, const Eigen::Vector3d& com_W,
+                                   const std::vector<LinearContact>& set,
+                                   const Eigen::Vector3d& gravity_W) {
+  OperatingPoint eq = staticEquilibrium(mass, com_W, set, gravity_W);
+  if (set.empty() || admissible(eq) || !(gravity_W.norm() > 0.0)) return eq;
+  Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  for (const LinearContact& lc : set) c += lc.surface.p_WC / static_cast<double>(set.size());
+  const Eigen::Vector3d down = gravity_W.normalized();
+  return staticEquilibrium(mass, c + down * down.dot(com_W - c), set, gravity_W);
+}
+
 }  // namespace
 
 Matrix9 LqrCost::Q() const {
@@ -296,7 +325,7 @@ StationaryLqr::StationaryLqr(double mass, const Eigen::Vector3d& com_W,
     for (int i = 0; i < n; ++i) {
       if (mask & (1u << i)) set.push_back({i, contacts[i], Vector6::Zero()});
     }
-    const OperatingPoint eq = staticEquilibrium(mass, com_W, set, gravity_W);
+    const OperatingPoint eq = balancedEquilibrium(mass, com_W, set, gravity_W);
     add(mask, -1, eq);
     if (set.size() < 2) continue;
     for (std::size_t k = 0; k < set.size(); ++k) {

@@ -476,6 +476,49 @@ TEST(StationaryLqr, TableFollowsAnUnloadingFootAndAllocatesNothing) {
   EXPECT_LT(out.momentum_rate(0), 0.0);
 }
 
+// The one-foot sets of a two-foot stance are designed with the CoM over that foot: the CoM
+// between the feet would need a CoP 0.1 m outside the sole, and the gains would trade f_z for κ̇_x
+// through that lever (a sideways push on one foot then dropped the humanoid's CoM by 18 mm). So
+// the one-foot entry is the LQR of that foot alone with the CoM above it, the two-foot entry is
+// unchanged, and a sideways momentum error on one foot asks for no vertical force.
+TEST(StationaryLqr, OneFootOfTwoIsDesignedWithTheCoMOverThatFoot) {
+  const contact::ContactSurface left = sole({0.0, 0.1, 0.0}), right = sole({0.0, -0.1, 0.0});
+  const std::vector<contact::ContactSurface> feet{left, right};
+  const double m = fixtures::kMass, mg = m * 9.81;
+  const Eigen::Vector3d com(0.0, 0.0, 0.8);
+  const StationaryLqr both(m, com, feet, LqrCost{});
+  const std::vector<contact::ContactSurface> one{left};
+  const StationaryLqr alone(m, {0.0, 0.1, 0.8}, one, LqrCost{});
+  std::array<double, kMaxContacts> balanced{};
+  balanced[0] = -1.0;
+  const auto* e1 = both.select(0b01, balanced);
+  const auto* e0 = alone.select(0b01, balanced);
+  ASSERT_NE(e1, nullptr);
+  ASSERT_NE(e0, nullptr);
+  EXPECT_LE((e1->P - e0->P).norm(), 1e-9 * e0->P.norm());
+  // The two-foot entry: the equilibrium at the given CoM, as before.
+  std::vector<LinearContact> set{{0, left, Vector6::Zero()}, {1, right, Vector6::Zero()}};
+  const OperatingPoint eq = staticEquilibrium(m, com, set);
+  const CareResult direct = solveStationary(scaledModel(eq, LqrCost{}), LqrCost{});
+  ASSERT_TRUE(direct.converged);
+  EXPECT_EQ(both.select(0b11, balanced)->P, direct.P);
+
+  MomentumReference ref;
+  ref.state.r = {0.0, 0.1, 0.8};
+  ref.wrench_C[0] << 0, 0, mg, 0, 0, 0;
+  std::vector<ContactMeasurement> contacts(2);
+  contacts[0] = {true, left};
+  contacts[1] = {false, right};
+  MomentumState x = ref.state;
+  x.l.y() = 6.5;  // a sideways push
+  x.kappa.x() = 0.3;
+  FeedbackOutput out;
+  both.evaluate(0.0, x, ref, contacts, &out);
+  EXPECT_LT(out.momentum_rate(1), -10.0);  // it brakes the push
+  EXPECT_NEAR(out.momentum_rate(2), 0.0, 1e-6 * mg);
+  EXPECT_NEAR(out.preferred[0](2), mg, 1e-6 * mg);
+}
+
 TEST(TimeVaryingLqr, FlightHasNoGainAndPropagatesTheFreeDynamics) {
   const auto& traj = fixtures::plannedTrajectory("jump");
   const LqrCost cost;

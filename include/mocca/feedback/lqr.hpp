@@ -131,10 +131,12 @@ class TimeVaryingLqr : public MomentumFeedback {
 };
 
 /// Stationary LQR for fixed contacts: one CARE per non-empty subset of the declared contacts
-/// (static equilibrium at the given CoM), and for subsets of two or more, per contact unloading
-/// at each sample of `unload_samples` (its load fraction; the others share the rest). evaluate()
-/// selects by the measured active set and the shares of the reference's planned normal forces
-/// f*_z,i / Σ f*_z (nearest in log; the equilibrium's entry when none is planned).
+/// (static equilibrium at the given CoM; for a subset that cannot hold it — a sole's CoP outside
+/// its rectangle or f_z ≤ 0, e.g. one foot of a robot standing on two — at the CoM moved normal to
+/// gravity over the mean of the subset's contact points), and for subsets of two or more, per
+/// contact unloading at each sample of `unload_samples` (its load fraction; the others share the
+/// rest). evaluate() selects by the measured active set and the shares of the reference's planned
+/// normal forces f*_z,i / Σ f*_z (nearest in log; the equilibrium's entry when none is planned).
 /// Sets whose CARE fails (not stabilisable) get K = 0. Slot i is contacts[i]. With cop_bound
 /// enabled the feedback term is scaled by the CoP bound (evaluateLaw).
 class StationaryLqr : public MomentumFeedback {
