@@ -449,7 +449,8 @@ void PlanFollower::update(const robot::SensorSnapshot& sensors, const robot::Rob
   out->refs.q_posture = q_posture_;
 }
 
-bool PlanFollower::replaceTrajectory(centroidal::MomentumTrajectory* trajectory, double t_start) {
+bool PlanFollower::replaceTrajectory(centroidal::MomentumTrajectory* trajectory, double t_start,
+                                     const ContactMove& move, double t) {
   // centroidal::cutPlan's rule: the contacts ending at or before t_start are dropped.
   constexpr double kEps = 1e-9;  // [s]
   const auto& phases = trajectory->phases();
@@ -465,6 +466,7 @@ bool PlanFollower::replaceTrajectory(centroidal::MomentumTrajectory* trajectory,
   // Per slot: the number of dropped contacts d, then phase j of contact c ↔ plan contact c + d.
   // Checked in full before anything is written.
   for (int pass = 0; pass < 2; ++pass) {
+    if (pass == 1 && move.effector >= 0 && !moveContact(move, t)) return false;
     for (int s = 0; s < slots_.size(); ++s) {
       const auto& contacts = plan_.effectors[effector_[s]].contacts;
       int dropped = 0;
@@ -483,6 +485,24 @@ bool PlanFollower::replaceTrajectory(centroidal::MomentumTrajectory* trajectory,
   std::swap(trajectory_, *trajectory);
   t_traj0_ = t_start;
   return true;
+}
+
+// The step adjustment's move (replaceTrajectory): the slot must be in swing towards the contact.
+bool PlanFollower::moveContact(const ContactMove& move, double t) {
+  if (move.effector < 0 || move.effector >= static_cast<int>(plan_.effectors.size())) return false;
+  auto& contacts = plan_.effectors[move.effector].contacts;
+  if (move.contact < 0 || move.contact >= static_cast<int>(contacts.size())) return false;
+  for (int s = 0; s < slots_.size(); ++s) {
+    if (effector_[s] != move.effector) continue;
+    if (!trackers_[s].awaitingTouchdown() || trackers_[s].contact() != move.contact ||
+        !state_[s].swing_planned) {
+      return false;
+    }
+    if (!swings_[s].retarget(t, move.p_WC)) return false;
+    contacts[move.contact].surface.p_WC = move.p_WC;
+    return true;
+  }
+  return false;
 }
 
 }  // namespace mocca::motion

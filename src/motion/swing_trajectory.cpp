@@ -176,6 +176,13 @@ void SwingTrajectory::evaluate(double t, SwingSample& out) const {
   out.V_W.head<3>() = (1.0 - sg.x) * dq0 + sg.x * dq1 + sg.dx * gap;
   out.A_W.head<3>() =
       (1.0 - sg.x) * n0_ * ddu + sg.x * n1_ * ddw + 2.0 * sg.dx * (dq1 - dq0) + sg.ddx * gap;
+  for (int i = 0; i < n_shifts_; ++i) {
+    const Shift& sh = shifts_[i];
+    const Scalar3 b = smoothRamp(t, sh.t0, sh.t1);
+    out.p_W += b.x * sh.d;
+    out.V_W.head<3>() += b.dx * sh.d;
+    out.A_W.head<3>() += b.ddx * sh.d;
+  }
   const Scalar3 s = smoothRamp(t, t_s0_, t_s1_);
   out.R_W = R0_ * expSO3(s.x * phi_);
   const Eigen::Vector3d axis_W = R0_ * phi_;
@@ -191,7 +198,29 @@ double SwingTrajectory::depthBelowSurface(double t) const {
 }
 
 double SwingTrajectory::depthBelowSurface(const Eigen::Vector3d& p_W) const {
-  return std::max(0.0, -n1_.dot(p_W - p1_));
+  return std::max(0.0, -n1_.dot(p_W - landingPosition()));
+}
+
+Eigen::Vector3d SwingTrajectory::landingPosition() const {
+  Eigen::Vector3d p = p1_;
+  for (int i = 0; i < n_shifts_; ++i) p += shifts_[i].d;
+  return p;
+}
+
+bool SwingTrajectory::retarget(double t, const Eigen::Vector3d& p1) {
+  if (status_ == Status::kInvalid || !std::isfinite(t) || !p1.allFinite()) return false;
+  if (n_shifts_ >= kMaxRetargets || t_D_ - t < kMinRetargetTime) return false;
+  shifts_[n_shifts_] = {t, t_D_, p1 - landingPosition()};
+  ++n_shifts_;
+  double deficit = 0.0;
+  const double least = windowClearance(&deficit);
+  const bool cleared = status_ != Status::kClearanceNotMet;
+  if (cleared ? deficit > 0.0 : least < min_clearance_) {
+    --n_shifts_;
+    return false;
+  }
+  min_clearance_ = least;
+  return true;
 }
 
 void SwingTrajectory::build() {
@@ -269,6 +298,7 @@ SwingTrajectory::Status SwingTrajectory::plan(double t0, const Eigen::Vector3d& 
   p0_ = p0;
   R0_ = R0;
   t0_ = t0;
+  n_shifts_ = 0;
   t_hold_ = std::numeric_limits<double>::infinity();
   status_ = Status::kInvalid;
   const bool finite = std::isfinite(t0) && std::isfinite(t1) && p0.allFinite() && R0.allFinite() &&

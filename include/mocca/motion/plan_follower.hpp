@@ -86,6 +86,14 @@ struct ContactOutcome {
   double conform_angle_rad = 0.0;  ///< the turn from the touchdown pose to the settled one [rad]
 };
 
+/// A re-plan's step adjustment (motion::Replanner, docs/motion.md "Step adjustment"): the
+/// effector's contact moved to p_WC (its orientation, size, friction and times unchanged).
+struct ContactMove {
+  int effector = -1;  ///< index into the plan's effectors (−1: no move)
+  int contact = -1;   ///< index into its contacts (the full plan's, not the cut's)
+  Eigen::Vector3d p_WC = Eigen::Vector3d::Zero();  ///< [m]
+};
+
 class PlanFollower : public MotionGenerator {
  public:
   /// @param plan the robot-aligned contact plan (its effector names are the slots' frame names)
@@ -123,8 +131,16 @@ class PlanFollower : public MotionGenerator {
   /// with their indices shifted). The clock, the contact trackers, the swings and the contact
   /// plan continue. Swaps: `*trajectory` receives the previous trajectory (to be freed off the
   /// 1 kHz path). Allocates nothing, throws nothing.
-  /// @return false (nothing changed) if the trajectory's phases are not those of the cut plan
-  bool replaceTrajectory(centroidal::MomentumTrajectory* trajectory, double t_start);
+  /// With a `move` (step adjustment, its effector ≥ 0), the trajectory was planned with that
+  /// contact moved: the contact plan's contact is moved too (so the tracker's target surface and
+  /// the placement outcomes use it), and the swing in flight towards it is re-targeted from
+  /// controller time `t` [s] on (SwingTrajectory::retarget: continuous in position, velocity and
+  /// acceleration at t). The move needs the effector's slot in swing towards that contact (a
+  /// planned swing, no touchdown yet).
+  /// @return false (nothing changed) if the trajectory's phases are not those of the cut plan, or
+  ///         the move cannot be made (see above, or the swing's retarget refused)
+  bool replaceTrajectory(centroidal::MomentumTrajectory* trajectory, double t_start,
+                         const ContactMove& move = {}, double t = 0.0);
   /// The contact event of a slot at the last update (kNone if none).
   ContactEvent lastEvent(int slot) const { return events_[slot]; }
   /// The plan clock is held (a late touchdown awaited) at the last update.
@@ -158,6 +174,7 @@ class PlanFollower : public MotionGenerator {
   /// The CoM reference's offset from the plan at controller time t: r, ṙ, r̈ [m, m/s, m/s²].
   void holdOffset(double t, const centroidal::MomentumState& x, const Eigen::Vector3d& a,
                   Eigen::Vector3d* dr, Eigen::Vector3d* dv, Eigen::Vector3d* da);
+  bool moveContact(const ContactMove& move, double t);
   void handleEvent(int slot, const ContactStatus& st, double t, double tp, MotionOutput* out);
   void swingReference(int slot, const ContactStatus& st, const robot::RobotData& data, double t,
                       MotionOutput* out);

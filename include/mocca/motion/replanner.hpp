@@ -27,6 +27,13 @@
 // not be the plan time at t_k + Δ), nor when less than min_remaining_s of the plan would remain;
 // one solve at a time: a trigger while one is in flight waits for its install.
 //
+// Step adjustment (ReplanParams::step, docs/motion.md "Step adjustment"): a disturbance re-plan
+// requested while a foot swings towards a contact that starts after τ moves that contact by the
+// capture point's offset (step_adjustment.hpp), plans the cut of the plan with the moved contact
+// (tracking a reference rebuilt on it), and at the install the follower takes the move
+// (PlanFollower::replaceTrajectory: the contact plan, the tracker's target, the swing
+// re-targeted). Later re-plans cut the moved plan. Level plans only (levelPlan).
+//
 // beforeUpdate() and afterUpdate() (the 1 kHz path) allocate nothing and throw nothing with the
 // worker thread; the worker allocates (the cut plan, the problem, the result) and the old
 // trajectory and law are freed there.
@@ -40,6 +47,7 @@
 #include "mocca/centroidal/planner.hpp"
 #include "mocca/feedback/lqr.hpp"
 #include "mocca/motion/plan_follower.hpp"
+#include "mocca/motion/step_adjustment.hpp"
 
 namespace mocca::motion {
 
@@ -71,6 +79,8 @@ struct ReplanParams {
   /// edge, plans a CoP the controller can realise. The initial plan keeps the full soles (its
   /// CoP stays well inside: the walk's stance margin is ≥ 13.9 mm).
   double cop_margin_m = 0.01;
+  /// Step adjustment on disturbance re-plans (step_adjustment.hpp).
+  StepAdjustmentParams step;
   /// true: solve on a worker thread; false: solve in the caller's thread at the install tick
   /// (the same results; allocates on the 1 kHz path: for tests).
   bool threaded = true;
@@ -91,6 +101,8 @@ struct ReplanStats {
   double wait_ms_total = 0.0;  ///< wall time the simulation waited at the installs [ms]
   /// The largest jump of the momentum reference at an install: |Δr| [m], |Δl| [N·s].
   double max_com_jump_m = 0.0, max_momentum_jump_ns = 0.0;
+  int steps_moved = 0;             ///< installed re-plans that moved a contact
+  double max_step_shift_m = 0.0;   ///< the largest such move [m]
   Failure failures[kMaxFailures];  ///< the first ones
 };
 
@@ -120,6 +132,8 @@ class Replanner {
   const ReplanParams& params() const { return replan_; }
   /// A solve is in flight (requested, not installed).
   bool pending() const { return pending_; }
+  /// The contact plan re-plans are cut from (the follower's: with the installed moves).
+  const contact::ContactPlan& plan() const { return plan_; }
 
  private:
   struct Job {
@@ -129,22 +143,43 @@ class Replanner {
     double warm_offset = 0.0;                ///< τ in the warm start's time [s]
     const centroidal::MomentumTrajectory* warm = nullptr;
     centroidal::MomentumState x0;
+    /// Step adjustment: the candidate contact (input) and the move made (output; −1: none).
+    struct StepCandidate {
+      int effector = -1, contact = -1;
+      Eigen::Vector3d hip = Eigen::Vector3d::Zero();    ///< the hip point at its touchdown [m]
+      double max_hip_distance = 0.0;                    ///< f_max L [m]
+      Eigen::Vector3d shift = Eigen::Vector3d::Zero();  ///< the closed-form shift [m]
+    } step;
+    ContactMove move;
     // Outputs (written by the worker).
     centroidal::PlanResult result;
     std::unique_ptr<feedback::MomentumFeedback> law;
+    /// The reference rebuilt on the moved plan (null: none); after an install the replaced one.
+    std::shared_ptr<const centroidal::CentroidalReference> reference;
     double lqr_ms = 0.0;
   };
+  using StepCandidate = Job::StepCandidate;
+  /// The step adjustment's candidate of a disturbance re-plan switching at t_switch, cut at τ,
+  /// with momentum error l_error = l − l*(t_p) [N·s] (effector −1: none).
+  StepCandidate stepCandidate(double t_switch, double tau, const Eigen::Vector3d& l_error,
+                              const PlanFollower& follower) const;
+  centroidal::PlanResult planCut(
+      const Job& job, const contact::ContactPlan& base,
+      const std::shared_ptr<const centroidal::CentroidalReference>& reference) const;
   void solve(Job* job) const;
   void workerLoop();
-  void install(PlanFollower* follower, std::unique_ptr<feedback::MomentumFeedback>* law);
+  void install(double t, PlanFollower* follower, std::unique_ptr<feedback::MomentumFeedback>* law);
 
-  const contact::ContactPlan plan_;
+  /// The plan being followed: the robot-aligned plan with the installed step adjustments.
+  contact::ContactPlan plan_;
   const centroidal::PlannerParameters params_;
   const ReplanParams replan_;
   const std::optional<feedback::LqrCost> lqr_;
   const feedback::CopBound lqr_cop_bound_;
   /// The full plan's reference, tracked by every re-plan from its cut on.
-  const std::shared_ptr<const centroidal::CentroidalReference> reference_;
+  std::shared_ptr<const centroidal::CentroidalReference> reference_;
+  std::vector<int> leg_of_;  ///< per effector: its index in params_.legs, or −1
+  bool level_ = false;       ///< levelPlan(plan_): step adjustment allowed
   Job job_;
   bool pending_ = false;  ///< caller's view: job_ requested, not installed
   bool event_due_ = false, rate_due_ = false, error_due_ = false;

@@ -97,6 +97,26 @@ class SwingTrajectory {
   Status plan(double t0, const Eigen::Vector3d& p0, const Eigen::Matrix3d& R0, double t1,
               const Eigen::Vector3d& p1, const Eigen::Matrix3d& R1);
 
+  /// Step adjustment (docs/motion.md "Step adjustment"): moves the landing pose of the swing in
+  /// flight to p1 [m] (the orientation and the landing normal unchanged), from controller time t
+  /// [s] on. The reference becomes p(t') + β(t')·(p1 − landingPosition()), β the quintic
+  /// smoothstep over [t, descentStartTime()]: position, velocity and acceleration are continuous
+  /// at t (β, β', β'' vanish there), and from the descent's start on the swing is the planned one
+  /// shifted onto p1 (the constant-speed descent along the normal unchanged). The clearance is
+  /// checked again over the window with the shift. Allocation-free, no exceptions.
+  /// @return false (nothing changed) if the swing is kInvalid, t is not finite, less than
+  ///         min_retarget_s remains before the descent's start, kMaxRetargets shifts are in
+  ///         use, or the shifted swing would clear the obstacles by less than before (by less than
+  ///         `clearance` when it cleared them)
+  bool retarget(double t, const Eigen::Vector3d& p1);
+  /// Least time between a retarget() and the descent's start [s].
+  static constexpr double kMinRetargetTime = 0.1;
+  static constexpr int kMaxRetargets = 8;
+  /// The landing position: the planned p1 plus every retarget()'s shift [m].
+  Eigen::Vector3d landingPosition() const;
+  /// Number of retarget()s since plan().
+  int retargets() const { return n_shifts_; }
+
   /// The references at t [s] (clamped before t0; holding after holdTime(); a non-finite t reads
   /// as t0). Allocation-free.
   void evaluate(double t, SwingSample& out) const;
@@ -133,6 +153,11 @@ class SwingTrajectory {
     double c[6] = {0, 0, 0, 0, 0, 0};
     double T = 1.0;
   };
+  /// A retarget(): the shift d [m] blended in over [t0, t1] [s].
+  struct Shift {
+    double t0 = 0.0, t1 = 1.0;
+    Eigen::Vector3d d = Eigen::Vector3d::Zero();
+  };
   void build();
   void measureLiftOffSurface(const Eigen::Vector3d& p0, const Eigen::Matrix3d& R0);
   double windowClearance(double* worst_deficit) const;
@@ -153,6 +178,8 @@ class SwingTrajectory {
   double t_c0_ = 0, t_c1_ = 0, t_s0_ = 0, t_s1_ = 0;
   double z_top_ = 0, H0_ = 0, H1_ = 0, min_clearance_ = 0;
   Quintic descent_;
+  Shift shifts_[kMaxRetargets];
+  int n_shifts_ = 0;
 };
 
 }  // namespace mocca::motion
