@@ -96,3 +96,4 @@ levels:
     tasks:
       - type: force_regularisation
         weight: 1.0
+        load_weighting: true

@@ -77,3 +77,4 @@ levels:
     tasks:
       - type: force_regularisation
         weight: 1.0
+        load_weighting: true

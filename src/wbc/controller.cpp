@@ -61,7 +61,10 @@ std::unique_ptr<Task> makeTask(const TaskSpec& s) {
     p->skip_constrained_chains = s.skip_constrained_chains;
     t = std::move(p);
   } else if (s.type == "force_regularisation") {
-    t = std::make_unique<ForceRegularisationTask>();
+    auto f = std::make_unique<ForceRegularisationTask>();
+    f->load_weighting = s.load_weighting;
+    f->min_load_fraction = s.min_load_fraction;
+    t = std::move(f);
   }
   t->weight = s.weight;
   return t;
@@ -187,7 +190,8 @@ ControllerDescription loadControllerDescription(const std::filesystem::path& fil
     for (const auto& t : tasks.elements()) {
       t.allowOnly({"type", "weight", "kp", "kd", "facets", "max_deceleration", "axis_weights",
                    "skip_constrained_chains", "posture_return", "posture_return_damping",
-                   "swing_damping", "min_normal_fraction"});
+                   "swing_damping", "min_normal_fraction", "load_weighting",
+                   "min_load_fraction"});
       TaskSpec s;
       const auto type = t.required("type");
       s.type = type.asString();
@@ -229,6 +233,20 @@ ControllerDescription loadControllerDescription(const std::filesystem::path& fil
       if (const auto k = t.optional("swing_damping")) {
         if (s.type != "momentum") k->fail("swing_damping is a momentum task key");
         s.swing_damping = k->asNonNegative();
+      }
+      if (const auto k = t.optional("load_weighting")) {
+        if (s.type != "force_regularisation") k->fail("load_weighting is a force_regularisation key");
+        s.load_weighting = k->asBool();
+      }
+      if (const auto k = t.optional("min_load_fraction")) {
+        if (s.type != "force_regularisation") {
+          k->fail("min_load_fraction is a force_regularisation key");
+        }
+        s.min_load_fraction = k->asPositive();
+        if (s.min_load_fraction > 1.0) {
+          k->fail("min_load_fraction is a fraction of the weight's share in (0, 1], got " +
+                  k->asString());
+        }
       }
       if (const auto a = t.optional("axis_weights")) {
         s.axis_weights = a->asVector(6);

@@ -269,6 +269,14 @@ void ForceRegularisationTask::equalities(const Context& ctx, RowBlock A, VecBloc
           ctx.data->rotation((*ctx.contacts)[c].frame).transpose() * Eigen::Vector3d(0, 0, share);
     }
     b.segment<6>(6 * c) = w;
+    if (!load_weighting || !ref.active || !(share > 0.0)) continue;
+    // The planned load (the even split when nothing is preferred), at least a fraction of it.
+    const double load = std::max(ref.has_preferred ? w[2] : share, min_load_fraction * share);
+    const double scale = std::sqrt(share / load);
+    for (int i : {0, 1, 3, 4, 5}) {
+      A(6 * c + i, ctx.nv + 6 * c + i) = scale;
+      b[6 * c + i] *= scale;
+    }
   }
 }
 

@@ -26,6 +26,8 @@ struct TaskSpec {
   double posture_return = 0.0;           ///< momentum: MomentumTask::posture_return [1/s²]
   double posture_return_damping = 0.0;   ///< momentum: MomentumTask::posture_return_damping [1/s]
   double swing_damping = 0.0;            ///< momentum: MomentumTask::swing_damping [1/s]
+  bool load_weighting = false;  ///< force_regularisation: ForceRegularisationTask::load_weighting
+  double min_load_fraction = 0.05;  ///< force_regularisation: its min_load_fraction (> 0)
   Eigen::Matrix<double, 6, 1> axis_weights = Eigen::Matrix<double, 6, 1>::Ones();
 };
 

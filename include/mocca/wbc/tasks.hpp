@@ -169,11 +169,23 @@ class PostureTask : public Task {
 
 /// λ towards a distribution: the reference's preferred wrench, else an even split of the
 /// weight over the active contacts (f_z = m g / n_active, everything else 0).
+///
+/// load_weighting: the rows of an active contact's tangential force and torque (f_x, f_y, τ) are
+/// scaled by √(s / f_c), s = m g / n_active the weight's share and f_c the contact's planned load
+/// (the preferred f_z, else s), at least min_load_fraction · s; the f_z row keeps scale 1. The
+/// level then minimises Σ_c Δf_z,c² + (s / f_c)(‖Δf_t,c‖² + ‖Δτ_c‖²): deviations from the
+/// preferred wrench are weighed in CoP and friction-ratio terms (Δτ / f_z, Δf_t / f_z) rather than
+/// in N·m alike. For a moment D that the levels above ask beyond the preferred wrenches of soles
+/// with a common orientation, each sole takes Δτ_c = D f_c / Σ f (its CoP moves by D / Σ f, the
+/// same for all), where unweighted rows give each sole D / n whatever its load
+/// (docs/controller.md "Load-weighted force regularisation").
 class ForceRegularisationTask : public Task {
  public:
   const char* type() const override { return "force_regularisation"; }
   int equalityRows(const Context& ctx) const override { return ctx.nlambda; }
   void equalities(const Context& ctx, RowBlock A, VecBlock b) const override;
+  bool load_weighting = false;
+  double min_load_fraction = 0.05;  ///< the least f_c, as a fraction of the share s (> 0)
 };
 
 }  // namespace mocca::wbc
