@@ -190,8 +190,7 @@ ControllerDescription loadControllerDescription(const std::filesystem::path& fil
     for (const auto& t : tasks.elements()) {
       t.allowOnly({"type", "weight", "kp", "kd", "facets", "max_deceleration", "axis_weights",
                    "skip_constrained_chains", "posture_return", "posture_return_damping",
-                   "swing_damping", "min_normal_fraction", "load_weighting",
-                   "min_load_fraction"});
+                   "swing_damping", "min_normal_fraction", "load_weighting", "min_load_fraction"});
       TaskSpec s;
       const auto type = t.required("type");
       s.type = type.asString();
@@ -235,7 +234,8 @@ ControllerDescription loadControllerDescription(const std::filesystem::path& fil
         s.swing_damping = k->asNonNegative();
       }
       if (const auto k = t.optional("load_weighting")) {
-        if (s.type != "force_regularisation") k->fail("load_weighting is a force_regularisation key");
+        if (s.type != "force_regularisation")
+          k->fail("load_weighting is a force_regularisation key");
         s.load_weighting = k->asBool();
       }
       if (const auto k = t.optional("min_load_fraction")) {
