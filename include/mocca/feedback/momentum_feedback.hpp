@@ -184,8 +184,7 @@ struct LawGains {
 /// gets no feedback term (and moments about r* if x.r is not finite): the output stays finite.
 /// With `bound` enabled the whole feedback term is scaled, u_i = u*_i − α m δũ_i for every slot
 /// with α = copFeedbackScale() about x.r, the polygon shrunk by captureMargin() (as MomentumPd),
-/// and ḣ_des re-summed from these u_i: rate and preferred wrenches stay one wrench set. In bound (α
-/// = 1) the output is bit for bit the unbounded one.
+/// and ḣ_des re-summed from these u_i: rate and preferred wrenches stay one wrench set. In bound (α = 1) the output is bit for bit the unbounded one.
 /// @return α (1 without a bound)
 double evaluateLaw(double mass, const Eigen::Vector3d& gravity_W, const MomentumState& x,
                    const MomentumReference& ref, std::span<const ContactMeasurement> contacts,
