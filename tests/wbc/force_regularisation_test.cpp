@@ -166,8 +166,8 @@ Split solveAndCheck(bool load_weighting, double f0, double f1) {
   out.d0 = lambda.head<6>() - pref.head<6>();
   out.d1 = lambda.tail<6>() - pref.tail<6>();
   // The soles are level and alike in orientation (so that the closed form applies).
-  const Eigen::Matrix3d R01 = d.rotation(ctrl.contacts()[0].frame).transpose() *
-                              d.rotation(ctrl.contacts()[1].frame);
+  const Eigen::Matrix3d R01 =
+      d.rotation(ctrl.contacts()[0].frame).transpose() * d.rotation(ctrl.contacts()[1].frame);
   EXPECT_LT((R01 - Eigen::Matrix3d::Identity()).norm(), 1e-9);
   return out;
 }
@@ -243,8 +243,10 @@ TEST(ForceRegularisation, DescriptionKeys) {
         mocca::sourceDir() / "controllers" / (std::string(name) + ".yaml"), humanoid());
     EXPECT_TRUE(shipped.levels.back().tasks.back().load_weighting) << name;
   }
-  const fs::path plain = mocca::test::writeYaml("plain", head + "      - type: force_regularisation\n");
-  EXPECT_FALSE(mocca::wbc::loadControllerDescription(plain, humanoid()).levels[0].tasks[0].load_weighting);
+  const fs::path plain =
+      mocca::test::writeYaml("plain", head + "      - type: force_regularisation\n");
+  EXPECT_FALSE(
+      mocca::wbc::loadControllerDescription(plain, humanoid()).levels[0].tasks[0].load_weighting);
 }
 
 }  // namespace
