@@ -66,8 +66,10 @@ double evaluateLaw(double mass, const Eigen::Vector3d& gravity_W, const Momentum
   // The shrink yields to the capture point as in MomentumPd (captureMargin()).
   const Eigen::Vector3d l_meas = x.l.allFinite() ? x.l : ref.state.l;
   const double margin = captureMargin(mass, gravity_W, r_meas, l_meas, contacts, bound);
-  const double alpha = copFeedbackScale(mass, gravity_W, r_meas, contacts, margin,
-                                        rate_ff.head<3>(), out->momentum_rate.head<3>());
+  const double alpha = copFeedbackScale(
+      mass, gravity_W, r_meas, contacts, margin, rate_ff.head<3>(), out->momentum_rate.head<3>(),
+      bound.torque_limits ? std::span<const SoleTorqueLimit>(bound.soles)
+                          : std::span<const SoleTorqueLimit>());
   if (alpha == 1.0) return 1.0;
   for (int i = 0; i < n; ++i) {
     if (!out->has_preferred[i]) continue;

@@ -1,5 +1,6 @@
 #include "mocca/wbc/controller.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -13,6 +14,8 @@ namespace mocca::wbc {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
+// A hinge counts as a sole axis' joint when its axis is within acos(0.95) ≈ 18° of it.
+constexpr double kAxisAlignment = 0.95;
 
 const char* const kTaskTypes[] = {
     "newton_euler", "contact",    "wrench_cone",      "torque_limits", "joint_limits",
@@ -100,6 +103,42 @@ feedback::LqrCost loadLqrCost(const YamlNode& n) {
 
 }  // namespace
 
+feedback::SoleTorqueLimit soleTorqueLimit(const robot::RobotModel& model, int frame) {
+  feedback::SoleTorqueLimit lim;
+  if (frame < 0 || frame >= static_cast<int>(model.frames().size())) return lim;
+  robot::RobotData data(model);
+  data.update(model.nominalConfiguration(), Eigen::VectorXd::Zero(model.nv()));
+  const mjModel* m = model.mj();
+  const mjData* md = data.mj();
+  const Eigen::Vector3d p_WC = data.position(frame);
+  const Eigen::Matrix3d R_WC = data.rotation(frame);
+  const auto& dofs = model.actuatedDofs();
+  bool found[2] = {false, false};  // [0]: the joint bounding the CoP's x (axis along C's y)
+  for (int b = model.frames()[frame].body; b > 0 && b != model.baseBody();
+       b = m->body_parentid[b]) {
+    for (int j = m->body_jntadr[b]; j < m->body_jntadr[b] + m->body_jntnum[b]; ++j) {
+      if (m->jnt_type[j] != mjJNT_HINGE) continue;
+      const Eigen::Vector3d u_C =
+          R_WC.transpose() * Eigen::Map<const Eigen::Vector3d>(md->xaxis + 3 * j);
+      const Eigen::Vector3d a_C =
+          R_WC.transpose() * (Eigen::Map<const Eigen::Vector3d>(md->xanchor + 3 * j) - p_WC);
+      // Along C's y: it bounds the CoP's x (k = 0); along C's x: the CoP's y (k = 1).
+      const int k = std::abs(u_C.y()) >= kAxisAlignment   ? 0
+                    : std::abs(u_C.x()) >= kAxisAlignment ? 1
+                                                          : -1;
+      if (k < 0 || found[k]) continue;
+      found[k] = true;
+      const auto it = std::find(dofs.begin(), dofs.end(), m->jnt_dofadr[j]);
+      const double tau = it == dofs.end() ? 0.0 : model.torqueLimits()[it - dofs.begin()];
+      // The moment of a normal force f_z at p about the axis: f_z (u_x (p − a)_y − u_y (p − a)_x).
+      lim.torque_nm(k) = tau / std::abs(k == 0 ? u_C.y() : u_C.x());
+      lim.axis_C(k) = a_C(k);
+    }
+    if (found[0] && found[1]) break;
+  }
+  return lim;
+}
+
 std::string_view toString(FallbackReason r) {
   switch (r) {
     case FallbackReason::kNone:
@@ -141,7 +180,7 @@ ControllerDescription loadControllerDescription(const std::filesystem::path& fil
   }
   if (const auto mf = root.optional("momentum_feedback")) {
     mf->allowOnly({"type", "kp_com", "kd_com", "kd_kappa", "lqr", "cop_bound", "cop_bound_margin_m",
-                   "cop_bound_min_margin_m"});
+                   "cop_bound_min_margin_m", "cop_bound_torque_limits"});
     if (const auto t = mf->optional("type")) {
       const std::string type = t->asString();
       if (type == "lqr") {
@@ -169,6 +208,14 @@ ControllerDescription loadControllerDescription(const std::filesystem::path& fil
       d.cop_bound.margin_m = b->asNonNegative();
     if (const auto b = mf->optional("cop_bound_min_margin_m"))
       d.cop_bound.min_margin_m = b->asNonNegative();
+    if (const auto b = mf->optional("cop_bound_torque_limits")) {
+      d.cop_bound.torque_limits = b->asBool();
+    }
+  }
+  if (d.cop_bound.torque_limits) {
+    for (std::size_t i = 0; i < d.contacts.size() && i < d.cop_bound.soles.size(); ++i) {
+      d.cop_bound.soles[i] = soleTorqueLimit(model, model.frameIndex(d.contacts[i]));
+    }
   }
   if (const auto jf = root.optional("joint_friction")) {
     jf->allowOnly({"compensate", "lookahead_s", "velocity_scale"});

@@ -8,6 +8,7 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <limits>
 #include <span>
 
 #include "mocca/centroidal/momentum_dynamics.hpp"
@@ -65,13 +66,47 @@ class MomentumFeedback {
 /// rate (l̇_xy − l̇*_xy, its direction kept) so that p stays inside the active soles' support
 /// polygon shrunk by margin_m: a capture-point-style saturation at the support's edge.
 /// With min_margin_m in (0, margin_m) the shrink yields to the capture point (captureMargin()).
+/// What the joints above a sole let its CoP reach (docs/controller.md "The torque-limited CoP
+/// bound"), in the sole's contact frame C: a joint with axis along C's y (the ankle pitch) carries
+/// the moment f_z (p_x − a_x) of the normal force about its axis, so |p_x − a_x| ≤ τ_x / f_z with
+/// τ_x its torque limit and a_x where its axis crosses the sole plane; likewise C's x (the ankle
+/// roll) for p_y. The horizontal force's moment about the axes (its height above the sole) is
+/// neglected.
+struct SoleTorqueLimit {
+  /// x(): the limit [N·m] bounding the CoP's x (the joint along C's y), y(): the CoP's y (the
+  /// joint along C's x); +∞: none.
+  Eigen::Vector2d torque_nm{std::numeric_limits<double>::infinity(),
+                            std::numeric_limits<double>::infinity()};
+  Eigen::Vector2d axis_C = Eigen::Vector2d::Zero();  ///< (a_x, a_y) in C [m]
+};
+
 struct CopBound {
   bool enabled = false;    ///< `momentum_feedback.cop_bound` (off: the rate is not touched)
   double margin_m = 0.02;  ///< `momentum_feedback.cop_bound_margin_m`: the polygon's shrink [m]
   /// `momentum_feedback.cop_bound_min_margin_m`: the least shrink [m] when the capture point
   /// claims the room (0: the shrink is margin_m always).
   double min_margin_m = 0.0;
+  /// `momentum_feedback.cop_bound_torque_limits`: the support polygon becomes the ZMPs the soles'
+  /// joint torque limits allow at the rate's normal force (torqueLimitedPolygon()); `soles` per
+  /// slot (wbc::soleTorqueLimit() fills them from the model).
+  bool torque_limits = false;
+  std::array<SoleTorqueLimit, kMaxContacts> soles{};
 };
+
+/// The support polygon the CoP bound uses [m] (counter-clockwise vertices in W's x, y; at most
+/// kMaxPolygon): without torque limits (`limits` empty or none binding at f_z_total) the convex
+/// hull of the active soles' corners, half-extents h less margin_m (at least h / 2), and the
+/// active point contacts. With them, the ZMPs p = Σ_i w_i c_i + Σ_i R_i δ_i that a load split
+/// w (w_i ≥ 0, Σ w_i = 1, sole i carrying w_i f_z_total) allows, where per sole axis k
+/// δ_ik ∈ [max(−w_i h_ik, w_i a_ik − t_ik), min(w_i h_ik, w_i a_ik + t_ik)],
+/// t_ik = τ_ik / f_z_total: one sole alone (w_i = 1), and every pair of active slots mixed at the
+/// load splits where an interval's end changes slope (exact for two soles: the bounds are
+/// piecewise linear in w, so the set is the hull of those boxes; with more contacts an inner
+/// approximation). No allocation. @return the vertex count (0: no active slot or < 3 vertices)
+inline constexpr int kMaxPolygon = 512;
+int supportPolygonOf(std::span<const ContactMeasurement> contacts, double margin_m,
+                     std::span<const SoleTorqueLimit> limits, double f_z_total,
+                     std::array<Eigen::Vector2d, kMaxPolygon + 1>* hull, double* z_s);
 
 /// The shrink [m] the PD's CoP bound uses: margin_m, unless the instantaneous capture point
 /// ξ = r_xy + l_xy / (m ω), ω = √(g / (r_z − z_s)), lies less than margin_m + min_margin_m inside
@@ -98,7 +133,8 @@ double captureMargin(double mass, const Eigen::Vector3d& gravity_W, const Eigen:
 /// @return the scale applied to the bounded part, in [0, 1] (1: unchanged)
 double boundRateByCop(double mass, const Eigen::Vector3d& gravity_W, const Eigen::Vector3d& r_W,
                       std::span<const ContactMeasurement> contacts, double margin_m,
-                      const Vector6& ref_rate, Vector6* rate);
+                      const Vector6& ref_rate, Vector6* rate,
+                      std::span<const SoleTorqueLimit> limits = {});
 
 /// boundRateByCop() with the shrink captureMargin() (what MomentumPd calls).
 double boundRateByCop(double mass, const Eigen::Vector3d& gravity_W, const Eigen::Vector3d& r_W,
@@ -118,7 +154,8 @@ double boundRateByCop(double mass, const Eigen::Vector3d& gravity_W, const Eigen
 ///         or an input is not finite. No allocation, no exception.
 double copFeedbackScale(double mass, const Eigen::Vector3d& gravity_W, const Eigen::Vector3d& r_W,
                         std::span<const ContactMeasurement> contacts, double margin_m,
-                        const Eigen::Vector3d& ldot_ff, const Eigen::Vector3d& ldot);
+                        const Eigen::Vector3d& ldot_ff, const Eigen::Vector3d& ldot,
+                        std::span<const SoleTorqueLimit> limits = {});
 
 /// The ZMP [m] (x, y in W) that a linear-momentum rate l̇ [N] implies about the CoM r_W on the
 /// plane z = z_s (κ̇ = 0): r_xy − (r_z − z_s)(l̇_xy − m g_xy)/(l̇_z − m g_z).
@@ -184,7 +221,8 @@ struct LawGains {
 /// gets no feedback term (and moments about r* if x.r is not finite): the output stays finite.
 /// With `bound` enabled the whole feedback term is scaled, u_i = u*_i − α m δũ_i for every slot
 /// with α = copFeedbackScale() about x.r, the polygon shrunk by captureMargin() (as MomentumPd),
-/// and ḣ_des re-summed from these u_i: rate and preferred wrenches stay one wrench set. In bound (α = 1) the output is bit for bit the unbounded one.
+/// and ḣ_des re-summed from these u_i: rate and preferred wrenches stay one wrench set. In bound (α
+/// = 1) the output is bit for bit the unbounded one.
 /// @return α (1 without a bound)
 double evaluateLaw(double mass, const Eigen::Vector3d& gravity_W, const MomentumState& x,
                    const MomentumReference& ref, std::span<const ContactMeasurement> contacts,

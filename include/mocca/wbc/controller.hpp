@@ -66,6 +66,14 @@ struct ControllerDescription {
   FrictionCompensation joint_friction;
 };
 
+/// What the joints above a foot frame let its CoP reach (feedback::SoleTorqueLimit), from the
+/// model at its nominal configuration: walking from the foot's body towards the base, the first
+/// hinge whose axis is within 18° of the sole's y axis (the ankle pitch) bounds the CoP's x, the
+/// first within 18° of its x axis (the ankle roll) its y: their torque limits (0 for a joint
+/// without a motor) divided by the axis' alignment, and where they cross the sole plane. Limits
+/// stay +∞ for an axis without such a joint or a frame index out of range.
+feedback::SoleTorqueLimit soleTorqueLimit(const robot::RobotModel& model, int frame);
+
 /// Reads and validates a description against the robot. @throws InputError (file, field, value)
 /// for unknown tasks or contacts, empty levels, negative gains or weights, an unknown feedback
 /// type, non-positive LQR weights or wrongly sized ones, a negative friction look-ahead or a
