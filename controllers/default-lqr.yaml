@@ -47,6 +47,8 @@ momentum_feedback:
   cop_bound_margin_m: 0.02
   # ... unless the capture point is nearer the edge (feedback::captureMargin, as in default.yaml).
   cop_bound_min_margin_m: 0.005
+  # ... and in double support the ankles' torque-limited polygon (as in default.yaml).
+  cop_bound_torque_limits: true
   lqr:
     q_com: [400.0, 400.0, 400.0]
     q_com_velocity: [33.0, 33.0, 33.0]

@@ -31,6 +31,11 @@ momentum_feedback:
   # it, down to 5 mm from the edge (feedback::captureMargin; "The capture margin"): single support
   # 0.672 → 0.875 (humanoid), 0.703 → 0.906 (TALOS).
   cop_bound_min_margin_m: 0.005
+  # In double support the polygon is what the soles' ankle torque limits allow at the rate's
+  # normal force (a sole alone keeps its corners: there the hip strategy may take the CMP beyond
+  # the CoP; docs/controller.md "The torque-limited CoP bound"): the light robot's sideways
+  # 0.547 → 0.656; nothing binds on the humanoid or TALOS (their runs bit for bit).
+  cop_bound_torque_limits: true
 joint_friction:
   compensate: true
   lookahead_s: 0.05              # T [s]

@@ -185,8 +185,10 @@ bool supportPolygon(std::span<const ContactMeasurement> contacts, double margin_
   }
   if (active == 0) return false;
   *z_s = z / active;
-  // No torque limit binds: the corners' hull, bit for bit as without limits.
-  if (binds) n = torqueLimitedPoints(soles, active, &pts);
+  // No torque limit binds, or one slot alone: the corners' hull, bit for bit as without limits.
+  // On one sole a ZMP beyond the ankles' reach is the hip strategy's (κ̇ ≠ 0 puts the CMP beyond
+  // the CoP; the bound lets l̇ ask for it); on two it is met by unloading the far sole.
+  if (binds && active >= 2) n = torqueLimitedPoints(soles, active, &pts);
   *m = convexHull(pts, n, hull);
   return true;
 }

@@ -1,7 +1,7 @@
 // The torque-limited CoP bound (supportPolygonOf with SoleTorqueLimit): the polygon against closed
-// forms on one and two level soles, against a support function computed independently over a
-// fine grid of load splits, unchanged bit for bit when no limit binds, and the PD's bound putting
-// the ZMP where the ankle's torque leaves it.
+// forms on two level soles (one sole alone keeps its corners), against a support function computed
+// independently over a fine grid of load splits, unchanged bit for bit when no limit binds, and the
+// PD's bound putting the ZMP where the ankle's torque leaves it.
 
 #include <gtest/gtest.h>
 
@@ -68,31 +68,21 @@ double supportByGrid(const std::array<ContactMeasurement, 2>& soles,
   return best;
 }
 
-TEST(TorqueLimitedCop, OneSoleIsTheRectangleTheAnkleAllows) {
-  const std::array<ContactMeasurement, 1> c{sole(0.1, 0.07)};
+// One sole alone: the corners' hull bit for bit, binding limits or not (a ZMP beyond the ankle's
+// reach is the hip strategy's there).
+TEST(TorqueLimitedCop, OneSoleKeepsTheCornersHull) {
+  const std::array<ContactMeasurement, 1> c{sole(0.1, 0.07, 0.2)};
   const std::array<SoleTorqueLimit, 1> lim{ankle(11.0, 6.0)};
-  Hull h;
-  double z_s = -1.0;
-  const int m = supportPolygonOf(c, 0.0, lim, kWeight, &h, &z_s);
-  ASSERT_EQ(m, 4);
-  EXPECT_EQ(z_s, 0.0);
-  const double tx = 11.0 / kWeight, ty = 6.0 / kWeight;  // 0.0374 m, 0.0204 m
-  EXPECT_NEAR(support(h, m, {1.0, 0.0}), 0.1 + tx, 1e-15);
-  EXPECT_NEAR(support(h, m, {-1.0, 0.0}), -0.1 + tx, 1e-15);
-  EXPECT_NEAR(support(h, m, {0.0, 1.0}), 0.07 + ty, 1e-15);
-  EXPECT_NEAR(support(h, m, {0.0, -1.0}), -0.07 + ty, 1e-15);
-  // Twice the load: half the offsets.
-  const int m2 = supportPolygonOf(c, 0.0, lim, 2.0 * kWeight, &h, &z_s);
-  EXPECT_NEAR(support(h, m2, {0.0, 1.0}), 0.07 + 0.5 * ty, 1e-15);
-  // An axis 1 cm forward of the sole centre: the CoP's x in [0.01 − tx, 0.01 + tx]; and with
-  // the geometric half-length shrunk to 0.04 (margin 0.04) the toe side clips at 0.04.
-  const std::array<SoleTorqueLimit, 1> fwd{ankle(11.0, 6.0, 0.01, 0.0)};
-  const int m3 = supportPolygonOf(c, 0.0, fwd, kWeight, &h, &z_s);
-  EXPECT_NEAR(support(h, m3, {1.0, 0.0}), 0.1 + 0.01 + tx, 1e-15);
-  EXPECT_NEAR(support(h, m3, {-1.0, 0.0}), -(0.1 + 0.01 - tx), 1e-15);
-  const int m4 = supportPolygonOf(c, 0.04, fwd, kWeight, &h, &z_s);
-  EXPECT_NEAR(support(h, m4, {1.0, 0.0}), 0.1 + 0.04, 1e-15);
-  EXPECT_NEAR(support(h, m4, {-1.0, 0.0}), -(0.1 + 0.01 - tx), 1e-15);
+  Hull a, b;
+  double za = 0.0, zb = 0.0;
+  const int ma = supportPolygonOf(c, 0.02, {}, kWeight, &a, &za);
+  const int mb = supportPolygonOf(c, 0.02, lim, kWeight, &b, &zb);
+  ASSERT_EQ(ma, 4);
+  ASSERT_EQ(mb, 4);
+  for (int i = 0; i < 4; ++i) {
+    EXPECT_EQ(a[i].x(), b[i].x());
+    EXPECT_EQ(a[i].y(), b[i].y());
+  }
 }
 
 TEST(TorqueLimitedCop, NoBindingLimitGivesTheCornersHullBitForBit) {
@@ -128,6 +118,16 @@ TEST(TorqueLimitedCop, DoubleSupportClosedForms) {
   EXPECT_NEAR(support(h, m, {0.0, -1.0}), 0.07 + ty, 1e-15);
   EXPECT_NEAR(support(h, m, {1.0, 0.0}), 2.0 * tx, 1e-15);  // 0.0748 < 0.08
   EXPECT_NEAR(support(h, m, {-1.0, 0.0}), 2.0 * tx, 1e-15);
+  // Twice the load: the lateral reach halves.
+  const int m2 = supportPolygonOf(c, 0.0, lim, 2.0 * kWeight, &h, &z_s);
+  EXPECT_NEAR(support(h, m2, {0.0, 1.0}), 0.07 + 0.5 * ty, 1e-15);
+  // Pitch axes 1 cm forward of the sole centres, 4 N·m (t = 0.0136 m), half-lengths shrunk to
+  // 0.04: front edge 2 t + a (both ankles, each w a + t), back edge −(2 t − a).
+  const std::array<SoleTorqueLimit, 2> fwd{ankle(4.0, 6.0, 0.01), ankle(4.0, 6.0, 0.01)};
+  const int m3 = supportPolygonOf(c, 0.04, fwd, kWeight, &h, &z_s);
+  const double t4 = 4.0 / kWeight;
+  EXPECT_NEAR(support(h, m3, {1.0, 0.0}), 2.0 * t4 + 0.01, 1e-15);
+  EXPECT_NEAR(support(h, m3, {-1.0, 0.0}), 2.0 * t4 - 0.01, 1e-15);
   // Without limits the front edge is the sole's 0.08 and the side 0.07 + 0.045.
   const int m0 = supportPolygonOf(c, 0.0, {}, kWeight, &h, &z_s);
   EXPECT_NEAR(support(h, m0, {1.0, 0.0}), 0.08, 1e-15);
@@ -161,10 +161,11 @@ TEST(TorqueLimitedCop, RandomPairsMatchTheSupportFunction) {
   }
 }
 
-// The PD's bound with torque limits on one sole: a large sideways rate ends with its ZMP at the
-// ankle roll's reach τ / f_z (0.0204 m), inside the 0.025 m the 20 mm shrink alone would allow.
-TEST(TorqueLimitedCop, MomentumPdBoundsTheZmpToTheAnklesReach) {
-  const std::array<ContactMeasurement, 1> c{sole(0.0, 0.0)};
+// The PD's bound with torque limits in double support: a large sideways rate ends with its ZMP at
+// the loaded sole's ankle-roll reach, 0.07 + τ / f_z, inside the 0.07 + 0.025 that the 20 mm
+// shrink alone allows; the LQR's scale with the same limits puts it there too.
+TEST(TorqueLimitedCop, BoundsPutTheZmpAtTheAnklesReach) {
+  const std::array<ContactMeasurement, 2> c{sole(0.0, 0.07), sole(0.0, -0.07)};
   CopBound bound{.enabled = true, .margin_m = 0.02, .min_margin_m = 0.0};
   Vector6 rate, plain;
   rate << 0.0, -500.0, 0.0, 0.0, 0.0, 0.0;  // the ZMP far to +y
@@ -172,22 +173,36 @@ TEST(TorqueLimitedCop, MomentumPdBoundsTheZmpToTheAnklesReach) {
   const Eigen::Vector3d r(0.0, 0.0, kHeight);
   boundRateByCop(kMass, kGravity, r, Eigen::Vector3d::Zero(), c, bound, Vector6::Zero(), &plain);
   bound.torque_limits = true;
-  bound.soles[0] = ankle(11.0, 6.0);
+  bound.soles[0] = bound.soles[1] = ankle(11.0, 6.0);
   const double s =
       boundRateByCop(kMass, kGravity, r, Eigen::Vector3d::Zero(), c, bound, Vector6::Zero(), &rate);
   EXPECT_GT(s, 0.0);
   EXPECT_LT(s, 1.0);
-  EXPECT_NEAR(impliedZmp(kMass, kGravity, r, 0.0, plain.head<3>()).y(), 0.025, 1e-12);
-  EXPECT_NEAR(impliedZmp(kMass, kGravity, r, 0.0, rate.head<3>()).y(), 6.0 / kWeight, 1e-12);
+  EXPECT_NEAR(impliedZmp(kMass, kGravity, r, 0.0, plain.head<3>()).y(), 0.095, 1e-12);
+  EXPECT_NEAR(impliedZmp(kMass, kGravity, r, 0.0, rate.head<3>()).y(), 0.07 + 6.0 / kWeight, 1e-12);
   // With l̇_z = 0.2 m g the normal force is 1.2 m g: the reach shrinks to τ / (1.2 m g).
   rate << 0.0, -500.0, 0.2 * kWeight, 0.0, 0.0, 0.0;
   boundRateByCop(kMass, kGravity, r, Eigen::Vector3d::Zero(), c, bound, Vector6::Zero(), &rate);
-  EXPECT_NEAR(impliedZmp(kMass, kGravity, r, 0.0, rate.head<3>()).y(), 6.0 / (1.2 * kWeight),
+  EXPECT_NEAR(impliedZmp(kMass, kGravity, r, 0.0, rate.head<3>()).y(), 0.07 + 6.0 / (1.2 * kWeight),
               1e-12);
-  // The LQR's scale with the same limits puts the ZMP there too.
   const Eigen::Vector3d ff(0.0, 0.0, 0.0), full(0.0, -500.0, 0.0);
   const double alpha = copFeedbackScale(kMass, kGravity, r, c, 0.02, ff, full, bound.soles);
-  EXPECT_NEAR(impliedZmp(kMass, kGravity, r, 0.0, alpha * full).y(), 6.0 / kWeight, 1e-12);
+  EXPECT_GT(alpha, 0.0);
+  EXPECT_LT(alpha, 1.0);
+  EXPECT_NEAR(impliedZmp(kMass, kGravity, r, 0.0, alpha * full).y(), 0.07 + 6.0 / kWeight, 1e-12);
+  // One sole alone (the right one lifted): the rate is bounded as without limits.
+  std::array<ContactMeasurement, 2> one = c;
+  one[1].active = false;
+  Vector6 a, b;
+  a << 0.0, -500.0, 0.0, 0.0, 0.0, 0.0;
+  b = a;
+  const Eigen::Vector3d r1(0.0, 0.07, kHeight);
+  CopBound off = bound;
+  off.torque_limits = false;
+  boundRateByCop(kMass, kGravity, r1, Eigen::Vector3d::Zero(), one, bound, Vector6::Zero(), &a);
+  boundRateByCop(kMass, kGravity, r1, Eigen::Vector3d::Zero(), one, off, Vector6::Zero(), &b);
+  for (int i = 0; i < 6; ++i) EXPECT_EQ(a[i], b[i]);
+  EXPECT_NEAR(impliedZmp(kMass, kGravity, r1, 0.0, a.head<3>()).y(), 0.095, 1e-12);
 }
 
 }  // namespace

@@ -94,7 +94,8 @@ struct CopBound {
 };
 
 /// The support polygon the CoP bound uses [m] (counter-clockwise vertices in W's x, y; at most
-/// kMaxPolygon): without torque limits (`limits` empty or none binding at f_z_total) the convex
+/// kMaxPolygon): without torque limits (`limits` empty, none binding at f_z_total, or fewer than
+/// two active slots: on one sole the hip strategy may take the CMP beyond the CoP) the convex
 /// hull of the active soles' corners, half-extents h less margin_m (at least h / 2), and the
 /// active point contacts. With them, the ZMPs p = Σ_i w_i c_i + Σ_i R_i δ_i that a load split
 /// w (w_i ≥ 0, Σ w_i = 1, sole i carrying w_i f_z_total) allows, where per sole axis k
