@@ -96,7 +96,7 @@ void breakpoints(const Sole& s, bool mirrored, double* w, int* n) {
   }
 }
 
-// The corners of w_i's box of sole i and w_j's of sole j (j < 0: none) about the mixed centre,
+// The corners of sole i's box at load fraction wi and of sole j's at 1 − wi (sj null: i alone),
 // appended to pts (at most 16); false when they would not fit.
 bool boxCorners(const Sole& si, double wi, const Sole* sj, Points* pts, int* n) {
   const int count = sj == nullptr ? 4 : 16;
