@@ -41,10 +41,10 @@ TEST(StepAdjustment, HipScaleStopsTheMoveOnTheBall) {
   const double s = hipShiftScale(p, shift, hip, R);
   EXPECT_NEAR(s, std::sqrt(R * R - 0.64) / 0.5, 1e-12);  // 0.64 + 0.25 s² = R²
   EXPECT_NEAR((p + s * shift - hip).norm(), R, 1e-12);
-  EXPECT_EQ(hipShiftScale(p, 0.1 * shift, hip, R), 1.0);           // inside all the way
-  EXPECT_EQ(hipShiftScale(p, shift, hip, 0.7), 0.0);               // outside already
-  EXPECT_EQ(hipShiftScale(p, Vector3d::Zero(), hip, R), 1.0);      // no move
-  EXPECT_NEAR(hipShiftScale(p, -shift, hip, R), s, 1e-12);         // symmetric
+  EXPECT_EQ(hipShiftScale(p, 0.1 * shift, hip, R), 1.0);       // inside all the way
+  EXPECT_EQ(hipShiftScale(p, shift, hip, 0.7), 0.0);           // outside already
+  EXPECT_EQ(hipShiftScale(p, Vector3d::Zero(), hip, R), 1.0);  // no move
+  EXPECT_NEAR(hipShiftScale(p, -shift, hip, R), s, 1e-12);     // symmetric
 }
 
 TEST(StepAdjustment, LateralScaleKeepsTheGapToTheOtherFoot) {
@@ -255,8 +255,8 @@ TEST(StepAdjustment, ReplannerMovesTheSwingingFootsContactByTheCapturePoint) {
     max_dp = std::max(max_dp, (w.p_swing[k] - w.p_swing[k - 1]).norm());
     max_dv = std::max(max_dv, (w.v_swing[k] - w.v_swing[k - 1]).norm());
   }
-  EXPECT_LT(max_dp, 2e-3);   // [m per ms]
-  EXPECT_LT(max_dv, 0.05);   // [m/s per ms]
+  EXPECT_LT(max_dp, 2e-3);  // [m per ms]
+  EXPECT_LT(max_dv, 0.05);  // [m/s per ms]
   const Vector3d moved = f.plan().effectors[e].contacts[1].surface.p_WC;
   EXPECT_EQ(rep.plan().effectors[e].contacts[1].surface.p_WC, moved);
   EXPECT_LT((f.swing(w.right).landingPosition() - moved).norm(), 1e-12);

@@ -18,7 +18,7 @@ struct StepAdjustmentParams {
   /// Off by default: on the walk's push sweep it did not raise the weakest direction
   /// (docs/motion.md "Step adjustment"); the scenario runs are those without it.
   bool enabled = false;
-  double max_shift_m = 0.30;  ///< longest move of a contact [m]
+  double max_shift_m = 0.30;   ///< longest move of a contact [m]
   double min_shift_m = 0.005;  ///< a shorter (clamped) move is not made [m]
   /// Least lateral gap between the moved sole's edge and a concurrent contact's of another
   /// effector, along that contact's y axis [m].
