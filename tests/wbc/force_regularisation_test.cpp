@@ -15,6 +15,7 @@
 #include "mocca/wbc/controller.hpp"
 #include "support/robots.hpp"
 #include "support/temp.hpp"
+#include "support/throws.hpp"
 
 namespace {
 
@@ -207,15 +208,11 @@ TEST(ForceRegularisation, LightSoleCopMovesLessWithLoadWeighting) {
   }
 }
 
+// The description is rejected with an InputError naming the file and containing `fragment`.
 void expectBad(const std::string& name, const std::string& text, const std::string& fragment) {
   const fs::path p = mocca::test::writeYaml(name, text);
-  try {
-    mocca::wbc::loadControllerDescription(p, humanoid());
-    FAIL() << name;
-  } catch (const mocca::InputError& e) {
-    EXPECT_NE(std::string(e.what()).find(p.string()), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
-  }
+  EXPECT_THROW_WITH(mocca::wbc::loadControllerDescription(p, humanoid()), mocca::InputError,
+                    p.string().c_str(), fragment.c_str());
 }
 
 TEST(ForceRegularisation, DescriptionKeys) {
