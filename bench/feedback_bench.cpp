@@ -106,6 +106,48 @@ void BM_EvaluateStationary(benchmark::State& state) {
 }
 BENCHMARK(BM_EvaluateStationary)->Unit(benchmark::kMicrosecond);
 
+// The same with the shipped CoP bound (20 mm margin, 5 mm capture margin) and a push-sized
+// velocity (0.5 m/s forward) so that the bound scales the feedback; Arg(1): with the ankle torque
+// limits of the light robot (11 / 6 N·m), so that the torque-limited polygon binds too; Arg(2):
+// the humanoid's (200 / 150 N·m), which do not bind.
+void BM_EvaluateStationaryBounded(benchmark::State& state) {
+  contact::ContactSurface left, right;
+  left.p_WC = {0.0, 0.1, 0.0};
+  right.p_WC = {0.0, -0.1, 0.0};
+  left.half_extents = right.half_extents = {0.11, 0.06};  // a polygon to bound in
+  const std::vector<contact::ContactSurface> feet{left, right};
+  feedback::CopBound bound;
+  bound.enabled = true;
+  bound.margin_m = 0.02;
+  bound.min_margin_m = 0.005;
+  bound.torque_limits = state.range(0) != 0;
+  for (auto& sole : bound.soles) {
+    sole.torque_nm =
+        state.range(0) == 1 ? Eigen::Vector2d(11.0, 6.0) : Eigen::Vector2d(200.0, 150.0);
+  }
+  const feedback::StationaryLqr lqr(73.6, {0.0, 0.0, 0.8}, feet, feedback::LqrCost{}, {},
+                                    centroidal::kGravity_W, bound);
+  feedback::MomentumReference ref;
+  ref.state.r = {0.0, 0.0, 0.8};
+  ref.wrench_C[0] << 0, 0, 0.5 * 722.0, 0, 0, 0;
+  ref.wrench_C[1] << 0, 0, 0.5 * 722.0, 0, 0, 0;
+  const std::vector<feedback::ContactMeasurement> contacts{{true, left}, {true, right}};
+  centroidal::MomentumState x = ref.state;
+  x.r.x() += 0.01;
+  x.l.x() = 0.5 * 73.6;
+  feedback::FeedbackOutput out;
+  feedback::FeedbackOutput free;
+  feedback::StationaryLqr(73.6, {0.0, 0.0, 0.8}, feet, feedback::LqrCost{})
+      .evaluate(0.0, x, ref, contacts, &free);
+  lqr.evaluate(0.0, x, ref, contacts, &out);
+  if (out.momentum_rate == free.momentum_rate) state.SkipWithError("the bound does not bind");
+  for (auto _ : state) {
+    lqr.evaluate(0.0, x, ref, contacts, &out);
+    benchmark::DoNotOptimize(out.momentum_rate.data());
+  }
+}
+BENCHMARK(BM_EvaluateStationaryBounded)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond);
+
 // One contact set's stationary solution: static equilibrium, scaled model, CARE.
 void BM_StationarySolve(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
