@@ -85,24 +85,42 @@ void BM_EvaluateTimeVarying(benchmark::State& state) {
 }
 BENCHMARK(BM_EvaluateTimeVarying)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
-void BM_EvaluateStationary(benchmark::State& state) {
-  contact::ContactSurface left, right;
-  left.p_WC = {0.0, 0.1, 0.0};
-  right.p_WC = {0.0, -0.1, 0.0};
-  const std::vector<contact::ContactSurface> feet{left, right};
-  const feedback::StationaryLqr lqr(73.6, {0.0, 0.0, 0.8}, feet, feedback::LqrCost{});
+// Two level soles at y = ±0.1 m (half-extents h), the CoM 0.8 m above their middle, 1 cm
+// forward, and the reference's normal forces split left_share : 1 − left_share of 722 N.
+struct TwoFeet {
+  std::vector<contact::ContactSurface> feet;
+  std::vector<feedback::ContactMeasurement> contacts;
   feedback::MomentumReference ref;
-  ref.state.r = {0.0, 0.0, 0.8};
-  ref.wrench_C[0] << 0, 0, 0.3 * 722.0, 0, 0, 0;
-  ref.wrench_C[1] << 0, 0, 0.7 * 722.0, 0, 0, 0;
-  const std::vector<feedback::ContactMeasurement> contacts{{true, left}, {true, right}};
-  centroidal::MomentumState x = ref.state;
-  x.r.x() += 0.01;
+  centroidal::MomentumState x;
+};
+TwoFeet twoFeet(const Eigen::Vector2d& h, double left_share) {
+  TwoFeet t;
+  t.feet.resize(2);
+  for (int i = 0; i < 2; ++i) {
+    t.feet[i].p_WC = {0.0, i == 0 ? 0.1 : -0.1, 0.0};
+    t.feet[i].half_extents = h;
+    t.contacts.push_back({true, t.feet[i]});
+  }
+  t.ref.state.r = {0.0, 0.0, 0.8};
+  t.ref.wrench_C[0] << 0, 0, left_share * 722.0, 0, 0, 0;
+  t.ref.wrench_C[1] << 0, 0, (1.0 - left_share) * 722.0, 0, 0, 0;
+  t.x = t.ref.state;
+  t.x.r.x() += 0.01;
+  return t;
+}
+
+void timeEvaluate(benchmark::State& state, const feedback::MomentumFeedback& law,
+                  const TwoFeet& t) {
   feedback::FeedbackOutput out;
   for (auto _ : state) {
-    lqr.evaluate(0.0, x, ref, contacts, &out);
+    law.evaluate(0.0, t.x, t.ref, t.contacts, &out);
     benchmark::DoNotOptimize(out.momentum_rate.data());
   }
+}
+
+void BM_EvaluateStationary(benchmark::State& state) {
+  const TwoFeet t = twoFeet(Eigen::Vector2d::Zero(), 0.3);
+  timeEvaluate(state, feedback::StationaryLqr(73.6, t.ref.state.r, t.feet, feedback::LqrCost{}), t);
 }
 BENCHMARK(BM_EvaluateStationary)->Unit(benchmark::kMicrosecond);
 
@@ -111,11 +129,8 @@ BENCHMARK(BM_EvaluateStationary)->Unit(benchmark::kMicrosecond);
 // limits of the light robot (11 / 6 N·m), so that the torque-limited polygon binds too; Arg(2):
 // the humanoid's (200 / 150 N·m), which do not bind.
 void BM_EvaluateStationaryBounded(benchmark::State& state) {
-  contact::ContactSurface left, right;
-  left.p_WC = {0.0, 0.1, 0.0};
-  right.p_WC = {0.0, -0.1, 0.0};
-  left.half_extents = right.half_extents = {0.11, 0.06};  // a polygon to bound in
-  const std::vector<contact::ContactSurface> feet{left, right};
+  TwoFeet t = twoFeet({0.11, 0.06}, 0.5);  // soles with a polygon to bound in
+  t.x.l.x() = 0.5 * 73.6;
   feedback::CopBound bound;
   bound.enabled = true;
   bound.margin_m = 0.02;
@@ -125,26 +140,14 @@ void BM_EvaluateStationaryBounded(benchmark::State& state) {
     sole.torque_nm =
         state.range(0) == 1 ? Eigen::Vector2d(11.0, 6.0) : Eigen::Vector2d(200.0, 150.0);
   }
-  const feedback::StationaryLqr lqr(73.6, {0.0, 0.0, 0.8}, feet, feedback::LqrCost{}, {},
+  const feedback::StationaryLqr lqr(73.6, t.ref.state.r, t.feet, feedback::LqrCost{}, {},
                                     centroidal::kGravity_W, bound);
-  feedback::MomentumReference ref;
-  ref.state.r = {0.0, 0.0, 0.8};
-  ref.wrench_C[0] << 0, 0, 0.5 * 722.0, 0, 0, 0;
-  ref.wrench_C[1] << 0, 0, 0.5 * 722.0, 0, 0, 0;
-  const std::vector<feedback::ContactMeasurement> contacts{{true, left}, {true, right}};
-  centroidal::MomentumState x = ref.state;
-  x.r.x() += 0.01;
-  x.l.x() = 0.5 * 73.6;
-  feedback::FeedbackOutput out;
-  feedback::FeedbackOutput free;
-  feedback::StationaryLqr(73.6, {0.0, 0.0, 0.8}, feet, feedback::LqrCost{})
-      .evaluate(0.0, x, ref, contacts, &free);
-  lqr.evaluate(0.0, x, ref, contacts, &out);
+  feedback::FeedbackOutput out, free;
+  feedback::StationaryLqr(73.6, t.ref.state.r, t.feet, feedback::LqrCost{})
+      .evaluate(0.0, t.x, t.ref, t.contacts, &free);
+  lqr.evaluate(0.0, t.x, t.ref, t.contacts, &out);
   if (out.momentum_rate == free.momentum_rate) state.SkipWithError("the bound does not bind");
-  for (auto _ : state) {
-    lqr.evaluate(0.0, x, ref, contacts, &out);
-    benchmark::DoNotOptimize(out.momentum_rate.data());
-  }
+  timeEvaluate(state, lqr, t);
 }
 BENCHMARK(BM_EvaluateStationaryBounded)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond);
 
