@@ -403,8 +403,8 @@ struct Merge {
 };
 
 void Merge::pushes() {
-  std::map<std::string, std::vector<PolarSeries>> polar;  // PD and LQR per robot/support/point
-  std::map<std::string, const Sweep*> first;
+  // Per robot/support/point: its first sweep (the plot's name and title) and the bound, PD, LQR.
+  std::map<std::string, std::pair<const Sweep*, std::vector<PolarSeries>>> polar;
   for (const auto& s : p.sweeps) {
     const json m = mergePushSweep(s.spec, s.options, cache);
     const std::string tag = s.robot + "/" + s.support + "/" + s.point;
@@ -434,17 +434,20 @@ void Merge::pushes() {
     }
     r.measured = "survived " + fmt(lo) + "–" + fmt(hi) + " × the bound; largest " + fmt(jmax) +
                  " N·s; " + m.value("status", std::string());
-    auto& v = polar[tag];
-    first.emplace(tag, &s);
-    if (v.empty()) v.push_back(bound);
+    auto& [first, v] = polar[tag];
+    if (v.empty()) {
+      first = &s;
+      v.push_back(bound);
+    }
     v.push_back(ps);
     const fs::path png = p.o.out_dir / "figures" / polarName(s.robot, s.support, s.point);
     r.figures.push_back(fs::relative(png, p.o.out_dir).string());
     rows.push_back(r);
   }
   fs::create_directories(p.o.out_dir / "figures");
-  for (const auto& [tag, series] : polar) {
-    const Sweep& s = *first.at(tag);
+  for (const auto& [tag, plot] : polar) {
+    const auto& [s_ptr, series] = plot;
+    const Sweep& s = *s_ptr;
     try {
       plotPolar(p.o.out_dir / "figures" / polarName(s.robot, s.support, s.point),
                 label(s.robot) + ", " + s.support + " support, pushed at the " + s.point +
